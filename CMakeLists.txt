@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled now because idlc-generated code (issue: DDS flight system) is C.
+project(hexnav VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HEXNAV_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(HEXNAV_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(HEXNAV_BUILD_BENCH "Build the benchmarks" ON)
+option(HEXNAV_ASAN "Build with AddressSanitizer and UBSan" OFF)
+
+include(cmake/hexnav_options.cmake)
+
+find_package(Threads REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+if(HEXNAV_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  include(CTest)
+  include(Catch)
+endif()
+if(HEXNAV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+add_subdirectory(common)
+add_subdirectory(components)
+add_subdirectory(sim)
+if(HEXNAV_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

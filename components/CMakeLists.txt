@@ -1,0 +1,1 @@
+add_subdirectory(mission_planner)

@@ -1,0 +1,4 @@
+# Simulation side: scenario generator, pictures (SVG), and the `hexnav` command-line tool.
+add_subdirectory(scengen)
+add_subdirectory(viz)
+add_subdirectory(cli)
