@@ -1,0 +1,96 @@
+// Planner timings: ICACO (paper and default presets), CACO and Dijkstra on the library
+// scenarios (generated maps when the files are absent), and Dijkstra at 1000x1000.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "../core/test/test_worlds.hpp"
+#include "hexnav/mission_planner/caco.hpp"
+#include "hexnav/mission_planner/exact.hpp"
+#include "hexnav/mission_planner/icaco.hpp"
+
+using namespace hexnav;
+using namespace hexnav::planner;
+using namespace hexnav::planner::testing;
+
+namespace {
+
+// Library scenario by size, or a generated map of the same size.
+const World& world(int size) {
+  static std::map<int, std::unique_ptr<World>> cache;
+  auto& w = cache[size];
+  if (!w) {
+    const char* name = size == 20 ? "terrain-20" : size == 30 ? "terrain-30" : size == 50 ? "random-50" : "random-100";
+    w = scenario_world(name);
+    if (!w) w = blob_world(Layout::hex, size, size, 1, size / 4, size / 10);
+  }
+  return *w;
+}
+
+// 1000x1000 open hex grid with obstacle blobs, start and goal in opposite corners.
+const World& big_world() {
+  static std::unique_ptr<World> w = [] {
+    MapRng rng(1000);
+    Map map(Grid(Layout::hex, 1000, 1000, 1000.0));
+    const Grid& g = map.grid();
+    for (int b = 0; b < 400; ++b) {
+      const int r0 = rng.below(1000);
+      const int c0 = rng.below(1000);
+      const int rad = 3 + rng.below(20);
+      for (int r = std::max(0, r0 - rad); r <= std::min(999, r0 + rad); ++r) {
+        for (int c = std::max(0, c0 - rad); c <= std::min(999, c0 + rad); ++c) {
+          if ((r - r0) * (r - r0) + (c - c0) * (c - c0) <= rad * rad && r > 2 && r < 997) map.set_obstacle({r, c});
+        }
+      }
+    }
+    (void)g;
+    return std::make_unique<World>(std::move(map), std::vector<ThreatZone>{zone("a", {3e5, 4e5}, 5e4, 1.0)},
+                                   CostWeights{}, Cell{0, 0}, Cell{999, 999});
+  }();
+  return *w;
+}
+
+void icaco(benchmark::State& state, IcacoConfig config) {
+  const World& w = world(static_cast<int>(state.range(0)));
+  config.threads = static_cast<int>(state.range(1));
+  const Icaco planner(config);
+  for (auto _ : state) benchmark::DoNotOptimize(planner.plan(w.problem(), {}, 1).cost);
+}
+
+void BM_IcacoPaper(benchmark::State& state) { icaco(state, IcacoConfig::paper()); }
+void BM_IcacoDefault(benchmark::State& state) { icaco(state, IcacoConfig::defaults()); }
+
+void BM_Caco(benchmark::State& state) {
+  const World& w = world(static_cast<int>(state.range(0)));
+  CacoConfig c;
+  c.threads = static_cast<int>(state.range(1));
+  const Caco planner(c);
+  for (auto _ : state) benchmark::DoNotOptimize(planner.plan(w.problem(), {}, 1).cost);
+}
+
+void BM_Exact(benchmark::State& state) {
+  const World& w = state.range(0) == 1000 ? big_world() : world(static_cast<int>(state.range(0)));
+  double cost = 0;
+  for (auto _ : state) {
+    cost = plan_exact(w.problem()).cost;
+    benchmark::DoNotOptimize(cost);
+  }
+  state.counters["cost"] = cost;
+}
+
+void sizes_threads(benchmark::internal::Benchmark* b) {
+  for (const int size : {20, 30, 50, 100}) {
+    for (const int threads : {1, 2}) b->Args({size, threads});
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_IcacoPaper)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IcacoDefault)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_Caco)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_Exact)->Arg(20)->Arg(30)->Arg(50)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,16 @@
+add_library(hexnav_mission_planner_core
+  src/plan.cpp
+  src/exact.cpp
+  src/ant_colony.cpp
+  src/icaco.cpp
+  src/caco.cpp
+)
+target_include_directories(hexnav_mission_planner_core PUBLIC include)
+target_link_libraries(hexnav_mission_planner_core PUBLIC hexnav_common Threads::Threads)
+
+hexnav_add_test(NAME mission_planner_core_tests
+  SOURCES
+    test/exact_test.cpp
+    test/icaco_test.cpp
+    test/caco_test.cpp
+  LIBS hexnav_mission_planner_core)

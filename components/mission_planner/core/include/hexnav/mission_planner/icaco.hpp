@@ -1,0 +1,88 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "hexnav/mission_planner/plan.hpp"
+
+namespace hexnav::planner {
+
+// Parameters of ICACO (paper section 3, Table 2; docs/mission-planner.md). A default-
+// constructed config is the tuned preset (defaults()); paper() is Table 2 with every
+// extension off. Distances are in grid spacings ("cells"), as in the paper's heuristic.
+struct IcacoConfig {
+  // Table 2 parameters (values here are the tuned ones; see paper()).
+  double alpha = 1.0;                    // pheromone exponent
+  double beta = 7.0;                     // heuristic exponent
+  double rho = 0.3;                      // evaporation per iteration, in (0, 1]
+  double q = 1.0;                        // pheromone intensity Q
+  double turn_cost = 0.5;                // phi of eq. 9, per turn, added to d_jE^3 (spacings^3)
+  double turn_angle_cost_per_rad = 0.5;  // psi of eq. 9, per radian of turn
+  double centre_line_sigma_spacings = 1.0;  // sigma of the N(0, sigma) of eq. 10, in spacings
+  int iterations = 100;
+  int ants = 0;           // per iteration; 0: free cells / 6 (the paper's rule)
+  int walk_step_cap = 0;  // moves per walk, backtracks included; 0: 2 x free cells (never binds)
+
+  // Extensions beyond the paper, each a separate switch (all off in paper()).
+  // Caps each walk at this many times the fewest moves from start to goal on an open grid
+  // (forward moves and backtracks both count); a capped ant fails. Wandering ants are the
+  // bulk of the run time on large maps and never carry a good path. 0: off (walk_step_cap).
+  double walk_cap_factor = 2.5;
+  // Classic ACO's local heuristic 1/d_ij generalised to the objective: the move's weight is
+  // multiplied by (F_min / F_ij)^this, with F_ij the move's cost (length and threat exposure) and F_min
+  // the cheapest move on the map. 0: off.
+  double move_cost_exponent = 3.5;
+  // Wider differential search: sigma = max(centre_line_sigma_spacings, this x the start-goal
+  // distance in spacings). 0: off.
+  double centre_line_sigma_per_distance = 0.25;
+  // MAX-MIN Ant System bounds: tau in [mmas_min_ratio * tau_max, tau_max], tau_max =
+  // Q / (rho * F(global best)).
+  bool mmas_bounds = true;
+  double mmas_min_ratio = 0.2;
+  // Reset the pheromone to tau_max after this many iterations without a new global best.
+  // 0: off.
+  int restart_after_stagnant_iterations = 25;
+  // Improve each iteration's best path with detours of up to this many moves (LocalSearch).
+  // 0: off.
+  int local_search_depth = 3;
+  // The local search's straight-line shortcut replaces stretches of at most this many path
+  // cells (longer ones are rarely straight lines on a map with obstacles, and trying them
+  // costs O(n^2) lines per pass).
+  int local_search_line_window = 8;
+  // Ants walk on up to `threads` threads, but only when ants x free cells reaches
+  // parallel_min_work (below that the synchronisation costs more than it saves).
+  int threads = 2;
+  long long parallel_min_work = 20000;
+
+  // Table 2 exactly: alpha 1.5, beta 7, rho 0.3, Q 1, phi 0.5, psi 0.5, 100 iterations,
+  // ants = free cells / 6, N(0, 1), one thread, no extensions.
+  static IcacoConfig paper();
+  // The tuned preset: IcacoConfig{}.
+  static IcacoConfig defaults() { return {}; }
+
+  // nullopt when usable, else a message naming the bad field.
+  std::optional<std::string> validate() const;
+};
+
+// Improved cellular ant colony optimisation (paper section 3, model.md "ICACO"): ants walk
+// from start to goal (tabu, dead-end backtracking) choosing neighbours by
+// tau^alpha * eta^beta * phi_j with eta_j = 1 / (d_jE^3 + phi*turn + psi*theta) and phi_j the
+// N(0, sigma) density of j's distance to the start-goal line; pheromone on undirected edges
+// follows the adaptive update of eq. 11. Costs are F = sum of EdgeCosts.
+class Icaco {
+ public:
+  explicit Icaco(IcacoConfig config = IcacoConfig::defaults()) : config_(config) {}
+
+  const IcacoConfig& config() const { return config_; }
+
+  // Same seed, same Plan, whatever the thread count. An invalid config gives
+  // Status::invalid_request naming the field.
+  Plan plan(const Problem& problem, const Bounds& bounds, std::uint64_t seed,
+            const ProgressFn& progress = {}) const;
+
+ private:
+  IcacoConfig config_;
+};
+
+}  // namespace hexnav::planner

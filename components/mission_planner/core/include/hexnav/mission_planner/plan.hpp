@@ -1,0 +1,71 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hexnav/common/cost.hpp"
+#include "hexnav/common/map.hpp"
+
+namespace hexnav::planner {
+
+// A global planning request: a map, the cost of every move on it, start and goal cells.
+// The planner does not own them; they outlive the call.
+struct Problem {
+  const Map* map = nullptr;
+  const EdgeCosts* costs = nullptr;
+  Cell start;
+  Cell goal;
+};
+
+// Every planner call is bounded (Nav2's max_iterations / deadline / cancel pattern).
+struct Bounds {
+  int max_iterations = 100;  // ant colonies: iterations to run at most; exact: unused
+  std::optional<std::chrono::steady_clock::time_point> deadline;  // stop when passed
+  const std::atomic<bool>* cancel = nullptr;                       // stop when set
+};
+
+enum class Status : std::uint8_t {
+  ok,                 // a path was found (for ant colonies: the best found within the bounds)
+  no_path,            // the goal cannot be reached, or no ant reached it
+  cancelled,          // the cancel flag was set; cells holds the best found so far, if any
+  deadline_exceeded,  // the deadline passed; cells holds the best found so far, if any
+  invalid_request,    // null map/costs, start/goal off the grid or on an obstacle, bad config
+};
+std::string_view to_string(Status status);
+
+// What a planner returns. cost is the sum of EdgeCosts along cells (= CostModel::polyline of
+// the cell centres), +inf when no path was found.
+struct Plan {
+  Status status = Status::no_path;
+  std::string message;      // why, when status is not ok
+  std::vector<Cell> cells;  // start .. goal; empty when none was found
+  double cost = std::numeric_limits<double>::infinity();
+  int best_iteration = 0;  // 1-based iteration that found `cells` (0 for the exact planner)
+  int iterations = 0;      // iterations run
+  std::vector<double> convergence;     // best-so-far cost after each iteration (+inf before any)
+  std::vector<double> iteration_best;  // best cost of each iteration's ants (+inf: none arrived)
+  std::int64_t walks = 0;              // ant walks started
+  std::int64_t failed_walks = 0;       // walks that backtracked to the start or hit the step cap
+  double runtime_ms = 0.0;
+};
+
+// Called on the calling thread after each iteration (for progress display).
+struct Progress {
+  int iteration = 0;
+  int max_iterations = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
+};
+using ProgressFn = std::function<void(const Progress&)>;
+
+// Checks a Problem before planning: map and costs present and consistent, start and goal on
+// the grid and free. Returns a message naming what is wrong, or nullopt.
+std::optional<std::string> check_problem(const Problem& problem);
+
+}  // namespace hexnav::planner

@@ -1,0 +1,48 @@
+#include "hexnav/mission_planner/plan.hpp"
+
+#include <string>
+
+namespace hexnav::planner {
+
+std::string_view to_string(Status status) {
+  switch (status) {
+    case Status::ok:
+      return "ok";
+    case Status::no_path:
+      return "no_path";
+    case Status::cancelled:
+      return "cancelled";
+    case Status::deadline_exceeded:
+      return "deadline_exceeded";
+    case Status::invalid_request:
+      return "invalid_request";
+  }
+  return "unknown";
+}
+
+namespace {
+
+std::string cell_text(Cell c) { return "(" + std::to_string(c.row) + ", " + std::to_string(c.col) + ")"; }
+
+}  // namespace
+
+std::optional<std::string> check_problem(const Problem& problem) {
+  if (problem.map == nullptr) return "problem.map is null";
+  if (problem.costs == nullptr) return "problem.costs is null";
+  const Grid& grid = problem.map->grid();
+  if (problem.costs->direction_count() != grid.direction_count()) {
+    return "problem.costs has " + std::to_string(problem.costs->direction_count()) +
+           " directions per cell but the map's grid has " + std::to_string(grid.direction_count());
+  }
+  if (problem.costs->cell_count() != grid.cell_count()) {
+    return "problem.costs covers " + std::to_string(problem.costs->cell_count()) +
+           " cells but the map has " + std::to_string(grid.cell_count());
+  }
+  if (!grid.contains(problem.start)) return "problem.start " + cell_text(problem.start) + " is off the grid";
+  if (!grid.contains(problem.goal)) return "problem.goal " + cell_text(problem.goal) + " is off the grid";
+  if (!problem.map->is_free(problem.start)) return "problem.start " + cell_text(problem.start) + " is an obstacle";
+  if (!problem.map->is_free(problem.goal)) return "problem.goal " + cell_text(problem.goal) + " is an obstacle";
+  return std::nullopt;
+}
+
+}  // namespace hexnav::planner

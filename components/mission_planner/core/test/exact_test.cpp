@@ -1,0 +1,182 @@
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "hexnav/common/path.hpp"
+#include "hexnav/mission_planner/exact.hpp"
+#include "test_worlds.hpp"
+
+using namespace hexnav;
+using namespace hexnav::planner;
+using namespace hexnav::planner::testing;
+
+namespace {
+
+// The cheapest simple path by enumerating all of them (tiny maps only).
+struct BruteForce {
+  const World& w;
+  std::vector<std::uint8_t> on_path;
+  double best = std::numeric_limits<double>::infinity();
+
+  explicit BruteForce(const World& world)
+      : w(world), on_path(static_cast<std::size_t>(world.map.grid().cell_count()), 0) {}
+
+  void dfs(Cell c, double cost) {
+    if (cost >= best) return;  // F only grows along a path
+    if (c == w.goal) {
+      best = cost;
+      return;
+    }
+    const Grid& g = w.map.grid();
+    for (int d = 0; d < g.direction_count(); ++d) {
+      const auto n = w.map.step(c, d);
+      if (!n || on_path[static_cast<std::size_t>(g.index(*n))]) continue;
+      on_path[static_cast<std::size_t>(g.index(*n))] = 1;
+      dfs(*n, cost + w.model.segment(g.center(c), g.center(*n)).cost);
+      on_path[static_cast<std::size_t>(g.index(*n))] = 0;
+    }
+  }
+
+  double solve() {
+    on_path[static_cast<std::size_t>(w.map.grid().index(w.start))] = 1;
+    dfs(w.start, 0.0);
+    return best;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("plan_exact equals brute-force enumeration of simple paths on small maps", "[exact]") {
+  struct Size {
+    Layout layout;
+    int rows;
+    int cols;
+  };
+  const Size sizes[] = {{Layout::hex, 4, 4}, {Layout::hex, 3, 5}, {Layout::hex, 5, 3},
+                        {Layout::square8, 4, 4}, {Layout::square8, 3, 5}};
+  int compared = 0;
+  int unreachable = 0;
+  for (const Size& s : sizes) {
+    for (std::uint64_t seed = 1; seed <= 25; ++seed) {
+      auto w = random_world(s.layout, s.rows, s.cols, seed, 0.2, 2, 1000.0);
+      const double expected = BruteForce(*w).solve();
+      const Plan plan = plan_exact(w->problem());
+      INFO(to_string(s.layout) << " " << s.rows << "x" << s.cols << " seed " << seed);
+      if (expected == std::numeric_limits<double>::infinity()) {
+        CHECK(plan.status == Status::no_path);
+        CHECK(plan.cells.empty());
+        ++unreachable;
+        continue;
+      }
+      REQUIRE(plan.status == Status::ok);
+      CHECK(plan.cost == Approx(expected).epsilon(1e-12));
+      REQUIRE(validate_path(w->map, plan.cells, w->start, w->goal).ok());
+      CHECK(path_metrics(w->map, w->model, plan.cells).cost.cost == Approx(plan.cost).epsilon(1e-12));
+      ++compared;
+    }
+  }
+  CHECK(compared > 80);  // the obstacle density leaves most maps connected
+  CHECK(unreachable > 0);  // and the no-path branch is exercised too
+}
+
+TEST_CASE("plan_exact on a larger map: valid path, cost through cell centres, no detour", "[exact]") {
+  auto w = blob_world(Layout::hex, 40, 40, 7, 10, 5);
+  const Plan plan = plan_exact(w->problem());
+  REQUIRE(plan.status == Status::ok);
+  REQUIRE(validate_path(w->map, plan.cells, w->start, w->goal).ok());
+  CHECK(path_metrics(w->map, w->model, plan.cells).cost.cost == Approx(plan.cost).epsilon(1e-9));
+  CHECK(plan.best_iteration == 0);
+  CHECK(plan.convergence.empty());
+  // Open map without threats: cost is the hex distance in km.
+  auto open = random_world(Layout::hex, 10, 10, 1, 0.0, 0);
+  const Plan straight = plan_exact(open->problem());
+  REQUIRE(straight.status == Status::ok);
+  CHECK(straight.cells.size() == 15);  // hex distance (0,0) -> (9,9) is 14 moves
+  CHECK(straight.cost == Approx(14.0));
+}
+
+TEST_CASE("plan_exact: start equals goal, unreachable goal, invalid requests", "[exact]") {
+  auto w = random_world(Layout::hex, 6, 6, 3, 0.0, 1);
+  Problem p = w->problem();
+  p.goal = p.start;
+  Plan same = plan_exact(p);
+  CHECK(same.status == Status::ok);
+  CHECK(same.cells == std::vector<Cell>{p.start});
+  CHECK(same.cost == 0.0);
+
+  // Wall off the goal.
+  Map walled = w->map;
+  for (int c = 0; c < 6; ++c) walled.set_obstacle({3, c});
+  const EdgeCosts walled_costs(walled, w->model);
+  const Plan none = plan_exact(Problem{&walled, &walled_costs, {0, 0}, {5, 5}});
+  CHECK(none.status == Status::no_path);
+  CHECK_FALSE(none.message.empty());
+  CHECK(none.cost == std::numeric_limits<double>::infinity());
+
+  Problem bad = w->problem();
+  bad.map = nullptr;
+  Plan r = plan_exact(bad);
+  CHECK(r.status == Status::invalid_request);
+  CHECK_THAT(r.message, Catch::Contains("map"));
+
+  bad = w->problem();
+  bad.costs = nullptr;
+  CHECK_THAT(plan_exact(bad).message, Catch::Contains("costs"));
+
+  bad = w->problem();
+  bad.goal = {6, 0};
+  r = plan_exact(bad);
+  CHECK(r.status == Status::invalid_request);
+  CHECK_THAT(r.message, Catch::Contains("goal") && Catch::Contains("off the grid"));
+
+  bad = w->problem();
+  bad.map = &walled;
+  bad.start = {3, 2};
+  r = plan_exact(bad);
+  CHECK(r.status == Status::invalid_request);
+  CHECK_THAT(r.message, Catch::Contains("start") && Catch::Contains("obstacle"));
+
+  // Costs of another grid.
+  auto other = random_world(Layout::hex, 7, 6, 3, 0.0, 0);
+  bad = w->problem();
+  bad.costs = &other->costs;
+  r = plan_exact(bad);
+  CHECK(r.status == Status::invalid_request);
+  CHECK_THAT(r.message, Catch::Contains("cells"));
+  auto square = random_world(Layout::square8, 6, 6, 3, 0.0, 0);
+  bad.costs = &square->costs;
+  CHECK_THAT(plan_exact(bad).message, Catch::Contains("directions"));
+}
+
+TEST_CASE("plan_exact honours cancel and deadline", "[exact]") {
+  auto w = random_world(Layout::hex, 300, 300, 5, 0.1, 0);
+  std::atomic<bool> cancel{true};
+  Bounds b;
+  b.cancel = &cancel;
+  const Plan c = plan_exact(w->problem(), b);
+  CHECK(c.status == Status::cancelled);
+  CHECK(c.cells.empty());
+  CHECK(c.runtime_ms < 50.0);
+
+  Bounds late;
+  late.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  CHECK(plan_exact(w->problem(), late).status == Status::deadline_exceeded);
+
+  // A deadline that passes during the search is seen at a poll, not only at the start.
+  Bounds soon;
+  soon.deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+  const Plan s = plan_exact(w->problem(), soon);
+  if (s.status != Status::ok) CHECK(s.status == Status::deadline_exceeded);
+}
+
+TEST_CASE("Status names", "[exact]") {
+  CHECK(to_string(Status::ok) == "ok");
+  CHECK(to_string(Status::no_path) == "no_path");
+  CHECK(to_string(Status::cancelled) == "cancelled");
+  CHECK(to_string(Status::deadline_exceeded) == "deadline_exceeded");
+  CHECK(to_string(Status::invalid_request) == "invalid_request");
+}

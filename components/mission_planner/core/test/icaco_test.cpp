@@ -1,0 +1,260 @@
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hexnav/common/path.hpp"
+#include "hexnav/mission_planner/exact.hpp"
+#include "hexnav/mission_planner/icaco.hpp"
+#include "test_worlds.hpp"
+
+using namespace hexnav;
+using namespace hexnav::planner;
+using namespace hexnav::planner::testing;
+
+namespace {
+
+void check_plan_is_honest(const World& w, const Plan& plan) {
+  REQUIRE(plan.status == Status::ok);
+  const auto valid = validate_path(w.map, plan.cells, w.start, w.goal);
+  INFO((valid.ok() ? std::string("valid") : valid.error().to_string()));
+  REQUIRE(valid.ok());
+  CHECK(std::abs(path_metrics(w.map, w.model, plan.cells).cost.cost - plan.cost) <= 1e-9 * plan.cost);
+  REQUIRE(plan.iterations >= 1);
+  REQUIRE(plan.convergence.size() == static_cast<std::size_t>(plan.iterations));
+  REQUIRE(plan.iteration_best.size() == static_cast<std::size_t>(plan.iterations));
+  CHECK(plan.convergence.back() == plan.cost);
+  for (std::size_t i = 1; i < plan.convergence.size(); ++i) CHECK(plan.convergence[i] <= plan.convergence[i - 1]);
+  CHECK(plan.best_iteration >= 1);
+  CHECK(plan.best_iteration <= plan.iterations);
+  CHECK(plan.convergence[static_cast<std::size_t>(plan.best_iteration - 1)] == plan.cost);
+}
+
+bool same_plan(const Plan& a, const Plan& b) {
+  return a.status == b.status && a.cells == b.cells && a.cost == b.cost && a.convergence == b.convergence &&
+         a.iteration_best == b.iteration_best && a.best_iteration == b.best_iteration && a.walks == b.walks &&
+         a.failed_walks == b.failed_walks;
+}
+
+IcacoConfig two_threads(IcacoConfig c) {
+  c.threads = 2;
+  c.parallel_min_work = 0;  // use both threads even on small maps
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("IcacoConfig presets and validation", "[icaco]") {
+  const IcacoConfig p = IcacoConfig::paper();
+  CHECK(p.alpha == 1.5);
+  CHECK(p.beta == 7.0);
+  CHECK(p.rho == 0.3);
+  CHECK(p.q == 1.0);
+  CHECK(p.turn_cost == 0.5);
+  CHECK(p.turn_angle_cost_per_rad == 0.5);
+  CHECK(p.centre_line_sigma_spacings == 1.0);
+  CHECK(p.iterations == 100);
+  CHECK(p.ants == 0);  // free cells / 6
+  CHECK_FALSE(p.mmas_bounds);
+  CHECK(p.restart_after_stagnant_iterations == 0);
+  CHECK(p.local_search_depth == 0);
+  CHECK(p.centre_line_sigma_per_distance == 0.0);
+  CHECK(p.threads == 1);
+  CHECK_FALSE(p.validate());
+  CHECK_FALSE(IcacoConfig::defaults().validate());
+
+  IcacoConfig c;
+  c.rho = 0.0;
+  REQUIRE(c.validate());
+  CHECK_THAT(*c.validate(), Catch::StartsWith("rho"));
+  c = IcacoConfig{};
+  c.beta = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THAT(*c.validate(), Catch::StartsWith("beta"));
+  c = IcacoConfig{};
+  c.ants = -1;
+  CHECK_THAT(*c.validate(), Catch::StartsWith("ants"));
+  c = IcacoConfig{};
+  c.threads = 0;
+  CHECK_THAT(*c.validate(), Catch::StartsWith("threads"));
+  c = IcacoConfig{};
+  c.mmas_min_ratio = 1.5;
+  CHECK_THAT(*c.validate(), Catch::StartsWith("mmas_min_ratio"));
+  c = IcacoConfig{};
+  c.local_search_depth = 9;
+  CHECK_THAT(*c.validate(), Catch::StartsWith("local_search_depth"));
+
+  auto w = random_world(Layout::hex, 8, 8, 1, 0.1, 1);
+  c = IcacoConfig{};
+  c.centre_line_sigma_spacings = -1.0;
+  const Plan bad = Icaco(c).plan(w->problem(), {}, 1);
+  CHECK(bad.status == Status::invalid_request);
+  CHECK_THAT(bad.message, Catch::Contains("centre_line_sigma_spacings"));
+}
+
+TEST_CASE("ICACO returns valid paths whose cost is F through the cell centres", "[icaco]") {
+  for (const IcacoConfig& config : {IcacoConfig::paper(), IcacoConfig::defaults()}) {
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      auto w = seed % 2 ? blob_world(Layout::hex, 16, 16, seed, 4, 3) : random_world(Layout::hex, 12, 14, seed, 0.25, 3);
+      if (!w->map.reachable(w->start, w->goal)) continue;
+      const Plan plan = Icaco(config).plan(w->problem(), {}, seed);
+      INFO("seed " << seed << " mmas " << config.mmas_bounds);
+      check_plan_is_honest(*w, plan);
+      CHECK(plan.cost >= plan_exact(w->problem()).cost * (1 - 1e-12));
+      CHECK(plan.walks == static_cast<std::int64_t>(plan.iterations) * std::max(1, w->map.free_count() / 6));
+    }
+  }
+}
+
+TEST_CASE("ICACO also plans on square8 grids", "[icaco]") {
+  auto w = blob_world(Layout::square8, 16, 16, 3, 4, 2);
+  REQUIRE(w->map.reachable(w->start, w->goal));
+  check_plan_is_honest(*w, Icaco().plan(w->problem(), {}, 5));
+}
+
+TEST_CASE("ICACO: same seed, same result, with one thread or two", "[icaco]") {
+  auto w = blob_world(Layout::hex, 20, 20, 11, 5, 3);
+  for (const IcacoConfig& base : {IcacoConfig::paper(), IcacoConfig::defaults()}) {
+    IcacoConfig one = base;
+    one.threads = 1;
+    const Plan a = Icaco(one).plan(w->problem(), {}, 42);
+    const Plan b = Icaco(two_threads(base)).plan(w->problem(), {}, 42);
+    const Plan c = Icaco(two_threads(base)).plan(w->problem(), {}, 42);
+    CHECK(same_plan(a, b));
+    CHECK(same_plan(b, c));
+    const Plan other = Icaco(one).plan(w->problem(), {}, 43);
+    CHECK(other.iteration_best != a.iteration_best);  // the seed matters
+  }
+}
+
+TEST_CASE("ICACO honours the bounds", "[icaco]") {
+  auto w = blob_world(Layout::hex, 30, 30, 2, 8, 4);
+  const Icaco icaco(two_threads(IcacoConfig{}));
+
+  Bounds few;
+  few.max_iterations = 7;
+  int calls = 0;
+  const Plan p = icaco.plan(w->problem(), few, 1, [&](const Progress& pr) {
+    ++calls;
+    CHECK(pr.iteration == calls);
+    CHECK(pr.max_iterations == 7);
+  });
+  CHECK(p.iterations == 7);
+  CHECK(calls == 7);
+  check_plan_is_honest(*w, p);
+
+  std::atomic<bool> cancel{true};
+  Bounds cancelled;
+  cancelled.cancel = &cancel;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Plan c = icaco.plan(w->problem(), cancelled, 1);
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(100));
+  CHECK(c.status == Status::cancelled);
+  CHECK(c.iterations == 0);
+  CHECK(c.cells.empty());
+
+  // Cancelled from the progress callback after iteration 3: the best so far comes back.
+  std::atomic<bool> stop{false};
+  Bounds mid;
+  mid.cancel = &stop;
+  const Plan m = icaco.plan(w->problem(), mid, 1, [&](const Progress& pr) {
+    if (pr.iteration == 3) stop = true;
+  });
+  CHECK(m.status == Status::cancelled);
+  CHECK(m.iterations == 3);
+  REQUIRE_FALSE(m.cells.empty());
+  CHECK(validate_path(w->map, m.cells, w->start, w->goal).ok());
+
+  Bounds late;
+  late.deadline = std::chrono::steady_clock::now() - std::chrono::milliseconds(1);
+  const Plan d = icaco.plan(w->problem(), late, 1);
+  CHECK(d.status == Status::deadline_exceeded);
+  CHECK(d.iterations == 0);
+  CHECK_FALSE(d.message.empty());
+
+  Bounds zero;
+  zero.max_iterations = 0;
+  CHECK(icaco.plan(w->problem(), zero, 1).status == Status::invalid_request);
+}
+
+TEST_CASE("ICACO: unreachable goal, trivial and invalid requests", "[icaco]") {
+  auto w = random_world(Layout::hex, 10, 10, 4, 0.0, 1);
+  Map walled = w->map;
+  for (int c = 0; c < 10; ++c) walled.set_obstacle({5, c});
+  const EdgeCosts costs(walled, w->model);
+  const Plan none = Icaco().plan(Problem{&walled, &costs, {0, 0}, {9, 9}}, {}, 1);
+  CHECK(none.status == Status::no_path);
+  CHECK(none.cells.empty());
+  CHECK_FALSE(none.message.empty());
+
+  Problem same = w->problem();
+  same.goal = same.start;
+  const Plan trivial = Icaco().plan(same, {}, 1);
+  CHECK(trivial.status == Status::ok);
+  CHECK(trivial.cells.size() == 1);
+
+  Problem bad = w->problem();
+  bad.start = {-1, 0};
+  const Plan r = Icaco().plan(bad, {}, 1);
+  CHECK(r.status == Status::invalid_request);
+  CHECK_THAT(r.message, Catch::Contains("start"));
+}
+
+TEST_CASE("ICACO dead ends: ants backtrack out of a closed pocket", "[icaco]") {
+  // A corridor with side pockets: greedy ants enter them and must back out.
+  Map map(Grid(Layout::hex, 9, 12, 1000.0));
+  for (int c = 0; c < 12; ++c) {
+    if (c != 11) map.set_obstacle({4, c});
+  }
+  for (int r = 1; r < 4; ++r) map.set_obstacle({r, 9});
+  auto w = std::make_unique<World>(map, std::vector<ThreatZone>{}, CostWeights{}, Cell{0, 0}, Cell{8, 0});
+  REQUIRE(w->map.reachable(w->start, w->goal));
+  IcacoConfig c = IcacoConfig::paper();
+  c.iterations = 5;
+  const Plan p = Icaco(c).plan(w->problem(), {}, 3);
+  check_plan_is_honest(*w, p);
+}
+
+// The requirement on every 20x20 and 30x30 scenario of the library (whatever files it holds):
+// the default preset finds the exact optimum in at least 29 of seeds 1..30. The paper
+// preset's rate is printed, not asserted (docs/mission-planner.md).
+TEST_CASE("ICACO default preset finds the exact optimum on the library scenarios", "[icaco][library]") {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(scenario_dir())) {
+    if (entry.path().extension() != ".yaml") continue;
+    auto loaded = load_scenario(entry.path());
+    REQUIRE(loaded.ok());
+    const Grid& g = loaded->map.grid();
+    if ((g.rows() == 20 && g.cols() == 20) || (g.rows() == 30 && g.cols() == 30)) names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  REQUIRE(names.size() >= 4);  // u-trap-20 (hex and square8), terrain-20, terrain-30
+  for (const std::string& name : names) {
+    auto w = scenario_world(name);
+    REQUIRE(w);
+    const Plan exact = plan_exact(w->problem());
+    REQUIRE(exact.status == Status::ok);
+    int hits_default = 0;
+    int hits_paper = 0;
+    for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+      const Plan d = Icaco(IcacoConfig::defaults()).plan(w->problem(), {}, seed);
+      REQUIRE(d.status == Status::ok);
+      REQUIRE(validate_path(w->map, d.cells, w->start, w->goal).ok());
+      if (std::abs(d.cost - exact.cost) <= 1e-9 * exact.cost) ++hits_default;
+      const Plan p = Icaco(IcacoConfig::paper()).plan(w->problem(), {}, seed);
+      if (p.status == Status::ok && std::abs(p.cost - exact.cost) <= 1e-9 * exact.cost) ++hits_paper;
+    }
+    std::printf("%s: optimum %.4f, default preset %d/30, paper preset %d/30\n", name.c_str(), exact.cost, hits_default, hits_paper);
+    INFO(name << ": default " << hits_default << "/30, paper " << hits_paper << "/30");
+    CHECK(hits_default >= 29);
+  }
+}
