@@ -1,0 +1,35 @@
+#include <cstdio>
+#include <exception>
+#include <vector>
+
+#include "commands.hpp"
+#include "support.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hexnav: UAV path planning on hexagonal grids (ICACO-IDWA). See docs/cli.md."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "hexnav 0.1.0");
+  const std::vector<hexnav::cli::Command> commands{hexnav::cli::add_plan_command(app),
+                                                    hexnav::cli::add_experiment_command(app),
+                                                    hexnav::cli::add_generate_command(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints the message (and usage); its own codes (105, 106, ...) become the
+    // documented "bad input" status, help and --version stay 0.
+    const int code = app.exit(e);
+    return code == 0 ? hexnav::cli::kExitOk : hexnav::cli::kExitBadInput;
+  }
+  try {
+    for (const auto& c : commands) {
+      if (c.app->parsed()) return c.run();
+    }
+  } catch (const hexnav::cli::UsageError& e) {
+    std::fprintf(stderr, "hexnav: %s\n", e.what());
+    return hexnav::cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexnav: internal error: %s\n", e.what());
+    return 3;
+  }
+  return hexnav::cli::kExitBadInput;
+}

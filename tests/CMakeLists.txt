@@ -1,0 +1,8 @@
+# Cross-component tests: the scenario library with the planners, and the `hexnav` CLI end to end.
+hexnav_add_test(NAME system_tests
+  SOURCES
+    scenario_library_test.cpp
+    cli_test.cpp
+  LIBS hexnav_mission_planner_core hexnav_scengen)
+add_dependencies(system_tests hexnav)
+target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>")

@@ -1,0 +1,365 @@
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hexnav/common/path.hpp"
+#include "hexnav/common/scenario.hpp"
+
+extern char** environ;
+
+namespace hexnav::test {
+
+struct ProcessResult {
+  int status = -1;  // exit status, or -1 when killed by a signal
+  std::string out;
+  std::string err;
+};
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A fresh directory under the system temp dir, removed with everything in it.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "hexnav-test-XXXXXX").string();
+    REQUIRE(::mkdtemp(tmpl.data()) != nullptr);
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Runs the hexnav binary with these arguments (argv, no shell), stdout and stderr captured
+// through files (no pipe can fill up and block the child), stdin from /dev/null.
+ProcessResult run_hexnav(const std::vector<std::string>& args) {
+  TempDir io;
+  const std::string out_file = (io / "stdout").string();
+  const std::string err_file = (io / "stderr").string();
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> storage{HEXNAV_CLI_PATH};
+  storage.insert(storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, HEXNAV_CLI_PATH, &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  REQUIRE(rc == 0);
+  int wstatus = 0;
+  REQUIRE(::waitpid(pid, &wstatus, 0) == pid);
+  ProcessResult r;
+  r.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
+  r.out = read_text(out_file);
+  r.err = read_text(err_file);
+  return r;
+}
+
+std::filesystem::path source_dir() {
+  const char* s = std::getenv("HEXNAV_SOURCE_DIR");
+  return s != nullptr ? std::filesystem::path(s) : std::filesystem::current_path();
+}
+
+std::filesystem::path library_scenario(const std::string& name) {
+  return source_dir() / "sim" / "scenarios" / (name + ".yaml");
+}
+
+}  // namespace hexnav::test
+
+namespace {
+
+using hexnav::test::library_scenario;
+using hexnav::test::run_hexnav;
+using hexnav::test::TempDir;
+using nlohmann::json;
+
+std::vector<hexnav::Cell> cells_of(const json& a) {
+  std::vector<hexnav::Cell> cells;
+  for (const auto& c : a) cells.push_back({c.at(0).get<int>(), c.at(1).get<int>()});
+  return cells;
+}
+
+void check_run_fields(const json& r) {
+  for (const char* key : {"seed", "cost", "length_km", "threat_cost", "turns", "cells", "key_nodes", "best_iteration",
+                          "convergence", "runtime_ms"}) {
+    INFO(key);
+    CHECK(r.contains(key));
+  }
+}
+
+// A small scenario written into dir, with `edit` applied to the base text.
+constexpr const char* kBase =
+    "name: base\n"                // 1
+    "grid:\n"                     // 2
+    "  layout: hex\n"             // 3
+    "  rows: 5\n"                 // 4
+    "  cols: 6\n"                 // 5
+    "  spacing_m: 1000\n"         // 6
+    "  map: |\n"                  // 7
+    "    ......\n"                // 8  row 4
+    "    ......\n"                // 9  row 3
+    "    ..#...\n"                // 10 row 2
+    "    ......\n"                // 11 row 1
+    "    ......\n"                // 12 row 0
+    "start: [0, 0]\n"             // 13
+    "goal: [4, 5]\n";             // 14
+
+std::string replace_once(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  REQUIRE(p != std::string::npos);
+  return s.replace(p, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("hexnav plan writes the JSON of the spec with consistent values", "[cli]") {
+  TempDir dir;
+  const auto scenario = library_scenario("terrain-20");
+  const auto json_file = dir / "plan.json";
+  const auto svg_file = dir / "plan.svg";
+  const auto r = run_hexnav({"plan", scenario.string(), "--runs", "3", "--seed", "5", "--iterations", "15",
+                             "--json", json_file.string(), "--svg", svg_file.string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("exact optimum") != std::string::npos);
+  CHECK(r.out.find("summary") != std::string::npos);
+
+  const auto loaded = hexnav::load_scenario(scenario);
+  REQUIRE(loaded.ok());
+  const hexnav::Scenario& sc = *loaded;
+  const json j = json::parse(hexnav::test::read_text(json_file));
+  CHECK(j.at("scenario") == sc.name);
+  CHECK(j.at("algorithm") == "icaco");
+  REQUIRE(j.at("runs").size() == 3);
+  std::vector<double> costs;
+  int turns = 0;
+  const double optimum = j.at("optimum").at("cost").get<double>();
+  int hits = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const json& run = j.at("runs").at(k);
+    check_run_fields(run);
+    CHECK(run.at("seed").get<int>() == 5 + static_cast<int>(k));
+    REQUIRE(run.at("cost").is_number());
+    const double cost = run.at("cost").get<double>();
+    const double length = run.at("length_km").get<double>();
+    const double threat = run.at("threat_cost").get<double>();
+    CHECK(cost == Approx(sc.weights.k1 * threat + sc.weights.k2 * length).epsilon(1e-9));
+    const auto cells = cells_of(run.at("cells"));
+    REQUIRE(!cells.empty());
+    CHECK(cells.front() == sc.start);
+    CHECK(cells.back() == sc.goal);
+    CHECK(hexnav::validate_path(sc.map, cells, sc.start, sc.goal).ok());
+    // The reported numbers are those of the cells through their centres.
+    const auto m = hexnav::path_metrics(sc.map, sc.cost_model(), cells);
+    CHECK(cost == Approx(m.cost.cost).epsilon(1e-9));
+    CHECK(length == Approx(m.cost.length_km).epsilon(1e-9));
+    CHECK(run.at("turns").get<int>() == m.turns);
+    CHECK(cells_of(run.at("key_nodes")) == hexnav::key_nodes(sc.map.grid(), cells));
+    CHECK(run.at("convergence").size() == 15);
+    CHECK(run.at("best_iteration").get<int>() >= 1);
+    CHECK(run.at("best_iteration").get<int>() <= 15);
+    CHECK(run.at("runtime_ms").get<double>() >= 0.0);
+    CHECK(cost >= optimum - 1e-9);
+    costs.push_back(cost);
+    turns += m.turns;
+    if (std::abs(cost - optimum) <= 1e-9 * optimum) ++hits;
+  }
+  const auto opt_cells = cells_of(j.at("optimum").at("cells"));
+  CHECK(hexnav::validate_path(sc.map, opt_cells, sc.start, sc.goal).ok());
+  CHECK(optimum == Approx(hexnav::path_metrics(sc.map, sc.cost_model(), opt_cells).cost.cost).epsilon(1e-9));
+
+  const json& s = j.at("summary");
+  const double mean = (costs[0] + costs[1] + costs[2]) / 3.0;
+  double var = 0.0;
+  for (double c : costs) var += (c - mean) * (c - mean);
+  var /= 2.0;  // sample variance, n - 1
+  CHECK(s.at("mean").get<double>() == Approx(mean));
+  CHECK(s.at("variance").get<double>() == Approx(var).margin(1e-9));
+  CHECK(s.at("optimum_hits").get<int>() == hits);
+  CHECK(s.at("mean_turns").get<double>() == Approx(turns / 3.0));
+
+  const std::string svg = hexnav::test::read_text(svg_file);
+  CHECK(svg.find("<svg") != std::string::npos);
+  CHECK(svg.find("class=\"path\"") != std::string::npos);
+  CHECK(svg.find("</svg>") != std::string::npos);
+}
+
+TEST_CASE("hexnav plan --algo exact gives the optimum; caco runs too", "[cli]") {
+  TempDir dir;
+  const auto json_file = dir / "exact.json";
+  const auto r = run_hexnav({"plan", library_scenario("u-trap-20").string(), "--algo", "exact", "--runs", "2",
+                             "--json", json_file.string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const json j = json::parse(hexnav::test::read_text(json_file));
+  CHECK(j.at("algorithm") == "exact");
+  for (const auto& run : j.at("runs")) {
+    CHECK(run.at("cost").get<double>() == Approx(j.at("optimum").at("cost").get<double>()).epsilon(1e-12));
+    CHECK(run.at("cells") == j.at("optimum").at("cells"));
+  }
+  CHECK(j.at("summary").at("optimum_hits") == 2);
+  CHECK(j.at("summary").at("variance").get<double>() == Approx(0.0).margin(1e-12));
+
+  const auto c = run_hexnav({"plan", library_scenario("u-trap-20-square8").string(), "--algo", "caco",
+                             "--iterations", "5", "--json", (dir / "caco.json").string()});
+  INFO(c.err);
+  CHECK(c.status == 0);
+  const json cj = json::parse(hexnav::test::read_text(dir / "caco.json"));
+  CHECK(cj.at("algorithm") == "caco");
+  CHECK(cj.at("runs").at(0).at("seed") == 1);
+}
+
+TEST_CASE("scenario errors exit 2 with FILE:LINE and write no output", "[cli]") {
+  struct Case {
+    const char* name;
+    std::string text;
+    int line;
+    const char* words;
+  };
+  const std::string base = kBase;
+  const std::vector<Case> cases{
+      {"unknown_key", replace_once(base, "start: [0, 0]\n", "colour: red\nstart: [0, 0]\n"), 13, "colour"},
+      {"bad_rows", replace_once(base, "  rows: 5\n", "  rows: 1\n"), 4, "rows"},
+      {"start_on_obstacle", replace_once(base, "start: [0, 0]", "start: [2, 2]"), 13, "obstacle"},
+      {"unreachable_goal",
+       // The goal (top-right) walled in by obstacles on its three neighbours.
+       replace_once(base, "    ......\n    ......\n    ..#...", "    ....#.\n    ....##\n    ......"),
+       14, "reach"},
+      {"picture_size", replace_once(base, "    ..#...\n", ""), 7, "lines"},
+      {"yaml_syntax", replace_once(base, "goal: [4, 5]", "goal: [4, 5]]"), 14, "YAML"},
+      {"yaml_syntax_top", replace_once(base, "name: base", "name: base: x"), 1, "YAML"},
+  };
+  for (const Case& c : cases) {
+    DYNAMIC_SECTION(c.name) {
+      TempDir dir;
+      const auto file = dir / (std::string(c.name) + ".yaml");
+      std::ofstream(file) << c.text;
+      const auto json_file = dir / "out.json";
+      const auto svg_file = dir / "out.svg";
+      const auto r = run_hexnav({"plan", file.string(), "--algo", "exact", "--json", json_file.string(), "--svg",
+                                 svg_file.string()});
+      INFO(r.err);
+      CHECK(r.status == 2);
+      const std::string prefix = file.string() + ":" + std::to_string(c.line) + ": ";
+      CHECK(r.err.rfind(prefix, 0) == 0);
+      CHECK(r.err.find(c.words) != std::string::npos);
+      CHECK_FALSE(std::filesystem::exists(json_file));
+      CHECK_FALSE(std::filesystem::exists(svg_file));
+      CHECK(r.out.empty());
+      // No temporary file left behind either.
+      CHECK(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator{}) == 1);
+    }
+  }
+}
+
+TEST_CASE("bad flags exit 2 with a message", "[cli]") {
+  TempDir dir;
+  const std::string sc = library_scenario("u-trap-20").string();
+  const std::vector<std::vector<std::string>> cases{
+      {},
+      {"bogus-command"},
+      {"plan"},
+      {"plan", sc, "--algo", "astar"},
+      {"plan", sc, "--runs", "0"},
+      {"plan", sc, "--runs", "-3"},
+      {"plan", sc, "--seed", "abc"},
+      {"plan", sc, "--preset", "fast"},
+      {"plan", sc, "--threads", "0"},
+      {"plan", sc, "--iterations", "0"},
+      {"plan", sc, "--bogus"},
+      {"plan", sc, "--json", (dir / "no-such-dir" / "x.json").string()},
+      {"plan", (dir / "missing.yaml").string()},
+      {"experiment", "fig42"},
+      {"generate", "--rows", "10"},
+      {"generate", "--rows", "10", "--cols", "10", "--seed", "1", "--obstacle-density", "0.9"},
+      {"generate", "--rows", "1", "--cols", "10", "--seed", "1"},
+      {"generate", "--rows", "10", "--cols", "10", "--seed", "1", "--layout", "tri"},
+  };
+  for (const auto& args : cases) {
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    INFO("hexnav " << joined);
+    const auto r = run_hexnav(args);
+    INFO(r.err);
+    CHECK(r.status == 2);
+    CHECK(!r.err.empty());
+  }
+  CHECK(run_hexnav({"--help"}).status == 0);
+  CHECK(run_hexnav({"plan", "--help"}).status == 0);
+}
+
+TEST_CASE("hexnav generate writes a scenario that loads and plans", "[cli]") {
+  TempDir dir;
+  const auto file = dir / "gen.yaml";
+  const auto r = run_hexnav({"generate", "--rows", "14", "--cols", "17", "--seed", "7", "--threats", "2",
+                             "--obstacle-density", "0.15", "--spacing-m", "500", "-o", file.string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto s = hexnav::load_scenario(file);
+  INFO((s.ok() ? std::string() : s.error().to_string()));
+  REQUIRE(s.ok());
+  CHECK(s->map.grid().rows() == 14);
+  CHECK(s->map.grid().cols() == 17);
+  CHECK(s->map.grid().spacing_m() == 500.0);
+  CHECK(s->threats.size() == 2);
+
+  // Standard output gives the same text, byte for byte.
+  const auto again = run_hexnav({"generate", "--rows", "14", "--cols", "17", "--seed", "7", "--threats", "2",
+                                 "--obstacle-density", "0.15", "--spacing-m", "500"});
+  CHECK(again.status == 0);
+  CHECK(again.out == hexnav::test::read_text(file));
+
+  const auto p = run_hexnav({"plan", file.string(), "--iterations", "10", "--json", (dir / "p.json").string()});
+  INFO(p.err);
+  CHECK(p.status == 0);
+  CHECK(json::parse(hexnav::test::read_text(dir / "p.json")).at("runs").at(0).at("cost").is_number());
+
+  const auto sq = run_hexnav({"generate", "--rows", "9", "--cols", "9", "--seed", "2", "--layout", "square8", "-o",
+                              (dir / "sq.yaml").string()});
+  CHECK(sq.status == 0);
+  const auto sqs = hexnav::load_scenario(dir / "sq.yaml");
+  REQUIRE(sqs.ok());
+  CHECK(sqs->map.grid().layout() == hexnav::Layout::square8);
+}
+
+TEST_CASE("hexnav experiment grid writes its Markdown and pictures", "[cli]") {
+  TempDir dir;
+  const auto r = run_hexnav({"experiment", "grid", "--runs", "2", "--out", (dir / "exp").string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string md = hexnav::test::read_text(dir / "exp" / "grid.md");
+  CHECK(md.find("| grid |") != std::string::npos);
+  CHECK(md.find("u-trap-20-square8") != std::string::npos);
+  CHECK(r.out.find(md.substr(0, 40)) != std::string::npos);
+  CHECK(std::filesystem::exists(dir / "exp" / "grid-u-trap-20.svg"));
+  CHECK(std::filesystem::exists(dir / "exp" / "grid-u-trap-20-square8.svg"));
+}
