@@ -5,7 +5,12 @@
 namespace hexnav {
 namespace {
 
-std::string cell_str(Cell c) { return "[" + std::to_string(c.row) + ", " + std::to_string(c.col) + "]"; }
+std::string cell_str(Cell c) {
+  // Appends rather than `"[" + std::to_string(...)`, which trips GCC 12's false -Wrestrict at -O3.
+  std::string s = "[";
+  s.append(std::to_string(c.row)).append(", ").append(std::to_string(c.col)).append("]");
+  return s;
+}
 
 }  // namespace
 
