@@ -159,6 +159,7 @@ Colony::Colony(const ColonyGraph& graph, const ColonySettings& settings, std::ve
       weight_(std::move(weight)),
       tau_(static_cast<std::size_t>(graph.edge_count), 1.0),
       tau_alpha_(static_cast<std::size_t>(graph.edge_count), 1.0),
+      product_(weight_.size(), 0.0),
       scratch_(static_cast<std::size_t>(settings.threads)),
       pool_(settings.threads) {
   assert(weight_.size() == static_cast<std::size_t>(graph.cells * graph.dirs * graph.turn_classes));
@@ -229,9 +230,7 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
   const int classes = graph_.turn_classes;
   const int goal = graph_.goal;
   const int* neighbor = graph_.neighbor.data();
-  const int* edge = graph_.edge.data();
-  const double* weight = weight_.data();
-  const double* tau_alpha = tau_alpha_.data();
+  const double* product = product_.data();
   std::uint32_t* mark = s.mark.data();
   AntPath& path = s.path;
   path.cells.clear();
@@ -258,7 +257,7 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
         goal_dir = d;
         break;
       }
-      total += tau_alpha[edge[base + d]] * weight[(base + d) * classes + turn[static_cast<std::size_t>(d)]];
+      total += product[(base + d) * classes + turn[static_cast<std::size_t>(d)]];
       cumulative[static_cast<std::size_t>(count)] = total;
       choice[static_cast<std::size_t>(count)] = d;
       ++count;
@@ -311,6 +310,17 @@ bool better(const AntPath& a, const AntPath& b) {
 }  // namespace
 
 Status Colony::walk_all(std::uint64_t seed, int iteration, const StopCheck& stop) {
+  const int classes = graph_.turn_classes;
+  const std::size_t slots = graph_.edge.size();
+  for (std::size_t k = 0; k < slots; ++k) {
+    const int e = graph_.edge[k];
+    if (e < 0) continue;  // product_ stays 0, as weight_ is
+    const double ta = tau_alpha_[static_cast<std::size_t>(e)];
+    for (int t = 0; t < classes; ++t) {
+      const std::size_t i = k * static_cast<std::size_t>(classes) + static_cast<std::size_t>(t);
+      product_[i] = ta * weight_[i];
+    }
+  }
   next_ant_.store(0, std::memory_order_relaxed);
   abort_.store(0, std::memory_order_relaxed);
   for (auto& s : scratch_) {

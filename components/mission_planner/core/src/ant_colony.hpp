@@ -194,6 +194,9 @@ class Colony {
   std::vector<double> weight_;
   std::vector<double> tau_;
   std::vector<double> tau_alpha_;
+  // tau^alpha * weight per (cell, dir, turn class), refreshed once per iteration before the
+  // walks: the inner loop then makes one lookup per candidate instead of two.
+  std::vector<double> product_;
   std::vector<Scratch> scratch_;
   std::vector<AntPath> paths_;  // per ant, when keep_all_paths
   AntPath iteration_best_;
