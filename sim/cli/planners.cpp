@@ -66,7 +66,9 @@ std::string describe_config(const PlannerSpec& spec, const planner::Problem& pro
                     ", phi " + num(c.turn_cost) + ", psi " + num(c.turn_angle_cost_per_rad) + ", ants " +
                     std::to_string(ants) + (c.ants > 0 ? "" : " (free/6)");
     if (c.centre_line_sigma_per_distance > 0) s += ", wide sigma";
-    if (c.mmas_bounds) s += ", MMAS bounds";
+    if (c.move_cost_exponent > 0) s += ", move cost^" + num(c.move_cost_exponent);
+    if (c.mmas_bounds) s += ", MMAS bounds " + num(c.mmas_min_ratio);
+    if (c.walk_cap_factor > 0) s += ", walk cap " + num(c.walk_cap_factor) + "x";
     if (c.restart_after_stagnant_iterations > 0) s += ", restart " + std::to_string(c.restart_after_stagnant_iterations);
     if (c.local_search_depth > 0) s += ", local search " + std::to_string(c.local_search_depth);
     return s;
