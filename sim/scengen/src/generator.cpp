@@ -1,5 +1,7 @@
 #include "hexnav/scengen/generator.hpp"
 
+#include "hexnav/common/rng.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cctype>
@@ -14,52 +16,8 @@
 namespace hexnav::scengen {
 namespace {
 
-// Our own generator and draws: std:: distributions differ between standard libraries, and the
-// committed random-*.yaml files must come out byte for byte everywhere.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) {
-    // splitmix64 spreads any seed (0, 1, 2, ...) over xoshiro256**'s whole state.
-    for (auto& word : s_) {
-      seed += 0x9e3779b97f4a7c15ULL;
-      std::uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-      word = z ^ (z >> 31);
-    }
-  }
-
-  std::uint64_t next() {  // xoshiro256** (Blackman and Vigna)
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-
-  // Uniform in [0, 1), 53 random bits.
-  double uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
-
-  // Uniform integer in [0, n), n > 0, without modulo bias.
-  int below(int n) {
-    assert(n > 0);
-    const auto bound = static_cast<std::uint64_t>(n);
-    const std::uint64_t threshold = (0 - bound) % bound;
-    for (;;) {
-      const std::uint64_t r = next();
-      if (r >= threshold) return static_cast<int>(r % bound);
-    }
-  }
-
- private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::uint64_t s_[4];
-};
+// Draws come from hexnav::Rng, never std:: distributions (they differ between standard
+// libraries): the committed random-*.yaml files must come out byte for byte everywhere.
 
 // Values are rounded before they are written so the YAML reads well (1234 m, not
 // 1234.0000000002 m); rounding to a whole number of steps then dividing by a power of ten gives

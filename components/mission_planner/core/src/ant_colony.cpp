@@ -8,12 +8,11 @@
 
 namespace hexnav::planner::detail {
 
-Rng::Rng(std::uint64_t seed, int iteration, int ant) {
+Rng ant_rng(std::uint64_t seed, int iteration, int ant) {
   std::uint64_t key = seed;
-  std::uint64_t mixed = splitmix64(key);
-  key = mixed ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(iteration)) << 32 |
-                 static_cast<std::uint32_t>(ant));
-  for (auto& word : s_) word = splitmix64(key);
+  const std::uint64_t mixed = splitmix64(key);
+  return Rng(mixed ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(iteration)) << 32 |
+                      static_cast<std::uint32_t>(ant)));
 }
 
 ColonyGraph::ColonyGraph(const Problem& problem) : map(problem.map) {
@@ -278,7 +277,7 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
       continue;
     }
     int pick = count - 1;
-    const double u = rng.uniform();
+    const double u = rng.uniform01();
     if (total > 0.0 && total < std::numeric_limits<double>::infinity()) {
       const double r = u * total;
       for (int c = 0; c < count - 1; ++c) {
@@ -345,7 +344,7 @@ Status Colony::walk_all(std::uint64_t seed, int iteration, const StopCheck& stop
       }
       const int last = std::min(ants, first + kChunk);
       for (int a = first; a < last; ++a) {
-        Rng rng(seed, iteration, a);
+        Rng rng = ant_rng(seed, iteration, a);
         if (walk(a, rng, s)) {
           s.path.cost = path_cost(graph_, s.path);
           ++s.arrived;

@@ -13,43 +13,14 @@
 #include <thread>
 #include <vector>
 
+#include "hexnav/common/rng.hpp"
 #include "hexnav/mission_planner/plan.hpp"
 
 namespace hexnav::planner::detail {
 
-// splitmix64 (Steele, Lea, Flood) as a seed mixer and xoshiro256** (Blackman, Vigna) as the
-// generator: both fully specified, so results do not depend on the standard library.
-inline std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-class Rng {
- public:
-  // The stream of one ant in one iteration: a pure function of (seed, iteration, ant), so
-  // it does not matter which thread walks the ant.
-  Rng(std::uint64_t seed, int iteration, int ant);
-
-  std::uint64_t next() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-  // Uniform in [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
- private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::array<std::uint64_t, 4> s_{};
-};
+// The random stream of one ant in one iteration: a pure function of (seed, iteration, ant), so
+// it does not matter which thread walks the ant.
+Rng ant_rng(std::uint64_t seed, int iteration, int ant);
 
 // The cells of a Problem as flat arrays: neighbours, undirected edge ids, move costs.
 struct ColonyGraph {
