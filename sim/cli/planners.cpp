@@ -12,8 +12,9 @@ namespace hexnav::cli {
 
 namespace {
 
-planner::IcacoConfig icaco_config(const PlannerSpec& spec) {
-  planner::IcacoConfig c = spec.preset == Preset::paper ? planner::IcacoConfig::paper() : planner::IcacoConfig::defaults();
+// Flags that override a preset's values; IcacoConfig and CacoConfig name them alike.
+template <typename Config>
+Config with_overrides(Config c, const PlannerSpec& spec) {
   if (spec.alpha) c.alpha = *spec.alpha;
   if (spec.beta) c.beta = *spec.beta;
   if (spec.rho) c.rho = *spec.rho;
@@ -23,17 +24,12 @@ planner::IcacoConfig icaco_config(const PlannerSpec& spec) {
   return c;
 }
 
-// CACO has one setting, the paper's (Table 1); --preset does not change it.
-planner::CacoConfig caco_config(const PlannerSpec& spec) {
-  planner::CacoConfig c = planner::CacoConfig::paper();
-  if (spec.alpha) c.alpha = *spec.alpha;
-  if (spec.beta) c.beta = *spec.beta;
-  if (spec.rho) c.rho = *spec.rho;
-  if (spec.ants) c.ants = *spec.ants;
-  if (spec.iterations > 0) c.iterations = spec.iterations;
-  if (spec.threads > 0) c.threads = spec.threads;
-  return c;
+planner::IcacoConfig icaco_config(const PlannerSpec& spec) {
+  return with_overrides(spec.preset == Preset::paper ? planner::IcacoConfig::paper() : planner::IcacoConfig::defaults(), spec);
 }
+
+// CACO has one setting, the paper's (Table 1); --preset does not change it.
+planner::CacoConfig caco_config(const PlannerSpec& spec) { return with_overrides(planner::CacoConfig::paper(), spec); }
 
 std::string num(double v) { return viz::format_number(v, 3); }
 
