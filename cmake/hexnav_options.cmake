@@ -4,6 +4,11 @@ add_library(hexnav_options INTERFACE)
 target_compile_options(hexnav_options INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference>)
+# GCC 12 reports -Wrestrict on ordinary std::string concatenation at -O3 (a known false
+# positive from libstdc++'s inlined string code); it would make every Release build fail with -Werror.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(hexnav_options INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Wno-restrict>)
+endif()
 if(HEXNAV_WERROR)
   target_compile_options(hexnav_options INTERFACE -Werror)
 endif()

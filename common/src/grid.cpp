@@ -14,14 +14,14 @@ constexpr int kHexEven[6][2] = {{+1, 0}, {0, -1}, {-1, -1}, {-1, 0}, {-1, +1}, {
 constexpr int kHexOdd[6][2] = {{+1, 0}, {+1, -1}, {0, -1}, {-1, 0}, {0, +1}, {+1, +1}};
 constexpr int kSquare[8][2] = {{+1, 0}, {+1, -1}, {0, -1}, {-1, -1}, {-1, 0}, {-1, +1}, {0, +1}, {+1, +1}};
 
-int floor_div2(int v) { return v >= 0 ? v / 2 : -((-v + 1) / 2); }
-
 double wrap_pi(double a) {
   a = std::remainder(a, 2.0 * std::numbers::pi);  // [-pi, pi]
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
 
 }  // namespace
+
+std::string to_string(Cell c) { return "[" + std::to_string(c.row) + ", " + std::to_string(c.col) + "]"; }
 
 std::string_view to_string(Layout layout) { return layout == Layout::hex ? "hex" : "square8"; }
 
@@ -45,25 +45,9 @@ std::optional<Cell> Grid::cell_at(Vec2 p) const {
     // Axial coordinates of a pointy-top layout with circumradius size = spacing / sqrt(3),
     // then cube rounding (Red Blob Games, "Hexagonal Grids": pixel to hex).
     const double size = spacing_m_ / kSqrt3;
-    const double qf = (kSqrt3 / 3.0 * p.x - 1.0 / 3.0 * p.y) / size;
-    const double rf = (2.0 / 3.0 * p.y) / size;
-    const double sf = -qf - rf;
-    double q = std::round(qf);
-    double r = std::round(rf);
-    const double s = std::round(sf);
-    const double dq = std::abs(q - qf);
-    const double dr = std::abs(r - rf);
-    const double ds = std::abs(s - sf);
-    if (dq > dr && dq > ds) {
-      q = -r - s;
-    } else if (dr > ds) {
-      r = -q - s;
-    }
-    if (std::abs(q) > 1e7 || std::abs(r) > 1e7) return std::nullopt;
-    const int qi = static_cast<int>(q);
-    const int ri = static_cast<int>(r);
-    // odd-r offset from axial: col = q + (r - (r & 1)) / 2
-    c = {ri, qi + floor_div2(ri - (ri & 1))};
+    const Axial a{(kSqrt3 / 3.0 * p.x - 1.0 / 3.0 * p.y) / size, (2.0 / 3.0 * p.y) / size};
+    if (!(std::abs(a.q) < 1e7 && std::abs(a.r) < 1e7)) return std::nullopt;  // also NaN
+    c = hex_round(a);
   }
   if (!contains(c)) return std::nullopt;
   return c;

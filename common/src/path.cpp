@@ -3,34 +3,23 @@
 #include <set>
 
 namespace hexnav {
-namespace {
-
-std::string cell_str(Cell c) {
-  // Appends rather than `"[" + std::to_string(...)`, which trips GCC 12's false -Wrestrict at -O3.
-  std::string s = "[";
-  s.append(std::to_string(c.row)).append(", ").append(std::to_string(c.col)).append("]");
-  return s;
-}
-
-}  // namespace
-
 Result<bool> validate_path(const Map& map, std::span<const Cell> cells, Cell start, Cell goal) {
   if (cells.empty()) return Error{"path", "is empty"};
-  if (cells.front() != start) return Error{"path[0]", cell_str(cells.front()) + " is not the start " + cell_str(start)};
+  if (cells.front() != start) return Error{"path[0]", to_string(cells.front()) + " is not the start " + to_string(start)};
   if (cells.back() != goal) {
-    return Error{"path[" + std::to_string(cells.size() - 1) + "]", cell_str(cells.back()) + " is not the goal " + cell_str(goal)};
+    return Error{"path[" + std::to_string(cells.size() - 1) + "]", to_string(cells.back()) + " is not the goal " + to_string(goal)};
   }
   std::set<Cell> seen;
   const Grid& g = map.grid();
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const std::string where = "path[" + std::to_string(i) + "]";
-    if (!map.is_free(cells[i])) return Error{where, cell_str(cells[i]) + " is off the grid or an obstacle"};
-    if (!seen.insert(cells[i]).second) return Error{where, cell_str(cells[i]) + " is visited twice"};
+    if (!map.is_free(cells[i])) return Error{where, to_string(cells[i]) + " is off the grid or an obstacle"};
+    if (!seen.insert(cells[i]).second) return Error{where, to_string(cells[i]) + " is visited twice"};
     if (i == 0) continue;
     const auto dir = g.direction_between(cells[i - 1], cells[i]);
-    if (!dir) return Error{where, cell_str(cells[i]) + " is not adjacent to " + cell_str(cells[i - 1])};
+    if (!dir) return Error{where, to_string(cells[i]) + " is not adjacent to " + to_string(cells[i - 1])};
     if (!map.step(cells[i - 1], *dir)) {
-      return Error{where, "the move " + cell_str(cells[i - 1]) + " -> " + cell_str(cells[i]) + " cuts an obstacle's corner"};
+      return Error{where, "the move " + to_string(cells[i - 1]) + " -> " + to_string(cells[i]) + " cuts an obstacle's corner"};
     }
   }
   return true;

@@ -190,7 +190,6 @@ bool is_name_char(char ch) {
 
 bool is_scenario_name(std::string_view s) { return !s.empty() && std::all_of(s.begin(), s.end(), is_name_char); }
 
-std::string cell_text(Cell c) { return "[" + std::to_string(c.row) + ", " + std::to_string(c.col) + "]"; }
 
 Cell read_cell(const Field& f, const Grid& grid) {
   const std::string expected = f.path + " must be [row, col] with two integers, got ";
@@ -279,7 +278,7 @@ void read_picture(const Field& f, std::string_view text, GridPart& part) {
           auto& mark = ch == 'S' ? part.start_mark : part.goal_mark;
           if (mark) {
             fail(file_line, where + " has a second '" + std::string(1, ch) + "' at col " + std::to_string(col) +
-                                " (the first is at " + cell_text(mark->first) + ")");
+                                " (the first is at " + to_string(mark->first) + ")");
           }
           mark = std::pair{cell, file_line};
           break;
@@ -407,17 +406,17 @@ Scenario read_scenario(const YAML::Node& root, std::string_view text, std::strin
   s.goal = read_cell(gf, grid);
   const auto check_mark = [](const std::optional<std::pair<Cell, int>>& mark, char ch, const Field& f, Cell c) {
     if (mark && mark->first != c) {
-      fail(mark->second, "grid.map puts '" + std::string(1, ch) + "' at " + cell_text(mark->first) + " but " + f.path +
-                             " is " + cell_text(c) + " (line " + std::to_string(f.line) + ")");
+      fail(mark->second, "grid.map puts '" + std::string(1, ch) + "' at " + to_string(mark->first) + " but " + f.path +
+                             " is " + to_string(c) + " (line " + std::to_string(f.line) + ")");
     }
   };
   check_mark(grid_part.start_mark, 'S', sf, s.start);
   check_mark(grid_part.goal_mark, 'G', gf, s.goal);
-  if (!s.map.is_free(s.start)) fail(sf.line, "start " + cell_text(s.start) + " is on an obstacle");
-  if (!s.map.is_free(s.goal)) fail(gf.line, "goal " + cell_text(s.goal) + " is on an obstacle");
-  if (s.start == s.goal) fail(gf.line, "goal " + cell_text(s.goal) + " is the same cell as start");
+  if (!s.map.is_free(s.start)) fail(sf.line, "start " + to_string(s.start) + " is on an obstacle");
+  if (!s.map.is_free(s.goal)) fail(gf.line, "goal " + to_string(s.goal) + " is on an obstacle");
+  if (s.start == s.goal) fail(gf.line, "goal " + to_string(s.goal) + " is the same cell as start");
   if (!s.map.reachable(s.start, s.goal)) {
-    fail(gf.line, "goal " + cell_text(s.goal) + " cannot be reached from start " + cell_text(s.start) +
+    fail(gf.line, "goal " + to_string(s.goal) + " cannot be reached from start " + to_string(s.start) +
                       " over free cells");
   }
 
@@ -536,8 +535,8 @@ std::string to_yaml(const Scenario& s) {
     }
     out += '\n';
   }
-  out += "start: " + cell_text(s.start) + "\n";
-  out += "goal: " + cell_text(s.goal) + "\n";
+  out += "start: " + to_string(s.start) + "\n";
+  out += "goal: " + to_string(s.goal) + "\n";
   out += "cost:\n";
   out += "  k1: " + number_text(s.weights.k1) + "\n";
   out += "  k2: " + number_text(s.weights.k2) + "\n";

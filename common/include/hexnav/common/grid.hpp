@@ -1,8 +1,10 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "hexnav/common/vec2.hpp"
@@ -22,6 +24,36 @@ enum class Layout : std::uint8_t {
 };
 
 std::string_view to_string(Layout layout);
+// "[row, col]", as scenario files write cells.
+std::string to_string(Cell c);
+
+// Axial coordinates of an odd-r offset cell (Red Blob Games: q = col - (row - (row & 1)) / 2).
+struct Axial {
+  double q = 0.0;
+  double r = 0.0;
+};
+inline Axial axial_of(Cell c) { return {static_cast<double>(c.col - (c.row - (c.row & 1)) / 2), static_cast<double>(c.row)}; }
+
+// The odd-r offset cell holding fractional axial coordinates: Red Blob Games' cube rounding
+// (round each of q, r, s = -q - r and fix the one that moved most). Ties round half up. The cell
+// may be off any grid.
+inline Cell hex_round(Axial a) {
+  const double s = -a.q - a.r;
+  double q = std::floor(a.q + 0.5);
+  double r = std::floor(a.r + 0.5);
+  const double rs = std::floor(s + 0.5);
+  const double dq = std::abs(q - a.q);
+  const double dr = std::abs(r - a.r);
+  const double ds = std::abs(rs - s);
+  if (dq > dr && dq > ds) {
+    q = -r - rs;
+  } else if (dr > ds) {
+    r = -q - rs;
+  }
+  const int row = static_cast<int>(r);
+  // (row - (row & 1)) is even, so halving it is exact for negative rows too.
+  return {row, static_cast<int>(q) + (row - (row & 1)) / 2};
+}
 
 // Geometry and topology of a rows x cols grid whose adjacent cells are spacing_m apart
 // (docs/model.md). Directions are numbered clockwise from east:

@@ -421,25 +421,6 @@ void LocalSearch::search(int from_pos, int cell, int len, double acc, std::array
   }
 }
 
-namespace {
-
-struct Cube {
-  double q;
-  double r;
-};
-
-// odd-r offset -> axial (Red Blob Games).
-Cube to_axial(int row, int col) { return {static_cast<double>(col - (row - (row & 1)) / 2), static_cast<double>(row)}; }
-
-}  // namespace
-
-namespace {
-
-// std::round is a libm call; the line only needs round-half-up of small values.
-inline double round_fast(double x) { return std::floor(x + 0.5); }
-
-}  // namespace
-
 double LocalSearch::line_cost(int from, int to, double nudge, double budget, std::vector<int>& out) const {
   constexpr double kFail = std::numeric_limits<double>::infinity();
   const Grid& grid = graph_.map->grid();
@@ -449,8 +430,8 @@ double LocalSearch::line_cost(int from, int to, double nudge, double budget, std
   const int r1 = to / cols;
   const int c1 = to % cols;
   const bool hex = grid.layout() == Layout::hex;
-  const Cube a = hex ? to_axial(r0, c0) : Cube{static_cast<double>(c0), static_cast<double>(r0)};
-  const Cube b = hex ? to_axial(r1, c1) : Cube{static_cast<double>(c1), static_cast<double>(r1)};
+  const Axial a = hex ? axial_of({r0, c0}) : Axial{static_cast<double>(c0), static_cast<double>(r0)};
+  const Axial b = hex ? axial_of({r1, c1}) : Axial{static_cast<double>(c1), static_cast<double>(r1)};
   const double dq = b.q - a.q;
   const double dr = b.r - a.r;
   const int n = moves_between(from, to);
@@ -459,33 +440,12 @@ double LocalSearch::line_cost(int from, int to, double nudge, double budget, std
   double cost = 0.0;
   for (int k = 1; k <= n; ++k) {
     const double t = static_cast<double>(k) / n;
-    int row = 0;
-    int col = 0;
-    if (hex) {
-      // Cube rounding (Red Blob Games); the nudge breaks ties when the line runs exactly
-      // along cell edges.
-      const double q = a.q + dq * t + nudge;
-      const double r = a.r + dr * t + nudge;
-      const double s = -q - r;
-      double rq = round_fast(q);
-      double rr = round_fast(r);
-      const double rs = round_fast(s);
-      const double eq = std::abs(rq - q);
-      const double er = std::abs(rr - r);
-      const double es = std::abs(rs - s);
-      if (eq > er && eq > es) {
-        rq = -rr - rs;
-      } else if (er > es) {
-        rr = -rq - rs;
-      }
-      row = static_cast<int>(rr);
-      col = static_cast<int>(rq) + (row - (row & 1)) / 2;
-    } else {
-      row = static_cast<int>(round_fast(a.r + dr * t + nudge));
-      col = static_cast<int>(round_fast(a.q + dq * t + nudge));
-    }
-    if (!grid.contains({row, col})) return kFail;
-    const int cell = row * cols + col;
+    // Red Blob Games' line drawing; the nudge breaks ties when the line runs exactly along
+    // cell edges.
+    const Axial p{a.q + dq * t + nudge, a.r + dr * t + nudge};
+    const Cell c = hex ? hex_round(p) : Cell{static_cast<int>(std::floor(p.r + 0.5)), static_cast<int>(std::floor(p.q + 0.5))};
+    if (!grid.contains(c)) return kFail;
+    const int cell = grid.index(c);
     if (k < n && pos_[static_cast<std::size_t>(cell)] >= 0) return kFail;  // would revisit the path
     const int d = graph_.direction(out.back(), cell);
     if (d < 0) return kFail;  // obstacle, corner cut, or not adjacent

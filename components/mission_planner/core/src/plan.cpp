@@ -20,12 +20,6 @@ std::string_view to_string(Status status) {
   return "unknown";
 }
 
-namespace {
-
-std::string cell_text(Cell c) { return "(" + std::to_string(c.row) + ", " + std::to_string(c.col) + ")"; }
-
-}  // namespace
-
 std::optional<std::string> check_problem(const Problem& problem) {
   if (problem.map == nullptr) return "problem.map is null";
   if (problem.costs == nullptr) return "problem.costs is null";
@@ -38,10 +32,10 @@ std::optional<std::string> check_problem(const Problem& problem) {
     return "problem.costs covers " + std::to_string(problem.costs->cell_count()) +
            " cells but the map has " + std::to_string(grid.cell_count());
   }
-  if (!grid.contains(problem.start)) return "problem.start " + cell_text(problem.start) + " is off the grid";
-  if (!grid.contains(problem.goal)) return "problem.goal " + cell_text(problem.goal) + " is off the grid";
-  if (!problem.map->is_free(problem.start)) return "problem.start " + cell_text(problem.start) + " is an obstacle";
-  if (!problem.map->is_free(problem.goal)) return "problem.goal " + cell_text(problem.goal) + " is an obstacle";
+  if (!grid.contains(problem.start)) return "problem.start " + to_string(problem.start) + " is off the grid";
+  if (!grid.contains(problem.goal)) return "problem.goal " + to_string(problem.goal) + " is off the grid";
+  if (!problem.map->is_free(problem.start)) return "problem.start " + to_string(problem.start) + " is an obstacle";
+  if (!problem.map->is_free(problem.goal)) return "problem.goal " + to_string(problem.goal) + " is an obstacle";
   return std::nullopt;
 }
 
