@@ -1,5 +1,6 @@
 #include "hexnav/common/scenario.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -485,20 +486,47 @@ std::string name_text(const std::string& name) {
 
 std::string point_text(Vec2 p) { return "[" + number_text(p.x) + ", " + number_text(p.y) + "]"; }
 
+// Counts YAML documents (and where the second starts) without building nodes.
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  int documents = 0;
+  int second_line = 1;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents == 2) second_line = mark.line + 1;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 }  // namespace
 
 Result<Scenario> parse_scenario(std::string_view yaml, std::string_view source_name) {
   const std::string source(source_name);
   const auto error_at = [&](int line, std::string what) { return Error{source + ":" + std::to_string(line), std::move(what)}; };
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(std::string(yaml));
-    if (docs.empty() || (docs.size() == 1 && docs[0].IsNull())) {
+    // Count documents with a parser that stops at the second: yaml-cpp 0.7's LoadAll never
+    // returns on some malformed inputs (", " makes it build documents until memory runs out).
+    const std::string text(yaml);
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    DocumentCounter counter;
+    while (counter.documents < 2 && parser.HandleNextDocument(counter)) {
+    }
+    if (counter.documents > 1) {
+      return error_at(counter.second_line, "a scenario file holds one YAML document; a second one starts here");
+    }
+    const YAML::Node doc = YAML::Load(text);
+    if (counter.documents == 0 || doc.IsNull()) {
       return error_at(1, "the file is empty; expected a scenario (name:, grid:, start:, goal:, ...)");
     }
-    if (docs.size() > 1) {
-      return error_at(node_line(docs[1], 1), "a scenario file holds one YAML document, found " + std::to_string(docs.size()));
-    }
-    return read_scenario(docs[0], yaml, source_name);
+    return read_scenario(doc, yaml, source_name);
   } catch (const ParseFailure& e) {
     return error_at(e.line, e.what);
   } catch (const YAML::ParserException& e) {

@@ -1,10 +1,15 @@
 #include "hexnav/common/scenario.hpp"
+#include "hexnav/common/rng.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 using namespace hexnav;
@@ -271,7 +276,7 @@ TEST_CASE("YAML-level errors", "[scenario]") {
   check_error("# only a comment\n", 1, "empty");
   check_error("- name: t\n- grid: {}\n", 1, "the scenario must be a mapping");
   check_error("just text\n", 1, "the scenario must be a mapping");
-  check_error(kBase + "---\nname: second\n", 9, "one YAML document, found 2");
+  check_error(kBase + "---\nname: second\n", 8, "one YAML document; a second one starts here");
 }
 
 TEST_CASE("top-level keys", "[scenario]") {
@@ -487,4 +492,51 @@ TEST_CASE("uav overrides", "[scenario]") {
   check_error(kBase + "uav:\n  max_speed_mps: .inf\n", 9, "got .inf");
   check_error(kBase + "uav:\n  a: 1\n  a: 2\n", 10, "duplicate key 'a' in uav (first given on line 9)");
   check_error(kBase + "uav:\n  [a]: 1\n", 9, "uav keys must be parameter names");
+}
+
+// Robustness: whatever bytes a file holds, parsing returns a scenario or an Error of the form
+// "<source>:LINE: what" with a line inside the file, and never crashes or throws. The inputs are
+// seeded mutations (byte flips, deletions, duplications, truncations) of a library scenario.
+TEST_CASE("mutated scenario files give a scenario or a FILE:LINE error, never a crash", "[scenario]") {
+  std::filesystem::path root = ".";
+  if (const char* src = std::getenv("HEXNAV_SOURCE_DIR")) root = src;
+  std::ifstream in(root / "sim" / "scenarios" / "terrain-20.yaml");
+  REQUIRE(in);
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string original = buffer.str();
+  const std::string alphabet = "0123456789-.:,[]{}#| \n\tabcxyz'\"!&*%@";
+  hexnav::Rng rng(2026);
+  int ok = 0;
+  int errors = 0;
+  for (int k = 0; k < 1500; ++k) {
+    std::string text = original;
+    const int edits = 1 + rng.below(4);
+    for (int e = 0; e < edits && !text.empty(); ++e) {
+      const auto at = static_cast<std::size_t>(rng.below(static_cast<int>(text.size())));
+      switch (rng.below(4)) {
+        case 0: text[at] = alphabet[static_cast<std::size_t>(rng.below(static_cast<int>(alphabet.size())))]; break;
+        case 1: text.erase(at, static_cast<std::size_t>(1 + rng.below(8))); break;
+        case 2: text.insert(at, text.substr(at, static_cast<std::size_t>(1 + rng.below(40)))); break;
+        default: text.resize(at); break;
+      }
+    }
+    const auto lines = 1 + std::count(text.begin(), text.end(), '\n');
+    if (std::getenv("HEXNAV_MUTATION_TRACE")) std::fprintf(stderr, "mutation %d\n", k);
+    const auto r = hexnav::parse_scenario(text, "m.yaml");
+    if (r.ok()) {
+      ++ok;
+      continue;
+    }
+    ++errors;
+    const std::string& where = r.error().where;
+    INFO("mutation " << k << ": " << r.error().to_string());
+    REQUIRE(where.rfind("m.yaml:", 0) == 0);
+    const int line = std::stoi(where.substr(7));
+    CHECK(line >= 1);
+    CHECK(line <= lines + 1);
+    CHECK_FALSE(r.error().what.empty());
+  }
+  CHECK(errors > 0);
+  CHECK(ok > 0);  // some mutations only touch comments or values that stay valid
 }
