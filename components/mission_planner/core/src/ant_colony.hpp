@@ -131,6 +131,9 @@ class Colony {
 
   const ColonyGraph& graph() const { return graph_; }
   int ants() const { return settings_.ants; }
+  int walk_step_cap() const { return settings_.walk_step_cap; }
+  // Between iterations only (walks read it).
+  void set_walk_step_cap(int cap) { settings_.walk_step_cap = cap; }
   int threads() const { return pool_.size(); }
 
   // Pheromone. tau_alpha (tau^alpha per edge) is kept in step, so walks only look it up.

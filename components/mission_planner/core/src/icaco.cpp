@@ -87,6 +87,7 @@ struct IcacoPolicy {
   const IcacoConfig& config;
   detail::LocalSearch* local_search;
   double tau_max;
+  int uncapped_walk;  // the walk cap that never binds
   int stagnant = 0;
 
   // Once the colony converges, many iterations' best ants walk the same path: improve it once
@@ -108,6 +109,11 @@ struct IcacoPolicy {
   }
 
   void update(int it, int iterations, const detail::AntPath& ib, const detail::AntPath& gb, bool improved) {
+    // A cap from walk_cap_factor is a guess at how far a good walk goes; while no ant has
+    // arrived at all the guess was too short for this map, so double it (up to no cap).
+    if (!gb.valid() && colony.walk_step_cap() < uncapped_walk) {
+      colony.set_walk_step_cap(std::min(uncapped_walk, 2 * colony.walk_step_cap()));
+    }
     // Eq. 11 with w1 falling linearly from 1 (first iteration) to 0 (last).
     const double w1 = iterations > 1 ? 1.0 - static_cast<double>(it - 1) / (iterations - 1) : 1.0;
     const double w2 = 1.0 - w1;
@@ -220,7 +226,7 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
   if (config_.local_search_depth > 0) {
     local_search = std::make_unique<detail::LocalSearch>(graph, config_.local_search_depth, config_.local_search_line_window);
   }
-  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0, {}, {}};
+  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 2 * graph.free_count + 2, 0, {}, {}};
   policy.last_in.reserve(graph.free_count + 1);
   policy.last_out.reserve(graph.free_count + 1);
   const int iterations = std::min(config_.iterations, bounds.max_iterations);

@@ -224,6 +224,31 @@ TEST_CASE("ICACO dead ends: ants backtrack out of a closed pocket", "[icaco]") {
   check_plan_is_honest(*w, p);
 }
 
+// A serpentine corridor: the only path is ~10x longer than the open-grid distance, far beyond
+// the default walk cap, which must grow until ants get through.
+TEST_CASE("ICACO's walk cap grows until ants reach a far goal", "[icaco]") {
+  Map map(Grid(Layout::hex, 13, 13, 1000.0));
+  for (int wall = 1; wall < 13; wall += 2) {
+    const int gap = (wall / 2) % 2 == 0 ? 12 : 0;  // alternate the opening right and left
+    for (int c = 0; c < 13; ++c) {
+      if (c != gap) map.set_obstacle({wall, c});
+    }
+  }
+  const CostModel model({}, {});
+  const EdgeCosts costs(map, model);
+  const Problem problem{&map, &costs, Cell{0, 0}, Cell{12, 0}};
+  REQUIRE(map.reachable(problem.start, problem.goal));
+  const Plan exact = plan_exact(problem);
+  REQUIRE(exact.status == Status::ok);
+  REQUIRE(exact.cells.size() > 60);  // vs 12 moves on an open grid: the default cap is 30
+  IcacoConfig c = IcacoConfig::defaults();
+  c.iterations = 20;
+  const Plan p = Icaco(c).plan(problem, {}, 1);
+  REQUIRE(p.status == Status::ok);
+  CHECK(validate_path(map, p.cells, problem.start, problem.goal).ok());
+  CHECK(p.cost == Approx(exact.cost));
+}
+
 // The requirement on every 20x20 and 30x30 scenario of the library (whatever files it holds):
 // the default preset finds the exact optimum in at least 29 of seeds 1..30. The paper
 // preset's rate is printed, not asserted (docs/mission-planner.md).

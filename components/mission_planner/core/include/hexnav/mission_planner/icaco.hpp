@@ -27,7 +27,9 @@ struct IcacoConfig {
   // Extensions beyond the paper, each a separate switch (all off in paper()).
   // Caps each walk at this many times the fewest moves from start to goal on an open grid
   // (forward moves and backtracks both count); a capped ant fails. Wandering ants are the
-  // bulk of the run time on large maps and never carry a good path. 0: off (walk_step_cap).
+  // bulk of the run time on large maps and never carry a good path. While no ant has arrived
+  // yet, the cap doubles after every iteration (a winding map needs longer walks). 0: off
+  // (walk_step_cap).
   double walk_cap_factor = 2.5;
   // Classic ACO's local heuristic 1/d_ij generalised to the objective: the move's weight is
   // multiplied by (F_min / F_ij)^this, with F_ij the move's cost (length and threat exposure) and F_min
