@@ -8,27 +8,13 @@
 #include "hexnav/common/path.hpp"
 #include "hexnav/mission_planner/caco.hpp"
 #include "hexnav/mission_planner/exact.hpp"
+#include "plan_checks.hpp"
 #include "test_worlds.hpp"
 
 using namespace hexnav;
 using namespace hexnav::planner;
 using namespace hexnav::planner::testing;
 
-namespace {
-
-void check_valid(const World& w, const Plan& plan) {
-  REQUIRE(plan.status == Status::ok);
-  const auto valid = validate_path(w.map, plan.cells, w.start, w.goal);
-  INFO((valid.ok() ? std::string("valid") : valid.error().to_string()));
-  REQUIRE(valid.ok());
-  CHECK(std::abs(path_metrics(w.map, w.model, plan.cells).cost.cost - plan.cost) <= 1e-9 * plan.cost);
-  REQUIRE(plan.convergence.size() == static_cast<std::size_t>(plan.iterations));
-  REQUIRE(plan.iteration_best.size() == static_cast<std::size_t>(plan.iterations));
-  CHECK(plan.convergence.back() == plan.cost);
-  CHECK(plan.cost >= plan_exact(w.problem()).cost * (1 - 1e-12));
-}
-
-}  // namespace
 
 TEST_CASE("CacoConfig is Table 1 and validates", "[caco]") {
   const CacoConfig c = CacoConfig::paper();
@@ -58,11 +44,11 @@ TEST_CASE("CACO returns valid paths on hex and square8 grids", "[caco]") {
       if (!w->map.reachable(w->start, w->goal)) continue;
       INFO(to_string(layout) << " seed " << seed);
       const Plan plan = Caco().plan(w->problem(), {}, seed);
-      check_valid(*w, plan);
+      check_plan_is_honest(*w, plan);
       CHECK(plan.walks == 50LL * plan.iterations);
     }
   }
-  if (auto w = scenario_world("u-trap-20-square8")) check_valid(*w, Caco().plan(w->problem(), {}, 1));
+  if (auto w = scenario_world("u-trap-20-square8")) check_plan_is_honest(*w, Caco().plan(w->problem(), {}, 1));
 }
 
 TEST_CASE("CACO: same seed, same result, with one thread or two", "[caco]") {

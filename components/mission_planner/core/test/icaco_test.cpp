@@ -1,14 +1,11 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <filesystem>
-#include <string>
-#include <vector>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <string>
 #include <vector>
@@ -16,6 +13,7 @@
 #include "hexnav/common/path.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
+#include "plan_checks.hpp"
 #include "test_worlds.hpp"
 
 using namespace hexnav;
@@ -23,22 +21,6 @@ using namespace hexnav::planner;
 using namespace hexnav::planner::testing;
 
 namespace {
-
-void check_plan_is_honest(const World& w, const Plan& plan) {
-  REQUIRE(plan.status == Status::ok);
-  const auto valid = validate_path(w.map, plan.cells, w.start, w.goal);
-  INFO((valid.ok() ? std::string("valid") : valid.error().to_string()));
-  REQUIRE(valid.ok());
-  CHECK(std::abs(path_metrics(w.map, w.model, plan.cells).cost.cost - plan.cost) <= 1e-9 * plan.cost);
-  REQUIRE(plan.iterations >= 1);
-  REQUIRE(plan.convergence.size() == static_cast<std::size_t>(plan.iterations));
-  REQUIRE(plan.iteration_best.size() == static_cast<std::size_t>(plan.iterations));
-  CHECK(plan.convergence.back() == plan.cost);
-  for (std::size_t i = 1; i < plan.convergence.size(); ++i) CHECK(plan.convergence[i] <= plan.convergence[i - 1]);
-  CHECK(plan.best_iteration >= 1);
-  CHECK(plan.best_iteration <= plan.iterations);
-  CHECK(plan.convergence[static_cast<std::size_t>(plan.best_iteration - 1)] == plan.cost);
-}
 
 bool same_plan(const Plan& a, const Plan& b) {
   return a.status == b.status && a.cells == b.cells && a.cost == b.cost && a.convergence == b.convergence &&
