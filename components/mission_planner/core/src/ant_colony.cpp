@@ -622,8 +622,10 @@ Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int it
   return plan;
 }
 
-bool precheck(const Problem& problem, const Bounds& bounds, const std::optional<std::string>& config_error,
-              Plan& plan) {
+namespace {
+
+bool precheck_answer(const Problem& problem, const Bounds& bounds, const std::optional<std::string>& config_error,
+                     Plan& plan) {
   if (config_error) {
     plan.status = Status::invalid_request;
     plan.message = "config: " + *config_error;
@@ -653,6 +655,15 @@ bool precheck(const Problem& problem, const Bounds& bounds, const std::optional<
     return true;
   }
   return false;
+}
+
+}  // namespace
+
+bool precheck(const Problem& problem, const Bounds& bounds, const std::optional<std::string>& config_error,
+              std::chrono::steady_clock::time_point t0, Plan& plan) {
+  if (!precheck_answer(problem, bounds, config_error, plan)) return false;
+  plan.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return true;
 }
 
 double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {

@@ -41,6 +41,8 @@ struct ColonyGraph {
       turn_class{};  // [previous dir + 1][dir]; previous dir -1 (no heading yet) is class 0
 
   int direction(int from, int to) const;  // -1 when not adjacent
+  // A walk cap that never binds: each cell is entered at most once and left backwards at most once.
+  int uncapped_walk() const { return 2 * free_count + 2; }
   double turn_angle_rad(int turn_class_index) const;
 };
 
@@ -242,8 +244,9 @@ Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int it
 
 // Checks shared by both colonies before any work: the problem, the bounds, trivial and
 // unreachable goals. Returns true (and fills plan) when the answer is already known.
+// plan.runtime_ms is measured from t0.
 bool precheck(const Problem& problem, const Bounds& bounds, const std::optional<std::string>& config_error,
-              Plan& plan);
+              std::chrono::steady_clock::time_point t0, Plan& plan);
 
 // Fewest moves between two cells on the grid with no obstacles (hex: cube distance;
 // square8: Chebyshev distance).

@@ -86,15 +86,12 @@ std::optional<std::string> CacoConfig::validate() const {
 Plan Caco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t seed, const ProgressFn& progress) const {
   const auto t0 = std::chrono::steady_clock::now();
   Plan early;
-  if (detail::precheck(problem, bounds, config_.validate(), early)) {
-    early.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    return early;
-  }
+  if (detail::precheck(problem, bounds, config_.validate(), t0, early)) return early;
   const detail::ColonyGraph graph(problem);
   detail::ColonySettings settings;
   settings.ants = config_.ants;
   settings.threads = detail::choose_threads(config_.threads, config_.parallel_min_work, settings.ants, graph.free_count);
-  settings.walk_step_cap = config_.walk_step_cap > 0 ? config_.walk_step_cap : 2 * graph.free_count + 2;
+  settings.walk_step_cap = config_.walk_step_cap > 0 ? config_.walk_step_cap : graph.uncapped_walk();
   settings.keep_all_paths = true;
   settings.alpha = config_.alpha;
   detail::Colony colony(graph, settings, caco_weights(graph, config_.beta));

@@ -87,7 +87,6 @@ struct IcacoPolicy {
   const IcacoConfig& config;
   detail::LocalSearch* local_search;
   double tau_max;
-  int uncapped_walk;  // the walk cap that never binds
   int stagnant = 0;
 
   // Once the colony converges, many iterations' best ants walk the same path: improve it once
@@ -111,8 +110,9 @@ struct IcacoPolicy {
   void update(int it, int iterations, const detail::AntPath& ib, const detail::AntPath& gb, bool improved) {
     // A cap from walk_cap_factor is a guess at how far a good walk goes; while no ant has
     // arrived at all the guess was too short for this map, so double it (up to no cap).
-    if (!gb.valid() && colony.walk_step_cap() < uncapped_walk) {
-      colony.set_walk_step_cap(std::min(uncapped_walk, 2 * colony.walk_step_cap()));
+    const int uncapped = colony.graph().uncapped_walk();
+    if (!gb.valid() && colony.walk_step_cap() < uncapped) {
+      colony.set_walk_step_cap(std::min(uncapped, 2 * colony.walk_step_cap()));
     }
     // Eq. 11 with w1 falling linearly from 1 (first iteration) to 0 (last).
     const double w1 = iterations > 1 ? 1.0 - static_cast<double>(it - 1) / (iterations - 1) : 1.0;
@@ -194,10 +194,7 @@ std::optional<std::string> IcacoConfig::validate() const {
 Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t seed, const ProgressFn& progress) const {
   const auto t0 = std::chrono::steady_clock::now();
   Plan early;
-  if (detail::precheck(problem, bounds, config_.validate(), early)) {
-    early.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    return early;
-  }
+  if (detail::precheck(problem, bounds, config_.validate(), t0, early)) return early;
   const detail::ColonyGraph graph(problem);
   const Grid& grid = problem.map->grid();
   const double start_goal_spacings =
@@ -208,7 +205,7 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
   detail::ColonySettings settings;
   settings.ants = config_.ants > 0 ? config_.ants : std::max(1, graph.free_count / 6);
   settings.threads = detail::choose_threads(config_.threads, config_.parallel_min_work, settings.ants, graph.free_count);
-  settings.walk_step_cap = config_.walk_step_cap > 0 ? config_.walk_step_cap : 2 * graph.free_count + 2;
+  settings.walk_step_cap = config_.walk_step_cap > 0 ? config_.walk_step_cap : graph.uncapped_walk();
   if (config_.walk_cap_factor > 0.0) {
     const int by_factor = static_cast<int>(std::ceil(config_.walk_cap_factor * detail::open_grid_moves(grid, problem.start, problem.goal)));
     settings.walk_step_cap = std::min(settings.walk_step_cap, std::max(by_factor, 8));
@@ -226,7 +223,7 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
   if (config_.local_search_depth > 0) {
     local_search = std::make_unique<detail::LocalSearch>(graph, config_.local_search_depth, config_.local_search_line_window);
   }
-  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 2 * graph.free_count + 2, 0, {}, {}};
+  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0, {}, {}};
   policy.last_in.reserve(graph.free_count + 1);
   policy.last_out.reserve(graph.free_count + 1);
   const int iterations = std::min(config_.iterations, bounds.max_iterations);
