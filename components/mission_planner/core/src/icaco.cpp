@@ -89,22 +89,8 @@ struct IcacoPolicy {
   double tau_max;
   int stagnant = 0;
 
-  // Once the colony converges, many iterations' best ants walk the same path: improve it once
-  // and reuse the result (the local search is deterministic, so this changes no outcome).
-  detail::AntPath last_in;
-  detail::AntPath last_out;
-
   void improve(detail::AntPath& iteration_best) {
-    if (local_search == nullptr || !iteration_best.valid()) return;
-    if (iteration_best.cells == last_in.cells) {
-      const int ant = iteration_best.ant;
-      iteration_best.assign(last_out);
-      iteration_best.ant = ant;
-      return;
-    }
-    last_in.assign(iteration_best);
-    local_search->improve(iteration_best);
-    last_out.assign(iteration_best);
+    if (local_search != nullptr && iteration_best.valid()) local_search->improve(iteration_best);
   }
 
   void update(int it, int iterations, const detail::AntPath& ib, const detail::AntPath& gb, bool improved) {
@@ -223,9 +209,7 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
   if (config_.local_search_depth > 0) {
     local_search = std::make_unique<detail::LocalSearch>(graph, config_.local_search_depth, config_.local_search_line_window);
   }
-  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0, {}, {}};
-  policy.last_in.reserve(graph.free_count + 1);
-  policy.last_out.reserve(graph.free_count + 1);
+  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0};
   const int iterations = std::min(config_.iterations, bounds.max_iterations);
   return detail::run_colony(colony, bounds, seed, iterations, progress, t0, policy);
 }
