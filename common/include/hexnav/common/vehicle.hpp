@@ -1,0 +1,70 @@
+#pragma once
+
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "hexnav/common/vec2.hpp"
+
+namespace hexnav {
+
+inline constexpr double deg_to_rad(double deg) { return deg * std::numbers::pi / 180.0; }
+inline constexpr double rad_to_deg(double rad) { return rad * 180.0 / std::numbers::pi; }
+// An angle wrapped to (-pi, pi].
+double wrap_angle(double rad);
+
+// Kinematic limits of the UAV (model.md, paper section 6.3). The paper gives no minimum speed;
+// 0 lets the vehicle hold position (a multirotor); a fixed-wing sets v_min_mps > 0.
+struct VehicleLimits {
+  double v_min_mps = 0.0;
+  double v_max_mps = 50.0;
+  double omega_max_radps = deg_to_rad(20.0);   // |omega| <= this
+  double accel_mps2 = 10.0;                    // max linear acceleration
+  double decel_mps2 = 10.0;                    // max linear deceleration
+  double alpha_max_radps2 = deg_to_rad(50.0);  // max |d omega / dt|
+  // nullopt when usable, else which field is wrong and why.
+  std::optional<std::string> validate() const;
+};
+
+// Pose and rates of the unicycle (eq. 1-2): map frame, heading from +x counter-clockwise.
+struct VehicleState {
+  Vec2 position_m;
+  double heading_rad = 0.0;
+  double v_mps = 0.0;
+  double omega_radps = 0.0;
+};
+
+// What the executive commands: forward speed and turn rate, held for one control period.
+struct VelocityCommand {
+  double v_mps = 0.0;
+  double omega_radps = 0.0;
+};
+
+// Advances a pose by dt seconds at constant (v, omega): the exact arc of the unicycle, which
+// the Euler form of eq. 2 approximates (docs/model.md#vehicle). IDWA's rollouts use this very
+// function (or its incremental form), so prediction and vehicle agree to rounding.
+VehicleState integrate_arc(const VehicleState& s, double v_mps, double omega_radps, double dt_s);
+
+// The vehicle model: each period it moves the commanded (v, omega) into what the limits allow
+// from its current rates (speed and turn-rate bounds, acceleration over dt), then flies that
+// exact arc for dt. Rates are piecewise constant, the way IDWA predicts them.
+class VehicleModel {
+ public:
+  explicit VehicleModel(const VehicleLimits& limits, const VehicleState& initial = {});
+  const VehicleLimits& limits() const { return limits_; }
+  const VehicleState& state() const { return state_; }
+  void reset(const VehicleState& s) { state_ = s; clamped_ = 0; }
+  // Applies the command for dt seconds; returns the new state. Non-finite commands are
+  // treated as "hold the current rates" and counted as clamped.
+  const VehicleState& step(const VelocityCommand& cmd, double dt_s);
+  // Commands the limits changed (more than 1e-9): an executive that respects its dynamic
+  // window never causes one.
+  long clamped_commands() const { return clamped_; }
+
+ private:
+  VehicleLimits limits_;
+  VehicleState state_;
+  long clamped_ = 0;
+};
+
+}  // namespace hexnav
