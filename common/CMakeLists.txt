@@ -7,6 +7,8 @@ add_library(hexnav_common
   src/cost.cpp
   src/path.cpp
   src/scenario.cpp
+  src/vehicle.cpp
+  src/files.cpp
 )
 target_include_directories(hexnav_common PUBLIC include)
 target_link_libraries(hexnav_common PUBLIC hexnav_options PRIVATE yaml-cpp)
@@ -19,4 +21,25 @@ hexnav_add_test(NAME common_tests
     test/cost_test.cpp
     test/path_test.cpp
     test/scenario_test.cpp
+    test/vehicle_test.cpp
   LIBS hexnav_common)
+
+# hexnav_threat_field: obstacles and pop-ups as FCL collision objects for distance queries
+# (IDWA, the simulator's violation monitor). Separate from hexnav_common so that the planners
+# do not link FCL. FCL types stay inside src/ (pimpl).
+add_library(hexnav_threat_field src/threat_field.cpp)
+target_link_libraries(hexnav_threat_field PUBLIC hexnav_common hexnav_options PRIVATE fcl)
+
+hexnav_add_test(NAME threat_field_tests
+  SOURCES test/threat_field_test.cpp
+  LIBS hexnav_threat_field)
+
+# Replaces global operator new/delete with counting versions, so it cannot share an executable.
+hexnav_add_test(NAME threat_field_alloc_tests
+  SOURCES test/threat_field_alloc_test.cpp
+  LIBS hexnav_threat_field)
+
+if(HEXNAV_BUILD_BENCH)
+  add_executable(hexnav_bench_threat_field bench/threat_field_bench.cpp)
+  target_link_libraries(hexnav_bench_threat_field PRIVATE hexnav_threat_field hexnav_options benchmark::benchmark_main)
+endif()
