@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "hexnav/common/path.hpp"
 #include "hexnav/viz/svg.hpp"
@@ -22,6 +25,9 @@ constexpr const char* kThreatColor = "#e4572e";
 constexpr const char* kPopupColor = "#7b3fa0";
 constexpr const char* kStartColor = "#1a9a3c";
 constexpr const char* kGoalColor = "#f2c200";
+// Half a pixel is below what a 2 px stroke can show; 1-decimal coordinates are finer still.
+constexpr double kTrajectoryTolerancePx = 0.5;
+constexpr int kTrajectoryDecimals = 1;
 
 // A rough width of a label: SVG cannot measure text, so the legend box is sized from this.
 double text_width_px(std::string_view s, double size_px) {
@@ -115,6 +121,14 @@ void draw_cells(SvgWriter& svg, const Scenario& s, const MapFrame& frame, const 
   }
 }
 
+double segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double l2 = ab.dot(ab);
+  if (l2 == 0.0) return distance(p, a);
+  const double t = std::clamp((p - a).dot(ab) / l2, 0.0, 1.0);
+  return distance(p, a + ab * t);
+}
+
 double marker_px(const Grid& grid, const MapFrame& frame) {
   return std::clamp(grid.spacing_m() * frame.scale() * 0.32, 3.0, 8.0);
 }
@@ -132,7 +146,7 @@ void draw_start_goal(SvgWriter& svg, const Scenario& s, const MapFrame& frame) {
 }
 
 struct LegendEntry {
-  enum class Kind { line, box, disk, dashed_disk, marker, start, goal } kind;
+  enum class Kind { line, box, disk, dashed_disk, marker, dot, start, goal } kind;
   std::string label;
   std::string color;
   bool dashed = false;
@@ -169,6 +183,9 @@ void draw_legend(SvgWriter& svg, double x, double y, const std::vector<LegendEnt
       case LegendEntry::Kind::marker:
         svg.rect(mid.x - 4, mid.y - 4, 8, 8, Style{}.with_fill("white").with_stroke("#222").with_stroke_width(1.5));
         break;
+      case LegendEntry::Kind::dot:
+        svg.circle(mid, 4.5, Style{}.with_fill(e.color).with_stroke("white").with_stroke_width(1.0));
+        break;
       case LegendEntry::Kind::start:
         svg.circle(mid, 7, Style{}.with_fill(kStartColor).with_stroke("white"));
         break;
@@ -187,6 +204,50 @@ void draw_legend(SvgWriter& svg, double x, double y, const std::vector<LegendEnt
 }
 
 }  // namespace
+
+std::vector<Vec2> decimate_polyline(std::span<const Vec2> points_px, double tolerance_px) {
+  const double tol = std::isfinite(tolerance_px) ? std::max(tolerance_px, 0.0) : 0.0;
+  std::vector<Vec2> radial;
+  radial.reserve(points_px.size());
+  std::optional<Vec2> last;
+  for (const Vec2& p : points_px) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    last = p;
+    if (radial.empty() || distance(p, radial.back()) >= tol) radial.push_back(p);
+  }
+  if (!last) return {};
+  if (!(radial.back() == *last)) radial.push_back(*last);
+  if (radial.size() <= 2) return radial;
+
+  // Douglas-Peucker with an explicit stack: a recursion could go 10^4 deep on a spiral.
+  std::vector<std::uint8_t> keep(radial.size(), 0);
+  keep.front() = 1;
+  keep.back() = 1;
+  std::vector<std::pair<std::size_t, std::size_t>> todo{{0, radial.size() - 1}};
+  while (!todo.empty()) {
+    const auto [i, j] = todo.back();
+    todo.pop_back();
+    double worst = -1.0;
+    std::size_t at = i;
+    for (std::size_t k = i + 1; k < j; ++k) {
+      const double d = segment_distance(radial[k], radial[i], radial[j]);
+      if (d > worst) {
+        worst = d;
+        at = k;
+      }
+    }
+    if (worst > tol) {
+      keep[at] = 1;
+      todo.push_back({i, at});
+      todo.push_back({at, j});
+    }
+  }
+  std::vector<Vec2> out;
+  for (std::size_t k = 0; k < radial.size(); ++k) {
+    if (keep[k]) out.push_back(radial[k]);
+  }
+  return out;
+}
 
 std::string palette_color(std::size_t index) {
   // Okabe-Ito, without the yellow (invisible on white) and black (the obstacles).
@@ -219,12 +280,25 @@ std::string render_map_svg(const Scenario& s, const MapSvgOptions& o) {
     legend.push_back({LegendEntry::Kind::line, p.label.empty() ? "path " + std::to_string(i + 1) : p.label,
                       p.color.empty() ? palette_color(i) : p.color, p.dashed});
   }
+  for (std::size_t i = 0; i < o.polylines.size(); ++i) {
+    const PolylineLayer& t = o.polylines[i];
+    legend.push_back({LegendEntry::Kind::line, t.label.empty() ? "trajectory " + std::to_string(i + 1) : t.label,
+                      t.color.empty() ? palette_color(o.paths.size() + i) : t.color, t.dashed});
+  }
+  for (std::size_t i = 0; i < o.markers.size(); ++i) {
+    const MarkerLayer& m = o.markers[i];
+    legend.push_back({LegendEntry::Kind::dot, m.label.empty() ? "markers " + std::to_string(i + 1) : m.label,
+                      m.color.empty() ? palette_color(o.paths.size() + o.polylines.size() + i) : m.color});
+  }
   legend.push_back({LegendEntry::Kind::box, "obstacle", kObstacleFill});
   for (const CellLayer& layer : o.cell_layers) {
     if (!layer.label.empty()) legend.push_back({LegendEntry::Kind::box, layer.label, layer.color, false, layer.opacity});
   }
   if (o.threats && !s.threats.empty()) legend.push_back({LegendEntry::Kind::disk, "threat zone (E[cost/km])", kThreatColor});
-  if (o.popups && !s.popups.empty()) legend.push_back({LegendEntry::Kind::dashed_disk, "pop-up (appears at)", kPopupColor});
+  if (o.popups && !s.popups.empty()) {
+    legend.push_back(o.popups_as_appeared ? LegendEntry{LegendEntry::Kind::disk, "pop-up (appeared at)", kPopupColor}
+                                          : LegendEntry{LegendEntry::Kind::dashed_disk, "pop-up (appears at)", kPopupColor});
+  }
   if (!o.paths.empty()) legend.push_back({LegendEntry::Kind::marker, "key node", ""});
   legend.push_back({LegendEntry::Kind::start, "start", ""});
   legend.push_back({LegendEntry::Kind::goal, "goal", ""});
@@ -279,8 +353,9 @@ std::string render_map_svg(const Scenario& s, const MapSvgOptions& o) {
     svg.begin_group("popups");
     for (const Popup& p : s.popups) {
       const Vec2 c = frame.to_svg(p.center_m);
-      svg.circle(c, p.radius_m * frame.scale(),
-                 Style{}.with_fill(kPopupColor).with_stroke(kPopupColor).with_stroke_width(1.5).with_fill_opacity(0.08).with_dash("6 4").with_css_class("popup"));
+      const Style edge = o.popups_as_appeared ? Style{}.with_stroke_width(1.8).with_fill_opacity(0.16)
+                                              : Style{}.with_stroke_width(1.5).with_fill_opacity(0.08).with_dash("6 4");
+      svg.circle(c, p.radius_m * frame.scale(), edge.with_fill(kPopupColor).with_stroke(kPopupColor).with_css_class("popup"));
       svg.text({c.x, c.y + 4}, p.name + " @" + format_number(p.appear_s, 1) + " s",
                TextStyle{}.with_size_px(11.0).with_fill(kPopupColor).with_anchor("middle").with_halo(true).with_css_class("popup-label"));
     }
@@ -304,6 +379,41 @@ std::string render_map_svg(const Scenario& s, const MapSvgOptions& o) {
         const Vec2 c = frame.to_svg(grid.center(k));
         svg.rect(c.x - mk / 2, c.y - mk / 2, mk, mk,
                  Style{}.with_fill("white").with_stroke(color).with_stroke_width(1.5).with_css_class("key-node"));
+      }
+    }
+    svg.end_group();
+  }
+
+  // Trajectories and markers are not clipped: a flight that leaves the grid should show it.
+  for (std::size_t i = 0; i < o.polylines.size(); ++i) {
+    const PolylineLayer& t = o.polylines[i];
+    std::vector<Vec2> px;
+    px.reserve(t.points_m.size());
+    for (const Vec2& m : t.points_m) px.push_back(frame.to_svg(m));
+    const std::vector<Vec2> kept = decimate_polyline(px, kTrajectoryTolerancePx);
+    if (kept.empty()) continue;
+    const std::string color = t.color.empty() ? palette_color(o.paths.size() + i) : t.color;
+    svg.polyline(kept,
+                 Style{}.with_fill("none").with_stroke(color).with_stroke_width(t.width_px).with_dash(t.dashed ? "5 4" : "").with_css_class("trajectory"),
+                 kTrajectoryDecimals);
+  }
+
+  const double dot_px = std::max(3.5, mk * 0.55);
+  for (std::size_t i = 0; i < o.markers.size(); ++i) {
+    const MarkerLayer& m = o.markers[i];
+    if (m.points_m.empty()) continue;
+    const std::string color = m.color.empty() ? palette_color(o.paths.size() + o.polylines.size() + i) : m.color;
+    svg.begin_group("marker-layer");
+    for (std::size_t k = 0; k < m.points_m.size(); ++k) {
+      const Vec2 c = frame.to_svg(m.points_m[k]);
+      if (!std::isfinite(c.x) || !std::isfinite(c.y)) continue;
+      svg.circle(c, dot_px, Style{}.with_fill(color).with_stroke("white").with_stroke_width(1.2).with_css_class("marker"));
+      if (k < m.texts.size() && !m.texts[k].empty()) {
+        // Above-right of the dot: level with it, the text would sit on the trajectory it marks.
+        // Near the map's right edge it goes left instead, clear of the legend.
+        const bool flip = c.x + dot_px + 2.0 + text_width_px(m.texts[k], 11.0) > kLeftPx + frame.map_width_px();
+        svg.text({flip ? c.x - dot_px - 2.0 : c.x + dot_px + 2.0, c.y - dot_px - 2.0}, m.texts[k],
+                 TextStyle{}.with_size_px(11.0).with_anchor(flip ? "end" : "start").with_halo(true).with_css_class("marker-label"));
       }
     }
     svg.end_group();

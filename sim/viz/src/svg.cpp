@@ -79,21 +79,21 @@ void SvgWriter::line(Vec2 a, Vec2 b, const Style& style) {
 }
 
 namespace {
-std::string points_attr(std::span<const Vec2> points) {
+std::string points_attr(std::span<const Vec2> points, int decimals = 2) {
   std::string s;
   s.reserve(points.size() * 14);
   for (const Vec2& p : points) {
     if (!s.empty()) s += ' ';
-    s += format_number(p.x);
+    s += format_number(p.x, decimals);
     s += ',';
-    s += format_number(p.y);
+    s += format_number(p.y, decimals);
   }
   return s;
 }
 }  // namespace
 
-void SvgWriter::polyline(std::span<const Vec2> points, const Style& style) {
-  body_ += "<polyline points=\"" + points_attr(points) + "\"";
+void SvgWriter::polyline(std::span<const Vec2> points, const Style& style, int decimals) {
+  body_ += "<polyline points=\"" + points_attr(points, decimals) + "\"";
   append_style(style);
   body_ += " stroke-linejoin=\"round\" stroke-linecap=\"round\"/>\n";
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -249,6 +250,174 @@ TEST_CASE("render_map_svg keeps a 300x300 map small", "[viz]") {
   CHECK(doc.find("class=\"cells\"") == std::string::npos);
   CHECK(doc.find("class=\"obstacles\"") != std::string::npos);
   CHECK(doc.size() < 2'500'000);
+}
+
+namespace {
+
+// The points attribute of the first <polyline> carrying class="cls", as numbers.
+std::vector<hexnav::Vec2> polyline_points(const std::string& doc, const std::string& cls) {
+  const std::size_t c = doc.find("class=\"" + cls + "\"");
+  REQUIRE(c != std::string::npos);
+  const std::size_t open = doc.rfind("<polyline", c);
+  REQUIRE(open != std::string::npos);
+  const std::size_t q1 = doc.find("points=\"", open) + 8;
+  std::string pts = doc.substr(q1, doc.find('"', q1) - q1);
+  for (char& ch : pts) {
+    if (ch == ',') ch = ' ';
+  }
+  std::istringstream in(pts);
+  std::vector<hexnav::Vec2> out;
+  double x = 0.0;
+  double y = 0.0;
+  while (in >> x >> y) out.push_back({x, y});
+  return out;
+}
+
+// A flight around the map: 10^4 samples, mostly straight legs with a turn in between.
+std::vector<hexnav::Vec2> flown(int samples) {
+  std::vector<hexnav::Vec2> pts;
+  for (int i = 0; i < samples; ++i) {
+    const double t = static_cast<double>(i) / (samples - 1);
+    pts.push_back(t < 0.5 ? hexnav::Vec2{500.0 + t * 2.0 * 8000.0, 500.0}
+                          : hexnav::Vec2{8500.0, 500.0 + (t - 0.5) * 2.0 * 8000.0});
+  }
+  return pts;
+}
+
+}  // namespace
+
+TEST_CASE("decimate_polyline keeps first and last and drops what is not visible", "[viz]") {
+  using hexnav::Vec2;
+  std::vector<Vec2> line;
+  for (int i = 0; i < 10000; ++i) line.push_back({10.0 + i * 0.07, 20.0 + i * 0.03});
+  const auto kept = hexnav::viz::decimate_polyline(line, 0.5);
+  REQUIRE(kept.size() >= 2);
+  CHECK(kept.size() <= 3);
+  CHECK(kept.front() == line.front());
+  CHECK(kept.back() == line.back());
+
+  // A corner survives; points on the legs do not.
+  std::vector<Vec2> corner;
+  for (int i = 0; i <= 1000; ++i) corner.push_back({i * 0.1, 0.0});
+  for (int i = 1; i <= 1000; ++i) corner.push_back({100.0, i * 0.1});
+  const auto c = hexnav::viz::decimate_polyline(corner, 0.5);
+  REQUIRE(c.size() == 3);
+  CHECK(c[1] == Vec2{100.0, 0.0});
+
+  // Everything within the tolerance of the first point: the last is still kept.
+  const std::vector<Vec2> tiny{{1.0, 1.0}, {1.1, 1.0}, {1.2, 1.1}};
+  const auto t = hexnav::viz::decimate_polyline(tiny, 0.5);
+  REQUIRE(t.size() == 2);
+  CHECK(t.front() == tiny.front());
+  CHECK(t.back() == tiny.back());
+
+  // Non-finite samples (a log with gaps) are skipped, never printed.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<Vec2> gaps{{nan, 0.0}, {0.0, 0.0}, {5.0, 5.0}, {nan, nan}};
+  const auto g = hexnav::viz::decimate_polyline(gaps, 0.5);
+  REQUIRE(g.size() == 2);
+  CHECK(g.back() == Vec2{5.0, 5.0});
+  CHECK(hexnav::viz::decimate_polyline(std::vector<Vec2>{}, 0.5).empty());
+  CHECK(hexnav::viz::decimate_polyline(std::vector<Vec2>{{2.0, 3.0}}, 0.5).size() == 1);
+}
+
+TEST_CASE("render_map_svg draws trajectories and markers with legend entries", "[viz]") {
+  const Scenario s = make_scenario(Layout::hex, 12, 12);
+  hexnav::viz::MapSvgOptions o;
+  o.paths.push_back({straight_then_up(12), "ICACO path", "", false, true, 2.5});
+  hexnav::viz::PolylineLayer traj;
+  traj.points_m = flown(10000);
+  traj.label = "flown <IDWA> & \"co\"";
+  traj.color = "#111";
+  o.polylines.push_back(traj);
+  hexnav::viz::PolylineLayer second;
+  second.points_m = {{0.0, 0.0}, {3000.0, 3000.0}};
+  second.dashed = true;
+  o.polylines.push_back(second);
+  hexnav::viz::MarkerLayer marks;
+  marks.points_m = {{6000.0, 1500.0}, {7000.0, 3000.0}, {8000.0, 4000.0}, {11500.0, 6000.0}, {2000.0, 6000.0}};
+  marks.texts = {"sam-1 @ 40 s", "", "x < y & z", "by the right edge"};  // the last point has none
+  marks.label = "vehicle when a pop-up appeared";
+  o.markers.push_back(marks);
+  const std::string doc = hexnav::viz::render_map_svg(s, o);
+  CHECK(xml_error(doc) == "");
+  CHECK(count(doc, "class=\"trajectory\"") == 2);
+  CHECK(count(doc, "class=\"marker\"") == 5);
+  CHECK(count(doc, "class=\"marker-label\"") == 3);
+  // A label that would run off the map into the legend goes left of its dot.
+  const std::size_t edge = doc.find(">by the right edge<");
+  REQUIRE(edge != std::string::npos);
+  CHECK(doc.substr(doc.rfind("<text", edge), edge - doc.rfind("<text", edge)).find("text-anchor=\"end\"") != std::string::npos);
+  const std::size_t left = doc.find(">sam-1 @ 40 s<");
+  CHECK(doc.substr(doc.rfind("<text", left), left - doc.rfind("<text", left)).find("text-anchor=\"start\"") != std::string::npos);
+  CHECK(doc.find("sam-1 @ 40 s") != std::string::npos);
+  CHECK(doc.find("x &lt; y &amp; z") != std::string::npos);
+
+  // Legend: one entry per layer, labels escaped, an unnamed layer numbered.
+  const std::size_t legend = doc.find("class=\"legend\"");
+  REQUIRE(legend != std::string::npos);
+  const std::string tail = doc.substr(legend);
+  CHECK(tail.find("flown &lt;IDWA&gt; &amp; &quot;co&quot;") != std::string::npos);
+  CHECK(tail.find(">trajectory 2<") != std::string::npos);
+  CHECK(tail.find(">vehicle when a pop-up appeared<") != std::string::npos);
+  CHECK(tail.find(">ICACO path<") != std::string::npos);
+
+  // Above the cell paths: painted later.
+  CHECK(doc.find("class=\"trajectory\"") > doc.find("class=\"path\""));
+  CHECK(doc.find("class=\"marker\"") > doc.find("class=\"trajectory\""));
+
+  // 10^4 samples on two straight legs: corners only, first and last kept, 1 decimal.
+  const hexnav::viz::MapFrame frame(s.map.grid(), o.max_map_px, 20.0, 62.0);
+  const auto pts = polyline_points(doc, "trajectory");
+  REQUIRE(pts.size() >= 3);
+  CHECK(pts.size() <= 5);
+  const hexnav::Vec2 first = frame.to_svg(traj.points_m.front());
+  const hexnav::Vec2 last = frame.to_svg(traj.points_m.back());
+  CHECK(pts.front().x == Approx(first.x).margin(0.051));
+  CHECK(pts.front().y == Approx(first.y).margin(0.051));
+  CHECK(pts.back().x == Approx(last.x).margin(0.051));
+  CHECK(pts.back().y == Approx(last.y).margin(0.051));
+  const std::size_t t0 = doc.find("class=\"trajectory\"");
+  const std::size_t open = doc.rfind("<polyline", t0);
+  const std::string element = doc.substr(open, t0 - open);
+  CHECK_FALSE(std::regex_search(element, std::regex("[0-9]\\.[0-9]{2}")));
+  CHECK(doc.size() < 60'000);
+}
+
+TEST_CASE("a wiggly 10^4-point trajectory stays small", "[viz]") {
+  const Scenario s = make_scenario(Layout::hex, 12, 12);
+  hexnav::viz::MapSvgOptions o;
+  hexnav::viz::PolylineLayer traj;
+  for (int i = 0; i < 10000; ++i) {
+    const double t = i * 0.001;
+    traj.points_m.push_back({500.0 + t * 1000.0, 5000.0 + 2000.0 * std::sin(t)});
+  }
+  o.polylines.push_back(traj);
+  const std::string doc = hexnav::viz::render_map_svg(s, o);
+  CHECK(xml_error(doc) == "");
+  const auto pts = polyline_points(doc, "trajectory");
+  CHECK(pts.size() >= 20);  // the curve is still drawn as a curve
+  CHECK(pts.size() < 400);
+}
+
+TEST_CASE("pop-ups are dashed until drawn as appeared", "[viz]") {
+  const Scenario s = make_scenario(Layout::hex, 12, 12);
+  const auto popup_tag = [](const std::string& doc) {
+    const std::size_t c = doc.find("class=\"popup\"");
+    REQUIRE(c != std::string::npos);
+    const std::size_t open = doc.rfind('<', c);
+    return doc.substr(open, c - open);
+  };
+  hexnav::viz::MapSvgOptions o;
+  const std::string planned = hexnav::viz::render_map_svg(s, o);
+  CHECK(popup_tag(planned).find("stroke-dasharray") != std::string::npos);
+  CHECK(planned.find("pop-up (appears at)") != std::string::npos);
+  o.popups_as_appeared = true;
+  const std::string flown_doc = hexnav::viz::render_map_svg(s, o);
+  CHECK(xml_error(flown_doc) == "");
+  CHECK(popup_tag(flown_doc).find("stroke-dasharray") == std::string::npos);
+  CHECK(flown_doc.find("sam-1 @40 s") != std::string::npos);
+  CHECK(flown_doc.find("pop-up (appeared at)") != std::string::npos);
 }
 
 TEST_CASE("render_line_chart_svg draws series, ticks, legend and breaks at inf", "[viz]") {

@@ -65,7 +65,8 @@ class SvgWriter {
   void rect(double x, double y, double w, double h, const Style& style);
   void circle(Vec2 center, double r, const Style& style);
   void line(Vec2 a, Vec2 b, const Style& style);
-  void polyline(std::span<const Vec2> points, const Style& style);
+  // `decimals` of the coordinates: 1 keeps long trajectories small and is still sub-pixel.
+  void polyline(std::span<const Vec2> points, const Style& style, int decimals = 2);
   void polygon(std::span<const Vec2> points, const Style& style);
   // A path element with raw path data (built with the helpers below, or by hand).
   void path(std::string_view d, const Style& style);
