@@ -1,1 +1,2 @@
 add_subdirectory(mission_planner)
+add_subdirectory(executive)

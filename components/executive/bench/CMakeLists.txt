@@ -1,0 +1,5 @@
+# `hexnav_bench_executive [SCENARIO [POPUPS]]`: IDWA cycle times (swept vs per-point), FCL
+# queries and allocations per cycle, wall time of a 30x30 flight (docs/executive.md).
+add_executable(hexnav_bench_executive executive_bench.cpp)
+target_link_libraries(hexnav_bench_executive PRIVATE hexnav_flight hexnav_executive_core hexnav_scengen hexnav_options)
+target_compile_definitions(hexnav_bench_executive PRIVATE HEXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

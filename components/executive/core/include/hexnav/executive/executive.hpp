@@ -1,0 +1,177 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hexnav/common/map.hpp"
+#include "hexnav/common/result.hpp"
+#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/threat_field.hpp"
+#include "hexnav/common/vehicle.hpp"
+#include "hexnav/executive/idwa.hpp"
+
+namespace hexnav::executive {
+
+// The executive's modes (docs/executive.md#modes).
+enum class Mode : std::uint8_t {
+  idle,       // no global path yet
+  following,  // flying the key nodes with IDWA
+  avoiding,   // the same, with a known pop-up within avoid_range_m
+  holding,    // keeping safe in place: stale/invalid state, waiting for or without a path
+  arrived,    // within the acceptance radius of the goal (terminal)
+  aborted,    // told to abort (terminal)
+};
+const char* to_string(Mode mode);
+
+// Why the executive holds (or why it asked for a new path).
+enum class Reason : std::uint8_t {
+  none,
+  state_stale,      // no vehicle state for longer than state_timeout_s
+  state_invalid,    // the latest vehicle state has NaN/inf or out-of-range fields
+  replan_pending,   // a new global path was requested and has not arrived
+  no_path,          // the mission planner found no path to the goal from here
+  replan_limit,     // max_replans reached
+  key_node_covered, // (replan) a known pop-up covers the next key node
+  subpath_blocked,  // (replan) no progress toward the key node for block_timeout_s
+  abort_requested,
+};
+const char* to_string(Reason reason);
+
+// Executive parameters. One struct, one validate() (style.md); units in names.
+struct ExecutiveConfig {
+  VehicleLimits limits;
+  IdwaConfig idwa;
+  double acceptance_radius_m = 200.0;  // a key node counts as reached inside this
+  double state_timeout_s = 0.35;       // older vehicle state is stale (3.5 control periods)
+  double avoid_range_m = 600.0;        // a known pop-up this close means mode avoiding
+  double block_timeout_s = 60.0;       // no approach to the key node for this long: replan
+  double progress_m = 50.0;            // what counts as approaching (the best distance must drop this much)
+  int max_replans = 8;
+  int max_key_nodes = 4096;            // capacity of the path buffer
+  int popup_capacity = 32;             // pop-ups known at once
+
+  std::optional<std::string> validate() const;
+  // Applies a scenario's `uav:` overrides (docs/executive.md#parameters lists the names);
+  // an unknown name or a bad value is an Error at that FILE:LINE.
+  static Result<ExecutiveConfig> from_overrides(const std::vector<UavOverride>& overrides, std::string_view source);
+};
+
+// What the executive is given each tick. The vehicle state comes with the time it was measured.
+struct ExecutiveInputs {
+  double now_s = 0.0;
+  bool has_state = false;
+  VehicleState state;
+  double state_stamp_s = 0.0;
+  bool abort = false;
+};
+
+// A request for a new global path from where the vehicle is, the known pop-ups treated as
+// obstacles (the mission planner answers it; docs/executive.md#replanning).
+struct ReplanRequest {
+  std::uint32_t id = 0;  // increments per request
+  Reason reason = Reason::none;
+  Vec2 from_m;
+  double time_s = 0.0;
+};
+
+// A pop-up the executive knows of (from a threat report).
+struct KnownPopup {
+  std::int32_t id = -1;
+  Vec2 center_m;
+  double radius_m = 0.0;
+};
+
+struct ExecutiveCounters {
+  std::uint64_t ticks = 0;
+  std::uint64_t stale_ticks = 0;
+  std::uint64_t invalid_states = 0;
+  std::uint64_t rejected_paths = 0;
+  std::uint64_t rejected_threats = 0;
+  std::uint64_t fallbacks = 0;
+  std::uint64_t replans_requested = 0;
+  std::uint64_t key_nodes_reached = 0;
+};
+
+struct ExecutiveOutput {
+  VelocityCommand command;
+  Mode mode = Mode::idle;
+  Reason reason = Reason::none;  // why holding (none otherwise)
+  int subpath = 0;         // sub-paths completed before the current one (counts across replans)
+  int key_node = 0;        // index of the local goal in the current path
+  Vec2 local_goal_m;
+  double clearance_m = 0.0;   // to the nearest known thing now (capped at IDWA's cap + reach)
+  ThreatKind nearest_kind = ThreatKind::none;
+  bool idwa_ran = false;
+  IdwaCycleStats idwa;
+  bool replan_requested = false;  // a new request was made this tick (see replan_request())
+};
+
+// The executive's flight logic (paper section 5 and beyond): a state machine fed with inputs
+// each control period, returning the command. No DDS, no allocation and no throwing in step(),
+// set_path() or the threat reports once constructed.
+class Executive {
+ public:
+  // map: the flight area (obstacles, boundary); config must validate() (asserted).
+  Executive(const Map& map, const ExecutiveConfig& config);
+
+  const ExecutiveConfig& config() const { return config_; }
+
+  // A new global path, as the key nodes to fly (start first). Copied. Rejected (false, counted,
+  // reason in *why when given) when empty, too long or with non-finite points. Resets the
+  // progress monitor and leaves holding-for-a-path.
+  bool set_path(std::span<const Vec2> key_nodes_m, const char** why = nullptr);
+  // The mission planner could not give a new path: hold with Reason::no_path.
+  void path_unavailable();
+
+  // Threat reports. Rejected (false, counted) with a non-finite centre, a radius outside
+  // (0, 1e6] m, or when the capacity is full. Reporting a known id moves/resizes it.
+  bool report_popup(std::int32_t id, Vec2 center_m, double radius_m);
+  void withdraw_popup(std::int32_t id);
+  std::span<const KnownPopup> known_popups() const { return {popups_.data(), static_cast<std::size_t>(popup_count_)}; }
+
+  const ExecutiveOutput& step(const ExecutiveInputs& in);
+
+  // The latest replan request (valid once one was made; its id increments per request).
+  const ReplanRequest& replan_request() const { return request_; }
+  int replans() const { return replans_; }
+  const ExecutiveOutput& last() const { return out_; }
+  const ExecutiveCounters& counters() const { return counters_; }
+  const Idwa& idwa() const { return idwa_; }
+  ThreatField& field() { return field_; }
+  std::span<const Vec2> path() const { return {path_.data(), static_cast<std::size_t>(path_len_)}; }
+
+ private:
+  bool state_valid(const ExecutiveInputs& in) const;
+  void request_replan(Reason why, const ExecutiveInputs& in);
+  void hold(const ExecutiveInputs& in, bool state_ok);
+  void start_subpath(double now_s, Vec2 position_m);
+  void stop_command(double dt_s);
+
+  ExecutiveConfig config_;
+  ThreatField field_;
+  Idwa idwa_;
+  std::vector<Vec2> path_;
+  int path_len_ = 0;
+  int target_ = 0;
+  std::vector<KnownPopup> popups_;
+  int popup_count_ = 0;
+  Mode mode_ = Mode::idle;
+  Reason reason_ = Reason::none;
+  int subpath_ = 0;
+  int replans_ = 0;
+  bool awaiting_path_ = false;
+  bool have_hold_point_ = false;
+  Vec2 hold_point_;
+  double best_dist_ = 0.0;
+  double best_time_ = 0.0;
+  bool subpath_started_ = false;
+  VelocityCommand last_cmd_;
+  ReplanRequest request_;
+  ExecutiveOutput out_;
+  ExecutiveCounters counters_;
+};
+
+}  // namespace hexnav::executive

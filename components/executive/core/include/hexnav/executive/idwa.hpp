@@ -1,0 +1,157 @@
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hexnav/common/threat_field.hpp"
+#include "hexnav/common/vehicle.hpp"
+
+namespace hexnav::executive {
+
+// How a rollout's clearance is measured (docs/executive.md#clearance).
+enum class ClearanceMode : std::uint8_t {
+  // One swept-segment query per `sweep_steps` prediction steps (the chord, less its sagitta),
+  // skipped where the clearance at the vehicle already bounds it from below. The default.
+  swept,
+  // One point query per prediction step, no skipping: the straightforward reading of the paper,
+  // kept for comparison (benchmarks, tests).
+  per_point,
+};
+const char* to_string(ClearanceMode mode);
+
+// IDWA parameters (paper section 4 and 6.3; docs/executive.md lists where each comes from).
+// Default-constructed = the paper's values, plus hexnav's choices where the paper is silent.
+struct IdwaConfig {
+  // Evaluation weights of eq. 16: heading, clearance, speed.
+  double heading_weight = 0.3;
+  double clearance_weight = 0.2;
+  double speed_weight = 0.5;
+  // Prediction: 50 steps of 0.1 s (5 s).
+  double predict_dt_s = 0.1;
+  int predict_steps = 50;
+  // The dynamic window spans what one control period of acceleration reaches (eq. 13).
+  double control_period_s = 0.1;
+  double speed_resolution_mps = 0.5;
+  // Not in the paper: turn-rate sampling step, safety radius, clearance cap.
+  double omega_resolution_radps = deg_to_rad(1.0);
+  // A rollout that comes closer than this to an obstacle, the boundary or a pop-up is
+  // rejected outright.
+  double safety_radius_m = 100.0;
+  // Clearance above this counts as this (eq. 16's dist term saturates): beyond it a threat
+  // does not change the choice, and queries can stop looking.
+  double clearance_cap_m = 300.0;
+  ClearanceMode clearance_mode = ClearanceMode::swept;
+  int sweep_steps = 10;  // 1 s: the chord is at most 2.2 m off the arc at full speed and turn rate
+
+  // The paper's values (same as default-constructed; named for the preset tables).
+  static IdwaConfig paper() { return {}; }
+  // nullopt when usable, else "field: what is wrong".
+  std::optional<std::string> validate() const;
+};
+
+// Why a candidate (v, omega) was not scored.
+enum class Rejection : std::uint8_t {
+  none,           // admissible
+  safety_radius,  // its rollout comes closer than safety_radius_m to something
+  braking,        // v > sqrt(2 * decel * (clearance - safety radius)) (eq. 14)
+};
+
+// One sampled velocity and how it fared.
+struct Candidate {
+  double v_mps = 0.0;
+  double omega_radps = 0.0;
+  Rejection rejection = Rejection::none;
+  double clearance_m = 0.0;  // smallest predicted clearance, capped (a lower bound in swept mode)
+  double heading = 0.0;      // pi - |angle from end pose to goal|, in [0, pi]
+  double score = 0.0;        // eq. 16 over the normalised terms (eq. 17); 0 when rejected
+};
+
+// What one cycle did.
+struct IdwaCycleStats {
+  int candidates = 0;
+  int admissible = 0;
+  int rejected_safety = 0;
+  int rejected_braking = 0;
+  int queries = 0;  // FCL queries made
+  bool fallback = false;
+};
+
+struct IdwaDecision {
+  VelocityCommand command;
+  bool fallback = false;          // nothing was admissible: the safe fallback was commanded
+  int best = -1;                  // index into candidates(), -1 on fallback
+  double predicted_clearance_m = 0.0;  // of the chosen rollout (capped)
+  Proximity nearest;              // nearest thing to the vehicle now, within cap + reach
+  IdwaCycleStats stats;
+};
+
+// Cumulative counters since construction (or reset_counters()).
+struct IdwaCounters {
+  std::uint64_t cycles = 0;
+  std::uint64_t fallbacks = 0;
+  std::uint64_t candidates = 0;
+  std::uint64_t rejected_safety = 0;
+  std::uint64_t rejected_braking = 0;
+  std::uint64_t queries = 0;
+};
+
+// The dynamic window of eq. 12-13 for the current rates, and its samples.
+struct Window {
+  double v_lo = 0.0, v_hi = 0.0;
+  double omega_lo = 0.0, omega_hi = 0.0;
+};
+
+// The improved dynamic window planner (section 4). All buffers are sized at construction, so
+// step() makes no heap allocation; it does not throw.
+class Idwa {
+ public:
+  // config and limits must validate() (asserted; validate at start-up and report).
+  Idwa(const IdwaConfig& config, const VehicleLimits& limits);
+
+  const IdwaConfig& config() const { return config_; }
+  const VehicleLimits& limits() const { return limits_; }
+
+  // Eq. 12 intersected with eq. 13 from the state's current rates.
+  Window window(const VehicleState& s) const;
+
+  // One cycle: sample the window, roll every candidate out over the horizon, reject those that
+  // breach the safety radius or cannot brake in their clearance, score the rest (eq. 16-17) and
+  // return the best; when none is admissible, the fallback (docs/executive.md#fallback).
+  // v_cap_mps lowers the window's top speed (holding uses v_min): the window's lowest speed
+  // always stays.
+  const IdwaDecision& step(const VehicleState& s, Vec2 local_goal_m, ThreatField& field,
+                           double v_cap_mps = std::numeric_limits<double>::infinity());
+
+  // The last cycle's candidates, in sampling order (speed-major).
+  std::span<const Candidate> candidates() const { return {candidates_.data(), static_cast<std::size_t>(count_)}; }
+  // The predicted positions (predict_steps of them) of the chosen rollout, or of the fallback.
+  std::span<const Vec2> best_rollout() const { return {best_rollout_.data(), static_cast<std::size_t>(config_.predict_steps)}; }
+  const IdwaDecision& last() const { return decision_; }
+  const IdwaCounters& counters() const { return counters_; }
+  void reset_counters() { counters_ = {}; }
+
+  // Capacity: the largest number of candidates a window can hold with this config.
+  int max_candidates() const { return static_cast<int>(candidates_.size()); }
+
+ private:
+  // Predicts (v, omega) from s into rollout_[0..predict_steps] (rollout_[0] = s).
+  void roll_out(const VehicleState& s, double v, double omega);
+  // The clearance (capped, >= 0) of rollout_ and whether it breached the safety threshold;
+  // d0 is the clearance at the vehicle.
+  double rollout_clearance(double v, double omega, double d0, ThreatField& field, int& queries, bool& breach);
+
+  IdwaConfig config_;
+  VehicleLimits limits_;
+  std::vector<Candidate> candidates_;
+  std::vector<Vec2> rollout_;
+  std::vector<Vec2> best_rollout_;
+  int count_ = 0;
+  IdwaDecision decision_;
+  IdwaCounters counters_;
+};
+
+}  // namespace hexnav::executive

@@ -1,0 +1,263 @@
+#include "hexnav/executive/idwa.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+namespace hexnav::executive {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// Inside the safety radius a rollout may not get closer than it already is, less this much
+// (a tangent rollout's chord-minus-sagitta bound dips slightly below the true clearance).
+constexpr double kRecoverToleranceM = 1.0;
+
+// Sample count of [lo, hi] at `step`, ends included.
+int sample_count(double lo, double hi, double step) {
+  if (hi - lo < 1e-9) return 1;
+  const int n = static_cast<int>(std::floor((hi - lo) / step + 1e-9)) + 1;
+  const double last = lo + (n - 1) * step;
+  return last < hi - 1e-9 ? n + 1 : n;
+}
+
+double sample_at(double lo, double hi, double step, int k, int n) {
+  return k == n - 1 ? hi : lo + k * step;
+}
+
+}  // namespace
+
+const char* to_string(ClearanceMode mode) {
+  switch (mode) {
+    case ClearanceMode::swept: return "swept";
+    case ClearanceMode::per_point: return "per_point";
+  }
+  return "?";
+}
+
+std::optional<std::string> IdwaConfig::validate() const {
+  const auto fin = [](double v) { return std::isfinite(v); };
+  const auto bad = [](const char* f, const char* rule) { return std::string(f) + ": " + rule; };
+  if (!fin(heading_weight) || heading_weight < 0) return bad("heading_weight", "must be a finite number >= 0");
+  if (!fin(clearance_weight) || clearance_weight < 0) return bad("clearance_weight", "must be a finite number >= 0");
+  if (!fin(speed_weight) || speed_weight < 0) return bad("speed_weight", "must be a finite number >= 0");
+  if (heading_weight + clearance_weight + speed_weight <= 0) return bad("heading_weight", "the three weights must not all be 0");
+  if (!fin(predict_dt_s) || predict_dt_s <= 0 || predict_dt_s > 10) return bad("predict_dt_s", "must be in (0, 10] s");
+  if (predict_steps < 1 || predict_steps > 1000) return bad("predict_steps", "must be in [1, 1000]");
+  if (!fin(control_period_s) || control_period_s <= 0 || control_period_s > 10) return bad("control_period_s", "must be in (0, 10] s");
+  if (!fin(speed_resolution_mps) || speed_resolution_mps <= 0) return bad("speed_resolution_mps", "must be a finite number > 0");
+  if (!fin(omega_resolution_radps) || omega_resolution_radps <= 0) return bad("omega_resolution_radps", "must be a finite number > 0");
+  if (!fin(safety_radius_m) || safety_radius_m < 0) return bad("safety_radius_m", "must be a finite number >= 0");
+  if (!fin(clearance_cap_m) || clearance_cap_m <= safety_radius_m) return bad("clearance_cap_m", "must be finite and above safety_radius_m");
+  if (sweep_steps < 1 || sweep_steps > predict_steps) return bad("sweep_steps", "must be in [1, predict_steps]");
+  return std::nullopt;
+}
+
+Idwa::Idwa(const IdwaConfig& config, const VehicleLimits& limits) : config_(config), limits_(limits) {
+  assert(!config.validate() && !limits.validate());
+  const double tc = config_.control_period_s;
+  // The widest window: a full period of braking plus one of acceleration, +-alpha*tc in omega.
+  const int nv = static_cast<int>(std::floor((limits_.accel_mps2 + limits_.decel_mps2) * tc / config_.speed_resolution_mps)) + 2;
+  const int nw = static_cast<int>(std::floor(2.0 * limits_.alpha_max_radps2 * tc / config_.omega_resolution_radps)) + 2;
+  candidates_.resize(static_cast<std::size_t>(nv) * static_cast<std::size_t>(nw));
+  rollout_.resize(static_cast<std::size_t>(config_.predict_steps) + 1);
+  best_rollout_.resize(static_cast<std::size_t>(config_.predict_steps));
+}
+
+Window Idwa::window(const VehicleState& s) const {
+  const double tc = config_.control_period_s;
+  Window w;
+  w.v_lo = std::max(limits_.v_min_mps, s.v_mps - limits_.decel_mps2 * tc);
+  w.v_hi = std::min(limits_.v_max_mps, s.v_mps + limits_.accel_mps2 * tc);
+  w.omega_lo = std::max(-limits_.omega_max_radps, s.omega_radps - limits_.alpha_max_radps2 * tc);
+  w.omega_hi = std::min(limits_.omega_max_radps, s.omega_radps + limits_.alpha_max_radps2 * tc);
+  // Rates outside the limits (a bad state): bring them back as fast as the limits allow.
+  if (w.v_lo > w.v_hi) w.v_lo = w.v_hi;
+  if (w.omega_lo > w.omega_hi) {
+    if (s.omega_radps > 0) w.omega_lo = w.omega_hi; else w.omega_hi = w.omega_lo;
+  }
+  return w;
+}
+
+void Idwa::roll_out(const VehicleState& s, double v, double omega) {
+  const int n = config_.predict_steps;
+  const double dt = config_.predict_dt_s;
+  // The exact arc (integrate_arc's closed form), with sin/cos advanced by rotation.
+  const double dth = omega * dt;
+  const double c0 = std::cos(s.heading_rad);
+  const double s0 = std::sin(s.heading_rad);
+  rollout_[0] = s.position_m;
+  if (std::abs(dth) < 1e-9) {
+    const Vec2 step{c0 * v * dt, s0 * v * dt};
+    for (int k = 1; k <= n; ++k) rollout_[k] = s.position_m + step * static_cast<double>(k);
+    return;
+  }
+  const double r = v / omega;
+  const double cd = std::cos(dth);
+  const double sd = std::sin(dth);
+  double ck = c0;
+  double sk = s0;
+  for (int k = 1; k <= n; ++k) {
+    const double cn = ck * cd - sk * sd;
+    sk = sk * cd + ck * sd;
+    ck = cn;
+    rollout_[k] = s.position_m + Vec2{sk - s0, c0 - ck} * r;
+  }
+}
+
+double Idwa::rollout_clearance(double v, double omega, double d0, ThreatField& field, int& queries, bool& breach) {
+  const int n = config_.predict_steps;
+  const double dt = config_.predict_dt_s;
+  const double cap = config_.clearance_cap_m;
+  // Below the safety radius already (a pop-up appeared close): do not get any closer.
+  const double threshold = std::min(config_.safety_radius_m, d0 - kRecoverToleranceM);
+  double clearance = cap;
+  breach = false;
+  if (config_.clearance_mode == ClearanceMode::per_point) {
+    for (int k = 1; k <= n; ++k) {
+      const Proximity p = field.nearest(rollout_[k], cap);
+      ++queries;
+      clearance = std::min(clearance, p.distance_m);
+      if (clearance < threshold) {
+        breach = true;
+        break;
+      }
+    }
+    return std::max(clearance, 0.0);
+  }
+
+  const int m = config_.sweep_steps;
+  const double dth = std::abs(omega * dt);
+  const bool straight = dth < 1e-9;
+  const double radius = straight ? 0.0 : std::abs(v / omega);
+  for (int a = 1; a <= n; a += m) {
+    const int b = std::min(a + m, n);
+    // Every point of the chunk lies within its arc length from the vehicle, so the clearance
+    // at the vehicle bounds it from below: no query when that cannot lower the minimum.
+    const double reach = v * dt * b;
+    if (d0 - reach >= clearance) continue;
+    // Chord of the chunk, less the sagitta: a lower bound on the arc's clearance.
+    const double sag = straight ? 0.0 : radius * (1.0 - std::cos(0.5 * dth * (b - a)));
+    const Proximity p = field.nearest_along(rollout_[a], rollout_[b], clearance + sag);
+    ++queries;
+    const double lb = p.contact ? -sag : p.distance_m - sag;
+    clearance = std::min(clearance, lb);
+    if (clearance < threshold) {
+      breach = true;
+      break;
+    }
+    if (b == n) break;
+  }
+  return std::max(clearance, 0.0);
+}
+
+const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatField& field, double v_cap_mps) {
+  IdwaDecision& d = decision_;
+  d = IdwaDecision{};
+  const Window w = window(s);
+  double v_hi = w.v_hi;
+  if (v_cap_mps < v_hi) v_hi = std::max(w.v_lo, v_cap_mps);
+  const int nv = std::min(sample_count(w.v_lo, v_hi, config_.speed_resolution_mps),
+                          static_cast<int>(candidates_.size()));
+  const int nw = sample_count(w.omega_lo, w.omega_hi, config_.omega_resolution_radps);
+  assert(nv * nw <= static_cast<int>(candidates_.size()));
+
+  const double horizon = config_.predict_dt_s * config_.predict_steps;
+  const double reach = v_hi * horizon;
+  int queries = 0;
+  d.nearest = field.nearest(s.position_m, config_.clearance_cap_m + reach);
+  ++queries;
+  const double d0 = d.nearest.contact ? 0.0 : d.nearest.distance_m;
+  const double threshold = std::min(config_.safety_radius_m, d0 - kRecoverToleranceM);
+
+  count_ = 0;
+  double sum_heading = 0.0;
+  double sum_clearance = 0.0;
+  double sum_speed = 0.0;
+  for (int iv = 0; iv < nv; ++iv) {
+    const double v = sample_at(w.v_lo, v_hi, config_.speed_resolution_mps, iv, nv);
+    for (int iw = 0; iw < nw; ++iw) {
+      const double om = sample_at(w.omega_lo, w.omega_hi, config_.omega_resolution_radps, iw, nw);
+      Candidate& c = candidates_[count_];
+      c = Candidate{};
+      c.v_mps = v;
+      c.omega_radps = om;
+      bool breach = false;
+      roll_out(s, v, om);
+      c.clearance_m = rollout_clearance(v, om, d0, field, queries, breach);
+      const Vec2 end = rollout_[config_.predict_steps];
+      const double end_heading = s.heading_rad + om * horizon;
+      const Vec2 to_goal = local_goal_m - end;
+      const double bearing = std::atan2(to_goal.y, to_goal.x);
+      c.heading = kPi - std::abs(wrap_angle(bearing - end_heading));
+      if (breach) {
+        c.rejection = Rejection::safety_radius;
+        ++d.stats.rejected_safety;
+      } else if (iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * std::max(0.0, c.clearance_m - threshold))) {
+        // Eq. 14 (speed part). The window's lowest speed is kept: it already brakes hardest.
+        c.rejection = Rejection::braking;
+        ++d.stats.rejected_braking;
+      } else {
+        sum_heading += c.heading;
+        sum_clearance += c.clearance_m;
+        sum_speed += v;
+        ++d.stats.admissible;
+      }
+      ++count_;
+    }
+  }
+  d.stats.candidates = count_;
+
+  // Eq. 17: each term over its sum across the admissible candidates, then eq. 16.
+  double best_score = -1.0;
+  for (int i = 0; i < count_; ++i) {
+    Candidate& c = candidates_[i];
+    if (c.rejection != Rejection::none) continue;
+    const double h = sum_heading > 0 ? c.heading / sum_heading : 0.0;
+    const double cl = sum_clearance > 0 ? c.clearance_m / sum_clearance : 0.0;
+    const double sp = sum_speed > 0 ? c.v_mps / sum_speed : 0.0;
+    c.score = config_.heading_weight * h + config_.clearance_weight * cl + config_.speed_weight * sp;
+    if (c.score > best_score) {
+      best_score = c.score;
+      d.best = i;
+    }
+  }
+
+  double v_cmd = 0.0;
+  double w_cmd = 0.0;
+  if (d.best >= 0) {
+    v_cmd = candidates_[d.best].v_mps;
+    w_cmd = candidates_[d.best].omega_radps;
+    d.predicted_clearance_m = candidates_[d.best].clearance_m;
+  } else {
+    // Fallback: brake as hard as the window allows and turn as tightly as it allows away from
+    // the nearest thing (to the right when it lies to the left of the heading, and back).
+    d.fallback = true;
+    d.stats.fallback = true;
+    v_cmd = w.v_lo;
+    if (d.nearest.kind == ThreatKind::none) {
+      w_cmd = std::clamp(s.omega_radps, w.omega_lo, w.omega_hi);
+    } else {
+      const Vec2 fwd{std::cos(s.heading_rad), std::sin(s.heading_rad)};
+      const bool threat_left = fwd.cross(d.nearest.point_m - s.position_m) > 0.0;
+      w_cmd = threat_left ? w.omega_lo : w.omega_hi;
+    }
+  }
+  d.command = {v_cmd, w_cmd};
+  // The chosen rollout, for status and pictures.
+  roll_out(s, v_cmd, w_cmd);
+  std::copy(rollout_.begin() + 1, rollout_.end(), best_rollout_.begin());
+  if (d.fallback) d.predicted_clearance_m = d0;
+
+  d.stats.queries = queries;
+  ++counters_.cycles;
+  counters_.candidates += static_cast<std::uint64_t>(count_);
+  counters_.rejected_safety += static_cast<std::uint64_t>(d.stats.rejected_safety);
+  counters_.rejected_braking += static_cast<std::uint64_t>(d.stats.rejected_braking);
+  counters_.queries += static_cast<std::uint64_t>(queries);
+  if (d.fallback) ++counters_.fallbacks;
+  return d;
+}
+
+}  // namespace hexnav::executive
