@@ -1,4 +1,5 @@
 # Simulation side: scenario generator, pictures (SVG), and the `hexnav` command-line tool.
 add_subdirectory(scengen)
 add_subdirectory(viz)
+add_subdirectory(flight)
 add_subdirectory(cli)

@@ -21,5 +21,6 @@ struct Command {
 Command add_plan_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
 Command add_experiment_command(CLI::App& app);
+Command add_fly_command(CLI::App& app);
 
 }  // namespace hexnav::cli

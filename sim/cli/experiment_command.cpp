@@ -18,6 +18,7 @@
 #include "hexnav/viz/svg.hpp"
 #include "report.hpp"
 #include "support.hpp"
+#include "table4.hpp"
 
 #ifndef HEXNAV_SCENARIO_DIR
 #define HEXNAV_SCENARIO_DIR "sim/scenarios"
@@ -67,6 +68,9 @@ class Context {
   }
 
   const ExperimentOptions& options() const { return o_; }
+  const std::filesystem::path& scenario_dir() const { return dir_; }
+  const std::filesystem::path& out_dir() const { return out_; }
+  int workers() const { return workers_; }
   ProgressLine& progress() { return progress_; }
 
   const LoadedScenario& scenario(const std::string& name) {
@@ -549,6 +553,13 @@ std::string experiment_convergence(Context& ctx) {
   return md;
 }
 
+std::string experiment_table4(Context& ctx) {
+  auto md = cli::experiment_table4(ctx.scenario_dir(), ctx.out_dir(), ctx.options().seed, ctx.workers(),
+                                   [&](const std::string& text) { ctx.progress().update(text); });
+  if (!md) throw InputError(md.error().to_string());
+  return *md;
+}
+
 int run_experiment(const ExperimentOptions& o) {
   Context ctx(o);
   const std::filesystem::path out = o.out.empty() ? std::filesystem::path(".") : std::filesystem::path(o.out);
@@ -561,7 +572,7 @@ int run_experiment(const ExperimentOptions& o) {
   ctx.set_out(out);
   const std::vector<std::pair<std::string, std::string (*)(Context&)>> all{
       {"grid", experiment_grid}, {"params", experiment_params}, {"table3", experiment_table3},
-      {"convergence", experiment_convergence}};
+      {"convergence", experiment_convergence}, {"table4", experiment_table4}};
   try {
     for (const auto& [name, fn] : all) {
       if (o.name != "all" && o.name != name) continue;
@@ -585,9 +596,9 @@ int run_experiment(const ExperimentOptions& o) {
 Command add_experiment_command(CLI::App& app) {
   auto o = std::make_shared<ExperimentOptions>();
   CLI::App* sub = app.add_subcommand("experiment", "Reproduce the paper's experiments (docs/experiments.md)");
-  sub->add_option("NAME", o->name, "grid | params | table3 | convergence | all")
+  sub->add_option("NAME", o->name, "grid | params | table3 | convergence | table4 | all")
       ->required()
-      ->check(CLI::IsMember({"grid", "params", "table3", "convergence", "all"}));
+      ->check(CLI::IsMember({"grid", "params", "table3", "convergence", "table4", "all"}));
   sub->add_option("--out", o->out, "Output directory for NAME.md and the SVG pictures")->capture_default_str();
   sub->add_option("--runs", o->runs, "Runs per setting")->check(CLI::Range(1, 100000))->capture_default_str();
   sub->add_option("--seed", o->seed, "Seed of the first run")->capture_default_str();

@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "hexnav 0.1.0");
   const std::vector<hexnav::cli::Command> commands{hexnav::cli::add_plan_command(app),
                                                     hexnav::cli::add_experiment_command(app),
-                                                    hexnav::cli::add_generate_command(app)};
+                                                    hexnav::cli::add_generate_command(app),
+                                                    hexnav::cli::add_fly_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

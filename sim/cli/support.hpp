@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hexnav/common/cost.hpp"
+#include "hexnav/common/files.hpp"
 #include "hexnav/common/path.hpp"
 #include "hexnav/common/result.hpp"
 #include "hexnav/common/scenario.hpp"
@@ -53,9 +54,8 @@ class ProgressLine {
   std::mutex mutex_;
 };
 
-// Writes the whole file or nothing: a temporary file beside it, renamed over it on success,
-// so a failed or interrupted run never leaves a half-written JSON/SVG behind.
-Result<bool> write_file_atomic(const std::filesystem::path& file, std::string_view content);
+// Outputs are written whole or not at all (common/files.hpp).
+using hexnav::write_file_atomic;
 
 enum class Algo : std::uint8_t { icaco, caco, exact };
 enum class Preset : std::uint8_t { defaults, paper };

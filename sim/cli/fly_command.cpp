@@ -1,0 +1,79 @@
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "hexnav/common/scenario.hpp"
+#include "hexnav/flight/flight.hpp"
+#include "hexnav/flight/report.hpp"
+#include "support.hpp"
+
+namespace hexnav::cli {
+
+namespace {
+
+struct FlyOptions {
+  std::string scenario;
+  std::uint64_t seed = 1;
+  std::string out;
+  std::string planner = "icaco";
+  double max_time_s = 0.0;
+};
+
+int run_fly(const FlyOptions& o) {
+  Result<Scenario> s = load_scenario(o.scenario);
+  if (!s) {
+    std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
+    return kExitBadInput;
+  }
+  const Scenario& sc = *s;
+  const auto exec = executive::ExecutiveConfig::from_overrides(sc.uav, sc.source);
+  if (!exec) {
+    std::fprintf(stderr, "%s\n", exec.error().to_string().c_str());
+    return kExitBadInput;
+  }
+  const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / ("fly-" + sc.name) : std::filesystem::path(o.out);
+  if (std::filesystem::exists(out) && !std::filesystem::is_directory(out)) {
+    throw UsageError("--out " + out.string() + " exists and is not a directory");
+  }
+  flight::FlightOptions fo;
+  fo.exec = *exec;
+  fo.seed = o.seed;
+  fo.max_time_s = o.max_time_s;
+  const flight::Planner planner = o.planner == "exact" ? flight::exact_planner() : flight::icaco_planner();
+  ProgressLine progress;
+  progress.update("fly " + sc.name + ": planning and flying ...", true);
+  const Result<flight::FlightResult> r = flight::fly(sc, fo, planner);
+  progress.clear();
+  if (!r) {
+    std::fprintf(stderr, "%s\n", r.error().to_string().c_str());
+    return kExitNoPath;
+  }
+  std::fputs(flight::flight_text(sc, *r).c_str(), stdout);
+  if (auto w = flight::write_flight_outputs(out, sc, *r, o.seed); !w) {
+    std::fprintf(stderr, "%s\n", w.error().to_string().c_str());
+    return kExitBadInput;
+  }
+  std::printf("  wrote        %s/{trajectory.csv, summary.json, flight.svg, speed.svg, turn_rate.svg}\n", out.string().c_str());
+  return r->reached && r->violations == 0 ? kExitOk : kExitNoPath;
+}
+
+}  // namespace
+
+Command add_fly_command(CLI::App& app) {
+  auto o = std::make_shared<FlyOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "fly", "Plan with ICACO and fly the plan with IDWA in closed loop (vehicle model, pop-ups), no DDS");
+  sub->add_option("SCENARIO", o->scenario, "Scenario YAML file (docs/scenarios.md)")->required();
+  sub->add_option("--seed", o->seed, "Seed of the global plan (replan k uses seed + k)")->capture_default_str();
+  sub->add_option("--out", o->out, "Output directory (default out/fly-<scenario name>)");
+  sub->add_option("--planner", o->planner, "Global planner: icaco (the paper's) | exact (Dijkstra)")
+      ->check(CLI::IsMember({"icaco", "exact"}))
+      ->capture_default_str();
+  sub->add_option("--max-time", o->max_time_s, "Stop the flight after this many simulated seconds (default: automatic)")
+      ->check(CLI::Range(1.0, 1e7));
+  return {sub, [o] { return run_fly(*o); }};
+}
+
+}  // namespace hexnav::cli

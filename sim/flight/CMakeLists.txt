@@ -1,0 +1,11 @@
+# hexnav_flight: the offline closed loop (`hexnav fly`): vehicle model, pop-ups, the executive
+# and the planner in one process, in simulated time. No DDS.
+add_library(hexnav_flight src/flight.cpp src/report.cpp)
+target_include_directories(hexnav_flight PUBLIC include)
+target_link_libraries(hexnav_flight
+  PUBLIC hexnav_executive_core hexnav_common hexnav_options
+  PRIVATE hexnav_mission_planner_core hexnav_threat_field hexnav_viz nlohmann_json::nlohmann_json)
+
+hexnav_add_test(NAME flight_tests
+  SOURCES test/flight_test.cpp
+  LIBS hexnav_flight)

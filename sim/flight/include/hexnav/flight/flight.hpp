@@ -1,0 +1,121 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hexnav/common/cost.hpp"
+#include "hexnav/common/map.hpp"
+#include "hexnav/common/path.hpp"
+#include "hexnav/common/result.hpp"
+#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/vehicle.hpp"
+#include "hexnav/executive/executive.hpp"
+
+namespace hexnav::flight {
+
+// A global planner as the closed loop sees it: plan on `map` (pop-ups already turned into
+// obstacles for a replan) from start to goal. Empty cells = no path, with a message why.
+struct PlanAnswer {
+  std::vector<Cell> cells;
+  std::string message;
+  double runtime_ms = 0.0;
+};
+using Planner = std::function<PlanAnswer(const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed)>;
+// ICACO with its default preset (docs/mission-planner.md), the mission planner's algorithm.
+Planner icaco_planner();
+// Exact Dijkstra (fast, for tests that are about flying, not planning).
+Planner exact_planner();
+
+struct FlightOptions {
+  executive::ExecutiveConfig exec;  // usually ExecutiveConfig::from_overrides(scenario.uav)
+  std::uint64_t seed = 1;           // the global plan's seed; replan k uses seed + k
+  // 0: automatic, 4x the planned path at v_max plus the replanning budget plus 2 minutes.
+  double max_time_s = 0.0;
+  // A pop-up does not appear while the vehicle is closer than this to its disk: it is deferred
+  // until the vehicle is (docs/flight.md#pop-ups). Nothing can avoid a threat born on top of it.
+  double popup_guard_m = 300.0;
+  // A flight whose executive holds with no way on (no path, replan limit) ends after this long.
+  double hold_settle_s = 10.0;
+  // Cells within a pop-up's radius plus this are obstacles for a replan (default: the safety radius).
+  double popup_inflation_m = -1.0;
+};
+
+// One control period, recorded after the vehicle moved.
+struct Sample {
+  double t_s = 0.0;
+  VehicleState state;
+  int subpath = 0;
+  executive::Mode mode = executive::Mode::idle;
+  executive::Reason reason = executive::Reason::none;
+  double clearance_m = 0.0;  // truth: the swept segment of this period to the nearest thing
+  bool violation = false;
+  bool fallback = false;
+  double cycle_us = 0.0;     // wall time of the executive's step
+};
+
+struct PopupEvent {
+  std::string name;
+  double scheduled_s = 0.0;
+  double appeared_s = -1.0;  // -1: never appeared (the flight ended first)
+  bool deferred = false;     // it appeared later than scheduled (popup_guard_m)
+  Vec2 vehicle_m;            // where the vehicle was when it appeared
+};
+
+struct ReplanEvent {
+  double t_s = 0.0;
+  executive::Reason reason = executive::Reason::none;
+  Cell from;
+  bool ok = false;
+  std::string message;
+  std::vector<Cell> cells;
+  double planner_ms = 0.0;
+};
+
+struct CycleStats {
+  long cycles = 0;
+  double p50_us = 0.0;
+  double p99_us = 0.0;
+  double max_us = 0.0;
+};
+
+struct FlightResult {
+  bool reached = false;
+  executive::Mode end_mode = executive::Mode::idle;
+  std::string end_reason;  // why the flight ended ("arrived", "holding: no_path", "time limit", ...)
+  CostBreakdown cost;      // F of the flown trajectory (model.md)
+  double total_time_s = 0.0;
+  std::vector<double> subpath_times_s;  // key node i to i+1, in order (across replans)
+  double min_clearance_m = 0.0;         // to obstacles, the boundary and appeared pop-ups
+  double min_terrain_clearance_m = 0.0;
+  double min_popup_clearance_m = 0.0;   // +inf when no pop-up appeared
+  int violations = 0;                   // periods whose swept segment touched something
+  int replans = 0;
+  std::vector<Cell> global_path;
+  std::vector<Cell> key_nodes;
+  PathMetrics plan_metrics;
+  double plan_ms = 0.0;
+  std::vector<Sample> samples;  // samples[0] is the take-off state at t = 0
+  std::vector<PopupEvent> popups;
+  std::vector<ReplanEvent> replan_events;
+  CycleStats cycle;
+  executive::IdwaCounters idwa;
+  executive::ExecutiveCounters exec;
+  long vehicle_clamps = 0;  // commands the vehicle model had to limit (0 when IDWA keeps its window)
+  double wall_ms = 0.0;
+};
+
+// Plans the scenario and flies the plan in closed loop: vehicle model, pop-ups at their times,
+// the executive at the control period, in simulated time as fast as the CPU allows.
+// An Error when the options do not validate or the initial plan finds no path.
+Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner);
+
+// The cells a pop-up closes for replanning: those whose polygon comes within radius + inflation of its centre.
+std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m);
+
+// The files of scenario-format.md: trajectory.csv and summary.json.
+std::string trajectory_csv(const FlightResult& r);
+std::string summary_json(const Scenario& scenario, const FlightResult& r, std::uint64_t seed);
+
+}  // namespace hexnav::flight

@@ -1,0 +1,334 @@
+#include "hexnav/flight/flight.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "hexnav/common/threat_field.hpp"
+#include "hexnav/mission_planner/exact.hpp"
+#include "hexnav/mission_planner/icaco.hpp"
+
+namespace hexnav::flight {
+
+namespace {
+
+using executive::Executive;
+using executive::ExecutiveInputs;
+using executive::Mode;
+using executive::Reason;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+PlanAnswer answer_of(const planner::Plan& plan) {
+  PlanAnswer a;
+  a.cells = plan.cells;
+  a.message = plan.cells.empty() ? std::string(planner::to_string(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message) : "";
+  a.runtime_ms = plan.runtime_ms;
+  return a;
+}
+
+// Distance from p to the convex polygon of a cell (0 inside).
+double distance_to_cell(const Grid& g, Cell c, Vec2 p) {
+  const auto corners = g.corners(c);
+  const int n = g.corner_count();
+  bool inside = true;
+  double best = kInf;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = corners[i];
+    const Vec2 b = corners[(i + 1) % n];
+    const Vec2 ab = b - a;
+    if (ab.cross(p - a) < 0) inside = false;  // corners are counter-clockwise
+    const double t = std::clamp((p - a).dot(ab) / ab.dot(ab), 0.0, 1.0);
+    best = std::min(best, distance(p, a + ab * t));
+  }
+  return inside ? 0.0 : best;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(std::clamp(q * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+Planner icaco_planner() {
+  return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
+    const EdgeCosts costs(map, model);
+    const planner::Icaco icaco;
+    return answer_of(icaco.plan({&map, &costs, start, goal}, {}, seed));
+  };
+}
+
+Planner exact_planner() {
+  return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t) {
+    const EdgeCosts costs(map, model);
+    return answer_of(planner::plan_exact({&map, &costs, start, goal}));
+  };
+}
+
+std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m) {
+  std::vector<Cell> out;
+  for (int i = 0; i < grid.cell_count(); ++i) {
+    const Cell c = grid.cell(i);
+    if (distance(grid.center(c), center_m) > radius_m + grid.cell_circumradius_m()) continue;
+    if (distance_to_cell(grid, c, center_m) < radius_m) out.push_back(c);
+  }
+  return out;
+}
+
+Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner) {
+  if (auto bad = options.exec.validate()) return Error{scenario.source, "uav." + *bad};
+  const auto wall0 = std::chrono::steady_clock::now();
+  const Map& map = scenario.map;
+  const Grid& grid = map.grid();
+  const CostModel model = scenario.cost_model();
+  FlightResult r;
+
+  const PlanAnswer plan = planner(map, model, scenario.start, scenario.goal, options.seed);
+  if (plan.cells.empty()) return Error{scenario.source, "the global planner found no path: " + plan.message};
+  r.global_path = plan.cells;
+  r.key_nodes = key_nodes(grid, plan.cells);
+  r.plan_metrics = path_metrics(map, model, plan.cells);
+  r.plan_ms = plan.runtime_ms;
+
+  const executive::ExecutiveConfig& ec = options.exec;
+  const double dt = ec.idwa.control_period_s;
+  const double inflation = options.popup_inflation_m >= 0 ? options.popup_inflation_m : ec.idwa.safety_radius_m;
+  const double max_time = options.max_time_s > 0
+                              ? options.max_time_s
+                              : 4.0 * r.plan_metrics.cost.length_km * 1000.0 / ec.limits.v_max_mps +
+                                    (ec.max_replans + 1) * ec.block_timeout_s + 120.0;
+
+  Executive exec(map, ec);
+  ThreatField truth(map, std::max<int>(1, static_cast<int>(scenario.popups.size())));
+  std::vector<Vec2> nodes = path_points(grid, r.key_nodes);
+  exec.set_path(nodes);
+
+  VehicleState init;
+  init.position_m = grid.center(scenario.start);
+  // Take off facing the first key node, at rest.
+  if (nodes.size() > 1) {
+    const Vec2 d = nodes[1] - nodes[0];
+    init.heading_rad = std::atan2(d.y, d.x);
+  }
+  VehicleModel vehicle(ec.limits, init);
+
+  for (const Popup& p : scenario.popups) r.popups.push_back({p.name, p.appear_s, -1.0, false, {}});
+  std::vector<bool> appeared(scenario.popups.size(), false);
+
+  const auto steps = static_cast<long>(std::ceil(max_time / dt));
+  r.samples.reserve(static_cast<std::size_t>(std::min<long>(steps, 2'000'000)) + 1);
+  Sample s0;
+  s0.state = init;
+  s0.clearance_m = truth.nearest(init.position_m).distance_m;
+  r.samples.push_back(s0);
+  std::vector<double> cycle_us;
+  cycle_us.reserve(r.samples.capacity());
+  std::vector<double> subpath_end{0.0};
+  double terminal_hold_since = -1.0;
+  r.min_clearance_m = kInf;
+  r.min_terrain_clearance_m = kInf;
+  r.min_popup_clearance_m = kInf;
+  r.end_reason = "time limit";
+
+  int last_subpath = 0;
+  for (long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const VehicleState& now = vehicle.state();
+    // Pop-ups appear at their time, unless the vehicle is too close to dodge them.
+    for (std::size_t i = 0; i < scenario.popups.size(); ++i) {
+      const Popup& p = scenario.popups[i];
+      if (appeared[i] || t + 1e-9 < p.appear_s) continue;
+      if (distance(now.position_m, p.center_m) < p.radius_m + options.popup_guard_m) {
+        r.popups[i].deferred = true;
+        continue;
+      }
+      appeared[i] = true;
+      r.popups[i].appeared_s = t;
+      r.popups[i].vehicle_m = now.position_m;
+      truth.set_popup(static_cast<int>(i), p.center_m, p.radius_m);
+      exec.report_popup(static_cast<std::int32_t>(i), p.center_m, p.radius_m);
+    }
+
+    ExecutiveInputs in;
+    in.now_s = t;
+    in.has_state = true;
+    in.state = now;
+    in.state_stamp_s = t;
+    const auto c0 = std::chrono::steady_clock::now();
+    const executive::ExecutiveOutput& out = exec.step(in);
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count();
+    cycle_us.push_back(us);
+
+    if (out.replan_requested) {
+      // The mission planner's role, instantly in simulated time: a new path from the cell the
+      // vehicle is in, the known pop-ups closed.
+      const executive::ReplanRequest& req = exec.replan_request();
+      ReplanEvent ev;
+      ev.t_s = t;
+      ev.reason = req.reason;
+      const auto from = grid.cell_at(req.from_m);
+      if (!from || !map.is_free(*from)) {
+        ev.message = "the vehicle is not over a free cell";
+        exec.path_unavailable();
+      } else {
+        ev.from = *from;
+        Map closed = map;
+        for (const executive::KnownPopup& kp : exec.known_popups()) {
+          for (Cell c : cells_covered(grid, kp.center_m, kp.radius_m + inflation)) closed.set_obstacle(c);
+        }
+        closed.set_obstacle(*from, false);
+        if (!closed.is_free(scenario.goal)) {
+          ev.message = "a pop-up covers the goal";
+          exec.path_unavailable();
+        } else if (!closed.reachable(*from, scenario.goal)) {
+          ev.message = "the known pop-ups cut every way to the goal";
+          exec.path_unavailable();
+        } else {
+          const PlanAnswer a = planner(closed, model, *from, scenario.goal, options.seed + static_cast<std::uint64_t>(exec.replans()));
+          ev.planner_ms = a.runtime_ms;
+          if (a.cells.empty()) {
+            ev.message = a.message;
+            exec.path_unavailable();
+          } else {
+            ev.ok = true;
+            ev.cells = a.cells;
+            const std::vector<Vec2> pts = path_points(grid, key_nodes(grid, a.cells));
+            exec.set_path(pts);
+          }
+        }
+      }
+      r.replan_events.push_back(std::move(ev));
+    }
+
+    const Vec2 before = vehicle.state().position_m;
+    vehicle.step(out.command, dt);
+    const VehicleState& after = vehicle.state();
+    Sample smp;
+    smp.t_s = t + dt;
+    smp.state = after;
+    smp.subpath = out.subpath;
+    smp.mode = out.mode;
+    smp.reason = out.reason;
+    smp.fallback = out.idwa.fallback;
+    smp.cycle_us = us;
+    const Proximity terrain = truth.nearest_along(before, after.position_m, kInf, kMaskTerrain);
+    const Proximity popup = truth.nearest_along(before, after.position_m, kInf, kMaskPopups);
+    smp.clearance_m = std::min(terrain.distance_m, popup.distance_m);
+    smp.violation = terrain.contact || popup.contact;
+    r.min_terrain_clearance_m = std::min(r.min_terrain_clearance_m, terrain.distance_m);
+    if (popup.kind == ThreatKind::popup) r.min_popup_clearance_m = std::min(r.min_popup_clearance_m, popup.distance_m);
+    r.min_clearance_m = std::min(r.min_clearance_m, smp.clearance_m);
+    if (smp.violation) ++r.violations;
+    r.samples.push_back(smp);
+    while (last_subpath < out.subpath) {
+      subpath_end.push_back(t);
+      ++last_subpath;
+    }
+
+    if (out.mode == Mode::arrived) {
+      r.reached = true;
+      r.end_reason = "arrived";
+      break;
+    }
+    if (out.mode == Mode::aborted) {
+      r.end_reason = "aborted";
+      break;
+    }
+    const bool terminal_hold = out.mode == Mode::holding && (out.reason == Reason::no_path || out.reason == Reason::replan_limit);
+    if (terminal_hold) {
+      if (terminal_hold_since < 0) terminal_hold_since = t;
+      if (t - terminal_hold_since >= options.hold_settle_s) {
+        r.end_reason = std::string("holding: ") + executive::to_string(out.reason);
+        if (!r.replan_events.empty() && !r.replan_events.back().ok) r.end_reason += " (" + r.replan_events.back().message + ")";
+        break;
+      }
+    } else {
+      terminal_hold_since = -1.0;
+    }
+  }
+  r.end_mode = exec.last().mode;
+  r.total_time_s = r.samples.back().t_s;
+  for (std::size_t i = 1; i < subpath_end.size(); ++i) r.subpath_times_s.push_back(subpath_end[i] - subpath_end[i - 1]);
+  std::vector<Vec2> pts;
+  pts.reserve(r.samples.size());
+  for (const Sample& s : r.samples) pts.push_back(s.state.position_m);
+  r.cost = model.polyline(pts);
+  r.replans = exec.replans();
+  r.cycle.cycles = static_cast<long>(cycle_us.size());
+  r.cycle.p50_us = percentile(cycle_us, 0.5);
+  r.cycle.p99_us = percentile(cycle_us, 0.99);
+  r.cycle.max_us = cycle_us.empty() ? 0.0 : *std::max_element(cycle_us.begin(), cycle_us.end());
+  r.idwa = exec.idwa().counters();
+  r.exec = exec.counters();
+  r.vehicle_clamps = vehicle.clamped_commands();
+  r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+std::string trajectory_csv(const FlightResult& r) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "t_s,x_m,y_m,heading_rad,v_mps,omega_radps,subpath,mode,clearance_m\n";
+  for (const Sample& s : r.samples) {
+    o << s.t_s << ',' << s.state.position_m.x << ',' << s.state.position_m.y << ',' << s.state.heading_rad << ','
+      << s.state.v_mps << ',' << s.state.omega_radps << ',' << s.subpath << ',' << executive::to_string(s.mode) << ','
+      << s.clearance_m << '\n';
+  }
+  return o.str();
+}
+
+std::string summary_json(const Scenario& scenario, const FlightResult& r, std::uint64_t seed) {
+  using Json = nlohmann::ordered_json;
+  const auto fin = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  const auto cells = [](const std::vector<Cell>& cs) {
+    Json a = Json::array();
+    for (Cell c : cs) a.push_back({c.row, c.col});
+    return a;
+  };
+  Json j;
+  j["reached"] = r.reached;
+  j["cost"] = r.cost.cost;
+  j["total_time_s"] = r.total_time_s;
+  j["subpath_times_s"] = r.subpath_times_s;
+  j["min_clearance_m"] = fin(r.min_clearance_m);
+  j["violations"] = r.violations;
+  j["replans"] = r.replans;
+  j["scenario"] = scenario.name;
+  j["seed"] = seed;
+  j["end_mode"] = executive::to_string(r.end_mode);
+  j["end_reason"] = r.end_reason;
+  j["length_km"] = r.cost.length_km;
+  j["threat_cost"] = r.cost.threat;
+  j["min_terrain_clearance_m"] = fin(r.min_terrain_clearance_m);
+  j["min_popup_clearance_m"] = fin(r.min_popup_clearance_m);
+  j["plan"] = {{"cost", r.plan_metrics.cost.cost}, {"length_km", r.plan_metrics.cost.length_km},
+               {"turns", r.plan_metrics.turns}, {"runtime_ms", r.plan_ms},
+               {"cells", cells(r.global_path)}, {"key_nodes", cells(r.key_nodes)}};
+  Json pops = Json::array();
+  for (const PopupEvent& p : r.popups) {
+    pops.push_back({{"name", p.name}, {"scheduled_s", p.scheduled_s}, {"appeared_s", p.appeared_s >= 0 ? Json(p.appeared_s) : Json(nullptr)},
+                    {"deferred", p.deferred}});
+  }
+  j["popups"] = pops;
+  Json reps = Json::array();
+  for (const ReplanEvent& e : r.replan_events) {
+    reps.push_back({{"t_s", e.t_s}, {"reason", executive::to_string(e.reason)}, {"from", {e.from.row, e.from.col}},
+                    {"ok", e.ok}, {"message", e.message}, {"cells", cells(e.cells)}});
+  }
+  j["replan_events"] = reps;
+  j["cycle_time_us"] = {{"cycles", r.cycle.cycles}, {"p50", r.cycle.p50_us}, {"p99", r.cycle.p99_us}, {"max", r.cycle.max_us}};
+  j["idwa"] = {{"cycles", r.idwa.cycles}, {"fallbacks", r.idwa.fallbacks}, {"candidates", r.idwa.candidates},
+               {"rejected_safety", r.idwa.rejected_safety}, {"rejected_braking", r.idwa.rejected_braking},
+               {"queries", r.idwa.queries}};
+  j["vehicle_clamps"] = r.vehicle_clamps;
+  j["wall_ms"] = r.wall_ms;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace hexnav::flight

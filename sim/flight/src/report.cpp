@@ -1,0 +1,162 @@
+#include "hexnav/flight/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <system_error>
+
+#include "hexnav/common/files.hpp"
+#include "hexnav/viz/chart_svg.hpp"
+#include "hexnav/viz/map_svg.hpp"
+
+namespace hexnav::flight {
+
+namespace {
+
+std::string fmt(double v, int decimals = 1) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::vector<Vec2> positions(const FlightResult& r) {
+  std::vector<Vec2> p;
+  p.reserve(r.samples.size());
+  for (const Sample& s : r.samples) p.push_back(s.state.position_m);
+  return p;
+}
+
+}  // namespace
+
+std::string flight_svg(const Scenario& scenario, const FlightResult& r) {
+  viz::MapSvgOptions o;
+  o.title = scenario.name + ": ICACO path and IDWA flight (" + (r.reached ? "reached" : "not reached") + ", " +
+            std::to_string(r.violations) + " violations, " + std::to_string(r.replans) + " replans)";
+  viz::PathLayer plan;
+  plan.cells = r.global_path;
+  plan.label = "ICACO path (F " + fmt(r.plan_metrics.cost.cost, 2) + ")";
+  plan.color = "#0072B2";
+  o.paths.push_back(plan);
+  for (std::size_t i = 0; i < r.replan_events.size(); ++i) {
+    const ReplanEvent& e = r.replan_events[i];
+    if (!e.ok) continue;
+    viz::PathLayer rp;
+    rp.cells = e.cells;
+    rp.label = "replan " + std::to_string(i + 1) + " at " + fmt(e.t_s) + " s";
+    rp.color = "#56B4E9";
+    rp.dashed = true;
+    rp.key_nodes = false;
+    o.paths.push_back(rp);
+  }
+  viz::PolylineLayer traj;
+  traj.points_m = positions(r);
+  traj.label = "ICACO-IDWA flight (F " + fmt(r.cost.cost, 2) + ", " + fmt(r.total_time_s) + " s)";
+  traj.color = "#D55E00";
+  traj.width_px = 2.0;
+  o.polylines.push_back(traj);
+  viz::MarkerLayer appear;
+  appear.label = "vehicle when a pop-up appeared";
+  appear.color = "#CC79A7";
+  for (const PopupEvent& p : r.popups) {
+    if (p.appeared_s < 0) continue;
+    appear.points_m.push_back(p.vehicle_m);
+    appear.texts.push_back(p.name + " @ " + fmt(p.appeared_s) + " s");
+  }
+  if (!appear.points_m.empty()) o.markers.push_back(appear);
+  o.popups_as_appeared = true;
+  return viz::render_map_svg(scenario, o);
+}
+
+namespace {
+
+std::string time_chart(const FlightResult& r, const std::string& title, const std::string& y_label, double scale,
+                       bool speed, double lo_limit, double hi_limit) {
+  viz::Series s;
+  s.label = speed ? "speed" : "turn rate";
+  s.color = "#D55E00";
+  s.width_px = 1.5;
+  viz::Series lo;
+  viz::Series hi;
+  lo.label = speed ? "v_min" : "-omega_max";
+  hi.label = speed ? "v_max" : "omega_max";
+  lo.color = hi.color = "#999999";
+  lo.dashed = hi.dashed = true;
+  lo.width_px = hi.width_px = 1.0;
+  // Every sample would be ~10^4 points per line; one per 0.5 s is plenty on screen.
+  const std::size_t stride = std::max<std::size_t>(1, r.samples.size() / 2000);
+  for (std::size_t i = 0; i < r.samples.size(); i += stride) {
+    const Sample& m = r.samples[i];
+    s.x.push_back(m.t_s);
+    s.y.push_back((speed ? m.state.v_mps : m.state.omega_radps) * scale);
+  }
+  const double t_end = r.samples.empty() ? 0.0 : r.samples.back().t_s;
+  lo.x = hi.x = {0.0, t_end};
+  lo.y = {lo_limit * scale, lo_limit * scale};
+  hi.y = {hi_limit * scale, hi_limit * scale};
+  viz::ChartOptions o;
+  o.title = title;
+  o.x_label = "time (s)";
+  o.y_label = y_label;
+  o.height_px = 360;
+  const std::vector<viz::Series> series{s, lo, hi};
+  return viz::render_line_chart_svg(series, o);
+}
+
+}  // namespace
+
+std::string speed_svg(const Scenario& scenario, const FlightResult& r) {
+  const auto cfg = executive::ExecutiveConfig::from_overrides(scenario.uav, scenario.source);
+  const VehicleLimits lim = cfg ? cfg->limits : VehicleLimits{};
+  return time_chart(r, scenario.name + ": UAV speed (Fig. 12)", "speed (m/s)", 1.0, true, lim.v_min_mps, lim.v_max_mps);
+}
+
+std::string turn_rate_svg(const Scenario& scenario, const FlightResult& r) {
+  const auto cfg = executive::ExecutiveConfig::from_overrides(scenario.uav, scenario.source);
+  const VehicleLimits lim = cfg ? cfg->limits : VehicleLimits{};
+  return time_chart(r, scenario.name + ": UAV turn rate (Fig. 11)", "turn rate (deg/s)", 180.0 / 3.14159265358979323846,
+                    false, -lim.omega_max_radps, lim.omega_max_radps);
+}
+
+std::string flight_text(const Scenario& scenario, const FlightResult& r) {
+  std::ostringstream o;
+  o << scenario.name << ": " << (r.reached ? "reached the goal" : "did not reach the goal") << " (" << r.end_reason << ")\n";
+  o << "  global path  F " << fmt(r.plan_metrics.cost.cost, 2) << ", " << fmt(r.plan_metrics.cost.length_km, 2) << " km, "
+    << r.plan_metrics.turns << " turns, " << r.key_nodes.size() << " key nodes, planned in " << fmt(r.plan_ms, 1) << " ms\n";
+  o << "  flown        F " << fmt(r.cost.cost, 2) << " (" << fmt(r.cost.length_km, 2) << " km, threat " << fmt(r.cost.threat, 2)
+    << "), " << fmt(r.total_time_s, 1) << " s\n";
+  o << "  sub-paths    ";
+  for (std::size_t i = 0; i < r.subpath_times_s.size(); ++i) o << (i ? ", " : "") << fmt(r.subpath_times_s[i], 1);
+  o << " s\n";
+  o << "  clearance    min " << fmt(r.min_clearance_m, 1) << " m (terrain " << fmt(r.min_terrain_clearance_m, 1) << " m";
+  if (std::isfinite(r.min_popup_clearance_m)) o << ", pop-ups " << fmt(r.min_popup_clearance_m, 1) << " m";
+  o << "), violations " << r.violations << "\n";
+  int appeared = 0;
+  for (const PopupEvent& p : r.popups) appeared += p.appeared_s >= 0 ? 1 : 0;
+  o << "  pop-ups      " << appeared << " of " << r.popups.size() << " appeared; replans " << r.replans << "\n";
+  o << "  executive    " << r.cycle.cycles << " cycles, p50 " << fmt(r.cycle.p50_us, 1) << " us, p99 " << fmt(r.cycle.p99_us, 1)
+    << " us, max " << fmt(r.cycle.max_us, 1) << " us; IDWA fallbacks " << r.idwa.fallbacks << "\n";
+  const double speedup = r.wall_ms > 0 ? r.total_time_s * 1000.0 / r.wall_ms : 0.0;
+  o << "  simulated    " << fmt(r.total_time_s, 1) << " s in " << fmt(r.wall_ms, 0) << " ms wall (" << fmt(speedup, 0)
+    << "x real time)\n";
+  return o.str();
+}
+
+Result<bool> write_flight_outputs(const std::filesystem::path& dir, const Scenario& scenario, const FlightResult& r,
+                                  std::uint64_t seed) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Error{dir.string(), "cannot create the directory: " + ec.message()};
+  const std::pair<const char*, std::string> files[] = {
+      {"trajectory.csv", trajectory_csv(r)},
+      {"summary.json", summary_json(scenario, r, seed)},
+      {"flight.svg", flight_svg(scenario, r)},
+      {"speed.svg", speed_svg(scenario, r)},
+      {"turn_rate.svg", turn_rate_svg(scenario, r)},
+  };
+  for (const auto& [name, content] : files) {
+    if (auto w = write_file_atomic(dir / name, content); !w) return w.error();
+  }
+  return true;
+}
+
+}  // namespace hexnav::flight

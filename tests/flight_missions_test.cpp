@@ -1,0 +1,160 @@
+// Closed-loop flights over the scenario library and 200+ seeded random pop-up missions
+// (issue "Local planning"): zero violations, and every flight that does not reach the goal
+// ends holding safely with a stated reason.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "hexnav/flight/flight.hpp"
+#include "hexnav/scengen/popups.hpp"
+
+using namespace hexnav;
+using namespace hexnav::flight;
+
+namespace {
+
+std::filesystem::path library() {
+  const char* d = std::getenv("HEXNAV_SOURCE_DIR");
+  return std::filesystem::path(d != nullptr ? d : ".") / "sim" / "scenarios";
+}
+
+Scenario load(const std::string& name) {
+  Result<Scenario> s = load_scenario(library() / (name + ".yaml"));
+  REQUIRE(s.ok());
+  return *s;
+}
+
+FlightOptions options_for(const Scenario& s) {
+  FlightOptions o;
+  const auto c = executive::ExecutiveConfig::from_overrides(s.uav, s.source);
+  REQUIRE(c.ok());
+  o.exec = *c;
+  return o;
+}
+
+// Every recorded step within the vehicle's limits.
+void check_limits(const FlightResult& r, const FlightOptions& o) {
+  const VehicleLimits& l = o.exec.limits;
+  const double dt = o.exec.idwa.control_period_s;
+  for (std::size_t i = 1; i < r.samples.size(); ++i) {
+    const VehicleState& a = r.samples[i - 1].state;
+    const VehicleState& b = r.samples[i].state;
+    REQUIRE(b.v_mps >= l.v_min_mps - 1e-9);
+    REQUIRE(b.v_mps <= l.v_max_mps + 1e-9);
+    REQUIRE(std::abs(b.omega_radps) <= l.omega_max_radps + 1e-9);
+    REQUIRE(b.v_mps - a.v_mps <= l.accel_mps2 * dt + 1e-9);
+    REQUIRE(a.v_mps - b.v_mps <= l.decel_mps2 * dt + 1e-9);
+    REQUIRE(std::abs(b.omega_radps - a.omega_radps) <= l.alpha_max_radps2 * dt + 1e-9);
+  }
+}
+
+struct Tally {
+  int flights = 0;
+  int reached = 0;
+  int held = 0;
+  int replans = 0;
+};
+
+void fly_missions(const std::string& map, int popups, int missions, std::uint64_t seed0, Tally& tally) {
+  const Scenario base = load(map);
+  const FlightOptions o = options_for(base);
+  const PlanAnswer plan = icaco_planner()(base.map, base.cost_model(), base.start, base.goal, 1);
+  REQUIRE_FALSE(plan.cells.empty());
+  for (int m = 0; m < missions; ++m) {
+    const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(m);
+    Scenario s = base;
+    scengen::PopupPlacement place;
+    place.count = popups;
+    place.cruise_speed_mps = o.exec.limits.v_max_mps;
+    // Vary the threats more than the defaults: bigger, further off the path, earlier or later.
+    place.radius_max_frac = 0.8;
+    place.lateral_max_frac = 0.5;
+    place.lead_max_s = 60.0;
+    const auto pops = scengen::place_popups(s, plan.cells, place, seed);
+    REQUIRE(pops.ok());
+    s.popups = *pops;
+    FlightOptions fo = o;
+    fo.seed = seed;
+    const Result<FlightResult> r = fly(s, fo, icaco_planner());
+    INFO(map << ", " << popups << " pop-ups, seed " << seed);
+    REQUIRE(r.ok());
+    INFO("end: " << r->end_reason << ", replans " << r->replans << ", t " << r->total_time_s);
+    CHECK(r->violations == 0);
+    CHECK(r->vehicle_clamps == 0);
+    // No pop-up was born on top of the vehicle.
+    for (const PopupEvent& e : r->popups) {
+      if (e.appeared_s < 0) continue;
+      const Popup& p = s.popups[static_cast<std::size_t>(&e - r->popups.data())];
+      CHECK(distance(e.vehicle_m, p.center_m) >= p.radius_m + fo.popup_guard_m - 1e-6);
+    }
+    if (r->reached) {
+      ++tally.reached;
+    } else {
+      // Not reached: holding safely, saying why.
+      CHECK(r->end_mode == executive::Mode::holding);
+      CHECK(r->end_reason.rfind("holding: ", 0) == 0);
+      ++tally.held;
+    }
+    check_limits(*r, fo);
+    tally.replans += r->replans;
+    ++tally.flights;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("Every scenario of the library is flown to the goal with no violation", "[flight][library]") {
+  for (const auto& entry : std::filesystem::directory_iterator(library())) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string name = entry.path().stem().string();
+    if (name == "random-300") continue;  // flown by its own case (long)
+    const Scenario s = load(name);
+    const FlightOptions o = options_for(s);
+    const Result<FlightResult> r = fly(s, o, icaco_planner());
+    INFO(name);
+    REQUIRE(r.ok());
+    INFO("end: " << r->end_reason);
+    CHECK(r->reached);
+    CHECK(r->violations == 0);
+    CHECK(r->vehicle_clamps == 0);
+    check_limits(*r, o);
+  }
+}
+
+TEST_CASE("random-300 is flown to the goal with no violation", "[flight][library][long]") {
+  const Scenario s = load("random-300");
+  const Result<FlightResult> r = fly(s, options_for(s), exact_planner());
+  REQUIRE(r.ok());
+  INFO("end: " << r->end_reason);
+  CHECK(r->reached);
+  CHECK(r->violations == 0);
+}
+
+// 8 x 25 = 200 seeded missions with 0..3 pop-ups on the 20x20 and 30x30 terrain maps, one
+// test case per map and count so that CTest runs them in parallel.
+#define HEXNAV_MISSIONS(map, k, seed0)                                                               \
+  TEST_CASE("Random missions: " map " with " #k " pop-ups", "[flight][missions]") {               \
+    Tally t;                                                                                      \
+    fly_missions(map, k, 25, seed0, t);                                                           \
+    CHECK(t.flights == 25);                                                                       \
+    /* Most pop-ups are avoidable: the loop must get there, not merely hold safely. */            \
+    CHECK(t.reached >= 22);                                                                       \
+    WARN(map << ", " << k << " pop-ups: " << t.reached << " reached, " << t.held << " held, "     \
+              << t.replans << " replans");                                                        \
+  }
+HEXNAV_MISSIONS("terrain-20", 0, 1000)
+HEXNAV_MISSIONS("terrain-20", 1, 1100)
+HEXNAV_MISSIONS("terrain-20", 2, 1200)
+HEXNAV_MISSIONS("terrain-20", 3, 1300)
+HEXNAV_MISSIONS("terrain-30", 0, 2000)
+HEXNAV_MISSIONS("terrain-30", 1, 2100)
+HEXNAV_MISSIONS("terrain-30", 2, 2200)
+HEXNAV_MISSIONS("terrain-30", 3, 2300)
+
+TEST_CASE("Random missions: u-trap-20 with 1..3 pop-ups", "[flight][missions]") {
+  Tally t;
+  for (int k = 1; k <= 3; ++k) fly_missions("u-trap-20", k, 8, 3000 + 100 * static_cast<std::uint64_t>(k), t);
+  CHECK(t.flights == 24);
+  WARN("u-trap-20: " << t.reached << " reached, " << t.held << " held, " << t.replans << " replans");
+}
