@@ -2,7 +2,8 @@
 # One entry point for a fresh Debian 12 machine: installs what hexnav needs, configures,
 # builds, then runs the main job or the test suite.
 #
-#   deploy/hexnav.sh run   [OUT_DIR]  plan the default scenario with ICACO (summary + SVG + JSON)
+#   deploy/hexnav.sh run   [OUT_DIR]  plan the default scenario with ICACO, then fly it with IDWA
+#                                     against its pop-ups (summaries, JSON, CSV, pictures)
 #   deploy/hexnav.sh test             build with warnings as errors and run the whole test suite
 set -euo pipefail
 
@@ -30,7 +31,9 @@ else
   cmake --build --preset release -j "$jobs"
   out=${2:-out/default}
   mkdir -p "$out"
-  scenario=sim/scenarios/terrain-30.yaml
+  scenario=sim/scenarios/terrain-30-popups.yaml
   build/release/sim/cli/hexnav plan "$scenario" --json "$out/plan.json" --svg "$out/plan.svg"
   echo "wrote $out/plan.json and $out/plan.svg"
+  echo
+  build/release/sim/cli/hexnav fly "$scenario" --out "$out"
 fi

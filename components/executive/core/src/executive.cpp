@@ -49,6 +49,8 @@ std::optional<std::string> ExecutiveConfig::validate() const {
   if (!fin(avoid_range_m) || avoid_range_m < 0) return bad("avoid_range_m", "must be a finite number >= 0");
   if (!fin(block_timeout_s) || block_timeout_s <= 0) return bad("block_timeout_s", "must be a finite number > 0");
   if (!fin(progress_m) || progress_m <= 0) return bad("progress_m", "must be a finite number > 0");
+  if (!fin(stall_speed_mps) || stall_speed_mps < 0) return bad("stall_speed_mps", "must be a finite number >= 0");
+  if (!fin(stall_timeout_s) || stall_timeout_s <= 0) return bad("stall_timeout_s", "must be a finite number > 0");
   if (max_replans < 0 || max_replans > 1000) return bad("max_replans", "must be in [0, 1000]");
   if (max_key_nodes < 2 || max_key_nodes > (1 << 24)) return bad("max_key_nodes", "must be in [2, 2^24]");
   if (popup_capacity < 1 || popup_capacity > 4096) return bad("popup_capacity", "must be in [1, 4096]");
@@ -87,6 +89,8 @@ const std::vector<Param>& params() {
       {"avoid_range_m", [](ExecutiveConfig& c, double v) { c.avoid_range_m = v; }},
       {"block_timeout_s", [](ExecutiveConfig& c, double v) { c.block_timeout_s = v; }},
       {"progress_m", [](ExecutiveConfig& c, double v) { c.progress_m = v; }},
+      {"stall_speed_mps", [](ExecutiveConfig& c, double v) { c.stall_speed_mps = v; }},
+      {"stall_timeout_s", [](ExecutiveConfig& c, double v) { c.stall_timeout_s = v; }},
       {"max_replans", [](ExecutiveConfig& c, double v) { c.max_replans = static_cast<int>(v); }, true},
   };
   return p;
@@ -266,6 +270,7 @@ void Executive::start_subpath(double now_s, Vec2 position_m) {
   best_dist_ = distance(position_m, path_[target_]);
   best_time_ = now_s;
   subpath_started_ = true;
+  slow_since_ = -1.0;
 }
 
 void Executive::request_replan(Reason why, const ExecutiveInputs& in) {
@@ -365,7 +370,13 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
         break;
       }
     }
-    if (!awaiting_path_ && reason_ != Reason::replan_limit && in.now_s - best_time_ > config_.block_timeout_s) {
+    if (in.state.v_mps >= config_.stall_speed_mps) {
+      slow_since_ = -1.0;
+    } else if (slow_since_ < 0.0) {
+      slow_since_ = in.now_s;
+    }
+    const bool stalled = slow_since_ >= 0.0 && in.now_s - slow_since_ > config_.stall_timeout_s;
+    if (!awaiting_path_ && reason_ != Reason::replan_limit && (in.now_s - best_time_ > config_.block_timeout_s || stalled)) {
       request_replan(Reason::subpath_blocked, in);
     }
   }

@@ -241,3 +241,26 @@ TEST_CASE("uav overrides set parameters and report unknown names and bad values 
   REQUIRE_FALSE(deg.ok());
   CHECK(deg.error().where == "s.yaml:6");
 }
+
+TEST_CASE("A vehicle stalled below stall_speed_mps for stall_timeout_s asks for a new path", "[executive]") {
+  World w;
+  ExecutiveConfig cfg;
+  Executive e(w.map, cfg);
+  e.set_path(w.path);
+  double t = 0.0;
+  // Creeping toward the key node at 0.5 m/s: progress is too slow to count as stalled by the
+  // progress monitor within 10 s, but the speed says IDWA is stuck.
+  Vec2 p = w.path[0];
+  for (; t < cfg.stall_timeout_s; t += 0.1) {
+    REQUIRE_FALSE(e.step(at(t, p, 0.0, 0.5)).replan_requested);
+    p = p + Vec2{0.05, 0.0};
+  }
+  bool asked = false;
+  for (int i = 0; i < 3 && !asked; ++i, t += 0.1) asked = e.step(at(t, p, 0.0, 0.5)).replan_requested;
+  CHECK(asked);
+  CHECK(e.replan_request().reason == Reason::subpath_blocked);
+  // Flying at speed never trips it.
+  Executive f(w.map, cfg);
+  f.set_path(w.path);
+  for (t = 0.0; t < 2 * cfg.stall_timeout_s; t += 0.1) REQUIRE_FALSE(f.step(at(t, w.path[0], 0.0, 30.0)).replan_requested);
+}

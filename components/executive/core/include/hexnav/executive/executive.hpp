@@ -35,7 +35,7 @@ enum class Reason : std::uint8_t {
   no_path,          // the mission planner found no path to the goal from here
   replan_limit,     // max_replans reached
   key_node_covered, // (replan) a known pop-up covers the next key node
-  subpath_blocked,  // (replan) no progress toward the key node for block_timeout_s
+  subpath_blocked,  // (replan) no progress toward the key node for block_timeout_s, or stalled
   abort_requested,
 };
 const char* to_string(Reason reason);
@@ -49,6 +49,10 @@ struct ExecutiveConfig {
   double avoid_range_m = 600.0;        // a known pop-up this close means mode avoiding
   double block_timeout_s = 60.0;       // no approach to the key node for this long: replan
   double progress_m = 50.0;            // what counts as approaching (the best distance must drop this much)
+  // Slower than stall_speed_mps for stall_timeout_s while following: IDWA is stuck in front of
+  // something (a pop-up in a gap it cannot circle): replan.
+  double stall_speed_mps = 1.0;
+  double stall_timeout_s = 10.0;
   int max_replans = 8;
   int max_key_nodes = 4096;            // capacity of the path buffer
   int popup_capacity = 32;             // pop-ups known at once
@@ -168,6 +172,7 @@ class Executive {
   double best_dist_ = 0.0;
   double best_time_ = 0.0;
   bool subpath_started_ = false;
+  double slow_since_ = -1.0;
   VelocityCommand last_cmd_;
   ReplanRequest request_;
   ExecutiveOutput out_;
