@@ -264,6 +264,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   r.cycle.p50_us = percentile(cycle_us, 0.5);
   r.cycle.p99_us = percentile(cycle_us, 0.99);
   r.cycle.max_us = cycle_us.empty() ? 0.0 : *std::max_element(cycle_us.begin(), cycle_us.end());
+  r.cycle.overruns = std::count_if(cycle_us.begin(), cycle_us.end(), [&](double us) { return us > dt * 1e6; });
   r.idwa = exec.idwa().counters();
   r.exec = exec.counters();
   r.vehicle_clamps = vehicle.clamped_commands();
@@ -322,7 +323,7 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
                     {"ok", e.ok}, {"message", e.message}, {"cells", cells(e.cells)}});
   }
   j["replan_events"] = reps;
-  j["cycle_time_us"] = {{"cycles", r.cycle.cycles}, {"p50", r.cycle.p50_us}, {"p99", r.cycle.p99_us}, {"max", r.cycle.max_us}};
+  j["cycle_time_us"] = {{"cycles", r.cycle.cycles}, {"overruns", r.cycle.overruns}, {"p50", r.cycle.p50_us}, {"p99", r.cycle.p99_us}, {"max", r.cycle.max_us}};
   j["idwa"] = {{"cycles", r.idwa.cycles}, {"fallbacks", r.idwa.fallbacks}, {"candidates", r.idwa.candidates},
                {"rejected_safety", r.idwa.rejected_safety}, {"rejected_braking", r.idwa.rejected_braking},
                {"queries", r.idwa.queries}};

@@ -134,7 +134,8 @@ std::string flight_text(const Scenario& scenario, const FlightResult& r) {
   for (const PopupEvent& p : r.popups) appeared += p.appeared_s >= 0 ? 1 : 0;
   o << "  pop-ups      " << appeared << " of " << r.popups.size() << " appeared; replans " << r.replans << "\n";
   o << "  executive    " << r.cycle.cycles << " cycles, p50 " << fmt(r.cycle.p50_us, 1) << " us, p99 " << fmt(r.cycle.p99_us, 1)
-    << " us, max " << fmt(r.cycle.max_us, 1) << " us; IDWA fallbacks " << r.idwa.fallbacks << "\n";
+    << " us, max " << fmt(r.cycle.max_us, 1) << " us, " << r.cycle.overruns << " overruns; IDWA fallbacks "
+    << r.idwa.fallbacks << "\n";
   const double speedup = r.wall_ms > 0 ? r.total_time_s * 1000.0 / r.wall_ms : 0.0;
   o << "  simulated    " << fmt(r.total_time_s, 1) << " s in " << fmt(r.wall_ms, 0) << " ms wall (" << fmt(speedup, 0)
     << "x real time)\n";

@@ -73,8 +73,10 @@ struct ReplanEvent {
   double planner_ms = 0.0;
 };
 
+// Wall time of the executive's step() per control period.
 struct CycleStats {
   long cycles = 0;
+  long overruns = 0;  // steps that took longer than the control period
   double p50_us = 0.0;
   double p99_us = 0.0;
   double max_us = 0.0;
