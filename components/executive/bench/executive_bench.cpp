@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", exec_cfg.error().to_string().c_str());
     return 2;
   }
-  // Pop-ups across the exact optimum path, as `hexnav experiment table4` places them.
+  // POPUPS pop-ups across the exact optimum path (place_popups, seed 7, 1 spacing apart so that
+  // ten fit on a 30x30 map).
   const flight::PlanAnswer opt = flight::exact_planner()(sc.map, sc.cost_model(), sc.start, sc.goal, 1);
   scengen::PopupPlacement place;
   place.count = popups;
@@ -81,6 +82,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   sc.popups = *pops;
+  // HEXNAV_BENCH_SCENARIO=FILE writes the scenario flown, for `hexnav fly` to look at.
+  if (const char* dump = std::getenv("HEXNAV_BENCH_SCENARIO")) {
+    sc.name += "-bench";
+    std::FILE* f = std::fopen(dump, "w");
+    if (f != nullptr) {
+      std::fputs(to_yaml(sc).c_str(), f);
+      std::fclose(f);
+    }
+  }
 
   flight::FlightOptions fo;
   fo.exec = *exec_cfg;
@@ -93,6 +103,11 @@ int main(int argc, char** argv) {
   }
   std::printf("scenario %s + %d pop-ups: %s, %.1f s simulated, %d violations, %d replans\n", sc.name.c_str(), popups,
               r->reached ? "reached" : "not reached", r->total_time_s, r->violations, r->replans);
+  for (const flight::ReplanEvent& e : r->replan_events) {
+    std::printf("  replan at %.1f s (%s) from [%d, %d]: %s\n", e.t_s, executive::to_string(e.reason), e.from.row, e.from.col,
+                e.ok ? "new path" : e.message.c_str());
+  }
+  if (!r->reached) std::printf("  end: %s\n", r->end_reason.c_str());
   std::printf("hexnav fly wall time: %.0f ms (%.0fx real time; planning %.1f ms)\n", wall_ms,
               r->total_time_s * 1000.0 / wall_ms, r->plan_ms);
   std::printf("executive step inside the flight: %ld cycles, p50 %.1f us, p99 %.1f us, max %.1f us\n", r->cycle.cycles,
@@ -126,13 +141,13 @@ int main(int argc, char** argv) {
       queries += d.stats.queries;
       ++k;
     }
-    const long allocs = g_allocations.load() - a0 - 0;
+    const long allocs = g_allocations.load() - a0;
     const Stats st = stats(us);
     std::printf("IDWA %-9s %zu cycles: p50 %7.1f us  p99 %7.1f us  max %7.1f us  mean %7.1f us  FCL queries/cycle %6.1f  "
-                "allocations/cycle %.3f (%ld pop-up placements)\n",
+                "allocations/cycle %.3f\n",
                 executive::to_string(mode), us.size(), st.p50, st.p99, st.max, st.mean,
                 static_cast<double>(queries) / static_cast<double>(us.size()),
-                static_cast<double>(allocs) / static_cast<double>(us.size()), static_cast<long>(popups));
+                static_cast<double>(allocs) / static_cast<double>(us.size()));
   }
   return 0;
 }

@@ -96,7 +96,9 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   r.plan_metrics = path_metrics(map, model, plan.cells);
   r.plan_ms = plan.runtime_ms;
 
-  const executive::ExecutiveConfig& ec = options.exec;
+  executive::ExecutiveConfig ec = options.exec;
+  // The executive must be able to hold every pop-up the scenario can show it.
+  ec.popup_capacity = std::max(ec.popup_capacity, static_cast<int>(scenario.popups.size()));
   const double dt = ec.idwa.control_period_s;
   const double inflation = options.popup_inflation_m >= 0 ? options.popup_inflation_m : ec.idwa.safety_radius_m;
   const double max_time = options.max_time_s > 0
@@ -178,6 +180,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
         exec.path_unavailable();
       } else {
         ev.from = *from;
+        ev.from_valid = true;
         Map closed = map;
         for (const executive::KnownPopup& kp : exec.known_popups()) {
           for (Cell c : cells_covered(grid, kp.center_m, kp.radius_m + inflation)) closed.set_obstacle(c);
@@ -319,7 +322,7 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
   j["popups"] = pops;
   Json reps = Json::array();
   for (const ReplanEvent& e : r.replan_events) {
-    reps.push_back({{"t_s", e.t_s}, {"reason", executive::to_string(e.reason)}, {"from", {e.from.row, e.from.col}},
+    reps.push_back({{"t_s", e.t_s}, {"reason", executive::to_string(e.reason)}, {"from", e.from_valid ? Json{e.from.row, e.from.col} : Json(nullptr)},
                     {"ok", e.ok}, {"message", e.message}, {"cells", cells(e.cells)}});
   }
   j["replan_events"] = reps;

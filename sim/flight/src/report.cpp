@@ -63,8 +63,14 @@ std::string flight_svg(const Scenario& scenario, const FlightResult& r) {
     appear.texts.push_back(p.name + " @ " + fmt(p.appeared_s) + " s");
   }
   if (!appear.points_m.empty()) o.markers.push_back(appear);
+  // Only the pop-ups that did appear, drawn as such; the others are in summary.json.
+  Scenario shown = scenario;
+  shown.popups.clear();
+  for (std::size_t i = 0; i < r.popups.size() && i < scenario.popups.size(); ++i) {
+    if (r.popups[i].appeared_s >= 0) shown.popups.push_back(scenario.popups[i]);
+  }
   o.popups_as_appeared = true;
-  return viz::render_map_svg(scenario, o);
+  return viz::render_map_svg(shown, o);
 }
 
 namespace {
@@ -82,7 +88,7 @@ std::string time_chart(const FlightResult& r, const std::string& title, const st
   lo.color = hi.color = "#999999";
   lo.dashed = hi.dashed = true;
   lo.width_px = hi.width_px = 1.0;
-  // Every sample would be ~10^4 points per line; one per 0.5 s is plenty on screen.
+  // A flight has ~10^4 samples; about 2000 points per line are plenty on screen.
   const std::size_t stride = std::max<std::size_t>(1, r.samples.size() / 2000);
   for (std::size_t i = 0; i < r.samples.size(); i += stride) {
     const Sample& m = r.samples[i];

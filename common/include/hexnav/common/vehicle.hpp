@@ -41,7 +41,7 @@ struct VelocityCommand {
 };
 
 // Advances a pose by dt seconds at constant (v, omega): the exact arc of the unicycle, which
-// the Euler form of eq. 2 approximates (docs/model.md#vehicle). IDWA's rollouts use this very
+// the Euler form of eq. 2 approximates (docs/executive.md#vehicle). IDWA's rollouts use this very
 // function (or its incremental form), so prediction and vehicle agree to rounding.
 VehicleState integrate_arc(const VehicleState& s, double v_mps, double omega_radps, double dt_s);
 

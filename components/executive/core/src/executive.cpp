@@ -54,6 +54,10 @@ std::optional<std::string> ExecutiveConfig::validate() const {
   if (max_replans < 0 || max_replans > 1000) return bad("max_replans", "must be in [0, 1000]");
   if (max_key_nodes < 2 || max_key_nodes > (1 << 24)) return bad("max_key_nodes", "must be in [2, 2^24]");
   if (popup_capacity < 1 || popup_capacity > 4096) return bad("popup_capacity", "must be in [1, 4096]");
+  // The window's samples are preallocated: keep their number sane.
+  const double nv = (limits.accel_mps2 + limits.decel_mps2) * idwa.control_period_s / idwa.speed_resolution_mps + 2;
+  const double nw = 2.0 * limits.alpha_max_radps2 * idwa.control_period_s / idwa.omega_resolution_radps + 2;
+  if (nv * nw > 20000) return bad("speed_resolution_mps", "with omega_resolution_degps, the window would hold more than 20000 candidates");
   return std::nullopt;
 }
 
@@ -270,7 +274,8 @@ void Executive::start_subpath(double now_s, Vec2 position_m) {
   best_dist_ = distance(position_m, path_[target_]);
   best_time_ = now_s;
   subpath_started_ = true;
-  slow_since_ = -1.0;
+  stall_since_ = now_s;
+  stall_anchor_ = position_m;
 }
 
 void Executive::request_replan(Reason why, const ExecutiveInputs& in) {
@@ -326,6 +331,7 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
       stop_command(dt);
     } else {
       mode_ = Mode::holding;
+      blind_ = true;
       hold(in, false);
     }
     return out_;
@@ -341,7 +347,9 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
   }
 
   if (!awaiting_path_ && reason_ != Reason::no_path && reason_ != Reason::replan_limit) {
-    if (!subpath_started_) start_subpath(in.now_s, p);
+    // After a blind spell the timers restart: time without a state is not time without progress.
+    if (!subpath_started_ || blind_) start_subpath(in.now_s, p);
+    blind_ = false;
     // Key-node sequencing: every key node inside the acceptance radius is reached.
     while (target_ < path_len_ - 1 && distance(p, path_[target_]) <= config_.acceptance_radius_m) {
       ++target_;
@@ -370,12 +378,11 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
         break;
       }
     }
-    if (in.state.v_mps >= config_.stall_speed_mps) {
-      slow_since_ = -1.0;
-    } else if (slow_since_ < 0.0) {
-      slow_since_ = in.now_s;
+    if (distance(p, stall_anchor_) > config_.stall_speed_mps * config_.stall_timeout_s) {
+      stall_anchor_ = p;
+      stall_since_ = in.now_s;
     }
-    const bool stalled = slow_since_ >= 0.0 && in.now_s - slow_since_ > config_.stall_timeout_s;
+    const bool stalled = in.now_s - stall_since_ > config_.stall_timeout_s;
     if (!awaiting_path_ && reason_ != Reason::replan_limit && (in.now_s - best_time_ > config_.block_timeout_s || stalled)) {
       request_replan(Reason::subpath_blocked, in);
     }

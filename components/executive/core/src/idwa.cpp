@@ -10,8 +10,9 @@ namespace hexnav::executive {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// Inside the safety radius a rollout may not get closer than it already is, less this much
-// (a tangent rollout's chord-minus-sagitta bound dips slightly below the true clearance).
+// Inside the safety radius (a pop-up appeared close) a rollout may not dip more than this below
+// the clearance the vehicle has now (a tangent rollout's chord-minus-sagitta bound dips a
+// little below the true clearance), and must end farther out than it starts.
 constexpr double kRecoverToleranceM = 1.0;
 
 // Sample count of [lo, hi] at `step`, ends included.
@@ -108,7 +109,6 @@ void Idwa::roll_out(const VehicleState& s, double v, double omega) {
 
 double Idwa::rollout_clearance(double v, double omega, double d0, ThreatField& field, int& queries, bool& breach) {
   const int n = config_.predict_steps;
-  const double dt = config_.predict_dt_s;
   const double cap = config_.clearance_cap_m;
   // Below the safety radius already (a pop-up appeared close): do not get any closer.
   const double threshold = std::min(config_.safety_radius_m, d0 - kRecoverToleranceM);
@@ -124,9 +124,23 @@ double Idwa::rollout_clearance(double v, double omega, double d0, ThreatField& f
         break;
       }
     }
-    return std::max(clearance, 0.0);
+  } else {
+    swept_clearance(v, omega, d0, field, queries, threshold, clearance, breach);
   }
+  if (!breach && d0 < config_.safety_radius_m) {
+    // Recovering: the rollout must take the vehicle out, not along the edge (which, one
+    // tolerance per cycle, would creep inwards).
+    const Proximity end = field.nearest(rollout_[n], config_.safety_radius_m);
+    ++queries;
+    if (end.contact || end.distance_m <= d0) breach = true;
+  }
+  return std::max(clearance, 0.0);
+}
 
+void Idwa::swept_clearance(double v, double omega, double d0, ThreatField& field, int& queries, double threshold,
+                           double& clearance, bool& breach) {
+  const int n = config_.predict_steps;
+  const double dt = config_.predict_dt_s;
   const int m = config_.sweep_steps;
   const double dth = std::abs(omega * dt);
   const bool straight = dth < 1e-9;
@@ -145,11 +159,10 @@ double Idwa::rollout_clearance(double v, double omega, double d0, ThreatField& f
     clearance = std::min(clearance, lb);
     if (clearance < threshold) {
       breach = true;
-      break;
+      return;
     }
     if (b == n) break;
   }
-  return std::max(clearance, 0.0);
 }
 
 const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatField& field, double v_cap_mps) {
@@ -169,7 +182,6 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
   d.nearest = field.nearest(s.position_m, config_.clearance_cap_m + reach);
   ++queries;
   const double d0 = d.nearest.contact ? 0.0 : d.nearest.distance_m;
-  const double threshold = std::min(config_.safety_radius_m, d0 - kRecoverToleranceM);
 
   count_ = 0;
   double sum_heading = 0.0;
@@ -194,8 +206,9 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
       if (breach) {
         c.rejection = Rejection::safety_radius;
         ++d.stats.rejected_safety;
-      } else if (iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * std::max(0.0, c.clearance_m - threshold))) {
-        // Eq. 14 (speed part). The window's lowest speed is kept: it already brakes hardest.
+      } else if (iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * c.clearance_m)) {
+        // Eq. 14 (speed part), D = the rollout's predicted clearance (model.md). The window's
+        // lowest speed is kept: it already brakes hardest.
         c.rejection = Rejection::braking;
         ++d.stats.rejected_braking;
       } else {

@@ -242,14 +242,14 @@ TEST_CASE("uav overrides set parameters and report unknown names and bad values 
   CHECK(deg.error().where == "s.yaml:6");
 }
 
-TEST_CASE("A vehicle stalled below stall_speed_mps for stall_timeout_s asks for a new path", "[executive]") {
+TEST_CASE("A vehicle that moves less than stall_speed_mps x stall_timeout_s asks for a new path", "[executive]") {
   World w;
   ExecutiveConfig cfg;
   Executive e(w.map, cfg);
   e.set_path(w.path);
   double t = 0.0;
-  // Creeping toward the key node at 0.5 m/s: progress is too slow to count as stalled by the
-  // progress monitor within 10 s, but the speed says IDWA is stuck.
+  // Creeping toward the key node at 0.5 m/s: the progress monitor would wait 60 s, but 5 m in
+  // 10 s says IDWA is stuck.
   Vec2 p = w.path[0];
   for (; t < cfg.stall_timeout_s; t += 0.1) {
     REQUIRE_FALSE(e.step(at(t, p, 0.0, 0.5)).replan_requested);
@@ -259,8 +259,39 @@ TEST_CASE("A vehicle stalled below stall_speed_mps for stall_timeout_s asks for 
   for (int i = 0; i < 3 && !asked; ++i, t += 0.1) asked = e.step(at(t, p, 0.0, 0.5)).replan_requested;
   CHECK(asked);
   CHECK(e.replan_request().reason == Reason::subpath_blocked);
-  // Flying at speed never trips it.
+  // Moving at a few m/s never trips it, even without getting closer to the key node.
   Executive f(w.map, cfg);
   f.set_path(w.path);
-  for (t = 0.0; t < 2 * cfg.stall_timeout_s; t += 0.1) REQUIRE_FALSE(f.step(at(t, w.path[0], 0.0, 30.0)).replan_requested);
+  Vec2 q = w.path[0];
+  for (t = 0.0; t < 2 * cfg.stall_timeout_s; t += 0.1) {
+    REQUIRE_FALSE(f.step(at(t, q, 0.0, 3.0)).replan_requested);
+    q = q + Vec2{0.0, 0.3};
+  }
+}
+
+TEST_CASE("Time without a vehicle state does not count as time without progress", "[executive]") {
+  World w;
+  ExecutiveConfig cfg;
+  cfg.block_timeout_s = 5.0;
+  Executive e(w.map, cfg);
+  e.set_path(w.path);
+  e.step(at(0.0, w.path[0]));
+  ExecutiveInputs none;
+  for (double t = 0.1; t < 20.0; t += 0.1) {
+    none.now_s = t;
+    REQUIRE(e.step(none).reason == Reason::state_stale);
+  }
+  // Back after 20 s > block_timeout_s: flies on, no replan at once.
+  CHECK_FALSE(e.step(at(20.0, w.path[0])).replan_requested);
+  CHECK(e.last().mode == Mode::following);
+}
+
+TEST_CASE("ExecutiveConfig rejects a sampling that would make the window huge", "[executive]") {
+  ExecutiveConfig c;
+  c.idwa.omega_resolution_radps = 1e-9;
+  REQUIRE(c.validate());
+  CHECK(c.validate()->find("20000 candidates") != std::string::npos);
+  const auto r = ExecutiveConfig::from_overrides({{"omega_resolution_degps", 1e-7, 4}}, "s.yaml");
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().what.find("20000") != std::string::npos);
 }

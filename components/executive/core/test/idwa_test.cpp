@@ -216,7 +216,7 @@ TEST_CASE("No admissible rollout comes within the safety radius; braking caps sp
         REQUIRE(field.nearest(e.position_m).distance_m >= cfg.safety_radius_m - 1e-6);
       }
       if (c.v_mps > w.v_lo + 1e-9) {
-        REQUIRE(c.v_mps <= std::sqrt(2.0 * lim.decel_mps2 * (c.clearance_m - cfg.safety_radius_m)) + 1e-9);
+        REQUIRE(c.v_mps <= std::sqrt(2.0 * lim.decel_mps2 * c.clearance_m) + 1e-9);
       }
     }
     REQUIRE(d.stats.rejected_safety + d.stats.rejected_braking + d.stats.admissible == d.stats.candidates);

@@ -66,7 +66,8 @@ struct PopupEvent {
 struct ReplanEvent {
   double t_s = 0.0;
   executive::Reason reason = executive::Reason::none;
-  Cell from;
+  Cell from;             // the cell the vehicle was over (valid when from_valid)
+  bool from_valid = false;
   bool ok = false;
   std::string message;
   std::vector<Cell> cells;
@@ -113,7 +114,8 @@ struct FlightResult {
 // An Error when the options do not validate or the initial plan finds no path.
 Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner);
 
-// The cells a pop-up closes for replanning: those whose polygon comes within radius + inflation of its centre.
+// The cells a disk touches: those whose polygon comes closer than radius_m to its centre. A
+// replan closes the cells of each known pop-up's radius plus the inflation.
 std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m);
 
 // The files of scenario-format.md: trajectory.csv and summary.json.

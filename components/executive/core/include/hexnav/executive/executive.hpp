@@ -49,11 +49,11 @@ struct ExecutiveConfig {
   double avoid_range_m = 600.0;        // a known pop-up this close means mode avoiding
   double block_timeout_s = 60.0;       // no approach to the key node for this long: replan
   double progress_m = 50.0;            // what counts as approaching (the best distance must drop this much)
-  // Slower than stall_speed_mps for stall_timeout_s while following: IDWA is stuck in front of
-  // something (a pop-up in a gap it cannot circle): replan.
+  // Moving less than stall_speed_mps * stall_timeout_s in stall_timeout_s while following: IDWA
+  // is stuck in front of something (a pop-up in a gap it cannot circle): replan.
   double stall_speed_mps = 1.0;
   double stall_timeout_s = 10.0;
-  int max_replans = 8;
+  int max_replans = 16;
   int max_key_nodes = 4096;            // capacity of the path buffer
   int popup_capacity = 32;             // pop-ups known at once
 
@@ -172,7 +172,9 @@ class Executive {
   double best_dist_ = 0.0;
   double best_time_ = 0.0;
   bool subpath_started_ = false;
-  double slow_since_ = -1.0;
+  double stall_since_ = -1.0;
+  Vec2 stall_anchor_;
+  bool blind_ = false;
   VelocityCommand last_cmd_;
   ReplanRequest request_;
   ExecutiveOutput out_;

@@ -39,7 +39,8 @@ struct IdwaConfig {
   // Not in the paper: turn-rate sampling step, safety radius, clearance cap.
   double omega_resolution_radps = deg_to_rad(1.0);
   // A rollout that comes closer than this to an obstacle, the boundary or a pop-up is
-  // rejected outright.
+  // rejected outright. Already inside it, a rollout may not get closer (less 1 m) and must end
+  // farther out than the vehicle is now.
   double safety_radius_m = 100.0;
   // Clearance above this counts as this (eq. 16's dist term saturates): beyond it a threat
   // does not change the choice, and queries can stop looking.
@@ -57,7 +58,7 @@ struct IdwaConfig {
 enum class Rejection : std::uint8_t {
   none,           // admissible
   safety_radius,  // its rollout comes closer than safety_radius_m to something
-  braking,        // v > sqrt(2 * decel * (clearance - safety radius)) (eq. 14)
+  braking,        // v > sqrt(2 * decel * clearance) (eq. 14), except the window's lowest speed
 };
 
 // One sampled velocity and how it fared.
@@ -143,6 +144,9 @@ class Idwa {
   // The clearance (capped, >= 0) of rollout_ and whether it breached the safety threshold;
   // d0 is the clearance at the vehicle.
   double rollout_clearance(double v, double omega, double d0, ThreatField& field, int& queries, bool& breach);
+  // The swept mode of rollout_clearance: lowers `clearance`, sets `breach` below `threshold`.
+  void swept_clearance(double v, double omega, double d0, ThreatField& field, int& queries, double threshold,
+                       double& clearance, bool& breach);
 
   IdwaConfig config_;
   VehicleLimits limits_;
