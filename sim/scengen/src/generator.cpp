@@ -1,6 +1,7 @@
 #include "hexnav/scengen/generator.hpp"
 
 #include "hexnav/common/rng.hpp"
+#include "rounding.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -16,37 +17,16 @@
 namespace hexnav::scengen {
 namespace {
 
+using detail::length_decimals;
+using detail::round_to_decimals;
+
 // Draws come from hexnav::Rng, never std:: distributions (they differ between standard
 // libraries): the committed random-*.yaml files must come out byte for byte everywhere.
-
-// Values are rounded before they are written so the YAML reads well (1234 m, not
-// 1234.0000000002 m); rounding to a whole number of steps then dividing by a power of ten gives
-// the double nearest the short decimal, which to_yaml prints exactly.
-double round_to_decimals(double x, int decimals) {
-  double scale = 1.0;
-  for (int i = 0; i < std::abs(decimals); ++i) scale *= 10.0;
-  return decimals >= 0 ? std::round(x * scale) / scale : std::round(x / scale) * scale;
-}
 
 // A radius rounded like round_to_decimals, kept unrounded if rounding would make it 0.
 double positive_length(double x, int decimals) {
   const double rounded = round_to_decimals(x, decimals);
   return rounded > 0.0 ? rounded : x;
-}
-
-// Decimals that keep about a thousandth of a cell spacing: 0 for 1000 m, 1 for 577 m.
-int length_decimals(double spacing_m) {
-  int decimals = 3;
-  double p = 1.0;
-  while (p * 10.0 <= spacing_m) {
-    p *= 10.0;
-    --decimals;
-  }
-  while (p > spacing_m) {
-    p /= 10.0;
-    ++decimals;
-  }
-  return decimals;
 }
 
 bool valid_name(const std::string& s) {

@@ -9,9 +9,15 @@
 #include <utility>
 
 #include "hexnav/common/rng.hpp"
+#include "rounding.hpp"
 
 namespace hexnav::scengen {
 namespace {
+
+// The generator's rounding, so a scenario with placed pop-ups reads as well in YAML (whole
+// metres at 1000 m spacing) and round-trips exactly.
+using detail::length_decimals;
+using detail::round_to_decimals;
 
 // Enough for 16 pop-ups on any path that has room for them; bounded so a path that has no room
 // fails in milliseconds instead of looping.
@@ -21,28 +27,6 @@ constexpr int kAttemptsPerPopup = 256;
 Error bad(const char* field, const std::string& what) { return Error{field, what}; }
 
 bool finite_range(double lo, double hi) { return std::isfinite(lo) && std::isfinite(hi) && lo <= hi; }
-
-// The same rounding as the generator's, so a scenario with placed pop-ups reads as well in YAML
-// (whole metres at 1000 m spacing) and round-trips exactly.
-double round_to_decimals(double x, int decimals) {
-  double scale = 1.0;
-  for (int i = 0; i < std::abs(decimals); ++i) scale *= 10.0;
-  return decimals >= 0 ? std::round(x * scale) / scale : std::round(x / scale) * scale;
-}
-
-int length_decimals(double spacing_m) {
-  int decimals = 3;
-  double p = 1.0;
-  while (p * 10.0 <= spacing_m) {
-    p *= 10.0;
-    --decimals;
-  }
-  while (p > spacing_m) {
-    p /= 10.0;
-    ++decimals;
-  }
-  return decimals;
-}
 
 std::string km(double metres) {
   char buf[32];
