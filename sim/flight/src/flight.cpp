@@ -209,6 +209,18 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
       r.replan_events.push_back(std::move(ev));
     }
 
+    // The flight ends on the tick the executive says so: the record's last row is the state it
+    // judged, so total_time_s is the arrival time and the sub-path times add up to it.
+    if (out.mode == Mode::arrived || out.mode == Mode::aborted) {
+      while (last_subpath < out.subpath) {
+        subpath_end.push_back(t);
+        ++last_subpath;
+      }
+      r.reached = out.mode == Mode::arrived;
+      r.end_reason = r.reached ? "arrived" : "aborted";
+      break;
+    }
+
     const Vec2 before = vehicle.state().position_m;
     vehicle.step(out.command, dt);
     const VehicleState& after = vehicle.state();
@@ -234,15 +246,6 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
       ++last_subpath;
     }
 
-    if (out.mode == Mode::arrived) {
-      r.reached = true;
-      r.end_reason = "arrived";
-      break;
-    }
-    if (out.mode == Mode::aborted) {
-      r.end_reason = "aborted";
-      break;
-    }
     const bool terminal_hold = out.mode == Mode::holding && (out.reason == Reason::no_path || out.reason == Reason::replan_limit);
     if (terminal_hold) {
       if (terminal_hold_since < 0) terminal_hold_since = t;

@@ -61,7 +61,7 @@ TEST_CASE("A flight on u-trap-20 reaches the goal; its record respects every veh
   CHECK(r->subpath_times_s.size() == r->key_nodes.size() - 1);
   double sum = 0;
   for (double t : r->subpath_times_s) sum += t;
-  CHECK(sum == Approx(r->total_time_s).margin(0.11));
+  CHECK(sum == Approx(r->total_time_s).margin(1e-9));
   const VehicleLimits& lim = o.exec.limits;
   const double dt = o.exec.idwa.control_period_s;
   for (std::size_t i = 1; i < r->samples.size(); ++i) {

@@ -72,8 +72,9 @@ struct ExecutiveInputs {
   bool abort = false;
 };
 
-// A request for a new global path from where the vehicle is, the known pop-ups treated as
-// obstacles (the mission planner answers it; docs/executive.md#replanning).
+// A request for a new global path from where the vehicle is. Whoever answers it (the mission
+// planner) treats the pop-ups it knows as obstacles: known_popups() is the executive's list
+// (docs/executive.md#replanning).
 struct ReplanRequest {
   std::uint32_t id = 0;  // increments per request
   Reason reason = Reason::none;
