@@ -25,6 +25,28 @@ std::optional<std::string> VehicleLimits::validate() const {
   return std::nullopt;
 }
 
+namespace {
+
+// [lo, hi] = [limit_lo, limit_hi] intersected with [now - down, now + up]; when they do not
+// meet, the reachable end nearest the limits.
+void window_1d(double now, double down, double up, double limit_lo, double limit_hi, double& lo, double& hi) {
+  lo = std::max(limit_lo, now - down);
+  hi = std::min(limit_hi, now + up);
+  if (lo > hi) {
+    if (now > limit_hi) hi = lo; else lo = hi;
+  }
+}
+
+}  // namespace
+
+DynamicWindow dynamic_window(const VehicleLimits& l, const VehicleState& s, double dt_s) {
+  DynamicWindow w;
+  window_1d(s.v_mps, l.decel_mps2 * dt_s, l.accel_mps2 * dt_s, l.v_min_mps, l.v_max_mps, w.v_lo, w.v_hi);
+  window_1d(s.omega_radps, l.alpha_max_radps2 * dt_s, l.alpha_max_radps2 * dt_s, -l.omega_max_radps, l.omega_max_radps,
+            w.omega_lo, w.omega_hi);
+  return w;
+}
+
 VehicleState integrate_arc(const VehicleState& s, double v_mps, double omega_radps, double dt_s) {
   VehicleState n = s;
   const double dtheta = omega_radps * dt_s;
@@ -55,14 +77,9 @@ const VehicleState& VehicleModel::step(const VelocityCommand& cmd, double dt_s) 
     w = state_.omega_radps;
     clamped = true;
   }
-  const double v_lo = std::max(limits_.v_min_mps, state_.v_mps - limits_.decel_mps2 * dt_s);
-  const double v_hi = std::min(limits_.v_max_mps, state_.v_mps + limits_.accel_mps2 * dt_s);
-  const double w_lo = std::max(-limits_.omega_max_radps, state_.omega_radps - limits_.alpha_max_radps2 * dt_s);
-  const double w_hi = std::min(limits_.omega_max_radps, state_.omega_radps + limits_.alpha_max_radps2 * dt_s);
-  // A state outside the limits (e.g. an initial speed above v_max) can make lo > hi: the
-  // upper bound wins, so the vehicle is brought back inside as fast as the limits allow.
-  const double v_new = std::min(std::max(v, v_lo), v_hi);
-  const double w_new = std::min(std::max(w, w_lo), w_hi);
+  const DynamicWindow win = dynamic_window(limits_, state_, dt_s);
+  const double v_new = std::clamp(v, win.v_lo, win.v_hi);
+  const double w_new = std::clamp(w, win.omega_lo, win.omega_hi);
   if (std::abs(v_new - v) > 1e-9 || std::abs(w_new - w) > 1e-9) clamped = true;
   if (clamped) ++clamped_;
   state_ = integrate_arc(state_, v_new, w_new, dt_s);

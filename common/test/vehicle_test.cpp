@@ -101,3 +101,35 @@ TEST_CASE("VehicleLimits::validate names the bad field", "[vehicle]") {
   l.decel_mps2 = 0.0;
   CHECK(l.validate()->find("decel_mps2") != std::string::npos);
 }
+
+TEST_CASE("dynamic_window: the limits within one period's accelerations; outside them, back at full rate", "[vehicle]") {
+  const VehicleLimits lim;
+  VehicleState s;
+  s.v_mps = 40.0;
+  s.omega_radps = 0.0;
+  hexnav::DynamicWindow w = hexnav::dynamic_window(lim, s, 0.1);
+  CHECK(w.v_lo == Approx(39.0));
+  CHECK(w.v_hi == Approx(41.0));
+  CHECK(w.omega_lo == Approx(-hexnav::deg_to_rad(5.0)));
+  CHECK(w.omega_hi == Approx(hexnav::deg_to_rad(5.0)));
+  // At the limits the window is cut by them.
+  s.v_mps = 49.5;
+  s.omega_radps = lim.omega_max_radps;
+  w = hexnav::dynamic_window(lim, s, 0.1);
+  CHECK(w.v_hi == lim.v_max_mps);
+  CHECK(w.omega_hi == lim.omega_max_radps);
+  // Overspeed and over-rate (a bad initial state): one value, full deceleration, no jump.
+  s.v_mps = 80.0;
+  s.omega_radps = -hexnav::deg_to_rad(40.0);
+  w = hexnav::dynamic_window(lim, s, 0.1);
+  CHECK(w.v_lo == Approx(79.0));
+  CHECK(w.v_hi == Approx(79.0));
+  CHECK(w.omega_lo == Approx(-hexnav::deg_to_rad(35.0)));
+  CHECK(w.omega_hi == Approx(-hexnav::deg_to_rad(35.0)));
+  // The vehicle model clamps into exactly this window.
+  VehicleModel m(lim, s);
+  m.step({50.0, 0.0}, 0.1);
+  CHECK(m.state().v_mps == Approx(79.0));
+  CHECK(m.state().omega_radps == Approx(-hexnav::deg_to_rad(35.0)));
+  CHECK(m.clamped_commands() == 1);
+}

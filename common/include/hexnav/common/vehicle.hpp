@@ -40,14 +40,24 @@ struct VelocityCommand {
   double omega_radps = 0.0;
 };
 
+// The rates one period of dt seconds can reach from s within the limits: eq. 12 (the limits)
+// intersected with eq. 13 (accelerations over dt). The vehicle model clamps commands into it and
+// IDWA samples it, so the two never disagree. A state outside the limits (a bad estimate, an
+// initial overspeed) gets the one value closest to the limits that dt can reach: it is brought
+// back at the full deceleration or angular acceleration, never in a jump.
+struct DynamicWindow {
+  double v_lo = 0.0, v_hi = 0.0;
+  double omega_lo = 0.0, omega_hi = 0.0;
+};
+DynamicWindow dynamic_window(const VehicleLimits& limits, const VehicleState& s, double dt_s);
+
 // Advances a pose by dt seconds at constant (v, omega): the exact arc of the unicycle, which
 // the Euler form of eq. 2 approximates (docs/executive.md#vehicle). IDWA's rollouts use this very
 // function (or its incremental form), so prediction and vehicle agree to rounding.
 VehicleState integrate_arc(const VehicleState& s, double v_mps, double omega_radps, double dt_s);
 
-// The vehicle model: each period it moves the commanded (v, omega) into what the limits allow
-// from its current rates (speed and turn-rate bounds, acceleration over dt), then flies that
-// exact arc for dt. Rates are piecewise constant, the way IDWA predicts them.
+// The vehicle model: each period it clamps the commanded (v, omega) into dynamic_window(), then
+// flies that exact arc for dt. Rates are piecewise constant, the way IDWA predicts them.
 class VehicleModel {
  public:
   explicit VehicleModel(const VehicleLimits& limits, const VehicleState& initial = {});

@@ -238,10 +238,13 @@ bool Executive::state_valid(const ExecutiveInputs& in) const {
 }
 
 void Executive::stop_command(double dt_s) {
-  const VehicleLimits& l = config_.limits;
-  last_cmd_.v_mps = std::max(l.v_min_mps, last_cmd_.v_mps - l.decel_mps2 * dt_s);
-  const double dw = l.alpha_max_radps2 * dt_s;
-  last_cmd_.omega_radps = std::clamp(0.0, last_cmd_.omega_radps - dw, last_cmd_.omega_radps + dw);
+  // From the last command (the vehicle is taken to have followed it): its window's lowest
+  // speed, and the turn rate closest to straight.
+  VehicleState was;
+  was.v_mps = last_cmd_.v_mps;
+  was.omega_radps = last_cmd_.omega_radps;
+  const DynamicWindow w = dynamic_window(config_.limits, was, dt_s);
+  last_cmd_ = {w.v_lo, std::clamp(0.0, w.omega_lo, w.omega_hi)};
   out_.command = last_cmd_;
 }
 

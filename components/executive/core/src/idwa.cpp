@@ -66,21 +66,6 @@ Idwa::Idwa(const IdwaConfig& config, const VehicleLimits& limits) : config_(conf
   best_rollout_.resize(static_cast<std::size_t>(config_.predict_steps));
 }
 
-Window Idwa::window(const VehicleState& s) const {
-  const double tc = config_.control_period_s;
-  Window w;
-  w.v_lo = std::max(limits_.v_min_mps, s.v_mps - limits_.decel_mps2 * tc);
-  w.v_hi = std::min(limits_.v_max_mps, s.v_mps + limits_.accel_mps2 * tc);
-  w.omega_lo = std::max(-limits_.omega_max_radps, s.omega_radps - limits_.alpha_max_radps2 * tc);
-  w.omega_hi = std::min(limits_.omega_max_radps, s.omega_radps + limits_.alpha_max_radps2 * tc);
-  // Rates outside the limits (a bad state): bring them back as fast as the limits allow.
-  if (w.v_lo > w.v_hi) w.v_lo = w.v_hi;
-  if (w.omega_lo > w.omega_hi) {
-    if (s.omega_radps > 0) w.omega_lo = w.omega_hi; else w.omega_hi = w.omega_lo;
-  }
-  return w;
-}
-
 void Idwa::roll_out(const VehicleState& s, double v, double omega) {
   const int n = config_.predict_steps;
   const double dt = config_.predict_dt_s;

@@ -100,11 +100,8 @@ struct IdwaCounters {
   std::uint64_t queries = 0;
 };
 
-// The dynamic window of eq. 12-13 for the current rates, and its samples.
-struct Window {
-  double v_lo = 0.0, v_hi = 0.0;
-  double omega_lo = 0.0, omega_hi = 0.0;
-};
+// The dynamic window of eq. 12-13 (common/vehicle.hpp: the vehicle model clamps into the same).
+using Window = DynamicWindow;
 
 // The improved dynamic window planner (section 4). All buffers are sized at construction, so
 // step() makes no heap allocation; it does not throw.
@@ -116,8 +113,8 @@ class Idwa {
   const IdwaConfig& config() const { return config_; }
   const VehicleLimits& limits() const { return limits_; }
 
-  // Eq. 12 intersected with eq. 13 from the state's current rates.
-  Window window(const VehicleState& s) const;
+  // Eq. 12 intersected with eq. 13 from the state's current rates, over one control period.
+  Window window(const VehicleState& s) const { return dynamic_window(limits_, s, config_.control_period_s); }
 
   // One cycle: sample the window, roll every candidate out over the horizon, reject those that
   // breach the safety radius or cannot brake in their clearance, score the rest (eq. 16-17) and
