@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 
 namespace hexnav::executive {
 
@@ -262,13 +263,16 @@ void Executive::hold(const ExecutiveInputs& in, bool state_ok) {
   }
   // Brake to v_min while IDWA keeps the turn safe; a fixed-wing (v_min > 0) loiters back
   // toward the hold point.
-  const IdwaDecision& d = idwa_.step(in.state, hold_point_, field_, config_.limits.v_min_mps);
+  fly_to(in.state, hold_point_, config_.limits.v_min_mps);
+}
+
+void Executive::fly_to(const VehicleState& s, Vec2 goal, double v_cap_mps) {
+  const IdwaDecision& d = idwa_.step(s, goal, field_, v_cap_mps);
   out_.idwa_ran = true;
   out_.idwa = d.stats;
   out_.clearance_m = d.nearest.distance_m;
   out_.nearest_kind = d.nearest.kind;
-  out_.local_goal_m = hold_point_;
-  if (d.fallback) ++counters_.fallbacks;
+  out_.local_goal_m = goal;
   last_cmd_ = d.command;
   out_.command = d.command;
 }
@@ -403,13 +407,7 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
   reason_ = Reason::none;
   out_.reason = Reason::none;
   const Vec2 goal = path_[target_];
-  const IdwaDecision& d = idwa_.step(in.state, goal, field_);
-  out_.idwa_ran = true;
-  out_.idwa = d.stats;
-  out_.clearance_m = d.nearest.distance_m;
-  out_.nearest_kind = d.nearest.kind;
-  out_.local_goal_m = goal;
-  if (d.fallback) ++counters_.fallbacks;
+  fly_to(in.state, goal, std::numeric_limits<double>::infinity());
   const double dist = distance(p, goal);
   if (dist < best_dist_ - config_.progress_m) {
     best_dist_ = dist;
@@ -421,8 +419,6 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
   }
   mode_ = near_popup ? Mode::avoiding : Mode::following;
   out_.mode = mode_;
-  last_cmd_ = d.command;
-  out_.command = d.command;
   return out_;
 }
 

@@ -89,13 +89,13 @@ struct KnownPopup {
   double radius_m = 0.0;
 };
 
+// Fallbacks and rejected candidates are IDWA's: idwa().counters().
 struct ExecutiveCounters {
   std::uint64_t ticks = 0;
   std::uint64_t stale_ticks = 0;
   std::uint64_t invalid_states = 0;
   std::uint64_t rejected_paths = 0;
   std::uint64_t rejected_threats = 0;
-  std::uint64_t fallbacks = 0;
   std::uint64_t replans_requested = 0;
   std::uint64_t key_nodes_reached = 0;
 };
@@ -152,6 +152,8 @@ class Executive {
   bool state_valid(const ExecutiveInputs& in) const;
   void request_replan(Reason why, const ExecutiveInputs& in);
   void hold(const ExecutiveInputs& in, bool state_ok);
+  // Runs IDWA toward goal and makes its decision this tick's command and status.
+  void fly_to(const VehicleState& s, Vec2 goal, double v_cap_mps);
   void start_subpath(double now_s, Vec2 position_m);
   void stop_command(double dt_s);
 
