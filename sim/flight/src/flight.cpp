@@ -47,14 +47,23 @@ double distance_to_cell(const Grid& g, Cell c, Vec2 p) {
   return inside ? 0.0 : best;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::clamp(q * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
 }  // namespace
+
+CycleStats cycle_stats(std::vector<double> us, double period_s) {
+  CycleStats c;
+  c.cycles = static_cast<long>(us.size());
+  if (us.empty()) return c;
+  std::sort(us.begin(), us.end());
+  const auto at = [&](double q) { return us[static_cast<std::size_t>(q * static_cast<double>(us.size() - 1))]; };
+  c.p50_us = at(0.5);
+  c.p99_us = at(0.99);
+  c.max_us = us.back();
+  double sum = 0.0;
+  for (double x : us) sum += x;
+  c.mean_us = sum / static_cast<double>(us.size());
+  c.overruns = static_cast<long>(us.end() - std::upper_bound(us.begin(), us.end(), period_s * 1e6));
+  return c;
+}
 
 Planner icaco_planner() {
   return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
@@ -79,6 +88,32 @@ std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m
     if (distance_to_cell(grid, c, center_m) < radius_m) out.push_back(c);
   }
   return out;
+}
+
+ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal,
+                           std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
+                           std::uint64_t seed) {
+  ReplanAnswer a;
+  const Grid& grid = map.grid();
+  const auto from = grid.cell_at(from_m);
+  if (!from || !map.is_free(*from)) {
+    a.plan.message = "the vehicle is not over a free cell";
+    return a;
+  }
+  a.from = *from;
+  Map closed = map;
+  for (const executive::KnownPopup& kp : popups) {
+    for (Cell c : cells_covered(grid, kp.center_m, kp.radius_m + inflation_m)) closed.set_obstacle(c);
+  }
+  closed.set_obstacle(*from, false);
+  if (!closed.is_free(goal)) {
+    a.plan.message = "a pop-up covers the goal";
+  } else if (!closed.reachable(*from, goal)) {
+    a.plan.message = "the known pop-ups cut every way to the goal";
+  } else {
+    a.plan = planner(closed, model, *from, goal, seed);
+  }
+  return a;
 }
 
 Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner) {
@@ -174,37 +209,17 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
       ReplanEvent ev;
       ev.t_s = t;
       ev.reason = req.reason;
-      const auto from = grid.cell_at(req.from_m);
-      if (!from || !map.is_free(*from)) {
-        ev.message = "the vehicle is not over a free cell";
+      const ReplanAnswer a = replan_around(map, model, req.from_m, scenario.goal, exec.known_popups(), inflation, planner,
+                                           options.seed + static_cast<std::uint64_t>(exec.replans()));
+      ev.from = a.from;
+      ev.planner_ms = a.plan.runtime_ms;
+      if (a.plan.cells.empty()) {
+        ev.message = a.plan.message;
         exec.path_unavailable();
       } else {
-        ev.from = *from;
-        ev.from_valid = true;
-        Map closed = map;
-        for (const executive::KnownPopup& kp : exec.known_popups()) {
-          for (Cell c : cells_covered(grid, kp.center_m, kp.radius_m + inflation)) closed.set_obstacle(c);
-        }
-        closed.set_obstacle(*from, false);
-        if (!closed.is_free(scenario.goal)) {
-          ev.message = "a pop-up covers the goal";
-          exec.path_unavailable();
-        } else if (!closed.reachable(*from, scenario.goal)) {
-          ev.message = "the known pop-ups cut every way to the goal";
-          exec.path_unavailable();
-        } else {
-          const PlanAnswer a = planner(closed, model, *from, scenario.goal, options.seed + static_cast<std::uint64_t>(exec.replans()));
-          ev.planner_ms = a.runtime_ms;
-          if (a.cells.empty()) {
-            ev.message = a.message;
-            exec.path_unavailable();
-          } else {
-            ev.ok = true;
-            ev.cells = a.cells;
-            const std::vector<Vec2> pts = path_points(grid, key_nodes(grid, a.cells));
-            exec.set_path(pts);
-          }
-        }
+        ev.ok = true;
+        ev.cells = a.plan.cells;
+        exec.set_path(path_points(grid, key_nodes(grid, a.plan.cells)));
       }
       r.replan_events.push_back(std::move(ev));
     }
@@ -266,11 +281,8 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   for (const Sample& s : r.samples) pts.push_back(s.state.position_m);
   r.cost = model.polyline(pts);
   r.replans = exec.replans();
-  r.cycle.cycles = static_cast<long>(cycle_us.size());
-  r.cycle.p50_us = percentile(cycle_us, 0.5);
-  r.cycle.p99_us = percentile(cycle_us, 0.99);
-  r.cycle.max_us = cycle_us.empty() ? 0.0 : *std::max_element(cycle_us.begin(), cycle_us.end());
-  r.cycle.overruns = std::count_if(cycle_us.begin(), cycle_us.end(), [&](double us) { return us > dt * 1e6; });
+  r.cycle = cycle_stats(std::move(cycle_us), dt);
+  r.limits = ec.limits;
   r.idwa = exec.idwa().counters();
   r.exec = exec.counters();
   r.vehicle_clamps = vehicle.clamped_commands();
@@ -325,11 +337,11 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
   j["popups"] = pops;
   Json reps = Json::array();
   for (const ReplanEvent& e : r.replan_events) {
-    reps.push_back({{"t_s", e.t_s}, {"reason", executive::to_string(e.reason)}, {"from", e.from_valid ? Json{e.from.row, e.from.col} : Json(nullptr)},
+    reps.push_back({{"t_s", e.t_s}, {"reason", executive::to_string(e.reason)}, {"from", e.from ? Json{e.from->row, e.from->col} : Json(nullptr)},
                     {"ok", e.ok}, {"message", e.message}, {"cells", cells(e.cells)}});
   }
   j["replan_events"] = reps;
-  j["cycle_time_us"] = {{"cycles", r.cycle.cycles}, {"overruns", r.cycle.overruns}, {"p50", r.cycle.p50_us}, {"p99", r.cycle.p99_us}, {"max", r.cycle.max_us}};
+  j["cycle_time_us"] = {{"cycles", r.cycle.cycles}, {"overruns", r.cycle.overruns}, {"p50", r.cycle.p50_us}, {"p99", r.cycle.p99_us}, {"max", r.cycle.max_us}, {"mean", r.cycle.mean_us}};
   j["idwa"] = {{"cycles", r.idwa.cycles}, {"fallbacks", r.idwa.fallbacks}, {"candidates", r.idwa.candidates},
                {"rejected_safety", r.idwa.rejected_safety}, {"rejected_braking", r.idwa.rejected_braking},
                {"queries", r.idwa.queries}};

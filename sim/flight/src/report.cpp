@@ -111,14 +111,12 @@ std::string time_chart(const FlightResult& r, const std::string& title, const st
 }  // namespace
 
 std::string speed_svg(const Scenario& scenario, const FlightResult& r) {
-  const auto cfg = executive::ExecutiveConfig::from_overrides(scenario.uav, scenario.source);
-  const VehicleLimits lim = cfg ? cfg->limits : VehicleLimits{};
+  const VehicleLimits& lim = r.limits;
   return time_chart(r, scenario.name + ": UAV speed (Fig. 12)", "speed (m/s)", 1.0, true, lim.v_min_mps, lim.v_max_mps);
 }
 
 std::string turn_rate_svg(const Scenario& scenario, const FlightResult& r) {
-  const auto cfg = executive::ExecutiveConfig::from_overrides(scenario.uav, scenario.source);
-  const VehicleLimits lim = cfg ? cfg->limits : VehicleLimits{};
+  const VehicleLimits& lim = r.limits;
   return time_chart(r, scenario.name + ": UAV turn rate (Fig. 11)", "turn rate (deg/s)", 180.0 / 3.14159265358979323846,
                     false, -lim.omega_max_radps, lim.omega_max_radps);
 }

@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -66,8 +68,7 @@ struct PopupEvent {
 struct ReplanEvent {
   double t_s = 0.0;
   executive::Reason reason = executive::Reason::none;
-  Cell from;             // the cell the vehicle was over (valid when from_valid)
-  bool from_valid = false;
+  std::optional<Cell> from;  // the cell the vehicle was over; none when it was not over a free cell
   bool ok = false;
   std::string message;
   std::vector<Cell> cells;
@@ -81,7 +82,11 @@ struct CycleStats {
   double p50_us = 0.0;
   double p99_us = 0.0;
   double max_us = 0.0;
+  double mean_us = 0.0;
 };
+// Statistics of cycle times (us); overruns are those above period_s. Percentiles are the sorted
+// sample at q * (n - 1).
+CycleStats cycle_stats(std::vector<double> cycle_us, double period_s);
 
 struct FlightResult {
   bool reached = false;
@@ -105,6 +110,7 @@ struct FlightResult {
   CycleStats cycle;
   executive::IdwaCounters idwa;
   executive::ExecutiveCounters exec;
+  VehicleLimits limits;     // the limits flown (from the options)
   long vehicle_clamps = 0;  // commands the vehicle model had to limit (0 when IDWA keeps its window)
   double wall_ms = 0.0;
 };
@@ -117,6 +123,18 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
 // The cells a disk touches: those whose polygon comes closer than radius_m to its centre. A
 // replan closes the cells of each known pop-up's radius plus the inflation.
 std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m);
+
+// The mission planner's answer to a replan request: a path from the cell under from_m to goal
+// with the cells of every known pop-up (radius + inflation_m) closed and the vehicle's own cell
+// left open. plan.cells is empty, with a message, when the vehicle is not over a free cell, a
+// pop-up covers the goal, the pop-ups cut every way, or the planner finds none.
+struct ReplanAnswer {
+  std::optional<Cell> from;
+  PlanAnswer plan;
+};
+ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal,
+                           std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
+                           std::uint64_t seed);
 
 // The files of scenario-format.md: trajectory.csv and summary.json.
 std::string trajectory_csv(const FlightResult& r);
