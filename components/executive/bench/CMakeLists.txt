@@ -3,3 +3,5 @@
 add_executable(hexnav_bench_executive executive_bench.cpp)
 target_link_libraries(hexnav_bench_executive PRIVATE hexnav_flight hexnav_executive_core hexnav_scengen hexnav_options)
 target_compile_definitions(hexnav_bench_executive PRIVATE HEXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The allocation counter the tests use (replaces operator new and malloc in this executable).
+target_include_directories(hexnav_bench_executive PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

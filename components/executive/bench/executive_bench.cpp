@@ -3,58 +3,19 @@
 // modes, one core, and the executive's own steady-state cycle is timed inside the flight.
 // Prints p50 / p99 / max, FCL queries and heap allocations per cycle, and the flight's wall time.
 #include <algorithm>
-// The counting operator new/delete below pair malloc with free; GCC cannot see that once
-// they are inlined into std::allocator.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <new>
 #include <string>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/executive/idwa.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/scengen/popups.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 using namespace hexnav;
-
-namespace {
-
-struct Stats {
-  double p50 = 0, p99 = 0, max = 0, mean = 0;
-};
-
-Stats stats(std::vector<double> v) {
-  Stats s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.p50 = v[v.size() / 2];
-  s.p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
-  s.max = v.back();
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / static_cast<double>(v.size());
-  return s;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const std::string file = argc > 1 ? argv[1] : std::string(HEXNAV_SOURCE_DIR) + "/sim/scenarios/terrain-30.yaml";
@@ -104,8 +65,8 @@ int main(int argc, char** argv) {
   std::printf("scenario %s + %d pop-ups: %s, %.1f s simulated, %d violations, %d replans\n", sc.name.c_str(), popups,
               r->reached ? "reached" : "not reached", r->total_time_s, r->violations, r->replans);
   for (const flight::ReplanEvent& e : r->replan_events) {
-    std::printf("  replan at %.1f s (%s) from [%d, %d]: %s\n", e.t_s, executive::to_string(e.reason), e.from.row, e.from.col,
-                e.ok ? "new path" : e.message.c_str());
+    std::printf("  replan at %.1f s (%s) from %s: %s\n", e.t_s, executive::to_string(e.reason),
+                e.from ? to_string(*e.from).c_str() : "off the free cells", e.ok ? "new path" : e.message.c_str());
   }
   if (!r->reached) std::printf("  end: %s\n", r->end_reason.c_str());
   std::printf("hexnav fly wall time: %.0f ms (%.0fx real time; planning %.1f ms)\n", wall_ms,
@@ -122,32 +83,32 @@ int main(int argc, char** argv) {
     std::vector<double> us;
     us.reserve(r->samples.size());
     std::vector<bool> on(r->popups.size(), false);
-    const long a0 = g_allocations.load();
     long queries = 0;
     std::size_t k = 0;
-    for (const flight::Sample& s : r->samples) {
-      for (std::size_t i = 0; i < r->popups.size(); ++i) {
-        if (!on[i] && r->popups[i].appeared_s >= 0 && r->popups[i].appeared_s <= s.t_s) {
-          field.set_popup(static_cast<int>(i), sc.popups[i].center_m, sc.popups[i].radius_m);
-          on[i] = true;
+    const auto allocations = hexnav::test::count_allocations([&] {
+      for (const flight::Sample& s : r->samples) {
+        for (std::size_t i = 0; i < r->popups.size(); ++i) {
+          if (!on[i] && r->popups[i].appeared_s >= 0 && r->popups[i].appeared_s <= s.t_s) {
+            field.set_popup(static_cast<int>(i), sc.popups[i].center_m, sc.popups[i].radius_m);
+            on[i] = true;
+          }
         }
+        // The local goal: where the flight was 20 s later (a key node ahead, roughly).
+        const std::size_t ahead = std::min(r->samples.size() - 1, k + 200);
+        const Vec2 goal = r->samples[ahead].state.position_m;
+        const auto t0 = std::chrono::steady_clock::now();
+        const executive::IdwaDecision& d = idwa.step(s.state, goal, field);
+        us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+        queries += d.stats.queries;
+        ++k;
       }
-      // The local goal: where the flight was 20 s later (a key node ahead, roughly).
-      const std::size_t ahead = std::min(r->samples.size() - 1, k + 200);
-      const Vec2 goal = r->samples[ahead].state.position_m;
-      const auto t0 = std::chrono::steady_clock::now();
-      const executive::IdwaDecision& d = idwa.step(s.state, goal, field);
-      us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-      queries += d.stats.queries;
-      ++k;
-    }
-    const long allocs = g_allocations.load() - a0;
-    const Stats st = stats(us);
-    std::printf("IDWA %-9s %zu cycles: p50 %7.1f us  p99 %7.1f us  max %7.1f us  mean %7.1f us  FCL queries/cycle %6.1f  "
-                "allocations/cycle %.3f\n",
-                executive::to_string(mode), us.size(), st.p50, st.p99, st.max, st.mean,
-                static_cast<double>(queries) / static_cast<double>(us.size()),
-                static_cast<double>(allocs) / static_cast<double>(us.size()));
+    });
+    const flight::CycleStats st = flight::cycle_stats(us, cfg.control_period_s);
+    std::printf("IDWA %-9s %ld cycles: p50 %7.1f us  p99 %7.1f us  max %7.1f us  mean %7.1f us  FCL queries/cycle %6.1f  "
+                "allocations/cycle %.3f (operator new and malloc)\n",
+                executive::to_string(mode), st.cycles, st.p50_us, st.p99_us, st.max_us, st.mean_us,
+                static_cast<double>(queries) / static_cast<double>(st.cycles),
+                static_cast<double>(allocations.total()) / static_cast<double>(st.cycles));
   }
   return 0;
 }

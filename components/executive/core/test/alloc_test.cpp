@@ -1,46 +1,10 @@
 // Proves that the executive's steady-state cycle (and IDWA on its own) makes no heap
-// allocation: every operator new of this executable is counted.
-// The counting operator new/delete below pair malloc with free; GCC cannot see that once
-// they are inlined into std::allocator.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#include <atomic>
+// allocation: tests/support/alloc_counter.hpp counts every operator new and malloc.
 #include <catch2/catch.hpp>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "hexnav/executive/executive.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 using namespace hexnav;
 using namespace hexnav::executive;
@@ -81,19 +45,20 @@ TEST_CASE("A steady-state executive cycle makes no heap allocation", "[executive
   }
   long queries = 0;
   int avoiding = 0;
-  const long before = g_allocations.load();
-  for (int k = 0; k < 3000; ++k, t += 0.1) {
-    in.now_s = t;
-    in.state = vehicle.state();
-    in.state_stamp_s = t;
-    const ExecutiveOutput& o = e.step(in);
-    queries += o.idwa.queries;
-    if (o.mode == Mode::avoiding) ++avoiding;
-    if (o.mode == Mode::arrived) break;
-    vehicle.step(o.command, 0.1);
-  }
-  const long after = g_allocations.load();
-  CHECK(after - before == 0);
+  const auto allocations = hexnav::test::count_allocations([&] {
+    for (int k = 0; k < 3000; ++k, t += 0.1) {
+      in.now_s = t;
+      in.state = vehicle.state();
+      in.state_stamp_s = t;
+      const ExecutiveOutput& o = e.step(in);
+      queries += o.idwa.queries;
+      if (o.mode == Mode::avoiding) ++avoiding;
+      if (o.mode == Mode::arrived) break;
+      vehicle.step(o.command, 0.1);
+    }
+  });
+  CHECK(allocations.news == 0);
+  CHECK(allocations.mallocs == 0);
   // The loop did real work: FCL queries near obstacles and pop-ups.
   CHECK(queries > 1000);
   CHECK(avoiding > 0);
@@ -109,14 +74,16 @@ TEST_CASE("An IDWA cycle makes no heap allocation in either clearance mode", "[i
     Idwa idwa(cfg, VehicleLimits{});
     VehicleState s{{7000, 8200}, 0.5, 40.0, 0.0};
     idwa.step(s, {12000, 12000}, field);
-    const long before = g_allocations.load();
     int queries = 0;
-    for (int k = 0; k < 200; ++k) {
-      const IdwaDecision& d = idwa.step(s, {12000, 12000}, field);
-      queries += d.stats.queries;
-      s = integrate_arc(s, d.command.v_mps, d.command.omega_radps, 0.1);
-    }
-    CHECK(g_allocations.load() - before == 0);
+    const auto allocations = hexnav::test::count_allocations([&] {
+      for (int k = 0; k < 200; ++k) {
+        const IdwaDecision& d = idwa.step(s, {12000, 12000}, field);
+        queries += d.stats.queries;
+        s = integrate_arc(s, d.command.v_mps, d.command.omega_radps, 0.1);
+      }
+    });
+    CHECK(allocations.news == 0);
+    CHECK(allocations.mallocs == 0);
     CHECK(queries > 200);
   }
 }
