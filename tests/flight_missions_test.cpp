@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "flight_checks.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/scengen/popups.hpp"
 
@@ -31,22 +32,6 @@ FlightOptions options_for(const Scenario& s) {
   REQUIRE(c.ok());
   o.exec = *c;
   return o;
-}
-
-// Every recorded step within the vehicle's limits.
-void check_limits(const FlightResult& r, const FlightOptions& o) {
-  const VehicleLimits& l = o.exec.limits;
-  const double dt = o.exec.idwa.control_period_s;
-  for (std::size_t i = 1; i < r.samples.size(); ++i) {
-    const VehicleState& a = r.samples[i - 1].state;
-    const VehicleState& b = r.samples[i].state;
-    REQUIRE(b.v_mps >= l.v_min_mps - 1e-9);
-    REQUIRE(b.v_mps <= l.v_max_mps + 1e-9);
-    REQUIRE(std::abs(b.omega_radps) <= l.omega_max_radps + 1e-9);
-    REQUIRE(b.v_mps - a.v_mps <= l.accel_mps2 * dt + 1e-9);
-    REQUIRE(a.v_mps - b.v_mps <= l.decel_mps2 * dt + 1e-9);
-    REQUIRE(std::abs(b.omega_radps - a.omega_radps) <= l.alpha_max_radps2 * dt + 1e-9);
-  }
 }
 
 struct Tally {
@@ -96,7 +81,7 @@ void fly_missions(const std::string& map, int popups, int missions, std::uint64_
       CHECK(r->end_reason.rfind("holding: ", 0) == 0);
       ++tally.held;
     }
-    check_limits(*r, fo);
+    hexnav::test::check_flight_limits(*r, fo.exec.idwa.control_period_s);
     tally.replans += r->replans;
     ++tally.flights;
   }
@@ -118,7 +103,7 @@ TEST_CASE("Every scenario of the library is flown to the goal with no violation"
     CHECK(r->reached);
     CHECK(r->violations == 0);
     CHECK(r->vehicle_clamps == 0);
-    check_limits(*r, o);
+    hexnav::test::check_flight_limits(*r, o.exec.idwa.control_period_s);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "flight_checks.hpp"
 #include "hexnav/flight/report.hpp"
 
 using namespace hexnav;
@@ -62,22 +63,8 @@ TEST_CASE("A flight on u-trap-20 reaches the goal; its record respects every veh
   double sum = 0;
   for (double t : r->subpath_times_s) sum += t;
   CHECK(sum == Approx(r->total_time_s).margin(1e-9));
-  const VehicleLimits& lim = o.exec.limits;
-  const double dt = o.exec.idwa.control_period_s;
-  for (std::size_t i = 1; i < r->samples.size(); ++i) {
-    const Sample& a = r->samples[i - 1];
-    const Sample& b = r->samples[i];
-    REQUIRE(b.t_s - a.t_s == Approx(dt));
-    REQUIRE(b.state.v_mps >= lim.v_min_mps - 1e-9);
-    REQUIRE(b.state.v_mps <= lim.v_max_mps + 1e-9);
-    REQUIRE(std::abs(b.state.omega_radps) <= lim.omega_max_radps + 1e-9);
-    REQUIRE(b.state.v_mps - a.state.v_mps <= lim.accel_mps2 * dt + 1e-9);
-    REQUIRE(a.state.v_mps - b.state.v_mps <= lim.decel_mps2 * dt + 1e-9);
-    REQUIRE(std::abs(b.state.omega_radps - a.state.omega_radps) <= lim.alpha_max_radps2 * dt + 1e-9);
-    // The pose follows the rates: the recorded step is the exact arc of the recorded rates.
-    const VehicleState e = integrate_arc(a.state, b.state.v_mps, b.state.omega_radps, dt);
-    REQUIRE(distance(e.position_m, b.state.position_m) < 1e-6);
-  }
+  CHECK(r->limits.v_max_mps == o.exec.limits.v_max_mps);
+  hexnav::test::check_flight_limits(*r, o.exec.idwa.control_period_s);
   // The flown cost is F of the trajectory: close to the planned F (corners are cut).
   CHECK(r->cost.cost == Approx(r->plan_metrics.cost.cost).epsilon(0.1));
 }
