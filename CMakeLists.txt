@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-# C is enabled now because idlc-generated code (issue: DDS flight system) is C.
+# C is enabled because idlc-generated code (idl/) is C.
 project(hexnav VERSION 0.1.0 LANGUAGES CXX C)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -29,6 +29,7 @@ if(HEXNAV_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
+add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(components)
 add_subdirectory(sim)

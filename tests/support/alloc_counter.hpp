@@ -28,10 +28,11 @@ namespace hexnav::test {
 
 // The replacements are noinline: inlined into a caller, GCC sees free() meet operator new
 // and warns (-Wmismatched-new-delete).
-// Plain globals: counting is switched on only around the code under test, on one thread.
-inline bool g_counting = false;
-inline std::uint64_t g_news = 0;
-inline std::uint64_t g_mallocs = 0;
+// Per thread: count_allocations() counts what the calling thread allocates, so library
+// threads running beside it (Cyclone's receive and timer threads) do not add to the count.
+inline thread_local bool g_counting = false;
+inline thread_local std::uint64_t g_news = 0;
+inline thread_local std::uint64_t g_mallocs = 0;
 
 inline void* counted_new(std::size_t size) {
   if (g_counting) ++g_news;
@@ -46,7 +47,7 @@ inline void* counted_new_aligned(std::size_t size, std::align_val_t align) {
   return std::aligned_alloc(a, rounded);
 }
 
-// Allocations made while f ran: operator new (every variant) and, where counted, the malloc family.
+// Allocations the calling thread made while f ran: operator new (every variant) and, where counted, the malloc family.
 struct AllocationCount {
   std::uint64_t news = 0;
   std::uint64_t mallocs = 0;

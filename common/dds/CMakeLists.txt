@@ -1,0 +1,15 @@
+# hexnav_dds: the one DDS library in common/ (docs/dds.md#the-c-layer): RAII over Cyclone's C
+# API, the QoS profiles, topic traits of the generated types, the loopback config and the
+# MissionRequest <-> Scenario conversion the three services share. The rest of common/ and
+# every components/*/core never include it (tests/architecture_test.cpp checks).
+add_library(hexnav_dds src/dds.cpp src/config.cpp src/mission.cpp)
+target_include_directories(hexnav_dds PUBLIC include)
+target_link_libraries(hexnav_dds PUBLIC hexnav_msgs hexnav_common hexnav_options)
+
+hexnav_add_test(NAME dds_layer_tests
+  SOURCES test/dds_layer_test.cpp test/mission_conversion_test.cpp
+  LIBS hexnav_dds)
+
+hexnav_add_test(NAME dds_alloc_tests
+  SOURCES test/dds_alloc_test.cpp
+  LIBS hexnav_dds)

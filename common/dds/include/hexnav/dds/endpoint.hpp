@@ -1,0 +1,157 @@
+#pragma once
+
+#include <cstring>
+#include <utility>
+
+#include "hexnav/dds/entity.hpp"
+#include "hexnav/dds/qos.hpp"
+#include "hexnav/dds/topics.hpp"
+
+namespace hexnav::dds {
+
+// A sample of a generated type that owns its sequences and strings (freed on destruction).
+// Taking into the same Sample again reuses its buffers: Cyclone reallocates a sequence only
+// when the incoming one is longer than its _maximum (docs/dds.md#allocation), so a Sample
+// reserved once is taken into without allocating.
+template <class T>
+class Sample {
+ public:
+  Sample() { std::memset(&v_, 0, sizeof v_); }
+  ~Sample() { dds_sample_free(&v_, TopicTraits<T>::descriptor(), DDS_FREE_CONTENTS); }
+  Sample(const Sample&) = delete;
+  Sample& operator=(const Sample&) = delete;
+
+  T& operator*() { return v_; }
+  const T& operator*() const { return v_; }
+  T* operator->() { return &v_; }
+  const T* operator->() const { return &v_; }
+  T* get() { return &v_; }
+  const T* get() const { return &v_; }
+  // Exchanges contents (buffers move with them).
+  void swap(Sample& o) noexcept { std::swap(v_, o.v_); }
+
+ private:
+  T v_;
+};
+
+// Gives a sequence field room for n elements once, so takes into it never allocate (the
+// buffer is freed with the Sample that owns it).
+template <class Seq>
+void reserve(Seq& seq, uint32_t n) {
+  if (seq._maximum >= n) return;
+  using Elem = std::remove_pointer_t<decltype(seq._buffer)>;
+  if (seq._release && seq._buffer) dds_free(seq._buffer);
+  seq._buffer = static_cast<Elem*>(dds_alloc(sizeof(Elem) * n));
+  seq._maximum = n;
+  seq._length = 0;
+  seq._release = true;
+}
+
+template <class T>
+class Topic : public Entity {
+ public:
+  Topic(const Participant& p, const Qos& qos, const char* name = TopicTraits<T>::name)
+      : Entity(check(dds_create_topic(p.handle(), TopicTraits<T>::descriptor(), name, qos.get(), nullptr), name)),
+        name_(name) {}
+  const char* name() const { return name_; }
+
+ private:
+  const char* name_;
+};
+
+dds_return_t matched_publications(dds_entity_t reader) noexcept;
+dds_return_t matched_subscriptions(dds_entity_t writer) noexcept;
+// Polls a matched count until it reaches n or timeout passes; true when reached.
+bool wait_matched(dds_entity_t endpoint, bool is_writer, int n, dds_duration_t timeout) noexcept;
+
+template <class T>
+class Writer : public Entity {
+ public:
+  Writer(const Participant& p, const Topic<T>& topic, const Qos& qos)
+      : Entity(check(dds_create_writer(p.handle(), topic.handle(), qos.get(), nullptr), topic.name())) {}
+  dds_return_t write(const T& s) noexcept { return dds_write(handle(), &s); }
+  // Disposes the instance whose key fields `key` carries: readers see a not-alive notice.
+  dds_return_t dispose(const T& key) noexcept { return dds_dispose(handle(), &key); }
+  dds_return_t unregister(const T& key) noexcept { return dds_unregister_instance(handle(), &key); }
+  int matched() const noexcept { return matched_subscriptions(handle()); }
+  bool wait_for_readers(int n, dds_duration_t timeout) const noexcept { return wait_matched(handle(), true, n, timeout); }
+};
+
+// Counts of what a reader has taken (for status topics and tests).
+struct ReaderCounts {
+  unsigned long long valid = 0;      // samples with data
+  unsigned long long not_alive = 0;  // dispose/unregister notices (valid_data false)
+};
+
+template <class T>
+class Reader : public Entity {
+ public:
+  Reader(const Participant& p, const Topic<T>& topic, const Qos& qos)
+      : Entity(check(dds_create_reader(p.handle(), topic.handle(), qos.get(), nullptr), topic.name())),
+        data_(check(dds_create_readcondition(handle(), DDS_ANY_STATE), topic.name())) {}
+
+  // Triggers while samples wait to be taken; attach it to a WaitSet.
+  dds_entity_t data_condition() const { return data_; }
+
+  // Takes one sample into `into`, reusing its buffers. 1: taken (check info.valid_data),
+  // 0: nothing waiting, < 0: a Cyclone error.
+  dds_return_t take_one(Sample<T>& into, dds_sample_info_t& info) noexcept {
+    void* ptr = into.get();
+    const dds_return_t n = dds_take(handle(), &ptr, &info, 1, 1);
+    if (n > 0) (info.valid_data ? counts_.valid : counts_.not_alive) += 1;
+    return n;
+  }
+
+  // Takes every waiting sample, calling f(const T&, const dds_sample_info_t&) for each, valid
+  // or not (a not-alive notice carries only the key fields). Returns how many, or an error.
+  template <class F>
+  dds_return_t take_each(F&& f) noexcept {
+    dds_return_t total = 0;
+    dds_sample_info_t info;
+    for (;;) {
+      const dds_return_t n = take_one(scratch_, info);
+      if (n < 0) return n;
+      if (n == 0) return total;
+      ++total;
+      f(*scratch_, info);
+    }
+  }
+
+  // Takes every waiting sample and keeps the newest with data in latest(). Returns how many
+  // valid samples were taken (0: latest() is unchanged), or an error.
+  dds_return_t take_latest() noexcept {
+    dds_return_t valid = 0;
+    dds_sample_info_t info;
+    for (;;) {
+      const dds_return_t n = take_one(scratch_, info);
+      if (n < 0) return n;
+      if (n == 0) return valid;
+      if (info.valid_data) {
+        latest_.swap(scratch_);
+        latest_info_ = info;
+        has_latest_ = true;
+        ++valid;
+      }
+    }
+  }
+  bool has_latest() const { return has_latest_; }
+  const T& latest() const { return *latest_; }
+  const dds_sample_info_t& latest_info() const { return latest_info_; }
+  // The two buffers take_latest() alternates between, to reserve() sequence room in.
+  Sample<T>& latest_buffer() { return latest_; }
+  Sample<T>& scratch_buffer() { return scratch_; }
+
+  int matched() const noexcept { return matched_publications(handle()); }
+  bool wait_for_writers(int n, dds_duration_t timeout) const noexcept { return wait_matched(handle(), false, n, timeout); }
+  const ReaderCounts& counts() const { return counts_; }
+
+ private:
+  dds_entity_t data_;
+  Sample<T> latest_;
+  Sample<T> scratch_;
+  dds_sample_info_t latest_info_{};
+  bool has_latest_ = false;
+  ReaderCounts counts_;
+};
+
+}  // namespace hexnav::dds

@@ -1,0 +1,133 @@
+#include <chrono>
+#include <thread>
+
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/entity.hpp"
+#include "hexnav/dds/qos.hpp"
+
+namespace hexnav::dds {
+
+DdsError::DdsError(const std::string& what, dds_return_t code)
+    : std::runtime_error(what + ": " + dds_strretcode(code)), code_(code) {}
+
+dds_return_t check(dds_return_t rc, const char* what) {
+  if (rc < 0) throw DdsError(what, rc);
+  return rc;
+}
+
+Domain::Domain(dds_domainid_t id, const std::string& xml_config)
+    : Entity(check(dds_create_domain(id, xml_config.c_str()), "dds_create_domain")), id_(id) {}
+
+Participant::Participant(dds_domainid_t domain)
+    : Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant")) {}
+
+GuardCondition::GuardCondition(const Participant& p)
+    : Entity(check(dds_create_guardcondition(p.handle()), "dds_create_guardcondition")) {}
+
+bool GuardCondition::triggered() const noexcept {
+  bool t = false;
+  dds_read_guardcondition(handle(), &t);
+  return t;
+}
+
+WaitSet::WaitSet(const Participant& p) : Entity(check(dds_create_waitset(p.handle()), "dds_create_waitset")) {}
+
+void WaitSet::attach(dds_entity_t condition, dds_attach_t token) {
+  check(dds_waitset_attach(handle(), condition, token), "dds_waitset_attach");
+}
+
+dds_return_t matched_publications(dds_entity_t reader) noexcept {
+  dds_subscription_matched_status_t st;
+  const dds_return_t rc = dds_get_subscription_matched_status(reader, &st);
+  return rc < 0 ? rc : static_cast<dds_return_t>(st.current_count);
+}
+
+dds_return_t matched_subscriptions(dds_entity_t writer) noexcept {
+  dds_publication_matched_status_t st;
+  const dds_return_t rc = dds_get_publication_matched_status(writer, &st);
+  return rc < 0 ? rc : static_cast<dds_return_t>(st.current_count);
+}
+
+bool wait_matched(dds_entity_t endpoint, bool is_writer, int n, dds_duration_t timeout) noexcept {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::nanoseconds(timeout);
+  for (;;) {
+    const dds_return_t m = is_writer ? matched_subscriptions(endpoint) : matched_publications(endpoint);
+    if (m >= n) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+Qos::Qos() : q_(dds_create_qos()) {}
+Qos::~Qos() {
+  if (q_) dds_delete_qos(q_);
+}
+Qos::Qos(const Qos& o) : q_(dds_create_qos()) { dds_copy_qos(q_, o.q_); }
+Qos& Qos::operator=(const Qos& o) {
+  if (this != &o) dds_copy_qos(q_, o.q_);
+  return *this;
+}
+Qos::Qos(Qos&& o) noexcept : q_(std::exchange(o.q_, nullptr)) {}
+Qos& Qos::operator=(Qos&& o) noexcept {
+  if (this != &o) {
+    if (q_) dds_delete_qos(q_);
+    q_ = std::exchange(o.q_, nullptr);
+  }
+  return *this;
+}
+
+Qos& Qos::reliable(dds_duration_t max_blocking) {
+  dds_qset_reliability(q_, DDS_RELIABILITY_RELIABLE, max_blocking);
+  return *this;
+}
+Qos& Qos::best_effort() {
+  dds_qset_reliability(q_, DDS_RELIABILITY_BEST_EFFORT, 0);
+  return *this;
+}
+Qos& Qos::volatile_durability() {
+  dds_qset_durability(q_, DDS_DURABILITY_VOLATILE);
+  return *this;
+}
+Qos& Qos::transient_local() {
+  dds_qset_durability(q_, DDS_DURABILITY_TRANSIENT_LOCAL);
+  return *this;
+}
+Qos& Qos::keep_last(int depth) {
+  dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, depth);
+  return *this;
+}
+Qos& Qos::keep_all() {
+  dds_qset_history(q_, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+  return *this;
+}
+Qos& Qos::deadline(dds_duration_t period) {
+  dds_qset_deadline(q_, period);
+  return *this;
+}
+Qos& Qos::liveliness_automatic(dds_duration_t lease) {
+  dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC, lease);
+  return *this;
+}
+Qos& Qos::durability_history(int depth) {
+  dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED);
+  return *this;
+}
+
+namespace profile {
+// Durable state (the mission, its path, the latest replan request, the threats, statuses):
+// reliable, transient-local, the last sample per instance, so late joiners and restarted
+// services get the current picture. Streams (state, command, clock): reliable, volatile, last
+// sample: a new one always supersedes the old, and lockstep must not lose a tick.
+Qos mission_request() { return Qos().reliable().transient_local().keep_last(1); }
+Qos global_path() { return Qos().reliable().transient_local().keep_last(1); }
+Qos replan_request() { return Qos().reliable().transient_local().keep_last(1); }
+Qos threat_report() { return Qos().reliable().transient_local().keep_last(1); }
+Qos vehicle_state() { return Qos().reliable().volatile_durability().keep_last(1); }
+Qos velocity_command() { return Qos().reliable().volatile_durability().keep_last(1); }
+Qos executive_status() { return Qos().reliable().transient_local().keep_last(1); }
+Qos planner_status() { return Qos().reliable().transient_local().keep_last(1).liveliness_automatic(kPlannerLease); }
+Qos sim_clock() { return Qos().reliable().volatile_durability().keep_last(1); }
+}  // namespace profile
+
+}  // namespace hexnav::dds

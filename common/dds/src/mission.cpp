@@ -1,0 +1,167 @@
+#include "hexnav/dds/mission.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <regex>
+#include <string>
+
+namespace hexnav::dds {
+
+std::string describe(const hexnav_msg_MissionRequest& r) {
+  return "mission_request(vehicle " + std::to_string(r.vehicle_id) + ", mission " + std::to_string(r.mission_id) + ")";
+}
+
+void set_string(char*& dst, std::string_view text) {
+  if (dst) dds_free(dst);
+  dst = static_cast<char*>(dds_alloc(text.size() + 1));
+  std::memcpy(dst, text.data(), text.size());
+  dst[text.size()] = '\0';
+}
+
+void set_scenario_yaml(hexnav_msg_MissionRequest& r, std::string_view yaml, std::string_view source) {
+  set_string(r.scenario_yaml, yaml);
+  set_string(r.source, source);
+}
+
+namespace {
+
+template <class Seq, class Elem>
+void assign(Seq& seq, const std::vector<Elem>& v) {
+  if (seq._release && seq._buffer) dds_free(seq._buffer);
+  seq._buffer = v.empty() ? nullptr : static_cast<Elem*>(dds_alloc(sizeof(Elem) * v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) seq._buffer[i] = v[i];
+  seq._length = seq._maximum = static_cast<uint32_t>(v.size());
+  seq._release = true;
+}
+
+hexnav_msg_Distribution to_msg(DistKind k) {
+  switch (k) {
+    case DistKind::constant: return hexnav_msg_DIST_CONSTANT;
+    case DistKind::linear: return hexnav_msg_DIST_LINEAR;
+    case DistKind::zigzag: return hexnav_msg_DIST_ZIGZAG;
+    case DistKind::normal: return hexnav_msg_DIST_NORMAL;
+    case DistKind::lognormal: return hexnav_msg_DIST_LOGNORMAL;
+  }
+  return hexnav_msg_DIST_CONSTANT;
+}
+
+int param_count(hexnav_msg_Distribution d) {
+  switch (d) {
+    case hexnav_msg_DIST_CONSTANT: return 1;
+    case hexnav_msg_DIST_LINEAR: return 2;
+    case hexnav_msg_DIST_ZIGZAG: return 3;
+    case hexnav_msg_DIST_NORMAL: return 2;
+    case hexnav_msg_DIST_LOGNORMAL: return 2;
+  }
+  return -1;
+}
+
+std::string cell_text(hexnav_msg_Cell c) { return "[" + std::to_string(c.row) + ", " + std::to_string(c.col) + "]"; }
+
+}  // namespace
+
+void set_scenario_fields(hexnav_msg_MissionRequest& r, const Scenario& s) {
+  const Grid& g = s.map.grid();
+  r.layout = g.layout() == Layout::hex ? hexnav_msg_LAYOUT_HEX : hexnav_msg_LAYOUT_SQUARE8;
+  r.rows = g.rows();
+  r.cols = g.cols();
+  r.spacing_m = g.spacing_m();
+  std::vector<hexnav_msg_Cell> obstacles;
+  for (int i = 0; i < g.cell_count(); ++i) {
+    if (!s.map.is_free(i)) obstacles.push_back({g.cell(i).row, g.cell(i).col});
+  }
+  assign(r.obstacles, obstacles);
+  r.start = {s.start.row, s.start.col};
+  r.goal = {s.goal.row, s.goal.col};
+  r.k1 = s.weights.k1;
+  r.k2 = s.weights.k2;
+  std::vector<hexnav_msg_ThreatZoneSpec> threats;
+  for (const ThreatZone& z : s.threats) {
+    hexnav_msg_ThreatZoneSpec t{};
+    set_bounded(t.name, z.name);
+    t.center_m = {z.center_m.x, z.center_m.y};
+    t.radius_m = z.radius_m;
+    t.dist = to_msg(z.cost_per_km.kind());
+    const auto p = z.cost_per_km.params();
+    for (std::size_t i = 0; i < p.size() && i < 3; ++i) t.params[i] = p[i];
+    threats.push_back(t);
+  }
+  assign(r.threats, threats);
+  std::vector<hexnav_msg_UavParam> uav;
+  for (const UavOverride& o : s.uav) {
+    hexnav_msg_UavParam u{};
+    set_bounded(u.name, o.key);
+    u.value = o.value;
+    uav.push_back(u);
+  }
+  assign(r.uav, uav);
+  set_string(r.source, s.name);
+  set_string(r.scenario_yaml, "");
+}
+
+Result<Scenario> scenario_from_request(const hexnav_msg_MissionRequest& r) {
+  const std::string who = describe(r);
+  if (r.mission_id == 0) return Error{who, "mission_id must be > 0"};
+  const std::string source = r.source && *r.source ? r.source : who;
+  if (r.scenario_yaml && *r.scenario_yaml) return parse_scenario(r.scenario_yaml, source);
+
+  const auto bad = [&](const std::string& field, const std::string& what) { return Error{who + "." + field, what}; };
+  if (r.layout != hexnav_msg_LAYOUT_HEX && r.layout != hexnav_msg_LAYOUT_SQUARE8)
+    return bad("layout", "unknown layout " + std::to_string(static_cast<int>(r.layout)));
+  if (r.rows < 2 || r.rows > 4096) return bad("rows", "must be in 2..4096, got " + std::to_string(r.rows));
+  if (r.cols < 2 || r.cols > 4096) return bad("cols", "must be in 2..4096, got " + std::to_string(r.cols));
+  if (!std::isfinite(r.spacing_m) || r.spacing_m <= 0) return bad("spacing_m", "must be finite and > 0");
+  if (!std::isfinite(r.k1) || r.k1 < 0) return bad("k1", "must be finite and >= 0");
+  if (!std::isfinite(r.k2) || r.k2 < 0) return bad("k2", "must be finite and >= 0");
+
+  Scenario s;
+  s.name = r.source && *r.source ? r.source : "mission-" + std::to_string(r.mission_id);
+  s.source = source;
+  s.map = Map(Grid(r.layout == hexnav_msg_LAYOUT_HEX ? Layout::hex : Layout::square8, r.rows, r.cols, r.spacing_m));
+  const Grid& g = s.map.grid();
+  for (uint32_t i = 0; i < r.obstacles._length; ++i) {
+    const hexnav_msg_Cell c = r.obstacles._buffer[i];
+    if (!g.contains({c.row, c.col}))
+      return bad("obstacles[" + std::to_string(i) + "]", cell_text(c) + " is off the " + std::to_string(r.rows) + "x" + std::to_string(r.cols) + " grid");
+    s.map.set_obstacle({c.row, c.col});
+  }
+  const auto endpoint = [&](const char* name, hexnav_msg_Cell c, Cell& out) -> std::optional<Error> {
+    if (!g.contains({c.row, c.col})) return bad(name, cell_text(c) + " is off the grid");
+    if (!s.map.is_free({c.row, c.col})) return bad(name, cell_text(c) + " is an obstacle");
+    out = {c.row, c.col};
+    return std::nullopt;
+  };
+  if (auto e = endpoint("start", r.start, s.start)) return *e;
+  if (auto e = endpoint("goal", r.goal, s.goal)) return *e;
+  if (!s.map.reachable(s.start, s.goal)) return bad("goal", cell_text(r.goal) + " cannot be reached from the start");
+  s.weights = {r.k1, r.k2};
+  const std::regex name_re("[A-Za-z0-9_.-]+");
+  for (uint32_t i = 0; i < r.threats._length; ++i) {
+    const hexnav_msg_ThreatZoneSpec& t = r.threats._buffer[i];
+    const std::string field = "threats[" + std::to_string(i) + "]";
+    if (!std::regex_match(t.name, name_re)) return bad(field + ".name", "must be [A-Za-z0-9_.-]+");
+    if (!std::isfinite(t.center_m.x_m) || !std::isfinite(t.center_m.y_m)) return bad(field + ".center_m", "must be finite");
+    if (!std::isfinite(t.radius_m) || t.radius_m <= 0) return bad(field + ".radius_m", "must be finite and > 0");
+    const int n = param_count(t.dist);
+    if (n < 0) return bad(field + ".dist", "unknown distribution " + std::to_string(static_cast<int>(t.dist)));
+    DistKind kind = DistKind::constant;
+    switch (t.dist) {
+      case hexnav_msg_DIST_LINEAR: kind = DistKind::linear; break;
+      case hexnav_msg_DIST_ZIGZAG: kind = DistKind::zigzag; break;
+      case hexnav_msg_DIST_NORMAL: kind = DistKind::normal; break;
+      case hexnav_msg_DIST_LOGNORMAL: kind = DistKind::lognormal; break;
+      default: break;
+    }
+    auto dist = UncertainDistribution::make(kind, std::span<const double>(t.params, static_cast<std::size_t>(n)));
+    if (!dist) return bad(field + ".params", dist.error().what);
+    s.threats.push_back({t.name, {t.center_m.x_m, t.center_m.y_m}, t.radius_m, *dist});
+  }
+  for (uint32_t i = 0; i < r.uav._length; ++i) {
+    const hexnav_msg_UavParam& u = r.uav._buffer[i];
+    if (!std::isfinite(u.value)) return bad("uav[" + std::to_string(i) + "].value", std::string(u.name) + " must be finite");
+    s.uav.push_back({u.name, u.value, 0});
+  }
+  return s;
+}
+
+}  // namespace hexnav::dds

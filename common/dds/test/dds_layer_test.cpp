@@ -1,0 +1,136 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <thread>
+
+#include "hexnav/dds/config.hpp"
+#include "hexnav/dds/endpoint.hpp"
+
+using namespace hexnav::dds;
+
+namespace {
+// Every case its own domain id, on loopback (platform-facts.md): parallel ctest runs stay apart.
+constexpr dds_domainid_t kDomainBase = 170;
+}  // namespace
+
+TEST_CASE("a reader takes the newest state sample and counts what it took", "[dds]") {
+  Domain domain(kDomainBase + 0, loopback_config_xml());
+  Participant p(domain.id());
+  Topic<hexnav_msg_VehicleState> topic(p, profile::vehicle_state());
+  Writer<hexnav_msg_VehicleState> w(p, topic, profile::vehicle_state());
+  Reader<hexnav_msg_VehicleState> r(p, topic, profile::vehicle_state());
+  REQUIRE(w.wait_for_readers(1, DDS_SECS(5)));
+  CHECK(r.take_latest() == 0);
+  CHECK_FALSE(r.has_latest());
+
+  hexnav_msg_VehicleState s{};
+  s.vehicle_id = 1;
+  for (int i = 1; i <= 3; ++i) {
+    s.seq = static_cast<uint64_t>(i);
+    s.x_m = 10.0 * i;
+    REQUIRE(w.write(s) == DDS_RETCODE_OK);
+  }
+  WaitSet ws(p);
+  ws.attach(r.data_condition(), 1);
+  REQUIRE(ws.wait(DDS_SECS(5)) > 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  CHECK(r.take_latest() >= 1);  // keep-last 1: the newest survives
+  REQUIRE(r.has_latest());
+  CHECK(r.latest().seq == 3);
+  CHECK(r.latest().x_m == 30.0);
+  CHECK(r.take_latest() == 0);  // nothing new: latest() is unchanged
+  CHECK(r.latest().seq == 3);
+}
+
+TEST_CASE("a late-joining reader gets the durable path with its sequences", "[dds]") {
+  Domain domain(kDomainBase + 1, loopback_config_xml());
+  Participant pw(domain.id());
+  Topic<hexnav_msg_GlobalPath> tw(pw, profile::global_path());
+  Writer<hexnav_msg_GlobalPath> w(pw, tw, profile::global_path());
+  Sample<hexnav_msg_GlobalPath> path;
+  path->vehicle_id = 7;
+  path->plan_id = 1;
+  reserve(path->key_nodes_m, 3);
+  path->key_nodes_m._length = 3;
+  for (uint32_t i = 0; i < 3; ++i) path->key_nodes_m._buffer[i] = {1000.0 * i, -5.0 * i};
+  REQUIRE(w.write(*path) == DDS_RETCODE_OK);
+
+  Participant pr(domain.id());  // joins after the write
+  Topic<hexnav_msg_GlobalPath> tr(pr, profile::global_path());
+  Reader<hexnav_msg_GlobalPath> r(pr, tr, profile::global_path());
+  WaitSet ws(pr);
+  ws.attach(r.data_condition(), 1);
+  REQUIRE(ws.wait(DDS_SECS(5)) > 0);
+  REQUIRE(r.take_latest() == 1);
+  CHECK(r.latest().vehicle_id == 7);
+  REQUIRE(r.latest().key_nodes_m._length == 3);
+  CHECK(r.latest().key_nodes_m._buffer[2].x_m == 2000.0);
+  CHECK(r.latest().key_nodes_m._buffer[2].y_m == -10.0);
+}
+
+TEST_CASE("a disposed threat reaches the reader as a not-alive notice with its key", "[dds]") {
+  Domain domain(kDomainBase + 2, loopback_config_xml());
+  Participant p(domain.id());
+  Topic<hexnav_msg_ThreatReport> topic(p, profile::threat_report());
+  Writer<hexnav_msg_ThreatReport> w(p, topic, profile::threat_report());
+  Reader<hexnav_msg_ThreatReport> r(p, topic, profile::threat_report());
+  REQUIRE(w.wait_for_readers(1, DDS_SECS(5)));
+  hexnav_msg_ThreatReport t{};
+  t.threat_id = 4;
+  t.radius_m = 800;
+  REQUIRE(w.write(t) == DDS_RETCODE_OK);
+  REQUIRE(w.dispose(t) == DDS_RETCODE_OK);
+  WaitSet ws(p);
+  ws.attach(r.data_condition(), 1);
+  int valid = 0, gone = 0, key = -1;
+  for (int tries = 0; tries < 100 && gone == 0; ++tries) {
+    ws.wait(DDS_MSECS(50));
+    r.take_each([&](const hexnav_msg_ThreatReport& s, const dds_sample_info_t& info) {
+      if (info.valid_data) ++valid;
+      // A sample not yet taken when its instance is disposed carries the state itself; only an
+      // instance with nothing waiting gets a separate invalid (key-only) notice.
+      if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
+        ++gone;
+        key = s.threat_id;
+      }
+    });
+  }
+  CHECK(gone == 1);
+  CHECK(key == 4);
+  CHECK(valid + static_cast<int>(r.counts().not_alive) == 1);
+}
+
+TEST_CASE("a guard condition wakes a waitset from another thread", "[dds]") {
+  Domain domain(kDomainBase + 3, loopback_config_xml());
+  Participant p(domain.id());
+  GuardCondition stop(p);
+  WaitSet ws(p);
+  ws.attach(stop.handle(), 99);
+  CHECK(ws.wait(DDS_MSECS(10)) == 0);
+  std::thread t([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    stop.trigger();
+  });
+  dds_attach_t token = 0;
+  CHECK(ws.wait(DDS_SECS(5), &token, 1) == 1);
+  CHECK(token == 99);
+  CHECK(stop.triggered());
+  t.join();
+}
+
+TEST_CASE("set-up errors throw DdsError naming what failed", "[dds]") {
+  Domain domain(kDomainBase + 4, loopback_config_xml());
+  Participant p(domain.id());
+  CHECK_THROWS_AS(Topic<hexnav_msg_VehicleState>(p, profile::vehicle_state(), "bad topic name with spaces"), DdsError);
+  CHECK_THROWS_WITH(Topic<hexnav_msg_VehicleState>(p, profile::vehicle_state(), "bad name"), Catch::Contains("bad name"));
+  CHECK_THROWS_AS(Participant(DDS_DOMAIN_DEFAULT - 5), DdsError);
+}
+
+TEST_CASE("the built-in loopback config has what platform-facts.md requires", "[dds]") {
+  const std::string xml = loopback_config_xml(40);
+  CHECK_THAT(xml, Catch::Contains("<NetworkInterface name=\"lo\"/>"));
+  CHECK_THAT(xml, Catch::Contains("<AllowMulticast>false</AllowMulticast>"));
+  CHECK_THAT(xml, Catch::Contains("<ParticipantIndex>auto</ParticipantIndex>"));
+  CHECK_THAT(xml, Catch::Contains("<MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>"));
+  CHECK_THAT(xml, Catch::Contains("<Peer address=\"127.0.0.1\"/>"));
+}

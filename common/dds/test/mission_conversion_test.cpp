@@ -1,0 +1,96 @@
+#include <catch2/catch.hpp>
+
+#include <cstring>
+
+#include "hexnav/common/files.hpp"
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/mission.hpp"
+
+using namespace hexnav;
+using namespace hexnav::dds;
+
+namespace {
+const char* kYaml = R"(name: tiny
+grid:
+  rows: 4
+  cols: 5
+  spacing_m: 1000
+  obstacles: [[1, 2], [2, 2]]
+start: [0, 0]
+goal: [3, 4]
+threats:
+  - name: radar-1
+    center_m: [2000, 1500]
+    radius_m: 700
+    cost_per_km: {dist: zigzag, params: [0.5, 1.0, 2.0]}
+uav: {v_max_mps: 40}
+)";
+
+Scenario parsed() {
+  auto s = parse_scenario(kYaml, "tiny.yaml");
+  REQUIRE(s);
+  return *s;
+}
+}  // namespace
+
+TEST_CASE("a mission request carrying a scenario file gives that scenario", "[dds][mission]") {
+  Sample<hexnav_msg_MissionRequest> r;
+  r->vehicle_id = 1;
+  r->mission_id = 3;
+  set_scenario_yaml(*r, kYaml, "tiny.yaml");
+  auto s = scenario_from_request(*r);
+  REQUIRE(s);
+  CHECK(s->name == "tiny");
+  CHECK(s->map.grid().rows() == 4);
+  CHECK_FALSE(s->map.is_free({1, 2}));
+  REQUIRE(s->uav.size() == 1);
+}
+
+TEST_CASE("the field form carries the same map, costs and overrides", "[dds][mission]") {
+  const Scenario want = parsed();
+  Sample<hexnav_msg_MissionRequest> r;
+  r->mission_id = 9;
+  set_scenario_fields(*r, want);
+  auto got = scenario_from_request(*r);
+  REQUIRE(got);
+  CHECK(got->map.grid().cols() == 5);
+  CHECK(got->map.free_count() == want.map.free_count());
+  CHECK(got->start == want.start);
+  CHECK(got->goal == want.goal);
+  REQUIRE(got->threats.size() == 1);
+  CHECK(got->threats[0].cost_per_km.expected_value() == Approx(want.threats[0].cost_per_km.expected_value()));
+  REQUIRE(got->uav.size() == 1);
+  CHECK(got->uav[0].key == "v_max_mps");
+  CHECK(got->uav[0].value == 40.0);
+}
+
+TEST_CASE("bad mission requests are errors naming the sample and the field", "[dds][mission]") {
+  const Scenario base = parsed();
+  const auto error_of = [&](auto&& mutate) {
+    Sample<hexnav_msg_MissionRequest> r;
+    r->vehicle_id = 2;
+    r->mission_id = 5;
+    set_scenario_fields(*r, base);
+    mutate(*r);
+    auto s = scenario_from_request(*r);
+    REQUIRE_FALSE(s);
+    return s.error().to_string();
+  };
+  CHECK_THAT(error_of([](auto& r) { r.mission_id = 0; }), Catch::Contains("mission_id must be > 0"));
+  CHECK_THAT(error_of([](auto& r) { r.rows = 1; }), Catch::Contains("mission_request(vehicle 2, mission 5).rows"));
+  CHECK_THAT(error_of([](auto& r) { r.spacing_m = std::nan(""); }), Catch::Contains(".spacing_m"));
+  CHECK_THAT(error_of([](auto& r) { r.start = {9, 9}; }), Catch::Contains(".start: [9, 9] is off the grid"));
+  CHECK_THAT(error_of([](auto& r) { r.goal = {1, 2}; }), Catch::Contains(".goal: [1, 2] is an obstacle"));
+  CHECK_THAT(error_of([](auto& r) { r.obstacles._buffer[0] = {40, 2}; }), Catch::Contains(".obstacles[0]"));
+  CHECK_THAT(error_of([](auto& r) { r.threats._buffer[0].radius_m = -1; }), Catch::Contains(".threats[0].radius_m"));
+  CHECK_THAT(error_of([](auto& r) { r.threats._buffer[0].params[0] = 5; }), Catch::Contains(".threats[0].params"));
+  CHECK_THAT(error_of([](auto& r) { r.uav._buffer[0].value = INFINITY; }), Catch::Contains(".uav[0].value"));
+  CHECK_THAT(error_of([](auto& r) { const int seven = 7; std::memcpy(&r.layout, &seven, sizeof seven); }), Catch::Contains(".layout"));
+  // The YAML form reports FILE:LINE like the scenario loader.
+  Sample<hexnav_msg_MissionRequest> r;
+  r->mission_id = 1;
+  set_scenario_yaml(*r, "name: x\ngrid: {rows: 1, cols: 5}\nstart: [0,0]\ngoal: [0,1]\n", "bad.yaml");
+  auto s = scenario_from_request(*r);
+  REQUIRE_FALSE(s);
+  CHECK_THAT(s.error().to_string(), Catch::StartsWith("bad.yaml:2"));
+}

@@ -1,0 +1,27 @@
+# hexnav_msgs: the DDS types of the flight system (docs/dds.md). idlc runs at build time and its
+# output (C) lives only in the build tree. The generated sources compile into this one library;
+# everything else links hexnav_msgs (platform-facts.md: link idlc_generate's target once).
+find_package(CycloneDDS 0.10 REQUIRED)
+
+set(HEXNAV_IDL_FILES
+  point2.idl cell.idl disk.idl
+  distribution.idl threat_zone_spec.idl uav_param.idl grid_layout.idl plan_algorithm.idl
+  mission_request.idl
+  plan_status.idl global_path.idl
+  replan_reason.idl replan_request.idl
+  threat_report.idl
+  vehicle_state.idl
+  exec_mode.idl velocity_command.idl
+  cycle_stats.idl hold_reason.idl loop_mode.idl executive_status.idl
+  planner_state.idl planner_status.idl
+  clock_mode.idl sim_state.idl sim_clock.idl)
+list(TRANSFORM HEXNAV_IDL_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+
+idlc_generate(TARGET hexnav_msgs_generated FILES ${HEXNAV_IDL_FILES}
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} WARNINGS no-implicit-extensibility)
+
+add_library(hexnav_msgs STATIC)
+target_link_libraries(hexnav_msgs PRIVATE hexnav_msgs_generated PUBLIC CycloneDDS::ddsc)
+target_include_directories(hexnav_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+# Generated C is not ours to lint.
+set_target_properties(hexnav_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
