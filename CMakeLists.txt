@@ -6,6 +6,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every executable (the CLI, the three services, tests, benchmarks) in build/<preset>/bin:
+# `hexnav mission` finds the services beside itself.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(HEXNAV_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(HEXNAV_BUILD_TESTS "Build the Catch2 test suite" ON)

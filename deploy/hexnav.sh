@@ -32,8 +32,8 @@ else
   out=${2:-out/default}
   mkdir -p "$out"
   scenario=sim/scenarios/terrain-30-popups.yaml
-  build/release/sim/cli/hexnav plan "$scenario" --json "$out/plan.json" --svg "$out/plan.svg"
+  build/release/bin/hexnav plan "$scenario" --json "$out/plan.json" --svg "$out/plan.svg"
   echo "wrote $out/plan.json and $out/plan.svg"
   echo
-  build/release/sim/cli/hexnav fly "$scenario" --out "$out"
+  build/release/bin/hexnav fly "$scenario" --out "$out"
 fi
