@@ -5,3 +5,5 @@ add_subdirectory(core)
 if(HEXNAV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# The DDS adapter and the hexnav-executive service.
+add_subdirectory(dds)

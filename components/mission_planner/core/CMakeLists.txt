@@ -4,6 +4,7 @@ add_library(hexnav_mission_planner_core
   src/ant_colony.cpp
   src/icaco.cpp
   src/caco.cpp
+  src/replan.cpp
 )
 target_include_directories(hexnav_mission_planner_core PUBLIC include)
 target_link_libraries(hexnav_mission_planner_core PUBLIC hexnav_common Threads::Threads)

@@ -8,8 +8,6 @@
 #include <sstream>
 
 #include "hexnav/common/threat_field.hpp"
-#include "hexnav/mission_planner/exact.hpp"
-#include "hexnav/mission_planner/icaco.hpp"
 
 namespace hexnav::flight {
 
@@ -21,31 +19,6 @@ using executive::Mode;
 using executive::Reason;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-PlanAnswer answer_of(const planner::Plan& plan) {
-  PlanAnswer a;
-  a.cells = plan.cells;
-  a.message = plan.cells.empty() ? std::string(planner::to_string(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message) : "";
-  a.runtime_ms = plan.runtime_ms;
-  return a;
-}
-
-// Distance from p to the convex polygon of a cell (0 inside).
-double distance_to_cell(const Grid& g, Cell c, Vec2 p) {
-  const auto corners = g.corners(c);
-  const int n = g.corner_count();
-  bool inside = true;
-  double best = kInf;
-  for (int i = 0; i < n; ++i) {
-    const Vec2 a = corners[i];
-    const Vec2 b = corners[(i + 1) % n];
-    const Vec2 ab = b - a;
-    if (ab.cross(p - a) < 0) inside = false;  // corners are counter-clockwise
-    const double t = std::clamp((p - a).dot(ab) / ab.dot(ab), 0.0, 1.0);
-    best = std::min(best, distance(p, a + ab * t));
-  }
-  return inside ? 0.0 : best;
-}
 
 }  // namespace
 
@@ -65,55 +38,13 @@ CycleStats cycle_stats(std::vector<double> us, double period_s) {
   return c;
 }
 
-Planner icaco_planner() {
-  return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
-    const EdgeCosts costs(map, model);
-    const planner::Icaco icaco;
-    return answer_of(icaco.plan({&map, &costs, start, goal}, {}, seed));
-  };
-}
-
-Planner exact_planner() {
-  return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t) {
-    const EdgeCosts costs(map, model);
-    return answer_of(planner::plan_exact({&map, &costs, start, goal}));
-  };
-}
-
-std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m) {
-  std::vector<Cell> out;
-  for (int i = 0; i < grid.cell_count(); ++i) {
-    const Cell c = grid.cell(i);
-    if (distance(grid.center(c), center_m) > radius_m + grid.cell_circumradius_m()) continue;
-    if (distance_to_cell(grid, c, center_m) < radius_m) out.push_back(c);
-  }
-  return out;
-}
-
 ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal,
                            std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
                            std::uint64_t seed) {
-  ReplanAnswer a;
-  const Grid& grid = map.grid();
-  const auto from = grid.cell_at(from_m);
-  if (!from || !map.is_free(*from)) {
-    a.plan.message = "the vehicle is not over a free cell";
-    return a;
-  }
-  a.from = *from;
-  Map closed = map;
-  for (const executive::KnownPopup& kp : popups) {
-    for (Cell c : cells_covered(grid, kp.center_m, kp.radius_m + inflation_m)) closed.set_obstacle(c);
-  }
-  closed.set_obstacle(*from, false);
-  if (!closed.is_free(goal)) {
-    a.plan.message = "a pop-up covers the goal";
-  } else if (!closed.reachable(*from, goal)) {
-    a.plan.message = "the known pop-ups cut every way to the goal";
-  } else {
-    a.plan = planner(closed, model, *from, goal, seed);
-  }
-  return a;
+  std::vector<planner::Keepout> keepouts;
+  keepouts.reserve(popups.size());
+  for (const executive::KnownPopup& kp : popups) keepouts.push_back({kp.center_m, kp.radius_m});
+  return planner::replan_around(map, model, from_m, goal, keepouts, inflation_m, planner, seed);
 }
 
 Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner) {

@@ -14,21 +14,18 @@
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/common/vehicle.hpp"
 #include "hexnav/executive/executive.hpp"
+#include "hexnav/mission_planner/replan.hpp"
 
 namespace hexnav::flight {
 
-// A global planner as the closed loop sees it: plan on `map` (pop-ups already turned into
-// obstacles for a replan) from start to goal. Empty cells = no path, with a message why.
-struct PlanAnswer {
-  std::vector<Cell> cells;
-  std::string message;
-  double runtime_ms = 0.0;
-};
-using Planner = std::function<PlanAnswer(const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed)>;
-// ICACO with its default preset (docs/mission-planner.md), the mission planner's algorithm.
-Planner icaco_planner();
-// Exact Dijkstra (fast, for tests that are about flying, not planning).
-Planner exact_planner();
+// Planners as the closed loop calls them (the mission planner's functions, so `hexnav fly` and
+// the DDS mission planner give the same answers).
+using planner::PlanAnswer;
+using Planner = planner::PlanFunction;
+using planner::cells_covered;
+using planner::exact_planner;
+using planner::icaco_planner;
+using planner::ReplanAnswer;
 
 struct FlightOptions {
   executive::ExecutiveConfig exec;  // usually ExecutiveConfig::from_overrides(scenario.uav)
@@ -120,18 +117,8 @@ struct FlightResult {
 // An Error when the options do not validate or the initial plan finds no path.
 Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner);
 
-// The cells a disk touches: those whose polygon comes closer than radius_m to its centre. A
-// replan closes the cells of each known pop-up's radius plus the inflation.
-std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m);
-
-// The mission planner's answer to a replan request: a path from the cell under from_m to goal
-// with the cells of every known pop-up (radius + inflation_m) closed and the vehicle's own cell
-// left open. plan.cells is empty, with a message, when the vehicle is not over a free cell, a
-// pop-up covers the goal, the pop-ups cut every way, or the planner finds none.
-struct ReplanAnswer {
-  std::optional<Cell> from;
-  PlanAnswer plan;
-};
+// The mission planner's answer to a replan request (planner::replan_around) with the
+// executive's known pop-ups as the keep-out disks.
 ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal,
                            std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
                            std::uint64_t seed);

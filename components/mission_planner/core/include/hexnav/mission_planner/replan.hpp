@@ -1,0 +1,51 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hexnav/common/cost.hpp"
+#include "hexnav/common/map.hpp"
+
+namespace hexnav::planner {
+
+// A global planner as a function: plan on `map` from start to goal with `seed`. Empty cells =
+// no path, with a message why. The closed loop (`hexnav fly`) and the mission planner service
+// both call planners through this, so they give the same answers.
+struct PlanAnswer {
+  std::vector<Cell> cells;
+  std::string message;
+  double runtime_ms = 0.0;
+};
+using PlanFunction = std::function<PlanAnswer(const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed)>;
+// ICACO with its default preset (docs/mission-planner.md), the mission planner's algorithm.
+PlanFunction icaco_planner();
+// The classic CACO baseline (Table 1 parameters).
+PlanFunction caco_planner();
+// Exact Dijkstra (fast, for tests that are about flying, not planning).
+PlanFunction exact_planner();
+
+// A disk to keep out of (a known pop-up in a replan).
+struct Keepout {
+  Vec2 center_m;
+  double radius_m = 0.0;
+};
+
+// The cells a disk touches: those whose polygon comes closer than radius_m to its centre.
+std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m);
+
+// The answer to a replan request: a path from the cell under from_m to goal with the cells of
+// every keep-out disk (radius + inflation_m) closed and the vehicle's own cell left open.
+// plan.cells is empty, with a message, when the vehicle is not over a free cell, a disk covers
+// the goal, the disks cut every way, or the planner finds none.
+struct ReplanAnswer {
+  std::optional<Cell> from;
+  PlanAnswer plan;
+};
+ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal, std::span<const Keepout> keepouts,
+                           double inflation_m, const PlanFunction& planner, std::uint64_t seed);
+
+}  // namespace hexnav::planner

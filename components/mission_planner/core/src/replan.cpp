@@ -1,0 +1,99 @@
+#include "hexnav/mission_planner/replan.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "hexnav/mission_planner/caco.hpp"
+#include "hexnav/mission_planner/exact.hpp"
+#include "hexnav/mission_planner/icaco.hpp"
+
+namespace hexnav::planner {
+
+namespace {
+
+PlanAnswer answer_of(const Plan& plan) {
+  PlanAnswer a;
+  a.cells = plan.cells;
+  a.message = plan.cells.empty() ? std::string(to_string(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message) : "";
+  a.runtime_ms = plan.runtime_ms;
+  return a;
+}
+
+// Distance from p to the convex polygon of a cell (0 inside).
+double distance_to_cell(const Grid& g, Cell c, Vec2 p) {
+  const auto corners = g.corners(c);
+  const int n = g.corner_count();
+  bool inside = true;
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = corners[i];
+    const Vec2 b = corners[(i + 1) % n];
+    const Vec2 ab = b - a;
+    if (ab.cross(p - a) < 0) inside = false;  // corners are counter-clockwise
+    const double t = std::clamp((p - a).dot(ab) / ab.dot(ab), 0.0, 1.0);
+    best = std::min(best, distance(p, a + ab * t));
+  }
+  return inside ? 0.0 : best;
+}
+
+}  // namespace
+
+PlanFunction icaco_planner() {
+  return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
+    const EdgeCosts costs(map, model);
+    const Icaco icaco;
+    return answer_of(icaco.plan({&map, &costs, start, goal}, {}, seed));
+  };
+}
+
+PlanFunction caco_planner() {
+  return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
+    const EdgeCosts costs(map, model);
+    const Caco caco;
+    return answer_of(caco.plan({&map, &costs, start, goal}, {}, seed));
+  };
+}
+
+PlanFunction exact_planner() {
+  return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t) {
+    const EdgeCosts costs(map, model);
+    return answer_of(plan_exact({&map, &costs, start, goal}));
+  };
+}
+
+std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m) {
+  std::vector<Cell> out;
+  for (int i = 0; i < grid.cell_count(); ++i) {
+    const Cell c = grid.cell(i);
+    if (distance(grid.center(c), center_m) > radius_m + grid.cell_circumradius_m()) continue;
+    if (distance_to_cell(grid, c, center_m) < radius_m) out.push_back(c);
+  }
+  return out;
+}
+
+ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal, std::span<const Keepout> keepouts,
+                           double inflation_m, const PlanFunction& planner, std::uint64_t seed) {
+  ReplanAnswer a;
+  const Grid& grid = map.grid();
+  const auto from = grid.cell_at(from_m);
+  if (!from || !map.is_free(*from)) {
+    a.plan.message = "the vehicle is not over a free cell";
+    return a;
+  }
+  a.from = *from;
+  Map closed = map;
+  for (const Keepout& k : keepouts) {
+    for (Cell c : cells_covered(grid, k.center_m, k.radius_m + inflation_m)) closed.set_obstacle(c);
+  }
+  closed.set_obstacle(*from, false);
+  if (!closed.is_free(goal)) {
+    a.plan.message = "a pop-up covers the goal";
+  } else if (!closed.reachable(*from, goal)) {
+    a.plan.message = "the known pop-ups cut every way to the goal";
+  } else {
+    a.plan = planner(closed, model, *from, goal, seed);
+  }
+  return a;
+}
+
+}  // namespace hexnav::planner
