@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev catch2 libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libbenchmark-dev libspdlog-dev libfmt-dev
   cyclonedds-dev cyclonedds-tools libfcl-dev libccd-dev
+  iproute2
 )
 
 missing=()

@@ -3,6 +3,7 @@ hexnav_add_test(NAME system_tests
   SOURCES
     scenario_library_test.cpp
     cli_test.cpp
+    architecture_test.cpp
   LIBS hexnav_mission_planner_core hexnav_scengen)
 add_dependencies(system_tests hexnav)
 target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>")
@@ -11,3 +12,6 @@ target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:h
 hexnav_add_test(NAME flight_system_tests
   SOURCES flight_missions_test.cpp
   LIBS hexnav_flight hexnav_scengen)
+
+# The DDS flight system end to end (three processes; three network-namespace hosts).
+add_subdirectory(dds)

@@ -1,0 +1,77 @@
+// The layering rule of docs/architecture.md, checked on the source tree: algorithm cores
+// (components/*/core) and common/ outside common/dds never include Cyclone, the DDS layer or
+// an idlc-generated header. A core that did would drag middleware into every planner and test.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path source_dir() {
+  const char* s = std::getenv("HEXNAV_SOURCE_DIR");
+  return s != nullptr ? fs::path(s) : fs::current_path();
+}
+
+// The headers idlc makes: one per idl/*.idl.
+std::set<std::string> generated_headers() {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator(source_dir() / "idl")) {
+    if (e.path().extension() == ".idl") out.insert(e.path().stem().string() + ".h");
+  }
+  return out;
+}
+
+std::vector<std::string> offending_includes(const fs::path& root, const fs::path& skip) {
+  const std::set<std::string> generated = generated_headers();
+  const std::regex include_re(R"(^\s*#\s*include\s*[<"]([^>"]+)[>"])");
+  std::vector<std::string> bad;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path& p = e.path();
+    if (!skip.empty() && p.string().rfind(skip.string(), 0) == 0) continue;
+    const std::string ext = p.extension().string();
+    if (ext != ".cpp" && ext != ".hpp" && ext != ".h") continue;
+    std::ifstream in(p);
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      std::smatch m;
+      if (!std::regex_search(line, m, include_re)) continue;
+      const std::string inc = m[1];
+      if (inc.rfind("dds/", 0) == 0 || inc.rfind("hexnav/dds/", 0) == 0 || generated.count(inc) != 0)
+        bad.push_back(fs::relative(p, source_dir()).string() + ":" + std::to_string(n) + ": " + inc);
+    }
+  }
+  return bad;
+}
+
+}  // namespace
+
+TEST_CASE("algorithm cores and common/ never include DDS or generated headers", "[architecture]") {
+  REQUIRE(generated_headers().count("vehicle_state.h") == 1);
+  std::vector<std::string> bad = offending_includes(source_dir() / "common", source_dir() / "common" / "dds");
+  for (const auto& e : fs::directory_iterator(source_dir() / "components")) {
+    if (fs::exists(e.path() / "core")) {
+      const auto more = offending_includes(e.path() / "core", {});
+      bad.insert(bad.end(), more.begin(), more.end());
+    }
+  }
+  INFO([&] {
+    std::string s;
+    for (const auto& b : bad) s += b + "\n";
+    return s;
+  }());
+  CHECK(bad.empty());
+}
+
+TEST_CASE("the include check finds a DDS include where there is one", "[architecture]") {
+  // The DDS layer itself includes Cyclone: the scan must see it (a check that can fail).
+  CHECK_FALSE(offending_includes(source_dir() / "common" / "dds", {}).empty());
+}

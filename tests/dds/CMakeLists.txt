@@ -1,0 +1,18 @@
+# DDS integration tests: the three services as separate processes on loopback, each case on its
+# own DDS domain; and the three services on three network-namespace hosts (needs root).
+foreach(service hexnav-mission-planner hexnav-executive hexnav-sim)
+  if(NOT TARGET ${service})
+    message(STATUS "tests/dds: ${service} not defined yet, DDS integration tests skipped")
+    return()
+  endif()
+endforeach()
+
+hexnav_add_test(NAME dds_mission_tests
+  SOURCES mission_dds_test.cpp
+  LIBS hexnav_dds nlohmann_json::nlohmann_json)
+add_dependencies(dds_mission_tests hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
+target_compile_definitions(dds_mission_tests PRIVATE HEXNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+
+add_test(NAME dds_netns_three_hosts
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_mission.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR})
+set_tests_properties(dds_netns_three_hosts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -1,0 +1,360 @@
+// The DDS flight system end to end: hexnav's three services as separate processes on loopback
+// (every case on its own DDS domain), driven and observed the way users drive them. What each
+// case asserts is in its name (issue: "DDS integration tests").
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "hexnav/dds/config.hpp"
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/mission.hpp"
+#include "process.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using hexnav::test::Process;
+using hexnav::test::read_text;
+using hexnav::test::TempDir;
+using nlohmann::json;
+
+namespace {
+
+fs::path source_dir() {
+  const char* s = std::getenv("HEXNAV_SOURCE_DIR");
+  return s != nullptr ? fs::path(s) : fs::current_path();
+}
+fs::path bin(const std::string& name) { return fs::path(HEXNAV_BIN_DIR) / name; }
+std::string scenario(const std::string& name) { return (source_dir() / "sim" / "scenarios" / (name + ".yaml")).string(); }
+
+// Loopback only (platform-facts.md): the test process and every child.
+std::map<std::string, std::string> dds_env() {
+  return {{"CYCLONEDDS_URI", "file://" + (source_dir() / "deploy" / "cyclonedds-loopback.xml").string()}};
+}
+
+struct Services {
+  explicit Services(int domain_id) : domain(domain_id) { ::setenv("CYCLONEDDS_URI", dds_env().begin()->second.c_str(), 1); }
+
+  std::unique_ptr<Process> planner(const std::string& log = "planner.log") {
+    return std::make_unique<Process>(bin("hexnav-mission-planner"), std::vector<std::string>{"--domain", std::to_string(domain)},
+                                     dir / log, dds_env());
+  }
+  std::unique_ptr<Process> executive(std::vector<std::string> extra = {"--lockstep"}) {
+    std::vector<std::string> args{"--domain", std::to_string(domain), "--rt-priority", "0", "--no-mlock"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return std::make_unique<Process>(bin("hexnav-executive"), args, dir / "executive.log", dds_env());
+  }
+  std::unique_ptr<Process> sim(const std::string& scen, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{scen, "--domain", std::to_string(domain), "--seed", "1", "--out", (dir / "mission").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return std::make_unique<Process>(bin("hexnav-sim"), args, dir / "sim.log", dds_env());
+  }
+  // hexnav fly on the same scenario and seed: the reference trajectory.
+  fs::path fly(const std::string& scen) {
+    Process p(bin("hexnav"), {"fly", scen, "--seed", "1", "--out", (dir / "fly").string()}, dir / "fly.log", dds_env());
+    const auto st = p.wait_exit(120s);
+    REQUIRE(st.has_value());
+    return dir / "fly";
+  }
+  std::string logs() {
+    std::string all;
+    for (const char* f : {"planner.log", "planner2.log", "executive.log", "sim.log", "mission.log"}) {
+      if (fs::exists(dir / f)) all += std::string("---- ") + f + "\n" + read_text(dir / f) + "\n";
+    }
+    return all;
+  }
+
+  int domain;
+  TempDir dir;
+};
+
+json summary(const fs::path& out) { return json::parse(read_text(out / "summary.json")); }
+
+// The same flight: byte-identical trajectory.csv, and the Table-4 numbers of summary.json.
+void check_same_flight(const fs::path& mission, const fs::path& fly) {
+  const std::string a = read_text(mission / "trajectory.csv");
+  const std::string b = read_text(fly / "trajectory.csv");
+  REQUIRE_FALSE(a.empty());
+  CHECK(a.size() == b.size());
+  CHECK(a == b);
+  const json m = summary(mission);
+  const json f = summary(fly);
+  for (const char* k : {"reached", "cost", "total_time_s", "subpath_times_s", "min_clearance_m", "violations", "replans"}) {
+    INFO(k);
+    CHECK(m.at(k) == f.at(k));
+  }
+}
+
+// Polls until pred() holds or timeout; true when it held.
+template <class Pred>
+bool eventually(Pred pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return pred();
+}
+
+struct CsvRow {
+  double t_s;
+  std::string mode;
+};
+std::vector<CsvRow> modes(const fs::path& csv) {
+  std::istringstream in(read_text(csv));
+  std::string line;
+  std::getline(in, line);  // header: t_s,x_m,y_m,heading_rad,v_mps,omega_radps,subpath,mode,...
+  std::vector<CsvRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    if (f.size() >= 8) rows.push_back({std::stod(f[0]), f[7]});
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("hexnav mission flies the default scenario over DDS with the trajectory hexnav fly flies", "[dds][mission]") {
+  Services s(61);
+  const std::string scen = scenario("terrain-30-popups");
+  Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "61"},
+                  s.dir / "mission.log", dds_env());
+  const auto st = mission.wait_exit(300s);
+  INFO(s.logs() << read_text(s.dir / "mission" / "logs" / "executive.log"));
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);
+  check_same_flight(s.dir / "mission", s.fly(scen));
+  for (const char* f : {"flight.svg", "speed.svg", "turn_rate.svg"}) CHECK(fs::exists(s.dir / "mission" / f));
+}
+
+TEST_CASE("a lockstep mission with a replan over DDS gives hexnav fly's trajectory", "[dds][mission]") {
+  Services s(62);
+  const std::string scen = scenario("terrain-20-popups");
+  auto planner = s.planner();
+  auto exec = s.executive();
+  auto sim = s.sim(scen);
+  const auto st = sim->wait_exit(300s);
+  INFO(s.logs());
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);
+  const json m = summary(s.dir / "mission");
+  CHECK(m.at("replans") == 1);
+  check_same_flight(s.dir / "mission", s.fly(scen));
+  CHECK(planner->stop() == 0);
+  CHECK(exec->stop() == 0);
+}
+
+TEST_CASE("an executive started after the planner published the path still gets it and flies", "[dds][mission][late-join]") {
+  Services s(63);
+  const std::string scen = scenario("u-trap-20");
+  auto planner = s.planner();
+  auto sim = s.sim(scen, {"--start-timeout", "60"});
+
+  // Watch the path appear before any executive exists.
+  auto dom = hexnav::dds::open_domain(s.domain);
+  hexnav::dds::Participant p(s.domain);
+  hexnav::dds::Topic<hexnav_msg_GlobalPath> topic(p, hexnav::dds::profile::global_path());
+  hexnav::dds::Reader<hexnav_msg_GlobalPath> paths(p, topic, hexnav::dds::profile::global_path());
+  const bool published = eventually(
+      [&] {
+        paths.take_latest();
+        return paths.has_latest() && paths.latest().plan_id == 1 && paths.latest().status == hexnav_msg_PLAN_OK;
+      },
+      60s);
+  INFO(s.logs());
+  REQUIRE(published);
+  std::this_thread::sleep_for(500ms);
+  REQUIRE(sim->running());  // it waits for an executive
+
+  auto exec = s.executive();
+  const auto st = sim->wait_exit(300s);
+  INFO(s.logs());
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);
+  check_same_flight(s.dir / "mission", s.fly(scen));
+}
+
+TEST_CASE("killing the planner mid-flight and restarting it loses nothing", "[dds][mission][restart]") {
+  Services s(64);
+  const std::string scen = scenario("terrain-20-popups");  // replans once, at t = 207 s
+  auto planner = s.planner();
+  auto exec = s.executive();
+  auto sim = s.sim(scen);
+
+  auto dom = hexnav::dds::open_domain(s.domain);
+  hexnav::dds::Participant p(s.domain);
+  hexnav::dds::Topic<hexnav_msg_SimClock> ct(p, hexnav::dds::profile::sim_clock());
+  hexnav::dds::Reader<hexnav_msg_SimClock> clock(p, ct, hexnav::dds::profile::sim_clock());
+  // Kill it once the flight is under way (the clock runs), before its replan.
+  const bool flying = eventually(
+      [&] {
+        clock.take_latest();
+        return clock.has_latest() && clock.latest().tick > 10;
+      },
+      120s);
+  INFO(s.logs());
+  REQUIRE(flying);
+  planner->signal(SIGKILL);
+  REQUIRE(planner->wait_exit(10s).has_value());
+  std::this_thread::sleep_for(3s);  // the mission meanwhile reaches its replan and waits
+  auto planner2 = s.planner("planner2.log");
+
+  const auto st = sim->wait_exit(300s);
+  INFO(s.logs());
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);
+  const json m = summary(s.dir / "mission");
+  CHECK(m.at("replans") == 1);
+  CHECK(m.at("reached") == true);
+  check_same_flight(s.dir / "mission", s.fly(scen));
+}
+
+TEST_CASE("withholding the state stream makes the executive hold within its timeout and resume after", "[dds][mission][stale]") {
+  Services s(65);
+  const std::string scen = scenario("u-trap-20");
+  auto planner = s.planner();
+  auto exec = s.executive();
+  auto sim = s.sim(scen, {"--withhold-state", "100:110"});
+  const auto st = sim->wait_exit(300s);
+  INFO(s.logs());
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);  // it still reaches the goal
+  const auto rows = modes(s.dir / "mission" / "trajectory.csv");
+  REQUIRE(rows.size() > 1200);
+  int before = 0, held = 0, not_held = 0, after = 0;
+  for (const CsvRow& r : rows) {
+    if (r.t_s > 90 && r.t_s < 100 && r.mode == "following") ++before;
+    // The last state is stamped 99.9 s; 0.35 s later (state_timeout_s) it is stale, and the
+    // command of that tick is recorded one period on.
+    if (r.t_s >= 100.55 && r.t_s <= 109.95) (r.mode == "holding" ? held : not_held) += 1;
+    if (r.t_s > 90 && r.t_s < 100 && r.mode == "holding") ++not_held;
+    if (r.t_s > 112 && r.t_s < 130 && (r.mode == "following" || r.mode == "avoiding")) ++after;
+  }
+  CHECK(before > 90);
+  CHECK(held >= 90);  // every period from 100.6 s to 109.9 s
+  CHECK(not_held == 0);
+  CHECK(after > 170);
+}
+
+TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and counted while the loop goes on",
+          "[dds][mission][bad-input]") {
+  Services s(66);
+  auto planner = s.planner();
+  auto exec = s.executive({"--realtime"});
+
+  auto dom = hexnav::dds::open_domain(s.domain);
+  using namespace hexnav::dds;
+  Participant p(s.domain);
+  Topic<hexnav_msg_MissionRequest> mt(p, profile::mission_request());
+  Writer<hexnav_msg_MissionRequest> missions(p, mt, profile::mission_request());
+  Topic<hexnav_msg_VehicleState> st(p, profile::vehicle_state());
+  Writer<hexnav_msg_VehicleState> states(p, st, profile::vehicle_state());
+  Topic<hexnav_msg_ThreatReport> tt(p, profile::threat_report());
+  Writer<hexnav_msg_ThreatReport> threats(p, tt, profile::threat_report());
+  Topic<hexnav_msg_VelocityCommand> ct(p, profile::velocity_command());
+  Reader<hexnav_msg_VelocityCommand> commands(p, ct, profile::velocity_command());
+  Topic<hexnav_msg_ExecutiveStatus> xt(p, profile::executive_status());
+  Reader<hexnav_msg_ExecutiveStatus> status(p, xt, profile::executive_status());
+  Topic<hexnav_msg_GlobalPath> gt(p, profile::global_path());
+  Reader<hexnav_msg_GlobalPath> paths(p, gt, profile::global_path());
+  REQUIRE(missions.wait_for_readers(2, DDS_SECS(30)));  // planner and executive
+  REQUIRE(states.wait_for_readers(1, DDS_SECS(30)));
+
+  // A bad mission first: the planner answers it with a rejection naming the field.
+  Sample<hexnav_msg_MissionRequest> bad;
+  bad->vehicle_id = 1;
+  bad->mission_id = 41;
+  set_scenario_yaml(*bad, "name: bad\ngrid: {rows: 1, cols: 5}\nstart: [0, 0]\ngoal: [0, 4]\n", "bad.yaml");
+  REQUIRE(missions.write(*bad) == DDS_RETCODE_OK);
+  const bool rejected = eventually(
+      [&] {
+        paths.take_latest();
+        return paths.has_latest() && paths.latest().mission_id == 41;
+      },
+      30s);
+  INFO(s.logs());
+  REQUIRE(rejected);
+  CHECK(paths.latest().status == hexnav_msg_PLAN_REJECTED);
+  CHECK_THAT(std::string(paths.latest().reason), Catch::Contains("bad.yaml:2"));
+
+  // Then a good one, which both fly.
+  Sample<hexnav_msg_MissionRequest> good;
+  good->vehicle_id = 1;
+  good->mission_id = 42;
+  good->seed = 1;
+  set_scenario_yaml(*good, read_text(scenario("u-trap-20")), "u-trap-20.yaml");
+  REQUIRE(missions.write(*good) == DDS_RETCODE_OK);
+  const auto status_now = [&]() -> const hexnav_msg_ExecutiveStatus& {
+    status.take_latest();
+    return status.latest();
+  };
+  REQUIRE(eventually([&] { return status.take_latest() >= 0 && status.has_latest() && status.latest().mission_id == 42 &&
+                                  status.latest().plan_id == 1; },
+                     60s));
+  CHECK(status_now().rejected_missions >= 1);
+
+  hexnav_msg_VehicleState good_state{};
+  good_state.vehicle_id = 1;
+  good_state.x_m = 0;
+  good_state.y_m = 0;
+  good_state.heading_rad = 0.7;
+  good_state.v_mps = 20;
+  uint64_t seq = 0;
+  const auto send = [&](hexnav_msg_VehicleState s2) {
+    s2.seq = ++seq;
+    REQUIRE(states.write(s2) == DDS_RETCODE_OK);
+    std::this_thread::sleep_for(30ms);
+  };
+  for (int i = 0; i < 10; ++i) send(good_state);
+  REQUIRE(eventually([&] { return status_now().mode == hexnav_msg_MODE_FOLLOWING; }, 10s));
+
+  const uint64_t rejected0 = status_now().rejected_states;
+  auto nan_x = good_state;
+  nan_x.x_m = std::nan("");
+  auto inf_v = good_state;
+  inf_v.v_mps = INFINITY;
+  auto neg_v = good_state;
+  neg_v.v_mps = -5;
+  auto wild_heading = good_state;
+  wild_heading.heading_rad = 10;
+  auto far_away = good_state;
+  far_away.x_m = 1e9;
+  for (const auto& b : {nan_x, inf_v, neg_v, wild_heading, far_away}) send(b);
+  // A stale sequence number (not above the last accepted one).
+  auto old = good_state;
+  old.seq = 1;
+  REQUIRE(states.write(old) == DDS_RETCODE_OK);
+  std::this_thread::sleep_for(50ms);
+
+  hexnav_msg_ThreatReport t{};
+  t.threat_id = 3;
+  t.radius_m = std::nan("");
+  t.generation = 1;
+  REQUIRE(threats.write(t) == DDS_RETCODE_OK);
+
+  REQUIRE(eventually([&] { return status_now().rejected_states >= rejected0 + 6 && status_now().rejected_threats >= 1; }, 10s));
+  CHECK_FALSE(std::string(status_now().last_error).empty());
+
+  // The loop went on: commands keep coming, and good states are flown again.
+  commands.take_latest();
+  const uint64_t cmd0 = commands.has_latest() ? commands.latest().seq : 0;
+  for (int i = 0; i < 10; ++i) send(good_state);
+  REQUIRE(eventually([&] {
+    return commands.take_latest() >= 0 && commands.has_latest() && commands.latest().seq > cmd0 + 3 &&
+           commands.latest().state_seq == seq;
+  }, 10s));
+  CHECK(std::isfinite(commands.latest().v_mps));
+  CHECK(status_now().mode == hexnav_msg_MODE_FOLLOWING);
+  CHECK(exec->running());
+  CHECK(planner->running());
+  CHECK(exec->stop() == 0);
+  CHECK(planner->stop() == 0);
+}

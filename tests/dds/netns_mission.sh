@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# The three services on three "hosts": network namespaces with their own addresses on a bridge
+# (itself in a namespace), each with deploy/cyclonedds-multihost.xml filled in for its interface
+# and the three peers. Flies a lockstep mission and checks it reached the goal with the
+# trajectory `hexnav fly` gives. Needs root (ip netns); exits 77 (CTest: skipped) without it.
+#
+#   tests/dds/netns_mission.sh BIN_DIR SOURCE_DIR [SCENARIO]
+set -euo pipefail
+
+bin=${1:?usage: netns_mission.sh BIN_DIR SOURCE_DIR [SCENARIO]}
+src=${2:?usage: netns_mission.sh BIN_DIR SOURCE_DIR [SCENARIO]}
+scenario=${3:-$src/sim/scenarios/u-trap-20.yaml}
+
+if ((EUID != 0)); then echo "netns_mission: SKIPPED: needs root for ip netns"; exit 77; fi
+if ! command -v ip >/dev/null; then echo "netns_mission: SKIPPED: no ip command (iproute2)"; exit 77; fi
+
+tag=hx$$
+work=$(mktemp -d /tmp/hexnav-netns-XXXXXX)
+hosts=(planner executive sim)
+declare -A addr=([planner]=10.231.7.1 [executive]=10.231.7.2 [sim]=10.231.7.3)
+pids=()
+
+cleanup() {
+  local rc=$?
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  for h in "${hosts[@]}" br; do ip netns del "$tag-$h" 2>/dev/null || true; done
+  if ((rc != 0)); then
+    for f in "$work"/*.log; do echo "---- $f"; tail -n 30 "$f"; done
+  fi
+  rm -rf "$work"
+  exit "$rc"
+}
+trap cleanup EXIT
+
+ip netns add "$tag-br"
+ip netns exec "$tag-br" ip link add br0 type bridge
+ip netns exec "$tag-br" ip link set br0 up
+for h in "${hosts[@]}"; do
+  ns=$tag-$h
+  ip netns add "$ns"
+  ip netns exec "$ns" ip link set lo up
+  ip link add eth0 netns "$ns" type veth peer name "p-$h" netns "$tag-br"
+  ip netns exec "$ns" ip addr add "${addr[$h]}/24" dev eth0
+  ip netns exec "$ns" ip link set eth0 up
+  ip netns exec "$tag-br" ip link set "p-$h" master br0
+  ip netns exec "$tag-br" ip link set "p-$h" up
+  sed -e "s/@IFACE@/eth0/" -e "s/@PEER_1@/${addr[planner]}/" -e "s/@PEER_2@/${addr[executive]}/" \
+      -e "s/@PEER_3@/${addr[sim]}/" "$src/deploy/cyclonedds-multihost.xml" > "$work/$h.xml"
+done
+echo "netns_mission: hosts ${addr[planner]} (planner) ${addr[executive]} (executive) ${addr[sim]} (sim), bridge in $tag-br"
+
+run_in() {  # run_in HOST LOG CMD...: in the host's namespace with its own Cyclone config
+  local h=$1 log=$2; shift 2
+  ip netns exec "$tag-$h" env CYCLONEDDS_URI="file://$work/$h.xml" "$@" >"$log" 2>&1
+}
+
+run_in planner "$work/planner.log" "$bin/hexnav-mission-planner" --domain 7 & pids+=($!)
+run_in executive "$work/executive.log" "$bin/hexnav-executive" --domain 7 --lockstep --rt-priority 0 --no-mlock & pids+=($!)
+set +e
+run_in sim "$work/sim.log" "$bin/hexnav-sim" "$scenario" --domain 7 --seed 1 --out "$work/mission" --start-timeout 60
+status=$?
+set -e
+cat "$work/sim.log"
+if ((status != 0)); then echo "netns_mission: FAILED: hexnav-sim exited $status"; exit 1; fi
+
+# The same mission offline (no DDS at all) must fly the same trajectory.
+"$bin/hexnav" fly "$scenario" --seed 1 --out "$work/fly" >"$work/fly.log" 2>&1 || true
+if ! cmp -s "$work/mission/trajectory.csv" "$work/fly/trajectory.csv"; then
+  echo "netns_mission: FAILED: the three-host trajectory differs from hexnav fly's"; exit 1
+fi
+grep -q '"reached": true' "$work/mission/summary.json" || { echo "netns_mission: FAILED: goal not reached"; exit 1; }
+echo "netns_mission: OK: three hosts flew $(basename "$scenario") to the goal, trajectory identical to hexnav fly"
