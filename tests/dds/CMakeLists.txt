@@ -16,3 +16,7 @@ target_compile_definitions(dds_mission_tests PRIVATE HEXNAV_BIN_DIR="${CMAKE_RUN
 add_test(NAME dds_netns_three_hosts
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_mission.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR})
 set_tests_properties(dds_netns_three_hosts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+add_test(NAME dds_service_units
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/units_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 69)
+set_tests_properties(dds_service_units PROPERTIES TIMEOUT 120)

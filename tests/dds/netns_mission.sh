@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The three services on three "hosts": network namespaces with their own addresses on a bridge
-# (itself in a namespace), each with deploy/cyclonedds-multihost.xml filled in for its interface
-# and the three peers. Flies a lockstep mission and checks it reached the goal with the
+# (itself in a namespace). Each host is installed the way docs/deploy.md says, with
+# deploy/install-services.sh --root (staged) --multihost eth0 <the three addresses> <its role>,
+# and runs from that install with its own /etc/hexnav/cyclonedds.xml. Flies a lockstep mission and checks it reached the goal with the
 # trajectory `hexnav fly` gives. Needs root (ip netns); exits 77 (CTest: skipped) without it.
 #
 #   tests/dds/netns_mission.sh BIN_DIR SOURCE_DIR [SCENARIO]
@@ -45,20 +46,22 @@ for h in "${hosts[@]}"; do
   ip netns exec "$ns" ip link set eth0 up
   ip netns exec "$tag-br" ip link set "p-$h" master br0
   ip netns exec "$tag-br" ip link set "p-$h" up
-  sed -e "s/@IFACE@/eth0/" -e "s/@PEER_1@/${addr[planner]}/" -e "s/@PEER_2@/${addr[executive]}/" \
-      -e "s/@PEER_3@/${addr[sim]}/" "$src/deploy/cyclonedds-multihost.xml" > "$work/$h.xml"
+  role=$h
+  "$src/deploy/install-services.sh" --build "$(dirname "$bin")" --root "$work/$h" \
+    --multihost eth0 "${addr[planner]}" "${addr[executive]}" "${addr[sim]}" "$role" >"$work/install-$h.log"
 done
 echo "netns_mission: hosts ${addr[planner]} (planner) ${addr[executive]} (executive) ${addr[sim]} (sim), bridge in $tag-br"
 
-run_in() {  # run_in HOST LOG CMD...: in the host's namespace with its own Cyclone config
-  local h=$1 log=$2; shift 2
-  ip netns exec "$tag-$h" env CYCLONEDDS_URI="file://$work/$h.xml" "$@" >"$log" 2>&1
+run_in() {  # run_in HOST LOG EXE ARGS...: the host's installed EXE, in its namespace, with its config
+  local h=$1 log=$2 exe=$3; shift 3
+  ip netns exec "$tag-$h" env CYCLONEDDS_URI="file://$work/$h/etc/hexnav/cyclonedds.xml" \
+    "$work/$h/usr/local/bin/$exe" "$@" >"$log" 2>&1
 }
 
-run_in planner "$work/planner.log" "$bin/hexnav-mission-planner" --domain 7 & pids+=($!)
-run_in executive "$work/executive.log" "$bin/hexnav-executive" --domain 7 --lockstep --rt-priority 0 --no-mlock & pids+=($!)
+run_in planner "$work/planner.log" hexnav-mission-planner --domain 7 & pids+=($!)
+run_in executive "$work/executive.log" hexnav-executive --domain 7 --lockstep --rt-priority 0 --no-mlock & pids+=($!)
 set +e
-run_in sim "$work/sim.log" "$bin/hexnav-sim" "$scenario" --domain 7 --seed 1 --out "$work/mission" --start-timeout 60
+run_in sim "$work/sim.log" hexnav-sim "$scenario" --domain 7 --seed 1 --out "$work/mission" --start-timeout 60
 status=$?
 set -e
 cat "$work/sim.log"

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Installs hexnav's services on this host from a build (docs/deploy.md):
+#   deploy/install-services.sh [--build DIR] [--root DIR] [--multihost IFACE PEER...] ROLE...
+# ROLE: planner | executive | sim (any of them; a single-host system takes all three).
+# Copies the binaries to ROOT/usr/local/bin, the unit files to ROOT/etc/systemd/system, the
+# settings to ROOT/etc/hexnav (hexnav.env, cyclonedds.xml: the loopback config, or the multi-host
+# template filled in with IFACE and the PEER addresses), the scenario library to
+# ROOT/etc/hexnav/scenarios, and creates the `hexnav` user. With --root (staging, packaging,
+# tests) it only copies files: no user, no systemctl. Existing /etc/hexnav files are kept.
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=$here/build/release
+root=
+iface=
+peers=()
+roles=()
+while (($#)); do
+  case $1 in
+    --build) build=${2:?--build needs a directory}; shift 2 ;;
+    --root) root=${2:?--root needs a directory}; shift 2 ;;
+    --multihost)
+      iface=${2:?--multihost needs IFACE and at least one PEER}; shift 2
+      while (($#)) && [[ $1 != -* && $1 != planner && $1 != executive && $1 != sim ]]; do peers+=("$1"); shift; done
+      ((${#peers[@]})) || { echo "install-services: --multihost needs at least one PEER address" >&2; exit 2; } ;;
+    planner|executive|sim) roles+=("$1"); shift ;;
+    -h|--help) sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "install-services: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+((${#roles[@]})) || { echo "install-services: name at least one ROLE: planner, executive, sim" >&2; exit 2; }
+if [[ -z $root && $EUID -ne 0 ]]; then echo "install-services: needs root (or --root DIR to stage)" >&2; exit 1; fi
+
+declare -A exe=([planner]=hexnav-mission-planner [executive]=hexnav-executive [sim]=hexnav-sim)
+declare -A unit=([planner]=hexnav-mission-planner.service [executive]=hexnav-executive.service [sim]=hexnav-sim@.service)
+for r in "${roles[@]}"; do
+  [[ -x $build/bin/${exe[$r]} ]] || { echo "install-services: $build/bin/${exe[$r]} is missing: build first (cmake --build --preset release)" >&2; exit 1; }
+done
+
+install -d "$root/usr/local/bin" "$root/etc/systemd/system" "$root/etc/hexnav/scenarios"
+for r in "${roles[@]}"; do
+  install -m 0755 "$build/bin/${exe[$r]}" "$root/usr/local/bin/"
+  install -m 0644 "$here/deploy/systemd/${unit[$r]}" "$root/etc/systemd/system/"
+  echo "install-services: $r: /usr/local/bin/${exe[$r]}, /etc/systemd/system/${unit[$r]}"
+done
+install -m 0644 "$here"/sim/scenarios/*.yaml "$root/etc/hexnav/scenarios/"
+[[ -e $root/etc/hexnav/hexnav.env ]] || install -m 0644 "$here/deploy/systemd/hexnav.env" "$root/etc/hexnav/hexnav.env"
+if [[ ! -e $root/etc/hexnav/cyclonedds.xml ]]; then
+  if [[ -n $iface ]]; then
+    # One <Peer> per address, in place of the template's placeholders.
+    peer_xml=
+    for p in "${peers[@]}"; do peer_xml+="        <Peer address=\"$p\"/>\n"; done
+    sed -e "s/@IFACE@/$iface/" -e '/@PEER_[0-9]*@/d' "$here/deploy/cyclonedds-multihost.xml" |
+      sed -e "s#<Peers>#<Peers>\n${peer_xml%\\n}#" > "$root/etc/hexnav/cyclonedds.xml"
+    echo "install-services: /etc/hexnav/cyclonedds.xml: interface $iface, peers ${peers[*]}"
+  else
+    install -m 0644 "$here/deploy/cyclonedds-loopback.xml" "$root/etc/hexnav/cyclonedds.xml"
+    echo "install-services: /etc/hexnav/cyclonedds.xml: loopback (all services on this host)"
+  fi
+fi
+
+if [[ -z $root ]]; then
+  id hexnav >/dev/null 2>&1 || useradd --system --no-create-home --shell /usr/sbin/nologin hexnav
+  if command -v systemctl >/dev/null && [[ -d /run/systemd/system ]]; then
+    systemctl daemon-reload
+    for r in "${roles[@]}"; do [[ $r == sim ]] || systemctl enable --now "${unit[$r]}"; done
+    echo "install-services: enabled and started; logs: journalctl -u hexnav-executive -f"
+  else
+    echo "install-services: no running systemd here: start the services by hand (docs/deploy.md)"
+  fi
+fi

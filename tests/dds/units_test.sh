@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The service units' command lines are real: each ExecStart of deploy/systemd/, with the
+# environment of deploy/systemd/hexnav.env and the binaries of this build, starts and parses.
+# Planner and executive run for 3 s (--exit-after) and must exit 0; the simulator, with no
+# planner to answer it, must fail for that reason (exit 1), not for its command line (exit 2).
+#
+#   tests/dds/units_test.sh BIN_DIR SOURCE_DIR DOMAIN
+set -euo pipefail
+bin=${1:?}; src=${2:?}; domain=${3:?}
+work=$(mktemp -d /tmp/hexnav-units-XXXXXX)
+trap 'rm -rf "$work"' EXIT
+export CYCLONEDDS_URI="file://$src/deploy/cyclonedds-loopback.xml"
+mkdir -p "$work/scenarios"
+cp "$src/sim/scenarios/u-trap-20.yaml" "$work/scenarios/u-trap-20.yaml"
+
+exec_start() {  # exec_start UNIT [INSTANCE]: its ExecStart, variables and paths for this build
+  local line
+  line=$(grep '^ExecStart=' "$src/deploy/systemd/$1" | head -n1)
+  line=${line#ExecStart=}
+  line=${line//'${HEXNAV_DOMAIN}'/$domain}
+  line=${line//'${HEXNAV_VEHICLE_ID}'/1}
+  line=${line//\/usr\/local\/bin\//$bin/}
+  line=${line//\/etc\/hexnav\/scenarios\//$work/scenarios/}
+  line=${line//\/var\/lib\/hexnav\//$work/out/}
+  line=${line//%i/${2:-}}
+  echo "$line"
+}
+
+grep -q '^HEXNAV_DOMAIN=' "$src/deploy/systemd/hexnav.env"
+grep -q '^HEXNAV_VEHICLE_ID=' "$src/deploy/systemd/hexnav.env"
+grep -q '^CYCLONEDDS_URI=' "$src/deploy/systemd/hexnav.env"
+
+for unit in hexnav-mission-planner.service hexnav-executive.service; do
+  cmd=$(exec_start "$unit")
+  echo "units_test: $unit: $cmd --exit-after 3"
+  # The executive's unit asks for SCHED_FIFO; whether it gets it depends on the machine, and it
+  # runs either way (saying so).
+  if ! $cmd --exit-after 3 >"$work/$unit.log" 2>&1; then
+    cat "$work/$unit.log"; echo "units_test: FAILED: $unit's command line did not run cleanly"; exit 1
+  fi
+done
+
+cmd=$(exec_start hexnav-sim@.service u-trap-20)
+echo "units_test: hexnav-sim@u-trap-20: $cmd --start-timeout 2"
+set +e
+$cmd --start-timeout 2 >"$work/sim.log" 2>&1
+status=$?
+set -e
+cat "$work/sim.log"
+if ((status != 1)); then echo "units_test: FAILED: hexnav-sim exited $status (want 1: no planner answered)"; exit 1; fi
+echo "units_test: OK"
