@@ -114,19 +114,28 @@ Qos& Qos::durability_history(int depth) {
   return *this;
 }
 
+Qos& Qos::autodispose(bool on) {
+  dds_qset_writer_data_lifecycle(q_, on);
+  return *this;
+}
+
 namespace profile {
 // Durable state (the mission, its path, the latest replan request, the threats, statuses):
 // reliable, transient-local, the last sample per instance, so late joiners and restarted
 // services get the current picture. Streams (state, command, clock): reliable, volatile, last
 // sample: a new one always supersedes the old, and lockstep must not lose a tick.
-Qos mission_request() { return Qos().reliable().transient_local().keep_last(1); }
-Qos global_path() { return Qos().reliable().transient_local().keep_last(1); }
-Qos replan_request() { return Qos().reliable().transient_local().keep_last(1); }
+// A service that stops (cleanly or not) leaves its durable state as it was: no autodispose, so a
+// clean stop and a crash look the same to readers ("no writers"), and the vehicle keeps its path.
+Qos mission_request() { return Qos().reliable().transient_local().keep_last(1).autodispose(false); }
+Qos global_path() { return Qos().reliable().transient_local().keep_last(1).autodispose(false); }
+Qos replan_request() { return Qos().reliable().transient_local().keep_last(1).autodispose(false); }
 Qos threat_report() { return Qos().reliable().transient_local().keep_last(1); }
 Qos vehicle_state() { return Qos().reliable().volatile_durability().keep_last(1); }
 Qos velocity_command() { return Qos().reliable().volatile_durability().keep_last(1); }
-Qos executive_status() { return Qos().reliable().transient_local().keep_last(1); }
-Qos planner_status() { return Qos().reliable().transient_local().keep_last(1).liveliness_automatic(kPlannerLease); }
+Qos executive_status() { return Qos().reliable().transient_local().keep_last(1).autodispose(false); }
+Qos planner_status() {
+  return Qos().reliable().transient_local().keep_last(1).liveliness_automatic(kPlannerLease).autodispose(false);
+}
 Qos sim_clock() { return Qos().reliable().volatile_durability().keep_last(1); }
 }  // namespace profile
 

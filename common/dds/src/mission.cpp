@@ -106,8 +106,16 @@ Result<Scenario> scenario_from_request(const hexnav_msg_MissionRequest& r) {
   if (r.scenario_yaml && *r.scenario_yaml) return parse_scenario(r.scenario_yaml, source);
 
   const auto bad = [&](const std::string& field, const std::string& what) { return Error{who + "." + field, what}; };
-  if (r.layout != hexnav_msg_LAYOUT_HEX && r.layout != hexnav_msg_LAYOUT_SQUARE8)
-    return bad("layout", "unknown layout " + std::to_string(static_cast<int>(r.layout)));
+  // Enums off the wire may hold any value: read them as integers (a load of an out-of-range
+  // enum is undefined behaviour).
+  const auto wire = [](const auto& e) {
+    std::int32_t v = 0;
+    std::memcpy(&v, &e, sizeof v);
+    return v;
+  };
+  static_assert(sizeof(hexnav_msg_GridLayout) == sizeof(std::int32_t) && sizeof(hexnav_msg_Distribution) == sizeof(std::int32_t));
+  if (wire(r.layout) != hexnav_msg_LAYOUT_HEX && wire(r.layout) != hexnav_msg_LAYOUT_SQUARE8)
+    return bad("layout", "unknown layout " + std::to_string(wire(r.layout)));
   if (r.rows < 2 || r.rows > 4096) return bad("rows", "must be in 2..4096, got " + std::to_string(r.rows));
   if (r.cols < 2 || r.cols > 4096) return bad("cols", "must be in 2..4096, got " + std::to_string(r.cols));
   if (!std::isfinite(r.spacing_m) || r.spacing_m <= 0) return bad("spacing_m", "must be finite and > 0");
@@ -117,7 +125,7 @@ Result<Scenario> scenario_from_request(const hexnav_msg_MissionRequest& r) {
   Scenario s;
   s.name = r.source && *r.source ? r.source : "mission-" + std::to_string(r.mission_id);
   s.source = source;
-  s.map = Map(Grid(r.layout == hexnav_msg_LAYOUT_HEX ? Layout::hex : Layout::square8, r.rows, r.cols, r.spacing_m));
+  s.map = Map(Grid(wire(r.layout) == hexnav_msg_LAYOUT_HEX ? Layout::hex : Layout::square8, r.rows, r.cols, r.spacing_m));
   const Grid& g = s.map.grid();
   for (uint32_t i = 0; i < r.obstacles._length; ++i) {
     const hexnav_msg_Cell c = r.obstacles._buffer[i];
@@ -142,10 +150,12 @@ Result<Scenario> scenario_from_request(const hexnav_msg_MissionRequest& r) {
     if (!std::regex_match(t.name, name_re)) return bad(field + ".name", "must be [A-Za-z0-9_.-]+");
     if (!std::isfinite(t.center_m.x_m) || !std::isfinite(t.center_m.y_m)) return bad(field + ".center_m", "must be finite");
     if (!std::isfinite(t.radius_m) || t.radius_m <= 0) return bad(field + ".radius_m", "must be finite and > 0");
-    const int n = param_count(t.dist);
-    if (n < 0) return bad(field + ".dist", "unknown distribution " + std::to_string(static_cast<int>(t.dist)));
+    const std::int32_t dist_code = wire(t.dist);
+    if (dist_code < hexnav_msg_DIST_CONSTANT || dist_code > hexnav_msg_DIST_LOGNORMAL)
+      return bad(field + ".dist", "unknown distribution " + std::to_string(dist_code));
+    const int n = param_count(static_cast<hexnav_msg_Distribution>(dist_code));
     DistKind kind = DistKind::constant;
-    switch (t.dist) {
+    switch (static_cast<hexnav_msg_Distribution>(dist_code)) {
       case hexnav_msg_DIST_LINEAR: kind = DistKind::linear; break;
       case hexnav_msg_DIST_ZIGZAG: kind = DistKind::zigzag; break;
       case hexnav_msg_DIST_NORMAL: kind = DistKind::normal; break;

@@ -13,8 +13,10 @@ namespace {
 
 PlanAnswer answer_of(const Plan& plan) {
   PlanAnswer a;
-  a.cells = plan.cells;
-  a.message = plan.cells.empty() ? std::string(to_string(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message) : "";
+  // A cancelled or timed-out run may hold the best path so far: not an answer.
+  const bool answered = plan.status == Status::ok && !plan.cells.empty();
+  if (answered) a.cells = plan.cells;
+  a.message = answered ? "" : std::string(to_string(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
   a.runtime_ms = plan.runtime_ms;
   return a;
 }
@@ -38,26 +40,32 @@ double distance_to_cell(const Grid& g, Cell c, Vec2 p) {
 
 }  // namespace
 
-PlanFunction icaco_planner() {
-  return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
+PlanFunction icaco_planner(const std::atomic<bool>* cancel) {
+  return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
     const EdgeCosts costs(map, model);
     const Icaco icaco;
-    return answer_of(icaco.plan({&map, &costs, start, goal}, {}, seed));
+    Bounds bounds;
+    bounds.cancel = cancel;
+    return answer_of(icaco.plan({&map, &costs, start, goal}, bounds, seed));
   };
 }
 
-PlanFunction caco_planner() {
-  return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
+PlanFunction caco_planner(const std::atomic<bool>* cancel) {
+  return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
     const EdgeCosts costs(map, model);
     const Caco caco;
-    return answer_of(caco.plan({&map, &costs, start, goal}, {}, seed));
+    Bounds bounds;
+    bounds.cancel = cancel;
+    return answer_of(caco.plan({&map, &costs, start, goal}, bounds, seed));
   };
 }
 
-PlanFunction exact_planner() {
-  return [](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t) {
+PlanFunction exact_planner(const std::atomic<bool>* cancel) {
+  return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t) {
     const EdgeCosts costs(map, model);
-    return answer_of(plan_exact({&map, &costs, start, goal}));
+    Bounds bounds;
+    bounds.cancel = cancel;
+    return answer_of(plan_exact({&map, &costs, start, goal}, bounds));
   };
 }
 

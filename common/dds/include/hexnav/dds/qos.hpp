@@ -24,6 +24,9 @@ class Qos {
   Qos& liveliness_automatic(dds_duration_t lease);
   // What a TRANSIENT_LOCAL writer keeps for late joiners (platform-facts.md: default last 1).
   Qos& durability_history(int depth);
+  // Whether deleting a writer disposes its instances (Cyclone's default: yes). A writer-only
+  // policy: readers ignore it and matching does not depend on it.
+  Qos& autodispose(bool on);
 
   const dds_qos_t* get() const { return q_; }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -21,12 +22,15 @@ struct PlanAnswer {
   double runtime_ms = 0.0;
 };
 using PlanFunction = std::function<PlanAnswer(const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed)>;
+// `cancel` (optional, must outlive the function) stops a run early: the mission planner service
+// sets it when a newer request supersedes the one being planned, or on shutdown. A cancelled run
+// answers no cells ("cancelled"); an uncancelled one is the same with or without the flag.
 // ICACO with its default preset (docs/mission-planner.md), the mission planner's algorithm.
-PlanFunction icaco_planner();
+PlanFunction icaco_planner(const std::atomic<bool>* cancel = nullptr);
 // The classic CACO baseline (Table 1 parameters).
-PlanFunction caco_planner();
+PlanFunction caco_planner(const std::atomic<bool>* cancel = nullptr);
 // Exact Dijkstra (fast, for tests that are about flying, not planning).
-PlanFunction exact_planner();
+PlanFunction exact_planner(const std::atomic<bool>* cancel = nullptr);
 
 // A disk to keep out of (a known pop-up in a replan).
 struct Keepout {

@@ -1,0 +1,49 @@
+#pragma once
+
+// The planner's answer to a mission or a replan request, before it becomes a GlobalPath. The
+// functions here are the whole of what the service computes: same inputs, same answer, so a
+// restarted planner repeats itself exactly.
+
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hexnav/common/grid.hpp"
+#include "hexnav/mission_planner/adapter/mission.hpp"
+
+namespace hexnav::planner::adapter {
+
+enum class AnswerStatus : std::uint8_t {
+  ok,        // cells hold the path
+  no_path,   // the request was sound but there is no way; reason says why
+  rejected,  // the request was bad; reason names the field
+};
+std::string_view to_string(AnswerStatus s);  // "PLAN_OK", "PLAN_NO_PATH", "PLAN_REJECTED"
+
+struct Answer {
+  std::uint32_t vehicle_id = 0;
+  std::uint64_t mission_id = 0;
+  std::uint32_t plan_id = 0;  // 1: the mission's initial plan; 1 + k: the answer to replan request k
+  AnswerStatus status = AnswerStatus::rejected;
+  std::string reason;         // empty when ok
+  std::optional<Algorithm> algorithm;  // empty when a rejected request named none usable
+  std::uint64_t seed = 0;
+  std::vector<Cell> cells;    // start (the vehicle's cell for a replan) .. goal; empty unless ok
+  double runtime_ms = 0.0;    // wall time of the planning call
+  // The run was stopped by the cancel flag: a superseded request or a shutdown. Not an answer:
+  // the service publishes nothing for it.
+  bool cancelled = false;
+};
+
+// Plan 1 of a mission: its algorithm from start to goal with the mission's seed.
+Answer answer_mission(const Mission& mission, const std::atomic<bool>* cancel = nullptr);
+// The answer to a replan of the mission (same vehicle and mission id, asserted):
+// planner::replan_around from replan.from_m with the disks (radius + inflation_m) closed, the
+// mission's algorithm, seed + request_id.
+Answer answer_replan(const Mission& mission, const Replan& replan, const std::atomic<bool>* cancel = nullptr);
+// A rejection of a bad request, reason naming the field.
+Answer rejection(std::uint32_t vehicle_id, std::uint64_t mission_id, std::uint32_t plan_id, std::string reason);
+
+}  // namespace hexnav::planner::adapter

@@ -1,0 +1,52 @@
+#pragma once
+
+// What the planner service holds per vehicle, in plain C++ (no IDL types): the mission it plans
+// on and a replan request it answers. conversions.hpp makes them from samples.
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/vec2.hpp"
+#include "hexnav/mission_planner/replan.hpp"
+
+namespace hexnav::planner::adapter {
+
+enum class Algorithm : std::uint8_t { icaco, caco, exact };
+// "icaco", "caco", "exact": GlobalPath.algorithm and the log.
+std::string_view to_string(Algorithm a);
+// The core planner of an algorithm (replan.hpp), stopped early when *cancel becomes true.
+PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel = nullptr);
+
+// A vehicle's current mission: the request's numbering and its validated scenario. Pop-ups in
+// the scenario are the simulator's and are never used here.
+struct Mission {
+  std::uint32_t vehicle_id = 0;
+  std::uint64_t mission_id = 0;  // > 0
+  std::uint64_t seed = 0;        // of plan 1; the answer to replan request k uses seed + k
+  Algorithm algorithm = Algorithm::icaco;
+  Scenario scenario;
+};
+
+enum class ReplanReason : std::uint8_t { key_node_covered, subpath_blocked };
+std::string_view to_string(ReplanReason r);
+
+// A replan request whose fields are valid (finite, in range); whether it belongs to the
+// vehicle's current mission is checked separately (check_mission in conversions.hpp), because a
+// restarted planner may get the request before its mission.
+struct Replan {
+  std::uint32_t vehicle_id = 0;
+  std::uint64_t mission_id = 0;
+  std::uint32_t request_id = 0;  // 1 .. 2^32 - 2, so that plan_id = 1 + request_id fits
+  ReplanReason reason = ReplanReason::key_node_covered;
+  Vec2 from_m;                   // where the vehicle was, map frame
+  std::vector<Keepout> avoid;    // the pop-ups the executive knows
+  double inflation_m = 0.0;      // added to every disk's radius
+
+  std::uint32_t plan_id() const { return request_id + 1; }
+  std::uint64_t seed(const Mission& m) const { return m.seed + request_id; }
+};
+
+}  // namespace hexnav::planner::adapter

@@ -1,0 +1,162 @@
+#include "hexnav/mission_planner/adapter/conversions.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "hexnav/common/path.hpp"
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/mission.hpp"
+
+namespace hexnav::planner::adapter {
+
+namespace {
+
+// Enums arrive as whatever 32 bits the sender wrote; look at them as integers so an
+// out-of-range value is a rejected sample, not undefined behaviour.
+template <class E>
+std::int32_t wire_value(const E& e) {
+  static_assert(sizeof(E) == sizeof(std::int32_t));
+  std::int32_t v = 0;
+  std::memcpy(&v, &e, sizeof v);
+  return v;
+}
+
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+template <class Seq>
+void set_length(Seq& seq, std::size_t n) {
+  hexnav::dds::reserve(seq, static_cast<std::uint32_t>(n));
+  seq._length = static_cast<std::uint32_t>(n);
+}
+
+}  // namespace
+
+std::optional<Algorithm> algorithm_from_msg(const hexnav_msg_PlanAlgorithm& a) {
+  switch (wire_value(a)) {
+    case hexnav_msg_ALGO_ICACO: return Algorithm::icaco;
+    case hexnav_msg_ALGO_CACO: return Algorithm::caco;
+    case hexnav_msg_ALGO_EXACT: return Algorithm::exact;
+    default: return std::nullopt;
+  }
+}
+
+std::optional<ReplanReason> reason_from_msg(const hexnav_msg_ReplanReason& r) {
+  switch (wire_value(r)) {
+    case hexnav_msg_REPLAN_KEY_NODE_COVERED: return ReplanReason::key_node_covered;
+    case hexnav_msg_REPLAN_SUBPATH_BLOCKED: return ReplanReason::subpath_blocked;
+    default: return std::nullopt;
+  }
+}
+
+Result<Mission> mission_from_request(const hexnav_msg_MissionRequest& r) {
+  const std::string who = hexnav::dds::describe(r);
+  // The algorithm first: a request the planner cannot plan is rejected whatever its map says.
+  const auto algorithm = algorithm_from_msg(r.algorithm);
+  if (r.mission_id != 0 && !algorithm)
+    return Error{who + ".algorithm", "unknown algorithm " + std::to_string(wire_value(r.algorithm)) + " (ALGO_ICACO, ALGO_CACO, ALGO_EXACT)"};
+  auto scenario = hexnav::dds::scenario_from_request(r);
+  if (!scenario) return scenario.error();
+  Mission m;
+  m.vehicle_id = r.vehicle_id;
+  m.mission_id = r.mission_id;
+  m.seed = r.seed;
+  m.algorithm = *algorithm;
+  m.scenario = std::move(*scenario);
+  return m;
+}
+
+std::string describe(const hexnav_msg_ReplanRequest& r) {
+  return "replan_request(vehicle " + std::to_string(r.vehicle_id) + ", mission " + std::to_string(r.mission_id) +
+         ", request " + std::to_string(r.request_id) + ")";
+}
+
+Result<Replan> replan_from_request(const hexnav_msg_ReplanRequest& r) {
+  const std::string who = describe(r);
+  const auto bad = [&](const std::string& field, const std::string& what) { return Error{who + "." + field, what}; };
+  if (r.request_id == 0 || r.request_id > kMaxRequestId)
+    return bad("request_id", "must be in 1.." + std::to_string(kMaxRequestId) + ", got " + std::to_string(r.request_id));
+  const auto reason = reason_from_msg(r.reason);
+  if (!reason)
+    return bad("reason", "unknown reason " + std::to_string(wire_value(r.reason)) + " (REPLAN_KEY_NODE_COVERED, REPLAN_SUBPATH_BLOCKED)");
+  if (!std::isfinite(r.from_m.x_m) || !std::isfinite(r.from_m.y_m))
+    return bad("from_m", "must be finite, got [" + num(r.from_m.x_m) + ", " + num(r.from_m.y_m) + "]");
+  Replan out;
+  out.vehicle_id = r.vehicle_id;
+  out.mission_id = r.mission_id;
+  out.request_id = r.request_id;
+  out.reason = *reason;
+  out.from_m = {r.from_m.x_m, r.from_m.y_m};
+  out.avoid.reserve(r.avoid._length);
+  for (std::uint32_t i = 0; i < r.avoid._length; ++i) {
+    const hexnav_msg_Disk& d = r.avoid._buffer[i];
+    const std::string field = "avoid[" + std::to_string(i) + "]";
+    if (!std::isfinite(d.center_m.x_m) || !std::isfinite(d.center_m.y_m))
+      return bad(field + ".center_m", "must be finite, got [" + num(d.center_m.x_m) + ", " + num(d.center_m.y_m) + "]");
+    // Written so that NaN fails too.
+    if (!(d.radius_m > 0.0 && d.radius_m <= kMaxDiskRadius_m)) return bad(field + ".radius_m", "must be in (0, 1e6], got " + num(d.radius_m));
+    out.avoid.push_back({{d.center_m.x_m, d.center_m.y_m}, d.radius_m});
+  }
+  if (!(std::isfinite(r.inflation_m) && r.inflation_m >= 0.0)) return bad("inflation_m", "must be finite and >= 0, got " + num(r.inflation_m));
+  out.inflation_m = r.inflation_m;
+  return out;
+}
+
+std::optional<Error> check_mission(const hexnav_msg_ReplanRequest& r, std::uint64_t current_mission_id) {
+  if (r.mission_id == current_mission_id && current_mission_id != 0) return std::nullopt;
+  return Error{describe(r) + ".mission_id",
+               current_mission_id == 0 ? "vehicle " + std::to_string(r.vehicle_id) + " has no mission"
+                                       : std::to_string(r.mission_id) + " is not the vehicle's current mission " +
+                                             std::to_string(current_mission_id)};
+}
+
+hexnav_msg_PlanStatus to_msg(AnswerStatus s) {
+  switch (s) {
+    case AnswerStatus::ok: return hexnav_msg_PLAN_OK;
+    case AnswerStatus::no_path: return hexnav_msg_PLAN_NO_PATH;
+    case AnswerStatus::rejected: return hexnav_msg_PLAN_REJECTED;
+  }
+  return hexnav_msg_PLAN_REJECTED;
+}
+
+void to_global_path(const Answer& a, const Mission* mission, std::int64_t stamp_ns, hexnav_msg_GlobalPath& out) {
+  out.vehicle_id = a.vehicle_id;
+  out.stamp_ns = stamp_ns;
+  out.mission_id = a.mission_id;
+  out.plan_id = a.plan_id;
+  out.status = to_msg(a.status);
+  hexnav::dds::set_bounded(out.reason, a.status == AnswerStatus::ok ? std::string_view{} : std::string_view{a.reason});
+  hexnav::dds::set_bounded(out.algorithm, a.algorithm ? to_string(*a.algorithm) : std::string_view{});
+  out.seed = a.seed;
+  out.runtime_ms = a.runtime_ms;
+  out.cost = out.length_km = out.threat_cost = 0.0;
+  out.turns = 0;
+  out.cells._length = out.key_node_cells._length = out.key_nodes_m._length = 0;
+  if (a.status != AnswerStatus::ok || a.cells.empty()) return;
+
+  assert(mission != nullptr && mission->mission_id == a.mission_id);
+  const Map& map = mission->scenario.map;
+  const Grid& grid = map.grid();
+  const PathMetrics pm = path_metrics(map, mission->scenario.cost_model(), a.cells);
+  out.cost = pm.cost.cost;
+  out.length_km = pm.cost.length_km;
+  out.threat_cost = pm.cost.threat;
+  out.turns = pm.turns;
+  set_length(out.cells, a.cells.size());
+  for (std::size_t i = 0; i < a.cells.size(); ++i) out.cells._buffer[i] = {a.cells[i].row, a.cells[i].col};
+  const std::vector<Cell> keys = key_nodes(grid, a.cells);
+  const std::vector<Vec2> points = path_points(grid, keys);
+  set_length(out.key_node_cells, keys.size());
+  set_length(out.key_nodes_m, points.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    out.key_node_cells._buffer[i] = {keys[i].row, keys[i].col};
+    out.key_nodes_m._buffer[i] = {points[i].x, points[i].y};
+  }
+}
+
+}  // namespace hexnav::planner::adapter

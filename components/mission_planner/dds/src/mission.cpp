@@ -1,0 +1,31 @@
+#include "hexnav/mission_planner/adapter/mission.hpp"
+
+namespace hexnav::planner::adapter {
+
+std::string_view to_string(Algorithm a) {
+  switch (a) {
+    case Algorithm::icaco: return "icaco";
+    case Algorithm::caco: return "caco";
+    case Algorithm::exact: return "exact";
+  }
+  return "?";
+}
+
+PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel) {
+  switch (a) {
+    case Algorithm::icaco: return icaco_planner(cancel);
+    case Algorithm::caco: return caco_planner(cancel);
+    case Algorithm::exact: return exact_planner(cancel);
+  }
+  return icaco_planner(cancel);
+}
+
+std::string_view to_string(ReplanReason r) {
+  switch (r) {
+    case ReplanReason::key_node_covered: return "key node covered";
+    case ReplanReason::subpath_blocked: return "sub-path blocked";
+  }
+  return "?";
+}
+
+}  // namespace hexnav::planner::adapter

@@ -1,0 +1,455 @@
+#include "hexnav/mission_planner/adapter/planner_service.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+
+#include "hexnav/dds/mission.hpp"
+#include "hexnav/mission_planner/adapter/conversions.hpp"
+
+namespace hexnav::planner::adapter {
+
+using hexnav::dds::Sample;
+namespace profile = hexnav::dds::profile;
+
+namespace {
+
+constexpr dds_attach_t kMissionToken = 1;
+constexpr dds_attach_t kReplanToken = 2;
+constexpr dds_attach_t kStopToken = 3;
+
+std::string fixed(double x, int decimals) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
+  return buf;
+}
+
+std::string answer_who(const Answer& a) {
+  return "global_path(vehicle " + std::to_string(a.vehicle_id) + ", mission " + std::to_string(a.mission_id) + ", plan " +
+         std::to_string(a.plan_id) + ")";
+}
+
+// A planned answer (a path or no path; rejections are logged by reject()):
+// "global_path(vehicle 1, mission 7, plan 1): PLAN_OK, cost 41.642, 33.00 km, 34 cells, 11 key
+// nodes, icaco seed 42, 8.1 ms"
+std::string answer_line(const Answer& a, const hexnav_msg_GlobalPath& p) {
+  std::string s = answer_who(a) + ": " + std::string(to_string(a.status));
+  if (a.status == AnswerStatus::ok) {
+    s += ", cost " + fixed(p.cost, 3) + ", " + fixed(p.length_km, 2) + " km, " + std::to_string(p.cells._length) + " cells, " +
+         std::to_string(p.key_node_cells._length) + " key nodes";
+  } else {
+    s += " (" + a.reason + ")";
+  }
+  return s + ", " + std::string(a.algorithm ? to_string(*a.algorithm) : "?") + " seed " + std::to_string(a.seed) + ", " +
+         fixed(a.runtime_ms, 1) + " ms";
+}
+
+// The worker must outlive any one request: a map too big for memory (a 4096 x 4096 field form
+// on a small machine) becomes that request's answer, not the end of the service.
+Result<Mission> parse_guarded(const hexnav_msg_MissionRequest& r) {
+  try {
+    return mission_from_request(r);
+  } catch (const std::exception& e) {
+    return Error{hexnav::dds::describe(r), std::string("cannot be taken in: ") + e.what()};
+  }
+}
+
+Answer plan_guarded(const Mission& m, const Replan* replan, const std::atomic<bool>* cancel) {
+  try {
+    return replan != nullptr ? answer_replan(m, *replan, cancel) : answer_mission(m, cancel);
+  } catch (const std::exception& e) {
+    Answer a;
+    a.vehicle_id = m.vehicle_id;
+    a.mission_id = m.mission_id;
+    a.plan_id = replan != nullptr ? replan->plan_id() : 1;
+    a.status = AnswerStatus::no_path;
+    a.reason = std::string("the planner failed: ") + e.what();
+    a.algorithm = m.algorithm;
+    a.seed = replan != nullptr ? replan->seed(m) : m.seed;
+    return a;
+  }
+}
+
+PlannerServiceOptions validated(PlannerServiceOptions o) {
+  if (auto bad = o.validate()) throw std::invalid_argument("planner service options: " + *bad);
+  return o;
+}
+
+}  // namespace
+
+void log_to_stderr(LogLevel, const std::string& line) {
+  // One fprintf per line: lines from the two threads never interleave.
+  std::fprintf(stderr, "hexnav-mission-planner: %s\n", line.c_str());
+}
+
+std::optional<std::string> PlannerServiceOptions::validate() const {
+  if (!(std::isfinite(status_period_s) && status_period_s >= 0.01 && status_period_s <= 3600.0))
+    return "status_period_s: must be in [0.01, 3600] s, got " + fixed(status_period_s, 3);
+  if (domain_id > 230 && domain_id != DDS_DOMAIN_DEFAULT)
+    return "domain_id: must be in 0..230, got " + std::to_string(domain_id);
+  if (!log) return "log: must be set";
+  return std::nullopt;
+}
+
+// The latest replan request of the vehicle's current mission (or of a mission that has not
+// arrived yet), its fields already checked: an error is answered PLAN_REJECTED in its turn.
+struct PlannerService::PendingReplan {
+  std::uint64_t mission_id = 0;
+  std::uint32_t request_id = 0;
+  Result<Replan> replan;
+};
+
+struct PlannerService::Slot {
+  // The latest MissionRequest names the vehicle's mission, good or bad: after a restart only it
+  // is on the topic, so the planner's view must not depend on what came before it.
+  std::uint64_t mission_id = 0;
+  std::unique_ptr<Sample<hexnav_msg_MissionRequest>> raw;  // received, not parsed yet (the worker parses)
+  std::shared_ptr<const Mission> mission;                  // parsed and accepted
+  bool rejected = false;                                   // the latest request was bad
+  std::optional<PendingReplan> replan;
+  std::uint32_t answered = 0;                              // highest plan_id written for mission_id
+  bool queued = false;
+};
+
+PlannerService::PlannerService(PlannerServiceOptions options)
+    : options_(validated(std::move(options))),
+      participant_(options_.domain_id),
+      mission_topic_(participant_, profile::mission_request()),
+      replan_topic_(participant_, profile::replan_request()),
+      path_topic_(participant_, profile::global_path()),
+      status_topic_(participant_, profile::planner_status()),
+      mission_reader_(participant_, mission_topic_, profile::mission_request()),
+      replan_reader_(participant_, replan_topic_, profile::replan_request()),
+      path_writer_(participant_, path_topic_, profile::global_path()),
+      status_writer_(participant_, status_topic_, profile::planner_status()),
+      stop_guard_(participant_),
+      waitset_(participant_) {
+  waitset_.attach(mission_reader_.data_condition(), kMissionToken);
+  waitset_.attach(replan_reader_.data_condition(), kReplanToken);
+  waitset_.attach(stop_guard_.handle(), kStopToken);
+  {
+    std::lock_guard lk(mutex_);
+    publish_status();
+  }
+  worker_thread_ = std::thread([this] { worker_loop(); });
+  dds_thread_ = std::thread([this] { dds_loop(); });
+}
+
+PlannerService::~PlannerService() { stop(); }
+
+void PlannerService::stop() {
+  std::lock_guard sl(stop_mutex_);
+  {
+    std::lock_guard lk(mutex_);
+    stopping_ = true;
+    cancel_.store(true);
+  }
+  work_cv_.notify_all();
+  stop_guard_.trigger();
+  if (dds_thread_.joinable()) dds_thread_.join();
+  if (worker_thread_.joinable()) worker_thread_.join();
+}
+
+PlannerCounters PlannerService::counters() const {
+  std::lock_guard lk(mutex_);
+  return counters_;
+}
+
+void PlannerService::info(const std::string& line) const {
+  if (!options_.quiet) options_.log(LogLevel::info, line);
+}
+
+void PlannerService::reject(const std::string& error, std::optional<std::uint32_t> answered_plan_id) {
+  ++counters_.rejected;
+  counters_.last_error = error;
+  options_.log(LogLevel::error, "rejected " + error +
+                                    (answered_plan_id ? " (answered PLAN_REJECTED, plan " + std::to_string(*answered_plan_id) + ")"
+                                                      : " (not answered)"));
+  publish_status();
+}
+
+void PlannerService::publish_status() {
+  hexnav_msg_PlannerStatus st{};
+  st.planner_id = options_.planner_id;
+  st.stamp_ns = dds_time();
+  st.state = state_;
+  st.vehicle_id = status_vehicle_;
+  st.mission_id = status_mission_;
+  st.plan_id = status_plan_id_;
+  st.missions = counters_.missions;
+  st.replans = counters_.replans;
+  st.rejected = counters_.rejected;
+  st.no_path = counters_.no_path;
+  st.last_runtime_ms = last_runtime_ms_;
+  hexnav::dds::set_bounded(st.last_error, counters_.last_error);
+  const dds_return_t rc = status_writer_.write(st);
+  if (rc < 0) options_.log(LogLevel::error, std::string("planner_status write failed: ") + dds_strretcode(rc));
+}
+
+void PlannerService::publish(const Answer& a, const Mission* mission) {
+  to_global_path(a, mission, dds_time(), *path_sample_);
+  const dds_return_t rc = path_writer_.write(*path_sample_);
+  if (rc < 0) {
+    options_.log(LogLevel::error, answer_who(a) + ": write failed: " + dds_strretcode(rc));
+    return;
+  }
+  ++counters_.answers;
+  status_plan_id_ = a.plan_id;
+  // A rejection is logged once, by reject(). A path that is not there is logged even when
+  // quiet: someone is waiting for it.
+  if (a.status == AnswerStatus::ok) {
+    info(answer_line(a, *path_sample_));
+  } else if (a.status == AnswerStatus::no_path) {
+    options_.log(LogLevel::error, answer_line(a, *path_sample_));
+  }
+}
+
+void PlannerService::enqueue(std::uint32_t vehicle_id) {
+  Slot& s = *slots_[vehicle_id];
+  if (s.queued) return;
+  s.queued = true;
+  queue_.push_back(vehicle_id);
+  work_cv_.notify_one();
+}
+
+void PlannerService::cancel_running_if(std::uint32_t vehicle_id, std::uint64_t mission_id, std::uint32_t below_plan_id) {
+  if (!running_.active || running_.vehicle_id != vehicle_id) return;
+  if (running_.mission_id != mission_id || running_.plan_id < below_plan_id) cancel_.store(true);
+}
+
+void PlannerService::on_mission(std::unique_ptr<Sample<hexnav_msg_MissionRequest>> sample) {
+  const hexnav_msg_MissionRequest& r = **sample;  // stays valid: the Sample moves into the slot by pointer
+  const std::uint32_t vehicle = r.vehicle_id;
+  auto& slot_ptr = slots_[vehicle];
+  if (!slot_ptr) slot_ptr = std::make_unique<Slot>();
+  Slot& s = *slot_ptr;
+  status_vehicle_ = vehicle;
+  status_mission_ = r.mission_id;
+  const std::string who = hexnav::dds::describe(r);
+  if (r.mission_id != 0 && r.mission_id == s.mission_id && !s.rejected) {
+    // The same mission again (a re-sent sample): it is planned or being planned already.
+    info(who + ": already the current mission, ignored");
+    return;
+  }
+  const bool yaml = r.scenario_yaml != nullptr && *r.scenario_yaml != '\0';
+  const std::string source = r.source != nullptr && *r.source != '\0' ? r.source : "";
+  info(who + ": received (" + (yaml ? "scenario " + (source.empty() ? std::string("yaml") : source) : "fields " + std::to_string(r.rows) + "x" + std::to_string(r.cols)) +
+       ", seed " + std::to_string(r.seed) + ")");
+  const std::uint64_t previous = s.mission_id;
+  s.mission_id = r.mission_id;
+  s.raw = std::move(sample);
+  s.mission.reset();
+  s.rejected = false;
+  s.answered = 0;
+  if (s.replan && s.replan->mission_id != s.mission_id) {
+    // One held from before any mission arrived (a restart) that turns out not to be for this
+    // one is a bad request; one of the previous mission is simply over.
+    if (previous == 0 || s.replan->mission_id != previous) {
+      hexnav_msg_ReplanRequest key{};
+      key.vehicle_id = vehicle;
+      key.mission_id = s.replan->mission_id;
+      key.request_id = s.replan->request_id;
+      reject(check_mission(key, s.mission_id)->to_string());
+    }
+    s.replan.reset();
+  }
+  cancel_running_if(vehicle, s.mission_id, std::numeric_limits<std::uint32_t>::max());
+  enqueue(vehicle);
+}
+
+void PlannerService::on_replan(const hexnav_msg_ReplanRequest& r) {
+  auto& slot_ptr = slots_[r.vehicle_id];
+  if (!slot_ptr) slot_ptr = std::make_unique<Slot>();
+  Slot& s = *slot_ptr;
+  status_vehicle_ = r.vehicle_id;
+  status_mission_ = r.mission_id;
+  const std::string who = describe(r);
+  if (r.request_id == 0 || r.request_id > kMaxRequestId) {
+    // No GlobalPath for it: its plan_id (1 + request_id) would be plan 1's, or not fit.
+    reject(replan_from_request(r).error().to_string());
+    return;
+  }
+  if (s.mission_id == 0 && !s.rejected) {
+    // A restarted planner may get the durable replan before the durable mission.
+    s.replan = PendingReplan{r.mission_id, r.request_id, replan_from_request(r)};
+    info(who + ": received before its mission, held");
+    return;
+  }
+  if (auto e = check_mission(r, s.mission_id)) {
+    // Not answered on global_path: its durable sample is the current mission's path, which a
+    // late-joining executive must still find.
+    reject(e->to_string());
+    return;
+  }
+  if (s.rejected) {
+    reject(who + ".mission_id: mission " + std::to_string(s.mission_id) + " was rejected");
+    return;
+  }
+  const std::uint32_t plan_id = r.request_id + 1;
+  if (plan_id <= s.answered || (s.replan && s.replan->request_id >= r.request_id)) {
+    info(who + ": already answered or queued (plan " + std::to_string(std::max(s.answered, plan_id)) + "), ignored");
+    return;
+  }
+  Result<Replan> replan = replan_from_request(r);
+  if (replan) {
+    info(who + ": received (" + std::string(to_string(replan->reason)) + ", from [" + fixed(replan->from_m.x, 1) + ", " +
+         fixed(replan->from_m.y, 1) + "] m, " + std::to_string(replan->avoid.size()) +
+         (replan->avoid.size() == 1 ? " disk" : " disks") + ", inflation " +
+         fixed(replan->inflation_m, 1) + " m)");
+  }
+  s.replan = PendingReplan{r.mission_id, r.request_id, std::move(replan)};
+  cancel_running_if(r.vehicle_id, s.mission_id, plan_id);
+  enqueue(r.vehicle_id);
+}
+
+void PlannerService::dds_loop() {
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(options_.status_period_s));
+  auto next_status = std::chrono::steady_clock::now() + period;
+  dds_attach_t tokens[3];
+  for (;;) {
+    const auto now = std::chrono::steady_clock::now();
+    const auto wait = next_status > now ? next_status - now : std::chrono::steady_clock::duration::zero();
+    const dds_return_t n = waitset_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count(), tokens, 3);
+    if (n < 0) {
+      options_.log(LogLevel::error, std::string("waitset: ") + dds_strretcode(n));
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    if (stop_guard_.triggered()) return;
+
+    bool took = false;
+    for (;;) {
+      // Each mission gets its own Sample: the worker parses it later, off this thread.
+      auto sample = std::make_unique<Sample<hexnav_msg_MissionRequest>>();
+      dds_sample_info_t info;
+      if (mission_reader_.take_one(*sample, info) <= 0) break;
+      // Not-alive notices (the ground station gone or disposing) do not end a mission.
+      if (!info.valid_data) continue;
+      took = true;
+      std::lock_guard lk(mutex_);
+      on_mission(std::move(sample));
+    }
+    replan_reader_.take_each([&](const hexnav_msg_ReplanRequest& r, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      took = true;
+      std::lock_guard lk(mutex_);
+      on_replan(r);
+    });
+
+    // A batch of requests changes the status (the latest vehicle and mission); otherwise it
+    // goes out once a period. Either way the next periodic one is a period later.
+    const auto t = std::chrono::steady_clock::now();
+    if (took || t >= next_status) {
+      std::lock_guard lk(mutex_);
+      publish_status();
+      next_status = t + period;
+    }
+  }
+}
+
+void PlannerService::worker_loop() {
+  std::unique_lock lk(mutex_);
+  for (;;) {
+    work_cv_.wait(lk, [this] { return stopping_ || !queue_.empty(); });
+    if (stopping_) return;
+    const std::uint32_t vehicle = queue_.front();
+    queue_.pop_front();
+    Slot& s = *slots_[vehicle];  // slots are never erased: the reference outlives the unlocks below
+    s.queued = false;
+
+    if (s.raw) {
+      auto raw = std::move(s.raw);
+      const std::uint64_t mission_id = s.mission_id;
+      lk.unlock();
+      Result<Mission> parsed = parse_guarded(**raw);
+      lk.lock();
+      if (stopping_) return;
+      if (s.mission_id != mission_id || s.raw) continue;  // superseded while parsing: queued again
+      if (!parsed) {
+        s.rejected = true;
+        s.answered = 1;
+        const std::string error = parsed.error().to_string();
+        Answer a = rejection(vehicle, mission_id, 1, error);
+        a.seed = (**raw).seed;
+        a.algorithm = algorithm_from_msg((**raw).algorithm);
+        settled_state_ = state_ = hexnav_msg_PLANNER_FAILED;
+        publish(a, nullptr);
+        reject(error, 1);
+        if (s.replan) {
+          hexnav_msg_ReplanRequest key{};
+          key.vehicle_id = vehicle;
+          key.mission_id = s.replan->mission_id;
+          key.request_id = s.replan->request_id;
+          reject(describe(key) + ".mission_id: mission " + std::to_string(mission_id) + " was rejected");
+          s.replan.reset();
+        }
+        continue;
+      }
+      ++counters_.missions;
+      const Scenario& sc = parsed->scenario;
+      info(hexnav::dds::describe(**raw) + ": accepted (" + std::to_string(sc.map.grid().rows()) + "x" +
+           std::to_string(sc.map.grid().cols()) + " " + std::string(to_string(sc.map.grid().layout())) + ", start " +
+           to_string(sc.start) + ", goal " + to_string(sc.goal) + ", " + std::string(to_string(parsed->algorithm)) + ")");
+      s.mission = std::make_shared<const Mission>(std::move(*parsed));
+      publish_status();
+    }
+    if (!s.mission) continue;
+
+    // What is owed: the latest replan when it is not answered yet, else plan 1 once.
+    std::optional<Replan> replan;
+    std::uint32_t plan_id = 1;
+    if (s.replan && s.replan->request_id + 1 > s.answered) {
+      plan_id = s.replan->request_id + 1;
+      if (!s.replan->replan) {
+        const std::string error = s.replan->replan.error().to_string();
+        Answer a = rejection(vehicle, s.mission_id, plan_id, error);
+        a.algorithm = s.mission->algorithm;
+        a.seed = s.mission->seed + s.replan->request_id;
+        s.answered = plan_id;
+        settled_state_ = state_ = hexnav_msg_PLANNER_FAILED;
+        publish(a, s.mission.get());
+        reject(error, plan_id);
+        continue;
+      }
+      replan = *s.replan->replan;
+    } else if (s.answered != 0) {
+      continue;
+    }
+
+    const std::shared_ptr<const Mission> mission = s.mission;
+    running_ = {true, vehicle, mission->mission_id, plan_id};
+    cancel_.store(false);
+    state_ = hexnav_msg_PLANNER_PLANNING;
+    status_vehicle_ = vehicle;
+    status_mission_ = mission->mission_id;
+    publish_status();
+    lk.unlock();
+    const Answer a = plan_guarded(*mission, replan ? &*replan : nullptr, &cancel_);
+    lk.lock();
+    running_.active = false;
+    if (stopping_) return;
+    if (a.cancelled || s.mission != mission) {
+      // Superseded: the newer request is queued already.
+      ++counters_.cancelled;
+      state_ = settled_state_;
+      publish_status();
+      continue;
+    }
+    s.answered = a.plan_id;
+    if (replan) ++counters_.replans;
+    last_runtime_ms_ = a.runtime_ms;
+    if (a.status == AnswerStatus::no_path) {
+      ++counters_.no_path;
+      counters_.last_error = answer_who(a) + ": " + a.reason;
+    }
+    settled_state_ = state_ = a.status == AnswerStatus::ok ? hexnav_msg_PLANNER_READY : hexnav_msg_PLANNER_FAILED;
+    publish(a, mission.get());
+    publish_status();
+  }
+}
+
+}  // namespace hexnav::planner::adapter

@@ -1,0 +1,213 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+
+#include "hexnav/common/path.hpp"
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/mission.hpp"
+#include "hexnav/mission_planner/adapter/answer.hpp"
+#include "hexnav/mission_planner/adapter/conversions.hpp"
+
+using namespace hexnav;
+using namespace hexnav::planner::adapter;
+using hexnav::dds::Sample;
+
+namespace {
+
+const char* kYaml = R"(name: small
+grid:
+  rows: 8
+  cols: 10
+  spacing_m: 1000
+  obstacles: [[2, 3], [3, 3], [4, 3], [4, 4], [5, 6], [6, 6]]
+start: [0, 0]
+goal: [7, 9]
+threats:
+  - name: radar-1
+    center_m: [5000, 3500]
+    radius_m: 1800
+    cost_per_km: {dist: zigzag, params: [0.5, 1.0, 2.0]}
+)";
+
+Mission small_mission(std::uint64_t seed, hexnav_msg_PlanAlgorithm algorithm = hexnav_msg_ALGO_ICACO) {
+  Sample<hexnav_msg_MissionRequest> r;
+  r->vehicle_id = 1;
+  r->mission_id = 7;
+  r->seed = seed;
+  r->algorithm = algorithm;
+  hexnav::dds::set_scenario_yaml(*r, kYaml, "small.yaml");
+  auto m = mission_from_request(*r);
+  REQUIRE(m);
+  return std::move(*m);
+}
+
+// A valid request with two disks, for the error cases to spoil one field each.
+struct ReplanSample {
+  Sample<hexnav_msg_ReplanRequest> r;
+  ReplanSample() {
+    r->vehicle_id = 1;
+    r->mission_id = 7;
+    r->request_id = 2;
+    r->reason = hexnav_msg_REPLAN_SUBPATH_BLOCKED;
+    r->from_m = {1500.0, 866.0};
+    hexnav::dds::reserve(r->avoid, 2);
+    r->avoid._length = 2;
+    r->avoid._buffer[0] = {3, {4000.0, 2000.0}, 600.0};
+    r->avoid._buffer[1] = {5, {7000.0, 5000.0}, 800.0};
+    r->inflation_m = 100.0;
+  }
+};
+
+std::string replan_error(void (*spoil)(hexnav_msg_ReplanRequest&)) {
+  ReplanSample s;
+  spoil(*s.r);
+  auto got = replan_from_request(*s.r);
+  REQUIRE_FALSE(got);
+  return got.error().to_string();
+}
+
+}  // namespace
+
+TEST_CASE("a sound replan request converts with its disks and numbering", "[planner_dds][conversions]") {
+  ReplanSample s;
+  auto got = replan_from_request(*s.r);
+  REQUIRE(got);
+  CHECK(got->request_id == 2);
+  CHECK(got->plan_id() == 3);
+  CHECK(got->reason == ReplanReason::subpath_blocked);
+  CHECK(got->from_m.x == 1500.0);
+  REQUIRE(got->avoid.size() == 2);
+  CHECK(got->avoid[1].center_m.y == 5000.0);
+  CHECK(got->avoid[1].radius_m == 800.0);
+  CHECK(got->inflation_m == 100.0);
+  CHECK_FALSE(check_mission(*s.r, 7));
+}
+
+TEST_CASE("bad replan requests are errors naming the sample and the field", "[planner_dds][conversions]") {
+  CHECK(replan_error([](auto& r) { r.avoid._buffer[1].radius_m = std::nan(""); }) ==
+        "replan_request(vehicle 1, mission 7, request 2).avoid[1].radius_m: must be in (0, 1e6], got nan");
+  CHECK_THAT(replan_error([](auto& r) { r.avoid._buffer[0].radius_m = 0; }), Catch::Contains(".avoid[0].radius_m: must be in (0, 1e6], got 0"));
+  CHECK_THAT(replan_error([](auto& r) { r.avoid._buffer[0].radius_m = 2e6; }), Catch::Contains(".avoid[0].radius_m"));
+  CHECK_THAT(replan_error([](auto& r) { r.avoid._buffer[1].center_m.x_m = INFINITY; }), Catch::Contains(".avoid[1].center_m: must be finite, got [inf, 5000]"));
+  CHECK_THAT(replan_error([](auto& r) { r.request_id = 0; }), Catch::Contains("request 0).request_id: must be in 1..4294967294, got 0"));
+  CHECK_THAT(replan_error([](auto& r) { r.request_id = 0xFFFFFFFFu; }), Catch::Contains(".request_id"));
+  CHECK_THAT(replan_error([](auto& r) { r.from_m.y_m = std::nan(""); }), Catch::Contains("request 2).from_m: must be finite"));
+  CHECK_THAT(replan_error([](auto& r) { r.inflation_m = -1; }), Catch::Contains(".inflation_m: must be finite and >= 0, got -1"));
+  CHECK_THAT(replan_error([](auto& r) { r.inflation_m = std::nan(""); }), Catch::Contains(".inflation_m"));
+  CHECK_THAT(replan_error([](auto& r) {
+               const std::int32_t nine = 9;
+               std::memcpy(&r.reason, &nine, sizeof nine);
+             }),
+             Catch::Contains(".reason: unknown reason 9"));
+
+  ReplanSample other;
+  other.r->mission_id = 6;
+  const auto e = check_mission(*other.r, 7);
+  REQUIRE(e);
+  CHECK(e->to_string() == "replan_request(vehicle 1, mission 6, request 2).mission_id: 6 is not the vehicle's current mission 7");
+  CHECK_THAT(check_mission(*other.r, 0)->to_string(), Catch::Contains("vehicle 1 has no mission"));
+}
+
+TEST_CASE("a mission request needs a known algorithm on top of a valid scenario", "[planner_dds][conversions]") {
+  const Mission m = small_mission(42, hexnav_msg_ALGO_CACO);
+  CHECK(m.algorithm == Algorithm::caco);
+  CHECK(m.seed == 42);
+  CHECK(m.scenario.map.grid().cols() == 10);
+
+  Sample<hexnav_msg_MissionRequest> r;
+  r->vehicle_id = 3;
+  r->mission_id = 8;
+  const std::int32_t seven = 7;
+  std::memcpy(&r->algorithm, &seven, sizeof seven);
+  hexnav::dds::set_scenario_yaml(*r, kYaml, "small.yaml");
+  auto bad = mission_from_request(*r);
+  REQUIRE_FALSE(bad);
+  CHECK_THAT(bad.error().to_string(), Catch::StartsWith("mission_request(vehicle 3, mission 8).algorithm: unknown algorithm 7"));
+  // mission_id 0 is named first, whatever else is wrong.
+  r->mission_id = 0;
+  CHECK_THAT(mission_from_request(*r).error().to_string(), Catch::Contains("mission_id must be > 0"));
+}
+
+TEST_CASE("an answer becomes a GlobalPath with key nodes and metrics on the mission's map", "[planner_dds][conversions]") {
+  const Mission m = small_mission(3, hexnav_msg_ALGO_EXACT);
+  const Answer a = answer_mission(m);
+  REQUIRE(a.status == AnswerStatus::ok);
+  const auto expected = planner::exact_planner()(m.scenario.map, m.scenario.cost_model(), m.scenario.start, m.scenario.goal, 3);
+  CHECK(a.cells == expected.cells);
+
+  Sample<hexnav_msg_GlobalPath> p;
+  to_global_path(a, &m, 123, *p);
+  CHECK(p->vehicle_id == 1);
+  CHECK(p->mission_id == 7);
+  CHECK(p->plan_id == 1);
+  CHECK(p->status == hexnav_msg_PLAN_OK);
+  CHECK(std::string(p->reason).empty());
+  CHECK(std::string(p->algorithm) == "exact");
+  CHECK(p->seed == 3);
+  CHECK(p->stamp_ns == 123);
+  const Grid& g = m.scenario.map.grid();
+  REQUIRE(p->cells._length == a.cells.size());
+  for (std::uint32_t i = 0; i < p->cells._length; ++i) CHECK(Cell{p->cells._buffer[i].row, p->cells._buffer[i].col} == a.cells[i]);
+  const auto keys = key_nodes(g, a.cells);
+  REQUIRE(p->key_node_cells._length == keys.size());
+  REQUIRE(p->key_nodes_m._length == keys.size());
+  for (std::uint32_t i = 0; i < keys.size(); ++i) {
+    CHECK(Cell{p->key_node_cells._buffer[i].row, p->key_node_cells._buffer[i].col} == keys[i]);
+    CHECK(p->key_nodes_m._buffer[i].x_m == g.center(keys[i]).x);
+    CHECK(p->key_nodes_m._buffer[i].y_m == g.center(keys[i]).y);
+  }
+  const PathMetrics pm = path_metrics(m.scenario.map, m.scenario.cost_model(), a.cells);
+  CHECK(p->cost == pm.cost.cost);
+  CHECK(p->length_km == pm.cost.length_km);
+  CHECK(p->threat_cost == pm.cost.threat);
+  CHECK(p->turns == pm.turns);
+
+  // The same sample reused for a rejection: no path left behind in it.
+  to_global_path(rejection(1, 7, 3, "replan_request(vehicle 1, mission 7, request 2).from_m: must be finite"), nullptr, 5, *p);
+  CHECK(p->status == hexnav_msg_PLAN_REJECTED);
+  CHECK(p->plan_id == 3);
+  CHECK_THAT(std::string(p->reason), Catch::Contains(".from_m"));
+  CHECK(p->cells._length == 0);
+  CHECK(p->key_node_cells._length == 0);
+  CHECK(p->key_nodes_m._length == 0);
+  CHECK(p->cost == 0.0);
+}
+
+TEST_CASE("a replan answer is replan_around with seed + k and metrics from the vehicle's cell", "[planner_dds][conversions]") {
+  const Mission m = small_mission(10);
+  const Grid& g = m.scenario.map.grid();
+  ReplanSample s;
+  s.r->mission_id = m.mission_id;
+  s.r->request_id = 4;
+  s.r->from_m = {g.center({1, 1}).x, g.center({1, 1}).y};
+  s.r->avoid._length = 1;
+  s.r->avoid._buffer[0] = {0, {g.center({3, 5}).x, g.center({3, 5}).y}, 400.0};
+  s.r->inflation_m = 50.0;
+  auto replan = replan_from_request(*s.r);
+  REQUIRE(replan);
+  const Answer a = answer_replan(m, *replan);
+  REQUIRE(a.status == AnswerStatus::ok);
+  CHECK(a.plan_id == 5);
+  CHECK(a.seed == 14);
+  const auto expected = planner::replan_around(m.scenario.map, m.scenario.cost_model(), replan->from_m, m.scenario.goal,
+                                               replan->avoid, 50.0, planner::icaco_planner(), 14);
+  CHECK(a.cells == expected.plan.cells);
+  CHECK(a.cells.front() == Cell{1, 1});
+  CHECK(std::find(a.cells.begin(), a.cells.end(), Cell{3, 5}) == a.cells.end());
+
+  // A vehicle off the map: sound request, no path.
+  replan->from_m = {-1e5, 0.0};
+  const Answer off = answer_replan(m, *replan);
+  CHECK(off.status == AnswerStatus::no_path);
+  CHECK(off.reason == "the vehicle is not over a free cell");
+  CHECK(off.cells.empty());
+}
+
+TEST_CASE("a cancelled run is marked and carries no path", "[planner_dds][conversions]") {
+  const Mission m = small_mission(1);
+  std::atomic<bool> cancel{true};
+  const Answer a = answer_mission(m, &cancel);
+  CHECK(a.cancelled);
+  CHECK(a.cells.empty());
+}

@@ -1,0 +1,117 @@
+// hexnav-mission-planner: the mission planner service (docs/mission-planner.md#the-dds-service-hexnav-mission-planner).
+// Exit status: 0 after SIGINT/SIGTERM or --exit-after, 1 when DDS cannot be set up, 2 for a bad
+// command line.
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <optional>
+#include <string>
+
+// GCC 12 at -O2 reports a false -Wnull-dereference inside CLI11's own string splitting.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <CLI/CLI.hpp>
+#pragma GCC diagnostic pop
+
+#include "hexnav/dds/config.hpp"
+#include "hexnav/mission_planner/adapter/planner_service.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitDds = 1;
+constexpr int kExitUsage = 2;
+
+// Waits for SIGINT or SIGTERM (blocked in every thread, so only this wait sees them), or until
+// run_s seconds have passed when run_s > 0. Returns the signal, or 0 on time-out.
+int wait_for_signal(const sigset_t& signals, double run_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(run_s);
+  for (;;) {
+    int sig = 0;
+    if (run_s > 0) {
+      const double left_s = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+      if (left_s <= 0) return 0;
+      timespec ts{};
+      ts.tv_sec = static_cast<time_t>(left_s);
+      ts.tv_nsec = static_cast<long>((left_s - static_cast<double>(ts.tv_sec)) * 1e9);
+      sig = sigtimedwait(&signals, nullptr, &ts);
+      if (sig < 0 && errno == EAGAIN) return 0;
+    } else {
+      sig = sigwaitinfo(&signals, nullptr);
+    }
+    if (sig > 0) return sig;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace adapter = hexnav::planner::adapter;
+  CLI::App app{"hexnav-mission-planner: plans global paths for missions and replan requests over DDS (docs/mission-planner.md)."};
+  adapter::PlannerServiceOptions options;
+  int domain = 0;
+  double exit_after_s = 0.0;
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
+  app.add_option("--planner-id", options.planner_id, "PlannerStatus.planner_id (the key of this planner's status)")->capture_default_str();
+  app.add_option("--status-period", options.status_period_s, "Seconds between PlannerStatus samples (they also go out on every change)")
+      ->check(CLI::Range(0.01, 3600.0))
+      ->capture_default_str();
+  app.add_option("--exit-after", exit_after_s, "Exit 0 after this many seconds (0: run until SIGINT or SIGTERM)")
+      ->check(CLI::Range(0.0, 1e9))
+      ->capture_default_str();
+  app.add_flag("--quiet", options.quiet, "Log only errors and failed plans, not every request and answer");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints the message and usage; help is 0, every bad command line 2.
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  options.domain_id = static_cast<dds_domainid_t>(domain);
+  if (!std::isfinite(exit_after_s)) {
+    std::fprintf(stderr, "hexnav-mission-planner: --exit-after: must be a finite number of seconds\n");
+    return kExitUsage;
+  }
+  if (auto bad = options.validate()) {
+    std::fprintf(stderr, "hexnav-mission-planner: %s\n", bad->c_str());
+    return kExitUsage;
+  }
+
+  // Before any thread exists (Cyclone starts its own with the domain): every thread inherits the
+  // mask, and the signals reach only wait_for_signal.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  std::optional<hexnav::dds::Domain> dds_domain;
+  std::optional<adapter::PlannerService> service;
+  try {
+    dds_domain = hexnav::dds::open_domain(options.domain_id);
+    std::fprintf(stderr, "hexnav-mission-planner: domain %d, DDS config %s, planner %u, status every %g s\n", domain,
+                 hexnav::dds::config_description().c_str(), options.planner_id, options.status_period_s);
+    service.emplace(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexnav-mission-planner: DDS set-up failed: %s\n", e.what());
+    return kExitDds;
+  }
+
+  const int sig = wait_for_signal(signals, exit_after_s);
+  std::fprintf(stderr, "hexnav-mission-planner: %s, stopping\n",
+               sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "--exit-after reached");
+  service->stop();
+  const adapter::PlannerCounters c = service->counters();
+  std::fprintf(stderr, "hexnav-mission-planner: stopped after %llu missions, %llu replans, %llu rejected, %llu with no path\n",
+               static_cast<unsigned long long>(c.missions), static_cast<unsigned long long>(c.replans),
+               static_cast<unsigned long long>(c.rejected), static_cast<unsigned long long>(c.no_path));
+  service.reset();
+  return kExitOk;
+}
