@@ -2,4 +2,5 @@
 add_subdirectory(scengen)
 add_subdirectory(viz)
 add_subdirectory(flight)
+add_subdirectory(hil)
 add_subdirectory(cli)

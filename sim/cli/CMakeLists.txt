@@ -1,4 +1,5 @@
-# The `hexnav` command-line tool: plan, fly, experiment, generate (mission comes with the DDS flight system).
+# The `hexnav` command-line tool: plan, fly, mission, experiment, generate. `hexnav mission` starts
+# hexnav-mission-planner, hexnav-executive and hexnav-sim from its own directory (build them too).
 add_executable(hexnav
   main.cpp
   support.cpp
@@ -8,10 +9,11 @@ add_executable(hexnav
   experiment_command.cpp
   generate_command.cpp
   fly_command.cpp
+  mission_command.cpp
   table4.cpp
 )
 target_link_libraries(hexnav PRIVATE
-  hexnav_mission_planner_core hexnav_scengen hexnav_viz hexnav_flight
+  hexnav_mission_planner_core hexnav_scengen hexnav_viz hexnav_flight hexnav_dds
   nlohmann_json::nlohmann_json CLI11::CLI11 hexnav_options)
 # Where `hexnav experiment` finds the scenario library when not run from the repository root.
 target_compile_definitions(hexnav PRIVATE HEXNAV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim/scenarios")

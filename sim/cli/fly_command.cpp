@@ -55,7 +55,7 @@ int run_fly(const FlyOptions& o) {
     std::fprintf(stderr, "%s\n", w.error().to_string().c_str());
     return kExitBadInput;
   }
-  std::printf("  wrote        %s/{trajectory.csv, summary.json, flight.svg, speed.svg, turn_rate.svg}\n", out.string().c_str());
+  std::fputs(flight::outputs_text(out).c_str(), stdout);
   return r->reached && r->violations == 0 ? kExitOk : kExitNoPath;
 }
 

@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
   const std::vector<hexnav::cli::Command> commands{hexnav::cli::add_plan_command(app),
                                                     hexnav::cli::add_experiment_command(app),
                                                     hexnav::cli::add_generate_command(app),
-                                                    hexnav::cli::add_fly_command(app)};
+                                                    hexnav::cli::add_fly_command(app),
+                                                    hexnav::cli::add_mission_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "hexnav/common/threat_field.hpp"
+#include "hexnav/flight/recorder.hpp"
 
 namespace hexnav::flight {
 
@@ -15,11 +16,6 @@ namespace {
 
 using executive::Executive;
 using executive::ExecutiveInputs;
-using executive::Mode;
-using executive::Reason;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 }  // namespace
 
 CycleStats cycle_stats(std::vector<double> us, double period_s) {
@@ -53,85 +49,41 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   const Map& map = scenario.map;
   const Grid& grid = map.grid();
   const CostModel model = scenario.cost_model();
-  FlightResult r;
 
   const PlanAnswer plan = planner(map, model, scenario.start, scenario.goal, options.seed);
   if (plan.cells.empty()) return Error{scenario.source, "the global planner found no path: " + plan.message};
-  r.global_path = plan.cells;
-  r.key_nodes = key_nodes(grid, plan.cells);
-  r.plan_metrics = path_metrics(map, model, plan.cells);
-  r.plan_ms = plan.runtime_ms;
 
   executive::ExecutiveConfig ec = options.exec;
   // The executive must be able to hold every pop-up the scenario can show it.
   ec.popup_capacity = std::max(ec.popup_capacity, static_cast<int>(scenario.popups.size()));
   const double dt = ec.idwa.control_period_s;
   const double inflation = options.popup_inflation_m >= 0 ? options.popup_inflation_m : ec.idwa.safety_radius_m;
-  const double max_time = options.max_time_s > 0
-                              ? options.max_time_s
-                              : 4.0 * r.plan_metrics.cost.length_km * 1000.0 / ec.limits.v_max_mps +
-                                    (ec.max_replans + 1) * ec.block_timeout_s + 120.0;
 
+  FlightRecorder rec(scenario, ec, options.popup_guard_m, options.hold_settle_s);
+  rec.set_plan(plan.cells, plan.runtime_ms);
   Executive exec(map, ec);
-  ThreatField truth(map, std::max<int>(1, static_cast<int>(scenario.popups.size())));
-  std::vector<Vec2> nodes = path_points(grid, r.key_nodes);
-  exec.set_path(nodes);
-
-  VehicleState init;
-  init.position_m = grid.center(scenario.start);
-  // Take off facing the first key node, at rest.
-  if (nodes.size() > 1) {
-    const Vec2 d = nodes[1] - nodes[0];
-    init.heading_rad = std::atan2(d.y, d.x);
-  }
+  exec.set_path(rec.key_node_points());
+  const VehicleState init = rec.take_off_state();
   VehicleModel vehicle(ec.limits, init);
+  const long steps = rec.max_ticks(options.max_time_s);
+  rec.start(init, steps);
 
-  for (const Popup& p : scenario.popups) r.popups.push_back({p.name, p.appear_s, -1.0, false, {}});
-  std::vector<bool> appeared(scenario.popups.size(), false);
-
-  const auto steps = static_cast<long>(std::ceil(max_time / dt));
-  r.samples.reserve(static_cast<std::size_t>(std::min<long>(steps, 2'000'000)) + 1);
-  Sample s0;
-  s0.state = init;
-  s0.clearance_m = truth.nearest(init.position_m).distance_m;
-  r.samples.push_back(s0);
-  std::vector<double> cycle_us;
-  cycle_us.reserve(r.samples.capacity());
-  std::vector<double> subpath_end{0.0};
-  double terminal_hold_since = -1.0;
-  r.min_clearance_m = kInf;
-  r.min_terrain_clearance_m = kInf;
-  r.min_popup_clearance_m = kInf;
-  r.end_reason = "time limit";
-
-  int last_subpath = 0;
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const VehicleState& now = vehicle.state();
     // Pop-ups appear at their time, unless the vehicle is too close to dodge them.
-    for (std::size_t i = 0; i < scenario.popups.size(); ++i) {
-      const Popup& p = scenario.popups[i];
-      if (appeared[i] || t + 1e-9 < p.appear_s) continue;
-      if (distance(now.position_m, p.center_m) < p.radius_m + options.popup_guard_m) {
-        r.popups[i].deferred = true;
-        continue;
-      }
-      appeared[i] = true;
-      r.popups[i].appeared_s = t;
-      r.popups[i].vehicle_m = now.position_m;
-      truth.set_popup(static_cast<int>(i), p.center_m, p.radius_m);
+    rec.popups_due(t, vehicle.state().position_m, [&](int i, const Popup& p) {
       exec.report_popup(static_cast<std::int32_t>(i), p.center_m, p.radius_m);
-    }
+    });
 
     ExecutiveInputs in;
     in.now_s = t;
     in.has_state = true;
-    in.state = now;
+    in.state = vehicle.state();
     in.state_stamp_s = t;
     const auto c0 = std::chrono::steady_clock::now();
     const executive::ExecutiveOutput& out = exec.step(in);
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count();
-    cycle_us.push_back(us);
+    rec.cycle(us);
 
     if (out.replan_requested) {
       // The mission planner's role, instantly in simulated time: a new path from the cell the
@@ -152,73 +104,15 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
         ev.cells = a.plan.cells;
         exec.set_path(path_points(grid, key_nodes(grid, a.plan.cells)));
       }
-      r.replan_events.push_back(std::move(ev));
+      rec.replan(std::move(ev));
     }
 
-    // The flight ends on the tick the executive says so: the record's last row is the state it
-    // judged, so total_time_s is the arrival time and the sub-path times add up to it.
-    if (out.mode == Mode::arrived || out.mode == Mode::aborted) {
-      while (last_subpath < out.subpath) {
-        subpath_end.push_back(t);
-        ++last_subpath;
-      }
-      r.reached = out.mode == Mode::arrived;
-      r.end_reason = r.reached ? "arrived" : "aborted";
-      break;
-    }
-
+    if (rec.decided(t, out.mode, out.subpath)) break;
     const Vec2 before = vehicle.state().position_m;
     vehicle.step(out.command, dt);
-    const VehicleState& after = vehicle.state();
-    Sample smp;
-    smp.t_s = t + dt;
-    smp.state = after;
-    smp.subpath = out.subpath;
-    smp.mode = out.mode;
-    smp.reason = out.reason;
-    smp.fallback = out.idwa.fallback;
-    smp.cycle_us = us;
-    const Proximity terrain = truth.nearest_along(before, after.position_m, kInf, kMaskTerrain);
-    const Proximity popup = truth.nearest_along(before, after.position_m, kInf, kMaskPopups);
-    smp.clearance_m = std::min(terrain.distance_m, popup.distance_m);
-    smp.violation = terrain.contact || popup.contact;
-    r.min_terrain_clearance_m = std::min(r.min_terrain_clearance_m, terrain.distance_m);
-    if (popup.kind == ThreatKind::popup) r.min_popup_clearance_m = std::min(r.min_popup_clearance_m, popup.distance_m);
-    r.min_clearance_m = std::min(r.min_clearance_m, smp.clearance_m);
-    if (smp.violation) ++r.violations;
-    r.samples.push_back(smp);
-    while (last_subpath < out.subpath) {
-      subpath_end.push_back(t);
-      ++last_subpath;
-    }
-
-    const bool terminal_hold = out.mode == Mode::holding && (out.reason == Reason::no_path || out.reason == Reason::replan_limit);
-    if (terminal_hold) {
-      if (terminal_hold_since < 0) terminal_hold_since = t;
-      if (t - terminal_hold_since >= options.hold_settle_s) {
-        r.end_reason = std::string("holding: ") + executive::to_string(out.reason);
-        if (!r.replan_events.empty() && !r.replan_events.back().ok) r.end_reason += " (" + r.replan_events.back().message + ")";
-        break;
-      }
-    } else {
-      terminal_hold_since = -1.0;
-    }
+    if (rec.flown(t, before, vehicle.state(), {out.subpath, out.mode, out.reason, out.idwa.fallback, us})) break;
   }
-  r.end_mode = exec.last().mode;
-  r.total_time_s = r.samples.back().t_s;
-  for (std::size_t i = 1; i < subpath_end.size(); ++i) r.subpath_times_s.push_back(subpath_end[i] - subpath_end[i - 1]);
-  std::vector<Vec2> pts;
-  pts.reserve(r.samples.size());
-  for (const Sample& s : r.samples) pts.push_back(s.state.position_m);
-  r.cost = model.polyline(pts);
-  r.replans = exec.replans();
-  r.cycle = cycle_stats(std::move(cycle_us), dt);
-  r.limits = ec.limits;
-  r.idwa = exec.idwa().counters();
-  r.exec = exec.counters();
-  r.vehicle_clamps = vehicle.clamped_commands();
-  r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
-  return r;
+  return rec.finish({exec.last().mode, exec.replans(), exec.idwa().counters(), exec.counters(), vehicle.clamped_commands(), wall0});
 }
 
 std::string trajectory_csv(const FlightResult& r) {
@@ -233,7 +127,7 @@ std::string trajectory_csv(const FlightResult& r) {
   return o.str();
 }
 
-std::string summary_json(const Scenario& scenario, const FlightResult& r, std::uint64_t seed) {
+std::string summary_json(const Scenario& scenario, const FlightResult& r, std::uint64_t seed, std::string_view extra_json) {
   using Json = nlohmann::ordered_json;
   const auto fin = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
   const auto cells = [](const std::vector<Cell>& cs) {
@@ -278,6 +172,10 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
                {"queries", r.idwa.queries}};
   j["vehicle_clamps"] = r.vehicle_clamps;
   j["wall_ms"] = r.wall_ms;
+  if (!extra_json.empty()) {
+    const Json extra = Json::parse(extra_json);
+    for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = *it;
+  }
   return j.dump(2) + "\n";
 }
 

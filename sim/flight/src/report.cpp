@@ -146,14 +146,18 @@ std::string flight_text(const Scenario& scenario, const FlightResult& r) {
   return o.str();
 }
 
+std::string outputs_text(const std::filesystem::path& dir) {
+  return "  wrote        " + dir.string() + "/{trajectory.csv, summary.json, flight.svg, speed.svg, turn_rate.svg}\n";
+}
+
 Result<bool> write_flight_outputs(const std::filesystem::path& dir, const Scenario& scenario, const FlightResult& r,
-                                  std::uint64_t seed) {
+                                  std::uint64_t seed, std::string_view summary_extra_json) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir.string(), "cannot create the directory: " + ec.message()};
   const std::pair<const char*, std::string> files[] = {
       {"trajectory.csv", trajectory_csv(r)},
-      {"summary.json", summary_json(scenario, r, seed)},
+      {"summary.json", summary_json(scenario, r, seed, summary_extra_json)},
       {"flight.svg", flight_svg(scenario, r)},
       {"speed.svg", speed_svg(scenario, r)},
       {"turn_rate.svg", turn_rate_svg(scenario, r)},

@@ -5,6 +5,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hexnav/common/cost.hpp"
@@ -123,8 +124,10 @@ ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, 
                            std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
                            std::uint64_t seed);
 
-// The files of scenario-format.md: trajectory.csv and summary.json.
+// The files of scenario-format.md: trajectory.csv and summary.json. extra_json, when given, is a
+// JSON object whose members are appended to the summary's (the simulator's "dds" section).
 std::string trajectory_csv(const FlightResult& r);
-std::string summary_json(const Scenario& scenario, const FlightResult& r, std::uint64_t seed);
+std::string summary_json(const Scenario& scenario, const FlightResult& r, std::uint64_t seed,
+                         std::string_view extra_json = {});
 
 }  // namespace hexnav::flight

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "hexnav/common/result.hpp"
 #include "hexnav/common/scenario.hpp"
@@ -18,10 +19,13 @@ std::string speed_svg(const Scenario& scenario, const FlightResult& r);
 std::string turn_rate_svg(const Scenario& scenario, const FlightResult& r);
 // What `hexnav fly` prints: outcome, cost, times, clearance, replans, cycle times.
 std::string flight_text(const Scenario& scenario, const FlightResult& r);
+// The line `hexnav fly` prints after writing the outputs into dir.
+std::string outputs_text(const std::filesystem::path& dir);
 
 // Writes trajectory.csv, summary.json, flight.svg, speed.svg and turn_rate.svg into dir
-// (created if missing), each whole or not at all. The Error names the file.
+// (created if missing), each whole or not at all. The Error names the file. summary_extra_json:
+// members appended to summary.json (summary_json()).
 Result<bool> write_flight_outputs(const std::filesystem::path& dir, const Scenario& scenario, const FlightResult& r,
-                                  std::uint64_t seed);
+                                  std::uint64_t seed, std::string_view summary_extra_json = {});
 
 }  // namespace hexnav::flight

@@ -1,0 +1,277 @@
+// `hexnav mission`: the same flight as `hexnav fly`, flown by the DDS flight system as three
+// processes (docs/cli.md#hexnav-mission, docs/hil-sim.md).
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.hpp"
+#include "hexnav/common/scenario.hpp"
+#include "hexnav/dds/config.hpp"
+#include "hexnav/executive/executive.hpp"
+#include "support.hpp"
+
+extern char** environ;
+
+namespace hexnav::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct MissionOptions {
+  std::string scenario;
+  std::uint64_t seed = 1;
+  std::string out;
+  bool realtime = false;
+  double speed = 1.0;
+  int domain = 0;
+  std::string algo = "icaco";
+  double timeout_s = 0.0;
+  bool keep_logs = false;
+};
+
+std::atomic<int> g_signal{0};
+extern "C" void on_mission_signal(int sig) { g_signal.store(sig); }
+
+// A child process started with posix_spawn: stdin from /dev/null, stdout and stderr into a log
+// file (or the parent's when log is empty), default signal handling and an empty signal mask.
+class Child {
+ public:
+  Child(std::string name, const fs::path& exe, const std::vector<std::string>& args, const fs::path& log) : name_(std::move(name)) {
+    std::vector<std::string> storage{exe.string()};
+    storage.insert(storage.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : storage) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    if (!log.empty()) {
+      posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+    }
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t none, defaults;
+    sigemptyset(&none);
+    sigemptyset(&defaults);
+    sigaddset(&defaults, SIGINT);
+    sigaddset(&defaults, SIGTERM);
+    sigaddset(&defaults, SIGPIPE);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setsigdefault(&attr, &defaults);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    const int rc = posix_spawn(&pid_, exe.c_str(), &fa, &attr, argv.data(), environ);
+    posix_spawnattr_destroy(&attr);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) {
+      pid_ = -1;
+      throw UsageError("cannot start " + exe.string() + ": " + std::strerror(rc));
+    }
+  }
+  ~Child() {
+    if (running()) {
+      ::kill(pid_, SIGKILL);
+      wait_exit(std::chrono::seconds(5));
+    }
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  const std::string& name() const { return name_; }
+  pid_t pid() const { return pid_; }
+  bool running() {
+    poll();
+    return pid_ > 0 && !status_;
+  }
+  // The exit status: the code, or 128 + the signal that ended it.
+  std::optional<int> status() {
+    poll();
+    return status_;
+  }
+  std::optional<int> wait_exit(Clock::duration timeout) {
+    const auto end = Clock::now() + timeout;
+    while (running() && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return status();
+  }
+  void signal(int sig) {
+    if (running()) ::kill(pid_, sig);
+  }
+  // SIGTERM, 5 s, then SIGKILL (said on stderr). The exit status.
+  std::optional<int> stop() {
+    signal(SIGTERM);
+    if (auto st = wait_exit(std::chrono::seconds(5))) return st;
+    std::fprintf(stderr, "hexnav mission: %s (pid %d) did not stop within 5 s of SIGTERM: killed\n", name_.c_str(), static_cast<int>(pid_));
+    signal(SIGKILL);
+    return wait_exit(std::chrono::seconds(5));
+  }
+
+ private:
+  void poll() {
+    if (status_ || pid_ <= 0) return;
+    int ws = 0;
+    if (::waitpid(pid_, &ws, WNOHANG) == pid_) status_ = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+  }
+
+  std::string name_;
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+};
+
+// Where the services are: beside this executable, or in $HEXNAV_BIN_DIR.
+fs::path bin_dir() {
+  if (const char* d = std::getenv("HEXNAV_BIN_DIR"); d != nullptr && *d != '\0') return d;
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::current_path() : self.parent_path();
+}
+
+int run_mission(const MissionOptions& o) {
+  // A scenario error is reported before anything starts (the simulator would report the same).
+  const Result<Scenario> s = load_scenario(o.scenario);
+  if (!s) {
+    std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
+    return kExitBadInput;
+  }
+  if (const auto exec = executive::ExecutiveConfig::from_overrides(s->uav, s->source); !exec) {
+    std::fprintf(stderr, "%s\n", exec.error().to_string().c_str());
+    return kExitBadInput;
+  }
+  const fs::path out = o.out.empty() ? fs::path("out") / ("mission-" + s->name) : fs::path(o.out);
+  if (fs::exists(out) && !fs::is_directory(out)) throw UsageError("--out " + out.string() + " exists and is not a directory");
+
+  const fs::path bin = bin_dir();
+  const char* names[] = {"hexnav-mission-planner", "hexnav-executive", "hexnav-sim"};
+  for (const char* n : names) {
+    if (::access((bin / n).c_str(), X_OK) != 0)
+      throw UsageError("cannot find " + (bin / n).string() + " (build it beside hexnav, or set HEXNAV_BIN_DIR)");
+  }
+  // Cyclone takes XML text in the variable as well as a file URI: without one, loopback only.
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri == nullptr || *uri == '\0')
+    ::setenv("CYCLONEDDS_URI", dds::loopback_config_xml().c_str(), 1);
+
+  const fs::path logs = out / "logs";
+  std::error_code ec;
+  fs::create_directories(logs, ec);
+  if (ec) {
+    std::fprintf(stderr, "%s: cannot create the directory: %s\n", logs.string().c_str(), ec.message().c_str());
+    return kExitBadInput;
+  }
+
+  struct sigaction sa {};
+  sa.sa_handler = on_mission_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const std::string domain = std::to_string(o.domain);
+  std::vector<std::string> mode_args;
+  if (o.realtime) {
+    mode_args = {"--realtime", "--speed", std::to_string(o.speed)};
+  } else {
+    mode_args = {"--lockstep"};
+  }
+  std::vector<std::string> exec_args{"--domain", domain, "--vehicle-id", "1"};
+  exec_args.insert(exec_args.end(), mode_args.begin(), mode_args.end());
+  // Lockstep needs no real-time scheduling (the clock waits); real time asks for the executive's own default.
+  if (!o.realtime) exec_args.insert(exec_args.end(), {"--rt-priority", "0", "--no-mlock"});
+  std::vector<std::string> sim_args{o.scenario, "--seed", std::to_string(o.seed), "--out", out.string(), "--domain", domain,
+                                    "--algo", o.algo};
+  sim_args.insert(sim_args.end(), mode_args.begin(), mode_args.end());
+  if (!stderr_is_tty()) sim_args.push_back("--quiet");
+
+  std::vector<std::unique_ptr<Child>> services;
+  services.push_back(std::make_unique<Child>("hexnav-mission-planner", bin / names[0], std::vector<std::string>{"--domain", domain},
+                                             logs / "planner.log"));
+  services.push_back(std::make_unique<Child>("hexnav-executive", bin / names[1], exec_args, logs / "executive.log"));
+  Child sim("hexnav-sim", bin / names[2], sim_args, {});
+
+  // Wait for the simulator; stop it early when a service dies, on the overall timeout or a signal
+  // (it then ends the mission "interrupted" and still writes what it recorded).
+  const auto deadline = o.timeout_s > 0 ? std::optional(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                                            std::chrono::duration<double>(o.timeout_s)))
+                                        : std::nullopt;
+  std::string why_stopped;
+  while (sim.running()) {
+    if (g_signal.load() != 0) {
+      why_stopped = g_signal.load() == SIGINT ? "interrupted (SIGINT)" : "interrupted (SIGTERM)";
+    } else if (deadline && Clock::now() >= *deadline) {
+      why_stopped = "the mission took longer than --timeout " + fixed(o.timeout_s, 0) + " s";
+    } else {
+      for (auto& c : services) {
+        if (const auto st = c->status()) {
+          why_stopped = c->name() + " exited early with status " + std::to_string(*st) + " (see " +
+                        (logs / (c.get() == services[0].get() ? "planner.log" : "executive.log")).string() + ")";
+          break;
+        }
+      }
+    }
+    if (!why_stopped.empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!why_stopped.empty()) {
+    std::fprintf(stderr, "hexnav mission: %s; stopping hexnav-sim\n", why_stopped.c_str());
+    sim.signal(SIGTERM);
+    if (!sim.wait_exit(std::chrono::seconds(10))) {
+      std::fprintf(stderr, "hexnav mission: hexnav-sim (pid %d) did not stop within 10 s of SIGTERM: killed\n", static_cast<int>(sim.pid()));
+      sim.signal(SIGKILL);
+      sim.wait_exit(std::chrono::seconds(5));
+    }
+  }
+  const int sim_status = sim.status().value_or(1);
+
+  bool clean = true;
+  for (auto& c : services) {
+    const auto st = c->stop();
+    if (!st || *st != 0) {
+      clean = false;
+      std::fprintf(stderr, "hexnav mission: %s exited with status %s (see %s)\n", c->name().c_str(),
+                   st ? std::to_string(*st).c_str() : "unknown", logs.string().c_str());
+    }
+  }
+  if (sim_status == kExitOk && why_stopped.empty() && clean && !o.keep_logs) fs::remove_all(logs, ec);
+  if (!why_stopped.empty() && sim_status == kExitOk) return kExitNoPath;
+  return sim_status;
+}
+
+}  // namespace
+
+Command add_mission_command(CLI::App& app) {
+  auto o = std::make_shared<MissionOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "mission",
+      "Fly the scenario with the DDS flight system: hexnav-mission-planner, hexnav-executive and hexnav-sim as three processes");
+  sub->add_option("SCENARIO", o->scenario, "Scenario YAML file (docs/scenarios.md)")->required();
+  sub->add_option("--seed", o->seed, "Seed of the global plan (replan k uses seed + k)")->capture_default_str();
+  sub->add_option("--out", o->out, "Output directory (default out/mission-<scenario name>)");
+  auto* rt = sub->add_flag("--realtime", o->realtime, "Real time (default: lockstep, the trajectory hexnav fly flies)");
+  sub->add_option("--speed", o->speed, "Real time: simulated seconds per wall second, (0, 1000]")
+      ->check(CLI::Range(1e-3, 1000.0))
+      ->needs(rt)
+      ->capture_default_str();
+  sub->add_option("--domain", o->domain, "DDS domain id of the three services")->check(CLI::Range(0, 230))->capture_default_str();
+  sub->add_option("--algo", o->algo, "Global planner: icaco | caco | exact")
+      ->check(CLI::IsMember({"icaco", "caco", "exact"}))
+      ->capture_default_str();
+  sub->add_option("--timeout", o->timeout_s, "Stop the mission after this many wall seconds (default: none)")
+      ->check(CLI::Range(1.0, 1e7));
+  sub->add_flag("--keep-logs", o->keep_logs, "Keep DIR/logs (the services' logs) after a clean run too");
+  return {sub, [o] { return run_mission(*o); }};
+}
+
+}  // namespace hexnav::cli

@@ -1,0 +1,58 @@
+#pragma once
+
+// hexnav-sim's command line (docs/hil-sim.md#command-line).
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hexnav::hil {
+
+enum class ClockMode : std::uint8_t { lockstep, realtime };
+enum class Algorithm : std::uint8_t { icaco, caco, exact };
+const char* to_string(ClockMode mode);
+const char* to_string(Algorithm algo);
+
+struct SimOptions {
+  std::filesystem::path scenario;
+  std::uint64_t seed = 1;
+  std::filesystem::path out = "out/mission";
+  ClockMode mode = ClockMode::lockstep;
+  double speed = 1.0;              // real time: simulated seconds per wall second
+  int domain = 0;                  // DDS domain id
+  std::uint32_t vehicle_id = 1;
+  std::uint64_t mission_id = 0;    // 0: derive one from the time and the pid
+  Algorithm algo = Algorithm::icaco;
+  double step_timeout_s = 5.0;     // wall: lockstep wait for a tick's command
+  double plan_timeout_s = 120.0;   // wall: lockstep wait for a replan answer
+  double start_timeout_s = 60.0;   // wall: wait for the initial plan, then for the executive
+  double max_time_s = 0.0;         // simulated; 0: the automatic time limit (as hexnav fly)
+  // Fault injection: no VehicleState in [from, to) simulated seconds, SimClock.state_seq = 0.
+  std::optional<double> withhold_from_s;
+  std::optional<double> withhold_to_s;
+  bool field_form = false;         // send the map as MissionRequest fields, not the YAML text
+  bool quiet = false;              // no progress lines on stderr (the summary is still printed)
+  // Tests create the DDS domain themselves (Domain(id, xml)); the service opens it (open_domain).
+  bool open_domain = true;
+
+  bool withholds(double t_s) const {
+    return withhold_from_s && withhold_to_s && t_s + 1e-9 >= *withhold_from_s && t_s + 1e-9 < *withhold_to_s;
+  }
+};
+
+// What parsing the command line came to: options to run, or an exit status with what was
+// printed (help on stdout, errors on stderr).
+struct ParsedArgs {
+  std::optional<SimOptions> options;
+  int exit_code = 0;
+  std::string out;
+  std::string err;
+};
+ParsedArgs parse_args(const std::vector<std::string>& args);
+
+// A mission id for this run: from the wall clock and the pid, > 0, below 2^53 (exact in JSON).
+std::uint64_t derive_mission_id();
+
+}  // namespace hexnav::hil

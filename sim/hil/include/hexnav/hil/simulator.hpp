@@ -1,0 +1,91 @@
+#pragma once
+
+// hexnav-sim: the hardware-in-the-loop simulator of the DDS flight system (docs/hil-sim.md,
+// docs/dds.md#the-mission-step-by-step). One mission per run, four roles:
+//   ground station  writes the MissionRequest, waits for the initial GlobalPath;
+//   vehicle         flies each VelocityCommand with the VehicleModel, writes VehicleState;
+//   sensors         writes the scenario's pop-ups as ThreatReport (PopupSchedule, as hexnav fly);
+//   clock           writes SimClock: in lockstep it waits for every tick's command (and for the
+//                   planner's answer to a replan), in real time it keeps its own deadlines;
+// and records the flight with the same FlightRecorder as `hexnav fly`.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hexnav/common/scenario.hpp"
+#include "hexnav/executive/executive.hpp"
+#include "hexnav/flight/flight.hpp"
+#include "hexnav/hil/options.hpp"
+
+namespace hexnav::hil {
+
+// Percentiles of a sample (us); p at q * (n - 1) of the sorted values, as flight::cycle_stats.
+struct Percentiles {
+  long count = 0;
+  double p50 = 0.0;
+  double p99 = 0.0;
+  double max = 0.0;
+};
+Percentiles percentiles(std::vector<double> values);
+
+// What the simulator measured of the DDS side (summary.json "dds", docs/hil-sim.md#outputs).
+struct DdsStats {
+  ClockMode mode = ClockMode::lockstep;
+  double speed = 0.0;             // real time only
+  std::uint64_t mission_id = 0;
+  std::uint32_t vehicle_id = 1;
+  int domain = 0;
+  long ticks = 0;                 // SimClock ticks written while running
+  long commands = 0;              // VelocityCommands flown (lockstep: with the tick's number)
+  long ignored_commands = 0;      // of another tick (late after a timeout) or another mission
+  Percentiles latency_us;         // lockstep: wall time from writing tick k to receiving its command
+  long step_timeouts = 0;         // lockstep: ticks whose command did not come in time
+  long plan_waits = 0;            // lockstep: replan answers waited for
+  double plan_wait_ms = 0.0;      // lockstep: wall time spent waiting for them
+  long withheld_states = 0;       // ticks without a VehicleState (--withhold-state)
+  long threat_reports = 0;
+  // Real time: the simulator's own loop.
+  Percentiles jitter_us;          // |wake-up - deadline|
+  Percentiles work_us;            // wake-up to the end of the tick's work
+  long overruns = 0;              // ticks whose work ran past the next deadline
+  // The executive's last status (ExecutiveStatus) of this mission, when one came.
+  bool have_status = false;
+  std::uint64_t exec_sync_timeouts = 0;
+  std::uint64_t exec_stale_ticks = 0;
+  std::uint64_t exec_rejected_states = 0;
+  std::uint64_t exec_rejected_threats = 0;
+  std::uint64_t exec_rejected_paths = 0;
+  bool exec_realtime_sched = false;
+};
+
+// How a run ended.
+struct SimOutcome {
+  int exit_code = 1;                         // 0 reached with no violation, 1 otherwise, 2 rejected
+  std::string error;                         // why, when no flight was recorded (or why it ended early)
+  std::optional<flight::FlightResult> result;  // the record, when the flight started
+  DdsStats dds;
+};
+
+// Progress lines (stderr unless quiet); tests pass their own.
+using Log = std::function<void(const std::string&)>;
+
+// Runs one mission over DDS: the scenario (already loaded and validated; `yaml` its text, sent
+// unless options.field_form) with the executive configuration of its `uav:` overrides. Returns
+// when the mission is over; writes no file. `stop` (may be null), when set, ends it early
+// ("interrupted"). Throws hexnav::dds::DdsError when DDS cannot be set up.
+SimOutcome run_mission(const SimOptions& options, const Scenario& scenario, const std::string& yaml,
+                       const executive::ExecutiveConfig& config, const Log& log, const std::atomic<bool>* stop = nullptr);
+
+// summary.json's "dds" object (a JSON object text) and the summary's extra line.
+std::string dds_json(const DdsStats& d);
+std::string dds_text(const DdsStats& d);
+
+// The whole of hexnav-sim after parsing (main.cpp): loads the scenario, runs the mission, prints
+// the summary (hexnav fly's, plus the DDS line) and writes the outputs. The exit status.
+int run_simulator(const SimOptions& options, const std::atomic<bool>* stop = nullptr);
+
+}  // namespace hexnav::hil

@@ -1,0 +1,120 @@
+#include "hexnav/hil/options.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+// GCC 12 at -O2 reports a false -Wnull-dereference inside CLI11's own string splitting.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <CLI/CLI.hpp>
+#pragma GCC diagnostic pop
+
+namespace hexnav::hil {
+
+const char* to_string(ClockMode mode) { return mode == ClockMode::lockstep ? "lockstep" : "realtime"; }
+
+const char* to_string(Algorithm algo) {
+  switch (algo) {
+    case Algorithm::icaco: return "icaco";
+    case Algorithm::caco: return "caco";
+    case Algorithm::exact: return "exact";
+  }
+  return "?";
+}
+
+std::uint64_t derive_mission_id() {
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const std::uint64_t id = ((static_cast<std::uint64_t>(ms) & 0xFF'FFFF'FFFFull) << 12) ^ (static_cast<std::uint64_t>(::getpid()) & 0xFFFull);
+  return id == 0 ? 1 : id;
+}
+
+namespace {
+
+bool parse_window(const std::string& text, double& from, double& to) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) return false;
+  try {
+    std::size_t n1 = 0, n2 = 0;
+    const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
+    from = std::stod(a, &n1);
+    to = std::stod(b, &n2);
+    if (n1 != a.size() || n2 != b.size()) return false;
+  } catch (const std::exception&) {
+    return false;
+  }
+  return std::isfinite(from) && std::isfinite(to) && from >= 0 && to > from;
+}
+
+}  // namespace
+
+ParsedArgs parse_args(const std::vector<std::string>& args) {
+  SimOptions o;
+  std::string withhold;
+  std::string algo = "icaco";
+  bool lockstep = false;
+  bool realtime = false;
+  CLI::App app{"hexnav-sim: the hardware-in-the-loop simulator of the DDS flight system (docs/hil-sim.md).\n"
+               "Ground station, vehicle, pop-up sensors and clock for one mission; records it like hexnav fly.",
+               "hexnav-sim"};
+  app.add_option("SCENARIO", o.scenario, "Scenario YAML file (docs/scenarios.md)")->required();
+  app.add_option("--seed", o.seed, "Seed of the initial plan (replan k uses seed + k)")->capture_default_str();
+  app.add_option("--out", o.out, "Output directory")->capture_default_str();
+  auto* ls = app.add_flag("--lockstep", lockstep, "The simulator is the clock: one tick per executive command (default)");
+  auto* rt = app.add_flag("--realtime", realtime, "Own CLOCK_MONOTONIC deadlines at control_period_s / speed");
+  ls->excludes(rt);
+  auto* speed = app.add_option("--speed", o.speed, "Real time: simulated seconds per wall second, (0, 1000]")
+                    ->check(CLI::Range(1e-3, 1000.0))
+                    ->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
+  app.add_option("--vehicle-id", o.vehicle_id, "Vehicle id (the key of the per-vehicle topics)")->capture_default_str();
+  app.add_option("--mission-id", o.mission_id, "Mission id, > 0 (default: from the time and the pid)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 53));
+  app.add_option("--algo", algo, "Global planner the mission asks for: icaco | caco | exact")
+      ->check(CLI::IsMember({"icaco", "caco", "exact"}))
+      ->capture_default_str();
+  app.add_option("--step-timeout", o.step_timeout_s, "Lockstep: wall seconds to wait for a tick's command")
+      ->check(CLI::Range(1e-3, 3600.0))
+      ->capture_default_str();
+  app.add_option("--plan-timeout", o.plan_timeout_s, "Lockstep: wall seconds to wait for a replan answer")
+      ->check(CLI::Range(1e-3, 86400.0))
+      ->capture_default_str();
+  app.add_option("--start-timeout", o.start_timeout_s, "Wall seconds to wait for the initial plan, then for the executive")
+      ->check(CLI::Range(1e-3, 86400.0))
+      ->capture_default_str();
+  app.add_option("--max-time", o.max_time_s, "Stop after this many simulated seconds (default: automatic, as hexnav fly)")
+      ->check(CLI::Range(1.0, 1e7));
+  app.add_option("--withhold-state", withhold, "Fault injection: no VehicleState in [FROM, TO) simulated seconds (FROM:TO)");
+  app.add_flag("--field-form", o.field_form, "Send the map as MissionRequest fields instead of the scenario's YAML text");
+  app.add_flag("--quiet", o.quiet, "No progress lines on stderr");
+
+  ParsedArgs r;
+  std::ostringstream out, err;
+  try {
+    std::vector<std::string> reversed(args.rbegin(), args.rend());
+    app.parse(reversed);
+    if (!realtime && speed->count() > 0) throw CLI::ValidationError("--speed", "needs --realtime");
+    if (!withhold.empty()) {
+      double from = 0, to = 0;
+      if (!parse_window(withhold, from, to))
+        throw CLI::ValidationError("--withhold-state", "must be FROM:TO simulated seconds with 0 <= FROM < TO, got '" + withhold + "'");
+      o.withhold_from_s = from;
+      o.withhold_to_s = to;
+    }
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e, out, err);
+    r.exit_code = code == 0 ? 0 : 2;
+    r.out = out.str();
+    r.err = err.str();
+    return r;
+  }
+  o.mode = realtime ? ClockMode::realtime : ClockMode::lockstep;
+  o.algo = algo == "caco" ? Algorithm::caco : algo == "exact" ? Algorithm::exact : Algorithm::icaco;
+  r.options = o;
+  return r;
+}
+
+}  // namespace hexnav::hil
