@@ -28,5 +28,5 @@ function(hexnav_add_test)
   target_include_directories(${T_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
   catch_discover_tests(${T_NAME}
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-    PROPERTIES ENVIRONMENT "HEXNAV_SOURCE_DIR=${CMAKE_SOURCE_DIR};HEXNAV_BINARY_DIR=${CMAKE_BINARY_DIR}")
+    PROPERTIES ENVIRONMENT "HEXNAV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endfunction()
