@@ -308,12 +308,14 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   good_state.heading_rad = 0.7;
   good_state.v_mps = 20;
   uint64_t seq = 0;
+  // The executive takes the newest state each 100 ms tick (keep-last 1): one sample per 150 ms
+  // makes it see every one.
   const auto send = [&](hexnav_msg_VehicleState s2) {
     s2.seq = ++seq;
     REQUIRE(states.write(s2) == DDS_RETCODE_OK);
-    std::this_thread::sleep_for(30ms);
+    std::this_thread::sleep_for(150ms);
   };
-  for (int i = 0; i < 10; ++i) send(good_state);
+  for (int i = 0; i < 5; ++i) send(good_state);
   REQUIRE(eventually([&] { return status_now().mode == hexnav_msg_MODE_FOLLOWING; }, 10s));
 
   const uint64_t rejected0 = status_now().rejected_states;
@@ -332,7 +334,7 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   auto old = good_state;
   old.seq = 1;
   REQUIRE(states.write(old) == DDS_RETCODE_OK);
-  std::this_thread::sleep_for(50ms);
+  std::this_thread::sleep_for(150ms);
 
   hexnav_msg_ThreatReport t{};
   t.threat_id = 3;
@@ -340,13 +342,16 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   t.generation = 1;
   REQUIRE(threats.write(t) == DDS_RETCODE_OK);
 
-  REQUIRE(eventually([&] { return status_now().rejected_states >= rejected0 + 6 && status_now().rejected_threats >= 1; }, 10s));
+  const bool counted = eventually([&] { return status_now().rejected_states >= rejected0 + 6 && status_now().rejected_threats >= 1; }, 10s);
+  INFO("rejected states " << status_now().rejected_states - rejected0 << ", threats " << status_now().rejected_threats
+                          << ", last error: " << status_now().last_error);
+  REQUIRE(counted);
   CHECK_FALSE(std::string(status_now().last_error).empty());
 
   // The loop went on: commands keep coming, and good states are flown again.
   commands.take_latest();
   const uint64_t cmd0 = commands.has_latest() ? commands.latest().seq : 0;
-  for (int i = 0; i < 10; ++i) send(good_state);
+  for (int i = 0; i < 5; ++i) send(good_state);
   REQUIRE(eventually([&] {
     return commands.take_latest() >= 0 && commands.has_latest() && commands.latest().seq > cmd0 + 3 &&
            commands.latest().state_seq == seq;
