@@ -2,8 +2,9 @@
 # One entry point for a fresh Debian 12 machine: installs what hexnav needs, configures,
 # builds, then runs the main job or the test suite.
 #
-#   deploy/hexnav.sh run   [OUT_DIR]  plan the default scenario with ICACO, then fly it with IDWA
-#                                     against its pop-ups (summaries, JSON, CSV, pictures)
+#   deploy/hexnav.sh run   [OUT_DIR]  plan the default scenario with ICACO, then fly it as the real
+#                                     system: mission planner, executive and simulator as three
+#                                     processes over DDS on loopback (summaries, JSON, CSV, pictures)
 #   deploy/hexnav.sh test             build with warnings as errors and run the whole test suite
 set -euo pipefail
 
@@ -35,5 +36,7 @@ else
   build/release/bin/hexnav plan "$scenario" --json "$out/plan.json" --svg "$out/plan.svg"
   echo "wrote $out/plan.json and $out/plan.svg"
   echo
-  build/release/bin/hexnav fly "$scenario" --out "$out"
+  # The flight system: hexnav-mission-planner, hexnav-executive and hexnav-sim as separate
+  # processes over DDS, in lockstep (the trajectory `hexnav fly` gives with the same seed).
+  build/release/bin/hexnav mission "$scenario" --out "$out"
 fi
