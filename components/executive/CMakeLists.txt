@@ -1,9 +1,12 @@
 # Executive: the onboard flight logic (IDWA, key-node sequencing, modes). core/ is pure
-# algorithm over common/ (FCL through hexnav_threat_field); the DDS adapter and the real-time
-# service come with the DDS flight system.
+# algorithm over common/ (FCL through hexnav_threat_field); dds/ is its DDS adapter and the
+# real-time / lockstep service loop; main.cpp is the hexnav-executive service.
 add_subdirectory(core)
 if(HEXNAV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 # The DDS adapter and the hexnav-executive service.
 add_subdirectory(dds)
+
+add_executable(hexnav-executive main.cpp)
+target_link_libraries(hexnav-executive PRIVATE hexnav_executive_dds CLI11::CLI11 hexnav_options)

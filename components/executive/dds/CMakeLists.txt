@@ -1,5 +1,29 @@
-# hexnav_executive_dds: the executive's DDS adapter (docs/executive.md#the-dds-service):
-# conversions between samples and core types, and the real-time / lockstep service loop.
-add_library(hexnav_executive_dds src/modes.cpp)
+# hexnav_executive_dds: the executive's DDS adapter and service (docs/executive.md#the-dds-service-hexnav-executive):
+# conversions between samples and core types, the real-time / lockstep loop, the mission
+# supervisor. The hexnav-executive executable (../main.cpp) is a CLI over it.
+add_library(hexnav_executive_dds
+  src/modes.cpp
+  src/conversions.cpp
+  src/timing.cpp
+  src/realtime.cpp
+  src/service.cpp
+)
 target_include_directories(hexnav_executive_dds PUBLIC include)
-target_link_libraries(hexnav_executive_dds PUBLIC hexnav_executive_core hexnav_dds hexnav_options)
+target_link_libraries(hexnav_executive_dds
+  PUBLIC hexnav_executive_core hexnav_dds hexnav_options Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)
+
+hexnav_add_test(NAME executive_dds_tests
+  SOURCES
+    test/conversions_test.cpp
+    test/service_test.cpp
+    test/lockstep_fly_test.cpp
+  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core)
+
+# Counts heap allocations (replaces operator new and malloc for the whole executable, hence its own).
+hexnav_add_test(NAME executive_dds_alloc_tests
+  SOURCES test/alloc_test.cpp
+  LIBS hexnav_executive_dds)
+if(TARGET executive_dds_tests)
+  target_compile_definitions(executive_dds_tests PRIVATE HEXNAV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
+endif()

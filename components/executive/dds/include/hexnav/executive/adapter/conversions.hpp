@@ -1,0 +1,186 @@
+#pragma once
+
+// Samples <-> the executive core's types (docs/executive.md#the-dds-service-hexnav-executive):
+// what the loop accepts from the wire, what it rejects (with the field and a static reason),
+// and how it fills what it writes. Everything here runs inside the real-time loop: no
+// allocation, no throwing, no I/O.
+
+#include <cstdint>
+#include <limits>
+#include <span>
+
+#include <dds/dds.h>
+
+#include "hexnav/dds/topics.hpp"
+#include "hexnav/executive/adapter/fixed_text.hpp"
+#include "hexnav/executive/executive.hpp"
+
+namespace hexnav::executive::adapter {
+
+// The most pop-ups a ReplanRequest carries (idl/replan_request.idl: sequence<Disk, 64>), and so
+// the most the service keeps and gives an Executive (popup_capacity).
+inline constexpr int kMaxThreats = 64;
+
+// Why a sample was not used: the IDL field that was wrong, what was wrong with it (both static
+// strings), the element index for sequence fields (-1: none) and the offending value (NaN when
+// there is none to show).
+struct BadField {
+  const char* field = nullptr;
+  const char* what = nullptr;
+  std::int64_t index = -1;
+  double value = std::numeric_limits<double>::quiet_NaN();
+  bool has_value = false;
+};
+
+enum class Verdict : std::uint8_t {
+  accepted,
+  rejected,  // faulty: counted in ExecutiveStatus, last_error says why
+  ignored,   // not for this executive (another vehicle): silently skipped
+};
+
+// ---- VehicleState ---------------------------------------------------------------------------
+
+// The bounds a vehicle state must lie in. Default-constructed: no map yet (any position).
+struct StateLimits {
+  double v_max_mps = VehicleLimits{}.v_max_mps;
+  double omega_max_radps = VehicleLimits{}.omega_max_radps;
+  Vec2 area_min_m{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  Vec2 area_max_m{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  // A position farther than this outside the map's bounding box is a broken estimate.
+  static constexpr double kOutsideMargin_m = 10'000.0;
+  // |heading| may exceed pi by this much (rounding of a wrapped angle).
+  static constexpr double kHeadingSlack_rad = 1e-6;
+
+  static StateLimits from(const ExecutiveConfig& config, const Grid& grid) noexcept;
+};
+
+struct StateResult {
+  Verdict verdict = Verdict::rejected;
+  BadField why;
+};
+
+// A VehicleState for `vehicle_id` into the core's VehicleState. Rejected, in this order:
+// non-finite x/y/heading/v/omega; v < 0 or v > 2 v_max; |omega| > 2 omega_max; |heading| >
+// pi + 1e-6; a position more than 10 km outside the map's bounding box; seq not above
+// `last_seq` (stale or duplicate). Another vehicle's state: ignored. `out` is written only when
+// accepted.
+StateResult to_core(const hexnav_msg_VehicleState& m, std::uint32_t vehicle_id, std::uint64_t last_seq,
+                    const StateLimits& limits, VehicleState& out) noexcept;
+
+// Mission time in seconds from nanoseconds, on the control-period grid: whole periods count as
+// k * period_s (exactly the k * dt of `hexnav fly`, which a plain ns * 1e-9 is not), the rest
+// as ns * 1e-9. period_ns <= 0: ns * 1e-9.
+double mission_time_s(std::int64_t ns, std::int64_t period_ns, double period_s) noexcept;
+std::int64_t to_ns(double seconds) noexcept;
+
+// ---- GlobalPath -----------------------------------------------------------------------------
+
+enum class PathAction : std::uint8_t {
+  fly,            // a new plan (PLAN_OK) for the current mission: set_path(its key nodes)
+  unavailable,    // PLAN_NO_PATH / PLAN_REJECTED answering the outstanding replan: path_unavailable()
+  no_plan,        // the mission's initial plan failed: nothing to fly (the simulator ends it)
+  other_mission,  // for another mission of this vehicle: kept until that mission is current
+  ignored,        // another vehicle, not above the plan flown/answered, or an answer not awaited
+  rejected,       // faulty: counted
+};
+const char* to_string(PathAction a);
+
+struct PathContext {
+  std::uint32_t vehicle_id = 1;
+  std::uint64_t mission_id = 0;              // the current mission (0: none yet)
+  std::uint32_t last_plan_id = 0;            // the newest plan flown or answered in this mission
+  std::uint32_t outstanding_request_id = 0;  // the replan request awaiting an answer (0: none)
+  int max_key_nodes = ExecutiveConfig{}.max_key_nodes;
+};
+
+struct PathResult {
+  PathAction action = PathAction::rejected;
+  BadField why;
+};
+
+// What to do with a GlobalPath, in this order: another vehicle -> ignored; another mission (or
+// no mission yet) -> other_mission; plan_id not above last_plan_id -> ignored (a planner
+// answering again changes nothing, docs/dds.md); unknown status -> rejected; PLAN_NO_PATH /
+// PLAN_REJECTED -> unavailable when plan_id = 1 + the outstanding request, no_plan for plan 1,
+// ignored otherwise; PLAN_OK -> key_nodes_m must hold 1..max_key_nodes finite points, then fly.
+PathResult check_path(const hexnav_msg_GlobalPath& m, const PathContext& ctx) noexcept;
+
+// Copies the key nodes (as check_path accepted them) into out; returns the part filled.
+std::span<const Vec2> key_nodes(const hexnav_msg_GlobalPath& m, std::span<Vec2> out) noexcept;
+
+// ---- ThreatReport ---------------------------------------------------------------------------
+
+enum class ThreatAction : std::uint8_t {
+  report,    // a live threat: report_popup(id, centre, radius)
+  withdraw,  // its instance is not alive (disposed, or no writer left): withdraw_popup(id)
+  rejected,
+};
+
+struct ThreatResult {
+  ThreatAction action = ThreatAction::rejected;
+  BadField why;
+};
+
+// A threat sample (valid or a key-only notice) into what to do. A live report needs
+// threat_id >= 0, a finite centre and a radius in (0, 1e6] m (the core's own rule).
+ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept;
+
+// ---- what the executive writes ---------------------------------------------------------------
+
+struct CommandContext {
+  std::uint32_t vehicle_id = 1;
+  std::int64_t stamp_ns = 0;
+  std::uint64_t seq = 0;
+  std::uint64_t state_seq = 0;  // 0 when the command is a blind hold (no usable state)
+  std::uint64_t tick = 0;
+  std::uint32_t plan_id = 0;
+  std::uint32_t replan_request_id = 0;
+  float cycle_us = 0.0F;
+};
+void fill_command(hexnav_msg_VelocityCommand& c, const ExecutiveOutput& out, const CommandContext& ctx) noexcept;
+
+// avoid must have room for kMaxThreats (reserve()); known pop-ups beyond it are left out.
+void fill_replan_request(hexnav_msg_ReplanRequest& r, std::uint32_t vehicle_id, std::uint64_t mission_id,
+                         const ReplanRequest& request, std::span<const KnownPopup> known, double inflation_m) noexcept;
+
+// Service-level counters (cumulative over the run, across missions).
+struct ServiceCounters {
+  std::uint64_t stale_ticks = 0;
+  std::uint64_t rejected_states = 0;
+  std::uint64_t rejected_paths = 0;
+  std::uint64_t rejected_threats = 0;
+  std::uint64_t rejected_missions = 0;
+  std::uint64_t fallbacks = 0;
+  std::uint64_t sync_timeouts = 0;
+};
+
+struct StatusContext {
+  std::uint32_t vehicle_id = 1;
+  std::int64_t stamp_ns = 0;
+  std::uint64_t mission_id = 0;
+  const Executive* exec = nullptr;  // nullptr: no mission yet (mode idle)
+  hexnav_msg_LoopMode loop = hexnav_msg_LOOP_REALTIME;
+  bool realtime_sched = false;
+  bool memory_locked = false;
+  std::uint32_t plan_id = 0;
+  float period_s = 0.1F;
+  std::uint32_t window_ticks = 0;
+  hexnav_msg_CycleStats cycle{};
+  ServiceCounters counters;
+  bool planner_alive = false;
+  const char* last_error = "";
+};
+void fill_status(hexnav_msg_ExecutiveStatus& s, const StatusContext& ctx) noexcept;
+
+// ---- messages ---------------------------------------------------------------------------------
+
+using ErrorText = FixedText<256>;  // fits ExecutiveStatus.last_error (string<255>)
+
+// "vehicle_state(vehicle 1, seq 7).v_mps: must be in [0, 2 v_max] (got -5)"
+void describe_rejection(ErrorText& out, const hexnav_msg_VehicleState& m, const BadField& why) noexcept;
+// "global_path(vehicle 1, mission 7, plan 2).key_nodes_m[3]: not finite"
+void describe_rejection(ErrorText& out, const hexnav_msg_GlobalPath& m, const BadField& why) noexcept;
+// "threat_report(threat 3).radius_m: must be finite and in (0, 1e6] m (got nan)"
+void describe_rejection(ErrorText& out, const hexnav_msg_ThreatReport& m, const BadField& why) noexcept;
+
+}  // namespace hexnav::executive::adapter

@@ -1,0 +1,329 @@
+#pragma once
+
+// A test participant that plays the simulator and the mission planner on the executive
+// service's own domain: it writes missions, paths, threats, states and clock ticks the way
+// docs/dds.md says they do, and records what the executive writes.
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/vehicle.hpp"
+#include "hexnav/dds/config.hpp"
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/mission.hpp"
+#include "hexnav/executive/adapter/service.hpp"
+
+namespace hexnav::executive::test {
+
+namespace dds = hexnav::dds;
+using adapter::ExecutiveService;
+using adapter::LoopKind;
+using adapter::ServiceOptions;
+
+inline constexpr std::int64_t kPeriodNs = 100'000'000;
+
+// A 12 x 12 open hex map and three key nodes (as the core's executive_test uses).
+struct OpenWorld {
+  Scenario scenario;
+  std::vector<Vec2> path;
+  OpenWorld() {
+    scenario.name = "open-12";
+    scenario.source = "open-12";
+    scenario.map = Map(Grid(Layout::hex, 12, 12, 1000.0));
+    scenario.start = {2, 1};
+    scenario.goal = {8, 8};
+    const Grid& g = scenario.map.grid();
+    path = {g.center({2, 1}), g.center({2, 5}), g.center({8, 8})};
+  }
+  VehicleState start_state() const {
+    VehicleState s;
+    s.position_m = path[0];
+    const Vec2 d = path[1] - path[0];
+    s.heading_rad = std::atan2(d.y, d.x);
+    return s;
+  }
+};
+
+// An enum value no IDL enumerator has, as a faulty or newer writer could send.
+inline hexnav_msg_PlanStatus wire_status(std::int32_t v) {
+  hexnav_msg_PlanStatus s;
+  static_assert(sizeof s == sizeof v);
+  std::memcpy(&s, &v, sizeof s);
+  return s;
+}
+
+inline ServiceOptions test_options(dds_domainid_t domain, LoopKind loop = LoopKind::lockstep) {
+  ServiceOptions o;
+  o.domain = domain;
+  o.loop = loop;
+  o.rt_priority = 0;
+  o.lock_memory = false;
+  o.status_hz = 20.0;  // tests wait for counters in the status
+  return o;
+}
+
+template <class Pred>
+bool eventually(Pred pred, std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return pred();
+}
+
+class Peer {
+ public:
+  explicit Peer(dds_domainid_t domain, std::uint32_t vehicle_id = 1)
+      : vehicle_id_(vehicle_id),
+        p_(domain),
+        mission_t_(p_, dds::profile::mission_request()),
+        mission_w_(p_, mission_t_, dds::profile::mission_request()),
+        path_t_(p_, dds::profile::global_path()),
+        path_w_(p_, path_t_, dds::profile::global_path()),
+        threat_t_(p_, dds::profile::threat_report()),
+        threat_w_(p_, threat_t_, dds::profile::threat_report()),
+        state_t_(p_, dds::profile::vehicle_state()),
+        state_w_(p_, state_t_, dds::profile::vehicle_state()),
+        clock_t_(p_, dds::profile::sim_clock()),
+        clock_w_(p_, clock_t_, dds::profile::sim_clock()),
+        command_t_(p_, dds::profile::velocity_command()),
+        command_r_(p_, command_t_, dds::profile::velocity_command()),
+        replan_t_(p_, dds::profile::replan_request()),
+        replan_r_(p_, replan_t_, dds::profile::replan_request()),
+        status_t_(p_, dds::profile::executive_status()),
+        status_r_(p_, status_t_, dds::profile::executive_status()),
+        command_ws_(p_) {
+    command_ws_.attach(command_r_.data_condition(), 1);
+  }
+
+  // The streams are volatile: wait until the executive's readers match before writing them.
+  void wait_for_executive() {
+    REQUIRE(state_w_.wait_for_readers(1, DDS_SECS(10)));
+    REQUIRE(clock_w_.wait_for_readers(1, DDS_SECS(10)));
+    REQUIRE(command_r_.wait_for_writers(1, DDS_SECS(10)));
+  }
+
+  void send_mission(std::uint64_t mission_id, const Scenario& s, std::uint64_t seed = 1) {
+    dds::Sample<hexnav_msg_MissionRequest> r;
+    r->vehicle_id = vehicle_id_;
+    r->mission_id = mission_id;
+    r->seed = seed;
+    dds::set_scenario_fields(*r, s);
+    dds::set_string(r->source, s.source);
+    dds::set_string(r->scenario_yaml, "");
+    REQUIRE(mission_w_.write(*r) == DDS_RETCODE_OK);
+  }
+  void send_mission_yaml(std::uint64_t mission_id, const std::string& yaml, const std::string& source, std::uint64_t seed = 1) {
+    dds::Sample<hexnav_msg_MissionRequest> r;
+    r->vehicle_id = vehicle_id_;
+    r->mission_id = mission_id;
+    r->seed = seed;
+    dds::set_scenario_yaml(*r, yaml, source);
+    REQUIRE(mission_w_.write(*r) == DDS_RETCODE_OK);
+  }
+
+  void send_path(std::uint64_t mission_id, std::uint32_t plan_id, std::span<const Vec2> nodes,
+                 hexnav_msg_PlanStatus status = hexnav_msg_PLAN_OK, const char* reason = "") {
+    dds::Sample<hexnav_msg_GlobalPath> g;
+    g->vehicle_id = vehicle_id_;
+    g->mission_id = mission_id;
+    g->plan_id = plan_id;
+    g->status = status;
+    dds::set_bounded(g->reason, reason);
+    dds::set_bounded(g->algorithm, "exact");
+    dds::reserve(g->key_nodes_m, static_cast<std::uint32_t>(std::max<std::size_t>(1, nodes.size())));
+    g->key_nodes_m._length = static_cast<std::uint32_t>(nodes.size());
+    for (std::size_t i = 0; i < nodes.size(); ++i) g->key_nodes_m._buffer[i] = {nodes[i].x, nodes[i].y};
+    REQUIRE(path_w_.write(*g) == DDS_RETCODE_OK);
+    plan_id_ = std::max(plan_id_, plan_id);  // SimClock.plan_id: the latest the simulator saw
+  }
+
+  void send_threat(std::int32_t id, Vec2 center, double radius_m) {
+    hexnav_msg_ThreatReport t{};
+    t.threat_id = id;
+    dds::set_bounded(t.name, "popup-" + std::to_string(id));
+    t.center_m = {center.x, center.y};
+    t.radius_m = radius_m;
+    t.generation = ++generation_;
+    REQUIRE(threat_w_.write(t) == DDS_RETCODE_OK);
+  }
+  // As written, generation included (0: not a report the simulator announces in SimClock).
+  void send_raw_threat(const hexnav_msg_ThreatReport& t) { REQUIRE(threat_w_.write(t) == DDS_RETCODE_OK); }
+  void dispose_threat(std::int32_t id) {
+    hexnav_msg_ThreatReport t{};
+    t.threat_id = id;
+    REQUIRE(threat_w_.dispose(t) == DDS_RETCODE_OK);
+  }
+
+  // Writes a state (seq and stamp as given), as the simulator does before a tick.
+  void send_state(std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) {
+    hexnav_msg_VehicleState m{};
+    m.vehicle_id = vehicle_id_;
+    m.stamp_ns = stamp_ns;
+    m.seq = seq;
+    m.x_m = s.position_m.x;
+    m.y_m = s.position_m.y;
+    m.heading_rad = s.heading_rad;
+    m.v_mps = s.v_mps;
+    m.omega_radps = s.omega_radps;
+    send_raw_state(m);
+  }
+  void send_raw_state(const hexnav_msg_VehicleState& m) { REQUIRE(state_w_.write(m) == DDS_RETCODE_OK); }
+
+  void send_clock(std::uint64_t tick, std::uint64_t mission_id, std::uint64_t state_seq) {
+    hexnav_msg_SimClock c{};
+    c.vehicle_id = vehicle_id_;
+    c.stamp_ns = static_cast<std::int64_t>(tick) * kPeriodNs;
+    c.tick = tick;
+    c.period_ns = kPeriodNs;
+    c.mode = hexnav_msg_CLOCK_LOCKSTEP;
+    c.state = hexnav_msg_SIM_RUNNING;
+    c.mission_id = mission_id;
+    c.state_seq = state_seq;
+    c.threat_generation = generation_;
+    c.plan_id = plan_id_;
+    REQUIRE(clock_w_.write(c) == DDS_RETCODE_OK);
+  }
+
+  // The command answering `tick` (earlier ticks' are skipped, a later one fails the test).
+  std::optional<hexnav_msg_VelocityCommand> wait_command(std::uint64_t tick, dds_duration_t timeout = DDS_SECS(10)) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::nanoseconds(timeout);
+    dds::Sample<hexnav_msg_VelocityCommand> s;
+    dds_sample_info_t info;
+    for (;;) {
+      while (command_r_.take_one(s, info) > 0) {
+        if (!info.valid_data || s->vehicle_id != vehicle_id_) continue;
+        ++commands_seen_;
+        if (s->tick == tick) return *s;
+        if (s->tick > tick) {
+          FAIL_CHECK("command for tick " << s->tick << " while waiting for " << tick);
+          return std::nullopt;
+        }
+      }
+      const auto left = end - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds(0)) return std::nullopt;
+      command_ws_.wait(std::min<dds_duration_t>(DDS_MSECS(50), std::chrono::duration_cast<std::chrono::nanoseconds>(left).count()));
+    }
+  }
+  // Every command waiting now (real-time tests).
+  int drain_commands(std::vector<hexnav_msg_VelocityCommand>* into = nullptr) {
+    int n = 0;
+    command_r_.take_each([&](const hexnav_msg_VelocityCommand& c, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      ++n;
+      if (into) into->push_back(c);
+    });
+    commands_seen_ += static_cast<std::uint64_t>(n);
+    return n;
+  }
+
+  // The newest ExecutiveStatus of this vehicle once pred holds for it.
+  std::optional<hexnav_msg_ExecutiveStatus> wait_status(const std::function<bool(const hexnav_msg_ExecutiveStatus&)>& pred,
+                                                        std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
+    std::optional<hexnav_msg_ExecutiveStatus> found;
+    eventually(
+        [&] {
+          status_r_.take_each([&](const hexnav_msg_ExecutiveStatus& s, const dds_sample_info_t& info) {
+            if (!info.valid_data || s.vehicle_id != vehicle_id_) return;
+            last_status_ = s;
+            if (pred(s)) found = s;
+          });
+          return found.has_value();
+        },
+        timeout);
+    return found;
+  }
+  const std::optional<hexnav_msg_ExecutiveStatus>& last_status() const { return last_status_; }
+
+  std::optional<hexnav_msg_ReplanRequest> wait_replan(std::uint32_t request_id, std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
+    std::optional<hexnav_msg_ReplanRequest> found;
+    eventually(
+        [&] {
+          replan_r_.take_latest();
+          if (replan_r_.has_latest() && replan_r_.latest().request_id == request_id) {
+            found = replan_r_.latest();  // the Disk buffer stays the reader's: copy what tests need
+            avoid_.assign(replan_r_.latest().avoid._buffer, replan_r_.latest().avoid._buffer + replan_r_.latest().avoid._length);
+          }
+          return found.has_value();
+        },
+        timeout);
+    return found;
+  }
+  const std::vector<hexnav_msg_Disk>& last_avoid() const { return avoid_; }
+
+  std::uint64_t generation() const { return generation_; }
+  std::uint32_t plan_id() const { return plan_id_; }
+  void set_plan_id(std::uint32_t p) { plan_id_ = p; }
+  std::uint64_t commands_seen() const { return commands_seen_; }
+  dds::Participant& participant() { return p_; }
+
+ private:
+  std::uint32_t vehicle_id_;
+  dds::Participant p_;
+  dds::Topic<hexnav_msg_MissionRequest> mission_t_;
+  dds::Writer<hexnav_msg_MissionRequest> mission_w_;
+  dds::Topic<hexnav_msg_GlobalPath> path_t_;
+  dds::Writer<hexnav_msg_GlobalPath> path_w_;
+  dds::Topic<hexnav_msg_ThreatReport> threat_t_;
+  dds::Writer<hexnav_msg_ThreatReport> threat_w_;
+  dds::Topic<hexnav_msg_VehicleState> state_t_;
+  dds::Writer<hexnav_msg_VehicleState> state_w_;
+  dds::Topic<hexnav_msg_SimClock> clock_t_;
+  dds::Writer<hexnav_msg_SimClock> clock_w_;
+  dds::Topic<hexnav_msg_VelocityCommand> command_t_;
+  dds::Reader<hexnav_msg_VelocityCommand> command_r_;
+  dds::Topic<hexnav_msg_ReplanRequest> replan_t_;
+  dds::Reader<hexnav_msg_ReplanRequest> replan_r_;
+  dds::Topic<hexnav_msg_ExecutiveStatus> status_t_;
+  dds::Reader<hexnav_msg_ExecutiveStatus> status_r_;
+  dds::WaitSet command_ws_;
+  std::uint64_t generation_ = 0;
+  std::uint32_t plan_id_ = 0;
+  std::uint64_t commands_seen_ = 0;
+  std::optional<hexnav_msg_ExecutiveStatus> last_status_;
+  std::vector<hexnav_msg_Disk> avoid_;
+};
+
+// The simulator's side of lockstep: the vehicle model, one state and one clock per tick, the
+// command applied for one period.
+struct LockstepSim {
+  Peer& peer;
+  std::uint64_t mission_id;
+  VehicleModel vehicle;
+  std::uint64_t tick = 0;
+  std::uint64_t seq = 0;
+
+  LockstepSim(Peer& p, std::uint64_t mission, const VehicleLimits& limits, const VehicleState& init)
+      : peer(p), mission_id(mission), vehicle(limits, init) {}
+
+  // One tick: state (unless withheld), clock, the command; the vehicle flies it for a period.
+  // Returns the command and the state it was given (the state before the move).
+  hexnav_msg_VelocityCommand step(bool withhold_state = false) {
+    const std::int64_t stamp = static_cast<std::int64_t>(tick) * kPeriodNs;
+    std::uint64_t announced = 0;
+    if (!withhold_state) {
+      peer.send_state(++seq, stamp, vehicle.state());
+      announced = seq;
+    }
+    peer.send_clock(tick, mission_id, announced);
+    const auto cmd = peer.wait_command(tick);
+    REQUIRE(cmd.has_value());
+    vehicle.step({cmd->v_mps, cmd->omega_radps}, 0.1);
+    ++tick;
+    return *cmd;
+  }
+};
+
+}  // namespace hexnav::executive::test

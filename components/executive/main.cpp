@@ -1,0 +1,128 @@
+// hexnav-executive: the onboard executive service (docs/executive.md#the-dds-service-hexnav-executive).
+// Exit status: 0 after SIGINT/SIGTERM or --exit-after, 1 when DDS fails, 2 on a bad command line.
+
+#include <signal.h>
+#include <time.h>
+
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <optional>
+#include <string>
+
+// GCC 12 at -O2 reports a false -Wnull-dereference inside CLI11's own string splitting
+// (inlined into our code, so the system-header exemption does not apply).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <CLI/CLI.hpp>
+#pragma GCC diagnostic pop
+
+#include "hexnav/dds/config.hpp"
+#include "hexnav/executive/adapter/service.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitDds = 1;
+constexpr int kExitUsage = 2;
+
+using hexnav::executive::adapter::ExecutiveService;
+using hexnav::executive::adapter::LoopKind;
+using hexnav::executive::adapter::ServiceOptions;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hexnav-executive: the onboard executive (IDWA at the control period) on DDS. See docs/executive.md."};
+  ServiceOptions o;
+  bool lockstep = false;
+  bool realtime = false;
+  bool no_mlock = false;
+  int domain = 0;
+  app.add_option("--domain", domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 230));
+  app.add_option("--vehicle-id", o.vehicle_id, "the vehicle this executive flies (the key of its topics)")->capture_default_str();
+  auto* ls = app.add_flag("--lockstep", lockstep, "step once per SimClock tick (the simulator is the clock)");
+  auto* rt = app.add_flag("--realtime", realtime, "run on CLOCK_MONOTONIC deadlines (the default)");
+  ls->excludes(rt);
+  app.add_option("--speed", o.speed, "real time: simulated seconds per wall second")->capture_default_str()->check(CLI::Range(1e-3, 1000.0));
+  app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority of the loop thread (0: do not ask)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 99));
+  app.add_flag("--no-mlock", no_mlock, "do not lock memory (mlockall)");
+  app.add_option("--status-hz", o.status_hz, "ExecutiveStatus rate, besides every change")->capture_default_str()->check(CLI::Range(0.1, 100.0));
+  app.add_option("--exit-after", o.exit_after_s, "stop after this many wall seconds (0: until SIGINT/SIGTERM)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--stats-json", o.stats_json, "write the run's loop timing and counters here on exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  o.domain = static_cast<dds_domainid_t>(domain);
+  o.loop = lockstep ? LoopKind::lockstep : LoopKind::realtime;
+  o.lock_memory = !no_mlock;
+  if (auto bad = o.validate()) {
+    std::fprintf(stderr, "hexnav-executive: %s\n", bad->c_str());
+    return kExitUsage;
+  }
+  if (!o.stats_json.empty()) {
+    std::ofstream probe(o.stats_json, std::ios::app);
+    if (!probe) {
+      std::fprintf(stderr, "hexnav-executive: --stats-json: cannot write %s\n", o.stats_json.c_str());
+      return kExitUsage;
+    }
+  }
+
+  // SIGINT/SIGTERM are taken synchronously (sigtimedwait below), blocked in every thread:
+  // DDS's and the service's threads never run a handler.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  std::optional<hexnav::dds::Domain> dom;
+  std::optional<ExecutiveService> service;
+  try {
+    dom = hexnav::dds::open_domain(o.domain);
+    service.emplace(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexnav-executive: DDS set-up failed: %s\n", e.what());
+    return kExitDds;
+  }
+
+  int signal_seen = 0;
+  const auto interrupted = [&] {
+    timespec ts{0, 100'000'000};
+    const int s = sigtimedwait(&stop_signals, nullptr, &ts);
+    if (s > 0) signal_seen = s;
+    return s > 0;
+  };
+  try {
+    service->start();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexnav-executive: could not start: %s\n", e.what());
+    return kExitDds;
+  }
+  char pacing[96];
+  if (o.loop == LoopKind::lockstep) {
+    std::snprintf(pacing, sizeof pacing, "one tick per SimClock tick (sync wait %g s)", o.sync_timeout_s);
+  } else {
+    std::snprintf(pacing, sizeof pacing, "CLOCK_MONOTONIC deadlines every %g ms (speed %g)", 1e3 * service->period_s() / o.speed, o.speed);
+  }
+  char exit_note[48] = "";
+  if (o.exit_after_s > 0) std::snprintf(exit_note, sizeof exit_note, ", exits after %g s", o.exit_after_s);
+  std::fprintf(stderr,
+               "hexnav-executive: domain %d, vehicle %u, DDS config %s\n"
+               "hexnav-executive: loop %s: control period %g s (until a mission says otherwise), %s; status %g Hz%s\n"
+               "hexnav-executive: %s; %s\n",
+               domain, o.vehicle_id, hexnav::dds::config_description().c_str(), to_string(o.loop), service->period_s(), pacing,
+               o.status_hz, exit_note, service->sched_detail().c_str(), service->mlock_detail().c_str());
+  service->run(interrupted);
+  if (signal_seen != 0) std::fprintf(stderr, "hexnav-executive: %s, stopped\n", signal_seen == SIGINT ? "SIGINT" : "SIGTERM");
+  std::fprintf(stderr, "hexnav-executive: %s\n", service->stats_text().c_str());
+  if (!o.stats_json.empty()) std::fprintf(stderr, "hexnav-executive: stats written to %s\n", o.stats_json.c_str());
+  return kExitOk;
+}
