@@ -74,6 +74,7 @@ struct Command {
   std::uint64_t tick = 0;
   VelocityCommand rates;
   Mode mode = Mode::idle;
+  Reason reason = Reason::none;
   int subpath = 0;
   std::uint32_t plan_id = 0;
   std::uint32_t replan_request_id = 0;
@@ -158,8 +159,6 @@ class Mission {
   void fly_realtime(VehicleModel& vehicle, long steps);
   // Records replan request `id` (made at t) with its answer.
   void record_replan(std::uint32_t id, double t);
-  Reason infer_reason(const Command& c, bool request_pending, bool fresh) const;
-  bool withheld_recently(double t) const;
   void finish_dds();
 
   const SimOptions& o_;
@@ -214,7 +213,6 @@ class Mission {
   std::uint32_t requested_ = 0;  // the highest replan_request_id seen in a command
   std::uint32_t recorded_ = 0;   // replan requests recorded (in id order)
   std::map<std::uint32_t, double> requested_at_;  // by id: the mission time of the command that carried it first
-  bool last_answer_failed_ = false;
 
   Mode end_mode_ = Mode::idle;
   long fallbacks_ = 0;
@@ -224,13 +222,15 @@ class Mission {
 
 std::optional<Command> command_of(const hexnav_msg_VelocityCommand& m) {
   const auto mode = executive::adapter::from_msg(m.mode);
-  if (!mode) return std::nullopt;
+  const auto reason = executive::adapter::from_msg(m.reason);
+  if (!mode || !reason) return std::nullopt;
   Command c;
   c.seq = m.seq;
   c.state_seq = m.state_seq;
   c.tick = m.tick;
   c.rates = {m.v_mps, m.omega_radps};
   c.mode = *mode;
+  c.reason = *reason;
   c.subpath = m.subpath;
   c.plan_id = m.plan_id;
   c.replan_request_id = m.replan_request_id;
@@ -402,22 +402,6 @@ void Mission::write_clock(long k, double t, hexnav_msg_SimState state, std::uint
   clocks_.write(c);
 }
 
-bool Mission::withheld_recently(double t) const {
-  if (!o_.withhold_from_s || !o_.withhold_to_s) return false;
-  return t + 1e-9 >= *o_.withhold_from_s && t < *o_.withhold_to_s + config_.state_timeout_s + rec_.period_s();
-}
-
-// VelocityCommand carries the executive's mode, not its hold reason; the end rule needs to know
-// a terminal hold (no path, replan limit) from the others. With a fresh state and no replan
-// pending, the executive holds only for those two: no_path after a failed replan answer,
-// replan_limit otherwise (docs/hil-sim.md#ending).
-Reason Mission::infer_reason(const Command& c, bool request_pending, bool fresh) const {
-  if (c.mode != Mode::holding) return Reason::none;
-  if (request_pending) return Reason::replan_pending;
-  if (!fresh) return Reason::state_stale;
-  return last_answer_failed_ ? Reason::no_path : Reason::replan_limit;
-}
-
 void Mission::record_replan(std::uint32_t id, double t) {
   flight::ReplanEvent ev;
   ev.t_s = t;
@@ -438,7 +422,6 @@ void Mission::record_replan(std::uint32_t id, double t) {
   } else {
     ev.message = "no answer before the flight ended";
   }
-  last_answer_failed_ = !ev.ok;
   rec_.replan(std::move(ev));
   recorded_ = id;
 }
@@ -457,7 +440,7 @@ void Mission::fly_lockstep(VehicleModel& vehicle, long steps) {
     const double t = static_cast<double>(k) * dt;
     awaiting_tick_ = k;
     tick_command_.reset();
-    const std::uint64_t seq = publish_tick(k, t, vehicle.state());
+    publish_tick(k, t, vehicle.state());
     const auto t0 = Clock::now();
     const bool got = wait_for(t0 + seconds(o_.step_timeout_s), [&] { return tick_command_.has_value(); });
     if (got) {
@@ -511,8 +494,7 @@ void Mission::fly_lockstep(VehicleModel& vehicle, long steps) {
     if (rec_.decided(t, cmd.mode, cmd.subpath)) break;
     const Vec2 before = vehicle.state().position_m;
     vehicle.step(cmd.rates, dt);
-    const bool fresh = got && seq != 0 && cmd.state_seq == seq && !withheld_recently(t);
-    const flight::StepRecord step{cmd.subpath, cmd.mode, infer_reason(cmd, new_request, fresh), cmd.fallback, cmd.cycle_us};
+    const flight::StepRecord step{cmd.subpath, cmd.mode, cmd.reason, cmd.fallback, cmd.cycle_us};
     if (rec_.flown(t, before, vehicle.state(), step)) break;
   }
   stats_.latency_us = percentiles(std::move(latency));
@@ -540,9 +522,7 @@ void Mission::fly_realtime(VehicleModel& vehicle, long steps) {
   work.reserve(jitter.capacity());
   Command cmd;
   std::uint64_t flown_seq = 0;
-  std::uint64_t state_seq_written = 0;
   // A command that answered a state this many periods old counts as made without one.
-  const auto stale_after = static_cast<std::uint64_t>(std::ceil(config_.state_timeout_s / dt)) + 1;
   timespec deadline{};
   clock_gettime(CLOCK_MONOTONIC, &deadline);
   auto last_new_command = Clock::now();
@@ -583,14 +563,11 @@ void Mission::fly_realtime(VehicleModel& vehicle, long steps) {
       if (rec_.decided(t_prev, cmd.mode, cmd.subpath)) break;
       const Vec2 before = vehicle.state().position_m;
       vehicle.step(cmd.rates, dt);
-      const bool fresh = cmd.state_seq != 0 && cmd.state_seq + stale_after >= state_seq_written && !withheld_recently(t_prev);
-      const flight::StepRecord step{cmd.subpath, cmd.mode, infer_reason(cmd, recorded_ < requested_, fresh), cmd.fallback,
-                                    cmd.cycle_us};
+      const flight::StepRecord step{cmd.subpath, cmd.mode, cmd.reason, cmd.fallback, cmd.cycle_us};
       if (rec_.flown(t_prev, before, vehicle.state(), step)) break;
       if (k >= steps) break;  // the time limit: periods 0 .. steps - 1 flown
     }
-    const std::uint64_t seq = publish_tick(k, static_cast<double>(k) * dt, vehicle.state());
-    if (seq != 0) state_seq_written = seq;
+    publish_tick(k, static_cast<double>(k) * dt, vehicle.state());
     timespec done{};
     clock_gettime(CLOCK_MONOTONIC, &done);
     work.push_back(static_cast<double>(diff_ns(done, woke)) / 1000.0);

@@ -283,6 +283,7 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
   m.v_mps = out.command.v_mps;
   m.omega_radps = out.command.omega_radps;
   m.mode = executive::adapter::to_msg(out.mode);
+  m.reason = executive::adapter::to_msg(out.reason);
   m.subpath = out.subpath;
   m.plan_id = plan_id_;
   m.replan_request_id = exec_->replan_request().id;

@@ -120,10 +120,15 @@ std::span<const Vec2> key_nodes(const hexnav_msg_GlobalPath& m, std::span<Vec2> 
 }
 
 ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept {
-  // A disposed instance (or one whose writers are all gone) is a threat no longer reported:
-  // on a key-only notice or on the sample itself (docs/dds.md#topics, "Disposal").
-  if (info.instance_state != DDS_IST_ALIVE) return {ThreatAction::withdraw, {}};
-  if (!info.valid_data) return {ThreatAction::rejected, reject("valid_data", "an alive instance without data")};
+  // A disposed instance is a threat gone: on a key-only notice or on the sample itself
+  // (docs/dds.md#topics, "Disposal"). A sensor that dies does not make its threats go away:
+  // with no writer left the executive keeps what it knows (and flies a sample that came with
+  // the notice).
+  if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED) return {ThreatAction::withdraw, {}};
+  if (!info.valid_data) {
+    if (info.instance_state == DDS_IST_NOT_ALIVE_NO_WRITERS) return {ThreatAction::keep, {}};
+    return {ThreatAction::rejected, reject("valid_data", "an alive instance without data")};
+  }
   const auto bad = [](BadField r) { return ThreatResult{ThreatAction::rejected, r}; };
   if (m.threat_id < 0) return bad(reject("threat_id", "must be >= 0", m.threat_id));
   if (!std::isfinite(m.center_m.x_m)) return bad(reject("center_m.x_m", "not finite", m.center_m.x_m));
@@ -142,6 +147,7 @@ void fill_command(hexnav_msg_VelocityCommand& c, const ExecutiveOutput& out, con
   c.v_mps = out.command.v_mps;
   c.omega_radps = out.command.omega_radps;
   c.mode = to_msg(out.mode);
+  c.reason = to_msg(out.reason);
   c.subpath = out.subpath;
   c.plan_id = ctx.plan_id;
   c.replan_request_id = ctx.replan_request_id;

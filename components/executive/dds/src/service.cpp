@@ -721,6 +721,7 @@ void ExecutiveService::take_threats() noexcept {
   dds_->threat.take_each([this](const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) {
     if (info.valid_data) max_generation_ = std::max(max_generation_, m.generation);
     const ThreatResult res = check_threat(m, info);
+    if (res.action == ThreatAction::keep) return;
     if (res.action == ThreatAction::rejected) {
       ++counters_.rejected_threats;
       describe_rejection(scratch_error_, m, res.why);

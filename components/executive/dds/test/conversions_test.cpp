@@ -260,7 +260,7 @@ TEST_CASE("PLAN_NO_PATH / PLAN_REJECTED make the executive hold only for the rep
   }
 }
 
-TEST_CASE("threat reports: live ones reported, not-alive instances withdrawn, bad ones rejected", "[executive][adapter]") {
+TEST_CASE("threat reports: live ones reported, disposed ones withdrawn, orphaned ones kept, bad ones rejected", "[executive][adapter]") {
   hexnav_msg_ThreatReport t{};
   t.threat_id = 3;
   t.center_m = {100, 200};
@@ -273,11 +273,18 @@ TEST_CASE("threat reports: live ones reported, not-alive instances withdrawn, ba
   gone.instance_state = DDS_IST_NOT_ALIVE_DISPOSED;
   gone.valid_data = false;
   CHECK(check_threat(t, gone).action == ThreatAction::withdraw);
-  gone.instance_state = DDS_IST_NOT_ALIVE_NO_WRITERS;
-  CHECK(check_threat(t, gone).action == ThreatAction::withdraw);
   gone.valid_data = true;  // the disposal rode on a sample not yet taken
   t.radius_m = kNaN;       // whatever it says
   CHECK(check_threat(t, gone).action == ThreatAction::withdraw);
+  // Its writer died: nobody said the threat is gone, so it is kept (and a sample that came
+  // with the notice is still a report).
+  dds_sample_info_t orphan = alive_info();
+  orphan.instance_state = DDS_IST_NOT_ALIVE_NO_WRITERS;
+  orphan.valid_data = false;
+  CHECK(check_threat(t, orphan).action == ThreatAction::keep);
+  orphan.valid_data = true;
+  t.radius_m = 500;
+  CHECK(check_threat(t, orphan).action == ThreatAction::report);
 
   struct Case {
     double x, y, r;

@@ -112,7 +112,8 @@ std::span<const Vec2> key_nodes(const hexnav_msg_GlobalPath& m, std::span<Vec2> 
 
 enum class ThreatAction : std::uint8_t {
   report,    // a live threat: report_popup(id, centre, radius)
-  withdraw,  // its instance is not alive (disposed, or no writer left): withdraw_popup(id)
+  withdraw,  // its instance was disposed: the threat is gone, withdraw_popup(id)
+  keep,      // its writers are gone but nobody said the threat is: keep avoiding it
   rejected,
 };
 
