@@ -200,6 +200,9 @@ int run_mission(const MissionOptions& o) {
                                              logs / "planner.log"));
   services.push_back(std::make_unique<Child>("hexnav-executive", bin / names[1], exec_args, logs / "executive.log"));
   Child sim("hexnav-sim", bin / names[2], sim_args, {});
+  std::fprintf(stderr, "hexnav mission: hexnav-mission-planner (pid %d), hexnav-executive (pid %d, %s), hexnav-sim (pid %d) on DDS domain %s\n",
+               static_cast<int>(services[0]->pid()), static_cast<int>(services[1]->pid()),
+               o.realtime ? "real time" : "lockstep", static_cast<int>(sim.pid()), domain.c_str());
 
   // Wait for the simulator; stop it early when a service dies, on the overall timeout or a signal
   // (it then ends the mission "interrupted" and still writes what it recorded).
