@@ -43,6 +43,3 @@ if(HEXNAV_BUILD_BENCH)
   add_executable(hexnav_bench_threat_field bench/threat_field_bench.cpp)
   target_link_libraries(hexnav_bench_threat_field PRIVATE hexnav_threat_field hexnav_options benchmark::benchmark_main)
 endif()
-
-# The DDS layer (the only part of common/ that includes Cyclone).
-add_subdirectory(dds)

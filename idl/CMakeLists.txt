@@ -25,3 +25,6 @@ target_link_libraries(hexnav_msgs PRIVATE hexnav_msgs_generated PUBLIC CycloneDD
 target_include_directories(hexnav_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 # Generated C is not ours to lint.
 set_target_properties(hexnav_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The C++ layer over Cyclone for these types (hexnav_dds).
+add_subdirectory(dds)

@@ -1,6 +1,6 @@
 // The layering rule of docs/architecture.md, checked on the source tree: algorithm cores
-// (components/*/core) and common/ outside common/dds never include Cyclone, the DDS layer or
-// an idlc-generated header. A core that did would drag middleware into every planner and test.
+// (components/*/core) and common/ never include Cyclone, the DDS layer (idl/dds) or an
+// idlc-generated header. A core that did would drag middleware into every planner and test.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -56,7 +56,7 @@ std::vector<std::string> offending_includes(const fs::path& root, const fs::path
 
 TEST_CASE("algorithm cores and common/ never include DDS or generated headers", "[architecture]") {
   REQUIRE(generated_headers().count("vehicle_state.h") == 1);
-  std::vector<std::string> bad = offending_includes(source_dir() / "common", source_dir() / "common" / "dds");
+  std::vector<std::string> bad = offending_includes(source_dir() / "common", {});
   for (const auto& e : fs::directory_iterator(source_dir() / "components")) {
     if (fs::exists(e.path() / "core")) {
       const auto more = offending_includes(e.path() / "core", {});
@@ -73,5 +73,5 @@ TEST_CASE("algorithm cores and common/ never include DDS or generated headers", 
 
 TEST_CASE("the include check finds a DDS include where there is one", "[architecture]") {
   // The DDS layer itself includes Cyclone: the scan must see it (a check that can fail).
-  CHECK_FALSE(offending_includes(source_dir() / "common" / "dds", {}).empty());
+  CHECK_FALSE(offending_includes(source_dir() / "idl" / "dds", {}).empty());
 }

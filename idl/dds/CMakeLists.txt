@@ -1,7 +1,8 @@
-# hexnav_dds: the one DDS library in common/ (docs/dds.md#the-c-layer): RAII over Cyclone's C
-# API, the QoS profiles, topic traits of the generated types, the loopback config and the
-# MissionRequest <-> Scenario conversion the three services share. The rest of common/ and
-# every components/*/core never include it (tests/architecture_test.cpp checks).
+# hexnav_dds: the C++ layer over Cyclone's C API for the types of idl/ (docs/dds.md#the-c-layer):
+# RAII entities, the QoS profiles, topic traits of the generated types, the loopback config and
+# the MissionRequest <-> Scenario conversion the three services share. It lives beside the types,
+# not in common/: common/ and every components/*/core never include DDS
+# (tests/architecture_test.cpp checks).
 add_library(hexnav_dds src/dds.cpp src/config.cpp src/mission.cpp)
 target_include_directories(hexnav_dds PUBLIC include)
 target_link_libraries(hexnav_dds PUBLIC hexnav_msgs hexnav_common hexnav_options)
