@@ -9,6 +9,7 @@ add_library(hexnav_common
   src/scenario.cpp
   src/vehicle.cpp
   src/files.cpp
+  src/stop_signals.cpp
 )
 target_include_directories(hexnav_common PUBLIC include)
 target_link_libraries(hexnav_common PUBLIC hexnav_options PRIVATE yaml-cpp)
@@ -22,6 +23,7 @@ hexnav_add_test(NAME common_tests
     test/path_test.cpp
     test/scenario_test.cpp
     test/vehicle_test.cpp
+    test/stop_signals_test.cpp
   LIBS hexnav_common)
 
 # hexnav_threat_field: obstacles and pop-ups as FCL collision objects for distance queries

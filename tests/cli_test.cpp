@@ -16,8 +16,7 @@
 
 #include "hexnav/common/path.hpp"
 #include "hexnav/common/scenario.hpp"
-
-extern char** environ;
+#include "process.hpp"
 
 namespace hexnav::test {
 
@@ -25,34 +24,6 @@ struct ProcessResult {
   int status = -1;  // exit status, or -1 when killed by a signal
   std::string out;
   std::string err;
-};
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// A fresh directory under the system temp dir, removed with everything in it.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "hexnav-test-XXXXXX").string();
-    REQUIRE(::mkdtemp(tmpl.data()) != nullptr);
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
 };
 
 // Runs the hexnav binary with these arguments (argv, no shell), stdout and stderr captured

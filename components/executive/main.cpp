@@ -10,12 +10,8 @@
 #include <optional>
 #include <string>
 
-// GCC 12 at -O2 reports a false -Wnull-dereference inside CLI11's own string splitting
-// (inlined into our code, so the system-header exemption does not apply).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CLI/CLI.hpp>
-#pragma GCC diagnostic pop
+#include "hexnav/common/cli11.hpp"
+#include "hexnav/common/stop_signals.hpp"
 
 #include "hexnav/dds/config.hpp"
 #include "hexnav/executive/adapter/service.hpp"
@@ -75,13 +71,9 @@ int main(int argc, char** argv) {
     }
   }
 
-  // SIGINT/SIGTERM are taken synchronously (sigtimedwait below), blocked in every thread:
-  // DDS's and the service's threads never run a handler.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  // SIGINT/SIGTERM are taken synchronously (below), blocked in every thread: DDS's and the
+  // service's threads never run a handler.
+  const hexnav::StopSignals stop_signals;
 
   std::optional<hexnav::dds::Domain> dom;
   std::optional<ExecutiveService> service;
@@ -95,8 +87,7 @@ int main(int argc, char** argv) {
 
   int signal_seen = 0;
   const auto interrupted = [&] {
-    timespec ts{0, 100'000'000};
-    const int s = sigtimedwait(&stop_signals, nullptr, &ts);
+    const int s = stop_signals.wait(0.1);
     if (s > 0) signal_seen = s;
     return s > 0;
   };
@@ -121,7 +112,7 @@ int main(int argc, char** argv) {
                domain, o.vehicle_id, hexnav::dds::config_description().c_str(), to_string(o.loop), service->period_s(), pacing,
                o.status_hz, exit_note, service->sched_detail().c_str(), service->mlock_detail().c_str());
   service->run(interrupted);
-  if (signal_seen != 0) std::fprintf(stderr, "hexnav-executive: %s, stopped\n", signal_seen == SIGINT ? "SIGINT" : "SIGTERM");
+  if (signal_seen != 0) std::fprintf(stderr, "hexnav-executive: %s, stopped\n", hexnav::StopSignals::name(signal_seen));
   std::fprintf(stderr, "hexnav-executive: %s\n", service->stats_text().c_str());
   if (!o.stats_json.empty()) std::fprintf(stderr, "hexnav-executive: stats written to %s\n", o.stats_json.c_str());
   return kExitOk;

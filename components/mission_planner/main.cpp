@@ -15,11 +15,8 @@
 #include <optional>
 #include <string>
 
-// GCC 12 at -O2 reports a false -Wnull-dereference inside CLI11's own string splitting.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CLI/CLI.hpp>
-#pragma GCC diagnostic pop
+#include "hexnav/common/cli11.hpp"
+#include "hexnav/common/stop_signals.hpp"
 
 #include "hexnav/dds/config.hpp"
 #include "hexnav/mission_planner/adapter/planner_service.hpp"
@@ -29,27 +26,6 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitDds = 1;
 constexpr int kExitUsage = 2;
-
-// Waits for SIGINT or SIGTERM (blocked in every thread, so only this wait sees them), or until
-// run_s seconds have passed when run_s > 0. Returns the signal, or 0 on time-out.
-int wait_for_signal(const sigset_t& signals, double run_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(run_s);
-  for (;;) {
-    int sig = 0;
-    if (run_s > 0) {
-      const double left_s = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-      if (left_s <= 0) return 0;
-      timespec ts{};
-      ts.tv_sec = static_cast<time_t>(left_s);
-      ts.tv_nsec = static_cast<long>((left_s - static_cast<double>(ts.tv_sec)) * 1e9);
-      sig = sigtimedwait(&signals, nullptr, &ts);
-      if (sig < 0 && errno == EAGAIN) return 0;
-    } else {
-      sig = sigwaitinfo(&signals, nullptr);
-    }
-    if (sig > 0) return sig;
-  }
-}
 
 }  // namespace
 
@@ -84,13 +60,8 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
-  // Before any thread exists (Cyclone starts its own with the domain): every thread inherits the
-  // mask, and the signals reach only wait_for_signal.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // Before any thread exists (Cyclone starts its own with the domain).
+  const hexnav::StopSignals stop_signals;
 
   std::optional<hexnav::dds::Domain> dds_domain;
   std::optional<adapter::PlannerService> service;
@@ -104,9 +75,8 @@ int main(int argc, char** argv) {
     return kExitDds;
   }
 
-  const int sig = wait_for_signal(signals, exit_after_s);
-  std::fprintf(stderr, "hexnav-mission-planner: %s, stopping\n",
-               sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "--exit-after reached");
+  const int sig = stop_signals.wait(exit_after_s > 0 ? exit_after_s : -1.0);
+  std::fprintf(stderr, "hexnav-mission-planner: %s, stopping\n", sig != 0 ? hexnav::StopSignals::name(sig) : "--exit-after reached");
   service->stop();
   const adapter::PlannerCounters c = service->counters();
   std::fprintf(stderr, "hexnav-mission-planner: stopped after %llu missions, %llu replans, %llu rejected, %llu with no path\n",

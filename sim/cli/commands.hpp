@@ -1,11 +1,6 @@
 #pragma once
 
-// GCC 12 at -O2 reports a false -Wnull-dereference inside CLI11's own string splitting
-// (inlined into our code, so the system-header exemption does not apply).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CLI/CLI.hpp>
-#pragma GCC diagnostic pop
+#include "hexnav/common/cli11.hpp"
 
 #include <functional>
 

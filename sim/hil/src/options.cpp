@@ -7,11 +7,7 @@
 #include <cmath>
 #include <sstream>
 
-// GCC 12 at -O2 reports a false -Wnull-dereference inside CLI11's own string splitting.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CLI/CLI.hpp>
-#pragma GCC diagnostic pop
+#include "hexnav/common/cli11.hpp"
 
 namespace hexnav::hil {
 
