@@ -40,25 +40,21 @@ double distance_to_cell(const Grid& g, Cell c, Vec2 p) {
 
 }  // namespace
 
-PlanFunction icaco_planner(const std::atomic<bool>* cancel) {
+// The two colonies differ only in their type (and its default config).
+template <class Colony>
+PlanFunction colony_planner(const std::atomic<bool>* cancel) {
   return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
     const EdgeCosts costs(map, model);
-    const Icaco icaco;
+    const Colony colony;
     Bounds bounds;
     bounds.cancel = cancel;
-    return answer_of(icaco.plan({&map, &costs, start, goal}, bounds, seed));
+    return answer_of(colony.plan({&map, &costs, start, goal}, bounds, seed));
   };
 }
 
-PlanFunction caco_planner(const std::atomic<bool>* cancel) {
-  return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
-    const EdgeCosts costs(map, model);
-    const Caco caco;
-    Bounds bounds;
-    bounds.cancel = cancel;
-    return answer_of(caco.plan({&map, &costs, start, goal}, bounds, seed));
-  };
-}
+PlanFunction icaco_planner(const std::atomic<bool>* cancel) { return colony_planner<Icaco>(cancel); }
+
+PlanFunction caco_planner(const std::atomic<bool>* cancel) { return colony_planner<Caco>(cancel); }
 
 PlanFunction exact_planner(const std::atomic<bool>* cancel) {
   return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t) {
