@@ -5,9 +5,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <regex>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -74,4 +76,37 @@ TEST_CASE("algorithm cores and common/ never include DDS or generated headers", 
 TEST_CASE("the include check finds a DDS include where there is one", "[architecture]") {
   // The DDS layer itself includes Cyclone: the scan must see it (a check that can fail).
   CHECK_FALSE(offending_includes(source_dir() / "idl" / "dds", {}).empty());
+}
+
+TEST_CASE("every test case name survives CTest discovery", "[architecture]") {
+  // catch_discover_tests hands the names to CMake as a list: a ';' or an unbalanced '[' / ']' in
+  // one glues it to its neighbours into one CTest entry whose filter matches no test, so those
+  // cases would silently never run.
+  const std::regex case_re(R"re(TEST_CASE\(\s*"((?:[^"\\]|\\.)*)")re");
+  std::vector<std::string> bad;
+  for (const char* top : {"common", "components", "idl", "sim", "tests"}) {
+    for (const auto& e : fs::recursive_directory_iterator(source_dir() / top)) {
+      if (!e.is_regular_file() || e.path().extension() != ".cpp") continue;
+      std::ifstream in(e.path());
+      std::ostringstream buf;
+      buf << in.rdbuf();
+      const std::string text = buf.str();
+      for (std::sregex_iterator it(text.begin(), text.end(), case_re), end; it != end; ++it) {
+        const std::string name = (*it)[1];
+        int depth = 0;
+        bool ok = name.find(';') == std::string::npos;
+        for (char c : name) {
+          depth += c == '[' ? 1 : c == ']' ? -1 : 0;
+          if (depth < 0) ok = false;
+        }
+        if (!ok || depth != 0) bad.push_back(fs::relative(e.path(), source_dir()).string() + ": \"" + name + "\"");
+      }
+    }
+  }
+  INFO([&] {
+    std::string s;
+    for (const auto& b : bad) s += b + "\n";
+    return s;
+  }());
+  CHECK(bad.empty());
 }

@@ -184,7 +184,7 @@ TEST_CASE("hexnav plan writes the JSON of the spec with consistent values", "[cl
   CHECK(svg.find("</svg>") != std::string::npos);
 }
 
-TEST_CASE("hexnav plan --algo exact gives the optimum; caco runs too", "[cli]") {
+TEST_CASE("hexnav plan --algo exact gives the optimum, caco runs too", "[cli]") {
   TempDir dir;
   const auto json_file = dir / "exact.json";
   const auto r = run_hexnav({"plan", library_scenario("u-trap-20").string(), "--algo", "exact", "--runs", "2",

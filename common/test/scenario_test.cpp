@@ -131,7 +131,7 @@ const std::string kFull =
 
 }  // namespace
 
-TEST_CASE("a picture's first line is the top row; S and G mark start and goal", "[scenario]") {
+TEST_CASE("a picture's first line is the top row, S and G mark start and goal", "[scenario]") {
   const Scenario s = parse_ok(with_picture(
       "    ....G\n"
       "    .##..\n"
@@ -156,7 +156,7 @@ TEST_CASE("a picture's first line is the top row; S and G mark start and goal", 
   CHECK(s.uav.empty());
 }
 
-TEST_CASE("no picture means all free; obstacles are added; the full example parses", "[scenario]") {
+TEST_CASE("no picture means all free, obstacles are added, the full example parses", "[scenario]") {
   const Scenario base = parse_ok(kBase);
   CHECK(base.map.free_count() == 20);
 

@@ -13,7 +13,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 }
 
-TEST_CASE("wrap_angle maps onto (-pi, pi]", "[vehicle]") {
+TEST_CASE("wrap_angle maps every angle to -pi < a <= pi", "[vehicle]") {
   CHECK(hexnav::wrap_angle(kPi) == Approx(kPi));
   CHECK(hexnav::wrap_angle(-kPi) == Approx(kPi));
   CHECK(hexnav::wrap_angle(3 * kPi / 2) == Approx(-kPi / 2));
@@ -102,7 +102,7 @@ TEST_CASE("VehicleLimits::validate names the bad field", "[vehicle]") {
   CHECK(l.validate()->find("decel_mps2") != std::string::npos);
 }
 
-TEST_CASE("dynamic_window: the limits within one period's accelerations; outside them, back at full rate", "[vehicle]") {
+TEST_CASE("dynamic_window: the limits within one period's accelerations, outside them, back at full rate", "[vehicle]") {
   const VehicleLimits lim;
   VehicleState s;
   s.v_mps = 40.0;

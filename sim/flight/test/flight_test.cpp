@@ -47,7 +47,7 @@ TEST_CASE("cells_covered closes the cells a disk touches", "[flight]") {
   for (Cell c : big) CHECK(distance(g.center(c), g.center({4, 4})) < 1000.0 + g.cell_circumradius_m());
 }
 
-TEST_CASE("A flight on u-trap-20 reaches the goal; its record respects every vehicle limit", "[flight]") {
+TEST_CASE("A flight on u-trap-20 reaches the goal, its record respects every vehicle limit", "[flight]") {
   const Scenario s = load("u-trap-20");
   const FlightOptions o = options_for(s);
   const Result<FlightResult> r = fly(s, o, exact_planner());
@@ -92,7 +92,7 @@ TEST_CASE("trajectory.csv and summary.json have the documented layout", "[flight
   CHECK(j["subpath_times_s"].size() == r->subpath_times_s.size());
 }
 
-TEST_CASE("A pop-up on the path is avoided; one covering the goal ends holding with a reason", "[flight]") {
+TEST_CASE("A pop-up on the path is avoided, one covering the goal ends holding with a reason", "[flight]") {
   Scenario s = load("terrain-20");
   const FlightOptions o = options_for(s);
   const PlanAnswer plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);

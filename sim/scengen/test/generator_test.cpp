@@ -108,7 +108,7 @@ double obstacle_clustering(const Map& map) {
 
 }  // namespace
 
-TEST_CASE("the same parameters give the same file; another seed another", "[scengen]") {
+TEST_CASE("the same parameters give the same file, another seed another", "[scengen]") {
   GeneratorParams p;
   p.seed = 7;
   p.popup_count = 2;

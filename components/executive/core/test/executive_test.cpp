@@ -44,7 +44,7 @@ TEST_CASE("Mode table: idle until a path, then following", "[executive]") {
   CHECK(o.idwa_ran);
 }
 
-TEST_CASE("Mode table: stale state holds and brakes; fresh state resumes", "[executive]") {
+TEST_CASE("Mode table: stale state holds and brakes, fresh state resumes", "[executive]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
   e.set_path(w.path);
@@ -83,7 +83,7 @@ TEST_CASE("Mode table: invalid state (NaN, out of range, from the future) holds 
   CHECK(e.step(at(0.5, w.path[0])).mode == Mode::following);
 }
 
-TEST_CASE("Key nodes are switched inside the acceptance radius; the goal ends in arrived", "[executive]") {
+TEST_CASE("Key nodes are switched inside the acceptance radius, the goal ends in arrived", "[executive]") {
   World w;
   ExecutiveConfig cfg;
   Executive e(w.map, cfg);
@@ -141,7 +141,7 @@ TEST_CASE("A pop-up on the next key node asks for a new path and holds until it 
   CHECK(r.local_goal_m == detour[1]);
 }
 
-TEST_CASE("No path from the planner holds with a reason; the replan limit does too", "[executive]") {
+TEST_CASE("No path from the planner holds with a reason, the replan limit does too", "[executive]") {
   World w;
   ExecutiveConfig cfg;
   cfg.max_replans = 1;

@@ -188,7 +188,7 @@ TEST_CASE("IDWA turns toward a goal on its left in open space", "[idwa]") {
   CHECK(d.command.v_mps == Approx(41.0));                   // speed term: as fast as allowed
 }
 
-TEST_CASE("No admissible rollout comes within the safety radius; braking caps speed", "[idwa]") {
+TEST_CASE("No admissible rollout comes within the safety radius, braking caps speed", "[idwa]") {
   const Map map = open_map();
   ThreatField field(map);
   const IdwaConfig cfg;

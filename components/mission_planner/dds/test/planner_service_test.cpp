@@ -413,7 +413,7 @@ TEST_CASE("bad missions are rejected naming the field, counted, and the next goo
   CHECK(st->rejected == 5);
 }
 
-TEST_CASE("replan requests get plan 1 + k: around the disks, no path or rejected; another mission's goes unanswered", "[planner_dds][service]") {
+TEST_CASE("replan requests get plan 1 + k: around the disks, no path or rejected, another mission's goes unanswered", "[planner_dds][service]") {
   Bus bus(kDomainBase + 3);
   LogCapture log;
   PlannerService service(options_for(bus, &log));
