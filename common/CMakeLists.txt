@@ -12,7 +12,7 @@ add_library(hexnav_common
   src/stop_signals.cpp
 )
 target_include_directories(hexnav_common PUBLIC include)
-target_link_libraries(hexnav_common PUBLIC hexnav_options PRIVATE yaml-cpp)
+target_link_libraries(hexnav_common PUBLIC hexnav_options Threads::Threads PRIVATE yaml-cpp)
 
 hexnav_add_test(NAME common_tests
   SOURCES

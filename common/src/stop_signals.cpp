@@ -2,9 +2,13 @@
 
 #include <pthread.h>
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
+#include <thread>
 
 namespace hexnav {
 
@@ -33,6 +37,16 @@ int StopSignals::wait(double timeout_s) const {
     if (sig > 0) return sig;
     if (errno == EAGAIN) return 0;
   }
+}
+
+void StopSignals::exit_watchdog(double timeout_s, const char* who, int status) {
+  std::thread([timeout_s, who, status] {
+    std::this_thread::sleep_for(std::chrono::duration<double>(timeout_s));
+    std::fprintf(stderr, "%s: shutdown did not finish within %g s (DDS teardown stuck: is the network gone?), exiting\n",
+                 who, timeout_s);
+    std::fflush(stderr);
+    _exit(status);
+  }).detach();
 }
 
 const char* StopSignals::name(int sig) {

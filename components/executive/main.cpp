@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
                domain, o.vehicle_id, hexnav::dds::config_description().c_str(), to_string(o.loop), service->period_s(), pacing,
                o.status_hz, exit_note, service->sched_detail().c_str(), service->mlock_detail().c_str());
   service->run(interrupted);
+  hexnav::StopSignals::exit_watchdog(10.0, "hexnav-executive", kExitOk);
   if (signal_seen != 0) std::fprintf(stderr, "hexnav-executive: %s, stopped\n", hexnav::StopSignals::name(signal_seen));
   std::fprintf(stderr, "hexnav-executive: %s\n", service->stats_text().c_str());
   if (!o.stats_json.empty()) std::fprintf(stderr, "hexnav-executive: stats written to %s\n", o.stats_json.c_str());

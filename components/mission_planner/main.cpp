@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
 
   const int sig = stop_signals.wait(exit_after_s > 0 ? exit_after_s : -1.0);
   std::fprintf(stderr, "hexnav-mission-planner: %s, stopping\n", sig != 0 ? hexnav::StopSignals::name(sig) : "--exit-after reached");
+  hexnav::StopSignals::exit_watchdog(10.0, "hexnav-mission-planner", kExitOk);
   service->stop();
   const adapter::PlannerCounters c = service->counters();
   std::fprintf(stderr, "hexnav-mission-planner: stopped after %llu missions, %llu replans, %llu rejected, %llu with no path\n",

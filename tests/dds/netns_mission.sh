@@ -3,7 +3,8 @@
 # (itself in a namespace). Each host is installed the way docs/deploy.md says, with
 # deploy/install-services.sh --root (staged) --multihost eth0 <the three addresses> <its role>,
 # and runs from that install with its own /etc/hexnav/cyclonedds.xml. Flies a lockstep mission and checks it reached the goal with the
-# trajectory `hexnav fly` gives. Needs root (ip netns); exits 77 (CTest: skipped) without it.
+# trajectory `hexnav fly` gives; then removes the network under planner and executive and checks
+# they still stop on SIGTERM. Needs root (ip netns); exits 77 (CTest: skipped) without it.
 #
 #   tests/dds/netns_mission.sh BIN_DIR SOURCE_DIR [SCENARIO]
 set -euo pipefail
@@ -54,14 +55,16 @@ echo "netns_mission: hosts ${addr[planner]} (planner) ${addr[executive]} (execut
 
 run_in() {  # run_in HOST LOG EXE ARGS...: the host's installed EXE, in its namespace, with its config
   local h=$1 log=$2 exe=$3; shift 3
-  ip netns exec "$tag-$h" env CYCLONEDDS_URI="file://$work/$h/etc/hexnav/cyclonedds.xml" \
+  # exec: in a background job the service itself is then the job, so cleanup's kill reaches it
+  # (and not only a subshell whose child would live on in the namespace).
+  exec ip netns exec "$tag-$h" env CYCLONEDDS_URI="file://$work/$h/etc/hexnav/cyclonedds.xml" \
     "$work/$h/usr/local/bin/$exe" "$@" >"$log" 2>&1
 }
 
 run_in planner "$work/planner.log" hexnav-mission-planner --domain 7 & pids+=($!)
 run_in executive "$work/executive.log" hexnav-executive --domain 7 --lockstep --rt-priority 0 --no-mlock & pids+=($!)
 set +e
-run_in sim "$work/sim.log" hexnav-sim "$scenario" --domain 7 --seed 1 --out "$work/mission" --start-timeout 60
+(run_in sim "$work/sim.log" hexnav-sim "$scenario" --domain 7 --seed 1 --out "$work/mission" --start-timeout 60)  # a subshell: run_in execs
 status=$?
 set -e
 cat "$work/sim.log"
@@ -74,3 +77,17 @@ if ! cmp -s "$work/mission/trajectory.csv" "$work/fly/trajectory.csv"; then
 fi
 grep -q '"reached": true' "$work/mission/summary.json" || { echo "netns_mission: FAILED: goal not reached"; exit 1; }
 echo "netns_mission: OK: three hosts flew $(basename "$scenario") to the goal, trajectory identical to hexnav fly"
+
+# Told to stop, a service stops even when the network under it is gone (Cyclone's teardown can
+# wait for ever then; the services' exit watchdog ends them): remove the bridge, then SIGTERM.
+ip netns del "$tag-br"
+kill -TERM "${pids[@]}"
+for i in $(seq 1 100); do
+  alive=0
+  for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+  ((alive)) || break
+  sleep 0.2
+done
+if ((alive)); then echo "netns_mission: FAILED: planner or executive still running 20 s after SIGTERM with the network gone"; exit 1; fi
+grep -h "shutdown did not finish\|stopping\|stopped" "$work/planner.log" "$work/executive.log" | sed 's/^/netns_mission: /'
+echo "netns_mission: OK: planner and executive stopped on SIGTERM with their network gone"

@@ -14,6 +14,10 @@ class StopSignals {
   int wait(double timeout_s) const;
   // "SIGINT", "SIGTERM", or "no signal".
   static const char* name(int sig);
+  // Once stopping: ends the process with `status` if it is still alive after timeout_s, saying
+  // so on stderr as `who`. Cyclone's teardown can wait for ever when the network under it is
+  // gone (an interface removed, a namespace deleted); a service that was told to stop stops.
+  static void exit_watchdog(double timeout_s, const char* who, int status);
 
  private:
   sigset_t set_;
