@@ -1,3 +1,4 @@
+#include "library.hpp"
 #include "hexnav/flight/flight.hpp"
 
 #include <catch2/catch.hpp>
@@ -14,16 +15,7 @@ using namespace hexnav::flight;
 
 namespace {
 
-std::string source_dir() {
-  const char* d = std::getenv("HEXNAV_SOURCE_DIR");
-  return d != nullptr ? d : ".";
-}
-
-Scenario load(const std::string& name) {
-  Result<Scenario> s = load_scenario(source_dir() + "/sim/scenarios/" + name + ".yaml");
-  REQUIRE(s.ok());
-  return *s;
-}
+using hexnav::test::load;
 
 FlightOptions options_for(const Scenario& s) {
   FlightOptions o;

@@ -8,6 +8,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "library.hpp"
 #include "hexnav/common/path.hpp"
 #include "hexnav/common/threat_field.hpp"
 #include "hexnav/flight/flight.hpp"
@@ -20,16 +21,7 @@ using executive::Reason;
 
 namespace {
 
-std::string source_dir() {
-  const char* d = std::getenv("HEXNAV_SOURCE_DIR");
-  return d != nullptr ? d : ".";
-}
-
-Scenario load(const std::string& name) {
-  Result<Scenario> s = load_scenario(source_dir() + "/sim/scenarios/" + name + ".yaml");
-  REQUIRE(s.ok());
-  return *s;
-}
+using hexnav::test::load;
 
 FlightOptions options_for(const Scenario& s) {
   FlightOptions o;

@@ -12,6 +12,7 @@
 #include <set>
 #include <thread>
 
+#include "library.hpp"
 #include "hexnav/common/path.hpp"
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
@@ -29,16 +30,7 @@ using hil::SimOutcome;
 
 namespace {
 
-std::string source_dir() {
-  const char* d = std::getenv("HEXNAV_SOURCE_DIR");
-  return d != nullptr ? d : ".";
-}
-
-Scenario load(const std::string& name) {
-  Result<Scenario> s = load_scenario(source_dir() + "/sim/scenarios/" + name + ".yaml");
-  REQUIRE(s.ok());
-  return *s;
-}
+using hexnav::test::load;
 
 executive::ExecutiveConfig config_of(const Scenario& s) { return *executive::ExecutiveConfig::from_overrides(s.uav, s.source); }
 
