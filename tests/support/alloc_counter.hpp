@@ -7,9 +7,14 @@
 //
 //   const auto n = hexnav::test::count_allocations([&] { code_under_test(); });
 //   CHECK(n.total() == 0);
+//
+// Or, for a thread the test does not run itself (a service's loop thread): make that thread
+// call watch_this_thread(w) once, then switch w.counting on and off and read its counts from
+// any thread.
 
 #include <cstddef>
 #include <cstdint>
+#include <atomic>
 #include <cstdlib>
 #include <new>
 
@@ -34,13 +39,33 @@ inline thread_local bool g_counting = false;
 inline thread_local std::uint64_t g_news = 0;
 inline thread_local std::uint64_t g_mallocs = 0;
 
-inline void* counted_new(std::size_t size) {
+// The allocations of a watched thread, readable from any other.
+struct ThreadWatch {
+  std::atomic<bool> counting{false};
+  std::atomic<std::uint64_t> news{0};
+  std::atomic<std::uint64_t> mallocs{0};
+  std::uint64_t total() const { return news.load() + mallocs.load(); }
+};
+inline thread_local ThreadWatch* g_watch = nullptr;
+// The calling thread's allocations count in `w` (while w.counting) from now on.
+inline void watch_this_thread(ThreadWatch& w) { g_watch = &w; }
+
+inline void count_new() {
   if (g_counting) ++g_news;
+  if (g_watch != nullptr && g_watch->counting.load(std::memory_order_relaxed)) g_watch->news.fetch_add(1, std::memory_order_relaxed);
+}
+inline void count_malloc() {
+  if (g_counting) ++g_mallocs;
+  if (g_watch != nullptr && g_watch->counting.load(std::memory_order_relaxed)) g_watch->mallocs.fetch_add(1, std::memory_order_relaxed);
+}
+
+inline void* counted_new(std::size_t size) {
+  count_new();
   return std::malloc(size == 0 ? 1 : size);
 }
 
 inline void* counted_new_aligned(std::size_t size, std::align_val_t align) {
-  if (g_counting) ++g_news;
+  count_new();
   const auto a = static_cast<std::size_t>(align);
   // aligned_alloc wants a size that is a multiple of the alignment.
   const std::size_t rounded = ((size == 0 ? 1 : size) + a - 1) / a * a;
@@ -117,27 +142,27 @@ void* __libc_realloc(void*, std::size_t);
 void* __libc_memalign(std::size_t, std::size_t);
 
 void* malloc(std::size_t size) {
-  if (hexnav::test::g_counting) ++hexnav::test::g_mallocs;
+  hexnav::test::count_malloc();
   return __libc_malloc(size);
 }
 void* calloc(std::size_t n, std::size_t size) {
-  if (hexnav::test::g_counting) ++hexnav::test::g_mallocs;
+  hexnav::test::count_malloc();
   return __libc_calloc(n, size);
 }
 void* realloc(void* p, std::size_t size) {
-  if (hexnav::test::g_counting) ++hexnav::test::g_mallocs;
+  hexnav::test::count_malloc();
   return __libc_realloc(p, size);
 }
 void* aligned_alloc(std::size_t align, std::size_t size) {
-  if (hexnav::test::g_counting) ++hexnav::test::g_mallocs;
+  hexnav::test::count_malloc();
   return __libc_memalign(align, size);
 }
 void* memalign(std::size_t align, std::size_t size) {
-  if (hexnav::test::g_counting) ++hexnav::test::g_mallocs;
+  hexnav::test::count_malloc();
   return __libc_memalign(align, size);
 }
 int posix_memalign(void** out, std::size_t align, std::size_t size) {
-  if (hexnav::test::g_counting) ++hexnav::test::g_mallocs;
+  hexnav::test::count_malloc();
   void* p = __libc_memalign(align, size);
   if (p == nullptr) return 12;  // ENOMEM
   *out = p;

@@ -1,24 +1,39 @@
 # hexnav_executive_dds: the executive's DDS adapter and service (docs/executive.md#the-dds-service-hexnav-executive):
 # conversions between samples and core types, the real-time / lockstep loop, the mission
 # supervisor. The hexnav-executive executable (../main.cpp) is a CLI over it.
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
 add_library(hexnav_executive_dds
   src/modes.cpp
   src/conversions.cpp
   src/timing.cpp
   src/realtime.cpp
+  src/threat_table.cpp
+  src/input_stage.cpp
+  src/pacer.cpp
+  src/outbox.cpp
+  src/loop_events.cpp
+  src/supervisor.cpp
+  src/run_stats.cpp
   src/service.cpp
 )
 target_include_directories(hexnav_executive_dds PUBLIC include)
 target_link_libraries(hexnav_executive_dds
-  PUBLIC hexnav_executive_core hexnav_dds hexnav_options Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json)
+  PUBLIC hexnav_executive_core hexnav_dds hexnav_options Threads::Threads spdlog::spdlog
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 
 hexnav_add_test(NAME executive_dds_tests
   SOURCES
     test/conversions_test.cpp
+    test/threat_table_test.cpp
+    test/input_stage_test.cpp
+    test/pacer_test.cpp
+    test/outbox_test.cpp
+    test/supervisor_test.cpp
+    test/run_stats_test.cpp
     test/service_test.cpp
     test/lockstep_fly_test.cpp
-  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core)
+  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core nlohmann_json::nlohmann_json)
 
 # Counts heap allocations (replaces operator new and malloc for the whole executable, hence its own).
 hexnav_add_test(NAME executive_dds_alloc_tests

@@ -1,10 +1,13 @@
-// The executive's tick body allocates nothing once warmed up: taking states, threat reports
-// (and their disposal) and paths into reserved buffers, stepping the Executive, writing the
-// command, a replan request and the status (alloc_counter.hpp counts operator new and malloc
-// on the calling thread; Cyclone's own threads do not count).
+// The executive's loop thread allocates nothing once warmed up, in real time and in lockstep:
+// the service runs its own threads, a peer plays the simulator and the planner over DDS, and
+// alloc_counter.hpp counts operator new and malloc on the loop thread alone (registered through
+// ServiceOptions::on_loop_thread) while states, threat reports (and their disposal), paths, a
+// replan request and status publications go through it. Cyclone's threads, the supervisor
+// (which builds missions) and the publisher (Cyclone allocates to serialise large samples) do
+// not count.
 #include <catch2/catch.hpp>
 
-#include <chrono>
+#include <memory>
 #include <thread>
 
 #include "alloc_counter.hpp"
@@ -13,66 +16,89 @@
 using namespace hexnav;
 using namespace hexnav::executive;
 using namespace hexnav::executive::test;
-using hexnav::test::count_allocations;
+using hexnav::test::ThreadWatch;
 
-TEST_CASE("after warm-up the tick body allocates nothing while states, threats and paths arrive", "[executive][dds][alloc]") {
+TEST_CASE("after warm-up the loop thread allocates nothing while states, threats and paths arrive", "[executive][dds][alloc]") {
+  {  // The watch sees another thread's allocations (else a zero below would prove nothing).
+    ThreadWatch probe;
+    std::thread([&probe] {
+      hexnav::test::watch_this_thread(probe);
+      probe.counting = true;
+      auto p = std::make_unique<int>(1);
+      probe.counting = false;
+    }).join();
+    REQUIRE(probe.total() > 0);
+  }
   for (LoopKind loop : {LoopKind::realtime, LoopKind::lockstep}) {
     const dds_domainid_t id = loop == LoopKind::realtime ? 35 : 36;
     INFO(to_string(loop));
     dds::Domain domain(id, dds::loopback_config_xml());
+    ThreadWatch watch;
     ServiceOptions o = test_options(id, loop);
     o.log = false;
-    ExecutiveService service(o);  // no threads: the test thread plays loop and supervisor
+    o.speed = 5.0;  // real time: a tick every 20 ms of wall time
+    o.on_loop_thread = [&watch] { hexnav::test::watch_this_thread(watch); };
+    ExecutiveService service(o);
+    service.start();
     Peer peer(id);
     peer.wait_for_executive();
     OpenWorld w;
-    peer.send_mission(1, w.scenario);
-    REQUIRE(eventually([&] { return service.poll_missions() == 1; }));
-    peer.send_path(1, 1, w.path);
-    ExecutiveConfig cfg;
-    VehicleModel vehicle(cfg.limits, w.start_state());
     const Grid& g = w.scenario.map.grid();
-
+    const VehicleLimits limits = ExecutiveConfig{}.limits;
+    // One tick: lockstep, the simulator's state, clock and the command answering them; real
+    // time, the next command, answered with the vehicle's next state.
+    std::unique_ptr<LockstepSim> sim;
     std::uint64_t seq = 0;
-    std::uint64_t tick = 0;
-    std::uint64_t total_news = 0, total_mallocs = 0, measured = 0;
-    const auto run_tick = [&](bool count) {
-      peer.send_state(++seq, static_cast<std::int64_t>(tick) * kPeriodNs, vehicle.state());
-      std::this_thread::sleep_for(std::chrono::milliseconds(3));  // delivered before the tick
-      const double now_s = static_cast<double>(tick) * 0.1;
-      const auto n = count_allocations([&] { service.tick(tick, now_s, static_cast<std::int64_t>(tick) * kPeriodNs); });
-      if (count) {
-        if (n.total() != 0) WARN("tick " << tick << ": " << n.news << " new, " << n.mallocs << " malloc");
-        total_news += n.news;
-        total_mallocs += n.mallocs;
-        ++measured;
+    const auto run_tick = [&] {
+      if (loop == LoopKind::lockstep) {
+        sim->step();
+      } else {
+        const auto cmd = peer.next_command();
+        REQUIRE(cmd);
+        sim->vehicle.step({cmd->v_mps, cmd->omega_radps}, 0.1);
+        peer.send_state(++seq, 0, sim->vehicle.state());
       }
-      service.publish_outbox();  // the publisher thread's part (status, replan request)
-      const auto cmd = peer.wait_command(tick, DDS_SECS(5));
-      REQUIRE(cmd);
-      vehicle.step({cmd->v_mps, cmd->omega_radps}, 0.1);
-      service.collect_returned();
-      ++tick;
+    };
+    const auto fly = [&](std::uint64_t mission) {
+      peer.send_mission(mission, w.scenario);
+      peer.send_path(mission, 1, w.path);
+      REQUIRE(peer.wait_status([&](const hexnav_msg_ExecutiveStatus& s) { return s.mission_id == mission && s.plan_id == 1; }));
+      sim = std::make_unique<LockstepSim>(peer, mission, limits, w.start_state());
+      if (loop == LoopKind::realtime) peer.send_state(++seq, 0, sim->vehicle.state());
     };
 
-    // Warm-up: every reader and writer used once (threat report and disposal, a replan
-    // request, status), Cyclone's per-thread state set up.
-    for (int k = 0; k < 20; ++k) run_tick(false);
+    // Warm-up, mission 1: Cyclone's per-thread state set up and its pool of serialised samples
+    // at its working set. Samples allocated on one thread and freed on another move between
+    // the threads' slots of the pool's free list in magazines, and the free list mallocs a
+    // magazine while too few circulate: in lockstep (a tick takes well under a millisecond)
+    // seen within the first few hundred ticks, none after 1500 (the service reads SimClock
+    // rather than taking it so that the loop frees no more samples than it allocates:
+    // service_endpoints.hpp).
+    fly(1);
+    const int warm_up = loop == LoopKind::lockstep ? 1500 : 20;
+    for (int k = 0; k < warm_up; ++k) run_tick();
+    // Mission 2 (swapped in by the loop at a tick boundary): every reader and writer used
+    // once (threat report and disposal, a replan request, status).
+    fly(2);
+    for (int k = 0; k < 20; ++k) run_tick();
     peer.send_threat(1, g.center({9, 2}), 300.0);
-    run_tick(false);
+    run_tick();
     peer.dispose_threat(1);
-    run_tick(false);
+    run_tick();
     peer.send_threat(2, w.path[1], 500.0);  // on key node 1: replan request 1
-    run_tick(false);
+    run_tick();
     REQUIRE(peer.wait_replan(1));
     peer.dispose_threat(2);
-    const std::vector<Vec2> plan2{vehicle.state().position_m, g.center({4, 4}), w.path[2]};
-    peer.send_path(1, 2, plan2);
-    for (int k = 0; k < 20; ++k) run_tick(false);
-    REQUIRE(service.telemetry().plan_id == 2);
+    const std::vector<Vec2> plan2{sim->vehicle.state().position_m, g.center({4, 4}), w.path[2]};
+    peer.send_path(2, 2, plan2);
+    for (int k = 0; k < 20; ++k) run_tick();
+    REQUIRE(peer.wait_status([](const hexnav_msg_ExecutiveStatus& s) { return s.mission_id == 2 && s.plan_id == 2 && s.known_threats == 0; }));
 
     // Measured: new states every tick, threats appearing, moving and disposed, a replan
     // request and its answer, another unsolicited path.
+    const std::uint64_t ticks_before = service.telemetry().ticks;
+    const std::uint64_t statuses_before = service.telemetry().statuses;
+    watch.counting = true;
     for (int k = 0; k < 200; ++k) {
       if (k % 25 == 5) peer.send_threat(10 + k / 25, g.center({10, 1 + k / 25}), 250.0);
       if (k % 25 == 15) peer.send_threat(10 + k / 25, g.center({10, 2 + k / 25}), 300.0);  // moved
@@ -80,17 +106,26 @@ TEST_CASE("after warm-up the tick body allocates nothing while states, threats a
       if (k == 60) peer.send_threat(30, g.center({4, 4}), 400.0);  // covers plan 2's node 1: request 2
       if (k == 62) {
         REQUIRE(peer.wait_replan(2));
-        const std::vector<Vec2> plan3{vehicle.state().position_m, g.center({6, 2}), w.path[2]};
-        peer.send_path(1, 3, plan3);
+        const std::vector<Vec2> plan3{sim->vehicle.state().position_m, g.center({6, 2}), w.path[2]};
+        peer.send_path(2, 3, plan3);
       }
-      run_tick(true);
+      run_tick();
     }
+    REQUIRE(peer.wait_status([](const hexnav_msg_ExecutiveStatus& s) { return s.plan_id == 3; }));
+    watch.counting = false;
     const adapter::Telemetry t = service.telemetry();
     CHECK(t.plan_id == 3);
+    CHECK(t.known_threats == 8);  // 30 and 11..17 (10 was disposed)
     CHECK(t.counters.rejected_states + t.counters.rejected_paths + t.counters.rejected_threats == 0);
-    CHECK(t.statuses > 5);
-    CHECK(measured == 200);
-    INFO(total_news << " operator new, " << total_mallocs << " malloc over " << measured << " ticks");
-    CHECK(total_news + total_mallocs == 0);
+    // At least the two the changes force (holding for request 2, following plan 3), besides
+    // those at the status rate.
+    CHECK(t.statuses - statuses_before >= 2);
+    // The loop's telemetry follows its last command by a moment.
+    CHECK(eventually([&] { return service.telemetry().ticks - ticks_before >= 200; }));
+    const std::uint64_t measured = service.telemetry().ticks - ticks_before;
+    INFO(watch.news.load() << " operator new, " << watch.mallocs.load() << " malloc on the loop thread over " << measured << " ticks");
+    CHECK(watch.total() == 0);
+    service.stop();
+    service.join();
   }
 }

@@ -23,6 +23,7 @@
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/mission.hpp"
 #include "hexnav/executive/adapter/service.hpp"
+#include "hexnav/executive/adapter/threat_table.hpp"
 
 namespace hexnav::executive::test {
 
@@ -73,12 +74,15 @@ inline ServiceOptions test_options(dds_domainid_t domain, LoopKind loop = LoopKi
   return o;
 }
 
+// Polls an in-process observable (the service's Telemetry: it has no condition to wait on)
+// until it holds or the deadline passes. DDS observables are waited for on their readers'
+// data conditions instead (Peer::wait_*).
 template <class Pred>
 bool eventually(Pred pred, std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < end) {
     if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));  // the poll interval, not a delivery guess
   }
   return pred();
 }
@@ -104,8 +108,12 @@ class Peer {
         replan_r_(p_, replan_t_, dds::profile::replan_request()),
         status_t_(p_, dds::profile::executive_status()),
         status_r_(p_, status_t_, dds::profile::executive_status()),
-        command_ws_(p_) {
+        command_ws_(p_),
+        status_ws_(p_),
+        replan_ws_(p_) {
     command_ws_.attach(command_r_.data_condition(), 1);
+    status_ws_.attach(status_r_.data_condition(), 1);
+    replan_ws_.attach(replan_r_.data_condition(), 1);
   }
 
   // The streams are volatile: wait until the executive's readers match before writing them.
@@ -217,6 +225,22 @@ class Peer {
       command_ws_.wait(std::min<dds_duration_t>(DDS_MSECS(50), std::chrono::duration_cast<std::chrono::nanoseconds>(left).count()));
     }
   }
+  // The next command of this vehicle, whatever its tick (real-time tests): nullopt when none
+  // arrives within the timeout.
+  std::optional<hexnav_msg_VelocityCommand> next_command(dds_duration_t timeout = DDS_SECS(10)) {
+    std::optional<hexnav_msg_VelocityCommand> found;
+    until(command_ws_, std::chrono::nanoseconds(timeout), [&] {
+      dds::Sample<hexnav_msg_VelocityCommand> s;
+      dds_sample_info_t info;
+      while (!found && command_r_.take_one(s, info) > 0) {
+        if (!info.valid_data || s->vehicle_id != vehicle_id_) continue;
+        ++commands_seen_;
+        found = *s;
+      }
+      return found.has_value();
+    });
+    return found;
+  }
   // Every command waiting now (real-time tests).
   int drain_commands(std::vector<hexnav_msg_VelocityCommand>* into = nullptr) {
     int n = 0;
@@ -233,32 +257,28 @@ class Peer {
   std::optional<hexnav_msg_ExecutiveStatus> wait_status(const std::function<bool(const hexnav_msg_ExecutiveStatus&)>& pred,
                                                         std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
     std::optional<hexnav_msg_ExecutiveStatus> found;
-    eventually(
-        [&] {
-          status_r_.take_each([&](const hexnav_msg_ExecutiveStatus& s, const dds_sample_info_t& info) {
-            if (!info.valid_data || s.vehicle_id != vehicle_id_) return;
-            last_status_ = s;
-            if (pred(s)) found = s;
-          });
-          return found.has_value();
-        },
-        timeout);
+    until(status_ws_, timeout, [&] {
+      status_r_.take_each([&](const hexnav_msg_ExecutiveStatus& s, const dds_sample_info_t& info) {
+        if (!info.valid_data || s.vehicle_id != vehicle_id_) return;
+        last_status_ = s;
+        if (pred(s)) found = s;
+      });
+      return found.has_value();
+    });
     return found;
   }
   const std::optional<hexnav_msg_ExecutiveStatus>& last_status() const { return last_status_; }
 
   std::optional<hexnav_msg_ReplanRequest> wait_replan(std::uint32_t request_id, std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
     std::optional<hexnav_msg_ReplanRequest> found;
-    eventually(
-        [&] {
-          replan_r_.take_latest();
-          if (replan_r_.has_latest() && replan_r_.latest().request_id == request_id) {
-            found = replan_r_.latest();  // the Disk buffer stays the reader's: copy what tests need
-            avoid_.assign(replan_r_.latest().avoid._buffer, replan_r_.latest().avoid._buffer + replan_r_.latest().avoid._length);
-          }
-          return found.has_value();
-        },
-        timeout);
+    until(replan_ws_, timeout, [&] {
+      replan_r_.take_latest();
+      if (replan_r_.has_latest() && replan_r_.latest().request_id == request_id) {
+        found = replan_r_.latest();  // the Disk buffer stays the reader's: copy what tests need
+        avoid_.assign(replan_r_.latest().avoid._buffer, replan_r_.latest().avoid._buffer + replan_r_.latest().avoid._length);
+      }
+      return found.has_value();
+    });
     return found;
   }
   const std::vector<hexnav_msg_Disk>& last_avoid() const { return avoid_; }
@@ -270,6 +290,19 @@ class Peer {
   dds::Participant& participant() { return p_; }
 
  private:
+  // Runs `done` (which takes from a reader) until it returns true, waiting on the reader's data
+  // condition in between; false when the deadline passes first.
+  template <class Done>
+  static bool until(dds::WaitSet& ws, std::chrono::nanoseconds timeout, Done done) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      if (done()) return true;
+      const auto left = end - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds(0)) return false;
+      ws.wait(std::min<dds_duration_t>(DDS_MSECS(100), left.count()));
+    }
+  }
+
   std::uint32_t vehicle_id_;
   dds::Participant p_;
   dds::Topic<hexnav_msg_MissionRequest> mission_t_;
@@ -289,6 +322,8 @@ class Peer {
   dds::Topic<hexnav_msg_ExecutiveStatus> status_t_;
   dds::Reader<hexnav_msg_ExecutiveStatus> status_r_;
   dds::WaitSet command_ws_;
+  dds::WaitSet status_ws_;
+  dds::WaitSet replan_ws_;
   std::uint64_t generation_ = 0;
   std::uint32_t plan_id_ = 0;
   std::uint64_t commands_seen_ = 0;

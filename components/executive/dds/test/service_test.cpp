@@ -8,9 +8,9 @@
 #include <ctime>
 #include <limits>
 #include <numbers>
-#include <thread>
 
 #include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/adapter/seq_restart.hpp"
 #include "peer.hpp"
 
 using namespace hexnav;
@@ -95,8 +95,10 @@ TEST_CASE("lockstep: every SimClock tick gets one command, equal to a directly d
   }
   CHECK(following > 100);
   CHECK(avoiding > 10);
-  // Exactly one per tick: nothing more arrives.
-  std::this_thread::sleep_for(200ms);
+  // Exactly one per tick: the service wrote 400 commands (its telemetry, published after each
+  // tick), and those are the 400 the peer took, one per tick.
+  REQUIRE(eventually([&] { return f.service.telemetry().ticks >= 400; }));
+  CHECK(f.service.telemetry().commands == 400);
   CHECK(f.peer.drain_commands() == 0);
   CHECK(f.peer.commands_seen() == 400);
   const auto st = f.status_when([](const hexnav_msg_ExecutiveStatus& s) { return s.cycle.cycles >= 400; });
@@ -116,8 +118,9 @@ TEST_CASE("a late-started executive gets the durable mission and path and flies"
   OpenWorld w;
   peer.send_mission(1, w.scenario);
   peer.send_path(1, 1, w.path);
-  std::this_thread::sleep_for(300ms);
-  ExecutiveService service(test_options(21));  // joins after both were written
+  // Both are in the writers' (transient-local) histories once write() returned: the executive
+  // joins after them.
+  ExecutiveService service(test_options(21));
   service.start();
   peer.wait_for_executive();
   REQUIRE(peer.wait_status([](const hexnav_msg_ExecutiveStatus& s) { return s.mission_id == 1 && s.plan_id == 1; }));
@@ -138,7 +141,10 @@ TEST_CASE("a path that arrives before its mission is kept and flown once the mis
   OpenWorld w;
   peer.send_path(1, 1, w.path);
   REQUIRE(peer.wait_status([](const hexnav_msg_ExecutiveStatus& s) { return s.mission_id == 0; }));
-  std::this_thread::sleep_for(300ms);  // taken and kept: no mission to fly it yet
+  // Taken by the loop (and kept: no mission to fly it yet) before the mission is sent.
+  REQUIRE(eventually([&] { return service.telemetry().taken.paths >= 1; }));
+  CHECK(service.telemetry().mission_id == 0);
+  CHECK(service.telemetry().plan_id == 0);
   peer.send_mission(1, w.scenario);
   const auto ready = peer.wait_status([](const hexnav_msg_ExecutiveStatus& s) { return s.mission_id == 1 && s.plan_id == 1; });
   REQUIRE(ready);
@@ -234,19 +240,19 @@ TEST_CASE("NaN, inf, out-of-range and stale-seq states are rejected and counted 
   // The state stream restarts its numbering (a rebooted autopilot): stale seqs are rejected
   // until kSeqRestartSamples in a row, each above the one before, make it a new stream.
   std::uint64_t restarted_seq = 0;
-  for (int i = 1; i <= ExecutiveService::kSeqRestartSamples; ++i) {
+  for (int i = 1; i <= adapter::SeqRestartDetector::kSamples; ++i) {
     f.peer.send_state(static_cast<std::uint64_t>(i), static_cast<std::int64_t>(sim.tick) * kPeriodNs, sim.vehicle.state());
     f.peer.send_clock(sim.tick, 1, static_cast<std::uint64_t>(i));
     const auto c = f.peer.wait_command(sim.tick);
     REQUIRE(c);
     sim.vehicle.step({c->v_mps, c->omega_radps}, 0.1);
     ++sim.tick;
-    if (i < ExecutiveService::kSeqRestartSamples) ++rejected;
+    if (i < adapter::SeqRestartDetector::kSamples) ++rejected;
     restarted_seq = c->state_seq;
     if (i <= 3) CHECK(c->mode == hexnav_msg_MODE_FOLLOWING);  // on the last good state while it is fresh
   }
-  CHECK(restarted_seq == static_cast<std::uint64_t>(ExecutiveService::kSeqRestartSamples));
-  sim.seq = ExecutiveService::kSeqRestartSamples;
+  CHECK(restarted_seq == static_cast<std::uint64_t>(adapter::SeqRestartDetector::kSamples));
+  sim.seq = adapter::SeqRestartDetector::kSamples;
   // Another vehicle's samples are not this executive's business: ignored, not counted.
   hexnav_msg_VehicleState other{};
   other.vehicle_id = 2;
@@ -418,55 +424,53 @@ TEST_CASE("a new mission replaces the current one at a tick boundary and the old
   CHECK(st.rejected_missions == 0);
 }
 
-TEST_CASE("real time: the loop runs at the control period and reports its cycle statistics", "[executive][dds][realtime]") {
+TEST_CASE("real time: the loop ticks on its own clock, flies the states it gets and reports its cycle statistics",
+          "[executive][dds][realtime]") {
   Flying f(28, LoopKind::realtime);
-  // States stream in at 20 Hz, stamped by arrival.
+  // The vehicle answers every command with its next state, stamped by arrival.
   VehicleModel vehicle(mission_config().limits, f.world.start_state());
   std::vector<hexnav_msg_VelocityCommand> cmds;
   f.peer.drain_commands();
-  const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t seq = 0;
-  while (std::chrono::steady_clock::now() - t0 < 1200ms) {
+  f.peer.send_state(++seq, 0, vehicle.state());
+  while (cmds.size() < 15) {
+    const auto c = f.peer.next_command();
+    REQUIRE(c);
+    cmds.push_back(*c);
+    vehicle.step({c->v_mps, c->omega_radps}, 0.1);
     f.peer.send_state(++seq, 0, vehicle.state());
-    std::this_thread::sleep_for(50ms);
-    f.peer.drain_commands(&cmds);
-    if (!cmds.empty()) vehicle.step({cmds.back().v_mps, cmds.back().omega_radps}, 0.05);
   }
-  f.peer.drain_commands(&cmds);
-  // 1.2 s at 10 Hz: 12 ticks; generous bounds for a loaded 2-core machine without SCHED_FIFO.
-  CHECK(cmds.size() >= 8);
-  CHECK(cmds.size() <= 15);
   for (std::size_t i = 1; i < cmds.size(); ++i) {
     CHECK(cmds[i].tick > cmds[i - 1].tick);
     CHECK(cmds[i].stamp_ns > cmds[i - 1].stamp_ns);
-  }
-  if (cmds.size() > 2) {
-    const double span_s = static_cast<double>(cmds.back().stamp_ns - cmds.front().stamp_ns) * 1e-9;
-    const double per_tick = span_s / static_cast<double>(cmds.back().tick - cmds.front().tick);
-    CHECK(per_tick == Approx(0.1).margin(0.02));
+    CHECK(cmds[i].seq > cmds[i - 1].seq);
   }
   int flying = 0;
   for (const auto& c : cmds) flying += c.mode == hexnav_msg_MODE_FOLLOWING && c.state_seq > 0;
-  CHECK(flying >= 5);
+  CHECK(flying >= 10);
   const auto st = f.status_when([](const hexnav_msg_ExecutiveStatus& s) { return s.cycle.cycles >= 10; });
   CHECK(st.loop == hexnav_msg_LOOP_REALTIME);
   CHECK_FALSE(st.realtime_sched);  // not asked for in tests
   CHECK_FALSE(st.memory_locked);
   CHECK(st.cycle.p50_us > 0.0F);
   CHECK(st.cycle.p99_us >= st.cycle.p50_us);
-  CHECK(st.cycle.jitter_max_us > 0.0F);
-  CHECK(st.cycle.jitter_max_us < 100'000.0F);
+  CHECK(st.cycle.jitter_max_us > 0.0F);  // measured (its size is the machine's: benchmarks)
   f.service.stop();
   f.service.join();
+  const adapter::Telemetry t = f.service.telemetry();
   const auto stats = f.service.run_stats();
-  CHECK(stats.cycles >= 10);
+  CHECK(stats.cycles == t.ticks);
+  CHECK(stats.cycles >= cmds.size());
+  CHECK(stats.overruns == t.overruns);
+  CHECK(stats.skipped_releases >= stats.overruns);  // every overrun skips at least one release
   CHECK(stats.jitter_p50_us > 0.0);
   CHECK(stats.work_p50_us > 0.0);
   CHECK(stats.work_p99_us <= stats.work_max_us);
-  WARN("real time, 1.2 s: " << f.service.stats_text());
+  const std::string text = f.service.stats_text();
+  CHECK_THAT(text, Catch::StartsWith(std::to_string(stats.cycles) + " cycles (realtime)") && Catch::Contains("jitter us p50"));
   const std::string json = f.service.stats_json();
   for (const char* k : {"\"cycles\"", "\"overruns\"", "\"work_us\"", "\"jitter_us\"", "\"p99\"", "\"realtime_sched\"",
-                        "\"memory_locked\"", "\"rejected\""}) {
+                        "\"memory_locked\"", "\"rejected\"", "\"jitter_measured\": true"}) {
     CHECK_THAT(json, Catch::Contains(k));
   }
 }
@@ -495,8 +499,9 @@ TEST_CASE("ExecutiveStatus says whether a planner is alive (its status writer's 
 }
 
 // Feeds a separately started `hexnav-executive --realtime --domain N` (HEXNAV_EXECUTIVE_DOMAIN=N)
-// with the open-12 mission and states at 20 Hz for HEXNAV_RT_SECONDS (10) s, flying its
-// commands: its --stats-json then has the loop's jitter under load (hidden: run it by its tag).
+// with the open-12 mission for HEXNAV_RT_SECONDS (10) s, answering every command with the
+// vehicle's next state: its --stats-json then has the loop's jitter under load (hidden: run it
+// by its tag).
 TEST_CASE("feed a running real-time hexnav-executive (HEXNAV_EXECUTIVE_DOMAIN)", "[.][external-rt]") {
   const char* d = std::getenv("HEXNAV_EXECUTIVE_DOMAIN");
   if (d == nullptr) {
@@ -513,26 +518,23 @@ TEST_CASE("feed a running real-time hexnav-executive (HEXNAV_EXECUTIVE_DOMAIN)",
   peer.send_path(mission, 1, w.path);
   REQUIRE(peer.wait_status([&](const hexnav_msg_ExecutiveStatus& s) { return s.mission_id == mission && s.plan_id == 1; }));
   VehicleModel vehicle(mission_config().limits, w.start_state());
-  std::vector<hexnav_msg_VelocityCommand> cmds;
   std::uint64_t seq = 0;
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t slow = 0;  // commands whose tick took more than 1 ms until the write
+  peer.send_state(++seq, 0, vehicle.state());
   while (std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(run_s)) {
-    peer.send_state(++seq, 0, vehicle.state());
-    std::this_thread::sleep_for(50ms);
-    cmds.clear();
-    peer.drain_commands(&cmds);
-    for (const auto& c : cmds) {
-      if (c.cycle_us > 1000.0F) {
-        ++slow;
-        WARN("tick " << c.tick << ": " << c.cycle_us << " us until the command (mode " << c.mode << ")");
-      }
+    const auto c = peer.next_command();
+    REQUIRE(c);
+    if (c->cycle_us > 1000.0F) {
+      ++slow;
+      WARN("tick " << c->tick << ": " << c->cycle_us << " us until the command (mode " << c->mode << ")");
     }
-    if (!cmds.empty()) vehicle.step({cmds.back().v_mps, cmds.back().omega_radps}, 0.05);
+    vehicle.step({c->v_mps, c->omega_radps}, 0.1);
+    peer.send_state(++seq, 0, vehicle.state());
   }
   const auto st = peer.wait_status([](const hexnav_msg_ExecutiveStatus&) { return true; });
   REQUIRE(st);
-  WARN("fed " << seq << " states; status: mode " << st->mode << ", cycles " << st->cycle.cycles << ", overruns "
-              << st->cycle.overruns << ", work p50/p99 " << st->cycle.p50_us << "/" << st->cycle.p99_us << " us, jitter p99 "
-              << st->cycle.jitter_p99_us << " max " << st->cycle.jitter_max_us << " us");
+  WARN("fed " << seq << " states, " << slow << " slow commands; status: mode " << st->mode << ", cycles " << st->cycle.cycles
+              << ", overruns " << st->cycle.overruns << ", work p50/p99 " << st->cycle.p50_us << "/" << st->cycle.p99_us
+              << " us, jitter p99 " << st->cycle.jitter_p99_us << " max " << st->cycle.jitter_max_us << " us");
 }

@@ -13,13 +13,11 @@
 
 #include "hexnav/dds/topics.hpp"
 #include "hexnav/executive/adapter/fixed_text.hpp"
+#include "hexnav/executive/adapter/telemetry.hpp"
+#include "hexnav/executive/adapter/threat_table.hpp"
 #include "hexnav/executive/executive.hpp"
 
 namespace hexnav::executive::adapter {
-
-// The most pop-ups a ReplanRequest carries (idl/replan_request.idl: sequence<Disk, 64>), and so
-// the most the service keeps and gives an Executive (popup_capacity).
-inline constexpr int kMaxThreats = 64;
 
 // Why a sample was not used: the IDL field that was wrong, what was wrong with it (both static
 // strings), the element index for sequence fields (-1: none) and the offending value (NaN when
@@ -144,17 +142,6 @@ void fill_command(hexnav_msg_VelocityCommand& c, const ExecutiveOutput& out, con
 void fill_replan_request(hexnav_msg_ReplanRequest& r, std::uint32_t vehicle_id, std::uint64_t mission_id,
                          const ReplanRequest& request, std::span<const KnownPopup> known, double inflation_m) noexcept;
 
-// Service-level counters (cumulative over the run, across missions).
-struct ServiceCounters {
-  std::uint64_t stale_ticks = 0;
-  std::uint64_t rejected_states = 0;
-  std::uint64_t rejected_paths = 0;
-  std::uint64_t rejected_threats = 0;
-  std::uint64_t rejected_missions = 0;
-  std::uint64_t fallbacks = 0;
-  std::uint64_t sync_timeouts = 0;
-};
-
 struct StatusContext {
   std::uint32_t vehicle_id = 1;
   std::int64_t stamp_ns = 0;
@@ -174,8 +161,6 @@ struct StatusContext {
 void fill_status(hexnav_msg_ExecutiveStatus& s, const StatusContext& ctx) noexcept;
 
 // ---- messages ---------------------------------------------------------------------------------
-
-using ErrorText = FixedText<256>;  // fits ExecutiveStatus.last_error (string<255>)
 
 // "vehicle_state(vehicle 1, seq 7).v_mps: must be in [0, 2 v_max] (got -5)"
 void describe_rejection(ErrorText& out, const hexnav_msg_VehicleState& m, const BadField& why) noexcept;

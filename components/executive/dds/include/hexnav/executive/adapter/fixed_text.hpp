@@ -83,4 +83,7 @@ class FixedText {
   std::size_t len_ = 0;
 };
 
+// The service's error texts: fits ExecutiveStatus.last_error (string<255>).
+using ErrorText = FixedText<256>;
+
 }  // namespace hexnav::executive::adapter

@@ -1,0 +1,138 @@
+#pragma once
+
+// The loop's input stage (docs/executive.md#the-tick-body, steps 1-4): everything the executive
+// takes in before it steps. At a tick boundary it swaps in a mission the supervisor posted; it
+// takes every waiting GlobalPath, ThreatReport and VehicleState, checks each with the adapter's
+// rules (conversions.hpp), applies paths and threats to the current Executive and keeps the
+// newest accepted state; it counts what it rejects and keeps the reason (last_error). It keeps
+// the threat table across missions, parks a path that came before its mission, and detects a
+// restarted state numbering. Loop thread only: nothing here allocates, blocks or throws.
+//
+// poll(readers) takes from the DDS readers; the offer_*() calls below are the same steps for one
+// sample each, which poll() is made of (tests drive the stage through them, without a domain).
+
+#include <cstdint>
+
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/executive/adapter/conversions.hpp"
+#include "hexnav/executive/adapter/loop_events.hpp"
+#include "hexnav/executive/adapter/mission.hpp"
+#include "hexnav/executive/adapter/pacer.hpp"
+#include "hexnav/executive/adapter/seq_restart.hpp"
+#include "hexnav/executive/adapter/telemetry.hpp"
+#include "hexnav/executive/adapter/threat_table.hpp"
+
+namespace hexnav::executive::adapter {
+
+struct InputReaders {
+  dds::Reader<hexnav_msg_GlobalPath>& path;
+  dds::Reader<hexnav_msg_ThreatReport>& threat;
+  dds::Reader<hexnav_msg_VehicleState>& state;
+};
+
+class InputStage {
+ public:
+  // stamp_by_arrival: real time (a state is stamped with the tick's now_s: hosts' clocks are not
+  // synchronised); false: lockstep (the simulator's stamp, on the tick grid).
+  // path_cells_capacity: GlobalPath.cells room reserved in the path buffers (a longer path still
+  // arrives, but its buffer grows once, allocating in the loop).
+  InputStage(std::uint32_t vehicle_id, bool stamp_by_arrival, std::uint32_t path_cells_capacity, MissionChannel& channel,
+             EventRing& events);
+  ~InputStage();
+  InputStage(const InputStage&) = delete;
+  InputStage& operator=(const InputStage&) = delete;
+
+  // The clock of the tick in progress (stamps states by arrival and the events).
+  void set_time(std::uint64_t tick, double now_s) noexcept {
+    tick_ = tick;
+    now_s_ = now_s;
+  }
+  // A new mission, the rejection note, then every waiting path, threat and state.
+  void poll(InputReaders& r) noexcept;
+
+  // ---- the steps of poll(), one sample each ----
+  // At a tick boundary: the supervisor's mission replaces the current one (given back to be
+  // freed); the threats known are reported to it and a parked path of it is applied.
+  void swap_in_mission() noexcept;
+  // A rejected mission's reason into last_error.
+  void take_rejection_note() noexcept;
+  // The buffer a path sample is taken into (its sequences reserved), then offer_path().
+  hexnav_msg_GlobalPath& path_slot() noexcept { return *path_in_; }
+  void offer_path(bool valid_data) noexcept;
+  // Threat samples are batched; end_threats() applies the batch in generation order.
+  void offer_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept;
+  void end_threats() noexcept;
+  void offer_state(const hexnav_msg_VehicleState& m, bool valid_data) noexcept;
+
+  // ---- what the tick uses ----
+  Mission* mission() noexcept { return current_; }
+  const Mission* mission() const noexcept { return current_; }
+  // Counts swaps: a tick that sees it change knows a new mission started.
+  std::uint64_t mission_serial() const noexcept { return mission_serial_; }
+  std::int64_t period_ns() const noexcept { return period_ns_; }
+  double period_s() const noexcept { return period_s_; }
+  bool has_state() const noexcept { return has_state_; }
+  const VehicleState& state() const noexcept { return state_; }
+  double state_stamp_s() const noexcept { return state_stamp_s_; }
+  std::uint64_t state_seq() const noexcept { return state_seq_; }  // of the accepted state
+  std::uint32_t flown_plan_id() const noexcept { return flown_plan_id_; }
+  const ThreatTable& threats() const noexcept { return threats_; }
+  SeenInputs seen() const noexcept;
+  // Rejections, the missions' core counters (stale ticks, fallbacks) summed over the run.
+  // sync_timeouts is the pacer's: 0 here.
+  ServiceCounters counters() const noexcept;
+  const InputCounts& taken() const noexcept { return taken_; }
+  const ErrorText& last_error() const noexcept { return last_error_; }
+  const ErrorText& last_state_error() const noexcept { return last_state_error_; }
+  const ErrorText& last_path_error() const noexcept { return last_path_error_; }
+  const ErrorText& last_threat_error() const noexcept { return last_threat_error_; }
+
+ private:
+  void apply_path(const hexnav_msg_GlobalPath& m) noexcept;
+  void apply_threat(const ThreatChange& c) noexcept;
+  void refuse_threat(std::int32_t id, const char* why) noexcept;
+  void set_error(ErrorText& kind_error, const ErrorText& text) noexcept;
+  std::uint32_t outstanding_request() const noexcept;
+  LoopEvent event(LoopEvent::Kind kind) const noexcept;
+
+  std::uint32_t vehicle_id_;
+  bool by_arrival_;
+  MissionChannel& channel_;
+  EventRing& events_;
+  std::uint64_t tick_ = 0;
+  double now_s_ = 0.0;
+
+  Mission* current_ = nullptr;
+  std::uint64_t mission_serial_ = 0;
+  std::int64_t period_ns_ = 100'000'000;  // the current mission's control period
+  double period_s_ = 0.1;
+  StateLimits limits_;
+  // Vehicle state.
+  bool has_state_ = false;
+  VehicleState state_;
+  double state_stamp_s_ = 0.0;
+  std::uint64_t state_seq_ = 0;       // seq of the accepted state
+  std::uint64_t seen_state_seq_ = 0;  // highest seq taken this mission (accepted or not)
+  SeqRestartDetector restart_;
+  // Paths: taken into path_in_; one of another mission (or before any) is parked.
+  dds::Sample<hexnav_msg_GlobalPath> path_in_;
+  dds::Sample<hexnav_msg_GlobalPath> path_parked_;
+  bool parked_ = false;
+  std::uint32_t seen_plan_id_ = 0;   // highest plan_id taken for the current mission
+  std::uint32_t last_plan_id_ = 0;   // newest plan flown or answered this mission
+  std::uint32_t flown_plan_id_ = 0;  // the plan being flown
+  // Threats.
+  ThreatTable threats_;
+  ThreatBatch batch_;
+  std::uint64_t max_generation_ = 0;
+  // Counters and errors.
+  ServiceCounters counters_;
+  std::uint64_t base_stale_ticks_ = 0;  // of the missions before the current one
+  std::uint64_t base_fallbacks_ = 0;
+  InputCounts taken_;
+  ErrorText last_error_;
+  ErrorText last_state_error_, last_path_error_, last_threat_error_;
+  ErrorText scratch_error_;
+};
+
+}  // namespace hexnav::executive::adapter

@@ -1,0 +1,89 @@
+#pragma once
+
+// The pop-ups the executive service knows (docs/executive.md#threats): a fixed table of the live
+// threats, by id, which outlives missions (each new mission's Executive is given every threat
+// known when it is swapped in), and the batch that puts one poll's changes in the order they
+// were written. Plain values in and out, fixed capacity: nothing here allocates, blocks or
+// throws, and nothing touches DDS. Used by the input stage on the loop thread only.
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "hexnav/common/vec2.hpp"
+
+namespace hexnav::executive::adapter {
+
+// The most pop-ups a ReplanRequest carries (idl/replan_request.idl: sequence<Disk, 64>), and so
+// the most the service keeps and gives an Executive (popup_capacity).
+inline constexpr int kMaxThreats = 64;
+
+struct KnownThreat {
+  std::int32_t id = -1;
+  Vec2 center_m;
+  double radius_m = 0.0;
+};
+
+// One report or withdrawal of a threat instance.
+struct ThreatChange {
+  bool withdraw = false;
+  std::int32_t id = -1;
+  Vec2 center_m;
+  double radius_m = 0.0;
+  // Orders a batch: ThreatReport.generation, the order the simulator wrote them in (a
+  // withdrawal sorts after every report: an instance's state is its latest).
+  std::uint64_t generation = 0;
+};
+
+enum class ThreatApplied : std::uint8_t {
+  added,      // a new id, now known
+  moved,      // a known id, its centre and radius replaced
+  withdrawn,  // a known id, now gone
+  not_known,  // a withdrawal of an id not known: nothing changed
+  full,       // a new id while kMaxThreats are known: refused
+};
+
+class ThreatTable {
+ public:
+  static constexpr int kCapacity = kMaxThreats;
+
+  ThreatApplied apply(const ThreatChange& c) noexcept;
+  void clear() noexcept { count_ = 0; }
+
+  // The known threats. A withdrawal moves the last entry into the freed slot: the order is the
+  // order of report_popup calls the executive has seen, which the next mission replays.
+  std::span<const KnownThreat> known() const noexcept { return {entries_.data(), static_cast<std::size_t>(count_)}; }
+  int size() const noexcept { return count_; }
+
+ private:
+  std::array<KnownThreat, kCapacity> entries_{};
+  int count_ = 0;
+};
+
+// The threat changes of one poll, applied in generation order whatever order the reader
+// returned the instances in: the executive's pop-up table then matches `hexnav fly`'s.
+class ThreatBatch {
+ public:
+  static constexpr int kCapacity = 128;
+
+  bool full() const noexcept { return count_ == kCapacity; }
+  bool empty() const noexcept { return count_ == 0; }
+  int size() const noexcept { return count_; }
+  // Precondition: !full() (drain first).
+  void add(const ThreatChange& c) noexcept;
+  // Sorts by generation (stable: equal generations keep their order), calls f(const
+  // ThreatChange&) for each and empties the batch.
+  template <class F>
+  void drain(F&& f) noexcept {
+    sort();
+    for (int i = 0; i < count_; ++i) f(changes_[static_cast<std::size_t>(i)]);
+    count_ = 0;
+  }
+
+ private:
+  void sort() noexcept;
+  std::array<ThreatChange, kCapacity> changes_{};
+  int count_ = 0;
+};
+
+}  // namespace hexnav::executive::adapter

@@ -1,0 +1,272 @@
+#include "hexnav/executive/adapter/input_stage.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace hexnav::executive::adapter {
+
+InputStage::InputStage(std::uint32_t vehicle_id, bool stamp_by_arrival, std::uint32_t path_cells_capacity, MissionChannel& channel,
+                       EventRing& events)
+    : vehicle_id_(vehicle_id), by_arrival_(stamp_by_arrival), channel_(channel), events_(events) {
+  // Room once for the longest path taken without allocating (docs/dds.md#allocation).
+  const auto key_nodes = static_cast<std::uint32_t>(ExecutiveConfig{}.max_key_nodes);
+  for (dds::Sample<hexnav_msg_GlobalPath>* s : {&path_in_, &path_parked_}) {
+    dds::reserve((*s)->key_nodes_m, key_nodes);
+    dds::reserve((*s)->key_node_cells, key_nodes);
+    dds::reserve((*s)->cells, path_cells_capacity);
+  }
+}
+
+// The current mission is the stage's; one still in the mailbox is the mailbox's.
+InputStage::~InputStage() { delete current_; }
+
+void InputStage::poll(InputReaders& r) noexcept {
+  swap_in_mission();
+  take_rejection_note();
+  dds_sample_info_t info;
+  while (r.path.take_one(path_in_, info) > 0) offer_path(info.valid_data);
+  r.threat.take_each([this](const hexnav_msg_ThreatReport& m, const dds_sample_info_t& i) { offer_threat(m, i); });
+  end_threats();
+  r.state.take_each([this](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) { offer_state(m, i.valid_data); });
+}
+
+LoopEvent InputStage::event(LoopEvent::Kind kind) const noexcept {
+  LoopEvent e;
+  e.kind = kind;
+  e.tick = tick_;
+  e.t_s = now_s_;
+  return e;
+}
+
+void InputStage::set_error(ErrorText& kind_error, const ErrorText& text) noexcept {
+  kind_error = text;
+  last_error_ = text;
+}
+
+SeenInputs InputStage::seen() const noexcept {
+  SeenInputs s;
+  s.state_seq = seen_state_seq_;
+  s.threat_generation = max_generation_;
+  s.has_mission = current_ != nullptr;
+  s.mission_id = current_ != nullptr ? current_->mission_id : 0;
+  s.plan_id = seen_plan_id_;
+  return s;
+}
+
+ServiceCounters InputStage::counters() const noexcept {
+  ServiceCounters c = counters_;
+  c.rejected_missions = channel_.rejected.load(std::memory_order_relaxed);
+  c.stale_ticks = base_stale_ticks_ + (current_ != nullptr ? current_->exec->counters().stale_ticks : 0);
+  c.fallbacks = base_fallbacks_ + (current_ != nullptr ? current_->exec->idwa().counters().fallbacks : 0);
+  return c;
+}
+
+std::uint32_t InputStage::outstanding_request() const noexcept {
+  if (current_ == nullptr) return 0;
+  const std::uint32_t id = current_->exec->replan_request().id;
+  // The answer to request k is plan 1 + k.
+  return id > 0 && 1 + id > last_plan_id_ ? id : 0;
+}
+
+// ---- missions -------------------------------------------------------------------------------------
+
+void InputStage::swap_in_mission() noexcept {
+  Mission* fresh = channel_.missions.take();
+  if (fresh == nullptr) return;
+  Mission* old = current_;
+  if (old != nullptr) {
+    base_stale_ticks_ += old->exec->counters().stale_ticks;
+    base_fallbacks_ += old->exec->idwa().counters().fallbacks;
+  }
+  current_ = fresh;
+  ++mission_serial_;
+  channel_.missions.give_back(old);  // freed by the supervisor
+  period_ns_ = fresh->period_ns;
+  period_s_ = fresh->config.idwa.control_period_s;
+  limits_ = fresh->limits;
+  // A new mission starts its own numbering (docs/dds.md#identity-and-numbering).
+  state_seq_ = 0;
+  seen_state_seq_ = 0;
+  max_generation_ = 0;
+  last_plan_id_ = 0;
+  flown_plan_id_ = 0;
+  seen_plan_id_ = 0;
+  // The threats known now are the new executive's too.
+  for (const KnownThreat& t : threats_.known()) {
+    if (!fresh->exec->report_popup(t.id, t.center_m, t.radius_m)) ++counters_.rejected_threats;
+  }
+  LoopEvent e = event(LoopEvent::Kind::mission_started);
+  e.tick = 0;
+  e.a = fresh->mission_id;
+  events_.emit(e);
+  // Its path may have come first.
+  if (parked_ && path_parked_->mission_id == fresh->mission_id) {
+    parked_ = false;
+    seen_plan_id_ = path_parked_->plan_id;
+    apply_path(*path_parked_);
+  }
+}
+
+void InputStage::take_rejection_note() noexcept {
+  ErrorNote* note = channel_.rejections.take();
+  if (note == nullptr) return;
+  last_error_ = note->text;
+  channel_.rejections.give_back(note);
+}
+
+// ---- paths ------------------------------------------------------------------------------------------
+
+void InputStage::offer_path(bool valid_data) noexcept {
+  ++taken_.paths;
+  if (!valid_data) return;
+  const hexnav_msg_GlobalPath& m = *path_in_;
+  if (m.vehicle_id != vehicle_id_) return;
+  if (current_ != nullptr && m.mission_id == current_->mission_id) {
+    seen_plan_id_ = std::max(seen_plan_id_, m.plan_id);
+    apply_path(m);
+  } else {
+    // Another mission's path (or none flies yet): keep the newest until its mission comes.
+    path_parked_.swap(path_in_);
+    parked_ = true;
+  }
+}
+
+void InputStage::apply_path(const hexnav_msg_GlobalPath& m) noexcept {
+  PathContext ctx;
+  ctx.vehicle_id = vehicle_id_;
+  ctx.mission_id = current_->mission_id;
+  ctx.last_plan_id = last_plan_id_;
+  ctx.outstanding_request_id = outstanding_request();
+  ctx.max_key_nodes = current_->config.max_key_nodes;
+  const PathResult res = check_path(m, ctx);
+  Executive& ex = *current_->exec;
+  LoopEvent e = event(LoopEvent::Kind::path_flown);
+  e.a = m.plan_id;
+  switch (res.action) {
+    case PathAction::fly: {
+      const std::span<const Vec2> nodes = key_nodes(m, current_->key_nodes);
+      const char* why = nullptr;
+      if (!ex.set_path(nodes, &why)) {
+        ++counters_.rejected_paths;
+        BadField r;
+        r.field = "key_nodes_m";
+        r.what = why;
+        describe_rejection(scratch_error_, m, r);
+        set_error(last_path_error_, scratch_error_);
+        return;
+      }
+      last_plan_id_ = flown_plan_id_ = m.plan_id;
+      e.b = nodes.size();
+      events_.emit(e);
+      return;
+    }
+    case PathAction::unavailable:
+      ex.path_unavailable();
+      last_plan_id_ = m.plan_id;
+      e.kind = LoopEvent::Kind::path_unavailable;
+      e.text.add(m.reason);
+      events_.emit(e);
+      return;
+    case PathAction::no_plan:
+      last_plan_id_ = m.plan_id;
+      e.kind = LoopEvent::Kind::no_plan;
+      e.text.add(m.reason);
+      events_.emit(e);
+      return;
+    case PathAction::other_mission:
+    case PathAction::ignored:
+      return;
+    case PathAction::rejected:
+      ++counters_.rejected_paths;
+      describe_rejection(scratch_error_, m, res.why);
+      set_error(last_path_error_, scratch_error_);
+      return;
+  }
+}
+
+// ---- threats ----------------------------------------------------------------------------------------
+
+void InputStage::offer_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept {
+  ++taken_.threats;
+  if (info.valid_data) max_generation_ = std::max(max_generation_, m.generation);
+  const ThreatResult res = check_threat(m, info);
+  if (res.action == ThreatAction::keep) return;
+  if (res.action == ThreatAction::rejected) {
+    ++counters_.rejected_threats;
+    describe_rejection(scratch_error_, m, res.why);
+    set_error(last_threat_error_, scratch_error_);
+    return;
+  }
+  if (batch_.full()) end_threats();
+  ThreatChange c;
+  c.withdraw = res.action == ThreatAction::withdraw;
+  c.id = m.threat_id;
+  c.center_m = {m.center_m.x_m, m.center_m.y_m};
+  c.radius_m = m.radius_m;
+  // Withdrawals after every report of the batch: an instance's state is its latest.
+  c.generation = c.withdraw ? ~0ULL : m.generation;
+  batch_.add(c);
+}
+
+void InputStage::end_threats() noexcept {
+  batch_.drain([this](const ThreatChange& c) { apply_threat(c); });
+}
+
+void InputStage::refuse_threat(std::int32_t id, const char* why) noexcept {
+  ++counters_.rejected_threats;
+  scratch_error_.clear();
+  scratch_error_.add("threat_report(threat ").add_int(id).add(").threat_id: ").add(why);
+  set_error(last_threat_error_, scratch_error_);
+}
+
+void InputStage::apply_threat(const ThreatChange& c) noexcept {
+  switch (threats_.apply(c)) {
+    case ThreatApplied::withdrawn:
+      if (current_ != nullptr) current_->exec->withdraw_popup(c.id);
+      return;
+    case ThreatApplied::not_known:
+      return;
+    case ThreatApplied::full:
+      return refuse_threat(c.id, "more than 64 threats known at once");
+    case ThreatApplied::added:
+    case ThreatApplied::moved:
+      if (current_ != nullptr && !current_->exec->report_popup(c.id, c.center_m, c.radius_m)) {
+        refuse_threat(c.id, "the executive refused it");
+      }
+      return;
+  }
+}
+
+// ---- states -----------------------------------------------------------------------------------------
+
+void InputStage::offer_state(const hexnav_msg_VehicleState& m, bool valid_data) noexcept {
+  ++taken_.states;
+  if (!valid_data || m.vehicle_id != vehicle_id_) return;
+  seen_state_seq_ = std::max(seen_state_seq_, m.seq);
+  VehicleState s;
+  StateResult res = to_core(m, vehicle_id_, state_seq_, limits_, s);
+  if (res.verdict == Verdict::rejected && std::strcmp(res.why.field, "seq") == 0 && restart_.stale(m.seq)) {
+    // A restarted numbering (seq_restart.hpp): this one is the new stream's first.
+    LoopEvent e = event(LoopEvent::Kind::seq_restarted);
+    e.a = state_seq_;
+    e.b = m.seq;
+    events_.emit(e);
+    res = to_core(m, vehicle_id_, 0, limits_, s);
+  }
+  if (res.verdict == Verdict::rejected) {
+    ++counters_.rejected_states;
+    describe_rejection(scratch_error_, m, res.why);
+    set_error(last_state_error_, scratch_error_);
+    return;
+  }
+  if (res.verdict != Verdict::accepted) return;
+  restart_.accepted();
+  state_ = s;
+  has_state_ = true;
+  state_seq_ = m.seq;
+  // Real time: stamped by arrival on the executive's clock (hosts' clocks are not
+  // synchronised). Lockstep: the simulator's mission time, on the tick grid.
+  state_stamp_s_ = by_arrival_ ? now_s_ : mission_time_s(m.stamp_ns, period_ns_, period_s_);
+}
+
+}  // namespace hexnav::executive::adapter

@@ -1,0 +1,105 @@
+#include "hexnav/executive/adapter/pacer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hexnav/executive/adapter/realtime.hpp"
+
+namespace hexnav::executive::adapter {
+
+// ---- real time ----------------------------------------------------------------------------------
+
+std::int64_t RealtimePacer::release_period_ns(std::int64_t control_period_ns, double speed) noexcept {
+  return std::max<std::int64_t>(1, std::llround(static_cast<double>(control_period_ns) / speed));
+}
+
+void RealtimePacer::start(std::int64_t now_ns, std::int64_t control_period_ns) noexcept {
+  start_ns_ = now_ns;
+  next_ns_ = now_ns;
+  deadline_ns_ = now_ns;
+  period_ns_ = release_period_ns(control_period_ns, speed_);
+  k_ = 0;
+}
+
+RealtimePacer::Tick RealtimePacer::wait() noexcept {
+  sleep_until_ns(next_ns_);
+  Tick t;
+  t.k = k_++;
+  t.deadline_ns = next_ns_;
+  t.wake_ns = monotonic_ns();
+  t.now_s = speed_ * static_cast<double>(t.wake_ns - start_ns_) * 1e-9;
+  deadline_ns_ = next_ns_;
+  return t;
+}
+
+RealtimePacer::Finish RealtimePacer::finish(std::int64_t end_ns, std::int64_t control_period_ns) noexcept {
+  period_ns_ = release_period_ns(control_period_ns, speed_);
+  next_ns_ = deadline_ns_ + period_ns_;
+  Finish f;
+  if (end_ns > next_ns_) {
+    f.overrun = true;
+    const std::int64_t missed = (end_ns - next_ns_) / period_ns_ + 1;
+    f.skipped = static_cast<std::uint64_t>(missed);
+    next_ns_ += missed * period_ns_;
+  }
+  return f;
+}
+
+// ---- lockstep -----------------------------------------------------------------------------------
+
+bool synced(const ClockTick& c, const SeenInputs& seen) noexcept {
+  if (c.state_seq != 0 && seen.state_seq < c.state_seq) return false;
+  if (seen.threat_generation < c.threat_generation) return false;
+  if (c.plan_id != 0 && !(seen.has_mission && seen.mission_id == c.mission_id && seen.plan_id >= c.plan_id)) return false;
+  return true;
+}
+
+void describe_missing(const ClockTick& c, const SeenInputs& seen, FixedText<160>& out) noexcept {
+  if (c.state_seq != 0 && seen.state_seq < c.state_seq) {
+    out.add("vehicle state seq ").add_uint(c.state_seq).add(" (seen ").add_uint(seen.state_seq).add(") ");
+  }
+  if (seen.threat_generation < c.threat_generation) {
+    out.add("threat generation ").add_uint(c.threat_generation).add(" (seen ").add_uint(seen.threat_generation).add(") ");
+  }
+  if (c.plan_id != 0 && !(seen.has_mission && seen.mission_id == c.mission_id && seen.plan_id >= c.plan_id)) {
+    out.add("mission ").add_uint(c.mission_id).add(" plan ").add_uint(c.plan_id);
+  }
+}
+
+LockstepPacer::Decision LockstepPacer::on_clock(const ClockTick& c, std::int64_t control_period_ns) noexcept {
+  Decision d;
+  if (c.state == ClockTick::State::finished && c.mission_id != finished_mission_) {
+    finished_mission_ = c.mission_id;
+    d.finished = true;
+  }
+  if (c.state != ClockTick::State::running) return d;
+  if (have_clock_ && c.mission_id == clock_mission_ && c.tick == clock_tick_) return d;  // seen
+  if (c.period_ns != control_period_ns && c.mission_id != period_warned_mission_) {
+    // The executive steps on its mission's control period whatever the clock says; a
+    // simulator on another period flies a different vehicle than the executive predicts.
+    period_warned_mission_ = c.mission_id;
+    d.period_mismatch = true;
+  }
+  d.step = true;
+  return d;
+}
+
+void LockstepPacer::stepped(const ClockTick& c) noexcept {
+  have_clock_ = true;
+  clock_mission_ = c.mission_id;
+  clock_tick_ = c.tick;
+}
+
+LockstepPacer::Sync LockstepPacer::sync(const ClockTick& c, SyncSource& src, std::int64_t timeout_ns) noexcept {
+  if (synced(c, src.seen())) return Sync::synced;
+  const std::int64_t deadline = src.now_ns() + timeout_ns;
+  for (;;) {
+    src.poll();
+    if (synced(c, src.seen())) return Sync::synced;
+    const std::int64_t left = deadline - src.now_ns();
+    if (left <= 0) return Sync::timed_out;
+    if (!src.wait(std::min(left, kSyncSlice_ns))) return Sync::stopped;
+  }
+}
+
+}  // namespace hexnav::executive::adapter

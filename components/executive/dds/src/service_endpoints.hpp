@@ -1,0 +1,81 @@
+#pragma once
+
+// The executive service's DDS entities (private to service.cpp): the participant, a reader or
+// writer per topic (docs/dds.md#topics), the waitsets the loop and the supervisor block on,
+// and the samples the loop takes and writes in place.
+
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/executive/adapter/input_stage.hpp"
+#include "hexnav/executive/adapter/service.hpp"
+
+namespace hexnav::executive::adapter {
+
+struct ExecutiveService::Endpoints {
+  explicit Endpoints(dds_domainid_t domain)
+      : participant(domain),
+        mission_topic(participant, dds::profile::mission_request()),
+        mission(participant, mission_topic, dds::profile::mission_request()),
+        path_topic(participant, dds::profile::global_path()),
+        path(participant, path_topic, dds::profile::global_path()),
+        threat_topic(participant, dds::profile::threat_report()),
+        threat(participant, threat_topic, dds::profile::threat_report()),
+        state_topic(participant, dds::profile::vehicle_state()),
+        state(participant, state_topic, dds::profile::vehicle_state()),
+        clock_topic(participant, dds::profile::sim_clock()),
+        clock(participant, clock_topic, dds::profile::sim_clock()),
+        planner_topic(participant, dds::profile::planner_status()),
+        planner(participant, planner_topic, dds::profile::planner_status()),
+        command_topic(participant, dds::profile::velocity_command()),
+        command(participant, command_topic, dds::profile::velocity_command()),
+        replan_topic(participant, dds::profile::replan_request()),
+        replan(participant, replan_topic, dds::profile::replan_request()),
+        status_topic(participant, dds::profile::executive_status()),
+        status(participant, status_topic, dds::profile::executive_status()),
+        stop_guard(participant),
+        loop_ws(participant),
+        sync_ws(participant),
+        supervisor_ws(participant),
+        clock_unread(dds::check(dds_create_readcondition(clock.handle(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE |
+                                                                               DDS_ANY_INSTANCE_STATE),
+                                "sim_clock")),
+        inputs{path, threat, state} {}
+
+  dds::Participant participant;
+  dds::Topic<hexnav_msg_MissionRequest> mission_topic;
+  dds::Reader<hexnav_msg_MissionRequest> mission;
+  dds::Topic<hexnav_msg_GlobalPath> path_topic;
+  dds::Reader<hexnav_msg_GlobalPath> path;
+  dds::Topic<hexnav_msg_ThreatReport> threat_topic;
+  dds::Reader<hexnav_msg_ThreatReport> threat;
+  dds::Topic<hexnav_msg_VehicleState> state_topic;
+  dds::Reader<hexnav_msg_VehicleState> state;
+  dds::Topic<hexnav_msg_SimClock> clock_topic;
+  dds::Reader<hexnav_msg_SimClock> clock;
+  dds::Topic<hexnav_msg_PlannerStatus> planner_topic;
+  dds::Reader<hexnav_msg_PlannerStatus> planner;
+  dds::Topic<hexnav_msg_VelocityCommand> command_topic;
+  dds::Writer<hexnav_msg_VelocityCommand> command;
+  dds::Topic<hexnav_msg_ReplanRequest> replan_topic;
+  dds::Writer<hexnav_msg_ReplanRequest> replan;
+  dds::Topic<hexnav_msg_ExecutiveStatus> status_topic;
+  dds::Writer<hexnav_msg_ExecutiveStatus> status;
+  dds::GuardCondition stop_guard;
+  dds::WaitSet loop_ws;        // lockstep: clock, inputs, stop
+  dds::WaitSet sync_ws;        // lockstep sync: inputs, stop
+  dds::WaitSet supervisor_ws;  // missions, stop
+  // SimClock is read, not taken: the sample stays in the reader's history until the next one
+  // replaces it, so it is freed by the thread that delivers the next (the one that allocated
+  // it), not by the loop. Freeing it on the loop moved Cyclone's pooled samples between the
+  // threads' free-list slots, which now and then mallocs a free-list magazine on the loop
+  // (executive_dds_alloc_tests, lockstep). The loop waits on, and reads, unread samples only.
+  dds_entity_t clock_unread;  // a read condition of `clock` (deleted with it)
+  dds_return_t read_clock(dds_sample_info_t& info) noexcept {
+    void* ptr = clock_sample.get();
+    return dds_read_mask(clock.handle(), &ptr, &info, 1, 1, DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE);
+  }
+  dds::Sample<hexnav_msg_SimClock> clock_sample;
+  InputReaders inputs;
+  hexnav_msg_VelocityCommand command_sample{};
+};
+
+}  // namespace hexnav::executive::adapter

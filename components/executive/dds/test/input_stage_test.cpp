@@ -1,0 +1,244 @@
+// The loop's input stage (input_stage.hpp) and the restart rule it uses (seq_restart.hpp),
+// sample by sample through offer_*(): missions swapped in, paths flown or parked, threats in
+// generation order and carried into the next mission, states validated and stamped, rejections
+// counted with their reason. No domain: samples are built in memory.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hexnav/dds/mission.hpp"
+#include "hexnav/executive/adapter/input_stage.hpp"
+#include "hexnav/executive/adapter/supervisor.hpp"
+#include "peer.hpp"
+
+using namespace hexnav;
+using namespace hexnav::executive;
+using namespace hexnav::executive::adapter;
+
+TEST_CASE("seq restart: kSamples stale states in a row, each above the one before, are a new stream", "[executive][input]") {
+  SeqRestartDetector d;
+  for (std::uint64_t s = 1; s < SeqRestartDetector::kSamples; ++s) REQUIRE_FALSE(d.stale(s));
+  CHECK(d.run() == SeqRestartDetector::kSamples - 1);
+  CHECK(d.stale(SeqRestartDetector::kSamples));
+  // Not increasing: the run starts over.
+  SeqRestartDetector e;
+  for (std::uint64_t s = 1; s < SeqRestartDetector::kSamples; ++s) e.stale(s);
+  CHECK_FALSE(e.stale(3));
+  CHECK(e.run() == 1);
+  // An accepted state breaks the run.
+  for (std::uint64_t s = 4; s < 10; ++s) e.stale(s);
+  e.accepted();
+  CHECK(e.run() == 0);
+  CHECK_FALSE(e.stale(11));
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Stage {
+  MissionChannel channel;
+  std::unique_ptr<EventRing> events = std::make_unique<EventRing>();
+  InputStage in;
+  test::OpenWorld world;
+  explicit Stage(bool by_arrival = false) : in(1, by_arrival, 1024, channel, *events) {}
+
+  void post_mission(std::uint64_t id) {
+    dds::Sample<hexnav_msg_MissionRequest> r;
+    r->vehicle_id = 1;
+    r->mission_id = id;
+    dds::set_scenario_fields(*r, world.scenario);
+    dds::set_string(r->source, world.scenario.source);
+    dds::set_string(r->scenario_yaml, "");
+    auto m = build_mission(*r);
+    REQUIRE(m.ok());
+    channel.missions.post(std::move(*m));
+  }
+  void path(std::uint64_t mission, std::uint32_t plan, const std::vector<Vec2>& nodes, bool valid = true) {
+    hexnav_msg_GlobalPath& g = in.path_slot();
+    g.vehicle_id = 1;
+    g.mission_id = mission;
+    g.plan_id = plan;
+    g.status = hexnav_msg_PLAN_OK;
+    REQUIRE(g.key_nodes_m._maximum >= nodes.size());
+    g.key_nodes_m._length = static_cast<std::uint32_t>(nodes.size());
+    for (std::size_t i = 0; i < nodes.size(); ++i) g.key_nodes_m._buffer[i] = {nodes[i].x, nodes[i].y};
+    in.offer_path(valid);
+  }
+  void threat(std::int32_t id, Vec2 c, double r, std::uint64_t gen, dds_instance_state_t state = DDS_IST_ALIVE) {
+    hexnav_msg_ThreatReport t{};
+    t.threat_id = id;
+    t.center_m = {c.x, c.y};
+    t.radius_m = r;
+    t.generation = gen;
+    dds_sample_info_t info{};
+    info.valid_data = state == DDS_IST_ALIVE;
+    info.instance_state = state;
+    in.offer_threat(t, info);
+  }
+  hexnav_msg_VehicleState state(std::uint64_t seq, std::int64_t stamp_ns = 0) const {
+    const VehicleState s = world.start_state();
+    hexnav_msg_VehicleState m{};
+    m.vehicle_id = 1;
+    m.seq = seq;
+    m.stamp_ns = stamp_ns;
+    m.x_m = s.position_m.x;
+    m.y_m = s.position_m.y;
+    m.heading_rad = s.heading_rad;
+    return m;
+  }
+  std::vector<LoopEvent::Kind> drain_events() {
+    std::vector<LoopEvent::Kind> k;
+    LoopEvent e;
+    while (events->pop(e)) k.push_back(e.kind);
+    return k;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("input stage: a mission is swapped in at a tick boundary and its path flown", "[executive][input]") {
+  Stage s;
+  s.in.swap_in_mission();
+  CHECK(s.in.mission() == nullptr);
+  s.post_mission(1);
+  s.in.set_time(0, 0.0);
+  s.in.swap_in_mission();
+  REQUIRE(s.in.mission() != nullptr);
+  CHECK(s.in.mission()->mission_id == 1);
+  CHECK(s.in.mission_serial() == 1);
+  CHECK(s.in.period_ns() == 100'000'000);
+  s.path(1, 1, s.world.path);
+  CHECK(s.in.flown_plan_id() == 1);
+  CHECK(s.in.seen().plan_id == 1);
+  CHECK(s.in.taken().paths == 1);
+  CHECK(s.drain_events() == std::vector<LoopEvent::Kind>{LoopEvent::Kind::mission_started, LoopEvent::Kind::path_flown});
+  // An old plan again changes nothing; a NaN key node is rejected with its field.
+  s.path(1, 1, s.world.path);
+  CHECK(s.in.counters().rejected_paths == 0);
+  std::vector<Vec2> bad = s.world.path;
+  bad[1].y = kNaN;
+  s.path(1, 2, bad);
+  CHECK(s.in.flown_plan_id() == 1);
+  CHECK(s.in.counters().rejected_paths == 1);
+  CHECK_THAT(std::string(s.in.last_error().view()), Catch::StartsWith("global_path(vehicle 1, mission 1, plan 2).key_nodes_m[1]: not finite"));
+  CHECK(std::string(s.in.last_path_error().view()) == std::string(s.in.last_error().view()));
+  // A second mission replaces the first; the first goes back to the supervisor's side.
+  s.post_mission(2);
+  s.in.swap_in_mission();
+  CHECK(s.in.mission()->mission_id == 2);
+  CHECK(s.in.mission_serial() == 2);
+  CHECK(s.in.flown_plan_id() == 0);
+  std::unique_ptr<Mission> back = s.channel.missions.collect();
+  REQUIRE(back);
+  CHECK(back->mission_id == 1);
+}
+
+TEST_CASE("input stage: a path that comes before its mission is parked and flown once the mission is in", "[executive][input]") {
+  Stage s;
+  s.path(1, 1, s.world.path);  // no mission yet
+  CHECK(s.in.flown_plan_id() == 0);
+  s.path(7, 1, s.world.path);  // another mission's is newer: it is the one kept
+  s.path(1, 1, s.world.path);
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  CHECK(s.in.flown_plan_id() == 1);
+  CHECK(s.in.seen().plan_id == 1);
+  s.path(9, 1, s.world.path);  // another mission's, while one flies: parked, not flown
+  CHECK(s.in.flown_plan_id() == 1);
+  CHECK(s.in.counters().rejected_paths == 0);
+}
+
+TEST_CASE("input stage: states are validated, stamped on the tick grid or by arrival, restarts detected", "[executive][input]") {
+  Stage s;
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  s.in.offer_state(s.state(1, 1'500'000'000), true);
+  REQUIRE(s.in.has_state());
+  CHECK(s.in.state_seq() == 1);
+  CHECK(s.in.state_stamp_s() == 15 * 0.1);  // mission time: k * dt exactly
+  // Bad ones are rejected and counted, the good one kept.
+  hexnav_msg_VehicleState nan = s.state(2);
+  nan.x_m = kNaN;
+  s.in.offer_state(nan, true);
+  CHECK(s.in.state_seq() == 1);
+  CHECK(s.in.counters().rejected_states == 1);
+  CHECK_THAT(std::string(s.in.last_state_error().view()), Catch::Contains(".x_m: not finite"));
+  CHECK(s.in.seen().state_seq == 2);  // taken, though rejected: the lockstep sync counts it
+  hexnav_msg_VehicleState other = s.state(50);
+  other.vehicle_id = 2;
+  s.in.offer_state(other, true);  // another vehicle's: ignored, not counted
+  s.in.offer_state(s.state(3), false);  // no data: ignored
+  CHECK(s.in.counters().rejected_states == 1);
+  CHECK(s.in.taken().states == 4);
+  s.in.offer_state(s.state(30), true);
+  REQUIRE(s.in.state_seq() == 30);
+  s.drain_events();
+  // A restarted numbering: rejected until kSamples in a row, the last accepted.
+  for (int i = 1; i <= SeqRestartDetector::kSamples; ++i) s.in.offer_state(s.state(static_cast<std::uint64_t>(i)), true);
+  CHECK(s.in.state_seq() == static_cast<std::uint64_t>(SeqRestartDetector::kSamples));
+  CHECK(s.in.counters().rejected_states == 1 + SeqRestartDetector::kSamples - 1);
+  CHECK(s.drain_events() == std::vector<LoopEvent::Kind>{LoopEvent::Kind::seq_restarted});
+
+  Stage rt(true);  // real time: stamped with the tick's clock
+  rt.post_mission(1);
+  rt.in.swap_in_mission();
+  rt.in.set_time(5, 0.73);
+  rt.in.offer_state(rt.state(1, 999'000'000'000), true);
+  CHECK(rt.in.state_stamp_s() == 0.73);
+}
+
+TEST_CASE("input stage: threats in generation order, withdrawn on disposal, kept across missions, 64 at most", "[executive][input]") {
+  Stage s;
+  const Grid& g = s.world.scenario.map.grid();
+  // Before a mission: the table still learns them.
+  s.threat(1, g.center({9, 2}), 300.0, 5);
+  s.threat(2, g.center({9, 4}), 300.0, 2);
+  s.in.end_threats();
+  REQUIRE(s.in.threats().size() == 2);
+  CHECK(s.in.threats().known()[0].id == 2);  // generation 2 was written first
+  CHECK(s.in.seen().threat_generation == 5);
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  const auto known = s.in.mission()->exec->known_popups();
+  REQUIRE(known.size() == 2);
+  CHECK(known[0].id == 2);
+  CHECK(known[1].id == 1);
+  CHECK(s.in.seen().threat_generation == 0);  // a new mission's numbering
+  // A disposal withdraws, from the table and the executive.
+  s.threat(2, {}, 0.0, 0, DDS_IST_NOT_ALIVE_DISPOSED);
+  s.in.end_threats();
+  CHECK(s.in.threats().size() == 1);
+  CHECK(s.in.mission()->exec->known_popups().size() == 1);
+  // A writer gone is not a threat gone.
+  s.threat(1, {}, 0.0, 0, DDS_IST_NOT_ALIVE_NO_WRITERS);
+  s.in.end_threats();
+  CHECK(s.in.threats().size() == 1);
+  // Bad reports are rejected with their field.
+  s.threat(-4, g.center({1, 1}), 300.0, 6);
+  s.in.end_threats();
+  CHECK(s.in.counters().rejected_threats == 1);
+  CHECK_THAT(std::string(s.in.last_threat_error().view()), Catch::StartsWith("threat_report(threat -4).threat_id: must be >= 0"));
+  // 64 known at once; the 65th is refused.
+  for (int i = 0; i < kMaxThreats; ++i) s.threat(100 + i, {static_cast<double>(i) * 50.0, -5000.0}, 10.0, 10 + static_cast<std::uint64_t>(i));
+  s.in.end_threats();
+  CHECK(s.in.threats().size() == kMaxThreats);
+  CHECK(s.in.counters().rejected_threats == 2);
+  CHECK_THAT(std::string(s.in.last_error().view()), Catch::Contains("more than 64 threats known at once"));
+  CHECK(s.in.taken().threats == 5 + kMaxThreats);
+}
+
+TEST_CASE("input stage: a rejected mission's reason becomes last_error, its count the channel's", "[executive][input]") {
+  Stage s;
+  auto note = std::make_unique<ErrorNote>();
+  note->text.add("mission_request(vehicle 1, mission 2).start: [40, 2] is off the grid");
+  s.channel.rejections.post(std::move(note));
+  s.channel.rejected = 1;
+  s.in.take_rejection_note();
+  CHECK(std::string(s.in.last_error().view()) == "mission_request(vehicle 1, mission 2).start: [40, 2] is off the grid");
+  CHECK(s.in.counters().rejected_missions == 1);
+  CHECK(s.channel.rejections.collect() != nullptr);  // given back to be freed
+}

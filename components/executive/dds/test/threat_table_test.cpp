@@ -1,0 +1,85 @@
+// The service's threat table and batch (threat_table.hpp): plain values, no domain.
+#include <catch2/catch.hpp>
+
+#include <vector>
+
+#include "hexnav/executive/adapter/threat_table.hpp"
+
+using namespace hexnav;
+using namespace hexnav::executive::adapter;
+
+namespace {
+
+ThreatChange report(std::int32_t id, double x, double r, std::uint64_t gen = 0) {
+  ThreatChange c;
+  c.id = id;
+  c.center_m = {x, 0.0};
+  c.radius_m = r;
+  c.generation = gen;
+  return c;
+}
+ThreatChange withdrawal(std::int32_t id) {
+  ThreatChange c;
+  c.withdraw = true;
+  c.id = id;
+  c.generation = ~0ULL;
+  return c;
+}
+std::vector<std::int32_t> ids(const ThreatTable& t) {
+  std::vector<std::int32_t> v;
+  for (const KnownThreat& k : t.known()) v.push_back(k.id);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("threat table: reports add or move by id, withdrawals remove, the order is the executive's", "[executive][threats]") {
+  ThreatTable t;
+  CHECK(t.apply(report(4, 100.0, 50.0)) == ThreatApplied::added);
+  CHECK(t.apply(report(7, 200.0, 60.0)) == ThreatApplied::added);
+  CHECK(t.apply(report(9, 300.0, 70.0)) == ThreatApplied::added);
+  CHECK(ids(t) == std::vector<std::int32_t>{4, 7, 9});
+  // A known id moves in place.
+  CHECK(t.apply(report(7, 250.0, 65.0)) == ThreatApplied::moved);
+  CHECK(ids(t) == std::vector<std::int32_t>{4, 7, 9});
+  CHECK(t.known()[1].center_m.x == 250.0);
+  CHECK(t.known()[1].radius_m == 65.0);
+  // A withdrawal moves the last entry into the freed slot.
+  CHECK(t.apply(withdrawal(4)) == ThreatApplied::withdrawn);
+  CHECK(ids(t) == std::vector<std::int32_t>{9, 7});
+  CHECK(t.apply(withdrawal(4)) == ThreatApplied::not_known);
+  CHECK(t.size() == 2);
+  t.clear();
+  CHECK(t.size() == 0);
+}
+
+TEST_CASE("threat table: a new id beyond kMaxThreats is refused, a known one still moves", "[executive][threats]") {
+  ThreatTable t;
+  for (int i = 0; i < kMaxThreats; ++i) REQUIRE(t.apply(report(i, i * 10.0, 5.0)) == ThreatApplied::added);
+  CHECK(t.size() == kMaxThreats);
+  CHECK(t.apply(report(1000, 0.0, 5.0)) == ThreatApplied::full);
+  CHECK(t.size() == kMaxThreats);
+  CHECK(t.apply(report(3, 1.0, 6.0)) == ThreatApplied::moved);
+  CHECK(t.apply(withdrawal(0)) == ThreatApplied::withdrawn);
+  CHECK(t.apply(report(1000, 0.0, 5.0)) == ThreatApplied::added);
+}
+
+TEST_CASE("threat batch: drained in generation order, stable, withdrawals last", "[executive][threats]") {
+  ThreatBatch b;
+  b.add(report(1, 0.0, 1.0, 5));
+  b.add(withdrawal(2));
+  b.add(report(3, 0.0, 1.0, 2));
+  b.add(report(4, 0.0, 1.0, 2));  // same generation as 3: stays after it
+  b.add(report(5, 0.0, 1.0, 9));
+  std::vector<std::int32_t> order;
+  b.drain([&](const ThreatChange& c) { order.push_back(c.id); });
+  CHECK(order == std::vector<std::int32_t>{3, 4, 1, 5, 2});
+  CHECK(b.empty());
+  // Full at its capacity.
+  for (int i = 0; i < ThreatBatch::kCapacity; ++i) b.add(report(i, 0.0, 1.0, static_cast<std::uint64_t>(ThreatBatch::kCapacity - i)));
+  CHECK(b.full());
+  std::vector<std::uint64_t> gens;
+  b.drain([&](const ThreatChange& c) { gens.push_back(c.generation); });
+  REQUIRE(gens.size() == static_cast<std::size_t>(ThreatBatch::kCapacity));
+  CHECK(std::is_sorted(gens.begin(), gens.end()));
+}
