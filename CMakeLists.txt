@@ -39,3 +39,7 @@ add_subdirectory(sim)
 if(HEXNAV_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+# Cross-component benchmarks (whole flights: they link sim/, which components may not).
+if(HEXNAV_BUILD_BENCH)
+  add_subdirectory(tests/bench)
+endif()

@@ -13,5 +13,16 @@ hexnav_add_test(NAME flight_system_tests
   SOURCES flight_missions_test.cpp
   LIBS hexnav_flight hexnav_scengen)
 
+# The lockstep contract end to end in one process: the executive service over DDS flies
+# hexnav fly's trajectory bit for bit (the test plays simulator and planner with sim/flight's
+# parts, which the executive component may not link).
+hexnav_add_test(NAME lockstep_fly_tests
+  SOURCES lockstep_fly_test.cpp
+  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core)
+if(TARGET lockstep_fly_tests)
+  target_include_directories(lockstep_fly_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/executive/dds/test)
+  target_compile_definitions(lockstep_fly_tests PRIVATE HEXNAV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
+endif()
+
 # The DDS flight system end to end (three processes; three network-namespace hosts).
 add_subdirectory(dds)

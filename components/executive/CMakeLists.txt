@@ -1,10 +1,8 @@
 # Executive: the onboard flight logic (IDWA, key-node sequencing, modes). core/ is pure
 # algorithm over common/ (FCL through hexnav_threat_field); dds/ is its DDS adapter and the
-# real-time / lockstep service loop; main.cpp is the hexnav-executive service.
+# real-time / lockstep service loop; main.cpp is the hexnav-executive service. Its benchmark
+# (hexnav_bench_executive) flies whole missions and lives in tests/bench.
 add_subdirectory(core)
-if(HEXNAV_BUILD_BENCH)
-  add_subdirectory(bench)
-endif()
 # The DDS adapter and the hexnav-executive service.
 add_subdirectory(dds)
 

@@ -32,13 +32,9 @@ hexnav_add_test(NAME executive_dds_tests
     test/supervisor_test.cpp
     test/run_stats_test.cpp
     test/service_test.cpp
-    test/lockstep_fly_test.cpp
-  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core nlohmann_json::nlohmann_json)
+  LIBS hexnav_executive_dds nlohmann_json::nlohmann_json)
 
 # Counts heap allocations (replaces operator new and malloc for the whole executable, hence its own).
 hexnav_add_test(NAME executive_dds_alloc_tests
   SOURCES test/alloc_test.cpp
   LIBS hexnav_executive_dds)
-if(TARGET executive_dds_tests)
-  target_compile_definitions(executive_dds_tests PRIVATE HEXNAV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
-endif()

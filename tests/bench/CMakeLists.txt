@@ -1,5 +1,8 @@
+# Cross-component benchmarks (they fly whole missions, so they link sim/ libraries, which no
+# component may). The DDS benchmarks are scripts (dds_bench.sh).
+
 # `hexnav_bench_executive [SCENARIO [POPUPS]]`: IDWA cycle times (swept vs per-point), FCL
-# queries and allocations per cycle, wall time of a 30x30 flight (docs/executive.md).
+# queries and allocations per cycle, wall time of a 30x30 flight (docs/executive.md#benchmarks).
 add_executable(hexnav_bench_executive executive_bench.cpp)
 target_link_libraries(hexnav_bench_executive PRIVATE hexnav_flight hexnav_executive_core hexnav_scengen hexnav_options)
 target_compile_definitions(hexnav_bench_executive PRIVATE HEXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
