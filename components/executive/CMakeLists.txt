@@ -2,9 +2,11 @@
 # algorithm over common/ (FCL through hexnav_threat_field); dds/ is its DDS adapter and the
 # real-time / lockstep service loop; main.cpp is the hexnav-executive service. Its benchmark
 # (hexnav_bench_executive) flies whole missions and lives in tests/bench.
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
 add_subdirectory(core)
 # The DDS adapter and the hexnav-executive service.
 add_subdirectory(dds)
 
 add_executable(hexnav-executive main.cpp)
-target_link_libraries(hexnav-executive PRIVATE hexnav_executive_dds CLI11::CLI11 hexnav_options)
+target_link_libraries(hexnav-executive PRIVATE hexnav_executive_dds CLI11::CLI11 fmt::fmt hexnav_options)

@@ -1,13 +1,12 @@
 // hexnav-executive: the onboard executive service (docs/executive.md#the-dds-service-hexnav-executive).
 // Exit status: 0 after SIGINT/SIGTERM or --exit-after, 1 when DDS fails, 2 on a bad command line.
 
-#include <signal.h>
-#include <time.h>
-
-#include <cstdio>
 #include <exception>
+#include <fmt/format.h>
 #include <fstream>
 #include <optional>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
 #include <string>
 
 #include "hexnav/common/cli11.hpp"
@@ -29,6 +28,8 @@ using hexnav::executive::adapter::ServiceOptions;
 }  // namespace
 
 int main(int argc, char** argv) {
+  auto log = spdlog::get("hexnav-executive");
+  if (!log) log = spdlog::stderr_logger_mt("hexnav-executive");
   CLI::App app{"hexnav-executive: the onboard executive (IDWA at the control period) on DDS. See docs/executive.md."};
   ServiceOptions o;
   bool lockstep = false;
@@ -60,13 +61,13 @@ int main(int argc, char** argv) {
   o.loop = lockstep ? LoopKind::lockstep : LoopKind::realtime;
   o.lock_memory = !no_mlock;
   if (auto bad = o.validate()) {
-    std::fprintf(stderr, "hexnav-executive: %s\n", bad->c_str());
+    log->error("{}", *bad);
     return kExitUsage;
   }
   if (!o.stats_json.empty()) {
     std::ofstream probe(o.stats_json, std::ios::app);
     if (!probe) {
-      std::fprintf(stderr, "hexnav-executive: --stats-json: cannot write %s\n", o.stats_json.c_str());
+      log->error("--stats-json: cannot write {}", o.stats_json);
       return kExitUsage;
     }
   }
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
     dom = hexnav::dds::open_domain(o.domain);
     service.emplace(o);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hexnav-executive: DDS set-up failed: %s\n", e.what());
+    log->error("DDS set-up failed: {}", e.what());
     return kExitDds;
   }
 
@@ -94,27 +95,22 @@ int main(int argc, char** argv) {
   try {
     service->start();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hexnav-executive: could not start: %s\n", e.what());
+    log->error("could not start: {}", e.what());
     return kExitDds;
   }
-  char pacing[96];
-  if (o.loop == LoopKind::lockstep) {
-    std::snprintf(pacing, sizeof pacing, "one tick per SimClock tick (sync wait %g s)", o.sync_timeout_s);
-  } else {
-    std::snprintf(pacing, sizeof pacing, "CLOCK_MONOTONIC deadlines every %g ms (speed %g)", 1e3 * service->period_s() / o.speed, o.speed);
-  }
-  char exit_note[48] = "";
-  if (o.exit_after_s > 0) std::snprintf(exit_note, sizeof exit_note, ", exits after %g s", o.exit_after_s);
-  std::fprintf(stderr,
-               "hexnav-executive: domain %d, vehicle %u, DDS config %s\n"
-               "hexnav-executive: loop %s: control period %g s (until a mission says otherwise), %s; status %g Hz%s\n"
-               "hexnav-executive: %s; %s\n",
-               domain, o.vehicle_id, hexnav::dds::config_description().c_str(), to_string(o.loop), service->period_s(), pacing,
-               o.status_hz, exit_note, service->sched_detail().c_str(), service->mlock_detail().c_str());
+  const std::string pacing =
+      o.loop == LoopKind::lockstep
+          ? fmt::format("one tick per SimClock tick (sync wait {:g} s)", o.sync_timeout_s)
+          : fmt::format("CLOCK_MONOTONIC deadlines every {:g} ms (speed {:g})", 1e3 * service->period_s() / o.speed, o.speed);
+  const std::string exit_note = o.exit_after_s > 0 ? fmt::format(", exits after {:g} s", o.exit_after_s) : std::string();
+  log->info("domain {}, vehicle {}, DDS config {}", domain, o.vehicle_id, hexnav::dds::config_description());
+  log->info("loop {}: control period {:g} s (until a mission says otherwise), {}; status {:g} Hz{}", to_string(o.loop),
+            service->period_s(), pacing, o.status_hz, exit_note);
+  log->info("{}; {}", service->sched_detail(), service->mlock_detail());
   service->run(interrupted);
   hexnav::StopSignals::exit_watchdog(10.0, "hexnav-executive", kExitOk);
-  if (signal_seen != 0) std::fprintf(stderr, "hexnav-executive: %s, stopped\n", hexnav::StopSignals::name(signal_seen));
-  std::fprintf(stderr, "hexnav-executive: %s\n", service->stats_text().c_str());
-  if (!o.stats_json.empty()) std::fprintf(stderr, "hexnav-executive: stats written to %s\n", o.stats_json.c_str());
+  if (signal_seen != 0) log->info("{}, stopped", hexnav::StopSignals::name(signal_seen));
+  log->info("{}", service->stats_text());
+  if (!o.stats_json.empty()) log->info("stats written to {}", o.stats_json);
   return kExitOk;
 }

@@ -1,8 +1,6 @@
 # hexnav_executive_dds: the executive's DDS adapter and service (docs/executive.md#the-dds-service-hexnav-executive):
 # conversions between samples and core types, the real-time / lockstep loop, the mission
 # supervisor. The hexnav-executive executable (../main.cpp) is a CLI over it.
-find_package(fmt REQUIRED)
-find_package(spdlog REQUIRED)
 add_library(hexnav_executive_dds
   src/modes.cpp
   src/conversions.cpp
