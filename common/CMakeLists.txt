@@ -45,3 +45,7 @@ if(HEXNAV_BUILD_BENCH)
   add_executable(hexnav_bench_threat_field bench/threat_field_bench.cpp)
   target_link_libraries(hexnav_bench_threat_field PRIVATE hexnav_threat_field hexnav_options benchmark::benchmark_main)
 endif()
+
+# hexnav_rt (periodic loops, histograms, percentiles, RT privileges) and hexnav_log (spdlog).
+add_subdirectory(rt)
+add_subdirectory(log)

@@ -18,7 +18,7 @@ set(HEXNAV_IDL_FILES
 list(TRANSFORM HEXNAV_IDL_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
 idlc_generate(TARGET hexnav_msgs_generated FILES ${HEXNAV_IDL_FILES}
-  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} WARNINGS no-implicit-extensibility)
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(hexnav_msgs STATIC)
 target_link_libraries(hexnav_msgs PRIVATE hexnav_msgs_generated PUBLIC CycloneDDS::ddsc)
@@ -28,3 +28,16 @@ set_target_properties(hexnav_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The C++ layer over Cyclone for these types (hexnav_dds).
 add_subdirectory(dds)
+
+# Rules every IDL file keeps (idl/README.md), checked here so that a change that breaks them fails
+# the build: every struct @final, and no enumerator that is also a system macro
+# (idl/cmake/idl_rules.cmake; the test idl_rules_catch_bad_idl proves the checks can fail).
+include(cmake/idl_rules.cmake)
+hexnav_check_idl_rules("${HEXNAV_IDL_FILES}" ${CMAKE_CURRENT_BINARY_DIR}/idl_names_check.cpp _count)
+add_library(hexnav_idl_names_check OBJECT ${CMAKE_CURRENT_BINARY_DIR}/idl_names_check.cpp)
+message(STATUS "idl: ${_count} enumerators checked against system macros; every struct @final")
+if(HEXNAV_BUILD_TESTS)
+  add_test(NAME idl_rules_catch_bad_idl
+    COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/idl_rules_test
+            -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/test -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/idl_rules_test.cmake)
+endif()

@@ -5,7 +5,8 @@ add_subdirectory(core)
 if(HEXNAV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-# The DDS adapter and the hexnav-executive service.
+# The wire enums (modes, reasons), then the DDS adapter and the hexnav-executive service.
+add_subdirectory(wire)
 add_subdirectory(dds)
 
 add_executable(hexnav-executive main.cpp)

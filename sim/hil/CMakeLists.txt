@@ -4,8 +4,8 @@
 add_library(hexnav_hil src/options.cpp src/simulator.cpp src/report.cpp src/run.cpp)
 target_include_directories(hexnav_hil PUBLIC include)
 target_link_libraries(hexnav_hil
-  PUBLIC hexnav_flight hexnav_dds hexnav_options
-  PRIVATE hexnav_executive_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PUBLIC hexnav_flight hexnav_dds hexnav_rt hexnav_options
+  PRIVATE hexnav_executive_wire CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(hexnav-sim main.cpp)
 target_link_libraries(hexnav-sim PRIVATE hexnav_hil hexnav_options)

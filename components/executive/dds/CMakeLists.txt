@@ -2,15 +2,12 @@
 # conversions between samples and core types, the real-time / lockstep loop, the mission
 # supervisor. The hexnav-executive executable (../main.cpp) is a CLI over it.
 add_library(hexnav_executive_dds
-  src/modes.cpp
   src/conversions.cpp
-  src/timing.cpp
-  src/realtime.cpp
   src/service.cpp
 )
 target_include_directories(hexnav_executive_dds PUBLIC include)
 target_link_libraries(hexnav_executive_dds
-  PUBLIC hexnav_executive_core hexnav_dds hexnav_options Threads::Threads
+  PUBLIC hexnav_executive_core hexnav_executive_wire hexnav_dds hexnav_rt hexnav_options Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)
 
 hexnav_add_test(NAME executive_dds_tests

@@ -9,6 +9,7 @@
 
 #include "hexnav/common/threat_field.hpp"
 #include "hexnav/flight/recorder.hpp"
+#include "hexnav/rt/percentiles.hpp"
 
 namespace hexnav::flight {
 
@@ -23,9 +24,8 @@ CycleStats cycle_stats(std::vector<double> us, double period_s) {
   c.cycles = static_cast<long>(us.size());
   if (us.empty()) return c;
   std::sort(us.begin(), us.end());
-  const auto at = [&](double q) { return us[static_cast<std::size_t>(q * static_cast<double>(us.size() - 1))]; };
-  c.p50_us = at(0.5);
-  c.p99_us = at(0.99);
+  c.p50_us = rt::quantile_sorted(us, 0.5);
+  c.p99_us = rt::quantile_sorted(us, 0.99);
   c.max_us = us.back();
   double sum = 0.0;
   for (double x : us) sum += x;

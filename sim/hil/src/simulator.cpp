@@ -14,22 +14,12 @@
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/mission.hpp"
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 #include "hexnav/flight/recorder.hpp"
+#include "hexnav/rt/periodic.hpp"
+#include "hexnav/rt/realtime.hpp"
 
 namespace hexnav::hil {
-
-Percentiles percentiles(std::vector<double> v) {
-  Percentiles p;
-  p.count = static_cast<long>(v.size());
-  if (v.empty()) return p;
-  std::sort(v.begin(), v.end());
-  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
-  p.p50 = at(0.5);
-  p.p99 = at(0.99);
-  p.max = v.back();
-  return p;
-}
 
 namespace {
 
@@ -392,7 +382,7 @@ void Mission::write_clock(long k, double t, hexnav_msg_SimState state, std::uint
   c.stamp_ns = to_ns(t);
   c.tick = static_cast<std::uint64_t>(k);
   c.period_ns = to_ns(rec_.period_s());
-  c.mode = o_.mode == ClockMode::lockstep ? hexnav_msg_CLOCK_LOCKSTEP : hexnav_msg_CLOCK_REALTIME;
+  c.mode = o_.mode == ClockMode::lockstep ? hexnav_msg_CLOCK_MODE_LOCKSTEP : hexnav_msg_CLOCK_MODE_REALTIME;
   c.speed = o_.mode == ClockMode::lockstep ? 0.0 : o_.speed;
   c.state = state;
   c.mission_id = o_.mission_id;
@@ -503,18 +493,6 @@ void Mission::fly_lockstep(VehicleModel& vehicle, long steps) {
 void Mission::fly_realtime(VehicleModel& vehicle, long steps) {
   const double dt = rec_.period_s();
   const auto period_ns = static_cast<std::int64_t>(std::llround(dt / o_.speed * 1e9));
-  const auto add = [](timespec ts, std::int64_t ns) {
-    ts.tv_nsec += static_cast<long>(ns % 1'000'000'000);
-    ts.tv_sec += static_cast<time_t>(ns / 1'000'000'000);
-    if (ts.tv_nsec >= 1'000'000'000) {
-      ts.tv_nsec -= 1'000'000'000;
-      ++ts.tv_sec;
-    }
-    return ts;
-  };
-  const auto diff_ns = [](timespec a, timespec b) {
-    return static_cast<std::int64_t>(a.tv_sec - b.tv_sec) * 1'000'000'000 + (a.tv_nsec - b.tv_nsec);
-  };
   // The default timer slack (50 us) would be most of the wake-up jitter.
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   std::vector<double> jitter, work;
@@ -522,20 +500,13 @@ void Mission::fly_realtime(VehicleModel& vehicle, long steps) {
   work.reserve(jitter.capacity());
   Command cmd;
   std::uint64_t flown_seq = 0;
-  // A command that answered a state this many periods old counts as made without one.
-  timespec deadline{};
-  clock_gettime(CLOCK_MONOTONIC, &deadline);
+  // The simulated world keeps pace with the wall: periods missed by a slow tick are flown at once.
+  rt::PeriodicDeadline pacer(period_ns, rt::OverrunPolicy::catch_up);
+  pacer.start(rt::monotonic_ns());
   auto last_new_command = Clock::now();
   for (long k = 0;; ++k) {
-    if (k > 0) {
-      deadline = add(deadline, period_ns);
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
-        if (stopped()) break;
-      }
-    }
-    timespec woke{};
-    clock_gettime(CLOCK_MONOTONIC, &woke);
-    if (k > 0) jitter.push_back(static_cast<double>(std::llabs(diff_ns(woke, deadline))) / 1000.0);
+    const rt::Release r = pacer.wait();
+    if (k > 0) jitter.push_back(static_cast<double>(std::llabs(r.jitter_ns())) / 1000.0);
     if (stopped()) {
       interrupted_ = true;
       break;
@@ -568,11 +539,11 @@ void Mission::fly_realtime(VehicleModel& vehicle, long steps) {
       if (k >= steps) break;  // the time limit: periods 0 .. steps - 1 flown
     }
     publish_tick(k, static_cast<double>(k) * dt, vehicle.state());
-    timespec done{};
-    clock_gettime(CLOCK_MONOTONIC, &done);
-    work.push_back(static_cast<double>(diff_ns(done, woke)) / 1000.0);
-    if (diff_ns(done, add(deadline, period_ns)) > 0) ++stats_.overruns;
+    const std::int64_t done = rt::monotonic_ns();
+    work.push_back(static_cast<double>(done - r.wake_ns) / 1000.0);
+    pacer.finish(done);
   }
+  stats_.overruns = static_cast<long>(pacer.overruns());
   while (recorded_ < requested_) record_replan(recorded_ + 1, requested_at_[recorded_ + 1]);
   stats_.jitter_us = percentiles(std::move(jitter));
   stats_.work_us = percentiles(std::move(work));

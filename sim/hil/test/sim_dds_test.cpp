@@ -17,7 +17,7 @@
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/mission.hpp"
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/hil/simulator.hpp"
 
@@ -404,7 +404,7 @@ TEST_CASE("lockstep: one command per tick, and the flight is hexnav fly's, repla
     INFO("clock " << i);
     CHECK(clocks[i].tick == i);
     CHECK(clocks[i].state == hexnav_msg_SIM_RUNNING);
-    CHECK(clocks[i].mode == hexnav_msg_CLOCK_LOCKSTEP);
+    CHECK(clocks[i].mode == hexnav_msg_CLOCK_MODE_LOCKSTEP);
     CHECK(clocks[i].mission_id == 1040);
     CHECK(clocks[i].period_ns == 100'000'000);
   }
@@ -585,7 +585,7 @@ TEST_CASE("the field form carries the mission, and real time flies on the simula
     CHECK(d.latency_us.count == 0);
     CHECK(wall_s >= 0.19);  // 100 periods of 2 ms at least
     REQUIRE(run.player.done());
-    CHECK(run.player.clocks.front().mode == hexnav_msg_CLOCK_REALTIME);
+    CHECK(run.player.clocks.front().mode == hexnav_msg_CLOCK_MODE_REALTIME);
     CHECK(run.player.clocks.front().speed == 50.0);
     // The vehicle flew the executive's commands: it left the start.
     CHECK(run.outcome.result->samples.back().state.position_m.x + run.outcome.result->samples.back().state.position_m.y > 100.0);

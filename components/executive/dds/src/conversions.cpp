@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 
 namespace hexnav::executive::adapter {
 

@@ -13,12 +13,15 @@
 #include <vector>
 
 #include "hexnav/dds/mission.hpp"
-#include "hexnav/executive/adapter/modes.hpp"
-#include "hexnav/executive/adapter/realtime.hpp"
+#include "hexnav/executive/wire/modes.hpp"
+#include "hexnav/rt/periodic.hpp"
+#include "hexnav/rt/realtime.hpp"
 
 namespace hexnav::executive::adapter {
 
 namespace dds = hexnav::dds;
+using rt::monotonic_ns;
+using rt::PrivilegeResult;
 
 const char* to_string(LoopKind k) { return k == LoopKind::lockstep ? "lockstep" : "realtime"; }
 
@@ -191,7 +194,7 @@ double ExecutiveService::period_s() const noexcept { return period_s_; }
 
 void ExecutiveService::start() {
   if (loop_thread_.joinable()) return;
-  const PrivilegeResult lock = request_memory_lock(opts_.lock_memory);
+  const PrivilegeResult lock = rt::request_memory_lock(opts_.lock_memory);
   memory_locked_ = lock.granted;
   mlock_detail_ = lock.detail;
   supervisor_thread_ = std::thread([this] { run_supervisor_thread(); });
@@ -200,10 +203,10 @@ void ExecutiveService::start() {
   auto scheduled = std::make_shared<std::promise<void>>();
   std::future<void> ready = scheduled->get_future();
   loop_thread_ = std::thread([this, scheduled] {
-    const PrivilegeResult fifo = request_fifo(opts_.rt_priority);
+    const PrivilegeResult fifo = rt::request_fifo(opts_.rt_priority);
     realtime_sched_ = fifo.granted;
     sched_detail_ = fifo.detail;
-    if (memory_locked_) prefault_stack(128 * 1024);
+    if (memory_locked_) rt::prefault_stack(128 * 1024);
     scheduled->set_value();
     run_loop_thread();
   });
@@ -249,30 +252,24 @@ void ExecutiveService::run_loop_thread() {
 }
 
 void ExecutiveService::run_realtime() noexcept {
+  const auto wall_period = [this] { return std::max<std::int64_t>(1, std::llround(static_cast<double>(period_ns_) / opts_.speed)); };
+  rt::PeriodicDeadline pacer(wall_period());
   const std::int64_t start = monotonic_ns();
-  std::int64_t deadline = start;
+  pacer.start(start);
   std::uint64_t k = 0;
   while (!stopping()) {
-    sleep_until_ns(deadline);
-    const std::int64_t wake = monotonic_ns();
-    const std::int64_t jitter = wake - deadline;
-    jitter_hist_.record(jitter);
-    jitter_window_.add(static_cast<float>(static_cast<double>(jitter) / 1e3));
+    const rt::Release r = pacer.wait();
+    jitter_hist_.record(r.jitter_ns());
+    jitter_window_.add(static_cast<float>(static_cast<double>(r.jitter_ns()) / 1e3));
     // The executive's clock: simulated seconds since the loop started.
-    const double now_s = opts_.speed * static_cast<double>(wake - start) * 1e-9;
+    const double now_s = opts_.speed * static_cast<double>(r.wake_ns - start) * 1e-9;
     tick(k++, now_s, to_ns(now_s));
-    const std::int64_t end = monotonic_ns();
-    const auto period = std::max<std::int64_t>(1, std::llround(static_cast<double>(period_ns_) / opts_.speed));
-    std::int64_t next = deadline + period;
-    if (end > next) {
-      // The work ran past the next release: count it, and skip the releases already missed
-      // rather than running late ticks back to back.
-      ++overruns_;
-      const std::int64_t missed = (end - next) / period + 1;
-      skipped_releases_ += static_cast<std::uint64_t>(missed);
-      next += missed * period;
-    }
-    deadline = next;
+    // A mission with another control period takes effect from the next release.
+    if (wall_period() != pacer.period_ns()) pacer.set_period(wall_period());
+    // Work past the next release: counted, and the missed releases skipped (not run late).
+    pacer.finish(monotonic_ns());
+    overruns_ = pacer.overruns();
+    skipped_releases_ = pacer.skipped();
   }
   publish_status(true);
   publish_telemetry();

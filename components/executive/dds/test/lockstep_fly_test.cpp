@@ -14,7 +14,7 @@
 
 #include "hexnav/common/path.hpp"
 #include "hexnav/common/threat_field.hpp"
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "peer.hpp"
 

@@ -188,7 +188,7 @@ class Peer {
     c.stamp_ns = static_cast<std::int64_t>(tick) * kPeriodNs;
     c.tick = tick;
     c.period_ns = kPeriodNs;
-    c.mode = hexnav_msg_CLOCK_LOCKSTEP;
+    c.mode = hexnav_msg_CLOCK_MODE_LOCKSTEP;
     c.state = hexnav_msg_SIM_RUNNING;
     c.mission_id = mission_id;
     c.state_seq = state_seq;

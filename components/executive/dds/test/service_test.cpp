@@ -10,7 +10,7 @@
 #include <numbers>
 #include <thread>
 
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 #include "peer.hpp"
 
 using namespace hexnav;

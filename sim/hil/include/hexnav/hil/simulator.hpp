@@ -20,17 +20,13 @@
 #include "hexnav/executive/executive.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/hil/options.hpp"
+#include "hexnav/rt/percentiles.hpp"
 
 namespace hexnav::hil {
 
-// Percentiles of a sample (us); p at q * (n - 1) of the sorted values, as flight::cycle_stats.
-struct Percentiles {
-  long count = 0;
-  double p50 = 0.0;
-  double p99 = 0.0;
-  double max = 0.0;
-};
-Percentiles percentiles(std::vector<double> values);
+// Percentiles of a sample (us): hexnav_rt's one rule.
+using rt::Percentiles;
+using rt::percentiles;
 
 // What the simulator measured of the DDS side (summary.json "dds", docs/hil-sim.md#outputs).
 struct DdsStats {

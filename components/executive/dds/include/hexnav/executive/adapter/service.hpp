@@ -27,8 +27,8 @@
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/executive/adapter/conversions.hpp"
 #include "hexnav/executive/adapter/lockfree.hpp"
-#include "hexnav/executive/adapter/timing.hpp"
 #include "hexnav/executive/executive.hpp"
+#include "hexnav/rt/histogram.hpp"
 
 namespace hexnav::executive::adapter {
 
@@ -284,10 +284,10 @@ class ExecutiveService {
   Mode last_mode_ = Mode::idle;
   Reason last_reason_ = Reason::none;
   // Timing.
-  LatencyHistogram work_hist_;
-  LatencyHistogram jitter_hist_;
-  SlidingWindow work_window_;
-  SlidingWindow jitter_window_;
+  rt::LatencyHistogram work_hist_;
+  rt::LatencyHistogram jitter_hist_;
+  rt::SlidingWindow work_window_;
+  rt::SlidingWindow jitter_window_;
   float last_work_us_ = 0.0F;
   std::uint64_t overruns_ = 0;
   std::uint64_t skipped_releases_ = 0;

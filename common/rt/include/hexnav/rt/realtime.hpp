@@ -1,14 +1,14 @@
 #pragma once
 
-// Real-time plumbing of the executive's loop: the monotonic clock, absolute-deadline sleeps,
-// and the privileges a flight computer grants (SCHED_FIFO, locked memory). The privilege calls
+// Real-time plumbing of the services' loops (executive, simulator): the monotonic clock,
+// absolute-deadline sleeps, and the privileges a flight computer grants (SCHED_FIFO, locked memory). The privilege calls
 // say whether they were granted and, if not, why, for the start-up banner and ExecutiveStatus.
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
-namespace hexnav::executive::adapter {
+namespace hexnav::rt {
 
 // CLOCK_MONOTONIC in nanoseconds.
 std::int64_t monotonic_ns() noexcept;
@@ -31,4 +31,4 @@ PrivilegeResult request_memory_lock(bool requested);
 // takes a page fault on it.
 void prefault_stack(std::size_t bytes) noexcept;
 
-}  // namespace hexnav::executive::adapter
+}  // namespace hexnav::rt

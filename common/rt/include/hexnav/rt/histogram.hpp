@@ -1,7 +1,8 @@
 #pragma once
 
-// Timing of the executive's loop: a whole-run histogram (p50/p99/max/mean of work time and
-// jitter since start) and a sliding window (p50/p99 of the last ticks, for ExecutiveStatus).
+// Timing of a periodic loop (the executive's, the simulator's): a whole-run histogram
+// (p50/p99/max/mean of work time and jitter since start) and a sliding window (p50/p99 of the
+// last ticks, for ExecutiveStatus).
 // Both are sized at construction; record() and the queries never allocate.
 
 #include <array>
@@ -9,7 +10,7 @@
 #include <cstdint>
 #include <memory>
 
-namespace hexnav::executive::adapter {
+namespace hexnav::rt {
 
 // Log-linear histogram of durations in nanoseconds: exact below 64 ns, then 64 buckets per
 // power of two (a bucket is at most 1/64 = 1.6 % of its value wide) up to 2^41 ns (36 min);
@@ -48,8 +49,8 @@ class SlidingWindow {
   void add(float us) noexcept;
   int size() const noexcept { return filled_; }
   int capacity() const noexcept { return capacity_; }
-  // Exact order statistics of the window (sorted sample at q * (n - 1), as hexnav fly
-  // reports cycle times); 0 when empty. Copies into a preallocated scratch buffer.
+  // Exact order statistics of the window (rt::quantile_index: the sorted sample at
+  // q * (n - 1), as every hexnav report); 0 when empty. Copies into a preallocated scratch buffer.
   float percentile(double q) const noexcept;
 
  private:
@@ -60,4 +61,4 @@ class SlidingWindow {
   int filled_ = 0;
 };
 
-}  // namespace hexnav::executive::adapter
+}  // namespace hexnav::rt

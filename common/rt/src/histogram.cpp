@@ -1,11 +1,13 @@
-#include "hexnav/executive/adapter/timing.hpp"
+#include "hexnav/rt/histogram.hpp"
+
+#include "hexnav/rt/percentiles.hpp"
 
 #include <algorithm>
 #include <bit>
 #include <cassert>
 #include <cmath>
 
-namespace hexnav::executive::adapter {
+namespace hexnav::rt {
 
 int LatencyHistogram::bucket_of(std::uint64_t ns) noexcept {
   if (ns < static_cast<std::uint64_t>(kSub)) return static_cast<int>(ns);
@@ -71,9 +73,9 @@ float SlidingWindow::percentile(double q) const noexcept {
   if (filled_ == 0) return 0.0F;
   float* s = scratch_.get();
   std::copy(values_.get(), values_.get() + filled_, s);
-  const auto k = static_cast<std::ptrdiff_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(filled_ - 1));
+  const auto k = static_cast<std::ptrdiff_t>(quantile_index(static_cast<std::size_t>(filled_), q));
   std::nth_element(s, s + k, s + filled_);
   return s[k];
 }
 
-}  // namespace hexnav::executive::adapter
+}  // namespace hexnav::rt

@@ -1,4 +1,4 @@
-#include "hexnav/executive/adapter/realtime.hpp"
+#include "hexnav/rt/realtime.hpp"
 
 #include <pthread.h>
 #include <sched.h>
@@ -9,7 +9,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace hexnav::executive::adapter {
+namespace hexnav::rt {
 
 std::int64_t monotonic_ns() noexcept {
   timespec ts{};
@@ -102,4 +102,4 @@ void prefault_stack(std::size_t bytes) noexcept {
   if (n > 0) buf[n - 1] = buf[0];
 }
 
-}  // namespace hexnav::executive::adapter
+}  // namespace hexnav::rt

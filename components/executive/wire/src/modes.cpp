@@ -1,4 +1,4 @@
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 
 namespace hexnav::executive::adapter {
 
