@@ -1,6 +1,6 @@
 # hexnav_msgs: the DDS types of the flight system (docs/dds.md). idlc runs at build time and its
 # output (C) lives only in the build tree. The generated sources compile into this one library;
-# everything else links hexnav_msgs (platform-facts.md: link idlc_generate's target once).
+# everything else links hexnav_msgs (docs/platform.md: link idlc_generate's target once).
 find_package(CycloneDDS 0.10 REQUIRED)
 
 set(HEXNAV_IDL_FILES

@@ -141,7 +141,7 @@ struct ThreatField::Impl {
     assert(capacity >= 0);
     assert(half_h > 0.0 && std::isfinite(half_h));
     request.enable_nearest_points = true;
-    request.enable_signed_distance = false;  // platform-facts: signed + GST_INDEP aborts
+    request.enable_signed_distance = false;  // docs/platform.md: signed + GST_INDEP aborts
     request.gjk_solver_type = fcl::GST_INDEP;
     request.distance_tolerance = kGjkTolerance;
 
@@ -314,7 +314,7 @@ void ThreatField::set_popup(int slot, Vec2 center_m, double radius_m) {
   if (!t.active) ++impl_->active_popups;
   t.active = true;
   t.center = center_m;
-  // Setters refresh nothing (platform-facts): the geometry's local box, the object's world box
+  // Setters refresh nothing (docs/platform.md): the geometry's local box, the object's world box
   // and the tree's leaf box all have to be recomputed, in that order.
   auto& shape = *impl_->popup_shapes[i];
   shape.radius = radius_m;

@@ -73,7 +73,7 @@ TEST_CASE("all six hex neighbours are one spacing away, in the stated directions
       CHECK(g.step_length_m(d) == 577.0);
     }
   }
-  // model.md's (dcol, drow) tables, literally.
+  // docs/model.md's (dcol, drow) tables, literally.
   CHECK(g.neighbor({2, 3}, 1) == Cell{1, 3});
   CHECK(g.neighbor({2, 3}, 2) == Cell{1, 2});
   CHECK(g.neighbor({2, 3}, 4) == Cell{3, 2});

@@ -95,7 +95,7 @@ void check_same(const Scenario& a, const Scenario& b) {
   }
 }
 
-// The example of scenario-format.md, made consistent (a 20x20 picture-less grid).
+// The example of docs/scenarios.md, made consistent (a 20x20 picture-less grid).
 const std::string kFull =
     "name: u-trap-20\n"                                                   // 1
     "grid:\n"                                                             // 2

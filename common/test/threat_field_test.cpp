@@ -475,7 +475,7 @@ TEST_CASE("DistanceResult is cleared between queries (update() only lowers min_d
 }
 
 TEST_CASE("penetrating queries never abort and report contact (GST_INDEP must stay unsigned)", "[threat_field]") {
-  // platform-facts.md: GST_INDEP with enable_signed_distance asserts inside FCL for most shape
+  // docs/platform.md: GST_INDEP with enable_signed_distance asserts inside FCL for most shape
   // pairs, taking the process down. Every penetrating pair kind is exercised here.
   for (Layout layout : {Layout::hex, Layout::square8}) {
     Map map = random_map(layout, 10, 10, 1000.0, 0.4, 7);

@@ -32,7 +32,7 @@ fs::path source_dir() {
 fs::path bin(const std::string& name) { return fs::path(HEXNAV_BIN_DIR) / name; }
 std::string scenario(const std::string& name) { return (source_dir() / "sim" / "scenarios" / (name + ".yaml")).string(); }
 
-// Loopback only (platform-facts.md): the test process and every child.
+// Loopback only (docs/platform.md): the test process and every child.
 std::map<std::string, std::string> dds_env() {
   return {{"CYCLONEDDS_URI", "file://" + (source_dir() / "deploy" / "cyclonedds-loopback.xml").string()}};
 }

@@ -9,7 +9,7 @@
 using namespace hexnav::dds;
 
 namespace {
-// Every case its own domain id, on loopback (platform-facts.md): parallel ctest runs stay apart.
+// Every case its own domain id, on loopback (docs/platform.md): parallel ctest runs stay apart.
 constexpr dds_domainid_t kDomainBase = 170;
 }  // namespace
 
@@ -126,7 +126,7 @@ TEST_CASE("set-up errors throw DdsError naming what failed", "[dds]") {
   CHECK_THROWS_AS(Participant(DDS_DOMAIN_DEFAULT - 5), DdsError);
 }
 
-TEST_CASE("the built-in loopback config has what platform-facts.md requires", "[dds]") {
+TEST_CASE("the built-in loopback config has what docs/platform.md requires", "[dds]") {
   const std::string xml = loopback_config_xml(40);
   CHECK_THAT(xml, Catch::Contains("<NetworkInterface name=\"lo\"/>"));
   CHECK_THAT(xml, Catch::Contains("<AllowMulticast>false</AllowMulticast>"));

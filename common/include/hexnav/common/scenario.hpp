@@ -20,7 +20,7 @@ struct UavOverride {
   int line = 0;
 };
 
-// A scenario file (docs/scenarios.md, ../shared/design/scenario-format.md), validated.
+// A scenario file (docs/scenarios.md), validated.
 struct Scenario {
   std::string name;
   Map map{Grid(Layout::hex, 2, 2, 1000.0)};

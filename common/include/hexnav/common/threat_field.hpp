@@ -53,7 +53,7 @@ struct Proximity {
 // removing one never allocates.
 //
 // Distances are unsigned (FCL's GJK, GST_INDEP): a query that touches or penetrates reports
-// contact with distance 0 (platform-facts.md: never GST_INDEP with signed distance).
+// contact with distance 0 (docs/platform.md: never GST_INDEP with signed distance).
 //
 // Not thread-safe: queries reuse internal query objects. Use one ThreatField per thread.
 class ThreatField {

@@ -13,7 +13,7 @@ inline constexpr double rad_to_deg(double rad) { return rad * 180.0 / std::numbe
 // An angle wrapped to (-pi, pi].
 double wrap_angle(double rad);
 
-// Kinematic limits of the UAV (model.md, paper section 6.3). The paper gives no minimum speed;
+// Kinematic limits of the UAV (docs/model.md, paper section 6.3). The paper gives no minimum speed;
 // 0 lets the vehicle hold position (a multirotor); a fixed-wing sets v_min_mps > 0.
 struct VehicleLimits {
   double v_min_mps = 0.0;

@@ -192,7 +192,7 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
         c.rejection = Rejection::safety_radius;
         ++d.stats.rejected_safety;
       } else if (iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * c.clearance_m)) {
-        // Eq. 14 (speed part), D = the rollout's predicted clearance (model.md). The window's
+        // Eq. 14 (speed part), D = the rollout's predicted clearance (docs/model.md). The window's
         // lowest speed is kept: it already brakes hardest.
         c.rejection = Rejection::braking;
         ++d.stats.rejected_braking;

@@ -252,7 +252,7 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
     for (int d = 0; d < dirs; ++d) {
       const int next = neighbor[base + d];
       if (next < 0 || mark[next] == stamp) continue;
-      if (next == goal) {  // the goal is taken at once (model.md)
+      if (next == goal) {  // the goal is taken at once (docs/model.md)
         goal_dir = d;
         break;
       }

@@ -23,7 +23,7 @@ struct Offsets {
 };
 
 Offsets make_offsets(const Grid& grid) {
-  // (dcol, drow) from model.md.
+  // (dcol, drow) from docs/model.md.
   static constexpr int hex_even[6][2] = {{1, 0}, {0, -1}, {-1, -1}, {-1, 0}, {-1, 1}, {0, 1}};
   static constexpr int hex_odd[6][2] = {{1, 0}, {1, -1}, {0, -1}, {-1, 0}, {0, 1}, {1, 1}};
   static constexpr int sq[8][2] = {{1, 0}, {1, -1}, {0, -1}, {-1, -1}, {-1, 0}, {-1, 1}, {0, 1}, {1, 1}};

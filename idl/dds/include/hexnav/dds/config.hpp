@@ -7,7 +7,7 @@
 
 namespace hexnav::dds {
 
-// A loopback-only Cyclone configuration (platform-facts.md): interface lo, no multicast,
+// A loopback-only Cyclone configuration (docs/platform.md): interface lo, no multicast,
 // unicast discovery to 127.0.0.1 with automatic participant indices.
 std::string loopback_config_xml(int max_participants = 32);
 

@@ -22,7 +22,7 @@ class Qos {
   Qos& keep_all();
   Qos& deadline(dds_duration_t period);
   Qos& liveliness_automatic(dds_duration_t lease);
-  // What a TRANSIENT_LOCAL writer keeps for late joiners (platform-facts.md: default last 1).
+  // What a TRANSIENT_LOCAL writer keeps for late joiners (docs/platform.md: default last 1).
   Qos& durability_history(int depth);
   // Whether deleting a writer disposes its instances (Cyclone's default: yes). A writer-only
   // policy: readers ignore it and matching does not depend on it.

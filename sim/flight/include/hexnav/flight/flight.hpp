@@ -90,7 +90,7 @@ struct FlightResult {
   bool reached = false;
   executive::Mode end_mode = executive::Mode::idle;
   std::string end_reason;  // why the flight ended ("arrived", "holding: no_path", "time limit", ...)
-  CostBreakdown cost;      // F of the flown trajectory (model.md)
+  CostBreakdown cost;      // F of the flown trajectory (docs/model.md)
   double total_time_s = 0.0;
   std::vector<double> subpath_times_s;  // key node i to i+1, in order (across replans)
   double min_clearance_m = 0.0;         // to obstacles, the boundary and appeared pop-ups
@@ -124,7 +124,7 @@ ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, 
                            std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
                            std::uint64_t seed);
 
-// The files of scenario-format.md: trajectory.csv and summary.json. extra_json, when given, is a
+// The stable files of docs/cli.md: trajectory.csv and summary.json. extra_json, when given, is a
 // JSON object whose members are appended to the summary's (the simulator's "dds" section).
 std::string trajectory_csv(const FlightResult& r);
 std::string summary_json(const Scenario& scenario, const FlightResult& r, std::uint64_t seed,

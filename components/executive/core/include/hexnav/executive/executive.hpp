@@ -40,7 +40,7 @@ enum class Reason : std::uint8_t {
 };
 const char* to_string(Reason reason);
 
-// Executive parameters. One struct, one validate() (style.md); units in names.
+// Executive parameters. One struct, one validate() (docs/architecture.md, Conventions); units in names.
 struct ExecutiveConfig {
   VehicleLimits limits;
   IdwaConfig idwa;

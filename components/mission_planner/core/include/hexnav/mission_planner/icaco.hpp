@@ -67,7 +67,7 @@ struct IcacoConfig {
   std::optional<std::string> validate() const;
 };
 
-// Improved cellular ant colony optimisation (paper section 3, model.md "ICACO"): ants walk
+// Improved cellular ant colony optimisation (paper section 3, docs/model.md "Global planning"): ants walk
 // from start to goal (tabu, dead-end backtracking) choosing neighbours by
 // tau^alpha * eta^beta * phi_j with eta_j = 1 / (d_jE^3 + phi*turn + psi*theta) and phi_j the
 // N(0, sigma) density of j's distance to the start-goal line; pheromone on undirected edges
