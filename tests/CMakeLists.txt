@@ -15,3 +15,7 @@ hexnav_add_test(NAME flight_system_tests
 
 # The DDS flight system end to end (three processes; three network-namespace hosts).
 add_subdirectory(dds)
+
+# The repository stands on its own: no file points at notes outside it (docs/platform.md etc.).
+add_test(NAME self_contained
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_test.sh ${CMAKE_SOURCE_DIR})
