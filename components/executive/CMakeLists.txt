@@ -3,10 +3,10 @@
 # real-time / lockstep service loop; main.cpp is the hexnav-executive service. Its benchmark
 # (hexnav_bench_executive) flies whole missions and lives in tests/bench.
 find_package(fmt REQUIRED)
-find_package(spdlog REQUIRED)
 add_subdirectory(core)
-# The DDS adapter and the hexnav-executive service.
+# The wire enums (modes, reasons), then the DDS adapter and the hexnav-executive service.
+add_subdirectory(wire)
 add_subdirectory(dds)
 
 add_executable(hexnav-executive main.cpp)
-target_link_libraries(hexnav-executive PRIVATE hexnav_executive_dds CLI11::CLI11 fmt::fmt hexnav_options)
+target_link_libraries(hexnav-executive PRIVATE hexnav_executive_dds hexnav_log CLI11::CLI11 fmt::fmt hexnav_options)

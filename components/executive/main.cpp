@@ -5,14 +5,13 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <optional>
-#include <spdlog/sinks/stdout_sinks.h>
-#include <spdlog/spdlog.h>
 #include <string>
 
 #include "hexnav/common/cli11.hpp"
 #include "hexnav/common/stop_signals.hpp"
 
 #include "hexnav/dds/config.hpp"
+#include "hexnav/log/log.hpp"
 #include "hexnav/executive/adapter/service.hpp"
 
 namespace {
@@ -28,8 +27,6 @@ using hexnav::executive::adapter::ServiceOptions;
 }  // namespace
 
 int main(int argc, char** argv) {
-  auto log = spdlog::get("hexnav-executive");
-  if (!log) log = spdlog::stderr_logger_mt("hexnav-executive");
   CLI::App app{"hexnav-executive: the onboard executive (IDWA at the control period) on DDS. See docs/executive.md."};
   ServiceOptions o;
   bool lockstep = false;
@@ -51,12 +48,17 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--stats-json", o.stats_json, "write the run's loop timing and counters here on exit");
+  hexnav::log::Options log_options;
+  hexnav::log::add_cli_options(app, log_options);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
   }
+  // Every line of this process (main's and the supervisor's, never the loop's) through it.
+  hexnav::log::setup(log_options);
+  const auto log = hexnav::log::logger("hexnav-executive");
   o.domain = static_cast<dds_domainid_t>(domain);
   o.loop = lockstep ? LoopKind::lockstep : LoopKind::realtime;
   o.lock_memory = !no_mlock;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hexnav/executive/adapter/realtime.hpp"
 
 namespace hexnav::executive::adapter {
 
@@ -15,33 +14,30 @@ std::int64_t RealtimePacer::release_period_ns(std::int64_t control_period_ns, do
 
 void RealtimePacer::start(std::int64_t now_ns, std::int64_t control_period_ns) noexcept {
   start_ns_ = now_ns;
-  next_ns_ = now_ns;
-  deadline_ns_ = now_ns;
-  period_ns_ = release_period_ns(control_period_ns, speed_);
+  deadline_ = rt::PeriodicDeadline(release_period_ns(control_period_ns, speed_), rt::OverrunPolicy::skip);
+  deadline_.start(now_ns);
   k_ = 0;
 }
 
 RealtimePacer::Tick RealtimePacer::wait() noexcept {
-  sleep_until_ns(next_ns_);
+  const rt::Release r = deadline_.wait();
   Tick t;
   t.k = k_++;
-  t.deadline_ns = next_ns_;
-  t.wake_ns = monotonic_ns();
+  t.deadline_ns = r.deadline_ns;
+  t.wake_ns = r.wake_ns;
   t.now_s = speed_ * static_cast<double>(t.wake_ns - start_ns_) * 1e-9;
-  deadline_ns_ = next_ns_;
   return t;
 }
 
 RealtimePacer::Finish RealtimePacer::finish(std::int64_t end_ns, std::int64_t control_period_ns) noexcept {
-  period_ns_ = release_period_ns(control_period_ns, speed_);
-  next_ns_ = deadline_ns_ + period_ns_;
+  // A mission with another control period: from the next release, one new period after this
+  // tick's deadline.
+  const std::int64_t period = release_period_ns(control_period_ns, speed_);
+  if (period != deadline_.period_ns()) deadline_.set_period(period);
+  const std::uint64_t skipped_before = deadline_.skipped();
   Finish f;
-  if (end_ns > next_ns_) {
-    f.overrun = true;
-    const std::int64_t missed = (end_ns - next_ns_) / period_ns_ + 1;
-    f.skipped = static_cast<std::uint64_t>(missed);
-    next_ns_ += missed * period_ns_;
-  }
+  f.overrun = deadline_.finish(end_ns);
+  f.skipped = deadline_.skipped() - skipped_before;
   return f;
 }
 

@@ -7,23 +7,24 @@
 #include <cmath>
 #include <fstream>
 #include <future>
-#include <spdlog/sinks/stdout_sinks.h>
-#include <spdlog/spdlog.h>
 #include <stdexcept>
 
 #include "hexnav/dds/endpoint.hpp"
+#include "hexnav/log/log.hpp"
 #include "hexnav/executive/adapter/conversions.hpp"
 #include "hexnav/executive/adapter/input_stage.hpp"
 #include "hexnav/executive/adapter/loop_events.hpp"
 #include "hexnav/executive/adapter/mission.hpp"
 #include "hexnav/executive/adapter/outbox.hpp"
-#include "hexnav/executive/adapter/realtime.hpp"
+#include "hexnav/rt/realtime.hpp"
 #include "hexnav/executive/adapter/supervisor.hpp"
 #include "service_endpoints.hpp"
 
 namespace hexnav::executive::adapter {
 
 namespace dds = hexnav::dds;
+using rt::monotonic_ns;
+using rt::PrivilegeResult;
 
 std::optional<std::string> ServiceOptions::validate() const {
   const auto bad = [](const char* f, const char* rule) { return std::string(f) + ": " + rule; };
@@ -62,11 +63,7 @@ constexpr dds_attach_t kTokenClock = 1;
 constexpr dds_attach_t kTokenInput = 2;
 constexpr dds_attach_t kTokenStop = 3;
 
-std::shared_ptr<spdlog::logger> service_logger() {
-  static const char* kName = "hexnav-executive";
-  if (auto l = spdlog::get(kName)) return l;
-  return spdlog::stderr_logger_mt(kName);
-}
+std::shared_ptr<spdlog::logger> service_logger() { return hexnav::log::logger("hexnav-executive"); }
 
 ClockTick to_clock_tick(const hexnav_msg_SimClock& m) noexcept {
   ClockTick c;
@@ -125,7 +122,7 @@ ExecutiveService::~ExecutiveService() {
 
 void ExecutiveService::start() {
   if (loop_thread_.joinable()) return;
-  const PrivilegeResult lock = request_memory_lock(opts_.lock_memory);
+  const PrivilegeResult lock = rt::request_memory_lock(opts_.lock_memory);
   memory_locked_ = lock.granted;
   mlock_detail_ = lock.detail;
   supervisor_thread_ = std::thread([this] { run_supervisor_thread(); });
@@ -134,10 +131,10 @@ void ExecutiveService::start() {
   auto scheduled = std::make_shared<std::promise<void>>();
   std::future<void> ready = scheduled->get_future();
   loop_thread_ = std::thread([this, scheduled] {
-    const PrivilegeResult fifo = request_fifo(opts_.rt_priority);
+    const PrivilegeResult fifo = rt::request_fifo(opts_.rt_priority);
     realtime_sched_ = fifo.granted;
     sched_detail_ = fifo.detail;
-    if (memory_locked_) prefault_stack(128 * 1024);
+    if (memory_locked_) rt::prefault_stack(128 * 1024);
     if (opts_.on_loop_thread) opts_.on_loop_thread();
     scheduled->set_value();
     run_loop_thread();

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "hexnav/executive/adapter/pacer.hpp"
-#include "hexnav/executive/adapter/realtime.hpp"
+#include "hexnav/rt/realtime.hpp"
 
 using namespace hexnav::executive::adapter;
 
@@ -19,7 +19,7 @@ TEST_CASE("real-time pacer: a release every period / speed, overruns skip the mi
   CHECK(RealtimePacer::release_period_ns(1, 1000.0) == 1);  // never 0
   RealtimePacer p(2.0);
   // Started 10 s ago: every release below is already due, so wait() returns at once.
-  const std::int64_t s = monotonic_ns() - 10'000 * kMs;
+  const std::int64_t s = hexnav::rt::monotonic_ns() - 10'000 * kMs;
   p.start(s, 100 * kMs);
   CHECK(p.period_ns() == 50 * kMs);
   RealtimePacer::Tick t = p.wait();

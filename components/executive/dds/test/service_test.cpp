@@ -9,8 +9,8 @@
 #include <limits>
 #include <numbers>
 
-#include "hexnav/executive/adapter/modes.hpp"
 #include "hexnav/executive/adapter/seq_restart.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 #include "peer.hpp"
 
 using namespace hexnav;

@@ -4,9 +4,9 @@
 // #lockstep-loop---lockstep). Plain values in and out: the service's loop thread feeds it the
 // clock it reads and runs the tick body when told; nothing here touches DDS, allocates or throws.
 //
-//   real time  RealtimePacer: absolute CLOCK_MONOTONIC deadlines every control period / speed;
-//              a tick whose work runs past the next release is an overrun, and the releases it
-//              missed are skipped (a controller acts on fresh data rather than running stale
+//   real time  RealtimePacer: absolute CLOCK_MONOTONIC deadlines every control period / speed
+//              (rt::PeriodicDeadline); a tick whose work runs past the next release is an
+//              overrun, and the releases it missed are skipped (OverrunPolicy::skip) (a controller acts on fresh data rather than running stale
 //              ticks back to back). The executive's clock is speed * (wake - start).
 //   lockstep   LockstepPacer: one tick per new SimClock tick of a running mission, after a
 //              bounded wait until the inputs SimClock announces (state seq, threat generation,
@@ -15,6 +15,7 @@
 #include <cstdint>
 
 #include "hexnav/executive/adapter/fixed_text.hpp"
+#include "hexnav/rt/periodic.hpp"
 
 namespace hexnav::executive::adapter {
 
@@ -50,15 +51,13 @@ class RealtimePacer {
   // skipped and the next is the first still ahead of end_ns.
   Finish finish(std::int64_t end_ns, std::int64_t control_period_ns) noexcept;
 
-  std::int64_t next_deadline_ns() const noexcept { return next_ns_; }
-  std::int64_t period_ns() const noexcept { return period_ns_; }
+  std::int64_t next_deadline_ns() const noexcept { return deadline_.next_deadline_ns(); }
+  std::int64_t period_ns() const noexcept { return deadline_.period_ns(); }
 
  private:
   double speed_;
   std::int64_t start_ns_ = 0;
-  std::int64_t period_ns_ = 1;
-  std::int64_t deadline_ns_ = 0;  // of the tick in progress
-  std::int64_t next_ns_ = 0;
+  rt::PeriodicDeadline deadline_{1, rt::OverrunPolicy::skip};
   std::uint64_t k_ = 0;
 };
 

@@ -11,7 +11,7 @@
 
 #include "hexnav/executive/adapter/loop_kind.hpp"
 #include "hexnav/executive/adapter/telemetry.hpp"
-#include "hexnav/executive/adapter/timing.hpp"
+#include "hexnav/rt/histogram.hpp"
 
 namespace hexnav::executive::adapter {
 
@@ -61,10 +61,10 @@ class RunStatistics {
   RunStats totals(bool realtime_sched, bool memory_locked, const ServiceCounters& counters) const noexcept;
 
  private:
-  LatencyHistogram work_hist_;
-  LatencyHistogram jitter_hist_;
-  SlidingWindow work_window_;
-  SlidingWindow jitter_window_;
+  rt::LatencyHistogram work_hist_;
+  rt::LatencyHistogram jitter_hist_;
+  rt::SlidingWindow work_window_;
+  rt::SlidingWindow jitter_window_;
   float last_work_us_ = 0.0F;
   std::uint64_t overruns_ = 0;
   std::uint64_t skipped_ = 0;
