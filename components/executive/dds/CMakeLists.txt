@@ -27,6 +27,7 @@ hexnav_add_test(NAME executive_dds_tests
     test/supervisor_test.cpp
     test/run_stats_test.cpp
     test/service_test.cpp
+    test/service_realtime_test.cpp
   LIBS hexnav_executive_dds nlohmann_json::nlohmann_json)
 
 # Counts heap allocations (replaces operator new and malloc for the whole executable, hence its own).

@@ -331,6 +331,40 @@ class Peer {
   std::vector<hexnav_msg_Disk> avoid_;
 };
 
+// What the service gives every mission: pop-up room for a full ReplanRequest.
+inline ExecutiveConfig mission_config() {
+  ExecutiveConfig c;
+  c.popup_capacity = adapter::kMaxThreats;
+  return c;
+}
+
+// A running lockstep service with the open-12 mission (id 1) and its plan 1, ready.
+struct Flying {
+  explicit Flying(dds_domainid_t id, LoopKind loop = LoopKind::lockstep)
+      : domain(id, dds::loopback_config_xml()), service(test_options(id, loop)), peer(id) {
+    service.start();
+    peer.wait_for_executive();
+    peer.send_mission(1, world.scenario);
+    peer.send_path(1, 1, world.path);
+    const auto ready = peer.wait_status([](const hexnav_msg_ExecutiveStatus& s) { return s.mission_id == 1 && s.plan_id == 1; });
+    REQUIRE(ready);
+  }
+  hexnav_msg_ExecutiveStatus status_when(const std::function<bool(const hexnav_msg_ExecutiveStatus&)>& pred) {
+    const auto s = peer.wait_status(pred, std::chrono::milliseconds(5000));
+    if (!s && peer.last_status()) {
+      INFO("last status: mode " << peer.last_status()->mode << " reason " << peer.last_status()->reason << " last_error '"
+                                << peer.last_status()->last_error << "'");
+      REQUIRE(s);
+    }
+    REQUIRE(s);
+    return *s;
+  }
+  OpenWorld world;
+  dds::Domain domain;
+  ExecutiveService service;
+  Peer peer;
+};
+
 // The simulator's side of lockstep: the vehicle model, one state and one clock per tick, the
 // command applied for one period.
 struct LockstepSim {
