@@ -23,6 +23,7 @@ hexnav_add_test(NAME common_tests
     test/path_test.cpp
     test/scenario_test.cpp
     test/vehicle_test.cpp
+    test/param_table_test.cpp
     test/stop_signals_test.cpp
   LIBS hexnav_common)
 

@@ -1,5 +1,7 @@
 #include "hexnav/common/vehicle.hpp"
 
+#include "hexnav/common/param_table.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -12,18 +14,30 @@ double wrap_angle(double rad) {
   return a;
 }
 
-std::optional<std::string> VehicleLimits::validate() const {
-  const auto bad = [](const char* field, const char* rule) { return std::string(field) + ": " + rule; };
-  const auto finite = [](double v) { return std::isfinite(v); };
-  if (!finite(v_min_mps) || v_min_mps < 0.0) return bad("v_min_mps", "must be a finite number >= 0");
-  if (!finite(v_max_mps) || v_max_mps <= 0.0) return bad("v_max_mps", "must be a finite number > 0");
-  if (v_min_mps > v_max_mps) return bad("v_min_mps", "must not exceed v_max_mps");
-  if (!finite(omega_max_radps) || omega_max_radps <= 0.0) return bad("omega_max_radps", "must be a finite number > 0");
-  if (!finite(accel_mps2) || accel_mps2 <= 0.0) return bad("accel_mps2", "must be a finite number > 0");
-  if (!finite(decel_mps2) || decel_mps2 <= 0.0) return bad("decel_mps2", "must be a finite number > 0");
-  if (!finite(alpha_max_radps2) || alpha_max_radps2 <= 0.0) return bad("alpha_max_radps2", "must be a finite number > 0");
-  return std::nullopt;
+const params::Table<VehicleLimits>& vehicle_limits_params() {
+  using params::Range;
+  static const params::Table<VehicleLimits> table = [] {
+    params::Table<VehicleLimits> t("vehicle");
+    t.add("v_min_mps", "m/s", &VehicleLimits::v_min_mps, Range::at_least(0), "ours (paper: none)", "lowest speed (<= v_max)");
+    t.add("v_max_mps", "m/s", &VehicleLimits::v_max_mps, Range::above(0), "paper 6.3", "highest speed");
+    t.add("omega_max_degps", "deg/s", &VehicleLimits::omega_max_radps, Range::above(0), "paper 6.3", "highest |turn rate|",
+          deg_to_rad, rad_to_deg);
+    t.add("accel_mps2", "m/s^2", &VehicleLimits::accel_mps2, Range::above(0), "paper 6.3", "linear acceleration");
+    t.add("decel_mps2", "m/s^2", &VehicleLimits::decel_mps2, Range::above(0),
+          "ours: the paper gives one acceleration; used for braking too",
+          "linear deceleration: eq. 13's lower bound, eq. 14, holds");
+    t.add("alpha_max_degps2", "deg/s^2", &VehicleLimits::alpha_max_radps2, Range::above(0),
+          "paper 6.3 (angular acceleration), both directions", "highest |d omega/dt|", deg_to_rad, rad_to_deg);
+    t.rule([](const VehicleLimits& l) -> std::optional<std::string> {
+      if (l.v_min_mps > l.v_max_mps) return "v_min_mps: must not exceed v_max_mps";
+      return std::nullopt;
+    });
+    return t;
+  }();
+  return table;
 }
+
+std::optional<std::string> VehicleLimits::validate() const { return vehicle_limits_params().validate(*this); }
 
 namespace {
 

@@ -96,7 +96,8 @@ TEST_CASE("VehicleLimits::validate names the bad field", "[vehicle]") {
   CHECK(l.validate()->find("v_min_mps") != std::string::npos);
   l = {};
   l.omega_max_radps = std::nan("");
-  CHECK(l.validate()->find("omega_max_radps") != std::string::npos);
+  // Messages name the parameter's key (vehicle_limits_params()), in the unit a scenario writes.
+  CHECK_THAT(*l.validate(), Catch::StartsWith("omega_max_degps: must be a finite number > 0 deg/s, got nan"));
   l = {};
   l.decel_mps2 = 0.0;
   CHECK(l.validate()->find("decel_mps2") != std::string::npos);

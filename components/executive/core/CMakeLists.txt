@@ -1,6 +1,7 @@
 add_library(hexnav_executive_core
   src/idwa.cpp
   src/executive.cpp
+  src/state_limits.cpp
 )
 target_include_directories(hexnav_executive_core PUBLIC include)
 target_link_libraries(hexnav_executive_core PUBLIC hexnav_common hexnav_threat_field hexnav_options)

@@ -16,6 +16,7 @@ target_link_libraries(hexnav_executive_dds
 hexnav_add_test(NAME executive_dds_tests
   SOURCES
     test/conversions_test.cpp
+    test/state_limits_test.cpp
     test/service_test.cpp
     test/lockstep_fly_test.cpp
   LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core)

@@ -8,6 +8,11 @@
 
 namespace hexnav {
 
+namespace params {
+template <typename C>
+class Table;
+}  // namespace params
+
 inline constexpr double deg_to_rad(double deg) { return deg * std::numbers::pi / 180.0; }
 inline constexpr double rad_to_deg(double rad) { return rad * 180.0 / std::numbers::pi; }
 // An angle wrapped to (-pi, pi].
@@ -22,9 +27,13 @@ struct VehicleLimits {
   double accel_mps2 = 10.0;                    // max linear acceleration
   double decel_mps2 = 10.0;                    // max linear deceleration
   double alpha_max_radps2 = deg_to_rad(50.0);  // max |d omega / dt|
-  // nullopt when usable, else which field is wrong and why.
+  // nullopt when usable, else "key: what is wrong" (vehicle_limits_params() holds the rules).
   std::optional<std::string> validate() const;
 };
+
+// The vehicle limits' parameter table (param_table.hpp): keys in the scenario's units
+// (omega_max_degps, alpha_max_degps2), ranges, sources. The executive's table includes it.
+const params::Table<VehicleLimits>& vehicle_limits_params();
 
 // Pose and rates of the unicycle (eq. 1-2): map frame, heading from +x counter-clockwise.
 struct VehicleState {

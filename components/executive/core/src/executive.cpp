@@ -4,8 +4,9 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <limits>
+
+#include "hexnav/common/param_table.hpp"
 
 namespace hexnav::executive {
 
@@ -40,110 +41,49 @@ const char* to_string(Reason reason) {
   return "?";
 }
 
-std::optional<std::string> ExecutiveConfig::validate() const {
-  if (auto e = limits.validate()) return e;
-  if (auto e = idwa.validate()) return e;
-  const auto fin = [](double v) { return std::isfinite(v); };
-  const auto bad = [](const char* f, const char* rule) { return std::string(f) + ": " + rule; };
-  if (!fin(acceptance_radius_m) || acceptance_radius_m <= 0) return bad("acceptance_radius_m", "must be a finite number > 0");
-  if (!fin(state_timeout_s) || state_timeout_s < idwa.control_period_s) return bad("state_timeout_s", "must be finite and at least control_period_s");
-  if (!fin(avoid_range_m) || avoid_range_m < 0) return bad("avoid_range_m", "must be a finite number >= 0");
-  if (!fin(block_timeout_s) || block_timeout_s <= 0) return bad("block_timeout_s", "must be a finite number > 0");
-  if (!fin(progress_m) || progress_m <= 0) return bad("progress_m", "must be a finite number > 0");
-  if (!fin(stall_speed_mps) || stall_speed_mps < 0) return bad("stall_speed_mps", "must be a finite number >= 0");
-  if (!fin(stall_timeout_s) || stall_timeout_s <= 0) return bad("stall_timeout_s", "must be a finite number > 0");
-  if (max_replans < 0 || max_replans > 1000) return bad("max_replans", "must be in [0, 1000]");
-  if (max_key_nodes < 2 || max_key_nodes > (1 << 24)) return bad("max_key_nodes", "must be in [2, 2^24]");
-  if (popup_capacity < 1 || popup_capacity > 4096) return bad("popup_capacity", "must be in [1, 4096]");
-  // The window's samples are preallocated: keep their number sane.
-  const double nv = (limits.accel_mps2 + limits.decel_mps2) * idwa.control_period_s / idwa.speed_resolution_mps + 2;
-  const double nw = 2.0 * limits.alpha_max_radps2 * idwa.control_period_s / idwa.omega_resolution_radps + 2;
-  if (nv * nw > 20000) return bad("speed_resolution_mps", "with omega_resolution_degps, the window would hold more than 20000 candidates");
-  return std::nullopt;
+const params::Table<ExecutiveConfig>& executive_params() {
+  using params::Range;
+  using C = ExecutiveConfig;
+  static const params::Table<ExecutiveConfig> table = [] {
+    params::Table<C> t("executive");
+    t.include(&C::limits, vehicle_limits_params());
+    t.include(&C::idwa, idwa_params());
+    t.add("acceptance_radius_m", "m", &C::acceptance_radius_m, Range::above(0), "ours (paper: none)", "a key node is reached inside this");
+    t.add("state_timeout_s", "s", &C::state_timeout_s, Range::above(0), "ours (3.5 periods)", "older state is stale (>= control_period_s)");
+    t.add("avoid_range_m", "m", &C::avoid_range_m, Range::at_least(0), "ours", "a known pop-up this close means mode avoiding (0: never)");
+    t.add("block_timeout_s", "s", &C::block_timeout_s, Range::above(0), "ours", "no approach for this long: replan");
+    t.add("progress_m", "m", &C::progress_m, Range::above(0), "ours", "what counts as approach");
+    t.add("stall_speed_mps", "m/s", &C::stall_speed_mps, Range::at_least(0), "ours", "stall threshold");
+    t.add("stall_timeout_s", "s", &C::stall_timeout_s, Range::above(0), "ours", "stall duration before a replan");
+    t.add("max_replans", "", &C::max_replans, Range::closed(0, 1000), "ours", "replan requests per flight");
+    t.add("max_key_nodes", "", &C::max_key_nodes, Range::closed(2, 1 << 24), "ours", "capacity of the path buffer").internal();
+    t.add("popup_capacity", "", &C::popup_capacity, Range::closed(1, 4096), "ours",
+          "pop-ups known at once (`hexnav fly` raises it to the scenario's pop-up count, the DDS service to 64)")
+        .internal();
+    t.rule([](const C& c) -> std::optional<std::string> {
+      if (c.state_timeout_s < c.idwa.control_period_s) return "state_timeout_s: must be at least control_period_s";
+      // The window's samples are preallocated: keep their number sane.
+      const double nv = (c.limits.accel_mps2 + c.limits.decel_mps2) * c.idwa.control_period_s / c.idwa.speed_resolution_mps + 2;
+      const double nw = 2.0 * c.limits.alpha_max_radps2 * c.idwa.control_period_s / c.idwa.omega_resolution_radps + 2;
+      if (nv * nw > 20000) return "speed_resolution_mps: with omega_resolution_degps, the window would hold more than 20000 candidates";
+      return std::nullopt;
+    });
+    return t;
+  }();
+  return table;
 }
 
-namespace {
-
-struct Param {
-  const char* name;
-  std::function<void(ExecutiveConfig&, double)> set;
-  bool integer = false;
-};
-
-const std::vector<Param>& params() {
-  static const std::vector<Param> p{
-      {"v_min_mps", [](ExecutiveConfig& c, double v) { c.limits.v_min_mps = v; }},
-      {"v_max_mps", [](ExecutiveConfig& c, double v) { c.limits.v_max_mps = v; }},
-      {"omega_max_degps", [](ExecutiveConfig& c, double v) { c.limits.omega_max_radps = deg_to_rad(v); }},
-      {"accel_mps2", [](ExecutiveConfig& c, double v) { c.limits.accel_mps2 = v; }},
-      {"decel_mps2", [](ExecutiveConfig& c, double v) { c.limits.decel_mps2 = v; }},
-      {"alpha_max_degps2", [](ExecutiveConfig& c, double v) { c.limits.alpha_max_radps2 = deg_to_rad(v); }},
-      {"heading_weight", [](ExecutiveConfig& c, double v) { c.idwa.heading_weight = v; }},
-      {"clearance_weight", [](ExecutiveConfig& c, double v) { c.idwa.clearance_weight = v; }},
-      {"speed_weight", [](ExecutiveConfig& c, double v) { c.idwa.speed_weight = v; }},
-      {"predict_dt_s", [](ExecutiveConfig& c, double v) { c.idwa.predict_dt_s = v; }},
-      {"predict_steps", [](ExecutiveConfig& c, double v) { c.idwa.predict_steps = static_cast<int>(v); }, true},
-      {"control_period_s", [](ExecutiveConfig& c, double v) { c.idwa.control_period_s = v; }},
-      {"speed_resolution_mps", [](ExecutiveConfig& c, double v) { c.idwa.speed_resolution_mps = v; }},
-      {"omega_resolution_degps", [](ExecutiveConfig& c, double v) { c.idwa.omega_resolution_radps = deg_to_rad(v); }},
-      {"safety_radius_m", [](ExecutiveConfig& c, double v) { c.idwa.safety_radius_m = v; }},
-      {"clearance_cap_m", [](ExecutiveConfig& c, double v) { c.idwa.clearance_cap_m = v; }},
-      {"sweep_steps", [](ExecutiveConfig& c, double v) { c.idwa.sweep_steps = static_cast<int>(v); }, true},
-      {"acceptance_radius_m", [](ExecutiveConfig& c, double v) { c.acceptance_radius_m = v; }},
-      {"state_timeout_s", [](ExecutiveConfig& c, double v) { c.state_timeout_s = v; }},
-      {"avoid_range_m", [](ExecutiveConfig& c, double v) { c.avoid_range_m = v; }},
-      {"block_timeout_s", [](ExecutiveConfig& c, double v) { c.block_timeout_s = v; }},
-      {"progress_m", [](ExecutiveConfig& c, double v) { c.progress_m = v; }},
-      {"stall_speed_mps", [](ExecutiveConfig& c, double v) { c.stall_speed_mps = v; }},
-      {"stall_timeout_s", [](ExecutiveConfig& c, double v) { c.stall_timeout_s = v; }},
-      {"max_replans", [](ExecutiveConfig& c, double v) { c.max_replans = static_cast<int>(v); }, true},
-  };
-  return p;
-}
-
-// The validate() message names its field first ("field: ..."); the override that set it
-// (if any) gives the line.
-int line_of(const std::vector<UavOverride>& overrides, const std::string& message) {
-  const std::string field = message.substr(0, message.find(':'));
-  static const std::pair<const char*, const char*> renamed[] = {
-      {"omega_max_radps", "omega_max_degps"}, {"alpha_max_radps2", "alpha_max_degps2"},
-      {"omega_resolution_radps", "omega_resolution_degps"}};
-  std::string key = field;
-  for (const auto& [from, to] : renamed) {
-    if (field == from) key = to;
-  }
-  for (const UavOverride& o : overrides) {
-    if (o.key == key) return o.line;
-  }
-  return 0;
-}
-
-}  // namespace
+std::optional<std::string> ExecutiveConfig::validate() const { return executive_params().validate(*this); }
 
 Result<ExecutiveConfig> ExecutiveConfig::from_overrides(const std::vector<UavOverride>& overrides, std::string_view source) {
-  ExecutiveConfig c;
-  const auto where = [&](int line) { return std::string(source) + (line > 0 ? ":" + std::to_string(line) : ""); };
-  for (const UavOverride& o : overrides) {
-    const Param* found = nullptr;
-    for (const Param& p : params()) {
-      if (o.key == p.name) found = &p;
-    }
-    if (found == nullptr) {
-      std::string names;
-      for (const Param& p : params()) names += (names.empty() ? "" : ", ") + std::string(p.name);
-      return Error{where(o.line), "unknown uav parameter '" + o.key + "' (known: " + names + ")"};
-    }
-    if (found->integer && (o.value != std::floor(o.value) || std::abs(o.value) > 1e9)) {
-      return Error{where(o.line), "uav." + o.key + " must be a whole number, got " + std::to_string(o.value)};
-    }
-    found->set(c, o.value);
-  }
-  if (auto e = c.validate()) return Error{where(line_of(overrides, *e)), "uav." + *e};
-  return c;
+  return executive_params().apply(overrides, source);
 }
 
 Executive::Executive(const Map& map, const ExecutiveConfig& config)
-    : config_(config), field_(map, config.popup_capacity), idwa_(config.idwa, config.limits) {
+    : config_(config),
+      field_(map, config.popup_capacity),
+      idwa_(config.idwa, config.limits),
+      state_limits_(StateLimits::from(config.limits, map.grid())) {
   assert(!config.validate());
   path_.resize(static_cast<std::size_t>(config_.max_key_nodes));
   popups_.resize(static_cast<std::size_t>(config_.popup_capacity));
@@ -214,28 +154,14 @@ void Executive::withdraw_popup(std::int32_t id) {
   }
 }
 
-bool Executive::state_valid(const ExecutiveInputs& in) const {
-  const VehicleState& s = in.state;
-  if (!finite(s.position_m) || !std::isfinite(s.heading_rad) || !std::isfinite(s.v_mps) ||
-      !std::isfinite(s.omega_radps) || !std::isfinite(in.state_stamp_s)) {
-    return false;
-  }
-  const VehicleLimits& l = config_.limits;
-  if (s.v_mps < -0.5 || s.v_mps > 1.5 * l.v_max_mps + 1.0) return false;
-  if (std::abs(s.omega_radps) > 2.0 * l.omega_max_radps) return false;
-  if (std::abs(s.heading_rad) > 4.0 * 3.14159265358979) return false;
-  // Outside the flight area is a violation the executive must still fly out of; farther
-  // than the area's own size from it is a broken estimate.
-  const Grid& g = field_.grid();
-  const Vec2 lo = g.min_corner_m();
-  const Vec2 hi = g.max_corner_m();
-  const double slack = std::max(hi.x - lo.x, hi.y - lo.y);
-  if (s.position_m.x < lo.x - slack || s.position_m.x > hi.x + slack || s.position_m.y < lo.y - slack ||
-      s.position_m.y > hi.y + slack) {
-    return false;
-  }
-  // A stamp from the future (beyond one period of clock skew) is as bad as none.
-  return in.state_stamp_s <= in.now_s + config_.idwa.control_period_s;
+StateFault Executive::state_fault(const ExecutiveInputs& in) const {
+  // The state itself: the rule the DDS adapter applies to every sample (state_limits.hpp).
+  if (StateFault f = check_state(in.state, state_limits_)) return f;
+  // Its stamp: a stamp from the future (beyond one period of clock skew) is as bad as none.
+  if (!std::isfinite(in.state_stamp_s)) return {"state_stamp_s", "not finite", in.state_stamp_s};
+  if (in.state_stamp_s > in.now_s + config_.idwa.control_period_s)
+    return {"state_stamp_s", "more than one control period in the future", in.state_stamp_s};
+  return {};
 }
 
 void Executive::stop_command(double dt_s) {
@@ -324,12 +250,14 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
   }
 
   const bool fresh = in.has_state && std::isfinite(in.state_stamp_s) && in.now_s - in.state_stamp_s <= config_.state_timeout_s;
-  const bool valid = in.has_state && state_valid(in);
+  const StateFault fault = in.has_state ? state_fault(in) : StateFault{};
+  const bool valid = in.has_state && !fault;
   if (!in.has_state || (valid && !fresh)) {
     ++counters_.stale_ticks;
     out_.reason = Reason::state_stale;
   } else if (!valid) {
     ++counters_.invalid_states;
+    last_state_fault_ = fault;
     out_.reason = Reason::state_invalid;
   }
   if (!(fresh && valid)) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "hexnav/common/param_table.hpp"
+
 namespace hexnav::executive {
 
 namespace {
@@ -37,23 +39,36 @@ const char* to_string(ClearanceMode mode) {
   return "?";
 }
 
-std::optional<std::string> IdwaConfig::validate() const {
-  const auto fin = [](double v) { return std::isfinite(v); };
-  const auto bad = [](const char* f, const char* rule) { return std::string(f) + ": " + rule; };
-  if (!fin(heading_weight) || heading_weight < 0) return bad("heading_weight", "must be a finite number >= 0");
-  if (!fin(clearance_weight) || clearance_weight < 0) return bad("clearance_weight", "must be a finite number >= 0");
-  if (!fin(speed_weight) || speed_weight < 0) return bad("speed_weight", "must be a finite number >= 0");
-  if (heading_weight + clearance_weight + speed_weight <= 0) return bad("heading_weight", "the three weights must not all be 0");
-  if (!fin(predict_dt_s) || predict_dt_s <= 0 || predict_dt_s > 10) return bad("predict_dt_s", "must be in (0, 10] s");
-  if (predict_steps < 1 || predict_steps > 1000) return bad("predict_steps", "must be in [1, 1000]");
-  if (!fin(control_period_s) || control_period_s <= 0 || control_period_s > 10) return bad("control_period_s", "must be in (0, 10] s");
-  if (!fin(speed_resolution_mps) || speed_resolution_mps <= 0) return bad("speed_resolution_mps", "must be a finite number > 0");
-  if (!fin(omega_resolution_radps) || omega_resolution_radps <= 0) return bad("omega_resolution_radps", "must be a finite number > 0");
-  if (!fin(safety_radius_m) || safety_radius_m < 0) return bad("safety_radius_m", "must be a finite number >= 0");
-  if (!fin(clearance_cap_m) || clearance_cap_m <= safety_radius_m) return bad("clearance_cap_m", "must be finite and above safety_radius_m");
-  if (sweep_steps < 1 || sweep_steps > predict_steps) return bad("sweep_steps", "must be in [1, predict_steps]");
-  return std::nullopt;
+const params::Table<IdwaConfig>& idwa_params() {
+  using params::Range;
+  using C = IdwaConfig;
+  static const params::Table<IdwaConfig> table = [] {
+    params::Table<C> t("idwa");
+    t.add("heading_weight", "", &C::heading_weight, Range::at_least(0), "paper 6.3 (alpha_1)", "eq. 16 heading weight (the three not all 0)");
+    t.add("clearance_weight", "", &C::clearance_weight, Range::at_least(0), "paper 6.3 (alpha_2)", "eq. 16 dist weight");
+    t.add("speed_weight", "", &C::speed_weight, Range::at_least(0), "paper 6.3 (alpha_3)", "eq. 16 vel weight");
+    t.add("predict_dt_s", "s", &C::predict_dt_s, Range::left_open(0, 10), "paper 4.1", "rollout step");
+    t.add("predict_steps", "", &C::predict_steps, Range::closed(1, 1000), "paper 4.1", "rollout steps");
+    t.add("control_period_s", "s", &C::control_period_s, Range::left_open(0, 10), "ours (the paper's 0.1 s step)",
+          "executive period and eq. 13's Delta t");
+    t.add("speed_resolution_mps", "m/s", &C::speed_resolution_mps, Range::above(0), "paper 6.3", "speed sampling step");
+    t.add("omega_resolution_degps", "deg/s", &C::omega_resolution_radps, Range::above(0), "ours (paper: none)",
+          "turn-rate sampling step", deg_to_rad, rad_to_deg);
+    t.add("safety_radius_m", "m", &C::safety_radius_m, Range::at_least(0), "ours (paper: none)", "hard rejection radius");
+    t.add("clearance_cap_m", "m", &C::clearance_cap_m, Range::above(0), "ours", "dist term saturates here (> safety_radius_m)");
+    t.add("sweep_steps", "", &C::sweep_steps, Range::closed(1, 1000), "ours", "prediction steps per swept query (<= predict_steps)");
+    t.rule([](const C& c) -> std::optional<std::string> {
+      if (c.heading_weight + c.clearance_weight + c.speed_weight <= 0) return "heading_weight: the three weights must not all be 0";
+      if (c.clearance_cap_m <= c.safety_radius_m) return "clearance_cap_m: must be above safety_radius_m";
+      if (c.sweep_steps > c.predict_steps) return "sweep_steps: must not exceed predict_steps";
+      return std::nullopt;
+    });
+    return t;
+  }();
+  return table;
 }
+
+std::optional<std::string> IdwaConfig::validate() const { return idwa_params().validate(*this); }
 
 Idwa::Idwa(const IdwaConfig& config, const VehicleLimits& limits) : config_(config), limits_(limits) {
   assert(!config.validate() && !limits.validate());

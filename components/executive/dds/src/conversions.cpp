@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "hexnav/executive/adapter/modes.hpp"
 
@@ -22,36 +21,14 @@ void add_why(ErrorText& out, const BadField& why) noexcept {
 
 }  // namespace
 
-StateLimits StateLimits::from(const ExecutiveConfig& config, const Grid& grid) noexcept {
-  StateLimits l;
-  l.v_max_mps = config.limits.v_max_mps;
-  l.omega_max_radps = config.limits.omega_max_radps;
-  l.area_min_m = grid.min_corner_m();
-  l.area_max_m = grid.max_corner_m();
-  return l;
-}
-
 StateResult to_core(const hexnav_msg_VehicleState& m, std::uint32_t vehicle_id, std::uint64_t last_seq,
                     const StateLimits& limits, VehicleState& out) noexcept {
   if (m.vehicle_id != vehicle_id) return {Verdict::ignored, {}};
-  const auto bad = [](BadField r) { return StateResult{Verdict::rejected, r}; };
-  if (!std::isfinite(m.x_m)) return bad(reject("x_m", "not finite", m.x_m));
-  if (!std::isfinite(m.y_m)) return bad(reject("y_m", "not finite", m.y_m));
-  if (!std::isfinite(m.heading_rad)) return bad(reject("heading_rad", "not finite", m.heading_rad));
-  if (!std::isfinite(m.v_mps)) return bad(reject("v_mps", "not finite", m.v_mps));
-  if (!std::isfinite(m.omega_radps)) return bad(reject("omega_radps", "not finite", m.omega_radps));
-  if (m.v_mps < 0.0 || m.v_mps > 2.0 * limits.v_max_mps) return bad(reject("v_mps", "must be in [0, 2 v_max_mps]", m.v_mps));
-  if (std::abs(m.omega_radps) > 2.0 * limits.omega_max_radps)
-    return bad(reject("omega_radps", "must be within 2 omega_max in magnitude", m.omega_radps));
-  if (std::abs(m.heading_rad) > std::numbers::pi + StateLimits::kHeadingSlack_rad)
-    return bad(reject("heading_rad", "must be in [-pi, pi]", m.heading_rad));
-  const double margin = StateLimits::kOutsideMargin_m;
-  if (m.x_m < limits.area_min_m.x - margin || m.x_m > limits.area_max_m.x + margin)
-    return bad(reject("x_m", "more than 10 km outside the map", m.x_m));
-  if (m.y_m < limits.area_min_m.y - margin || m.y_m > limits.area_max_m.y + margin)
-    return bad(reject("y_m", "more than 10 km outside the map", m.y_m));
+  // The executive core applies the very same rule to what it is given (state_limits.hpp).
+  if (const StateFault f = check_state(m.x_m, m.y_m, m.heading_rad, m.v_mps, m.omega_radps, limits))
+    return {Verdict::rejected, reject(f.field, f.what, f.value)};
   if (m.seq <= last_seq)
-    return bad(reject("seq", "not above the last accepted seq (stale or duplicate)", static_cast<double>(m.seq)));
+    return {Verdict::rejected, reject("seq", "not above the last accepted seq (stale or duplicate)", static_cast<double>(m.seq))};
   out.position_m = {m.x_m, m.y_m};
   out.heading_rad = m.heading_rad;
   out.v_mps = m.v_mps;

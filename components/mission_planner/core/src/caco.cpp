@@ -3,20 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <vector>
 
 #include "ant_colony.hpp"
+#include "hexnav/common/param_table.hpp"
 
 namespace hexnav::planner {
 
 namespace {
-
-std::string bad(const char* field, const char* rule, double value) {
-  std::ostringstream out;
-  out << field << " must be " << rule << ", got " << value;
-  return out.str();
-}
 
 // log(eta^beta) = -beta * log(d_jE), shifted per cell like ICACO's table (no turn term, so
 // every turn class holds the same value).
@@ -69,19 +63,28 @@ struct CacoPolicy {
 
 }  // namespace
 
-std::optional<std::string> CacoConfig::validate() const {
-  const double inf = std::numeric_limits<double>::infinity();
-  if (!(alpha >= 0.0 && alpha < inf)) return bad("alpha", "finite and >= 0", alpha);
-  if (!(beta >= 0.0 && beta < inf)) return bad("beta", "finite and >= 0", beta);
-  if (!(rho > 0.0 && rho <= 1.0)) return bad("rho", "in (0, 1]", rho);
-  if (!(q > 0.0 && q < inf)) return bad("q", "finite and > 0", q);
-  if (ants < 1) return bad("ants", ">= 1", ants);
-  if (iterations < 1) return bad("iterations", ">= 1", iterations);
-  if (walk_step_cap < 0) return bad("walk_step_cap", ">= 0 (0: 2 x free cells)", walk_step_cap);
-  if (threads < 1 || threads > 64) return bad("threads", "in [1, 64]", threads);
-  if (parallel_min_work < 0) return bad("parallel_min_work", ">= 0", static_cast<double>(parallel_min_work));
-  return std::nullopt;
+const params::Table<CacoConfig>& caco_params() {
+  using params::Range;
+  using C = CacoConfig;
+  static const params::Table<CacoConfig> table = [] {
+    params::Table<C> t("caco");
+    t.add("alpha", "", &C::alpha, Range::at_least(0), "paper Table 1", "pheromone exponent");
+    t.add("beta", "", &C::beta, Range::at_least(0), "paper Table 1", "heuristic exponent");
+    t.add("rho", "", &C::rho, Range::left_open(0, 1), "paper Table 1", "evaporation per iteration");
+    t.add("q", "", &C::q, Range::above(0), "paper Table 1", "pheromone intensity Q");
+    t.add("ants", "", &C::ants, Range::at_least(1), "paper 6.1", "ants per iteration");
+    t.add("iterations", "", &C::iterations, Range::closed(1, 1000000), "paper 6.1", "colony iterations");
+    t.add("walk_step_cap", "", &C::walk_step_cap, Range::at_least(1).or_off(0, "2 x free cells"), "ours",
+          "moves per walk, backtracks included");
+    t.add("threads", "", &C::threads, Range::closed(1, 64), "ours", "threads the ants walk on");
+    t.add("parallel_min_work", "", &C::parallel_min_work, Range::at_least(0), "ours",
+          "ants x free cells below which one thread is used");
+    return t;
+  }();
+  return table;
 }
+
+std::optional<std::string> CacoConfig::validate() const { return caco_params().validate(*this); }
 
 Plan Caco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t seed, const ProgressFn& progress) const {
   const auto t0 = std::chrono::steady_clock::now();

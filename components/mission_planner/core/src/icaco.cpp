@@ -4,23 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <sstream>
 #include <vector>
 
 #include "ant_colony.hpp"
+#include "hexnav/common/param_table.hpp"
 
 namespace hexnav::planner {
 
 namespace {
-
-std::string bad(const char* field, const char* rule, double value) {
-  std::ostringstream out;
-  out << field << " must be " << rule << ", got " << value;
-  return out.str();
-}
-
-bool finite_positive(double v) { return v > 0.0 && v < std::numeric_limits<double>::infinity(); }
-bool finite_non_negative(double v) { return v >= 0.0 && v < std::numeric_limits<double>::infinity(); }
 
 // Pheromone deposits divide by F; a zero-cost path (all weights zero) must not give inf.
 double safe_cost(double f) { return std::max(f, std::numeric_limits<double>::min()); }
@@ -142,40 +133,47 @@ IcacoConfig IcacoConfig::paper() {
   return c;
 }
 
-std::optional<std::string> IcacoConfig::validate() const {
-  if (!finite_non_negative(alpha)) return bad("alpha", "finite and >= 0", alpha);
-  if (!finite_non_negative(beta)) return bad("beta", "finite and >= 0", beta);
-  if (!(rho > 0.0 && rho <= 1.0)) return bad("rho", "in (0, 1]", rho);
-  if (!finite_positive(q)) return bad("q", "finite and > 0", q);
-  if (!finite_non_negative(turn_cost)) return bad("turn_cost", "finite and >= 0", turn_cost);
-  if (!finite_non_negative(turn_angle_cost_per_rad)) {
-    return bad("turn_angle_cost_per_rad", "finite and >= 0", turn_angle_cost_per_rad);
-  }
-  if (!finite_positive(centre_line_sigma_spacings)) {
-    return bad("centre_line_sigma_spacings", "finite and > 0", centre_line_sigma_spacings);
-  }
-  if (!finite_non_negative(centre_line_sigma_per_distance)) {
-    return bad("centre_line_sigma_per_distance", "finite and >= 0", centre_line_sigma_per_distance);
-  }
-  if (!finite_non_negative(move_cost_exponent)) return bad("move_cost_exponent", "finite and >= 0", move_cost_exponent);
-  if (iterations < 1) return bad("iterations", ">= 1", iterations);
-  if (ants < 0) return bad("ants", ">= 0 (0: free cells / 6)", ants);
-  if (!(walk_cap_factor == 0.0 || (walk_cap_factor >= 1.0 && walk_cap_factor < 1e6))) {
-    return bad("walk_cap_factor", "0 (off) or in [1, 1e6)", walk_cap_factor);
-  }
-  if (walk_step_cap < 0) return bad("walk_step_cap", ">= 0 (0: 2 x free cells)", walk_step_cap);
-  if (mmas_bounds && !(mmas_min_ratio > 0.0 && mmas_min_ratio < 1.0)) {
-    return bad("mmas_min_ratio", "in (0, 1)", mmas_min_ratio);
-  }
-  if (restart_after_stagnant_iterations < 0) {
-    return bad("restart_after_stagnant_iterations", ">= 0 (0: off)", restart_after_stagnant_iterations);
-  }
-  if (local_search_depth < 0 || local_search_depth > 6) return bad("local_search_depth", "in [0, 6]", local_search_depth);
-  if (local_search_line_window < 2) return bad("local_search_line_window", ">= 2", local_search_line_window);
-  if (threads < 1 || threads > 64) return bad("threads", "in [1, 64]", threads);
-  if (parallel_min_work < 0) return bad("parallel_min_work", ">= 0", static_cast<double>(parallel_min_work));
-  return std::nullopt;
+const params::Table<IcacoConfig>& icaco_params() {
+  using params::Range;
+  using C = IcacoConfig;
+  static const params::Table<IcacoConfig> table = [] {
+    params::Table<C> t("icaco");
+    t.add("alpha", "", &C::alpha, Range::at_least(0), "paper Table 2 (1.5); tuned", "pheromone exponent");
+    t.add("beta", "", &C::beta, Range::at_least(0), "paper Table 2", "heuristic exponent");
+    t.add("rho", "", &C::rho, Range::left_open(0, 1), "paper Table 2", "evaporation per iteration");
+    t.add("q", "", &C::q, Range::above(0), "paper Table 2", "pheromone intensity Q");
+    t.add("turn_cost", "spacings^3", &C::turn_cost, Range::at_least(0), "paper Table 2 (phi)", "eq. 9: per turn, added to d_jE^3");
+    t.add("turn_angle_cost_per_rad", "1/rad", &C::turn_angle_cost_per_rad, Range::at_least(0), "paper Table 2 (psi)",
+          "eq. 9: per radian of turn");
+    t.add("centre_line_sigma_spacings", "spacings", &C::centre_line_sigma_spacings, Range::above(0), "paper eq. 10",
+          "sigma of the centre-line density N(0, sigma)");
+    t.add("iterations", "", &C::iterations, Range::closed(1, 1000000), "paper Table 2", "colony iterations");
+    t.add("ants", "", &C::ants, Range::at_least(1).or_off(0, "free cells / 6"), "paper Table 2", "ants per iteration");
+    t.add("walk_step_cap", "", &C::walk_step_cap, Range::at_least(1).or_off(0, "2 x free cells"), "ours",
+          "moves per walk, backtracks included");
+    t.add("walk_cap_factor", "", &C::walk_cap_factor, Range::right_open(1, 1e6).or_off(0, "off"), "ours",
+          "a walk fails after this many times the open-grid moves from start to goal (doubles while no ant arrives)");
+    t.add("move_cost_exponent", "", &C::move_cost_exponent, Range::at_least(0), "ours (0: off)",
+          "a move's weight is multiplied by (F_min / F_ij)^this");
+    t.add("centre_line_sigma_per_distance", "", &C::centre_line_sigma_per_distance, Range::at_least(0), "ours (0: off)",
+          "sigma = max(centre_line_sigma_spacings, this x the start-goal distance in spacings)");
+    t.add("mmas_bounds", "", &C::mmas_bounds, Range{}, "ours", "MAX-MIN Ant System bounds on the pheromone");
+    t.add("mmas_min_ratio", "", &C::mmas_min_ratio, Range::open(0, 1), "ours", "tau in [this x tau_max, tau_max]");
+    t.add("restart_after_stagnant_iterations", "", &C::restart_after_stagnant_iterations, Range::at_least(0), "ours (0: off)",
+          "reset the pheromone to tau_max after this many iterations without a new best");
+    t.add("local_search_depth", "", &C::local_search_depth, Range::closed(0, 6), "ours (0: off)",
+          "detours of up to this many moves improve each iteration's best");
+    t.add("local_search_line_window", "", &C::local_search_line_window, Range::at_least(2), "ours",
+          "straight-line shortcuts replace stretches of at most this many path cells");
+    t.add("threads", "", &C::threads, Range::closed(1, 64), "ours", "threads the ants walk on");
+    t.add("parallel_min_work", "", &C::parallel_min_work, Range::at_least(0), "ours",
+          "ants x free cells below which one thread is used");
+    return t;
+  }();
+  return table;
 }
+
+std::optional<std::string> IcacoConfig::validate() const { return icaco_params().validate(*this); }
 
 Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t seed, const ProgressFn& progress) const {
   const auto t0 = std::chrono::steady_clock::now();

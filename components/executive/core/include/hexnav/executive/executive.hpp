@@ -12,6 +12,7 @@
 #include "hexnav/common/threat_field.hpp"
 #include "hexnav/common/vehicle.hpp"
 #include "hexnav/executive/idwa.hpp"
+#include "hexnav/executive/state_limits.hpp"
 
 namespace hexnav::executive {
 
@@ -40,7 +41,8 @@ enum class Reason : std::uint8_t {
 };
 const char* to_string(Reason reason);
 
-// Executive parameters. One struct, one validate() (style.md); units in names.
+// Executive parameters. One struct, one validate(); units in names. The rules, ranges and docs
+// rows live in executive_params() (below).
 struct ExecutiveConfig {
   VehicleLimits limits;
   IdwaConfig idwa;
@@ -57,11 +59,17 @@ struct ExecutiveConfig {
   int max_key_nodes = 4096;            // capacity of the path buffer
   int popup_capacity = 32;             // pop-ups known at once
 
+  // nullopt when usable, else "key: what is wrong".
   std::optional<std::string> validate() const;
-  // Applies a scenario's `uav:` overrides (docs/executive.md#parameters lists the names);
-  // an unknown name or a bad value is an Error at that FILE:LINE.
+  // Applies a scenario's `uav:` overrides (docs/executive.md#parameters lists the names) to the
+  // defaults; an unknown name or a bad value is an Error at that FILE:LINE.
   static Result<ExecutiveConfig> from_overrides(const std::vector<UavOverride>& overrides, std::string_view source);
 };
+
+// The executive's parameter table (common/param_table.hpp): the vehicle limits, IDWA's and the
+// executive's own, with their `uav:` keys, units, ranges and cross-field rules. It is
+// validate(), from_overrides() and the docs/executive.md#parameters table.
+const params::Table<ExecutiveConfig>& executive_params();
 
 // What the executive is given each tick. The vehicle state comes with the time it was measured.
 struct ExecutiveInputs {
@@ -144,12 +152,16 @@ class Executive {
   int replans() const { return replans_; }
   const ExecutiveOutput& last() const { return out_; }
   const ExecutiveCounters& counters() const { return counters_; }
+  // What was wrong with the latest invalid state (counted in counters().invalid_states).
+  const StateFault& last_state_fault() const { return last_state_fault_; }
+  const StateLimits& state_limits() const { return state_limits_; }
   const Idwa& idwa() const { return idwa_; }
   ThreatField& field() { return field_; }
   std::span<const Vec2> path() const { return {path_.data(), static_cast<std::size_t>(path_len_)}; }
 
  private:
-  bool state_valid(const ExecutiveInputs& in) const;
+  // check_state() on the state, then its stamp (finite, not from the future).
+  StateFault state_fault(const ExecutiveInputs& in) const;
   void request_replan(Reason why, const ExecutiveInputs& in);
   void hold(const ExecutiveInputs& in, bool state_ok);
   // Runs IDWA toward goal and makes its decision this tick's command and status.
@@ -160,6 +172,8 @@ class Executive {
   ExecutiveConfig config_;
   ThreatField field_;
   Idwa idwa_;
+  StateLimits state_limits_;
+  StateFault last_state_fault_;
   std::vector<Vec2> path_;
   int path_len_ = 0;
   int target_ = 0;

@@ -50,9 +50,12 @@ struct IdwaConfig {
 
   // The paper's values (same as default-constructed; named for the preset tables).
   static IdwaConfig paper() { return {}; }
-  // nullopt when usable, else "field: what is wrong".
+  // nullopt when usable, else "key: what is wrong" (idwa_params() holds the rules).
   std::optional<std::string> validate() const;
 };
+
+// IDWA's parameter table (common/param_table.hpp; the executive's table includes it).
+const params::Table<IdwaConfig>& idwa_params();
 
 // Why a candidate (v, omega) was not scored.
 enum class Rejection : std::uint8_t {

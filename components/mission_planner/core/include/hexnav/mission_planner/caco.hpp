@@ -6,6 +6,11 @@
 
 #include "hexnav/mission_planner/plan.hpp"
 
+namespace hexnav::params {
+template <typename C>
+class Table;
+}  // namespace hexnav::params
+
 namespace hexnav::planner {
 
 // Parameters of the classic cellular ant colony (paper eq. 7-8, section 6.1 / Table 1).
@@ -24,6 +29,10 @@ struct CacoConfig {
   static CacoConfig paper() { return {}; }
   std::optional<std::string> validate() const;
 };
+
+// CacoConfig's parameter table (common/param_table.hpp): validate(), the CLI's ranges,
+// docs/mission-planner.md#parameters.
+const params::Table<CacoConfig>& caco_params();
 
 // The baseline: eta_j = 1 / d_jE (spacings), every ant deposits Q / L_k (L_k its length in
 // km) on its edges after evaporation; same walk, tabu and dead-end rules as ICACO. The best

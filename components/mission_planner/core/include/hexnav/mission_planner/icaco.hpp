@@ -6,6 +6,11 @@
 
 #include "hexnav/mission_planner/plan.hpp"
 
+namespace hexnav::params {
+template <typename C>
+class Table;
+}  // namespace hexnav::params
+
 namespace hexnav::planner {
 
 // Parameters of ICACO (paper section 3, Table 2; docs/mission-planner.md). A default-
@@ -66,6 +71,10 @@ struct IcacoConfig {
   // nullopt when usable, else a message naming the bad field.
   std::optional<std::string> validate() const;
 };
+
+// IcacoConfig's parameter table (common/param_table.hpp): validate(), the CLI's ranges,
+// docs/mission-planner.md#parameters.
+const params::Table<IcacoConfig>& icaco_params();
 
 // Improved cellular ant colony optimisation (paper section 3, model.md "ICACO"): ants walk
 // from start to goal (tabu, dead-end backtracking) choosing neighbours by

@@ -14,6 +14,7 @@
 #include "hexnav/dds/topics.hpp"
 #include "hexnav/executive/adapter/fixed_text.hpp"
 #include "hexnav/executive/executive.hpp"
+#include "hexnav/executive/state_limits.hpp"
 
 namespace hexnav::executive::adapter {
 
@@ -40,30 +41,19 @@ enum class Verdict : std::uint8_t {
 
 // ---- VehicleState ---------------------------------------------------------------------------
 
-// The bounds a vehicle state must lie in. Default-constructed: no map yet (any position).
-struct StateLimits {
-  double v_max_mps = VehicleLimits{}.v_max_mps;
-  double omega_max_radps = VehicleLimits{}.omega_max_radps;
-  Vec2 area_min_m{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  Vec2 area_max_m{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  // A position farther than this outside the map's bounding box is a broken estimate.
-  static constexpr double kOutsideMargin_m = 10'000.0;
-  // |heading| may exceed pi by this much (rounding of a wrapped angle).
-  static constexpr double kHeadingSlack_rad = 1e-6;
-
-  static StateLimits from(const ExecutiveConfig& config, const Grid& grid) noexcept;
-};
+// The bounds a vehicle state must lie in are the core's StateLimits
+// (hexnav/executive/state_limits.hpp): one rule for the adapter and the executive.
 
 struct StateResult {
   Verdict verdict = Verdict::rejected;
   BadField why;
 };
 
-// A VehicleState for `vehicle_id` into the core's VehicleState. Rejected, in this order:
-// non-finite x/y/heading/v/omega; v < 0 or v > 2 v_max; |omega| > 2 omega_max; |heading| >
-// pi + 1e-6; a position more than 10 km outside the map's bounding box; seq not above
-// `last_seq` (stale or duplicate). Another vehicle's state: ignored. `out` is written only when
-// accepted.
+// A VehicleState for `vehicle_id` into the core's VehicleState. Rejected, in this order: what
+// check_state() finds wrong (non-finite x/y/heading/v/omega; v < 0 or v > 2 v_max; |omega| > 2
+// omega_max; |heading| > pi + 1e-6; a position more than 10 km outside the map's bounding box);
+// seq not above `last_seq` (stale or duplicate). Another vehicle's state: ignored. `out` is
+// written only when accepted.
 StateResult to_core(const hexnav_msg_VehicleState& m, std::uint32_t vehicle_id, std::uint64_t last_seq,
                     const StateLimits& limits, VehicleState& out) noexcept;
 
