@@ -15,3 +15,9 @@ hexnav_add_test(NAME flight_system_tests
 
 # The DDS flight system end to end (three processes; three network-namespace hosts).
 add_subdirectory(dds)
+
+# The generated parameter tables of docs/ against the components' tables (sim/cli/doc_tables.hpp).
+hexnav_add_test(NAME params_docs_tests
+  SOURCES params_docs_test.cpp
+  LIBS hexnav_executive_core hexnav_mission_planner_core hexnav_mission_planner_dds)
+target_include_directories(params_docs_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/cli)

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "hexnav/common/cli11.hpp"
+#include "hexnav/common/param_cli.hpp"
 #include "hexnav/common/stop_signals.hpp"
 
 #include "hexnav/dds/config.hpp"
@@ -33,13 +34,9 @@ int main(int argc, char** argv) {
   namespace adapter = hexnav::planner::adapter;
   CLI::App app{"hexnav-mission-planner: plans global paths for missions and replan requests over DDS (docs/mission-planner.md)."};
   adapter::PlannerServiceOptions options;
-  int domain = 0;
   double exit_after_s = 0.0;
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
-  app.add_option("--planner-id", options.planner_id, "PlannerStatus.planner_id (the key of this planner's status)")->capture_default_str();
-  app.add_option("--status-period", options.status_period_s, "Seconds between PlannerStatus samples (they also go out on every change)")
-      ->check(CLI::Range(0.01, 3600.0))
-      ->capture_default_str();
+  // --domain, --planner-id, --status-period: their ranges and help from the service's table.
+  hexnav::params::add_cli_options(app, adapter::planner_service_params(), options);
   app.add_option("--exit-after", exit_after_s, "Exit 0 after this many seconds (0: run until SIGINT or SIGTERM)")
       ->check(CLI::Range(0.0, 1e9))
       ->capture_default_str();
@@ -50,7 +47,6 @@ int main(int argc, char** argv) {
     // CLI11 prints the message and usage; help is 0, every bad command line 2.
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
-  options.domain_id = static_cast<dds_domainid_t>(domain);
   if (!std::isfinite(exit_after_s)) {
     std::fprintf(stderr, "hexnav-mission-planner: --exit-after: must be a finite number of seconds\n");
     return kExitUsage;
@@ -67,7 +63,7 @@ int main(int argc, char** argv) {
   std::optional<adapter::PlannerService> service;
   try {
     dds_domain = hexnav::dds::open_domain(options.domain_id);
-    std::fprintf(stderr, "hexnav-mission-planner: domain %d, DDS config %s, planner %u, status every %g s\n", domain,
+    std::fprintf(stderr, "hexnav-mission-planner: domain %u, DDS config %s, planner %u, status every %g s\n", options.domain_id,
                  hexnav::dds::config_description().c_str(), options.planner_id, options.status_period_s);
     service.emplace(options);
   } catch (const std::exception& e) {

@@ -6,7 +6,9 @@
 #include <string>
 
 #include "commands.hpp"
+#include "hexnav/common/param_cli.hpp"
 #include "hexnav/mission_planner/exact.hpp"
+#include "hexnav/mission_planner/icaco.hpp"
 #include "hexnav/viz/map_svg.hpp"
 #include "report.hpp"
 #include "support.hpp"
@@ -175,10 +177,11 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--preset", o->preset, "Ant colony parameters: default | paper (Table 1/2)")
       ->check(CLI::IsMember({"default", "paper"}))
       ->capture_default_str();
+  // Ranges from the planners' tables (ICACO's and CACO's agree on these two).
   sub->add_option("--threads", o->threads, "Planner threads (default: the planner's own choice)")
-      ->check(CLI::Range(1, 256));
+      ->check(params::cli_check(planner::icaco_params(), "threads"));
   sub->add_option("--iterations", o->iterations, "Iterations per run (default: the preset's, 100)")
-      ->check(CLI::Range(1, 1000000));
+      ->check(params::cli_check(planner::icaco_params(), "iterations"));
   return {sub, [o] { return run_plan(*o); }};
 }
 

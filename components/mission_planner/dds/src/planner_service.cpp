@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "hexnav/common/param_table.hpp"
 #include "hexnav/dds/mission.hpp"
 #include "hexnav/mission_planner/adapter/conversions.hpp"
 
@@ -86,14 +87,27 @@ void log_to_stderr(LogLevel, const std::string& line) {
   std::fprintf(stderr, "hexnav-mission-planner: %s\n", line.c_str());
 }
 
-std::optional<std::string> PlannerServiceOptions::validate() const {
-  if (!(std::isfinite(status_period_s) && status_period_s >= 0.01 && status_period_s <= 3600.0))
-    return "status_period_s: must be in [0.01, 3600] s, got " + fixed(status_period_s, 3);
-  if (domain_id > 230 && domain_id != DDS_DOMAIN_DEFAULT)
-    return "domain_id: must be in 0..230, got " + std::to_string(domain_id);
-  if (!log) return "log: must be set";
-  return std::nullopt;
+const params::Table<PlannerServiceOptions>& planner_service_params() {
+  using params::Range;
+  using O = PlannerServiceOptions;
+  static const params::Table<PlannerServiceOptions> table = [] {
+    params::Table<O> t("planner_service");
+    t.add("domain_id", "", &O::domain_id, Range::closed(0, 230).or_off(DDS_DOMAIN_DEFAULT, "Cyclone's default"), "ours",
+          "DDS domain id").flag("--domain");
+    t.add("planner_id", "", &O::planner_id, Range::closed(0, 4294967295.0), "ours",
+          "PlannerStatus.planner_id (the key of this planner's status)").flag("--planner-id");
+    t.add("status_period_s", "s", &O::status_period_s, Range::closed(0.01, 3600), "ours",
+          "seconds between PlannerStatus samples (they also go out on every change)").flag("--status-period");
+    t.rule([](const O& o) -> std::optional<std::string> {
+      if (!o.log) return "log: must be set";
+      return std::nullopt;
+    });
+    return t;
+  }();
+  return table;
 }
+
+std::optional<std::string> PlannerServiceOptions::validate() const { return planner_service_params().validate(*this); }
 
 // The latest replan request of the vehicle's current mission (or of a mission that has not
 // arrived yet), its fields already checked: an error is answered PLAN_REJECTED in its turn.

@@ -24,6 +24,7 @@
 #include <string>
 #include <thread>
 
+#include "hexnav/common/param_table.hpp"
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/mission_planner/adapter/answer.hpp"
 #include "hexnav/mission_planner/adapter/mission.hpp"
@@ -42,9 +43,13 @@ struct PlannerServiceOptions {
   bool quiet = false;            // drop info lines (requests, answers); errors are always logged
   LogFn log = log_to_stderr;     // one line per call; called from the service's threads
 
-  // nullopt when usable, else the bad field and why.
+  // nullopt when usable, else the bad field and why (planner_service_params()).
   std::optional<std::string> validate() const;
 };
+
+// The service's parameter table (common/param_table.hpp): validate(), hexnav-mission-planner's
+// options and their ranges, the docs/mission-planner.md#hexnav-mission-planner table.
+const params::Table<PlannerServiceOptions>& planner_service_params();
 
 // What PlannerStatus reports, for the service's owner (the same numbers).
 struct PlannerCounters {

@@ -1,0 +1,54 @@
+// The parameter tables of docs/ are generated (sim/cli/doc_tables.hpp): each docs file's block
+// between <!-- params:NAME begin/end --> must be exactly what the component's table gives, so a
+// parameter added, renamed or re-ranged in code without its docs fails here.
+// `hexnav params --update-docs .` rewrites them.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "doc_tables.hpp"
+
+namespace {
+
+std::filesystem::path source_dir() {
+  const char* s = std::getenv("HEXNAV_SOURCE_DIR");
+  return s != nullptr ? std::filesystem::path(s) : std::filesystem::current_path();
+}
+
+std::string read(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  REQUIRE(in);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("every docs parameter table is the one its component's table generates", "[params][docs]") {
+  for (const hexnav::cli::DocTable& t : hexnav::cli::doc_tables()) {
+    INFO("table " << t.name << " in " << t.doc << " (regenerate: hexnav params --update-docs .)");
+    const std::string doc = read(source_dir() / t.doc);
+    const auto block = hexnav::params::docs_block(doc, t.name);
+    REQUIRE(block.has_value());
+    CHECK(*block == t.markdown());
+  }
+}
+
+TEST_CASE("the generated tables list every parameter of the components' tables", "[params][docs]") {
+  // A row per parameter, so a table that drops one fails (not just a stale doc).
+  const std::string md = hexnav::executive::executive_params().markdown();
+  for (const auto& p : hexnav::executive::executive_params().params()) {
+    CHECK_THAT(md, Catch::Contains("| `" + p.name + "` |"));
+  }
+  CHECK(hexnav::executive::executive_params().params().size() == 27);
+  CHECK(hexnav::planner::icaco_params().params().size() == 20);
+  CHECK(hexnav::planner::caco_params().params().size() == 9);
+  const std::string cli = hexnav::planner::adapter::planner_service_params().markdown_cli();
+  CHECK_THAT(cli, Catch::Contains("| `--status-period` | s | 1 | [0.01, 3600] |"));
+  CHECK_THAT(cli, Catch::Contains("| `--domain` |  | 0 | 4294967295 (Cyclone's default) or 0..230 |"));
+}
