@@ -78,9 +78,11 @@ TEST_CASE("param ranges: open and closed ends, whole numbers, an off value, non-
   CHECK(Range::at_least(0).text(Kind::real) == ">= 0");
   CHECK(Range::left_open(0, 10).text(Kind::real) == "(0, 10]");
   CHECK(Range::closed(1, 1000).text(Kind::integer) == "1..1000");
-  CHECK(Range::right_open(1, 1e6).or_off(0, "off").text(Kind::real) == "0 (off) or [1, 1e6)");
+  CHECK(Range::right_open(1, 1e6).or_off(0, "off").text(Kind::real) == "0 (off) or [1, 1000000)");
   CHECK(params::format_number(0.35) == "0.35");
-  CHECK(params::format_number(16777216) == "1.67772e7");
+  CHECK(params::format_number(16777216) == "16777216");
+  CHECK(params::format_number(4294967295.0) == "4294967295");
+  CHECK(params::format_number(2.5e12) == "2.5e12");
   CHECK(params::format_number(1e-7) == "1e-7");
 }
 

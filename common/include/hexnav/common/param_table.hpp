@@ -29,10 +29,15 @@ namespace hexnav::params {
 
 enum class Kind : std::uint8_t { real, integer, flag };
 
-// A number as the tables show it: %g with up to 6 significant digits ("0.35", "1e+06" -> "1e6").
+// A number as the tables show it: whole numbers below 1e10 in full ("4294967295"), others %g
+// with up to 6 significant digits ("0.35", "1e-07" -> "1e-7").
 inline std::string format_number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[32];
+  if (v == std::floor(v) && std::abs(v) < 1e10) {
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+  }
   std::snprintf(buf, sizeof buf, "%g", v);
   std::string s(buf);
   // "1e+06" reads worse than "1e6" in a table.
