@@ -7,6 +7,7 @@ add_executable(hexnav
   report.cpp
   plan_command.cpp
   experiment_command.cpp
+  experiment_grid.cpp
   generate_command.cpp
   fly_command.cpp
   mission_command.cpp

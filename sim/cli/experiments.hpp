@@ -1,0 +1,173 @@
+#pragma once
+
+// What the experiments of `hexnav experiment` share (docs/experiments.md): the options, the
+// Context that computes scenarios, exact optima and runs once per process, and small helpers.
+// experiment_grid.cpp holds Experiment 1 (grid) and Fig. 6 (params); experiment_command.cpp
+// Table 3, convergence, Table 4 and the command itself.
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hexnav/mission_planner/exact.hpp"
+#include "hexnav/viz/svg.hpp"
+#include "report.hpp"
+#include "support.hpp"
+
+#ifndef HEXNAV_SCENARIO_DIR
+#define HEXNAV_SCENARIO_DIR "sim/scenarios"
+#endif
+
+namespace hexnav::cli::experiments {
+
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct ExperimentOptions {
+  std::string name;
+  std::string out = "out/experiments";
+  int runs = 30;
+  std::uint64_t seed = 1;
+  std::string scenarios;  // empty: ./sim/scenarios if present, else the source tree's
+  int jobs = 0;           // 0: all cores
+};
+
+// A scenario file that does not load; reported as FILE:LINE: what, exit 2.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline std::string spec_key(const PlannerSpec& s) {
+  const auto opt = [](const std::optional<double>& v) { return v ? viz::format_number(*v, 6) : std::string("-"); };
+  return std::string(to_string(s.algo)) + "/" + std::string(to_string(s.preset)) + "/" + opt(s.alpha) + "/" +
+         opt(s.beta) + "/" + opt(s.rho) + "/" + (s.ants ? std::to_string(*s.ants) : "-") + "/" +
+         std::to_string(s.iterations);
+}
+
+// Scenarios, exact optima and runs, each computed once per process: `all` shares the runs of
+// table3 and convergence (same settings, same seeds).
+class Context {
+ public:
+  explicit Context(const ExperimentOptions& o) : o_(o) {
+    if (!o.scenarios.empty()) {
+      dir_ = o.scenarios;
+    } else if (std::filesystem::is_directory("sim/scenarios")) {
+      dir_ = "sim/scenarios";
+    } else {
+      dir_ = HEXNAV_SCENARIO_DIR;
+    }
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    workers_ = o.jobs > 0 ? o.jobs : static_cast<int>(hw);
+  }
+
+  const ExperimentOptions& options() const { return o_; }
+  const std::filesystem::path& scenario_dir() const { return dir_; }
+  const std::filesystem::path& out_dir() const { return out_; }
+  int workers() const { return workers_; }
+  ProgressLine& progress() { return progress_; }
+
+  const LoadedScenario& scenario(const std::string& name) {
+    auto it = scenarios_.find(name);
+    if (it != scenarios_.end()) return *it->second;
+    auto s = load(dir_ / (name + ".yaml"));
+    if (!s) throw InputError(s.error().to_string());
+    return *scenarios_.emplace(name, std::move(s).value()).first->second;
+  }
+
+  const RunResult& optimum(const std::string& name) {
+    auto it = optima_.find(name);
+    if (it != optima_.end()) return it->second;
+    const LoadedScenario& s = scenario(name);
+    planner::Plan p = planner::plan_exact(s.problem(), {});
+    if (p.cells.empty()) throw InputError(name + ": the exact planner found no path: " + p.message);
+    return optima_.emplace(name, evaluate(s, 0, std::move(p))).first->second;
+  }
+
+  const std::vector<RunResult>& runs(const std::string& name, const PlannerSpec& spec, const std::string& label) {
+    const std::string key = name + "|" + spec_key(spec);
+    auto it = runs_.find(key);
+    if (it != runs_.end()) return it->second;
+    const LoadedScenario& s = scenario(name);
+    const int n = o_.runs;
+    progress_.update(label + ": run 0/" + std::to_string(n), true);
+    auto results = run_many(spec, s, o_.seed, n, workers_, [&](int done, const RunResult&) {
+      progress_.update(label + ": run " + std::to_string(done) + "/" + std::to_string(n), done == n);
+    });
+    return runs_.emplace(key, std::move(results)).first->second;
+  }
+
+  void write(const std::string& file, const std::string& content) {
+    const auto w = write_file_atomic(out_ / file, content);
+    if (!w) throw InputError(w.error().to_string());
+  }
+
+  void set_out(std::filesystem::path p) { out_ = std::move(p); }
+
+ private:
+  ExperimentOptions o_;
+  std::filesystem::path dir_;
+  std::filesystem::path out_;
+  int workers_ = 1;
+  ProgressLine progress_;
+  std::map<std::string, std::unique_ptr<LoadedScenario>> scenarios_;
+  std::map<std::string, RunResult> optima_;
+  std::map<std::string, std::vector<RunResult>> runs_;
+};
+
+inline PlannerSpec caco_spec() {
+  PlannerSpec s;
+  s.algo = Algo::caco;
+  s.preset = Preset::paper;
+  return s;
+}
+
+inline PlannerSpec icaco_spec(Preset preset) {
+  PlannerSpec s;
+  s.algo = Algo::icaco;
+  s.preset = preset;
+  return s;
+}
+
+inline std::string algo_label(const PlannerSpec& s) {
+  if (s.algo == Algo::icaco) return s.preset == Preset::paper ? "ICACO (paper preset)" : "ICACO (default preset)";
+  return algo_title(s.algo);
+}
+
+inline const RunResult* run_with_seed(const std::vector<RunResult>& runs, std::uint64_t seed) {
+  for (const RunResult& r : runs) {
+    if (r.seed == seed) return &r;
+  }
+  return nullptr;
+}
+
+// 1-based iteration at which a curve first equals its last value (within 1e-9 relative).
+inline int first_reaching_final(const std::vector<double>& curve) {
+  if (curve.empty() || !std::isfinite(curve.back())) return 0;
+  for (std::size_t i = 0; i < curve.size(); ++i) {
+    if (hits_optimum(curve[i], curve.back())) return static_cast<int>(i) + 1;
+  }
+  return static_cast<int>(curve.size());
+}
+
+inline std::string settings_line(const Context& ctx) {
+  const auto& o = ctx.options();
+  return std::to_string(o.runs) + " runs per setting, seeds " + std::to_string(o.seed) + ".." +
+         std::to_string(o.seed + static_cast<std::uint64_t>(o.runs) - 1) + ".";
+}
+
+inline std::string command_line(const Context& ctx, const std::string& name) {
+  const auto& o = ctx.options();
+  return "`hexnav experiment " + name + " --runs " + std::to_string(o.runs) + " --seed " + std::to_string(o.seed) + "`";
+}
+
+// Experiment 1 / Fig. 5 (grid) and Fig. 6 / Table 1 (params): experiment_grid.cpp.
+std::string experiment_grid(Context& ctx);
+std::string experiment_params(Context& ctx);
+
+}  // namespace hexnav::cli::experiments
