@@ -10,6 +10,7 @@ add_library(hexnav_common
   src/vehicle.cpp
   src/files.cpp
   src/stop_signals.cpp
+  src/child_process.cpp
 )
 target_include_directories(hexnav_common PUBLIC include)
 target_link_libraries(hexnav_common PUBLIC hexnav_options Threads::Threads PRIVATE yaml-cpp)
@@ -24,6 +25,7 @@ hexnav_add_test(NAME common_tests
     test/scenario_test.cpp
     test/vehicle_test.cpp
     test/stop_signals_test.cpp
+    test/child_process_test.cpp
   LIBS hexnav_common)
 
 # hexnav_threat_field: obstacles and pop-ups as FCL collision objects for distance queries

@@ -1,10 +1,5 @@
 #include <catch2/catch.hpp>
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -21,37 +16,24 @@
 namespace hexnav::test {
 
 struct ProcessResult {
-  int status = -1;  // exit status, or -1 when killed by a signal
+  int status = -1;  // exit status, or 128 + the signal that ended it
   std::string out;
   std::string err;
 };
 
-// Runs the hexnav binary with these arguments (argv, no shell), stdout and stderr captured
-// through files (no pipe can fill up and block the child), stdin from /dev/null.
+// Runs the hexnav binary with these arguments to its end (hexnav::ChildProcess: argv, no shell,
+// stdin from /dev/null), stdout and stderr captured through files apart.
 ProcessResult run_hexnav(const std::vector<std::string>& args) {
   TempDir io;
-  const std::string out_file = (io / "stdout").string();
-  const std::string err_file = (io / "stderr").string();
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> storage{HEXNAV_CLI_PATH};
-  storage.insert(storage.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : storage) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, HEXNAV_CLI_PATH, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  REQUIRE(rc == 0);
-  int wstatus = 0;
-  REQUIRE(::waitpid(pid, &wstatus, 0) == pid);
+  ChildProcess::Options o;
+  o.args = args;
+  o.out = io / "stdout";
+  o.err = io / "stderr";
+  ChildProcess child(HEXNAV_CLI_PATH, o);
   ProcessResult r;
-  r.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
-  r.out = read_text(out_file);
-  r.err = read_text(err_file);
+  r.status = child.wait();
+  r.out = read_text(io / "stdout");
+  r.err = read_text(io / "stderr");
   return r;
 }
 

@@ -10,6 +10,7 @@
 #include "hexnav/common/path.hpp"
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/mission_planner/exact.hpp"
+#include "process.hpp"
 
 // Shared with cli_test.cpp (same executable), where they are defined.
 namespace hexnav::test {
@@ -19,7 +20,6 @@ struct ProcessResult {
   std::string err;
 };
 ProcessResult run_hexnav(const std::vector<std::string>& args);
-std::string read_text(const std::filesystem::path& p);
 std::filesystem::path source_dir();
 }  // namespace hexnav::test
 

@@ -1,30 +1,26 @@
 // `hexnav mission`: the same flight as `hexnav fly`, flown by the DDS flight system as three
 // processes (docs/cli.md#hexnav-mission, docs/hil-sim.md).
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
 #include "commands.hpp"
+#include "hexnav/common/child_process.hpp"
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/dds/config.hpp"
 #include "hexnav/executive/executive.hpp"
 #include "support.hpp"
-
-extern char** environ;
 
 namespace hexnav::cli {
 
@@ -48,89 +44,45 @@ struct MissionOptions {
 std::atomic<int> g_signal{0};
 extern "C" void on_mission_signal(int sig) { g_signal.store(sig); }
 
-// A child process started with posix_spawn: stdin from /dev/null, stdout and stderr into a log
-// file (or the parent's when log is empty), default signal handling and an empty signal mask.
+// One of the three processes, started by hexnav::ChildProcess (stdin from /dev/null, output
+// into its log file or, when log is empty, the parent's; default signal handling).
 class Child {
  public:
-  Child(std::string name, const fs::path& exe, const std::vector<std::string>& args, const fs::path& log) : name_(std::move(name)) {
-    std::vector<std::string> storage{exe.string()};
-    storage.insert(storage.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : storage) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    if (!log.empty()) {
-      posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-    }
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t none, defaults;
-    sigemptyset(&none);
-    sigemptyset(&defaults);
-    sigaddset(&defaults, SIGINT);
-    sigaddset(&defaults, SIGTERM);
-    sigaddset(&defaults, SIGPIPE);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setsigdefault(&attr, &defaults);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-    const int rc = posix_spawn(&pid_, exe.c_str(), &fa, &attr, argv.data(), environ);
-    posix_spawnattr_destroy(&attr);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) {
-      pid_ = -1;
-      throw UsageError("cannot start " + exe.string() + ": " + std::strerror(rc));
-    }
-  }
-  ~Child() {
-    if (running()) {
-      ::kill(pid_, SIGKILL);
-      wait_exit(std::chrono::seconds(5));
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
+  Child(std::string name, const fs::path& exe, const std::vector<std::string>& args, const fs::path& log)
+      : name_(std::move(name)), proc_(start(exe, args, log)) {}
 
   const std::string& name() const { return name_; }
-  pid_t pid() const { return pid_; }
-  bool running() {
-    poll();
-    return pid_ > 0 && !status_;
-  }
+  pid_t pid() const { return proc_.pid(); }
+  bool running() { return proc_.running(); }
   // The exit status: the code, or 128 + the signal that ended it.
-  std::optional<int> status() {
-    poll();
-    return status_;
-  }
+  std::optional<int> status() { return proc_.status(); }
   std::optional<int> wait_exit(Clock::duration timeout) {
-    const auto end = Clock::now() + timeout;
-    while (running() && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    return status();
+    return proc_.wait_exit(std::chrono::duration_cast<std::chrono::milliseconds>(timeout));
   }
-  void signal(int sig) {
-    if (running()) ::kill(pid_, sig);
-  }
+  void signal(int sig) { proc_.signal(sig); }
   // SIGTERM, 5 s, then SIGKILL (said on stderr). The exit status.
   std::optional<int> stop() {
-    signal(SIGTERM);
-    if (auto st = wait_exit(std::chrono::seconds(5))) return st;
-    std::fprintf(stderr, "hexnav mission: %s (pid %d) did not stop within 5 s of SIGTERM: killed\n", name_.c_str(), static_cast<int>(pid_));
-    signal(SIGKILL);
-    return wait_exit(std::chrono::seconds(5));
+    const auto st = proc_.stop(std::chrono::seconds(5));
+    if (proc_.killed())
+      std::fprintf(stderr, "hexnav mission: %s (pid %d) did not stop within 5 s of SIGTERM: killed\n", name_.c_str(),
+                   static_cast<int>(proc_.pid()));
+    return st;
   }
 
  private:
-  void poll() {
-    if (status_ || pid_ <= 0) return;
-    int ws = 0;
-    if (::waitpid(pid_, &ws, WNOHANG) == pid_) status_ = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+  static ChildProcess start(const fs::path& exe, const std::vector<std::string>& args, const fs::path& log) {
+    ChildProcess::Options o;
+    o.args = args;
+    o.out = log;
+    try {
+      return ChildProcess(exe, o);
+    } catch (const std::system_error& e) {
+      throw UsageError(e.what());
+    }
   }
 
   std::string name_;
-  pid_t pid_ = -1;
-  std::optional<int> status_;
+  ChildProcess proc_;
 };
 
 // Where the services are: beside this executable, or in $HEXNAV_BIN_DIR.

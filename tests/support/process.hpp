@@ -1,13 +1,8 @@
 #pragma once
-// Child processes for tests that run hexnav's executables: spawned without a shell, stdout and
-// stderr into one log file (no pipe can fill up and block the child), stdin from /dev/null,
-// extra environment variables on top of the test's own. A Process still running when it is
-// destroyed is killed (SIGKILL) and reaped: a failing test never leaves services behind.
+// Child processes and scratch directories for tests that run hexnav's executables. The
+// launcher is hexnav::ChildProcess (common/), the one `hexnav mission` starts its services with.
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -22,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "hexnav/common/child_process.hpp"
 
 namespace hexnav::test {
 
@@ -56,74 +51,24 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// A service or tool a test runs: hexnav::ChildProcess (stdin /dev/null, stdout and stderr
+// appended to `log`, `env` on top of the test's environment, killed and reaped if still running
+// when destroyed), plus what tests ask of its log.
 class Process {
  public:
   Process(const std::filesystem::path& exe, const std::vector<std::string>& args, const std::filesystem::path& log,
           const std::map<std::string, std::string>& env = {})
-      : log_(log) {
-    std::vector<std::string> env_storage;
-    for (char** e = environ; *e != nullptr; ++e) {
-      const std::string kv = *e;
-      const auto eq = kv.find('=');
-      if (eq != std::string::npos && env.count(kv.substr(0, eq)) != 0) continue;
-      env_storage.push_back(kv);
-    }
-    for (const auto& [k, v] : env) env_storage.push_back(k + "=" + v);
-    std::vector<char*> envp;
-    for (auto& s : env_storage) envp.push_back(s.data());
-    envp.push_back(nullptr);
+      : log_(log), child_(exe, options(args, log, env)) {}
 
-    std::vector<std::string> storage{exe.string()};
-    storage.insert(storage.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : storage) argv.push_back(a.data());
-    argv.push_back(nullptr);
-
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-    const int rc = posix_spawn(&pid_, exe.c_str(), &fa, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) throw std::runtime_error("cannot start " + exe.string());
-  }
-  ~Process() {
-    if (running()) {
-      ::kill(pid_, SIGKILL);
-      wait_exit(std::chrono::seconds(5));
-    }
-  }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-
-  pid_t pid() const { return pid_; }
-  bool running() {
-    poll();
-    return !status_.has_value() && pid_ > 0;
-  }
+  pid_t pid() const { return child_.pid(); }
+  bool running() { return child_.running(); }
   // The exit status once it exited: the code, or 128 + signal when a signal ended it.
-  std::optional<int> status() {
-    poll();
-    return status_;
-  }
+  std::optional<int> status() { return child_.status(); }
   // Waits up to timeout for it to exit; its status, or nullopt when it is still running.
-  std::optional<int> wait_exit(std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (!status().has_value() && std::chrono::steady_clock::now() < end)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    return status_;
-  }
-  void signal(int sig) {
-    if (running()) ::kill(pid_, sig);
-  }
+  std::optional<int> wait_exit(std::chrono::milliseconds timeout) { return child_.wait_exit(timeout); }
+  void signal(int sig) { child_.signal(sig); }
   // SIGTERM, then SIGKILL after grace; the exit status.
-  std::optional<int> stop(std::chrono::milliseconds grace = std::chrono::seconds(5)) {
-    signal(SIGTERM);
-    if (auto s = wait_exit(grace)) return s;
-    signal(SIGKILL);
-    return wait_exit(std::chrono::seconds(5));
-  }
+  std::optional<int> stop(std::chrono::milliseconds grace = std::chrono::seconds(5)) { return child_.stop(grace); }
   std::string log() const { return read_text(log_); }
   // Waits until the log contains text (or the process exits, or timeout); true when found.
   bool wait_for_log(const std::string& text, std::chrono::milliseconds timeout) {
@@ -136,15 +81,18 @@ class Process {
   }
 
  private:
-  void poll() {
-    if (status_ || pid_ <= 0) return;
-    int ws = 0;
-    if (::waitpid(pid_, &ws, WNOHANG) == pid_) status_ = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+  static ChildProcess::Options options(const std::vector<std::string>& args, const std::filesystem::path& log,
+                                       const std::map<std::string, std::string>& env) {
+    ChildProcess::Options o;
+    o.args = args;
+    o.env = env;
+    o.out = log;
+    o.append = true;
+    return o;
   }
 
   std::filesystem::path log_;
-  pid_t pid_ = -1;
-  std::optional<int> status_;
+  ChildProcess child_;
 };
 
 }  // namespace hexnav::test
