@@ -39,3 +39,7 @@ add_subdirectory(sim)
 if(HEXNAV_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# Every target and what it links, for the dependency-direction test (tests/architecture_test.cpp).
+include(cmake/hexnav_link_graph.cmake)
+hexnav_write_link_graph(${CMAKE_BINARY_DIR}/link_graph.tsv)

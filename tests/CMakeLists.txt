@@ -6,7 +6,8 @@ hexnav_add_test(NAME system_tests
     architecture_test.cpp
   LIBS hexnav_mission_planner_core hexnav_scengen)
 add_dependencies(system_tests hexnav)
-target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>")
+target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>"
+  HEXNAV_LINK_GRAPH="${CMAKE_BINARY_DIR}/link_graph.tsv")
 
 # Closed-loop flights (hexnav fly's engine): the library and 200+ random pop-up missions.
 hexnav_add_test(NAME flight_system_tests

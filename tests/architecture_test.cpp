@@ -1,6 +1,11 @@
-// The layering rule of docs/architecture.md, checked on the source tree: algorithm cores
-// (components/*/core) and common/ never include Cyclone, the DDS layer (idl/dds) or an
-// idlc-generated header. A core that did would drag middleware into every planner and test.
+// The layering rules of docs/architecture.md, checked on the source tree and the build:
+// - algorithm cores (components/*/core) and common/ never include Cyclone, the DDS layer
+//   (idl/dds) or an idlc-generated header: a core that did would drag middleware into every
+//   planner and test;
+// - no target defined under components/, common/ or idl/ links, directly or through others, a
+//   target defined under sim/ (the simulator, the CLI and the offline loop sit on top of the
+//   flight software, never under it). The build writes its link graph for this
+//   (cmake/hexnav_link_graph.cmake).
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -10,6 +15,8 @@
 #include <set>
 #include <string>
 #include <vector>
+
+#include "link_graph.hpp"
 
 namespace fs = std::filesystem;
 
@@ -109,4 +116,56 @@ TEST_CASE("every test case name survives CTest discovery", "[architecture]") {
     return s;
   }());
   CHECK(bad.empty());
+}
+
+TEST_CASE("no target under components, common or idl links a target under sim", "[architecture]") {
+  std::ifstream in(HEXNAV_LINK_GRAPH);
+  REQUIRE(in.good());
+  const hexnav::test::LinkGraph g = hexnav::test::parse_link_graph(in);
+  // The graph is the build's: the layers' main libraries are in it where they are defined.
+  REQUIRE(g.count("hexnav_common") == 1);
+  CHECK(g.at("hexnav_common").dir == "common");
+  REQUIRE(g.count("hexnav_flight") == 1);
+  CHECK(g.at("hexnav_flight").dir == "sim/flight");
+  REQUIRE(g.count("hexnav_executive_core") == 1);
+  const auto bad = hexnav::test::upward_links(g, {"components", "common", "idl"}, {"sim"});
+  INFO([&] {
+    std::string s;
+    for (const auto& b : bad) s += b + "\n";
+    return s;
+  }());
+  CHECK(bad.empty());
+}
+
+TEST_CASE("the link check finds a target linking sim directly or through others", "[architecture]") {
+  // A check that can fail: a made-up build with an upward edge two steps away, a private
+  // ($<LINK_ONLY:...>) one, and edges that are allowed (sim on top of components, imported
+  // targets, flags).
+  std::istringstream text(
+      "core\tcomponents/a/core\tcommon;Threads::Threads\n"
+      "adapter\tcomponents/a/dds\tcore;$<LINK_ONLY:helper>;-lm\n"
+      "helper\tcommon\tcommon;$<$<CONFIG:Debug>:simlib>\n"
+      "common\tcommon\t\n"
+      "simlib\tsim/flight\tcore;adapter\n"
+      "tool\tsim/cli\tsimlib;adapter\n"
+      "suite\ttests\tsimlib;core\n");
+  const hexnav::test::LinkGraph g = hexnav::test::parse_link_graph(text);
+  REQUIRE(g.size() == 7);
+  CHECK(g.at("adapter").links == std::vector<std::string>{"core", "helper", "-lm"});
+  CHECK(g.at("helper").links == std::vector<std::string>{"common", "simlib"});
+  const auto bad = hexnav::test::upward_links(g, {"components", "common", "idl"}, {"sim"});
+  CHECK(bad == std::vector<std::string>{"components/a/dds: adapter -> helper -> simlib (sim/flight)",
+                                        "common: helper -> simlib (sim/flight)"});
+
+  // Without the bad edge the same graph passes.
+  std::istringstream clean(
+      "core\tcomponents/a/core\tcommon\n"
+      "common\tcommon\t\n"
+      "simlib\tsim/flight\tcore\n"
+      "suite\ttests\tsimlib\n");
+  const auto g2 = hexnav::test::parse_link_graph(clean);
+  CHECK(hexnav::test::upward_links(g2, {"components", "common", "idl"}, {"sim"}).empty());
+  // "simulation/" is not "sim/".
+  CHECK_FALSE(hexnav::test::under("simulation", "sim"));
+  CHECK(hexnav::test::under("sim/hil", "sim"));
 }
