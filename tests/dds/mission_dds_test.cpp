@@ -171,8 +171,9 @@ TEST_CASE("an executive started after the planner published the path still gets 
       60s);
   INFO(s.logs());
   REQUIRE(published);
-  std::this_thread::sleep_for(500ms);
-  REQUIRE(sim->running());  // it waits for an executive
+  // The simulator has the plan too and now waits for an executive (it says so), still running.
+  REQUIRE(sim->wait_for_log("waiting for the executive", 60s));
+  REQUIRE(sim->running());
 
   auto exec = s.executive();
   const auto st = sim->wait_exit(300s);
@@ -204,7 +205,19 @@ TEST_CASE("killing the planner mid-flight and restarting it loses nothing", "[dd
   REQUIRE(flying);
   planner->signal(SIGKILL);
   REQUIRE(planner->wait_exit(10s).has_value());
-  std::this_thread::sleep_for(3s);  // the mission meanwhile reaches its replan and waits
+  // The mission reaches its replan with no planner alive: the executive's request is out (and,
+  // durable, waits for whoever serves it) before the second planner starts.
+  hexnav::dds::Topic<hexnav_msg_ReplanRequest> rt(p, hexnav::dds::profile::replan_request());
+  hexnav::dds::Reader<hexnav_msg_ReplanRequest> requests(p, rt, hexnav::dds::profile::replan_request());
+  const bool asked = eventually(
+      [&] {
+        requests.take_latest();
+        return requests.has_latest() && requests.latest().request_id == 1;
+      },
+      120s);
+  INFO(s.logs());
+  REQUIRE(asked);
+  REQUIRE(sim->running());
   auto planner2 = s.planner("planner2.log");
 
   const auto st = sim->wait_exit(300s);
@@ -284,6 +297,17 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   REQUIRE(rejected);
   CHECK(paths.latest().status == hexnav_msg_PLAN_REJECTED);
   CHECK_THAT(std::string(paths.latest().reason), Catch::Contains("bad.yaml:2"));
+  // The executive rejects it as well. Wait for its status to count that before the good mission
+  // goes out: the request topic keeps the last sample only, and a good one written earlier can
+  // replace the bad one before the executive has taken it.
+  const auto status_now = [&]() -> const hexnav_msg_ExecutiveStatus& {
+    status.take_latest();
+    return status.latest();
+  };
+  REQUIRE(eventually([&] { return status.take_latest() >= 0 && status.has_latest() && status.latest().rejected_missions == 1; },
+                     30s));
+  // Its reason reaches the status a tick later (the loop takes it from the supervisor).
+  CHECK(eventually([&] { return std::string(status_now().last_error).find("bad.yaml:2") != std::string::npos; }, 10s));
 
   // Then a good one, which both fly.
   Sample<hexnav_msg_MissionRequest> good;
@@ -292,14 +316,10 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   good->seed = 1;
   set_scenario_yaml(*good, read_text(scenario("u-trap-20")), "u-trap-20.yaml");
   REQUIRE(missions.write(*good) == DDS_RETCODE_OK);
-  const auto status_now = [&]() -> const hexnav_msg_ExecutiveStatus& {
-    status.take_latest();
-    return status.latest();
-  };
   REQUIRE(eventually([&] { return status.take_latest() >= 0 && status.has_latest() && status.latest().mission_id == 42 &&
                                   status.latest().plan_id == 1; },
                      60s));
-  CHECK(status_now().rejected_missions >= 1);
+  CHECK(status_now().rejected_missions == 1);  // the good one is not
 
   hexnav_msg_VehicleState good_state{};
   good_state.vehicle_id = 1;
@@ -308,17 +328,46 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   good_state.heading_rad = 0.7;
   good_state.v_mps = 20;
   uint64_t seq = 0;
-  // The executive takes the newest state each 100 ms tick (keep-last 1): one sample per 150 ms
-  // makes it see every one.
-  const auto send = [&](hexnav_msg_VehicleState s2) {
+  // The executive takes the newest state each 100 ms tick (keep-last 1): the next sample goes out
+  // only once this one was taken, seen in what the executive publishes (a command answering a
+  // good state, the status counting a bad one).
+  const auto send_good = [&](hexnav_msg_VehicleState s2) {
     s2.seq = ++seq;
     REQUIRE(states.write(s2) == DDS_RETCODE_OK);
-    std::this_thread::sleep_for(150ms);
+    INFO("good state seq " << seq);
+    REQUIRE(eventually([&] { return commands.take_latest() >= 0 && commands.has_latest() && commands.latest().state_seq == seq; },
+                       10s));
   };
-  for (int i = 0; i < 5; ++i) send(good_state);
-  REQUIRE(eventually([&] { return status_now().mode == hexnav_msg_MODE_FOLLOWING; }, 10s));
+  // Good states keep coming while we look (without them it would hold, stale, after 0.35 s).
+  const auto following = [&] {
+    return eventually(
+        [&] {
+          send_good(good_state);
+          return status_now().mode == hexnav_msg_MODE_FOLLOWING;
+        },
+        10s);
+  };
+  for (int i = 0; i < 5; ++i) send_good(good_state);
+  REQUIRE(following());
 
   const uint64_t rejected0 = status_now().rejected_states;
+  uint64_t bad_sent = 0;
+  // Each bad sample is counted once, and the status's last error names it and its field.
+  const auto send_bad = [&](hexnav_msg_VehicleState s2, bool next_seq, const char* field) {
+    if (next_seq) s2.seq = ++seq;
+    REQUIRE(states.write(s2) == DDS_RETCODE_OK);
+    ++bad_sent;
+    INFO("bad state seq " << s2.seq << ", field " << field);
+    // "vehicle_state(vehicle 1, seq N).FIELD: why": this sample, this field.
+    const std::string named = "seq " + std::to_string(s2.seq) + ")." + field + ":";
+    REQUIRE(eventually(
+        [&] {
+          return status_now().rejected_states >= rejected0 + bad_sent &&
+                 std::string(status_now().last_error).find(named) != std::string::npos;
+        },
+        10s));
+    CHECK(status_now().rejected_states == rejected0 + bad_sent);
+  };
   auto nan_x = good_state;
   nan_x.x_m = std::nan("");
   auto inf_v = good_state;
@@ -329,12 +378,15 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   wild_heading.heading_rad = 10;
   auto far_away = good_state;
   far_away.x_m = 1e9;
-  for (const auto& b : {nan_x, inf_v, neg_v, wild_heading, far_away}) send(b);
+  send_bad(nan_x, true, "x_m");
+  send_bad(inf_v, true, "v_mps");
+  send_bad(neg_v, true, "v_mps");
+  send_bad(wild_heading, true, "heading_rad");
+  send_bad(far_away, true, "x_m");
   // A stale sequence number (not above the last accepted one).
   auto old = good_state;
   old.seq = 1;
-  REQUIRE(states.write(old) == DDS_RETCODE_OK);
-  std::this_thread::sleep_for(150ms);
+  send_bad(old, false, "seq");
 
   hexnav_msg_ThreatReport t{};
   t.threat_id = 3;
@@ -342,22 +394,24 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   t.generation = 1;
   REQUIRE(threats.write(t) == DDS_RETCODE_OK);
 
-  const bool counted = eventually([&] { return status_now().rejected_states >= rejected0 + 6 && status_now().rejected_threats >= 1; }, 10s);
+  const bool counted = eventually([&] { return status_now().rejected_threats >= 1; }, 10s);
   INFO("rejected states " << status_now().rejected_states - rejected0 << ", threats " << status_now().rejected_threats
                           << ", last error: " << status_now().last_error);
   REQUIRE(counted);
-  CHECK_FALSE(std::string(status_now().last_error).empty());
+  CHECK(status_now().rejected_threats == 1);
+  CHECK(status_now().rejected_states == rejected0 + 6);
+  CHECK(eventually([&] { return std::string(status_now().last_error).find("radius_m") != std::string::npos; }, 10s));
 
   // The loop went on: commands keep coming, and good states are flown again.
   commands.take_latest();
   const uint64_t cmd0 = commands.has_latest() ? commands.latest().seq : 0;
-  for (int i = 0; i < 5; ++i) send(good_state);
+  for (int i = 0; i < 5; ++i) send_good(good_state);
   REQUIRE(eventually([&] {
     return commands.take_latest() >= 0 && commands.has_latest() && commands.latest().seq > cmd0 + 3 &&
            commands.latest().state_seq == seq;
   }, 10s));
   CHECK(std::isfinite(commands.latest().v_mps));
-  CHECK(status_now().mode == hexnav_msg_MODE_FOLLOWING);
+  CHECK(following());
   CHECK(exec->running());
   CHECK(planner->running());
   CHECK(exec->stop() == 0);

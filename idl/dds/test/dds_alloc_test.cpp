@@ -3,7 +3,7 @@
 // Writes are measured and reported (Cyclone builds a serialised sample per write).
 #include <catch2/catch.hpp>
 
-#include <thread>
+#include <chrono>
 
 #include "alloc_counter.hpp"
 #include "hexnav/dds/config.hpp"
@@ -35,6 +35,18 @@ TEST_CASE("taking state samples and a reserved path allocates nothing", "[dds][a
   reserve(path->cells, 300);
   path->key_nodes_m._length = 40;
   path->cells._length = 300;
+  WaitSet waits(p);
+  waits.attach(rs.data_condition(), 1);
+  waits.attach(rp.data_condition(), 2);
+  const auto both_waiting = [&] {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    do {
+      dds_attach_t tokens[2] = {0, 0};
+      if (waits.wait(DDS_MSECS(100), tokens, 2) == 2) return true;
+    } while (std::chrono::steady_clock::now() < deadline);
+    return false;
+  };
+
   hexnav_msg_VehicleState s{};
   s.vehicle_id = 1;
   for (int round = 0; round < 20; ++round) {
@@ -42,7 +54,9 @@ TEST_CASE("taking state samples and a reserved path allocates nothing", "[dds][a
     path->plan_id = static_cast<uint32_t>(round + 1);
     REQUIRE(ws.write(s) == DDS_RETCODE_OK);
     REQUIRE(wp.write(*path) == DDS_RETCODE_OK);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // Both samples are waiting (their readers' data conditions triggered) before the takes are
+    // counted: what is measured is a take that finds data, never one that finds nothing.
+    REQUIRE(both_waiting());
     dds_return_t got_s = 0, got_p = 0;
     const auto n = count_allocations([&] {
       got_s = rs.take_latest();

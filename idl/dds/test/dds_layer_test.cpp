@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <thread>
+#include <vector>
 
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
@@ -19,7 +21,11 @@ TEST_CASE("a reader takes the newest state sample and counts what it took", "[dd
   Topic<hexnav_msg_VehicleState> topic(p, profile::vehicle_state());
   Writer<hexnav_msg_VehicleState> w(p, topic, profile::vehicle_state());
   Reader<hexnav_msg_VehicleState> r(p, topic, profile::vehicle_state());
-  REQUIRE(w.wait_for_readers(1, DDS_SECS(5)));
+  // A witness that keeps every sample: once it has the third, all three have been delivered.
+  // Cyclone hands a sample to every reader in the writing process in one pass, before write()
+  // returns; the witness shows that delivery happened instead of sleeping and hoping.
+  Reader<hexnav_msg_VehicleState> all(p, topic, Qos(profile::vehicle_state()).keep_all());
+  REQUIRE(w.wait_for_readers(2, DDS_SECS(5)));
   CHECK(r.take_latest() == 0);
   CHECK_FALSE(r.has_latest());
 
@@ -31,15 +37,24 @@ TEST_CASE("a reader takes the newest state sample and counts what it took", "[dd
     REQUIRE(w.write(s) == DDS_RETCODE_OK);
   }
   WaitSet ws(p);
-  ws.attach(r.data_condition(), 1);
-  REQUIRE(ws.wait(DDS_SECS(5)) > 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  CHECK(r.take_latest() >= 1);  // keep-last 1: the newest survives
+  ws.attach(all.data_condition(), 1);
+  std::vector<uint64_t> seen;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while ((seen.empty() || seen.back() != 3) && std::chrono::steady_clock::now() < deadline) {
+    ws.wait(DDS_MSECS(100));
+    all.take_each([&](const hexnav_msg_VehicleState& x, const dds_sample_info_t& info) {
+      if (info.valid_data) seen.push_back(x.seq);
+    });
+  }
+  REQUIRE(seen == std::vector<uint64_t>{1, 2, 3});  // reliable, in order
+  CHECK(r.take_latest() == 1);  // keep-last 1: only the newest was kept
   REQUIRE(r.has_latest());
   CHECK(r.latest().seq == 3);
   CHECK(r.latest().x_m == 30.0);
   CHECK(r.take_latest() == 0);  // nothing new: latest() is unchanged
   CHECK(r.latest().seq == 3);
+  CHECK(r.counts().valid == 1);
+  CHECK(r.counts().not_alive == 0);
 }
 
 TEST_CASE("a late-joining reader gets the durable path with its sequences", "[dds]") {
@@ -107,10 +122,9 @@ TEST_CASE("a guard condition wakes a waitset from another thread", "[dds]") {
   WaitSet ws(p);
   ws.attach(stop.handle(), 99);
   CHECK(ws.wait(DDS_MSECS(10)) == 0);
-  std::thread t([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    stop.trigger();
-  });
+  // Triggered from the other thread before or during the wait: either way the wait returns it
+  // (a guard stays triggered until reset), so nothing here depends on timing.
+  std::thread t([&] { stop.trigger(); });
   dds_attach_t token = 0;
   CHECK(ws.wait(DDS_SECS(5), &token, 1) == 1);
   CHECK(token == 99);
