@@ -1,7 +1,10 @@
 // Planner timings: ICACO (paper and default presets), CACO and Dijkstra on the library
-// scenarios (generated maps when the files are absent), and Dijkstra at 1000x1000.
+// scenarios (generated maps when the files are absent), Dijkstra at 1000x1000, and how fast a
+// planner stops when cancelled or out of time.
 #include <benchmark/benchmark.h>
 
+#include <atomic>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <string>
@@ -80,6 +83,45 @@ void BM_Exact(benchmark::State& state) {
   state.counters["cost"] = cost;
 }
 
+// How fast a planner gives up. BM_StopBeforeStart: the cancel flag already set (the figure the
+// unit tests used to bound with a wall clock: they now check that no search work was done).
+// BM_DeadlineOvershoot: a deadline 5 ms into a search that takes longer; "overshoot_us" is how
+// late the planner returns after it (Dijkstra polls every 4096 pops, the colonies per walk).
+// Arg 0: Dijkstra on the 1000x1000 map, 1: ICACO (default preset, 2 threads) on 30x30.
+void BM_StopBeforeStart(benchmark::State& state) {
+  const bool exact = state.range(0) == 0;
+  const World& w = exact ? big_world() : world(30);
+  const Icaco icaco(IcacoConfig::defaults());
+  std::atomic<bool> cancel{true};
+  Bounds b;
+  b.cancel = &cancel;
+  for (auto _ : state) {
+    const Plan p = exact ? plan_exact(w.problem(), b) : icaco.plan(w.problem(), b, 1);
+    if (p.status != Status::cancelled) state.SkipWithError("not cancelled");
+    benchmark::DoNotOptimize(p.status);
+  }
+}
+
+void BM_DeadlineOvershoot(benchmark::State& state) {
+  const bool exact = state.range(0) == 0;
+  const World& w = exact ? big_world() : world(30);
+  IcacoConfig c = IcacoConfig::defaults();
+  c.threads = 2;
+  const Icaco icaco(c);
+  double overshoot_us = 0.0;
+  for (auto _ : state) {
+    Bounds b;
+    b.max_iterations = 100000;  // the deadline stops it, not the iterations
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(5);
+    b.deadline = deadline;
+    const Plan p = exact ? plan_exact(w.problem(), b) : icaco.plan(w.problem(), b, 1);
+    const auto back = std::chrono::steady_clock::now();
+    if (p.status != Status::deadline_exceeded) state.SkipWithError("finished before the deadline");
+    overshoot_us += std::chrono::duration<double, std::micro>(back - deadline).count();
+  }
+  state.counters["overshoot_us"] = overshoot_us / static_cast<double>(state.iterations());
+}
+
 void sizes_threads(benchmark::internal::Benchmark* b) {
   for (const int size : {20, 30, 50, 100}) {
     for (const int threads : {1, 2}) b->Args({size, threads});
@@ -92,5 +134,8 @@ BENCHMARK(BM_IcacoPaper)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->R
 BENCHMARK(BM_IcacoDefault)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Caco)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Exact)->Arg(20)->Arg(30)->Arg(50)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+BENCHMARK(BM_StopBeforeStart)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DeadlineOvershoot)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 BENCHMARK_MAIN();

@@ -39,16 +39,22 @@ TEST_CASE("CacoConfig is Table 1 and validates", "[caco]") {
 
 TEST_CASE("CACO returns valid paths on hex and square8 grids", "[caco]") {
   for (const Layout layout : {Layout::hex, Layout::square8}) {
+    int planned = 0;
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       auto w = blob_world(layout, 18, 18, seed, 4, 3);
       if (!w->map.reachable(w->start, w->goal)) continue;
+      ++planned;
       INFO(to_string(layout) << " seed " << seed);
       const Plan plan = Caco().plan(w->problem(), {}, seed);
       check_plan_is_honest(*w, plan);
       CHECK(plan.walks == 50LL * plan.iterations);
     }
+    CHECK(planned >= 2);  // the worlds skipped as unreachable must not leave nothing checked
   }
-  if (auto w = scenario_world("u-trap-20-square8")) check_plan_is_honest(*w, Caco().plan(w->problem(), {}, 1));
+  // The library's square8 scenario (tests run with the source tree: it must be found).
+  const auto sq = scenario_world("u-trap-20-square8");
+  REQUIRE(sq != nullptr);
+  check_plan_is_honest(*sq, Caco().plan(sq->problem(), {}, 1));
 }
 
 TEST_CASE("CACO: same seed, same result, with one thread or two", "[caco]") {

@@ -160,17 +160,34 @@ TEST_CASE("plan_exact honours cancel and deadline", "[exact]") {
   const Plan c = plan_exact(w->problem(), b);
   CHECK(c.status == Status::cancelled);
   CHECK(c.cells.empty());
-  CHECK(c.runtime_ms < 50.0);
+  // Seen before any search work (how fast that is: hexnav_bench_planner's BM_StopBeforeStart).
+  CHECK(c.message == "cancelled before the search started");
 
   Bounds late;
   late.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-  CHECK(plan_exact(w->problem(), late).status == Status::deadline_exceeded);
+  const Plan l = plan_exact(w->problem(), late);
+  CHECK(l.status == Status::deadline_exceeded);
+  CHECK(l.message == "deadline passed before the search started");
+  CHECK(l.cells.empty());
 
-  // A deadline that passes during the search is seen at a poll, not only at the start.
-  Bounds soon;
-  soon.deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
-  const Plan s = plan_exact(w->problem(), soon);
-  if (s.status != Status::ok) CHECK(s.status == Status::deadline_exceeded);
+  // A deadline that passes during the search is seen at a poll, not only at the start: set a
+  // tenth of the way into the search (timed here, unbounded). A descheduled test thread can make
+  // an attempt see it at the start instead; one of ten must stop during the search.
+  const Plan full = plan_exact(w->problem());
+  REQUIRE(full.status == Status::ok);
+  const auto tenth = std::chrono::duration<double, std::milli>(full.runtime_ms / 10.0);
+  int during = 0;
+  for (int attempt = 0; attempt < 10 && during == 0; ++attempt) {
+    Bounds soon;
+    soon.deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(tenth);
+    const Plan s = plan_exact(w->problem(), soon);
+    INFO("attempt " << attempt << ": " << to_string(s.status) << ", " << s.message);
+    if (s.status == Status::ok) continue;  // this run outpaced the timed one
+    CHECK(s.status == Status::deadline_exceeded);
+    CHECK(s.cells.empty());
+    if (s.message == "deadline passed during the search") ++during;
+  }
+  CHECK(during == 1);
 }
 
 TEST_CASE("Status names", "[exact]") {

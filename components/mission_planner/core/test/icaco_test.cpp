@@ -85,15 +85,18 @@ TEST_CASE("IcacoConfig presets and validation", "[icaco]") {
 
 TEST_CASE("ICACO returns valid paths whose cost is F through the cell centres", "[icaco]") {
   for (const IcacoConfig& config : {IcacoConfig::paper(), IcacoConfig::defaults()}) {
+    int planned = 0;
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
       auto w = seed % 2 ? blob_world(Layout::hex, 16, 16, seed, 4, 3) : random_world(Layout::hex, 12, 14, seed, 0.25, 3);
       if (!w->map.reachable(w->start, w->goal)) continue;
+      ++planned;
       const Plan plan = Icaco(config).plan(w->problem(), {}, seed);
       INFO("seed " << seed << " mmas " << config.mmas_bounds);
       check_plan_is_honest(*w, plan);
       CHECK(plan.cost >= plan_exact(w->problem()).cost * (1 - 1e-12));
       CHECK(plan.walks == static_cast<std::int64_t>(plan.iterations) * std::max(1, w->map.free_count() / 6));
     }
+    CHECK(planned >= 3);  // the worlds skipped as unreachable must not leave nothing checked
   }
 }
 
@@ -137,11 +140,13 @@ TEST_CASE("ICACO honours the bounds", "[icaco]") {
   std::atomic<bool> cancel{true};
   Bounds cancelled;
   cancelled.cancel = &cancel;
-  const auto t0 = std::chrono::steady_clock::now();
   const Plan c = icaco.plan(w->problem(), cancelled, 1);
-  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(100));
   CHECK(c.status == Status::cancelled);
+  // Stopped before the first iteration: no ant walked (how fast: BM_StopBeforeStart).
   CHECK(c.iterations == 0);
+  CHECK(c.walks == 0);
+  CHECK(c.convergence.empty());
+  CHECK(c.message == "cancelled after 0 iterations");
   CHECK(c.cells.empty());
 
   // Cancelled from the progress callback after iteration 3: the best so far comes back.
