@@ -9,6 +9,7 @@
 #include "flight_checks.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/scengen/popups.hpp"
+#include "library.hpp"
 
 using namespace hexnav;
 using namespace hexnav::flight;
@@ -20,11 +21,7 @@ std::filesystem::path library() {
   return std::filesystem::path(d != nullptr ? d : ".") / "sim" / "scenarios";
 }
 
-Scenario load(const std::string& name) {
-  Result<Scenario> s = load_scenario(library() / (name + ".yaml"));
-  REQUIRE(s.ok());
-  return *s;
-}
+using hexnav::test::load;
 
 FlightOptions options_for(const Scenario& s) {
   FlightOptions o;
@@ -73,14 +70,9 @@ void fly_missions(const std::string& map, int popups, int missions, std::uint64_
       const Popup& p = s.popups[static_cast<std::size_t>(&e - r->popups.data())];
       CHECK(distance(e.vehicle_m, p.center_m) >= p.radius_m + fo.popup_guard_m - 1e-6);
     }
-    if (r->reached) {
-      ++tally.reached;
-    } else {
-      // Not reached: holding safely, saying why.
-      CHECK(r->end_mode == executive::Mode::holding);
-      CHECK(r->end_reason.rfind("holding: ", 0) == 0);
-      ++tally.held;
-    }
+    // Arrived at the goal, or holding safely for a stated terminal reason.
+    hexnav::test::check_flight_end(*r, s, fo.exec);
+    ++(r->reached ? tally.reached : tally.held);
     hexnav::test::check_flight_limits(*r, fo.exec.idwa.control_period_s);
     tally.replans += r->replans;
     ++tally.flights;
@@ -103,17 +95,22 @@ TEST_CASE("Every scenario of the library is flown to the goal with no violation"
     CHECK(r->reached);
     CHECK(r->violations == 0);
     CHECK(r->vehicle_clamps == 0);
+    hexnav::test::check_flight_end(*r, s, o.exec);
     hexnav::test::check_flight_limits(*r, o.exec.idwa.control_period_s);
   }
 }
 
 TEST_CASE("random-300 is flown to the goal with no violation", "[flight][library][long]") {
   const Scenario s = load("random-300");
-  const Result<FlightResult> r = fly(s, options_for(s), exact_planner());
+  const FlightOptions o = options_for(s);
+  const Result<FlightResult> r = fly(s, o, exact_planner());
   REQUIRE(r.ok());
   INFO("end: " << r->end_reason);
   CHECK(r->reached);
   CHECK(r->violations == 0);
+  CHECK(r->vehicle_clamps == 0);
+  hexnav::test::check_flight_end(*r, s, o.exec);
+  hexnav::test::check_flight_limits(*r, o.exec.idwa.control_period_s);
 }
 
 // 8 x 25 = 200 seeded missions with 0..3 pop-ups on the 20x20 and 30x30 terrain maps, one
@@ -141,5 +138,8 @@ TEST_CASE("Random missions: u-trap-20 with 1..3 pop-ups", "[flight][missions]") 
   Tally t;
   for (int k = 1; k <= 3; ++k) fly_missions("u-trap-20", k, 8, 3000 + 100 * static_cast<std::uint64_t>(k), t);
   CHECK(t.flights == 24);
+  // Each flight was checked in fly_missions (arrived or a stated terminal hold, no violation,
+  // the vehicle's limits); most must arrive, as on the terrain maps (24 of 24 when this was written).
+  CHECK(t.reached >= 22);
   WARN("u-trap-20: " << t.reached << " reached, " << t.held << " held, " << t.replans << " replans");
 }
