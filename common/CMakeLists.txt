@@ -10,6 +10,7 @@ add_library(hexnav_common
   src/vehicle.cpp
   src/files.cpp
   src/stop_signals.cpp
+  src/child_process.cpp
 )
 target_include_directories(hexnav_common PUBLIC include)
 target_link_libraries(hexnav_common PUBLIC hexnav_options Threads::Threads PRIVATE yaml-cpp)
@@ -25,6 +26,7 @@ hexnav_add_test(NAME common_tests
     test/vehicle_test.cpp
     test/param_table_test.cpp
     test/stop_signals_test.cpp
+    test/child_process_test.cpp
   LIBS hexnav_common)
 
 # hexnav_threat_field: obstacles and pop-ups as FCL collision objects for distance queries
@@ -46,3 +48,7 @@ if(HEXNAV_BUILD_BENCH)
   add_executable(hexnav_bench_threat_field bench/threat_field_bench.cpp)
   target_link_libraries(hexnav_bench_threat_field PRIVATE hexnav_threat_field hexnav_options benchmark::benchmark_main)
 endif()
+
+# hexnav_rt (periodic loops, histograms, percentiles, RT privileges) and hexnav_log (spdlog).
+add_subdirectory(rt)
+add_subdirectory(log)

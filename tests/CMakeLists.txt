@@ -6,7 +6,8 @@ hexnav_add_test(NAME system_tests
     architecture_test.cpp
   LIBS hexnav_mission_planner_core hexnav_scengen)
 add_dependencies(system_tests hexnav)
-target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>")
+target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>"
+  HEXNAV_LINK_GRAPH="${CMAKE_BINARY_DIR}/link_graph.tsv")
 
 # Closed-loop flights (hexnav fly's engine): the library and 200+ random pop-up missions.
 hexnav_add_test(NAME flight_system_tests
@@ -15,6 +16,10 @@ hexnav_add_test(NAME flight_system_tests
 
 # The DDS flight system end to end (three processes; three network-namespace hosts).
 add_subdirectory(dds)
+
+# The repository stands on its own: no file points at notes outside it (docs/platform.md etc.).
+add_test(NAME self_contained
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_test.sh ${CMAKE_SOURCE_DIR})
 
 # The generated parameter tables of docs/ against the components' tables (sim/cli/doc_tables.hpp).
 hexnav_add_test(NAME params_docs_tests

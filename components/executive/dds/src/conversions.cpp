@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 
 namespace hexnav::executive::adapter {
 

@@ -41,8 +41,8 @@ enum class Reason : std::uint8_t {
 };
 const char* to_string(Reason reason);
 
-// Executive parameters. One struct, one validate(); units in names. The rules, ranges and docs
-// rows live in executive_params() (below).
+// Executive parameters. One struct, one validate() (docs/architecture.md, Conventions); units in
+// names. The rules, ranges and docs rows live in executive_params() (below).
 struct ExecutiveConfig {
   VehicleLimits limits;
   IdwaConfig idwa;
