@@ -7,7 +7,7 @@ if(HEXNAV_BUILD_BENCH)
 endif()
 
 add_executable(hexnav-mission-planner main.cpp)
-target_link_libraries(hexnav-mission-planner PRIVATE hexnav_mission_planner_dds CLI11::CLI11 hexnav_options)
+target_link_libraries(hexnav-mission-planner PRIVATE hexnav_mission_planner_dds hexnav_log CLI11::CLI11 hexnav_options)
 
 if(TARGET mission_planner_dds_tests)
   # The executable's own test runs it as a child process.

@@ -1,6 +1,6 @@
 // hexnav-mission-planner: the mission planner service (docs/mission-planner.md#the-dds-service-hexnav-mission-planner).
 // Exit status: 0 after SIGINT/SIGTERM or --exit-after, 1 when DDS cannot be set up, 2 for a bad
-// command line.
+// command line. Logs through hexnav_log (spdlog): --log-level, --log-sink.
 
 #include <pthread.h>
 #include <signal.h>
@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <ctime>
 #include <exception>
 #include <optional>
@@ -17,6 +16,7 @@
 
 #include "hexnav/common/cli11.hpp"
 #include "hexnav/common/param_cli.hpp"
+#include "hexnav/log/log.hpp"
 #include "hexnav/common/stop_signals.hpp"
 
 #include "hexnav/dds/config.hpp"
@@ -41,18 +41,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e9))
       ->capture_default_str();
   app.add_flag("--quiet", options.quiet, "Log only errors and failed plans, not every request and answer");
+  hexnav::log::Options log_options;
+  hexnav::log::add_cli_options(app, log_options);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // CLI11 prints the message and usage; help is 0, every bad command line 2.
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
+  hexnav::log::setup(log_options);
+  const auto log = hexnav::log::logger("hexnav-mission-planner");
   if (!std::isfinite(exit_after_s)) {
-    std::fprintf(stderr, "hexnav-mission-planner: --exit-after: must be a finite number of seconds\n");
+    log->error("--exit-after: must be a finite number of seconds");
     return kExitUsage;
   }
   if (auto bad = options.validate()) {
-    std::fprintf(stderr, "hexnav-mission-planner: %s\n", bad->c_str());
+    log->error("{}", *bad);
     return kExitUsage;
   }
 
@@ -63,22 +67,20 @@ int main(int argc, char** argv) {
   std::optional<adapter::PlannerService> service;
   try {
     dds_domain = hexnav::dds::open_domain(options.domain_id);
-    std::fprintf(stderr, "hexnav-mission-planner: domain %u, DDS config %s, planner %u, status every %g s\n", options.domain_id,
-                 hexnav::dds::config_description().c_str(), options.planner_id, options.status_period_s);
+    log->info("domain {}, DDS config {}, planner {}, status every {:g} s", options.domain_id, hexnav::dds::config_description(),
+              options.planner_id, options.status_period_s);
     service.emplace(options);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hexnav-mission-planner: DDS set-up failed: %s\n", e.what());
+    log->error("DDS set-up failed: {}", e.what());
     return kExitDds;
   }
 
   const int sig = stop_signals.wait(exit_after_s > 0 ? exit_after_s : -1.0);
-  std::fprintf(stderr, "hexnav-mission-planner: %s, stopping\n", sig != 0 ? hexnav::StopSignals::name(sig) : "--exit-after reached");
+  log->info("{}, stopping", sig != 0 ? hexnav::StopSignals::name(sig) : "--exit-after reached");
   hexnav::StopSignals::exit_watchdog(10.0, "hexnav-mission-planner", kExitOk);
   service->stop();
   const adapter::PlannerCounters c = service->counters();
-  std::fprintf(stderr, "hexnav-mission-planner: stopped after %llu missions, %llu replans, %llu rejected, %llu with no path\n",
-               static_cast<unsigned long long>(c.missions), static_cast<unsigned long long>(c.replans),
-               static_cast<unsigned long long>(c.rejected), static_cast<unsigned long long>(c.no_path));
+  log->info("stopped after {} missions, {} replans, {} rejected, {} with no path", c.missions, c.replans, c.rejected, c.no_path);
   service.reset();
   return kExitOk;
 }

@@ -8,7 +8,9 @@ add_library(hexnav_mission_planner_dds
   src/planner_service.cpp
 )
 target_include_directories(hexnav_mission_planner_dds PUBLIC include)
-target_link_libraries(hexnav_mission_planner_dds PUBLIC hexnav_mission_planner_core hexnav_dds hexnav_options Threads::Threads)
+find_package(fmt REQUIRED)
+target_link_libraries(hexnav_mission_planner_dds PUBLIC hexnav_mission_planner_core hexnav_dds hexnav_options Threads::Threads
+  PRIVATE hexnav_log fmt::fmt)
 
 hexnav_add_test(NAME mission_planner_dds_tests
   SOURCES

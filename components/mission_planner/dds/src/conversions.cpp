@@ -2,8 +2,9 @@
 
 #include <cassert>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
+
+#include <fmt/format.h>
 
 #include "hexnav/common/path.hpp"
 #include "hexnav/dds/endpoint.hpp"
@@ -23,11 +24,7 @@ std::int32_t wire_value(const E& e) {
   return v;
 }
 
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
+std::string num(double x) { return fmt::format("{:g}", x); }
 
 template <class Seq>
 void set_length(Seq& seq, std::size_t n) {

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <limits>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "hexnav/common/param_table.hpp"
+#include "hexnav/log/log.hpp"
 #include "hexnav/dds/mission.hpp"
 #include "hexnav/mission_planner/adapter/conversions.hpp"
 
@@ -23,11 +25,7 @@ constexpr dds_attach_t kMissionToken = 1;
 constexpr dds_attach_t kReplanToken = 2;
 constexpr dds_attach_t kStopToken = 3;
 
-std::string fixed(double x, int decimals) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
-  return buf;
-}
+std::string fixed(double x, int decimals) { return fmt::format("{:.{}f}", x, decimals); }
 
 std::string answer_who(const Answer& a) {
   return "global_path(vehicle " + std::to_string(a.vehicle_id) + ", mission " + std::to_string(a.mission_id) + ", plan " +
@@ -82,9 +80,10 @@ PlannerServiceOptions validated(PlannerServiceOptions o) {
 
 }  // namespace
 
-void log_to_stderr(LogLevel, const std::string& line) {
-  // One fprintf per line: lines from the two threads never interleave.
-  std::fprintf(stderr, "hexnav-mission-planner: %s\n", line.c_str());
+void log_to_spdlog(LogLevel level, const std::string& line) {
+  // spdlog's stderr sink is thread-safe: lines from the two threads never interleave.
+  static const std::shared_ptr<spdlog::logger> logger = hexnav::log::logger("hexnav-mission-planner");
+  logger->log(level == LogLevel::error ? spdlog::level::err : spdlog::level::info, "{}", line);
 }
 
 const params::Table<PlannerServiceOptions>& planner_service_params() {

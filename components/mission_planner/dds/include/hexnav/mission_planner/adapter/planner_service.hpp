@@ -33,15 +33,17 @@ namespace hexnav::planner::adapter {
 
 enum class LogLevel : std::uint8_t { info, error };
 using LogFn = std::function<void(LogLevel, const std::string&)>;
-// Writes "hexnav-mission-planner: LINE" to stderr.
-void log_to_stderr(LogLevel level, const std::string& line);
+// Logs LINE through hexnav_log (spdlog; hexnav/log/log.hpp) as logger "hexnav-mission-planner",
+// at info or error: a timestamp and the level on a terminal or in a file, the syslog priority
+// under systemd.
+void log_to_spdlog(LogLevel level, const std::string& line);
 
 struct PlannerServiceOptions {
   dds_domainid_t domain_id = 0;  // the participant's domain (a Domain on it, if any, must outlive the service)
   std::uint32_t planner_id = 1;  // PlannerStatus key
   double status_period_s = 1.0;  // PlannerStatus also goes out on every change
   bool quiet = false;            // drop info lines (requests, answers); errors are always logged
-  LogFn log = log_to_stderr;     // one line per call; called from the service's threads
+  LogFn log = log_to_spdlog;     // one line per call; called from the service's threads
 
   // nullopt when usable, else the bad field and why (planner_service_params()).
   std::optional<std::string> validate() const;
