@@ -1,7 +1,9 @@
 # hexnav_hil + hexnav-sim: the hardware-in-the-loop simulator of the DDS flight system
 # (docs/hil-sim.md): ground station, vehicle, pop-up sensors and clock over DDS, recording with
 # hexnav_flight's FlightRecorder so a lockstep mission gives `hexnav fly`'s record.
-add_library(hexnav_hil src/options.cpp src/simulator.cpp src/report.cpp src/run.cpp)
+add_library(hexnav_hil
+  src/options.cpp src/topics.cpp src/ground_station.cpp src/vehicle.cpp src/sensors.cpp src/sim_clock.cpp
+  src/clock.cpp src/mission.cpp src/report.cpp src/run.cpp)
 target_include_directories(hexnav_hil PUBLIC include)
 target_link_libraries(hexnav_hil
   PUBLIC hexnav_flight hexnav_dds hexnav_options
@@ -12,6 +14,7 @@ target_link_libraries(hexnav-sim PRIVATE hexnav_hil hexnav_options)
 
 hexnav_add_test(NAME hil_tests
   SOURCES test/recorder_test.cpp test/sim_args_test.cpp test/sim_dds_test.cpp
+    test/clock_test.cpp test/vehicle_test.cpp test/ground_station_test.cpp test/sensors_test.cpp
   LIBS hexnav_hil hexnav_executive_dds nlohmann_json::nlohmann_json)
 if(TARGET hil_tests)
   # The argument tests run hexnav-sim and hexnav (hexnav mission) as processes.

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,9 @@ enum class ClockMode : std::uint8_t { lockstep, realtime };
 enum class Algorithm : std::uint8_t { icaco, caco, exact };
 const char* to_string(ClockMode mode);
 const char* to_string(Algorithm algo);
+
+// Progress lines (stderr unless --quiet); tests pass their own.
+using Log = std::function<void(const std::string&)>;
 
 struct SimOptions {
   std::filesystem::path scenario;

@@ -1,17 +1,13 @@
 #pragma once
 
 // hexnav-sim: the hardware-in-the-loop simulator of the DDS flight system (docs/hil-sim.md,
-// docs/dds.md#the-mission-step-by-step). One mission per run, four roles:
-//   ground station  writes the MissionRequest, waits for the initial GlobalPath;
-//   vehicle         flies each VelocityCommand with the VehicleModel, writes VehicleState;
-//   sensors         writes the scenario's pop-ups as ThreatReport (PopupSchedule, as hexnav fly);
-//   clock           writes SimClock: in lockstep it waits for every tick's command (and for the
-//                   planner's answer to a replan), in real time it keeps its own deadlines;
-// and records the flight with the same FlightRecorder as `hexnav fly`.
+// docs/dds.md#the-mission-step-by-step): its entry points and what it reports. One mission per
+// run, four roles, each a unit of its own: ground_station.hpp, vehicle.hpp, sensors.hpp, and the
+// clock (sim_clock.hpp on the wire, clock.hpp the lockstep and real-time loops), wired by
+// mission.hpp over the FlightRecorder `hexnav fly` records with.
 
 #include <atomic>
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,18 +15,10 @@
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/executive/executive.hpp"
 #include "hexnav/flight/flight.hpp"
+#include "hexnav/hil/clock.hpp"
 #include "hexnav/hil/options.hpp"
 
 namespace hexnav::hil {
-
-// Percentiles of a sample (us); p at q * (n - 1) of the sorted values, as flight::cycle_stats.
-struct Percentiles {
-  long count = 0;
-  double p50 = 0.0;
-  double p99 = 0.0;
-  double max = 0.0;
-};
-Percentiles percentiles(std::vector<double> values);
 
 // What the simulator measured of the DDS side (summary.json "dds", docs/hil-sim.md#outputs).
 struct DdsStats {
@@ -69,9 +57,6 @@ struct SimOutcome {
   std::optional<flight::FlightResult> result;  // the record, when the flight started
   DdsStats dds;
 };
-
-// Progress lines (stderr unless quiet); tests pass their own.
-using Log = std::function<void(const std::string&)>;
 
 // Runs one mission over DDS: the scenario (already loaded and validated; `yaml` its text, sent
 // unless options.field_form) with the executive configuration of its `uav:` overrides. Returns

@@ -1,0 +1,111 @@
+#pragma once
+
+// The simulator's clock loops (docs/hil-sim.md#the-lockstep-clock-default and
+// #the-real-time-clock---realtime). Plain C++, no DDS: the loops drive a ClockedFlight (the
+// mission implements it over the roles and the recorder; the tests over a script), so what a
+// tick does is the mission's and when, and how long to wait, is the clock's.
+//
+//   lockstep   tick k: publish it, wait for its command (step timeout: fly the previous one
+//              again, three in a row end the mission), wait for the answer to every new replan
+//              request (simulated time stands still), then fly the period.
+//   real time  its own absolute deadlines, dt / speed apart: at release k >= 1 fly the period
+//              k - 1 with the newest command, then publish tick k; waits for nothing.
+//
+// Both run on the caller's thread (the mission's one thread) until the flight ends.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hexnav/executive/executive.hpp"
+#include "hexnav/hil/command.hpp"
+#include "hexnav/hil/options.hpp"
+
+namespace hexnav::hil {
+
+// Percentiles of a sample (us); p at q * (n - 1) of the sorted values, as flight::cycle_stats.
+struct Percentiles {
+  long count = 0;
+  double p50 = 0.0;
+  double p99 = 0.0;
+  double max = 0.0;
+};
+Percentiles percentiles(std::vector<double> values);
+
+// What the clock loops ask of the mission.
+class ClockedFlight {
+ public:
+  virtual ~ClockedFlight() = default;
+  // Takes everything that has arrived (commands, answers, requests, status).
+  virtual void take() = 0;
+  // Blocks until something arrives or `max` has passed.
+  virtual void wait_data(std::chrono::nanoseconds max) = 0;
+  // Lockstep: the command of tick k is awaited (-1: none).
+  virtual void expect_tick(long k) = 0;
+  // Lockstep: the command of the tick awaited, once it came.
+  virtual const std::optional<Command>& tick_command() const = 0;
+  // Real time: the newest command that came.
+  virtual const std::optional<Command>& newest_command() const = 0;
+  // Tick k at mission time t: the pop-ups due, the vehicle's state, the SimClock.
+  virtual void publish_tick(long k, double t) = 0;
+  // The planner's answer to replan request `id`, and the request itself, have come.
+  virtual bool answered(std::uint32_t id) const = 0;
+  virtual bool request_seen(std::uint32_t id) const = 0;
+  // Records replan request `id`, first carried by the command flown from mission time t.
+  virtual void record_replan(std::uint32_t id, double t) = 0;
+  // A new command is flown from now on (its cycle time goes into the record).
+  virtual void command_taken(const Command& c) = 0;
+  // Flies the period [t, t + dt] with c; true when the flight is over (arrived, aborted, a
+  // terminal hold): the vehicle does not move when the command's mode already decided it.
+  virtual bool fly(double t, const Command& c) = 0;
+};
+
+// Takes until done() holds, the deadline passes or `stop` is set, waiting for data at most
+// kStopSlice at a time (so a stop is seen within it); true when done() held.
+inline constexpr std::chrono::milliseconds kStopSlice{50};
+template <class Done>
+bool wait_for(ClockedFlight& f, const std::atomic<bool>* stop, std::chrono::steady_clock::time_point deadline, Done done) {
+  for (;;) {
+    f.take();
+    if (done()) return true;
+    if (stop != nullptr && stop->load()) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return false;
+    f.wait_data(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::min<std::chrono::steady_clock::duration>(deadline - now, kStopSlice)));
+  }
+}
+
+struct ClockOptions {
+  double dt_s = 0.1;             // the control period (simulated)
+  long steps = 0;                // the time limit in ticks
+  double speed = 1.0;            // real time: simulated seconds per wall second
+  double step_timeout_s = 5.0;   // wall: lockstep wait per tick; real time: longest without a new command
+  double plan_timeout_s = 120.0; // wall: lockstep wait for a replan answer
+};
+
+// What a clock loop did (summary.json "dds" and the record's counters).
+struct ClockRun {
+  long commands = 0;                  // commands flown (lockstep: with the tick's number)
+  long fallbacks = 0;                 // of them flagged fallback
+  Percentiles latency_us;             // lockstep: tick written -> its command taken
+  long step_timeouts = 0;
+  long plan_waits = 0;
+  double plan_wait_ms = 0.0;
+  Percentiles jitter_us;              // real time: |wake-up - deadline|
+  Percentiles work_us;                // real time: wake-up -> end of the tick's work
+  long overruns = 0;                  // real time: work ended past the next deadline
+  std::uint32_t replans = 0;          // the highest replan_request_id flown
+  executive::Mode end_mode = executive::Mode::idle;
+  bool interrupted = false;           // `stop` was set
+  std::string early_end;              // why the loop ended the flight itself ("" if it did not)
+};
+
+ClockRun run_lockstep(ClockedFlight& flight, const ClockOptions& options, const Log& log, const std::atomic<bool>* stop);
+ClockRun run_realtime(ClockedFlight& flight, const ClockOptions& options, const std::atomic<bool>* stop);
+
+}  // namespace hexnav::hil

@@ -1,0 +1,80 @@
+#pragma once
+
+// One mission of the simulator (docs/hil-sim.md): the wiring over the four roles and the record.
+//   GroundStation   MissionRequest out; GlobalPath, ReplanRequest, ExecutiveStatus in
+//   Vehicle         VelocityCommand in -> VehicleModel -> VehicleState out
+//   Sensors         pop-ups (the recorder's PopupSchedule) as ThreatReport, disposed at the end
+//   SimClockWriter  SimClock out; the loops that pace it are clock.hpp's
+//   FlightRecorder  the truth record, shared with `hexnav fly` (sim/flight)
+// Start-up (send the mission, wait for the initial plan and for the executive), the clock loop,
+// the end (disposals, SIM_FINISHED, acknowledgements) and the outcome. Everything runs on the
+// caller's thread; run() once.
+
+#include <atomic>
+#include <optional>
+#include <string>
+
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/flight/recorder.hpp"
+#include "hexnav/hil/clock.hpp"
+#include "hexnav/hil/ground_station.hpp"
+#include "hexnav/hil/sensors.hpp"
+#include "hexnav/hil/sim_clock.hpp"
+#include "hexnav/hil/simulator.hpp"
+#include "hexnav/hil/topics.hpp"
+#include "hexnav/hil/vehicle.hpp"
+
+namespace hexnav::hil {
+
+class Mission final : private ClockedFlight {
+ public:
+  // Everything passed must outlive the mission; options.mission_id must be set (> 0). Opens the
+  // DDS domain when options.open_domain. Throws dds::DdsError when DDS cannot be set up.
+  Mission(const SimOptions& options, const Scenario& scenario, const std::string& yaml, const executive::ExecutiveConfig& config,
+          const Log& log, const std::atomic<bool>* stop);
+
+  SimOutcome run();
+
+ private:
+  // ClockedFlight: what the clock loops call.
+  void take() override;
+  void wait_data(std::chrono::nanoseconds max) override;
+  void expect_tick(long k) override { vehicle_.expect_tick(k); }
+  const std::optional<Command>& tick_command() const override { return vehicle_.tick_command(); }
+  const std::optional<Command>& newest_command() const override { return vehicle_.newest_command(); }
+  void publish_tick(long k, double t) override;
+  bool answered(std::uint32_t id) const override { return ground_.answered(id); }
+  bool request_seen(std::uint32_t id) const override { return ground_.request(id) != nullptr; }
+  void record_replan(std::uint32_t id, double t) override { rec_.replan(ground_.replan_event(id, t, scenario_.map)); }
+  void command_taken(const Command& c) override { rec_.cycle(c.cycle_us); }
+  bool fly(double t, const Command& c) override;
+
+  bool stopped() const { return stop_ != nullptr && stop_->load(); }
+  void log(const std::string& line) const {
+    if (log_) log_(line);
+  }
+  bool executive_ready() const { return ground_.executive_has_plan() && vehicle_.connected() && clock_.connected(); }
+  // Sends the mission, waits for the initial plan and for the executive: exit_code 0 and no
+  // error when the flight can start.
+  SimOutcome startup();
+  void finish_dds();
+  DdsStats stats(const ClockRun& run) const;
+
+  const SimOptions& o_;
+  const Scenario& scenario_;
+  const std::string& yaml_;
+  const executive::ExecutiveConfig& config_;
+  const Log& log_;
+  const std::atomic<bool>* stop_;
+
+  std::optional<dds::Domain> domain_;
+  SimTopics topics_;
+  flight::FlightRecorder rec_;
+  GroundStation ground_;
+  Vehicle vehicle_;
+  Sensors sensors_;
+  SimClockWriter clock_;
+  dds::WaitSet ws_;
+};
+
+}  // namespace hexnav::hil

@@ -1,0 +1,71 @@
+#pragma once
+
+// The vehicle (docs/hil-sim.md#roles), the autopilot's place: takes the executive's
+// VelocityCommands, flies them with the VehicleModel (common/vehicle.hpp) and writes its
+// VehicleState. Called from the mission's one thread only.
+//
+// Which commands count depends on the clock: in lockstep only the command of the tick awaited
+// (expect_tick) is kept, one of another tick is a late answer and is counted as ignored; in real
+// time the newest is kept. A command with an out-of-range mode or reason is ignored and counted.
+
+#include <cstdint>
+#include <optional>
+
+#include "hexnav/common/vehicle.hpp"
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/hil/command.hpp"
+#include "hexnav/hil/options.hpp"
+#include "hexnav/hil/topics.hpp"
+
+namespace hexnav::hil {
+
+// The command a VelocityCommand carries; nullopt when its mode or reason is not one we know.
+std::optional<Command> command_of(const hexnav_msg_VelocityCommand& m);
+
+class Vehicle {
+ public:
+  // Uses the options' vehicle_id, mode and withhold window; limits: the scenario's uav: limits.
+  Vehicle(const SimTopics& topics, const SimOptions& options, const VehicleLimits& limits);
+
+  void attach(dds::WaitSet& ws) const;
+  // DDS has matched the command reader with a writer and the state writer with a reader (the
+  // topics are volatile: a sample written before the match would be lost).
+  bool connected() const { return commands_.matched() >= 1 && states_.matched() >= 1; }
+
+  // Lockstep: the command of tick k is awaited (-1: none; commands then are dropped uncounted).
+  void expect_tick(long k);
+  const std::optional<Command>& tick_command() const { return tick_command_; }
+  // Real time: the newest command taken (samples come in the executive's order).
+  const std::optional<Command>& newest_command() const { return newest_; }
+  // Takes every waiting command of this vehicle.
+  void take();
+
+  // Writes the VehicleState at mission time t (seq 1, 2, ...) and returns its seq; inside the
+  // --withhold-state window writes nothing, counts it and returns 0.
+  std::uint64_t publish_state(double t);
+
+  void take_off(const VehicleState& initial) { model_.reset(initial); }
+  const VehicleState& state() const { return model_.state(); }
+  // Flies the rates for dt (clamped into the dynamic window by the model).
+  void fly(const VelocityCommand& rates, double dt) { model_.step(rates, dt); }
+  long clamped_commands() const { return model_.clamped_commands(); }
+
+  long ignored_commands() const { return ignored_; }
+  // VelocityCommands taken, of any vehicle (kept, ignored or dropped): what has come in.
+  unsigned long long commands_taken() const { return commands_.counts().valid; }
+  long withheld_states() const { return withheld_; }
+
+ private:
+  const SimOptions& o_;
+  dds::Reader<hexnav_msg_VelocityCommand> commands_;
+  dds::Writer<hexnav_msg_VehicleState> states_;
+  VehicleModel model_;
+  long awaiting_tick_ = -1;
+  std::optional<Command> tick_command_;
+  std::optional<Command> newest_;
+  std::uint64_t state_seq_ = 0;
+  long ignored_ = 0;
+  long withheld_ = 0;
+};
+
+}  // namespace hexnav::hil

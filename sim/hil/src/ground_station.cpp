@@ -1,0 +1,124 @@
+#include "hexnav/hil/ground_station.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "hexnav/dds/mission.hpp"
+#include "hexnav/executive/adapter/modes.hpp"
+
+namespace hexnav::hil {
+
+using namespace hexnav::dds;
+
+namespace {
+
+hexnav_msg_PlanAlgorithm to_msg(Algorithm a) {
+  switch (a) {
+    case Algorithm::icaco: return hexnav_msg_ALGO_ICACO;
+    case Algorithm::caco: return hexnav_msg_ALGO_CACO;
+    case Algorithm::exact: return hexnav_msg_ALGO_EXACT;
+  }
+  return hexnav_msg_ALGO_ICACO;
+}
+
+}  // namespace
+
+GroundStation::GroundStation(const SimTopics& t, const SimOptions& o)
+    : o_(o),
+      missions_(t.participant, t.mission, profile::mission_request()),
+      paths_(t.participant, t.path, profile::global_path()),
+      requests_(t.participant, t.request, profile::replan_request()),
+      status_(t.participant, t.status, profile::executive_status()) {}
+
+void GroundStation::attach(WaitSet& ws) const {
+  ws.attach(paths_.data_condition(), 1);
+  ws.attach(requests_.data_condition(), 2);
+  ws.attach(status_.data_condition(), 4);
+}
+
+void GroundStation::send_mission(const Scenario& scenario, const std::string& yaml) {
+  Sample<hexnav_msg_MissionRequest> r;
+  r->vehicle_id = o_.vehicle_id;
+  r->stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  r->mission_id = o_.mission_id;
+  r->seed = o_.seed;
+  r->algorithm = to_msg(o_.algo);
+  if (o_.field_form) {
+    set_scenario_fields(*r, scenario);
+  } else {
+    set_scenario_yaml(*r, yaml, scenario.source);
+  }
+  check(missions_.write(*r), "write MissionRequest");
+}
+
+void GroundStation::take() {
+  paths_.take_each([&](const hexnav_msg_GlobalPath& g, const dds_sample_info_t& info) {
+    if (!info.valid_data || g.vehicle_id != o_.vehicle_id || g.mission_id != o_.mission_id) return;
+    PathAnswer a;
+    a.status = g.status;
+    a.reason = g.reason;
+    a.runtime_ms = g.runtime_ms;
+    a.cells.reserve(g.cells._length);
+    for (uint32_t i = 0; i < g.cells._length; ++i) a.cells.push_back({g.cells._buffer[i].row, g.cells._buffer[i].col});
+    newest_plan_ = std::max(newest_plan_, g.plan_id);
+    answers_[g.plan_id] = std::move(a);
+  });
+  requests_.take_each([&](const hexnav_msg_ReplanRequest& r, const dds_sample_info_t& info) {
+    if (!info.valid_data || r.vehicle_id != o_.vehicle_id || r.mission_id != o_.mission_id) return;
+    RequestInfo ri;
+    ri.reason = executive::adapter::from_msg(r.reason).value_or(executive::Reason::none);
+    ri.from_m = {r.from_m.x_m, r.from_m.y_m};
+    requests_seen_[r.request_id] = ri;
+  });
+  status_.take_each([&](const hexnav_msg_ExecutiveStatus& s, const dds_sample_info_t& info) {
+    if (!info.valid_data || s.vehicle_id != o_.vehicle_id) return;
+    exec_.seen = true;
+    exec_.mission_id = s.mission_id;
+    exec_.plan_id = s.plan_id;
+    if (s.mission_id != o_.mission_id) return;
+    exec_.have_status = true;
+    exec_.sync_timeouts = s.sync_timeouts;
+    exec_.stale_ticks = s.stale_ticks;
+    exec_.rejected_states = s.rejected_states;
+    exec_.rejected_threats = s.rejected_threats;
+    exec_.rejected_paths = s.rejected_paths;
+    exec_.realtime_sched = s.realtime_sched;
+  });
+}
+
+const PathAnswer* GroundStation::answer(std::uint32_t plan_id) const {
+  const auto a = answers_.find(plan_id);
+  return a == answers_.end() ? nullptr : &a->second;
+}
+
+const RequestInfo* GroundStation::request(std::uint32_t request_id) const {
+  const auto r = requests_seen_.find(request_id);
+  return r == requests_seen_.end() ? nullptr : &r->second;
+}
+
+bool GroundStation::executive_has_plan() const { return exec_.seen && exec_.mission_id == o_.mission_id && exec_.plan_id >= 1; }
+
+flight::ReplanEvent GroundStation::replan_event(std::uint32_t id, double t, const Map& map) const {
+  flight::ReplanEvent ev;
+  ev.t_s = t;
+  if (const RequestInfo* r = request(id)) {
+    ev.reason = r->reason;
+    // As the planner does (planner::replan_around): the cell under the vehicle, when free.
+    const auto cell = map.grid().cell_at(r->from_m);
+    if (cell && map.is_free(*cell)) ev.from = *cell;
+  }
+  if (const PathAnswer* a = answer(1 + id)) {
+    ev.planner_ms = a->runtime_ms;
+    if (a->status == hexnav_msg_PLAN_OK && !a->cells.empty()) {
+      ev.ok = true;
+      ev.cells = a->cells;
+    } else {
+      ev.message = a->reason;
+    }
+  } else {
+    ev.message = "no answer before the flight ended";
+  }
+  return ev;
+}
+
+}  // namespace hexnav::hil

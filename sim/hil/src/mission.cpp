@@ -1,0 +1,189 @@
+#include "hexnav/hil/mission.hpp"
+
+#include <chrono>
+
+#include "hexnav/common/path.hpp"
+#include "hexnav/dds/config.hpp"
+
+namespace hexnav::hil {
+
+using namespace hexnav::dds;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+Clock::duration seconds(double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
+}  // namespace
+
+Mission::Mission(const SimOptions& o, const Scenario& s, const std::string& yaml, const executive::ExecutiveConfig& c, const Log& log,
+                 const std::atomic<bool>* stop)
+    : o_(o),
+      scenario_(s),
+      yaml_(yaml),
+      config_(c),
+      log_(log),
+      stop_(stop),
+      domain_(o.open_domain ? open_domain(o.domain) : std::nullopt),
+      topics_(o.domain),
+      rec_(s, c, flight::FlightOptions{}.popup_guard_m, flight::FlightOptions{}.hold_settle_s),
+      ground_(topics_, o),
+      vehicle_(topics_, o, c.limits),
+      sensors_(topics_),
+      clock_(topics_, o, rec_.period_s()),
+      ws_(topics_.participant) {
+  ground_.attach(ws_);
+  vehicle_.attach(ws_);
+}
+
+void Mission::take() {
+  ground_.take();
+  vehicle_.take();
+}
+
+void Mission::wait_data(std::chrono::nanoseconds max) { ws_.wait(max.count()); }
+
+void Mission::publish_tick(long k, double t) {
+  sensors_.sense(rec_, t, vehicle_.state().position_m);
+  const std::uint64_t seq = vehicle_.publish_state(t);
+  take();  // the latest plan_id seen goes into the clock
+  clock_.running(k, t, {seq, sensors_.generation(), ground_.newest_plan()});
+}
+
+bool Mission::fly(double t, const Command& c) {
+  if (rec_.decided(t, c.mode, c.subpath)) return true;
+  const Vec2 before = vehicle_.state().position_m;
+  vehicle_.fly(c.rates, rec_.period_s());
+  const flight::StepRecord step{c.subpath, c.mode, c.reason, c.fallback, c.cycle_us};
+  return rec_.flown(t, before, vehicle_.state(), step);
+}
+
+SimOutcome Mission::startup() {
+  SimOutcome out;
+  log("mission " + std::to_string(o_.mission_id) + " (" + scenario_.name + ", seed " + std::to_string(o_.seed) + ", " +
+      to_string(o_.algo) + ") for vehicle " + std::to_string(o_.vehicle_id) + " on DDS domain " + std::to_string(o_.domain) + " (" +
+      config_description() + ")");
+  ground_.send_mission(scenario_, yaml_);
+  log("waiting for the initial plan (up to " + std::to_string(static_cast<long>(o_.start_timeout_s)) + " s)");
+  if (!wait_for(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), [&] { return ground_.answer(1) != nullptr; })) {
+    out.error = stopped() ? "interrupted while waiting for the initial plan"
+                          : "no plan for mission " + std::to_string(o_.mission_id) + " within " + std::to_string(static_cast<long>(o_.start_timeout_s)) +
+                                " s (is hexnav-mission-planner running on DDS domain " + std::to_string(o_.domain) + "?)";
+    return out;
+  }
+  const PathAnswer& a = *ground_.answer(1);
+  if (a.status == hexnav_msg_PLAN_REJECTED) {
+    out.exit_code = 2;
+    out.error = "mission " + std::to_string(o_.mission_id) + " rejected by the mission planner: " + a.reason;
+    return out;
+  }
+  if (a.status != hexnav_msg_PLAN_OK || a.cells.empty()) {
+    out.error = scenario_.source + ": the global planner found no path: " + a.reason;
+    return out;
+  }
+  if (auto ok = validate_path(scenario_.map, a.cells, scenario_.start, scenario_.goal); !ok) {
+    out.error = "the mission planner's initial plan is not a path of the scenario: " + ok.error().to_string();
+    return out;
+  }
+  rec_.set_plan(a.cells, a.runtime_ms);
+  log("plan 1: " + std::to_string(a.cells.size()) + " cells, " + std::to_string(rec_.key_nodes().size()) + " key nodes, planned in " +
+      std::to_string(static_cast<long>(a.runtime_ms)) + " ms; waiting for the executive");
+  if (!wait_for(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), [&] { return executive_ready(); })) {
+    out.error = stopped() ? "interrupted while waiting for the executive"
+                          : "no executive ready for mission " + std::to_string(o_.mission_id) + " within " +
+                                std::to_string(static_cast<long>(o_.start_timeout_s)) +
+                                " s (an ExecutiveStatus of this mission with plan_id >= 1, and readers of the clock and the "
+                                "state; is hexnav-executive running on DDS domain " +
+                                std::to_string(o_.domain) + "?)";
+    return out;
+  }
+  log(std::string("executive ready: flying in ") + to_string(o_.mode) +
+      (o_.mode == ClockMode::realtime ? " at " + std::to_string(o_.speed) + "x" : ""));
+  out.exit_code = 0;
+  return out;
+}
+
+void Mission::finish_dds() {
+  // The threats are gone with the mission; then the clock says it is over.
+  sensors_.dispose_all();
+  clock_.finished({0, sensors_.generation(), ground_.newest_plan()});
+  // Let reliable readers have them before the writers go with the process.
+  sensors_.wait_for_acks(DDS_SECS(1));
+  clock_.wait_for_acks(DDS_SECS(1));
+}
+
+DdsStats Mission::stats(const ClockRun& run) const {
+  DdsStats d;
+  d.mode = o_.mode;
+  d.speed = o_.mode == ClockMode::realtime ? o_.speed : 0.0;
+  d.mission_id = o_.mission_id;
+  d.vehicle_id = o_.vehicle_id;
+  d.domain = o_.domain;
+  d.ticks = clock_.ticks();
+  d.commands = run.commands;
+  d.ignored_commands = vehicle_.ignored_commands();
+  d.latency_us = run.latency_us;
+  d.step_timeouts = run.step_timeouts;
+  d.plan_waits = run.plan_waits;
+  d.plan_wait_ms = run.plan_wait_ms;
+  d.withheld_states = vehicle_.withheld_states();
+  d.threat_reports = sensors_.reports();
+  d.jitter_us = run.jitter_us;
+  d.work_us = run.work_us;
+  d.overruns = run.overruns;
+  const ExecutiveReport& e = ground_.executive();
+  d.have_status = e.have_status;
+  d.exec_sync_timeouts = e.sync_timeouts;
+  d.exec_stale_ticks = e.stale_ticks;
+  d.exec_rejected_states = e.rejected_states;
+  d.exec_rejected_threats = e.rejected_threats;
+  d.exec_rejected_paths = e.rejected_paths;
+  d.exec_realtime_sched = e.realtime_sched;
+  return d;
+}
+
+SimOutcome Mission::run() {
+  const auto wall0 = Clock::now();
+  SimOutcome out = startup();
+  if (out.exit_code != 0 || !out.error.empty()) {
+    if (out.exit_code == 0) out.exit_code = 1;
+    out.dds = stats({});
+    return out;
+  }
+  const VehicleState init = rec_.take_off_state();
+  vehicle_.take_off(init);
+  const long steps = rec_.max_ticks(o_.max_time_s);
+  rec_.start(init, steps);
+  const ClockOptions co{rec_.period_s(), steps, o_.speed, o_.step_timeout_s, o_.plan_timeout_s};
+  const ClockRun run = o_.mode == ClockMode::lockstep ? run_lockstep(*this, co, log_, stop_) : run_realtime(*this, co, stop_);
+  const std::string early_end = run.interrupted ? "interrupted" : run.early_end;
+  if (!early_end.empty()) rec_.end(early_end);
+  finish_dds();
+  take();
+
+  const DdsStats d = stats(run);
+  flight::FlightEnd end;
+  end.end_mode = run.end_mode;
+  end.replans = static_cast<int>(run.replans);
+  end.idwa.cycles = static_cast<std::uint64_t>(run.commands);
+  end.idwa.fallbacks = static_cast<std::uint64_t>(run.fallbacks);
+  end.exec.stale_ticks = d.exec_stale_ticks;
+  end.exec.rejected_paths = d.exec_rejected_paths;
+  end.exec.rejected_threats = d.exec_rejected_threats;
+  end.exec.replans_requested = run.replans;
+  end.vehicle_clamps = vehicle_.clamped_commands();
+  end.wall_start = wall0;
+  out.result = rec_.finish(end);
+  out.dds = d;
+  out.error = early_end;
+  out.exit_code = out.result->reached && out.result->violations == 0 && early_end.empty() ? 0 : 1;
+  return out;
+}
+
+SimOutcome run_mission(const SimOptions& options, const Scenario& scenario, const std::string& yaml,
+                       const executive::ExecutiveConfig& config, const Log& log, const std::atomic<bool>* stop) {
+  SimOptions o = options;
+  if (o.mission_id == 0) o.mission_id = derive_mission_id();
+  Mission m(o, scenario, yaml, config, log, stop);
+  return m.run();
+}
+
+}  // namespace hexnav::hil

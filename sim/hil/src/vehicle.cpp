@@ -1,0 +1,82 @@
+#include "hexnav/hil/vehicle.hpp"
+
+#include <cmath>
+
+#include "hexnav/executive/adapter/modes.hpp"
+
+namespace hexnav::hil {
+
+using namespace hexnav::dds;
+
+std::optional<Command> command_of(const hexnav_msg_VelocityCommand& m) {
+  const auto mode = executive::adapter::from_msg(m.mode);
+  const auto reason = executive::adapter::from_msg(m.reason);
+  if (!mode || !reason) return std::nullopt;
+  Command c;
+  c.seq = m.seq;
+  c.state_seq = m.state_seq;
+  c.tick = m.tick;
+  c.rates = {m.v_mps, m.omega_radps};
+  c.mode = *mode;
+  c.reason = *reason;
+  c.subpath = m.subpath;
+  c.plan_id = m.plan_id;
+  c.replan_request_id = m.replan_request_id;
+  c.fallback = m.fallback;
+  c.cycle_us = m.cycle_us;
+  return c;
+}
+
+Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& limits)
+    : o_(o),
+      commands_(t.participant, t.command, profile::velocity_command()),
+      states_(t.participant, t.state, profile::vehicle_state()),
+      model_(limits) {}
+
+void Vehicle::attach(WaitSet& ws) const { ws.attach(commands_.data_condition(), 3); }
+
+void Vehicle::expect_tick(long k) {
+  awaiting_tick_ = k;
+  tick_command_.reset();
+}
+
+void Vehicle::take() {
+  commands_.take_each([&](const hexnav_msg_VelocityCommand& m, const dds_sample_info_t& info) {
+    if (!info.valid_data || m.vehicle_id != o_.vehicle_id) return;
+    const std::optional<Command> c = command_of(m);
+    if (!c) {
+      ++ignored_;
+      return;
+    }
+    if (o_.mode == ClockMode::lockstep) {
+      if (awaiting_tick_ >= 0 && c->tick == static_cast<std::uint64_t>(awaiting_tick_)) {
+        tick_command_ = c;
+      } else if (awaiting_tick_ >= 0) {
+        ++ignored_;  // a late answer to a tick that timed out
+      }
+    } else {
+      newest_ = c;  // samples come in the executive's order: the last is the newest
+    }
+  });
+}
+
+std::uint64_t Vehicle::publish_state(double t) {
+  if (o_.withholds(t)) {
+    ++withheld_;
+    return 0;
+  }
+  const VehicleState& s = model_.state();
+  hexnav_msg_VehicleState m{};
+  m.vehicle_id = o_.vehicle_id;
+  m.stamp_ns = static_cast<std::int64_t>(std::llround(t * 1e9));
+  m.seq = ++state_seq_;
+  m.x_m = s.position_m.x;
+  m.y_m = s.position_m.y;
+  m.heading_rad = s.heading_rad;
+  m.v_mps = s.v_mps;
+  m.omega_radps = s.omega_radps;
+  states_.write(m);
+  return m.seq;
+}
+
+}  // namespace hexnav::hil
