@@ -2,12 +2,16 @@
 // lockstep executive in-process (the executive core stepping once per SimClock tick, the
 // planner answering with flight::exact_planner / replan_around as hexnav fly does), every case
 // on its own DDS domain (40..46, 49) on loopback. Every sample the player sees is recorded and the
-// cases assert on those histories.
+// cases assert on those histories. Nothing here waits by sleeping: the player holds a command or
+// an answer back for a while (a slow executive or planner) while watching the clock, and the
+// verdicts are what it saw then, never how long anything took.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -38,8 +42,8 @@ struct PlayerConfig {
   bool reject = false;           // answer the mission with PLAN_REJECTED
   std::set<long> skip_ticks;     // ticks it steps but does not answer
   long delay_tick = -1;          // the tick whose command it holds back ...
-  int delay_ms = 0;              // ... this long
-  int replan_delay_ms = 0;       // the planner's answer to a replan comes this late
+  int delay_ms = 0;              // ... this long, watching for a later tick meanwhile
+  int replan_delay_ms = 0;       // the planner's answer to a replan is held back this long, likewise
 };
 
 // The mission planner and a lockstep executive in one test participant.
@@ -71,19 +75,31 @@ class Player {
     ws_.attach(clocks_.data_condition(), 4);
     th_ = std::thread([this] { run(); });
   }
-  ~Player() {
-    quit_ = true;
-    th_.join();
-  }
+  ~Player() { stop(); }
 
-  // Histories (read after the simulator returned and done() held).
-  bool done() const { return done_.load(); }
+  // Waits up to `within` for the player to have seen the mission end (SIM_FINISHED and the
+  // disposals, or the rejection sent), then stops its thread, so the histories below can be read.
+  // True when it had seen the end.
+  bool finish(std::chrono::milliseconds within) {
+    {
+      std::unique_lock<std::mutex> lock(m_);
+      finished_ = cv_.wait_for(lock, within, [&] { return done_; });
+    }
+    stop();
+    return finished_;
+  }
+  bool done() const { return finished_; }
+
+  // Histories (read after finish()).
   std::vector<hexnav_msg_SimClock> clocks;
   std::vector<hexnav_msg_VehicleState> states;
   std::vector<long> answered;
   int threat_reports = 0;
   int threat_disposals = 0;
   bool clock_ran_ahead = false;  // a tick came while the previous one's command was held back
+  bool clock_ran_ahead_of_plan = false;  // a tick came while a replan answer was held back
+  double held_us = 0.0;          // how long the held-back command was held (steady clock)
+  int replans_held = 0;          // replan answers held back
   std::string mission_source;
   bool mission_was_fields = false;
   std::string error;
@@ -92,6 +108,17 @@ class Player {
   void run();
   bool step_tick(const hexnav_msg_SimClock& c);
   void take_threats_and_states();
+  // Holds for ms, taking clocks meanwhile; true when one of a tick after `tick` came.
+  bool hold_watching_clock(int ms, std::uint64_t tick);
+  void mark_done() {
+    std::lock_guard<std::mutex> lock(m_);
+    done_ = true;
+    cv_.notify_all();
+  }
+  void stop() {
+    quit_ = true;
+    if (th_.joinable()) th_.join();
+  }
 
   PlayerConfig cfg_;
   Participant p_;
@@ -114,7 +141,10 @@ class Player {
   WaitSet ws_;
   std::thread th_;
   std::atomic<bool> quit_{false};
-  std::atomic<bool> done_{false};
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool done_ = false;      // guarded by m_
+  bool finished_ = false;  // the test thread's: finish() saw done_
 
   std::optional<Scenario> scenario_;
   std::optional<executive::Executive> exec_;
@@ -192,7 +222,7 @@ void Player::run() {
   const Grid& g = scenario_->map.grid();
   if (cfg_.reject) {
     write_path(paths_, g, mission_id_, 1, {}, "the test planner says no", hexnav_msg_PLAN_REJECTED);
-    done_ = true;
+    mark_done();
     return;
   }
   const flight::PlanAnswer plan = flight::exact_planner()(scenario_->map, scenario_->cost_model(), scenario_->start, scenario_->goal, seed_);
@@ -216,13 +246,14 @@ void Player::run() {
     while (!pending_.empty()) {
       const hexnav_msg_SimClock c = pending_.front();
       if (c.state == hexnav_msg_SIM_FINISHED) {
-        // The threats' disposals come on another writer: collect them for a moment.
-        const auto end = std::chrono::steady_clock::now() + 1s;
+        // The threats' disposals come on another writer: wait for them (they come before the
+        // simulator's writers go: it waits for their acknowledgement).
+        const auto end = std::chrono::steady_clock::now() + 10s;
         while (std::chrono::steady_clock::now() < end && threat_disposals < threat_reports) {
           ws_.wait(DDS_MSECS(20));
           take_threats_and_states();
         }
-        done_ = true;
+        mark_done();
         return;
       }
       if (!step_tick(c)) break;  // waiting for what the clock announced
@@ -257,15 +288,8 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
     in.state_stamp_s = state != nullptr ? in.now_s : static_cast<double>(latest->stamp_ns) * 1e-9;
   }
   const executive::ExecutiveOutput& out = exec_->step(in);
-  if (k == cfg_.delay_tick) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(cfg_.delay_ms));
-    clocks_.take_each([&](const hexnav_msg_SimClock& n, const dds_sample_info_t& info) {
-      if (!info.valid_data) return;
-      if (n.tick > c.tick) clock_ran_ahead = true;
-      clocks.push_back(n);
-      pending_.push_back(n);
-    });
-  }
+  const auto hold_start = std::chrono::steady_clock::now();
+  if (k == cfg_.delay_tick && hold_watching_clock(cfg_.delay_ms, c.tick)) clock_ran_ahead = true;
   hexnav_msg_VelocityCommand m{};
   m.vehicle_id = 1;
   m.stamp_ns = c.stamp_ns;
@@ -287,6 +311,7 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
     commands_.write(m);
     answered.push_back(k);
   }
+  if (k == cfg_.delay_tick) held_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - hold_start).count();
   if (replan) {
     Sample<hexnav_msg_ReplanRequest> r;
     r->vehicle_id = 1;
@@ -301,7 +326,10 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
     const Grid& g = s.map.grid();
     const flight::ReplanAnswer a = flight::replan_around(s.map, s.cost_model(), req.from_m, s.goal, exec_->known_popups(),
                                                          config_.idwa.safety_radius_m, flight::exact_planner(), seed_ + req.id);
-    std::this_thread::sleep_for(std::chrono::milliseconds(cfg_.replan_delay_ms));
+    if (cfg_.replan_delay_ms > 0) {
+      ++replans_held;
+      if (hold_watching_clock(cfg_.replan_delay_ms, c.tick)) clock_ran_ahead_of_plan = true;
+    }
     if (a.plan.cells.empty()) {
       exec_->path_unavailable();
       write_path(paths_, g, mission_id_, 1 + req.id, {}, a.plan.message, hexnav_msg_PLAN_NO_PATH);
@@ -312,6 +340,15 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
     plan_id_ = 1 + req.id;
   }
   return true;
+}
+
+bool Player::hold_watching_clock(int ms, std::uint64_t tick) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+  for (auto now = std::chrono::steady_clock::now(); now < end; now = std::chrono::steady_clock::now()) {
+    ws_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(end - now).count());
+    take_threats_and_states();
+  }
+  return std::any_of(pending_.begin(), pending_.end(), [&](const hexnav_msg_SimClock& n) { return n.tick > tick; });
 }
 
 SimOptions options(int domain) {
@@ -331,8 +368,7 @@ struct Run {
     const std::string yaml = to_yaml(s);
     const hil::Log log = [](const std::string& line) { UNSCOPED_INFO("sim: " << line); };
     outcome = hil::run_mission(o, s, yaml, config_of(s), log);
-    const auto end = std::chrono::steady_clock::now() + 5s;
-    while (!player.done() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(10ms);
+    player.finish(10s);
   }
   Domain domain;
   Player player;
@@ -448,12 +484,18 @@ TEST_CASE("lockstep: the clock waits for a held-back command and for the planner
   Run run(41, s, o, cfg);
   INFO(run.outcome.error << run.player.error);
   REQUIRE(run.outcome.result);
+  REQUIRE(run.player.done());
+  // No tick came while the command or the answer was held back.
   CHECK_FALSE(run.player.clock_ran_ahead);
+  CHECK_FALSE(run.player.clock_ran_ahead_of_plan);
+  CHECK(run.player.replans_held == 1);
   const hil::DdsStats& d = run.outcome.dds;
-  CHECK(d.latency_us.max >= 300'000.0);
+  // The simulator's clock was written before the hold began and the command taken after it ended.
+  CHECK(run.player.held_us > 0.0);
+  CHECK(d.latency_us.max >= run.player.held_us);
   CHECK(d.step_timeouts == 0);
   CHECK(d.plan_waits == 1);
-  CHECK(d.plan_wait_ms >= 250.0);
+  CHECK(d.plan_wait_ms > 0.0);
   // Waiting costs no simulated time: still hexnav fly's flight.
   const flight::FlightResult fly = fly_reference(s, 20.0);
   REQUIRE(fly.replan_events.size() == 1);
