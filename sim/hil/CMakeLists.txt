@@ -14,7 +14,7 @@ target_link_libraries(hexnav-sim PRIVATE hexnav_hil hexnav_options)
 
 hexnav_add_test(NAME hil_tests
   SOURCES test/recorder_test.cpp test/sim_args_test.cpp test/sim_dds_test.cpp
-    test/clock_test.cpp test/vehicle_test.cpp test/ground_station_test.cpp test/sensors_test.cpp
+    test/mission_player.cpp test/clock_test.cpp test/vehicle_test.cpp test/ground_station_test.cpp test/sensors_test.cpp
   LIBS hexnav_hil hexnav_executive_dds nlohmann_json::nlohmann_json)
 if(TARGET hil_tests)
   # The argument tests run hexnav-sim and hexnav (hexnav mission) as processes.
