@@ -14,6 +14,6 @@ add_executable(hexnav
 )
 target_link_libraries(hexnav PRIVATE
   hexnav_mission_planner_core hexnav_scengen hexnav_viz hexnav_flight hexnav_dds
-  nlohmann_json::nlohmann_json CLI11::CLI11 hexnav_options)
+  nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt hexnav_options)
 # Where `hexnav experiment` finds the scenario library when not run from the repository root.
 target_compile_definitions(hexnav PRIVATE HEXNAV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim/scenarios")

@@ -11,6 +11,8 @@
 #include <system_error>
 #include <thread>
 
+#include <fmt/format.h>
+
 namespace hexnav::cli {
 
 bool stderr_is_tty() { return ::isatty(STDERR_FILENO) == 1; }
@@ -175,9 +177,7 @@ std::vector<double> mean_convergence(const std::vector<RunResult>& runs) {
 std::string fixed(double value, int decimals) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
-  return buf;
+  return fmt::format("{:.{}f}", value, decimals);
 }
 
 std::string fixed(const std::optional<double>& value, int decimals, std::string_view none) {

@@ -4,7 +4,7 @@ add_library(hexnav_flight src/flight.cpp src/recorder.cpp src/report.cpp)
 target_include_directories(hexnav_flight PUBLIC include)
 target_link_libraries(hexnav_flight
   PUBLIC hexnav_executive_core hexnav_mission_planner_core hexnav_common hexnav_options
-  PRIVATE hexnav_threat_field hexnav_viz nlohmann_json::nlohmann_json)
+  PRIVATE hexnav_threat_field hexnav_viz nlohmann_json::nlohmann_json fmt::fmt)
 
 hexnav_add_test(NAME flight_tests
   SOURCES test/flight_test.cpp

@@ -7,7 +7,7 @@ add_library(hexnav_hil
 target_include_directories(hexnav_hil PUBLIC include)
 target_link_libraries(hexnav_hil
   PUBLIC hexnav_flight hexnav_dds hexnav_options
-  PRIVATE hexnav_executive_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PRIVATE hexnav_executive_dds CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 
 add_executable(hexnav-sim main.cpp)
 target_link_libraries(hexnav-sim PRIVATE hexnav_hil hexnav_options)

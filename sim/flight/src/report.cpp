@@ -1,9 +1,9 @@
 #include "hexnav/flight/report.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <sstream>
 #include <system_error>
+
+#include <fmt/format.h>
 
 #include "hexnav/common/files.hpp"
 #include "hexnav/viz/chart_svg.hpp"
@@ -13,11 +13,8 @@ namespace hexnav::flight {
 
 namespace {
 
-std::string fmt(double v, int decimals = 1) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
+// v with `decimals` digits after the point, as printf's %.*f.
+std::string fixed(double v, int decimals = 1) { return fmt::format("{:.{}f}", v, decimals); }
 
 std::vector<Vec2> positions(const FlightResult& r) {
   std::vector<Vec2> p;
@@ -34,7 +31,7 @@ std::string flight_svg(const Scenario& scenario, const FlightResult& r) {
             std::to_string(r.violations) + " violations, " + std::to_string(r.replans) + " replans)";
   viz::PathLayer plan;
   plan.cells = r.global_path;
-  plan.label = "ICACO path (F " + fmt(r.plan_metrics.cost.cost, 2) + ")";
+  plan.label = "ICACO path (F " + fixed(r.plan_metrics.cost.cost, 2) + ")";
   plan.color = "#0072B2";
   o.paths.push_back(plan);
   for (std::size_t i = 0; i < r.replan_events.size(); ++i) {
@@ -42,7 +39,7 @@ std::string flight_svg(const Scenario& scenario, const FlightResult& r) {
     if (!e.ok) continue;
     viz::PathLayer rp;
     rp.cells = e.cells;
-    rp.label = "replan " + std::to_string(i + 1) + " at " + fmt(e.t_s) + " s";
+    rp.label = "replan " + std::to_string(i + 1) + " at " + fixed(e.t_s) + " s";
     rp.color = "#56B4E9";
     rp.dashed = true;
     rp.key_nodes = false;
@@ -50,7 +47,7 @@ std::string flight_svg(const Scenario& scenario, const FlightResult& r) {
   }
   viz::PolylineLayer traj;
   traj.points_m = positions(r);
-  traj.label = "ICACO-IDWA flight (F " + fmt(r.cost.cost, 2) + ", " + fmt(r.total_time_s) + " s)";
+  traj.label = "ICACO-IDWA flight (F " + fixed(r.cost.cost, 2) + ", " + fixed(r.total_time_s) + " s)";
   traj.color = "#D55E00";
   traj.width_px = 2.0;
   o.polylines.push_back(traj);
@@ -60,7 +57,7 @@ std::string flight_svg(const Scenario& scenario, const FlightResult& r) {
   for (const PopupEvent& p : r.popups) {
     if (p.appeared_s < 0) continue;
     appear.points_m.push_back(p.vehicle_m);
-    appear.texts.push_back(p.name + " @ " + fmt(p.appeared_s) + " s");
+    appear.texts.push_back(p.name + " @ " + fixed(p.appeared_s) + " s");
   }
   if (!appear.points_m.empty()) o.markers.push_back(appear);
   // Only the pop-ups that did appear, drawn as such; the others are in summary.json.
@@ -122,28 +119,23 @@ std::string turn_rate_svg(const Scenario& scenario, const FlightResult& r) {
 }
 
 std::string flight_text(const Scenario& scenario, const FlightResult& r) {
-  std::ostringstream o;
-  o << scenario.name << ": " << (r.reached ? "reached the goal" : "did not reach the goal") << " (" << r.end_reason << ")\n";
-  o << "  global path  F " << fmt(r.plan_metrics.cost.cost, 2) << ", " << fmt(r.plan_metrics.cost.length_km, 2) << " km, "
-    << r.plan_metrics.turns << " turns, " << r.key_nodes.size() << " key nodes, planned in " << fmt(r.plan_ms, 1) << " ms\n";
-  o << "  flown        F " << fmt(r.cost.cost, 2) << " (" << fmt(r.cost.length_km, 2) << " km, threat " << fmt(r.cost.threat, 2)
-    << "), " << fmt(r.total_time_s, 1) << " s\n";
-  o << "  sub-paths    ";
-  for (std::size_t i = 0; i < r.subpath_times_s.size(); ++i) o << (i ? ", " : "") << fmt(r.subpath_times_s[i], 1);
-  o << " s\n";
-  o << "  clearance    min " << fmt(r.min_clearance_m, 1) << " m (terrain " << fmt(r.min_terrain_clearance_m, 1) << " m";
-  if (std::isfinite(r.min_popup_clearance_m)) o << ", pop-ups " << fmt(r.min_popup_clearance_m, 1) << " m";
-  o << "), violations " << r.violations << "\n";
+  std::string o = fmt::format("{}: {} ({})\n", scenario.name, r.reached ? "reached the goal" : "did not reach the goal", r.end_reason);
+  o += fmt::format("  global path  F {:.2f}, {:.2f} km, {} turns, {} key nodes, planned in {:.1f} ms\n", r.plan_metrics.cost.cost,
+                   r.plan_metrics.cost.length_km, r.plan_metrics.turns, r.key_nodes.size(), r.plan_ms);
+  o += fmt::format("  flown        F {:.2f} ({:.2f} km, threat {:.2f}), {:.1f} s\n", r.cost.cost, r.cost.length_km, r.cost.threat,
+                   r.total_time_s);
+  o += fmt::format("  sub-paths    {:.1f} s\n", fmt::join(r.subpath_times_s, ", "));
+  o += fmt::format("  clearance    min {:.1f} m (terrain {:.1f} m", r.min_clearance_m, r.min_terrain_clearance_m);
+  if (std::isfinite(r.min_popup_clearance_m)) o += fmt::format(", pop-ups {:.1f} m", r.min_popup_clearance_m);
+  o += fmt::format("), violations {}\n", r.violations);
   int appeared = 0;
   for (const PopupEvent& p : r.popups) appeared += p.appeared_s >= 0 ? 1 : 0;
-  o << "  pop-ups      " << appeared << " of " << r.popups.size() << " appeared; replans " << r.replans << "\n";
-  o << "  executive    " << r.cycle.cycles << " cycles, p50 " << fmt(r.cycle.p50_us, 1) << " us, p99 " << fmt(r.cycle.p99_us, 1)
-    << " us, max " << fmt(r.cycle.max_us, 1) << " us, " << r.cycle.overruns << " overruns; IDWA fallbacks "
-    << r.idwa.fallbacks << "\n";
+  o += fmt::format("  pop-ups      {} of {} appeared; replans {}\n", appeared, r.popups.size(), r.replans);
+  o += fmt::format("  executive    {} cycles, p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us, {} overruns; IDWA fallbacks {}\n", r.cycle.cycles,
+                   r.cycle.p50_us, r.cycle.p99_us, r.cycle.max_us, r.cycle.overruns, r.idwa.fallbacks);
   const double speedup = r.wall_ms > 0 ? r.total_time_s * 1000.0 / r.wall_ms : 0.0;
-  o << "  simulated    " << fmt(r.total_time_s, 1) << " s in " << fmt(r.wall_ms, 0) << " ms wall (" << fmt(speedup, 0)
-    << "x real time)\n";
-  return o.str();
+  o += fmt::format("  simulated    {:.1f} s in {:.0f} ms wall ({:.0f}x real time)\n", r.total_time_s, r.wall_ms, speedup);
+  return o;
 }
 
 std::string outputs_text(const std::filesystem::path& dir) {

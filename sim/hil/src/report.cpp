@@ -1,4 +1,5 @@
-#include <cstdio>
+#include <fmt/format.h>
+
 #include <nlohmann/json.hpp>
 
 #include "hexnav/hil/simulator.hpp"
@@ -10,12 +11,6 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 Json to_json(const Percentiles& p) { return {{"count", p.count}, {"p50", p.p50}, {"p99", p.p99}, {"max", p.max}}; }
-
-std::string fmt(double v, int decimals = 1) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 }  // namespace
 
@@ -48,18 +43,17 @@ std::string dds_json(const DdsStats& d) {
 }
 
 std::string dds_text(const DdsStats& d) {
-  std::string s = "  dds          " + std::string(to_string(d.mode));
-  if (d.mode == ClockMode::realtime) s += " x" + fmt(d.speed, d.speed < 10 ? 1 : 0);
-  s += ", mission " + std::to_string(d.mission_id) + ", domain " + std::to_string(d.domain) + ", " + std::to_string(d.ticks) + " ticks; ";
+  std::string s = fmt::format("  dds          {}", to_string(d.mode));
+  if (d.mode == ClockMode::realtime) s += fmt::format(" x{:.{}f}", d.speed, d.speed < 10 ? 1 : 0);
+  s += fmt::format(", mission {}, domain {}, {} ticks; ", d.mission_id, d.domain, d.ticks);
   if (d.mode == ClockMode::lockstep) {
-    s += "state -> command p50 " + fmt(d.latency_us.p50) + " us, p99 " + fmt(d.latency_us.p99) + " us, max " + fmt(d.latency_us.max) +
-         " us; " + std::to_string(d.step_timeouts) + " step timeouts; " + std::to_string(d.plan_waits) + " plan waits (" +
-         fmt(d.plan_wait_ms, 0) + " ms)";
+    s += fmt::format("state -> command p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us; {} step timeouts; {} plan waits ({:.0f} ms)",
+                     d.latency_us.p50, d.latency_us.p99, d.latency_us.max, d.step_timeouts, d.plan_waits, d.plan_wait_ms);
   } else {
-    s += "loop jitter p50 " + fmt(d.jitter_us.p50) + " us, p99 " + fmt(d.jitter_us.p99) + " us, max " + fmt(d.jitter_us.max) + " us, " +
-         std::to_string(d.overruns) + " overruns";
+    s += fmt::format("loop jitter p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us, {} overruns", d.jitter_us.p50, d.jitter_us.p99,
+                     d.jitter_us.max, d.overruns);
   }
-  if (d.withheld_states > 0) s += "; " + std::to_string(d.withheld_states) + " states withheld";
+  if (d.withheld_states > 0) s += fmt::format("; {} states withheld", d.withheld_states);
   return s + "\n";
 }
 

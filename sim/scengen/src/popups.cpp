@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <string>
 #include <utility>
+
+#include <fmt/format.h>
 
 #include "hexnav/common/rng.hpp"
 #include "rounding.hpp"
@@ -28,11 +29,7 @@ Error bad(const char* field, const std::string& what) { return Error{field, what
 
 bool finite_range(double lo, double hi) { return std::isfinite(lo) && std::isfinite(hi) && lo <= hi; }
 
-std::string km(double metres) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f km", metres / 1000.0);
-  return buf;
-}
+std::string km(double metres) { return fmt::format("{:.1f} km", metres / 1000.0); }
 
 // The path as a polyline through cell centres with cumulative arc lengths.
 struct Polyline {

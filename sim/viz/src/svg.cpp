@@ -2,7 +2,8 @@
 
 #include <cassert>
 #include <cmath>
-#include <cstdio>
+
+#include <fmt/format.h>
 
 namespace hexnav::viz {
 
@@ -30,9 +31,7 @@ std::string format_number(double value, int decimals) {
   if (!std::isfinite(value)) {
     return "0";  // a picture must stay valid even if a caller slips; never "inf" in an attribute
   }
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
-  std::string s(buf);
+  std::string s = fmt::format("{:.{}f}", value, decimals);
   if (s.find('.') != std::string::npos) {
     while (!s.empty() && s.back() == '0') s.pop_back();
     if (!s.empty() && s.back() == '.') s.pop_back();
