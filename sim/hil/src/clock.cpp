@@ -1,26 +1,15 @@
 #include "hexnav/hil/clock.hpp"
 
 #include <sys/prctl.h>
-#include <time.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdlib>
 #include <map>
 
-namespace hexnav::hil {
+#include "hexnav/rt/periodic.hpp"
+#include "hexnav/rt/realtime.hpp"
 
-Percentiles percentiles(std::vector<double> v) {
-  Percentiles p;
-  p.count = static_cast<long>(v.size());
-  if (v.empty()) return p;
-  std::sort(v.begin(), v.end());
-  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
-  p.p50 = at(0.5);
-  p.p99 = at(0.99);
-  p.max = v.back();
-  return p;
-}
+namespace hexnav::hil {
 
 namespace {
 
@@ -111,18 +100,6 @@ ClockRun run_realtime(ClockedFlight& f, const ClockOptions& o, const std::atomic
   ClockRun run;
   const double dt = o.dt_s;
   const auto period_ns = static_cast<std::int64_t>(std::llround(dt / o.speed * 1e9));
-  const auto add = [](timespec ts, std::int64_t ns) {
-    ts.tv_nsec += static_cast<long>(ns % 1'000'000'000);
-    ts.tv_sec += static_cast<time_t>(ns / 1'000'000'000);
-    if (ts.tv_nsec >= 1'000'000'000) {
-      ts.tv_nsec -= 1'000'000'000;
-      ++ts.tv_sec;
-    }
-    return ts;
-  };
-  const auto diff_ns = [](timespec a, timespec b) {
-    return static_cast<std::int64_t>(a.tv_sec - b.tv_sec) * 1'000'000'000 + (a.tv_nsec - b.tv_nsec);
-  };
   // The default timer slack (50 us) would be most of the wake-up jitter.
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   std::vector<double> jitter, work;
@@ -132,19 +109,17 @@ ClockRun run_realtime(ClockedFlight& f, const ClockOptions& o, const std::atomic
   std::uint64_t flown_seq = 0;
   std::uint32_t recorded = 0;                      // replan requests recorded (in id order)
   std::map<std::uint32_t, double> requested_at;    // by id: the mission time of the command that carried it first
-  timespec deadline{};
-  clock_gettime(CLOCK_MONOTONIC, &deadline);
+  // The simulated world keeps pace with the wall: periods missed by a slow tick are flown at once.
+  rt::PeriodicDeadline pacer(period_ns, rt::OverrunPolicy::catch_up);
+  pacer.start(rt::monotonic_ns());  // release 0 at once
   auto last_new_command = Clock::now();
+  const std::int64_t slice_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kStopSlice).count();
   for (long k = 0;; ++k) {
-    if (k > 0) {
-      deadline = add(deadline, period_ns);
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
-        if (is_set(stop)) break;
-      }
-    }
-    timespec woke{};
-    clock_gettime(CLOCK_MONOTONIC, &woke);
-    if (k > 0) jitter.push_back(static_cast<double>(std::llabs(diff_ns(woke, deadline))) / 1000.0);
+    // Toward the release in slices, so a stop is seen within kStopSlice at any --speed (a period
+    // is 100 s at 0.001x); the last stretch is the pacer's own absolute sleep.
+    while (!is_set(stop) && pacer.next_deadline_ns() - rt::monotonic_ns() > slice_ns) rt::sleep_until_ns(rt::monotonic_ns() + slice_ns);
+    const rt::Release r = pacer.wait();
+    if (k > 0) jitter.push_back(static_cast<double>(std::llabs(r.jitter_ns())) / 1000.0);
     if (is_set(stop)) {
       run.interrupted = true;
       break;
@@ -174,11 +149,11 @@ ClockRun run_realtime(ClockedFlight& f, const ClockOptions& o, const std::atomic
       if (k >= o.steps) break;  // the time limit: periods 0 .. steps - 1 flown
     }
     f.publish_tick(k, static_cast<double>(k) * dt);
-    timespec done{};
-    clock_gettime(CLOCK_MONOTONIC, &done);
-    work.push_back(static_cast<double>(diff_ns(done, woke)) / 1000.0);
-    if (diff_ns(done, add(deadline, period_ns)) > 0) ++run.overruns;
+    const std::int64_t done = rt::monotonic_ns();
+    work.push_back(static_cast<double>(done - r.wake_ns) / 1000.0);
+    pacer.finish(done);  // an overrun: the work ended past the next release
   }
+  run.overruns = static_cast<long>(pacer.overruns());
   while (recorded < run.replans) {
     ++recorded;
     f.record_replan(recorded, requested_at[recorded]);

@@ -4,7 +4,7 @@
 #include <chrono>
 
 #include "hexnav/dds/mission.hpp"
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 
 namespace hexnav::hil {
 

@@ -28,7 +28,7 @@ void SimClockWriter::write(long k, double t, hexnav_msg_SimState state, const Ti
   c.stamp_ns = to_ns(t);
   c.tick = static_cast<std::uint64_t>(k);
   c.period_ns = to_ns(period_s_);
-  c.mode = o_.mode == ClockMode::lockstep ? hexnav_msg_CLOCK_LOCKSTEP : hexnav_msg_CLOCK_REALTIME;
+  c.mode = o_.mode == ClockMode::lockstep ? hexnav_msg_CLOCK_MODE_LOCKSTEP : hexnav_msg_CLOCK_MODE_REALTIME;
   c.speed = o_.mode == ClockMode::lockstep ? 0.0 : o_.speed;
   c.state = state;
   c.mission_id = o_.mission_id;

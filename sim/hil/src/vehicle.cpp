@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 
 namespace hexnav::hil {
 

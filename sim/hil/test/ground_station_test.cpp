@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "hexnav/dds/mission.hpp"
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 #include "hexnav/hil/ground_station.hpp"
 #include "library.hpp"
 #include "unit_support.hpp"
@@ -50,8 +50,8 @@ void write_path(Writer<hexnav_msg_GlobalPath>& w, std::uint32_t vehicle, std::ui
 // topics keep the last sample per vehicle: one at a time).
 struct Peer {
   // ws on the station's participant: it waits for what the station's readers have.
-  Peer(const SimTopics& t, const SimTopics& sim, GroundStation& gs)
-      : gs(gs),
+  Peer(const SimTopics& t, const SimTopics& sim, GroundStation& station)
+      : gs(station),
         ws(sim.participant),
         paths(t.participant, t.path, profile::global_path()),
         requests(t.participant, t.request, profile::replan_request()),

@@ -4,7 +4,7 @@
 
 #include "hexnav/common/path.hpp"
 #include "hexnav/dds/mission.hpp"
-#include "hexnav/executive/adapter/modes.hpp"
+#include "hexnav/executive/wire/modes.hpp"
 #include "hexnav/flight/flight.hpp"
 
 namespace hexnav::hil::test {

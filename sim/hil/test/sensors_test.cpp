@@ -114,7 +114,7 @@ TEST_CASE("clock writer: one SimClock per tick with what was written before it, 
   CHECK(c.tick == 0);
   CHECK(c.stamp_ns == 0);
   CHECK(c.period_ns == 100'000'000);
-  CHECK(c.mode == hexnav_msg_CLOCK_LOCKSTEP);
+  CHECK(c.mode == hexnav_msg_CLOCK_MODE_LOCKSTEP);
   CHECK(c.speed == 0.0);
   CHECK(c.state == hexnav_msg_SIM_RUNNING);
   CHECK(c.mission_id == 77);
@@ -139,7 +139,7 @@ TEST_CASE("clock writer: one SimClock per tick with what was written before it, 
   realtime.running(0, 0.0, {1, 0, 1});
   c = next();
   CHECK(c.vehicle_id == 4);
-  CHECK(c.mode == hexnav_msg_CLOCK_REALTIME);
+  CHECK(c.mode == hexnav_msg_CLOCK_MODE_REALTIME);
   CHECK(c.speed == 20.0);
   CHECK(c.period_ns == 50'000'000);
 }

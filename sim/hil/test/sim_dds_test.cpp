@@ -121,7 +121,7 @@ TEST_CASE("lockstep: one command per tick, and the flight is hexnav fly's, repla
     INFO("clock " << i);
     CHECK(clocks[i].tick == i);
     CHECK(clocks[i].state == hexnav_msg_SIM_RUNNING);
-    CHECK(clocks[i].mode == hexnav_msg_CLOCK_LOCKSTEP);
+    CHECK(clocks[i].mode == hexnav_msg_CLOCK_MODE_LOCKSTEP);
     CHECK(clocks[i].mission_id == 1040);
     CHECK(clocks[i].period_ns == 100'000'000);
   }
@@ -308,7 +308,7 @@ TEST_CASE("the field form carries the mission, and real time flies on the simula
     CHECK(d.latency_us.count == 0);
     CHECK(wall_s >= 0.19);  // 100 periods of 2 ms at least
     REQUIRE(run.player.done());
-    CHECK(run.player.clocks.front().mode == hexnav_msg_CLOCK_REALTIME);
+    CHECK(run.player.clocks.front().mode == hexnav_msg_CLOCK_MODE_REALTIME);
     CHECK(run.player.clocks.front().speed == 50.0);
     // The vehicle flew the executive's commands: it left the start.
     CHECK(run.outcome.result->samples.back().state.position_m.x + run.outcome.result->samples.back().state.position_m.y > 100.0);

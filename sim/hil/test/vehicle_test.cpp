@@ -3,7 +3,10 @@
 // the states it writes and withholds, and flying through the VehicleModel.
 #include <catch2/catch.hpp>
 
-#include "hexnav/executive/adapter/modes.hpp"
+#include <cstdint>
+#include <cstring>
+
+#include "hexnav/executive/wire/modes.hpp"
 #include "hexnav/hil/vehicle.hpp"
 #include "unit_support.hpp"
 
@@ -33,6 +36,13 @@ hexnav_msg_VelocityCommand wire_command(std::uint32_t vehicle, std::uint64_t seq
   return m;
 }
 
+// Puts a wire value no enumerator has into an enum field, as a peer's bad sample carries it.
+template <class E>
+void set_raw(E& field, std::int32_t raw) {
+  static_assert(sizeof(E) == sizeof raw);
+  std::memcpy(&field, &raw, sizeof raw);
+}
+
 SimOptions options(ClockMode mode) {
   SimOptions o;
   o.mode = mode;
@@ -58,10 +68,10 @@ TEST_CASE("command_of carries every field of a VelocityCommand and refuses an un
   CHECK(c->replan_request_id == 3);
   CHECK(c->fallback);
   CHECK(c->cycle_us == 12.5);
-  m.mode = static_cast<hexnav_msg_ExecMode>(99);
+  set_raw(m.mode, 99);
   CHECK_FALSE(command_of(m));
   m = wire_command(1, 9, 4, 33.0);
-  m.reason = static_cast<hexnav_msg_HoldReason>(99);
+  set_raw(m.reason, 99);
   CHECK_FALSE(command_of(m));
 }
 
@@ -78,7 +88,7 @@ TEST_CASE("lockstep vehicle: keeps the awaited tick's command, counts a late one
 
   vehicle.expect_tick(3);
   hexnav_msg_VelocityCommand bad = wire_command(1, 3, 3, 5.0);
-  bad.mode = static_cast<hexnav_msg_ExecMode>(99);
+  set_raw(bad.mode, 99);
   // The topic keeps the last sample per vehicle: each is waited for before the next goes.
   unsigned long long written = 0;
   const auto send = [&](const hexnav_msg_VelocityCommand& m) {

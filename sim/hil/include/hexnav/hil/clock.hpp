@@ -8,8 +8,9 @@
 //   lockstep   tick k: publish it, wait for its command (step timeout: fly the previous one
 //              again, three in a row end the mission), wait for the answer to every new replan
 //              request (simulated time stands still), then fly the period.
-//   real time  its own absolute deadlines, dt / speed apart: at release k >= 1 fly the period
-//              k - 1 with the newest command, then publish tick k; waits for nothing.
+//   real time  its own absolute deadlines, dt / speed apart (hexnav_rt's PeriodicDeadline, catch
+//              up: the simulated world keeps pace with the wall): at release k >= 1 fly the
+//              period k - 1 with the newest command, then publish tick k; waits for nothing.
 //
 // Both run on the caller's thread (the mission's one thread) until the flight ends.
 
@@ -24,17 +25,13 @@
 #include "hexnav/executive/executive.hpp"
 #include "hexnav/hil/command.hpp"
 #include "hexnav/hil/options.hpp"
+#include "hexnav/rt/percentiles.hpp"
 
 namespace hexnav::hil {
 
-// Percentiles of a sample (us); p at q * (n - 1) of the sorted values, as flight::cycle_stats.
-struct Percentiles {
-  long count = 0;
-  double p50 = 0.0;
-  double p99 = 0.0;
-  double max = 0.0;
-};
-Percentiles percentiles(std::vector<double> values);
+// Percentiles of a sample (us): hexnav_rt's one rule.
+using rt::Percentiles;
+using rt::percentiles;
 
 // What the clock loops ask of the mission.
 class ClockedFlight {

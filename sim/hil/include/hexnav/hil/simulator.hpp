@@ -17,6 +17,7 @@
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/hil/clock.hpp"
 #include "hexnav/hil/options.hpp"
+#include "hexnav/rt/percentiles.hpp"
 
 namespace hexnav::hil {
 
