@@ -85,7 +85,8 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
       ->check(CLI::Range(1.0, 1e7));
   app.add_option("--withhold-state", withhold, "Fault injection: no VehicleState in [FROM, TO) simulated seconds (FROM:TO)");
   app.add_flag("--field-form", o.field_form, "Send the map as MissionRequest fields instead of the scenario's YAML text");
-  app.add_flag("--quiet", o.quiet, "No progress lines on stderr");
+  app.add_flag("--quiet", o.quiet, "No progress lines on stderr (warnings and errors still)");
+  log::add_cli_options(app, o.log);
 
   ParsedArgs r;
   std::ostringstream out, err;

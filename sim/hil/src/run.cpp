@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -6,6 +7,7 @@
 #include "hexnav/dds/entity.hpp"
 #include "hexnav/flight/report.hpp"
 #include "hexnav/hil/simulator.hpp"
+#include "hexnav/log/log.hpp"
 
 namespace hexnav::hil {
 
@@ -31,24 +33,28 @@ int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
 
   SimOptions o = options;
   if (o.mission_id == 0) o.mission_id = derive_mission_id();
-  const Log log = [&](const std::string& line) {
-    if (!o.quiet) std::fprintf(stderr, "hexnav-sim: %s\n", line.c_str());
-  };
+  // Progress lines and run-time errors through hexnav_log (time stamps, levels, the journal under
+  // systemd); what is wrong with the input above stays a plain FILE:LINE line, as hexnav fly's.
+  log::Options lo = o.log;
+  if (o.quiet) lo.level = std::max(lo.level, spdlog::level::warn);
+  log::setup(lo);
+  const auto logger = log::logger("hexnav-sim");
+  const Log progress = [&](const std::string& line) { logger->info(line); };
   SimOutcome out;
   try {
-    out = run_mission(o, *s, text.str(), *config, log, stop);
+    out = run_mission(o, *s, text.str(), *config, progress, stop);
   } catch (const dds::DdsError& e) {
-    std::fprintf(stderr, "hexnav-sim: cannot set up DDS on domain %d: %s\n", o.domain, e.what());
+    logger->error("cannot set up DDS on domain {}: {}", o.domain, e.what());
     return 1;
   }
   if (!out.result) {
-    std::fprintf(stderr, "hexnav-sim: %s\n", out.error.c_str());
+    logger->error(out.error);
     return out.exit_code;
   }
   std::fputs(flight::flight_text(*s, *out.result).c_str(), stdout);
   std::fputs(dds_text(out.dds).c_str(), stdout);
   std::fflush(stdout);
-  if (!out.error.empty()) std::fprintf(stderr, "hexnav-sim: the flight ended early: %s\n", out.error.c_str());
+  if (!out.error.empty()) logger->warn("the flight ended early: {}", out.error);
   if (auto w = flight::write_flight_outputs(o.out, *s, *out.result, o.seed, dds_json(out.dds)); !w) {
     std::fprintf(stderr, "%s\n", w.error().to_string().c_str());
     return 2;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "hexnav/log/log.hpp"
+
 namespace hexnav::hil {
 
 enum class ClockMode : std::uint8_t { lockstep, realtime };
@@ -38,6 +40,7 @@ struct SimOptions {
   std::optional<double> withhold_to_s;
   bool field_form = false;         // send the map as MissionRequest fields, not the YAML text
   bool quiet = false;              // no progress lines on stderr (the summary is still printed)
+  log::Options log;                // --log-level, --log-sink (hexnav_log); --quiet: warnings and errors only
   // Tests create the DDS domain themselves (Domain(id, xml)); the service opens it (open_domain).
   bool open_domain = true;
 
