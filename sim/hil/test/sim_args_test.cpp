@@ -54,7 +54,7 @@ TEST_CASE("parse_args: defaults and every option", "[hil][args]") {
   const ParsedArgs a = parse_args({"s.yaml", "--seed", "7", "--out", "/tmp/x", "--realtime", "--speed", "20", "--domain", "45",
                                    "--vehicle-id", "3", "--mission-id", "99", "--algo", "exact", "--step-timeout", "0.5",
                                    "--plan-timeout", "9", "--start-timeout", "2", "--max-time", "30", "--withhold-state",
-                                   "10:12.5", "--field-form", "--quiet"});
+                                   "10:12.5", "--field-form", "--quiet", "--log-level", "debug", "--log-sink", "journal"});
   REQUIRE(a.options);
   const SimOptions& o = *a.options;
   CHECK(o.seed == 7);
@@ -77,6 +77,8 @@ TEST_CASE("parse_args: defaults and every option", "[hil][args]") {
   CHECK_FALSE(o.withholds(9.9));
   CHECK(o.field_form);
   CHECK(o.quiet);
+  CHECK(o.log.level == spdlog::level::debug);
+  CHECK(o.log.sink == hexnav::log::Sink::journal);
 
   const ParsedArgs h = parse_args({"--help"});
   CHECK_FALSE(h.options);
@@ -102,6 +104,8 @@ TEST_CASE("parse_args: bad command lines exit 2 with a message", "[hil][args]") 
   CHECK_THAT(error_of({"s.yaml", "--mission-id", "0"}), Catch::Contains("--mission-id"));
   CHECK_THAT(error_of({"s.yaml", "--algo", "astar"}), Catch::Contains("--algo"));
   CHECK_THAT(error_of({"s.yaml", "--domain", "300"}), Catch::Contains("--domain"));
+  CHECK_THAT(error_of({"s.yaml", "--log-level", "loud"}), Catch::Contains("--log-level"));
+  CHECK_THAT(error_of({"s.yaml", "--log-sink", "syslog"}), Catch::Contains("--log-sink"));
   CHECK_THAT(error_of({"s.yaml", "--step-timeout", "-1"}), Catch::Contains("--step-timeout"));
   CHECK_THAT(error_of({"s.yaml", "--max-time", "0.5"}), Catch::Contains("--max-time"));
 }
