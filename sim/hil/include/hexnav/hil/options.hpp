@@ -4,9 +4,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "hexnav/log/log.hpp"
 
 namespace hexnav::hil {
 
@@ -14,6 +17,9 @@ enum class ClockMode : std::uint8_t { lockstep, realtime };
 enum class Algorithm : std::uint8_t { icaco, caco, exact };
 const char* to_string(ClockMode mode);
 const char* to_string(Algorithm algo);
+
+// Progress lines (stderr unless --quiet); tests pass their own.
+using Log = std::function<void(const std::string&)>;
 
 struct SimOptions {
   std::filesystem::path scenario;
@@ -34,6 +40,7 @@ struct SimOptions {
   std::optional<double> withhold_to_s;
   bool field_form = false;         // send the map as MissionRequest fields, not the YAML text
   bool quiet = false;              // no progress lines on stderr (the summary is still printed)
+  log::Options log;                // --log-level, --log-sink (hexnav_log); --quiet: warnings and errors only
   // Tests create the DDS domain themselves (Domain(id, xml)); the service opens it (open_domain).
   bool open_domain = true;
 
