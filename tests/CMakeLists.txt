@@ -6,7 +6,8 @@ hexnav_add_test(NAME system_tests
     architecture_test.cpp
   LIBS hexnav_mission_planner_core hexnav_scengen)
 add_dependencies(system_tests hexnav)
-target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>")
+target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>"
+  HEXNAV_LINK_GRAPH="${CMAKE_BINARY_DIR}/link_graph.tsv")
 
 # Closed-loop flights (hexnav fly's engine): the library and 200+ random pop-up missions.
 hexnav_add_test(NAME flight_system_tests
@@ -30,3 +31,9 @@ add_subdirectory(dds)
 # The repository stands on its own: no file points at notes outside it (docs/platform.md etc.).
 add_test(NAME self_contained
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_test.sh ${CMAKE_SOURCE_DIR})
+
+# The generated parameter tables of docs/ against the components' tables (sim/cli/doc_tables.hpp).
+hexnav_add_test(NAME params_docs_tests
+  SOURCES params_docs_test.cpp
+  LIBS hexnav_executive_core hexnav_mission_planner_core hexnav_mission_planner_dds)
+target_include_directories(params_docs_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/cli)

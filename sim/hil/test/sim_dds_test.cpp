@@ -1,23 +1,19 @@
 // The simulator over DDS against a test participant that plays the mission planner and a
-// lockstep executive in-process (the executive core stepping once per SimClock tick, the
-// planner answering with flight::exact_planner / replan_around as hexnav fly does), every case
+// lockstep executive in-process (mission_player.hpp: the executive core stepping once per SimClock
+// tick, the planner answering with flight::exact_planner / replan_around as hexnav fly does), every case
 // on its own DDS domain (40..46, 49) on loopback. Every sample the player sees is recorded and the
-// cases assert on those histories.
+// cases assert on those histories. Nothing here waits by sleeping: the player holds a command or
+// an answer back for a while (a slow executive or planner) while watching the clock, and the
+// verdicts are what it saw then, never how long anything took.
 #include <catch2/catch.hpp>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <mutex>
-#include <set>
-#include <thread>
 
 #include "library.hpp"
-#include "hexnav/common/path.hpp"
+#include "mission_player.hpp"
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
-#include "hexnav/dds/mission.hpp"
-#include "hexnav/executive/wire/modes.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/hil/simulator.hpp"
 
@@ -27,292 +23,14 @@ using namespace std::chrono_literals;
 using hil::ClockMode;
 using hil::SimOptions;
 using hil::SimOutcome;
+using hil::test::Player;
+using hil::test::PlayerConfig;
 
 namespace {
 
 using hexnav::test::load;
 
 executive::ExecutiveConfig config_of(const Scenario& s) { return *executive::ExecutiveConfig::from_overrides(s.uav, s.source); }
-
-struct PlayerConfig {
-  bool reject = false;           // answer the mission with PLAN_REJECTED
-  std::set<long> skip_ticks;     // ticks it steps but does not answer
-  long delay_tick = -1;          // the tick whose command it holds back ...
-  int delay_ms = 0;              // ... this long
-  int replan_delay_ms = 0;       // the planner's answer to a replan comes this late
-};
-
-// The mission planner and a lockstep executive in one test participant.
-class Player {
- public:
-  Player(dds_domainid_t domain, PlayerConfig cfg)
-      : cfg_(std::move(cfg)),
-        p_(domain),
-        mission_topic_(p_, profile::mission_request()),
-        path_topic_(p_, profile::global_path()),
-        request_topic_(p_, profile::replan_request()),
-        threat_topic_(p_, profile::threat_report()),
-        state_topic_(p_, profile::vehicle_state()),
-        command_topic_(p_, profile::velocity_command()),
-        clock_topic_(p_, profile::sim_clock()),
-        status_topic_(p_, profile::executive_status()),
-        missions_(p_, mission_topic_, profile::mission_request()),
-        threats_(p_, threat_topic_, profile::threat_report()),
-        states_(p_, state_topic_, profile::vehicle_state()),
-        clocks_(p_, clock_topic_, profile::sim_clock()),
-        paths_(p_, path_topic_, profile::global_path()),
-        requests_(p_, request_topic_, profile::replan_request()),
-        commands_(p_, command_topic_, profile::velocity_command()),
-        status_(p_, status_topic_, profile::executive_status()),
-        ws_(p_) {
-    ws_.attach(missions_.data_condition(), 1);
-    ws_.attach(threats_.data_condition(), 2);
-    ws_.attach(states_.data_condition(), 3);
-    ws_.attach(clocks_.data_condition(), 4);
-    th_ = std::thread([this] { run(); });
-  }
-  ~Player() {
-    quit_ = true;
-    th_.join();
-  }
-
-  // Histories (read after the simulator returned and done() held).
-  bool done() const { return done_.load(); }
-  std::vector<hexnav_msg_SimClock> clocks;
-  std::vector<hexnav_msg_VehicleState> states;
-  std::vector<long> answered;
-  int threat_reports = 0;
-  int threat_disposals = 0;
-  bool clock_ran_ahead = false;  // a tick came while the previous one's command was held back
-  std::string mission_source;
-  bool mission_was_fields = false;
-  std::string error;
-
- private:
-  void run();
-  bool step_tick(const hexnav_msg_SimClock& c);
-  void take_threats_and_states();
-
-  PlayerConfig cfg_;
-  Participant p_;
-  Topic<hexnav_msg_MissionRequest> mission_topic_;
-  Topic<hexnav_msg_GlobalPath> path_topic_;
-  Topic<hexnav_msg_ReplanRequest> request_topic_;
-  Topic<hexnav_msg_ThreatReport> threat_topic_;
-  Topic<hexnav_msg_VehicleState> state_topic_;
-  Topic<hexnav_msg_VelocityCommand> command_topic_;
-  Topic<hexnav_msg_SimClock> clock_topic_;
-  Topic<hexnav_msg_ExecutiveStatus> status_topic_;
-  Reader<hexnav_msg_MissionRequest> missions_;
-  Reader<hexnav_msg_ThreatReport> threats_;
-  Reader<hexnav_msg_VehicleState> states_;
-  Reader<hexnav_msg_SimClock> clocks_;
-  Writer<hexnav_msg_GlobalPath> paths_;
-  Writer<hexnav_msg_ReplanRequest> requests_;
-  Writer<hexnav_msg_VelocityCommand> commands_;
-  Writer<hexnav_msg_ExecutiveStatus> status_;
-  WaitSet ws_;
-  std::thread th_;
-  std::atomic<bool> quit_{false};
-  std::atomic<bool> done_{false};
-
-  std::optional<Scenario> scenario_;
-  std::optional<executive::Executive> exec_;
-  executive::ExecutiveConfig config_;
-  std::uint64_t mission_id_ = 0;
-  std::uint64_t seed_ = 1;
-  std::uint32_t plan_id_ = 0;
-  std::uint64_t generation_ = 0;
-  std::uint64_t command_seq_ = 0;
-  std::vector<hexnav_msg_SimClock> pending_;
-};
-
-void write_path(Writer<hexnav_msg_GlobalPath>& w, const Grid& g, std::uint64_t mission, std::uint32_t plan_id, const std::vector<Cell>& cells,
-                const std::string& reason, hexnav_msg_PlanStatus status) {
-  Sample<hexnav_msg_GlobalPath> m;
-  m->vehicle_id = 1;
-  m->mission_id = mission;
-  m->plan_id = plan_id;
-  m->status = status;
-  set_bounded(m->reason, reason);
-  set_bounded(m->algorithm, "exact");
-  m->runtime_ms = 2.5;
-  reserve(m->cells, static_cast<uint32_t>(cells.size()));
-  m->cells._length = static_cast<uint32_t>(cells.size());
-  for (std::size_t i = 0; i < cells.size(); ++i) m->cells._buffer[i] = {cells[i].row, cells[i].col};
-  const std::vector<Cell> keys = cells.empty() ? std::vector<Cell>{} : key_nodes(g, cells);
-  reserve(m->key_node_cells, static_cast<uint32_t>(keys.size()));
-  reserve(m->key_nodes_m, static_cast<uint32_t>(keys.size()));
-  m->key_node_cells._length = m->key_nodes_m._length = static_cast<uint32_t>(keys.size());
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    m->key_node_cells._buffer[i] = {keys[i].row, keys[i].col};
-    m->key_nodes_m._buffer[i] = {g.center(keys[i]).x, g.center(keys[i]).y};
-  }
-  w.write(*m);
-}
-
-void Player::take_threats_and_states() {
-  threats_.take_each([&](const hexnav_msg_ThreatReport& t, const dds_sample_info_t& info) {
-    if (info.instance_state != DDS_IST_ALIVE) ++threat_disposals;
-    if (!info.valid_data) return;
-    ++threat_reports;
-    generation_ = std::max(generation_, t.generation);
-    if (exec_) exec_->report_popup(t.threat_id, {t.center_m.x_m, t.center_m.y_m}, t.radius_m);
-  });
-  states_.take_each([&](const hexnav_msg_VehicleState& s, const dds_sample_info_t& info) {
-    if (info.valid_data) states.push_back(s);
-  });
-  clocks_.take_each([&](const hexnav_msg_SimClock& c, const dds_sample_info_t& info) {
-    if (!info.valid_data) return;
-    clocks.push_back(c);
-    pending_.push_back(c);
-  });
-}
-
-void Player::run() {
-  // The mission.
-  while (!quit_ && !scenario_) {
-    ws_.wait(DDS_MSECS(20));
-    missions_.take_each([&](const hexnav_msg_MissionRequest& r, const dds_sample_info_t& info) {
-      if (!info.valid_data) return;
-      mission_id_ = r.mission_id;
-      seed_ = r.seed;
-      mission_source = r.source ? r.source : "";
-      mission_was_fields = r.scenario_yaml == nullptr || *r.scenario_yaml == '\0';
-      auto s = scenario_from_request(r);
-      if (!s) {
-        error = s.error().to_string();
-        return;
-      }
-      scenario_ = std::move(*s);
-    });
-    take_threats_and_states();
-  }
-  if (!scenario_) return;
-  const Grid& g = scenario_->map.grid();
-  if (cfg_.reject) {
-    write_path(paths_, g, mission_id_, 1, {}, "the test planner says no", hexnav_msg_PLAN_REJECTED);
-    done_ = true;
-    return;
-  }
-  const flight::PlanAnswer plan = flight::exact_planner()(scenario_->map, scenario_->cost_model(), scenario_->start, scenario_->goal, seed_);
-  write_path(paths_, g, mission_id_, 1, plan.cells, "", hexnav_msg_PLAN_OK);
-  plan_id_ = 1;
-  config_ = config_of(*scenario_);
-  config_.popup_capacity = std::max(config_.popup_capacity, static_cast<int>(scenario_->popups.size()));
-  exec_.emplace(scenario_->map, config_);
-  exec_->set_path(path_points(g, key_nodes(g, plan.cells)));
-  hexnav_msg_ExecutiveStatus st{};
-  st.vehicle_id = 1;
-  st.mission_id = mission_id_;
-  st.plan_id = 1;
-  st.loop = hexnav_msg_LOOP_LOCKSTEP;
-  status_.write(st);
-
-  // The ticks.
-  for (;;) {
-    if (quit_) return;
-    take_threats_and_states();
-    while (!pending_.empty()) {
-      const hexnav_msg_SimClock c = pending_.front();
-      if (c.state == hexnav_msg_SIM_FINISHED) {
-        // The threats' disposals come on another writer: collect them for a moment.
-        const auto end = std::chrono::steady_clock::now() + 1s;
-        while (std::chrono::steady_clock::now() < end && threat_disposals < threat_reports) {
-          ws_.wait(DDS_MSECS(20));
-          take_threats_and_states();
-        }
-        done_ = true;
-        return;
-      }
-      if (!step_tick(c)) break;  // waiting for what the clock announced
-      pending_.erase(pending_.begin());
-    }
-    ws_.wait(DDS_MSECS(20));
-  }
-}
-
-bool Player::step_tick(const hexnav_msg_SimClock& c) {
-  const hexnav_msg_VehicleState* state = nullptr;
-  for (auto it = states.rbegin(); c.state_seq != 0 && it != states.rend(); ++it) {
-    if (it->seq == c.state_seq) {
-      state = &*it;
-      break;
-    }
-  }
-  if ((c.state_seq != 0 && state == nullptr) || generation_ < c.threat_generation || plan_id_ < c.plan_id) return false;
-  // The newest state at or before this tick (none announced: the executive's own staleness rule).
-  const hexnav_msg_VehicleState* latest = state;
-  if (latest == nullptr && !states.empty()) latest = &states.back();
-  const long k = static_cast<long>(c.tick);
-  const double dt = config_.idwa.control_period_s;
-  executive::ExecutiveInputs in;
-  in.now_s = static_cast<double>(k) * dt;  // as hexnav fly: t = k * dt
-  in.has_state = latest != nullptr;
-  if (latest != nullptr) {
-    in.state.position_m = {latest->x_m, latest->y_m};
-    in.state.heading_rad = latest->heading_rad;
-    in.state.v_mps = latest->v_mps;
-    in.state.omega_radps = latest->omega_radps;
-    in.state_stamp_s = state != nullptr ? in.now_s : static_cast<double>(latest->stamp_ns) * 1e-9;
-  }
-  const executive::ExecutiveOutput& out = exec_->step(in);
-  if (k == cfg_.delay_tick) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(cfg_.delay_ms));
-    clocks_.take_each([&](const hexnav_msg_SimClock& n, const dds_sample_info_t& info) {
-      if (!info.valid_data) return;
-      if (n.tick > c.tick) clock_ran_ahead = true;
-      clocks.push_back(n);
-      pending_.push_back(n);
-    });
-  }
-  hexnav_msg_VelocityCommand m{};
-  m.vehicle_id = 1;
-  m.stamp_ns = c.stamp_ns;
-  m.seq = ++command_seq_;
-  m.state_seq = state != nullptr ? state->seq : 0;
-  m.tick = c.tick;
-  m.v_mps = out.command.v_mps;
-  m.omega_radps = out.command.omega_radps;
-  m.mode = executive::adapter::to_msg(out.mode);
-  m.reason = executive::adapter::to_msg(out.reason);
-  m.subpath = out.subpath;
-  m.plan_id = plan_id_;
-  m.replan_request_id = exec_->replan_request().id;
-  m.fallback = out.idwa.fallback;
-  m.cycle_us = 7.0f;
-  const bool replan = out.replan_requested;
-  const executive::ReplanRequest req = exec_->replan_request();
-  if (cfg_.skip_ticks.count(k) == 0) {
-    commands_.write(m);
-    answered.push_back(k);
-  }
-  if (replan) {
-    Sample<hexnav_msg_ReplanRequest> r;
-    r->vehicle_id = 1;
-    r->stamp_ns = c.stamp_ns;
-    r->mission_id = mission_id_;
-    r->request_id = req.id;
-    r->reason = *executive::adapter::to_replan_msg(req.reason);
-    r->from_m = {req.from_m.x, req.from_m.y};
-    r->inflation_m = config_.idwa.safety_radius_m;
-    requests_.write(*r);
-    const Scenario& s = *scenario_;
-    const Grid& g = s.map.grid();
-    const flight::ReplanAnswer a = flight::replan_around(s.map, s.cost_model(), req.from_m, s.goal, exec_->known_popups(),
-                                                         config_.idwa.safety_radius_m, flight::exact_planner(), seed_ + req.id);
-    std::this_thread::sleep_for(std::chrono::milliseconds(cfg_.replan_delay_ms));
-    if (a.plan.cells.empty()) {
-      exec_->path_unavailable();
-      write_path(paths_, g, mission_id_, 1 + req.id, {}, a.plan.message, hexnav_msg_PLAN_NO_PATH);
-    } else {
-      exec_->set_path(path_points(g, key_nodes(g, a.plan.cells)));
-      write_path(paths_, g, mission_id_, 1 + req.id, a.plan.cells, "", hexnav_msg_PLAN_OK);
-    }
-    plan_id_ = 1 + req.id;
-  }
-  return true;
-}
 
 SimOptions options(int domain) {
   SimOptions o;
@@ -331,8 +49,7 @@ struct Run {
     const std::string yaml = to_yaml(s);
     const hil::Log log = [](const std::string& line) { UNSCOPED_INFO("sim: " << line); };
     outcome = hil::run_mission(o, s, yaml, config_of(s), log);
-    const auto end = std::chrono::steady_clock::now() + 5s;
-    while (!player.done() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(10ms);
+    player.finish(10s);
   }
   Domain domain;
   Player player;
@@ -448,12 +165,18 @@ TEST_CASE("lockstep: the clock waits for a held-back command and for the planner
   Run run(41, s, o, cfg);
   INFO(run.outcome.error << run.player.error);
   REQUIRE(run.outcome.result);
+  REQUIRE(run.player.done());
+  // No tick came while the command or the answer was held back.
   CHECK_FALSE(run.player.clock_ran_ahead);
+  CHECK_FALSE(run.player.clock_ran_ahead_of_plan);
+  CHECK(run.player.replans_held == 1);
   const hil::DdsStats& d = run.outcome.dds;
-  CHECK(d.latency_us.max >= 300'000.0);
+  // The simulator's clock was written before the hold began and the command taken after it ended.
+  CHECK(run.player.held_us > 0.0);
+  CHECK(d.latency_us.max >= run.player.held_us);
   CHECK(d.step_timeouts == 0);
   CHECK(d.plan_waits == 1);
-  CHECK(d.plan_wait_ms >= 250.0);
+  CHECK(d.plan_wait_ms > 0.0);
   // Waiting costs no simulated time: still hexnav fly's flight.
   const flight::FlightResult fly = fly_reference(s, 20.0);
   REQUIRE(fly.replan_events.size() == 1);
