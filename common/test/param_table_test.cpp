@@ -30,16 +30,16 @@ struct Outer {
 };
 
 const Table<Inner>& inner_table() {
-  static const Table<Inner> t = [] {
+  static const Table<Inner> table = [] {
     Table<Inner> t("inner");
     t.add("speed_mps", "m/s", &Inner::speed_mps, Range::left_open(0, 100), "ours", "how fast");
     return t;
   }();
-  return t;
+  return table;
 }
 
 const Table<Outer>& outer_table() {
-  static const Table<Outer> t = [] {
+  static const Table<Outer> table = [] {
     Table<Outer> t("outer");
     t.include(&Outer::inner, inner_table());
     t.add("count", "", &Outer::count, Range::closed(1, 10), "paper", "how many");
@@ -53,7 +53,7 @@ const Table<Outer>& outer_table() {
     });
     return t;
   }();
-  return t;
+  return table;
 }
 
 }  // namespace
@@ -165,7 +165,10 @@ TEST_CASE("docs blocks between markers are found and replaced", "[params]") {
 TEST_CASE("the vehicle limits' table is VehicleLimits::validate", "[params][vehicle]") {
   const auto& t = vehicle_limits_params();
   CHECK(t.names() == "v_min_mps, v_max_mps, omega_max_degps, accel_mps2, decel_mps2, alpha_max_degps2");
-  CHECK(t.find("omega_max_degps")->get(VehicleLimits{}) == Approx(20.0));
+  const auto* omega = t.find("omega_max_degps");
+  REQUIRE(omega != nullptr);
+  REQUIRE(omega->get);
+  CHECK(omega->get(VehicleLimits{}) == Approx(20.0));
   VehicleLimits l;
   l.v_min_mps = 60.0;
   CHECK(*l.validate() == "v_min_mps: must not exceed v_max_mps");
