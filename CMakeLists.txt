@@ -14,6 +14,7 @@ option(HEXNAV_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(HEXNAV_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(HEXNAV_BUILD_BENCH "Build the benchmarks" ON)
 option(HEXNAV_ASAN "Build with AddressSanitizer and UBSan" OFF)
+option(HEXNAV_TSAN "Build with ThreadSanitizer" OFF)
 
 include(cmake/hexnav_options.cmake)
 
@@ -38,4 +39,5 @@ add_subdirectory(components)
 add_subdirectory(sim)
 if(HEXNAV_BUILD_TESTS)
   add_subdirectory(tests)
+  hexnav_label_targets(unit concurrency dds process long alloc)
 endif()

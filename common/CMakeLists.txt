@@ -24,7 +24,8 @@ hexnav_add_test(NAME common_tests
     test/scenario_test.cpp
     test/vehicle_test.cpp
     test/stop_signals_test.cpp
-  LIBS hexnav_common)
+  LIBS hexnav_common
+  LABELS unit concurrency)
 
 # hexnav_threat_field: obstacles and pop-ups as FCL collision objects for distance queries
 # (IDWA, the simulator's violation monitor). Separate from hexnav_common so that the planners
@@ -34,12 +35,14 @@ target_link_libraries(hexnav_threat_field PUBLIC hexnav_common hexnav_options PR
 
 hexnav_add_test(NAME threat_field_tests
   SOURCES test/threat_field_test.cpp
-  LIBS hexnav_threat_field)
+  LIBS hexnav_threat_field
+  LABELS unit)
 
 # Replaces global operator new/delete with counting versions, so it cannot share an executable.
 hexnav_add_test(NAME threat_field_alloc_tests
   SOURCES test/threat_field_alloc_test.cpp
-  LIBS hexnav_threat_field)
+  LIBS hexnav_threat_field
+  LABELS alloc)
 
 if(HEXNAV_BUILD_BENCH)
   add_executable(hexnav_bench_threat_field bench/threat_field_bench.cpp)

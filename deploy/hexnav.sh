@@ -5,7 +5,11 @@
 #   deploy/hexnav.sh run   [OUT_DIR]  plan the default scenario with ICACO, then fly it as the real
 #                                     system: mission planner, executive and simulator as three
 #                                     processes over DDS on loopback (summaries, JSON, CSV, pictures)
-#   deploy/hexnav.sh test             build with warnings as errors and run the whole test suite
+#   deploy/hexnav.sh test             CI: three builds, each with its tests (docs/architecture.md#what-ci-runs):
+#                                     ci (optimised, asserts on, warnings as errors) with the whole
+#                                     suite; asan (ASan + UBSan) with all but the allocation
+#                                     counters and the long tier; tsan with the tests that run threads.
+#                                     Prints each stage's wall time; fails on the first failure.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -24,9 +28,48 @@ export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$here/deploy/cyclonedds-loopback.
 
 jobs=$(nproc)
 if [[ $what == test ]]; then
-  cmake --preset ci
-  cmake --build --preset ci -j "$jobs"
-  ctest --preset ci
+  stages=()
+  stage() {  # stage NAME COMMAND...: runs it, records its wall time
+    local name=$1 t0=$SECONDS
+    shift
+    echo "== hexnav test: $name"
+    "$@"
+    stages+=("$(printf '%-12s %4d s' "$name" $((SECONDS - t0)))")
+    echo "== hexnav test: $name done in $((SECONDS - t0)) s"
+  }
+  build() {  # build PRESET [TARGET...]
+    local preset=$1 targets=()
+    shift
+    if (($#)); then targets=(--target "$@"); fi
+    cmake --preset "$preset"
+    cmake --build --preset "$preset" -j "$jobs" "${targets[@]}"
+  }
+  passed=0
+  run_tests() {  # run_tests PRESET: its selection; counts what passed (ctest fails on any failure)
+    local log
+    log=$(mktemp)
+    ctest --preset "$1" | tee "$log"
+    local n
+    n=$(sed -n 's/.*tests passed, 0 tests failed out of \([0-9]*\).*/\1/p' "$log" | tail -n1)
+    rm -f "$log"
+    if [[ -z $n || $n == 0 ]]; then
+      echo "hexnav test: preset $1 ran no test" >&2
+      return 1
+    fi
+    passed=$((passed + n))
+  }
+  t_all=$SECONDS
+  stage "ci build" build ci
+  stage "ci tests" run_tests ci
+  stage "asan build" build asan
+  stage "asan tests" run_tests asan
+  stage "tsan build" build tsan tests_concurrency
+  stage "tsan tests" run_tests tsan
+  echo "== hexnav test: stage wall times"
+  printf '   %s\n' "${stages[@]}"
+  echo "   total        $((SECONDS - t_all)) s"
+  # The plain closing line over the three selections (a test can count in more than one).
+  echo "hexnav-test: $passed passed, 0 failed"
 else
   cmake --preset release
   cmake --build --preset release -j "$jobs"

@@ -4,14 +4,16 @@ hexnav_add_test(NAME system_tests
     scenario_library_test.cpp
     cli_test.cpp
     architecture_test.cpp
-  LIBS hexnav_mission_planner_core hexnav_scengen)
+  LIBS hexnav_mission_planner_core hexnav_scengen
+  LABELS process)
 add_dependencies(system_tests hexnav)
 target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>")
 
 # Closed-loop flights (hexnav fly's engine): the library and 200+ random pop-up missions.
 hexnav_add_test(NAME flight_system_tests
   SOURCES flight_missions_test.cpp
-  LIBS hexnav_flight hexnav_scengen)
+  LIBS hexnav_flight hexnav_scengen
+  LABELS long)
 
 # The DDS flight system end to end (three processes; three network-namespace hosts).
 add_subdirectory(dds)

@@ -8,4 +8,5 @@ target_link_libraries(hexnav_flight
 
 hexnav_add_test(NAME flight_tests
   SOURCES test/flight_test.cpp
-  LIBS hexnav_flight)
+  LIBS hexnav_flight
+  LABELS unit)

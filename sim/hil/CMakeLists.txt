@@ -12,7 +12,8 @@ target_link_libraries(hexnav-sim PRIVATE hexnav_hil hexnav_options)
 
 hexnav_add_test(NAME hil_tests
   SOURCES test/recorder_test.cpp test/sim_args_test.cpp test/sim_dds_test.cpp
-  LIBS hexnav_hil hexnav_executive_dds nlohmann_json::nlohmann_json)
+  LIBS hexnav_hil hexnav_executive_dds nlohmann_json::nlohmann_json
+  LABELS concurrency dds process)
 if(TARGET hil_tests)
   # The argument tests run hexnav-sim and hexnav (hexnav mission) as processes.
   target_compile_definitions(hil_tests PRIVATE HEXNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

@@ -9,9 +9,11 @@ hexnav_add_test(NAME executive_tests
   SOURCES
     test/idwa_test.cpp
     test/executive_test.cpp
-  LIBS hexnav_executive_core)
+  LIBS hexnav_executive_core
+  LABELS unit)
 
 # Counts heap allocations (replaces operator new for the whole executable, hence its own).
 hexnav_add_test(NAME executive_alloc_tests
   SOURCES test/alloc_test.cpp
-  LIBS hexnav_executive_core)
+  LIBS hexnav_executive_core
+  LABELS alloc)

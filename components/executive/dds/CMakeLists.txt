@@ -18,12 +18,14 @@ hexnav_add_test(NAME executive_dds_tests
     test/conversions_test.cpp
     test/service_test.cpp
     test/lockstep_fly_test.cpp
-  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core)
+  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core
+  LABELS unit concurrency dds)
 
 # Counts heap allocations (replaces operator new and malloc for the whole executable, hence its own).
 hexnav_add_test(NAME executive_dds_alloc_tests
   SOURCES test/alloc_test.cpp
-  LIBS hexnav_executive_dds)
+  LIBS hexnav_executive_dds
+  LABELS alloc dds)
 if(TARGET executive_dds_tests)
   target_compile_definitions(executive_dds_tests PRIVATE HEXNAV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
 endif()

@@ -14,4 +14,5 @@ hexnav_add_test(NAME mission_planner_dds_tests
   SOURCES
     test/conversions_test.cpp
     test/planner_service_test.cpp
-  LIBS hexnav_mission_planner_dds)
+  LIBS hexnav_mission_planner_dds
+  LABELS unit concurrency dds)

@@ -80,6 +80,7 @@ class ThreatField {
 
   // Nearest thing of the kinds in `mask` to point p. Things farther than range_m may be skipped
   // (then distance_m = range_m, kind none): a finite range makes queries much cheaper.
+  // range_m >= 0 (asserted): a distance is never negative, so a negative range asks nothing.
   Proximity nearest(Vec2 p, double range_m = std::numeric_limits<double>::infinity(),
                     ThreatMask mask = kMaskAll);
   // The same for the straight segment a-b (the swept path of a point moving from a to b).

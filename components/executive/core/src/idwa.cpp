@@ -138,6 +138,10 @@ void Idwa::swept_clearance(double v, double omega, double d0, ThreatField& field
     if (d0 - reach >= clearance) continue;
     // Chord of the chunk, less the sagitta: a lower bound on the arc's clearance.
     const double sag = straight ? 0.0 : radius * (1.0 - std::cos(0.5 * dth * (b - a)));
+    // Once a chunk was in contact the minimum is -sag of that chunk, and a shorter chunk's
+    // clearance + sag can fall to zero or below: then no answer (lb >= -sag >= clearance) can
+    // lower the minimum, and the field takes no negative range.
+    if (clearance + sag <= 0.0) continue;
     const Proximity p = field.nearest_along(rollout_[a], rollout_[b], clearance + sag);
     ++queries;
     const double lb = p.contact ? -sag : p.distance_m - sag;

@@ -298,3 +298,26 @@ TEST_CASE("Inside the safety radius IDWA admits only rollouts that get no closer
   CHECK_FALSE(d.fallback);
   CHECK(d.command.v_mps > 0.0);
 }
+
+TEST_CASE("Inside a pop-up every turning rollout is rejected and the swept query asks no negative range", "[idwa]") {
+  // Deep inside an 800 m pop-up: every chunk of every rollout is in contact, so the swept
+  // minimum is -sag of a 10-step chunk, and the last chunk (9 steps, a smaller sagitta) would
+  // ask the field with clearance + sag < 0, which ThreatField asserts against (it did, from
+  // this state, before swept_clearance skipped chunks that cannot lower the minimum).
+  const Map map = open_map();
+  ThreatField field(map);
+  field.set_popup(0, {5000, 5000}, 800.0);
+  const IdwaConfig cfg;
+  REQUIRE(cfg.clearance_mode == ClearanceMode::swept);
+  REQUIRE((cfg.predict_steps - 1) % cfg.sweep_steps != 0);  // chunks start at step 1: a shorter last one
+  Idwa idwa(cfg, VehicleLimits{});
+  for (const double w : {-0.1, -0.03, 0.03, 0.1}) {
+    const VehicleState s = cruising({5000, 5000}, 0.3, 20.0, w);
+    const IdwaDecision& d = idwa.step(s, {9000, 5000}, field);
+    REQUIRE(d.nearest.contact);
+    CHECK(d.fallback);
+    CHECK(d.stats.admissible == 0);
+    CHECK(d.stats.rejected_safety == d.stats.candidates);
+    CHECK(d.command.v_mps == Approx(idwa.window(s).v_lo));
+  }
+}
