@@ -61,7 +61,7 @@ if [[ $what == test ]]; then
   t_all=$SECONDS
   stage "ci build" build ci
   stage "ci tests" run_tests ci
-  stage "asan build" build asan
+  stage "asan build" build asan tests_unit tests_dds tests_process
   stage "asan tests" run_tests asan
   stage "tsan build" build tsan tests_concurrency
   stage "tsan tests" run_tests tsan
