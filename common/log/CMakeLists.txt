@@ -7,4 +7,5 @@ target_link_libraries(hexnav_log PUBLIC spdlog::spdlog hexnav_common hexnav_opti
 
 hexnav_add_test(NAME log_tests
   SOURCES test/log_test.cpp
-  LIBS hexnav_log)
+  LIBS hexnav_log
+  LABELS unit)

@@ -8,4 +8,5 @@ target_link_libraries(hexnav_rt PUBLIC hexnav_options Threads::Threads)
 
 hexnav_add_test(NAME rt_tests
   SOURCES test/periodic_test.cpp test/histogram_test.cpp
-  LIBS hexnav_rt)
+  LIBS hexnav_rt
+  LABELS unit)
