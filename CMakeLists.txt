@@ -42,6 +42,10 @@ if(HEXNAV_BUILD_TESTS)
   add_subdirectory(tests)
   hexnav_label_targets(unit concurrency dds process long alloc)
 endif()
+# Cross-component benchmarks (whole flights: they link sim/, which components may not).
+if(HEXNAV_BUILD_BENCH)
+  add_subdirectory(tests/bench)
+endif()
 
 # Every target and what it links, for the dependency-direction test (tests/architecture_test.cpp).
 include(cmake/hexnav_link_graph.cmake)

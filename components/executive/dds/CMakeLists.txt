@@ -3,20 +3,33 @@
 # supervisor. The hexnav-executive executable (../main.cpp) is a CLI over it.
 add_library(hexnav_executive_dds
   src/conversions.cpp
+  src/threat_table.cpp
+  src/input_stage.cpp
+  src/pacer.cpp
+  src/outbox.cpp
+  src/loop_events.cpp
+  src/supervisor.cpp
+  src/run_stats.cpp
   src/service.cpp
 )
 target_include_directories(hexnav_executive_dds PUBLIC include)
 target_link_libraries(hexnav_executive_dds
-  PUBLIC hexnav_executive_core hexnav_executive_wire hexnav_dds hexnav_rt hexnav_options Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json)
+  PUBLIC hexnav_executive_core hexnav_executive_wire hexnav_dds hexnav_rt hexnav_log hexnav_options Threads::Threads
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 
 hexnav_add_test(NAME executive_dds_tests
   SOURCES
     test/conversions_test.cpp
     test/state_limits_test.cpp
+    test/threat_table_test.cpp
+    test/input_stage_test.cpp
+    test/pacer_test.cpp
+    test/outbox_test.cpp
+    test/supervisor_test.cpp
+    test/run_stats_test.cpp
     test/service_test.cpp
-    test/lockstep_fly_test.cpp
-  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core
+    test/service_realtime_test.cpp
+  LIBS hexnav_executive_dds nlohmann_json::nlohmann_json
   LABELS unit concurrency dds)
 
 # Counts heap allocations (replaces operator new and malloc for the whole executable, hence its own).
@@ -24,6 +37,3 @@ hexnav_add_test(NAME executive_dds_alloc_tests
   SOURCES test/alloc_test.cpp
   LIBS hexnav_executive_dds
   LABELS alloc dds)
-if(TARGET executive_dds_tests)
-  target_compile_definitions(executive_dds_tests PRIVATE HEXNAV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
-endif()
