@@ -1,3 +1,6 @@
+// Over 500 lines on purpose: the one parser of the scenario format (docs/scenarios.md). Every rule
+// and its FILE:LINE error sits beside the node it reads; split across files, one format's rules
+// would be in several places.
 #include "hexnav/common/scenario.hpp"
 
 #include <yaml-cpp/eventhandler.h>

@@ -1,3 +1,5 @@
+// Over 500 lines on purpose: one test file per unit (scenario.cpp); every rule of the scenario
+// format has its own case with the FILE:LINE error it must give.
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/common/rng.hpp"
 

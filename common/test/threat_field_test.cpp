@@ -1,3 +1,5 @@
+// Over 500 lines on purpose: one test file per unit (threat_field.cpp); each FCL pitfall
+// (docs/platform.md) and each query kind has its own named case and brute-force cross-check.
 #include "hexnav/common/threat_field.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,3 +1,5 @@
+// Over 500 lines on purpose: one test file per unit (conversions.cpp), and every wire field's
+// accept/reject case is its own check.
 // The executive adapter's pure parts: sample validation and conversion, command/status filling,
 // the loop's timing statistics and lock-free hand-offs. No DDS traffic.
 #include <catch2/catch.hpp>

@@ -1,3 +1,6 @@
+// Over 500 lines on purpose: the colony both ICACO and CACO run (walks, dead ends, pheromone,
+// the worker pool). The ants' inner loop and what it calls stay in one translation unit so the
+// compiler can inline across them.
 #include "ant_colony.hpp"
 
 #include <algorithm>

@@ -1,3 +1,5 @@
+// Over 500 lines on purpose: one test file per unit (PlannerService); each rule of
+// docs/dds.md#rules-the-services-follow has its own case over DDS.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
