@@ -27,7 +27,8 @@ hexnav_add_test(NAME common_tests
     test/param_table_test.cpp
     test/stop_signals_test.cpp
     test/child_process_test.cpp
-  LIBS hexnav_common)
+  LIBS hexnav_common
+  LABELS unit concurrency)
 
 # hexnav_threat_field: obstacles and pop-ups as FCL collision objects for distance queries
 # (IDWA, the simulator's violation monitor). Separate from hexnav_common so that the planners
@@ -37,12 +38,14 @@ target_link_libraries(hexnav_threat_field PUBLIC hexnav_common hexnav_options PR
 
 hexnav_add_test(NAME threat_field_tests
   SOURCES test/threat_field_test.cpp
-  LIBS hexnav_threat_field)
+  LIBS hexnav_threat_field
+  LABELS unit)
 
 # Replaces global operator new/delete with counting versions, so it cannot share an executable.
 hexnav_add_test(NAME threat_field_alloc_tests
   SOURCES test/threat_field_alloc_test.cpp
-  LIBS hexnav_threat_field)
+  LIBS hexnav_threat_field
+  LABELS alloc)
 
 if(HEXNAV_BUILD_BENCH)
   add_executable(hexnav_bench_threat_field bench/threat_field_bench.cpp)

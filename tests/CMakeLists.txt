@@ -4,7 +4,8 @@ hexnav_add_test(NAME system_tests
     scenario_library_test.cpp
     cli_test.cpp
     architecture_test.cpp
-  LIBS hexnav_mission_planner_core hexnav_scengen)
+  LIBS hexnav_mission_planner_core hexnav_scengen
+  LABELS process)
 add_dependencies(system_tests hexnav)
 target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>"
   HEXNAV_LINK_GRAPH="${CMAKE_BINARY_DIR}/link_graph.tsv")
@@ -12,14 +13,16 @@ target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:h
 # Closed-loop flights (hexnav fly's engine): the library and 200+ random pop-up missions.
 hexnav_add_test(NAME flight_system_tests
   SOURCES flight_missions_test.cpp
-  LIBS hexnav_flight hexnav_scengen)
+  LIBS hexnav_flight hexnav_scengen
+  LABELS long)
 
 # The lockstep contract end to end in one process: the executive service over DDS flies
 # hexnav fly's trajectory bit for bit (the test plays simulator and planner with sim/flight's
 # parts, which the executive component may not link).
 hexnav_add_test(NAME lockstep_fly_tests
   SOURCES lockstep_fly_test.cpp
-  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core)
+  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core
+  LABELS concurrency dds)
 if(TARGET lockstep_fly_tests)
   target_include_directories(lockstep_fly_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/executive/dds/test)
   target_compile_definitions(lockstep_fly_tests PRIVATE HEXNAV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
@@ -35,5 +38,6 @@ add_test(NAME self_contained
 # The generated parameter tables of docs/ against the components' tables (sim/cli/doc_tables.hpp).
 hexnav_add_test(NAME params_docs_tests
   SOURCES params_docs_test.cpp
-  LIBS hexnav_executive_core hexnav_mission_planner_core hexnav_mission_planner_dds)
+  LIBS hexnav_executive_core hexnav_mission_planner_core hexnav_mission_planner_dds
+  LABELS unit)
 target_include_directories(params_docs_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/cli)

@@ -29,9 +29,11 @@ hexnav_add_test(NAME executive_dds_tests
     test/run_stats_test.cpp
     test/service_test.cpp
     test/service_realtime_test.cpp
-  LIBS hexnav_executive_dds nlohmann_json::nlohmann_json)
+  LIBS hexnav_executive_dds nlohmann_json::nlohmann_json
+  LABELS unit concurrency dds)
 
 # Counts heap allocations (replaces operator new and malloc for the whole executable, hence its own).
 hexnav_add_test(NAME executive_dds_alloc_tests
   SOURCES test/alloc_test.cpp
-  LIBS hexnav_executive_dds)
+  LIBS hexnav_executive_dds
+  LABELS alloc dds)
