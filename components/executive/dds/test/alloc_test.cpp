@@ -38,10 +38,10 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
     o.log = false;
     // The service's default status rate, not the tests' 20 Hz: every status is a sample the
     // publisher thread takes from Cyclone's pool of serialised samples, whose free list is
-    // split into a few slots shared by the threads of the process. When the publisher shares the loop's slot and
-    // drains it faster than the loop's takes refill it, the loop's next command write finds it
-    // empty and Cyclone mallocs a pooled sample (seen under ctest -j3 at 20 Hz, in dds_write of
-    // the command; docs/executive.md#measured).
+    // split into a few slots shared by the threads of the process. When the publisher shares
+    // the loop's slot and drains it faster than the loop's takes refill it, the loop's next
+    // command write finds it empty and Cyclone mallocs a pooled sample (seen under ctest -j3
+    // at 20 Hz, in dds_write of the command; docs/executive.md#measured).
     o.status_hz = ServiceOptions{}.status_hz;
     o.speed = 5.0;  // real time: a tick every 20 ms of wall time
     o.on_loop_thread = [&watch] { hexnav::test::watch_this_thread(watch); };
