@@ -5,6 +5,9 @@ set -euo pipefail
 
 packages=(
   cmake ninja-build g++ pkg-config
+  # The sanitizer runtimes of the asan and tsan presets (g++ 12 pulls them in; named here because
+  # `deploy/hexnav.sh test` needs them).
+  libasan8 libubsan1 liblsan0 libtsan2
   libeigen3-dev catch2 libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libbenchmark-dev libspdlog-dev libfmt-dev
   cyclonedds-dev cyclonedds-tools libfcl-dev libccd-dev
