@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <numbers>
 
 #include "hexnav/executive/adapter/modes.hpp"
@@ -12,6 +14,17 @@ namespace {
 
 BadField reject(const char* field, const char* what) noexcept { return {field, what, -1, 0.0, false}; }
 BadField reject(const char* field, const char* what, double value) noexcept { return {field, what, -1, value, true}; }
+
+// Enums arrive as whatever 32 bits the sender wrote; look at them as integers so an
+// out-of-range value is a rejected sample, not undefined behaviour (loading a C enum outside
+// its enumerators' range is; UBSan's enum check reported it here).
+template <class E>
+std::int32_t wire_value(const E& e) noexcept {
+  static_assert(sizeof(E) == sizeof(std::int32_t));
+  std::int32_t v = 0;
+  std::memcpy(&v, &e, sizeof v);
+  return v;
+}
 
 void add_why(ErrorText& out, const BadField& why) noexcept {
   out.add(".").add(why.field != nullptr ? why.field : "?");
@@ -89,7 +102,7 @@ PathResult check_path(const hexnav_msg_GlobalPath& m, const PathContext& ctx) no
   if (m.vehicle_id != ctx.vehicle_id) return {PathAction::ignored, {}};
   if (ctx.mission_id == 0 || m.mission_id != ctx.mission_id) return {PathAction::other_mission, {}};
   if (m.plan_id <= ctx.last_plan_id) return {PathAction::ignored, {}};
-  switch (m.status) {
+  switch (wire_value(m.status)) {
     case hexnav_msg_PLAN_OK: break;
     case hexnav_msg_PLAN_NO_PATH:
     case hexnav_msg_PLAN_REJECTED:
@@ -97,7 +110,7 @@ PathResult check_path(const hexnav_msg_GlobalPath& m, const PathContext& ctx) no
       if (m.plan_id == 1) return {PathAction::no_plan, {}};
       return {PathAction::ignored, {}};
     default:
-      return {PathAction::rejected, reject("status", "unknown plan status", static_cast<double>(m.status))};
+      return {PathAction::rejected, reject("status", "unknown plan status", static_cast<double>(wire_value(m.status)))};
   }
   const std::uint32_t n = m.key_nodes_m._length;
   if (n < 1 || static_cast<std::int64_t>(n) > ctx.max_key_nodes || m.key_nodes_m._buffer == nullptr)
