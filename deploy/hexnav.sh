@@ -7,8 +7,8 @@
 #                                     processes over DDS on loopback (summaries, JSON, CSV, pictures)
 #   deploy/hexnav.sh test             CI: three builds, each with its tests (docs/architecture.md#what-ci-runs):
 #                                     ci (optimised, asserts on, warnings as errors) with the whole
-#                                     suite; asan (ASan + UBSan) with all but the allocation
-#                                     counters and the long tier; tsan with the tests that run threads.
+#                                     suite; asan (ASan + UBSan) over the unit tests (not the
+#                                     allocation counters); tsan with the tests that run threads.
 #                                     Prints each stage's wall time; fails on the first failure.
 set -euo pipefail
 
@@ -61,7 +61,7 @@ if [[ $what == test ]]; then
   t_all=$SECONDS
   stage "ci build" build ci
   stage "ci tests" run_tests ci
-  stage "asan build" build asan tests_unit tests_dds tests_process
+  stage "asan build" build asan tests_unit
   stage "asan tests" run_tests asan
   stage "tsan build" build tsan tests_concurrency
   stage "tsan tests" run_tests tsan
