@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <functional>
 #include <optional>
 #include <span>
@@ -55,14 +54,6 @@ struct OpenWorld {
     return s;
   }
 };
-
-// An enum value no IDL enumerator has, as a faulty or newer writer could send.
-inline hexnav_msg_PlanStatus wire_status(std::int32_t v) {
-  hexnav_msg_PlanStatus s;
-  static_assert(sizeof s == sizeof v);
-  std::memcpy(&s, &v, sizeof s);
-  return s;
-}
 
 inline ServiceOptions test_options(dds_domainid_t domain, LoopKind loop = LoopKind::lockstep) {
   ServiceOptions o;

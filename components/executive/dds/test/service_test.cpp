@@ -257,7 +257,6 @@ TEST_CASE("bad paths, threats and missions are rejected and counted while the pr
   rejected_after("no key nodes", [](const auto& s) { return s.rejected_paths == 2; }, "plan 3).key_nodes_m: must hold 1..max_key_nodes");
   // (An unknown status cannot be sent: Cyclone refuses to write an enum value outside the IDL's,
   // so that check, conversions_test.cpp, is defence in depth.)
-  CHECK(wire_status(9) != hexnav_msg_PLAN_OK);
   std::vector<Vec2> far_path = f.world.path;
   far_path[2].x = INFINITY;
   f.peer.send_path(1, 4, far_path);
