@@ -13,9 +13,18 @@ void Map::set_obstacle(Cell c, bool obstacle) {
   free_count_ += obstacle ? -1 : 1;
 }
 
+void Map::close_edge(Cell c, int dir) {
+  const auto to = grid_.neighbor(c, dir);
+  if (!to) return;
+  const int dirs = grid_.direction_count();
+  if (closed_.empty()) closed_.assign(blocked_.size() * static_cast<std::size_t>(dirs), 0);
+  closed_[static_cast<std::size_t>(grid_.index(c)) * dirs + dir] = 1;
+  closed_[static_cast<std::size_t>(grid_.index(*to)) * dirs + (dir + dirs / 2) % dirs] = 1;
+}
+
 std::optional<Cell> Map::step(Cell from, int dir) const {
   const auto to = grid_.neighbor(from, dir);
-  if (!to || !is_free(*to)) return std::nullopt;
+  if (!to || !is_free(*to) || edge_closed(grid_.index(from), dir)) return std::nullopt;
   if (grid_.layout() == Layout::square8 && (dir & 1)) {
     // No corner cutting: both orthogonal cells beside a diagonal move must be free.
     const auto a = grid_.neighbor(from, (dir + 7) % 8);

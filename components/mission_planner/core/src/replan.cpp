@@ -38,6 +38,14 @@ double distance_to_cell(const Grid& g, Cell c, Vec2 p) {
   return inside ? 0.0 : best;
 }
 
+// Distance from p to the segment [a, b].
+double distance_to_segment(Vec2 a, Vec2 b, Vec2 p) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.dot(ab);
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return distance(p, a + ab * t);
+}
+
 }  // namespace
 
 // The two colonies differ only in their type (and its default config).
@@ -75,6 +83,35 @@ std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m
   return out;
 }
 
+namespace {
+
+// What one keep-out disk blocks (docs/mission-planner.md#replanning): every move whose flown
+// segment, cell centre to cell centre, passes within radius + inflation of its centre, and the
+// cells whose centre lies that close (but not the vehicle's own cell).
+void close_blocked(Map& map, Cell from, const Keepout& k, double inflation_m) {
+  const Grid& grid = map.grid();
+  const double keep = k.radius_m + inflation_m;
+  const double reach = keep + grid.spacing_m() * 1.5;  // an edge within keep has an end within this
+  for (int i = 0; i < grid.cell_count(); ++i) {
+    const Cell c = grid.cell(i);
+    const Vec2 a = grid.center(c);
+    if (distance(a, k.center_m) > reach) continue;
+    if (c != from && distance(a, k.center_m) < keep) map.set_obstacle(c);
+    for (int d = 0; d < grid.direction_count(); ++d) {
+      const auto n = grid.neighbor(c, d);
+      if (!n) continue;
+      const Vec2 b = grid.center(*n);
+      // The vehicle is somewhere in its cell: of a move out of it, only the half beyond the
+      // cell's edge is sure to be flown.
+      const Vec2 s0 = c == from ? (a + b) * 0.5 : a;
+      const Vec2 s1 = *n == from ? (a + b) * 0.5 : b;
+      if (distance_to_segment(s0, s1, k.center_m) < keep) map.close_edge(c, d);
+    }
+  }
+}
+
+}  // namespace
+
 ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal, std::span<const Keepout> keepouts,
                            double inflation_m, const PlanFunction& planner, std::uint64_t seed) {
   ReplanAnswer a;
@@ -86,10 +123,7 @@ ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, 
   }
   a.from = *from;
   Map closed = map;
-  for (const Keepout& k : keepouts) {
-    for (Cell c : cells_covered(grid, k.center_m, k.radius_m + inflation_m)) closed.set_obstacle(c);
-  }
-  closed.set_obstacle(*from, false);
+  for (const Keepout& k : keepouts) close_blocked(closed, *from, k, inflation_m);
   if (!closed.is_free(goal)) {
     a.plan.message = "a pop-up covers the goal";
   } else if (!closed.reachable(*from, goal)) {

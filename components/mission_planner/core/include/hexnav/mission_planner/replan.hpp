@@ -41,8 +41,12 @@ struct Keepout {
 // The cells a disk touches: those whose polygon comes closer than radius_m to its centre.
 std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m);
 
-// The answer to a replan request: a path from the cell under from_m to goal with the cells of
-// every keep-out disk (radius + inflation_m) closed and the vehicle's own cell left open.
+// The answer to a replan request: a path from the cell under from_m to goal around every
+// keep-out disk. A disk closes each move whose flown segment (cell centre to cell centre) passes
+// within radius + inflation_m of its centre, so a narrow passage stays open when the line
+// through it keeps that distance (docs/mission-planner.md#replanning); cells whose centre lies
+// that close are closed too. The vehicle's own cell stays open, and of a move out of it only the
+// half beyond the cell's edge counts (the vehicle is somewhere in the cell).
 // plan.cells is empty, with a message, when the vehicle is not over a free cell, a disk covers
 // the goal, the disks cut every way, or the planner finds none.
 struct ReplanAnswer {

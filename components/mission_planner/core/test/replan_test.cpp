@@ -1,0 +1,104 @@
+// replan_around: what a pop-up closes (docs/mission-planner.md#replanning).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <vector>
+
+#include "hexnav/common/path.hpp"
+#include "hexnav/mission_planner/replan.hpp"
+
+using namespace hexnav;
+using namespace hexnav::planner;
+
+namespace {
+
+double distance_to_segment(Vec2 a, Vec2 b, Vec2 p) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.dot(ab), 0.0, 1.0);
+  return distance(p, a + ab * t);
+}
+
+// A 20 x 20 hex map (1 km) walled across row 10 but for one gap cell, (10, 10).
+Map walled_map() {
+  Map m(Grid(Layout::hex, 20, 20, 1000.0));
+  for (int col = 0; col < 20; ++col) {
+    if (col != 10) m.set_obstacle({10, col});
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("A closed edge is closed both ways, for step, reachability and edge costs", "[replan]") {
+  Map m(Grid(Layout::hex, 3, 3, 1000.0));
+  const Grid& g = m.grid();
+  const Cell a{1, 1};
+  const auto b = g.neighbor(a, 0);
+  REQUIRE(b);
+  m.close_edge(a, 0);
+  CHECK_FALSE(m.step(a, 0));
+  CHECK_FALSE(m.step(*b, 3));
+  CHECK(m.step(a, 1));
+  CHECK(m.reachable(a, *b));  // around the closed edge
+  CHECK(m.free_count() == 9);
+  const EdgeCosts costs(m, CostModel({}, {}));
+  CHECK_FALSE(costs.edge(g.index(a), 0) < 1e300);
+  CHECK(costs.edge(g.index(a), 1) < 1e300);
+  m.close_edge({0, 2}, 0);  // off the grid: ignored
+}
+
+TEST_CASE("A pop-up beside a gap leaves the gap open when the flown line keeps radius + inflation", "[replan]") {
+  const Map m = walled_map();
+  const Grid& g = m.grid();
+  const CostModel model({}, {});
+  const Cell start{2, 10}, goal{18, 10};
+  const Vec2 centre = g.center({10, 11});  // in the wall, beside the gap
+  // The gap cell's polygon is 500 m from the centre, the moves through it 866 m or more: a
+  // 600 m pop-up with 100 m inflation touches the cell but blocks no move through it.
+  const std::vector<Keepout> beside{{centre, 600.0}};
+  const ReplanAnswer a = replan_around(m, model, g.center(start), goal, beside, 100.0, exact_planner(), 1);
+  INFO(a.plan.message);
+  REQUIRE_FALSE(a.plan.cells.empty());
+  CHECK(std::find(a.plan.cells.begin(), a.plan.cells.end(), Cell{10, 10}) != a.plan.cells.end());
+  for (std::size_t i = 1; i < a.plan.cells.size(); ++i) {
+    CHECK(distance_to_segment(g.center(a.plan.cells[i - 1]), g.center(a.plan.cells[i]), centre) >= 700.0);
+  }
+  // The old rule (every cell the inflated disk touches) would have closed the gap.
+  const auto touched = cells_covered(g, centre, 700.0);
+  CHECK(std::find(touched.begin(), touched.end(), Cell{10, 10}) != touched.end());
+
+  // 800 m + 100 m reaches the moves through the gap on its side; the far-side moves stay open.
+  const std::vector<Keepout> closer{{centre, 800.0}};
+  const ReplanAnswer b = replan_around(m, model, g.center(start), goal, closer, 100.0, exact_planner(), 1);
+  REQUIRE_FALSE(b.plan.cells.empty());
+  for (std::size_t i = 1; i < b.plan.cells.size(); ++i) {
+    CHECK(distance_to_segment(g.center(b.plan.cells[i - 1]), g.center(b.plan.cells[i]), centre) >= 900.0);
+  }
+
+  // 950 m + 100 m covers the gap cell's centre: a real dead end.
+  const std::vector<Keepout> over{{centre, 950.0}};
+  const ReplanAnswer c = replan_around(m, model, g.center(start), goal, over, 100.0, exact_planner(), 1);
+  CHECK(c.plan.cells.empty());
+  CHECK(c.plan.message == "the known pop-ups cut every way to the goal");
+}
+
+TEST_CASE("A replan closes a pop-up's cells but not the vehicle's own, and knows a covered goal", "[replan]") {
+  const Map m(Grid(Layout::hex, 12, 12, 1000.0));
+  const Grid& g = m.grid();
+  const CostModel model({}, {});
+  const Cell from{5, 5}, goal{10, 10};
+  // The vehicle is 300 m from a 250 m pop-up's centre (inside radius + inflation): it may leave.
+  const Vec2 p = g.center(from);
+  const std::vector<Keepout> near{{p + Vec2{300.0, 0.0}, 250.0}};
+  const ReplanAnswer a = replan_around(m, model, p, goal, near, 100.0, exact_planner(), 1);
+  REQUIRE(a.from == from);
+  REQUIRE_FALSE(a.plan.cells.empty());
+  CHECK(a.plan.cells.front() == from);
+  for (std::size_t i = 2; i < a.plan.cells.size(); ++i) {
+    CHECK(distance_to_segment(g.center(a.plan.cells[i - 1]), g.center(a.plan.cells[i]), near[0].center_m) >= 350.0);
+  }
+  const std::vector<Keepout> on_goal{{g.center(goal) + Vec2{200.0, 0.0}, 300.0}};
+  const ReplanAnswer b = replan_around(m, model, p, goal, on_goal, 100.0, exact_planner(), 1);
+  CHECK(b.plan.cells.empty());
+  CHECK(b.plan.message == "a pop-up covers the goal");
+}
