@@ -186,8 +186,13 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
   d.nearest = field.nearest(s.position_m, config_.clearance_cap_m + reach);
   ++queries;
   const double d0 = d.nearest.contact ? 0.0 : d.nearest.distance_m;
-
   count_ = 0;
+  if (d.nearest.contact && d.nearest.kind == ThreatKind::popup) {
+    // With contact the field gives the pop-up's centre as the point.
+    escape(s, w, d.nearest.point_m, field, queries);
+    return finish_cycle(s, queries);
+  }
+
   double sum_heading = 0.0;
   double sum_clearance = 0.0;
   double sum_speed = 0.0;
@@ -241,6 +246,14 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
     }
   }
 
+  return finish_cycle(s, queries);
+}
+
+const IdwaDecision& Idwa::finish_cycle(const VehicleState& s, int queries) {
+  IdwaDecision& d = decision_;
+  const Window w = window(s);
+  const double d0 = d.nearest.contact ? 0.0 : d.nearest.distance_m;
+  d.stats.candidates = count_;
   double v_cmd = 0.0;
   double w_cmd = 0.0;
   if (d.best >= 0) {
@@ -274,7 +287,60 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
   counters_.rejected_braking += static_cast<std::uint64_t>(d.stats.rejected_braking);
   counters_.queries += static_cast<std::uint64_t>(queries);
   if (d.fallback) ++counters_.fallbacks;
+  if (d.escaping) ++counters_.escapes;
   return d;
+}
+
+void Idwa::escape(const VehicleState& s, const Window& w, Vec2 centre_m, ThreatField& field, int& queries) {
+  IdwaDecision& d = decision_;
+  d.escaping = true;
+  const int n = config_.predict_steps;
+  const int m = config_.sweep_steps;
+  const double cap = config_.clearance_cap_m;
+  const double now_out = distance(s.position_m, centre_m);
+  const Proximity terrain0 = field.nearest(s.position_m, cap, kMaskTerrain);
+  ++queries;
+  const double t0 = terrain0.contact ? 0.0 : terrain0.distance_m;
+  const double threshold = std::min(config_.safety_radius_m, t0 - kRecoverToleranceM);
+  const int nv = std::min(sample_count(w.v_lo, w.v_hi, config_.speed_resolution_mps), static_cast<int>(candidates_.size()));
+  const int nw = sample_count(w.omega_lo, w.omega_hi, config_.omega_resolution_radps);
+  double best_out = 0.0;
+  for (int iv = 0; iv < nv; ++iv) {
+    const double v = sample_at(w.v_lo, w.v_hi, config_.speed_resolution_mps, iv, nv);
+    for (int iw = 0; iw < nw; ++iw) {
+      const double om = sample_at(w.omega_lo, w.omega_hi, config_.omega_resolution_radps, iw, nw);
+      Candidate& c = candidates_[count_++];
+      c = Candidate{};
+      c.v_mps = v;
+      c.omega_radps = om;
+      roll_out(s, v, om);
+      // Terrain along the rollout, chunk by chunk (chords: the sagitta is small at these lengths).
+      double clearance = cap;
+      for (int a = 0; a < n && clearance >= threshold; a += m) {
+        const int b = std::min(a + m, n);
+        const Proximity p = field.nearest_along(rollout_[a], rollout_[b], clearance, kMaskTerrain);
+        ++queries;
+        clearance = std::min(clearance, p.contact ? 0.0 : p.distance_m);
+      }
+      c.clearance_m = std::max(clearance, 0.0);
+      const double out = distance(rollout_[n], centre_m) - now_out;
+      c.heading = out;
+      if (clearance < threshold || !(out > 0.0)) {
+        c.rejection = Rejection::safety_radius;
+        ++d.stats.rejected_safety;
+      } else if (iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * c.clearance_m)) {
+        c.rejection = Rejection::braking;
+        ++d.stats.rejected_braking;
+      } else {
+        ++d.stats.admissible;
+        c.score = out;
+        if (out > best_out) {
+          best_out = out;
+          d.best = count_ - 1;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace hexnav::executive

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "hexnav/common/rng.hpp"
+#include "hexnav/common/vehicle.hpp"
 #include "test_maps.hpp"
 
 using namespace hexnav;
@@ -299,25 +300,79 @@ TEST_CASE("Inside the safety radius IDWA admits only rollouts that get no closer
   CHECK(d.command.v_mps > 0.0);
 }
 
-TEST_CASE("Inside a pop-up every turning rollout is rejected and the swept query asks no negative range", "[idwa]") {
-  // Deep inside an 800 m pop-up: every chunk of every rollout is in contact, so the swept
+TEST_CASE("Inside an obstacle every turning rollout is rejected and the swept query asks no negative range", "[idwa]") {
+  // Deep inside an obstacle cell: every chunk of every rollout is in contact, so the swept
   // minimum is -sag of a 10-step chunk, and the last chunk (9 steps, a smaller sagitta) would
   // ask the field with clearance + sag < 0, which ThreatField asserts against (it did, from
-  // this state, before swept_clearance skipped chunks that cannot lower the minimum).
+  // this state inside a pop-up, before swept_clearance skipped chunks that cannot lower the
+  // minimum; inside a pop-up IDWA now escapes instead, next case).
   const Map map = open_map();
   ThreatField field(map);
-  field.set_popup(0, {5000, 5000}, 800.0);
+  const Vec2 inside = map.grid().center({5, 6});
   const IdwaConfig cfg;
   REQUIRE(cfg.clearance_mode == ClearanceMode::swept);
   REQUIRE((cfg.predict_steps - 1) % cfg.sweep_steps != 0);  // chunks start at step 1: a shorter last one
   Idwa idwa(cfg, VehicleLimits{});
   for (const double w : {-0.1, -0.03, 0.03, 0.1}) {
-    const VehicleState s = cruising({5000, 5000}, 0.3, 20.0, w);
+    const VehicleState s = cruising(inside, 0.3, 20.0, w);
     const IdwaDecision& d = idwa.step(s, {9000, 5000}, field);
     REQUIRE(d.nearest.contact);
+    CHECK_FALSE(d.escaping);
     CHECK(d.fallback);
     CHECK(d.stats.admissible == 0);
     CHECK(d.stats.rejected_safety == d.stats.candidates);
     CHECK(d.command.v_mps == Approx(idwa.window(s).v_lo));
+  }
+}
+
+TEST_CASE("Inside a pop-up IDWA escapes: the rollout that ends farthest out of the disk, at any speed", "[idwa]") {
+  const Map map = open_map();
+  ThreatField field(map);
+  const Vec2 c{3000, 3000};
+  field.set_popup(0, c, 800.0);
+  Idwa idwa(IdwaConfig{}, VehicleLimits{});
+  // 300 m from the centre, heading away from it; the local goal lies across the disk, and the
+  // hold's speed cap asks to stop: neither holds the vehicle inside.
+  const VehicleState s = cruising(c + Vec2{300, 0}, 0.0, 30.0);
+  const IdwaDecision& d = idwa.step(s, c - Vec2{3000, 0}, field, 0.0);
+  REQUIRE(d.nearest.contact);
+  CHECK(d.escaping);
+  CHECK_FALSE(d.fallback);
+  CHECK(d.command.v_mps == Approx(idwa.window(s).v_hi));
+  CHECK(std::abs(d.command.omega_radps) < 1e-9);  // straight out, radially
+  for (const Candidate& k : idwa.candidates()) {
+    if (k.rejection == Rejection::none) CHECK(k.score <= idwa.candidates()[static_cast<std::size_t>(d.best)].score);
+  }
+  CHECK(idwa.counters().escapes == 1);
+}
+
+TEST_CASE("A vehicle inside a pop-up, heading for its centre, turns and leaves, then stays out", "[idwa]") {
+  const Map map = open_map();
+  ThreatField field(map);
+  const Vec2 c{3000, 3000};
+  const double r = 800.0;
+  field.set_popup(0, c, r);
+  const VehicleLimits limits;
+  Idwa idwa(IdwaConfig{}, limits);
+  VehicleModel vehicle(limits, cruising(c + Vec2{0, 400}, -kPi / 2, 40.0));
+  const double dt = idwa.config().control_period_s;
+  double deepest = 0.0;
+  int ticks_inside = 0;
+  // The slowest way out: brake, turn round, cross back. Bounded by ticks, not time.
+  while (distance(vehicle.state().position_m, c) < r && ticks_inside < 2000) {
+    const IdwaDecision& d = idwa.step(vehicle.state(), {9000, 9000}, field);
+    CHECK(d.escaping);
+    vehicle.step(d.command, dt);
+    deepest = std::max(deepest, r - distance(vehicle.state().position_m, c));
+    ++ticks_inside;
+  }
+  INFO("ticks inside " << ticks_inside << ", deepest " << deepest << " m");
+  REQUIRE(distance(vehicle.state().position_m, c) >= r);
+  // It went no deeper than its momentum carried it (40 m/s, turning at the limit): well short of the centre.
+  CHECK(deepest < r - 100.0);
+  for (int k = 0; k < 600; ++k) {
+    const IdwaDecision& d = idwa.step(vehicle.state(), {9000, 9000}, field);
+    vehicle.step(d.command, dt);
+    CHECK(distance(vehicle.state().position_m, c) >= r);
   }
 }

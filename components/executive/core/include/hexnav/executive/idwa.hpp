@@ -87,6 +87,7 @@ struct IdwaCycleStats {
 struct IdwaDecision {
   VelocityCommand command;
   bool fallback = false;          // nothing was admissible: the safe fallback was commanded
+  bool escaping = false;          // the vehicle was inside a pop-up: the fastest way out (docs/executive.md#incursions)
   int best = -1;                  // index into candidates(), -1 on fallback
   double predicted_clearance_m = 0.0;  // of the chosen rollout (capped)
   Proximity nearest;              // nearest thing to the vehicle now, within cap + reach
@@ -101,6 +102,7 @@ struct IdwaCounters {
   std::uint64_t rejected_safety = 0;
   std::uint64_t rejected_braking = 0;
   std::uint64_t queries = 0;
+  std::uint64_t escapes = 0;  // cycles spent leaving a pop-up the vehicle was inside
 };
 
 // The dynamic window of eq. 12-13 (common/vehicle.hpp: the vehicle model clamps into the same).
@@ -123,7 +125,9 @@ class Idwa {
   // breach the safety radius or cannot brake in their clearance, score the rest (eq. 16-17) and
   // return the best; when none is admissible, the fallback (docs/executive.md#fallback).
   // v_cap_mps lowers the window's top speed (holding uses v_min): the window's lowest speed
-  // always stays.
+  // always stays. Inside a pop-up (one appeared on top of the vehicle) the cycle escapes
+  // instead: the whole window, local goal and cap ignored, scored by how far out of the disk
+  // each rollout ends, terrain still kept at the safety radius (docs/executive.md#incursions).
   const IdwaDecision& step(const VehicleState& s, Vec2 local_goal_m, ThreatField& field,
                            double v_cap_mps = std::numeric_limits<double>::infinity());
 
@@ -144,6 +148,10 @@ class Idwa {
   // The clearance (capped, >= 0) of rollout_ and whether it breached the safety threshold;
   // d0 is the clearance at the vehicle.
   double rollout_clearance(double v, double omega, double d0, ThreatField& field, int& queries, bool& breach);
+  // The end of every cycle: the best candidate's command or the fallback, rollout, counters.
+  const IdwaDecision& finish_cycle(const VehicleState& s, int queries);
+  // The escape cycle of step() when the vehicle is inside the pop-up centred at centre_m.
+  void escape(const VehicleState& s, const Window& w, Vec2 centre_m, ThreatField& field, int& queries);
   // The swept mode of rollout_clearance: lowers `clearance`, sets `breach` below `threshold`.
   void swept_clearance(double v, double omega, double d0, ThreatField& field, int& queries, double threshold,
                        double& clearance, bool& breach);
