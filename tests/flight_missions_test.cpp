@@ -64,11 +64,9 @@ void fly_missions(const std::string& map, int popups, int missions, std::uint64_
     INFO("end: " << r->end_reason << ", replans " << r->replans << ", t " << r->total_time_s);
     CHECK(r->violations == 0);
     CHECK(r->vehicle_clamps == 0);
-    // No pop-up was born on top of the vehicle.
+    // A pop-up born on top of the vehicle is an incursion, not a violation (docs/flight.md#pop-ups).
     for (const PopupEvent& e : r->popups) {
-      if (e.appeared_s < 0) continue;
-      const Popup& p = s.popups[static_cast<std::size_t>(&e - r->popups.data())];
-      CHECK(distance(e.vehicle_m, p.center_m) >= p.radius_m + fo.popup_guard_m - 1e-6);
+      if (e.appeared_s >= 0) CHECK_FALSE(e.deferred);
     }
     // Arrived at the goal, or holding safely for a stated terminal reason.
     hexnav::test::check_flight_end(*r, s, fo.exec);

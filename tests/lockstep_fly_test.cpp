@@ -103,7 +103,7 @@ void fly_over_dds(const std::string& name, dds_domainid_t domain_id, bool extern
     for (std::size_t i = 0; i < sc.popups.size(); ++i) {
       const Popup& p = sc.popups[i];
       if (appeared[i] || t + 1e-9 < p.appear_s) continue;
-      if (distance(now.position_m, p.center_m) < p.radius_m + opts.popup_guard_m) continue;
+      if (opts.popup_guard_m > 0 && distance(now.position_m, p.center_m) < p.radius_m + opts.popup_guard_m) continue;
       appeared[i] = true;
       truth.set_popup(static_cast<int>(i), p.center_m, p.radius_m);
       peer.send_threat(static_cast<std::int32_t>(i), p.center_m, p.radius_m);

@@ -19,6 +19,7 @@ struct FlyOptions {
   std::string out;
   std::string planner = "icaco";
   double max_time_s = 0.0;
+  double popup_guard_m = 0.0;
 };
 
 int run_fly(const FlyOptions& o) {
@@ -41,6 +42,7 @@ int run_fly(const FlyOptions& o) {
   fo.exec = *exec;
   fo.seed = o.seed;
   fo.max_time_s = o.max_time_s;
+  fo.popup_guard_m = o.popup_guard_m;
   const flight::Planner planner = o.planner == "exact" ? flight::exact_planner() : flight::icaco_planner();
   ProgressLine progress;
   progress.update("fly " + sc.name + ": planning and flying ...", true);
@@ -73,6 +75,10 @@ Command add_fly_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--max-time", o->max_time_s, "Stop the flight after this many simulated seconds (default: automatic)")
       ->check(CLI::Range(1.0, 1e7));
+  sub->add_option("--popup-guard", o->popup_guard_m,
+                  "Defer a pop-up while the vehicle is within its radius plus this many metres (default 0: off, "
+                  "every pop-up appears at its appear_s; docs/flight.md#pop-ups)")
+      ->check(CLI::Range(0.0, 1e6));
   return {sub, [o] { return run_fly(*o); }};
 }
 

@@ -70,7 +70,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
 
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    // Pop-ups appear at their time, unless the vehicle is too close to dodge them.
+    // Pop-ups appear at their time (with popup_guard_m, not while the vehicle is that close).
     rec.popups_due(t, vehicle.state().position_m, [&](int i, const Popup& p) {
       exec.report_popup(static_cast<std::int32_t>(i), p.center_m, p.radius_m);
     });
@@ -142,6 +142,7 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
   j["subpath_times_s"] = r.subpath_times_s;
   j["min_clearance_m"] = fin(r.min_clearance_m);
   j["violations"] = r.violations;
+  j["incursions"] = {{"count", r.incursions}, {"time_inside_s", r.incursion_time_s}, {"max_depth_m", r.incursion_max_depth_m}};
   j["replans"] = r.replans;
   j["scenario"] = scenario.name;
   j["seed"] = seed;
@@ -157,7 +158,8 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
   Json pops = Json::array();
   for (const PopupEvent& p : r.popups) {
     pops.push_back({{"name", p.name}, {"scheduled_s", p.scheduled_s}, {"appeared_s", p.appeared_s >= 0 ? Json(p.appeared_s) : Json(nullptr)},
-                    {"deferred", p.deferred}});
+                    {"deferred", p.deferred}, {"incursion", p.incursion}, {"inside_s", p.inside_s},
+                    {"max_depth_m", p.max_depth_m}});
   }
   j["popups"] = pops;
   Json reps = Json::array();
@@ -169,7 +171,7 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
   j["cycle_time_us"] = {{"cycles", r.cycle.cycles}, {"overruns", r.cycle.overruns}, {"p50", r.cycle.p50_us}, {"p99", r.cycle.p99_us}, {"max", r.cycle.max_us}, {"mean", r.cycle.mean_us}};
   j["idwa"] = {{"cycles", r.idwa.cycles}, {"fallbacks", r.idwa.fallbacks}, {"candidates", r.idwa.candidates},
                {"rejected_safety", r.idwa.rejected_safety}, {"rejected_braking", r.idwa.rejected_braking},
-               {"queries", r.idwa.queries}};
+               {"queries", r.idwa.queries}, {"escapes", r.idwa.escapes}};
   j["vehicle_clamps"] = r.vehicle_clamps;
   j["wall_ms"] = r.wall_ms;
   if (!extra_json.empty()) {

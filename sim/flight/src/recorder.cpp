@@ -17,7 +17,7 @@ using executive::Reason;
 PopupSchedule::PopupSchedule(std::span<const Popup> popups, double guard_m)
     : popups_(popups.begin(), popups.end()), appeared_(popups.size(), false), guard_m_(guard_m) {
   events_.reserve(popups.size());
-  for (const Popup& p : popups_) events_.push_back({p.name, p.appear_s, -1.0, false, {}});
+  for (const Popup& p : popups_) events_.push_back({p.name, p.appear_s, -1.0, false, {}, false, 0.0, 0.0});
 }
 
 FlightRecorder::FlightRecorder(const Scenario& scenario, const executive::ExecutiveConfig& config, double popup_guard_m,
@@ -73,6 +73,34 @@ void FlightRecorder::start(const VehicleState& initial, long ticks) {
   cycle_us_.reserve(r_.samples.capacity());
 }
 
+bool FlightRecorder::appears_on_vehicle(Vec2 vehicle_m, const Popup& p) const {
+  const double v = r_.samples.empty() ? 0.0 : r_.samples.back().state.v_mps;
+  const double stop_m = v * v / (2.0 * config_.limits.decel_mps2) + v * dt_;
+  return distance(vehicle_m, p.center_m) - p.radius_m < stop_m;
+}
+
+void FlightRecorder::track_incursions(const VehicleState& after) {
+  const double v = after.v_mps;
+  const double stop_m = v * v / (2.0 * config_.limits.decel_mps2);
+  for (std::size_t k = 0; k < incursions_.size();) {
+    const int i = incursions_[k];
+    const Popup& p = scenario_.popups[static_cast<std::size_t>(i)];
+    PopupEvent& e = schedule_.event(static_cast<std::size_t>(i));
+    const double out_m = distance(after.position_m, p.center_m) - p.radius_m;
+    if (out_m < 0) {
+      e.inside_s += dt_;
+      e.max_depth_m = std::max(e.max_depth_m, -out_m);
+    }
+    if (out_m >= stop_m) {
+      // Out, and it could stop short of the disk: from now on the pop-up is a known threat.
+      truth_.set_popup(i, p.center_m, p.radius_m);
+      incursions_.erase(incursions_.begin() + static_cast<std::ptrdiff_t>(k));
+    } else {
+      ++k;
+    }
+  }
+}
+
 void FlightRecorder::close_subpaths(double t, int subpath) {
   while (last_subpath_ < subpath) {
     subpath_end_.push_back(t);
@@ -103,6 +131,8 @@ bool FlightRecorder::flown(double t, Vec2 before, const VehicleState& after, con
   const Proximity popup = truth_.nearest_along(before, after.position_m, kInf, kMaskPopups);
   smp.clearance_m = std::min(terrain.distance_m, popup.distance_m);
   smp.violation = terrain.contact || popup.contact;
+  // After the truth query: the period that leaves an incursion's disk is not a violation.
+  if (!incursions_.empty()) track_incursions(after);
   r_.min_terrain_clearance_m = std::min(r_.min_terrain_clearance_m, terrain.distance_m);
   if (popup.kind == ThreatKind::popup) r_.min_popup_clearance_m = std::min(r_.min_popup_clearance_m, popup.distance_m);
   r_.min_clearance_m = std::min(r_.min_clearance_m, smp.clearance_m);
@@ -133,6 +163,12 @@ FlightResult FlightRecorder::finish(const FlightEnd& end) {
   for (const Sample& s : r.samples) pts.push_back(s.state.position_m);
   r.cost = scenario_.cost_model().polyline(pts);
   r.popups = schedule_.events();
+  for (const PopupEvent& e : r.popups) {
+    if (!e.incursion) continue;
+    ++r.incursions;
+    r.incursion_time_s += e.inside_s;
+    r.incursion_max_depth_m = std::max(r.incursion_max_depth_m, e.max_depth_m);
+  }
   r.replans = end.replans;
   r.cycle = cycle_stats(std::move(cycle_us_), dt_);
   r.limits = config_.limits;

@@ -131,6 +131,10 @@ std::string flight_text(const Scenario& scenario, const FlightResult& r) {
   int appeared = 0;
   for (const PopupEvent& p : r.popups) appeared += p.appeared_s >= 0 ? 1 : 0;
   o += fmt::format("  pop-ups      {} of {} appeared; replans {}\n", appeared, r.popups.size(), r.replans);
+  if (r.incursions > 0) {
+    o += fmt::format("  incursions   {} (appeared on the vehicle or too close to stop): {:.1f} s inside, max depth {:.0f} m\n",
+                     r.incursions, r.incursion_time_s, r.incursion_max_depth_m);
+  }
   o += fmt::format("  executive    {} cycles, p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us, {} overruns; IDWA fallbacks {}\n", r.cycle.cycles,
                    r.cycle.p50_us, r.cycle.p99_us, r.cycle.max_us, r.cycle.overruns, r.idwa.fallbacks);
   const double speedup = r.wall_ms > 0 ? r.total_time_s * 1000.0 / r.wall_ms : 0.0;

@@ -1,5 +1,6 @@
 #include "library.hpp"
 #include "hexnav/flight/flight.hpp"
+#include "hexnav/flight/recorder.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -111,19 +112,94 @@ TEST_CASE("A pop-up on the path is avoided, one covering the goal ends holding w
   CHECK(b->replans >= 1);
 }
 
-TEST_CASE("A pop-up due while the vehicle is next to it is deferred until it is clear", "[flight]") {
+TEST_CASE("With the guard on, a pop-up due while the vehicle is next to it is deferred until it is clear", "[flight]") {
   Scenario s = load("u-trap-20");
   FlightOptions o = options_for(s);
+  o.popup_guard_m = 300.0;
   const Grid& g = s.map.grid();
   // Right on the start at t = 0: it must wait until the vehicle has left.
   s.popups = {{"on-start", g.center(s.start), 200.0, 0.0}};
   const Result<FlightResult> r = fly(s, o, exact_planner());
   REQUIRE(r.ok());
   CHECK(r->violations == 0);
+  CHECK(r->incursions == 0);
   REQUIRE(r->popups.size() == 1);
   CHECK(r->popups[0].deferred);
+  CHECK_FALSE(r->popups[0].incursion);
   CHECK(r->popups[0].appeared_s > 0.0);
   CHECK(distance(r->popups[0].vehicle_m, g.center(s.start)) >= 200.0 + o.popup_guard_m);
+}
+
+TEST_CASE("A pop-up born on the vehicle appears on time: an incursion, left by the quickest way, no violation", "[flight]") {
+  Scenario s = load("terrain-20");
+  const FlightOptions o = options_for(s);
+  REQUIRE(o.popup_guard_m == 0.0);
+  const Grid& g = s.map.grid();
+  const PlanAnswer plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
+  // Where the vehicle is 60 s in (from a flight without it), a 600 m pop-up centred 200 m away.
+  const Result<FlightResult> base = fly(s, o, exact_planner());
+  REQUIRE(base.ok());
+  const Vec2 at60 = base->samples[600].state.position_m;
+  s.popups = {{"on-top", at60 + Vec2{200.0, 0.0}, 600.0, 60.0}};
+  const Result<FlightResult> r = fly(s, o, exact_planner());
+  REQUIRE(r.ok());
+  REQUIRE(r->popups.size() == 1);
+  CHECK_FALSE(r->popups[0].deferred);
+  CHECK(r->popups[0].appeared_s == Approx(60.0));
+  CHECK(r->popups[0].incursion);
+  CHECK(r->incursions == 1);
+  CHECK(r->incursion_time_s > 0.0);
+  // Out radially from 400 m deep at most: the quickest way out is 400 m, not across the disk.
+  CHECK(r->incursion_max_depth_m < 600.0);
+  CHECK(r->incursion_time_s < 60.0);
+  CHECK(r->violations == 0);
+  CHECK(r->idwa.escapes > 0);
+  CHECK(r->reached);
+  const std::string summary = summary_json(s, *r, 1);
+  CHECK(summary.find("\"incursions\": {") != std::string::npos);
+  CHECK(flight_text(s, *r).find("incursions   1") != std::string::npos);
+  (void)g;
+  (void)plan;
+}
+
+TEST_CASE("FlightRecorder: entering a known pop-up is a violation, flying in one born on the vehicle is not until it left", "[flight]") {
+  Scenario s = load("terrain-20");
+  const FlightOptions o = options_for(s);
+  const Grid& g = s.map.grid();
+  const Vec2 c = g.center(s.start) + Vec2{3000.0, 0.0};
+  s.popups = {{"known", c, 300.0, 0.0}, {"on-vehicle", c + Vec2{0.0, 2000.0}, 300.0, 1.0}};
+  FlightRecorder rec(s, o.exec, o.popup_guard_m, o.hold_settle_s);
+  rec.set_plan({s.start, s.goal}, 0.0);
+  VehicleState st;
+  st.position_m = c - Vec2{600.0, 0.0};
+  rec.start(st, 100);
+  std::vector<int> told;
+  rec.popups_due(0.0, st.position_m, [&](int i, const Popup&) { told.push_back(i); });
+  REQUIRE(told == std::vector<int>{0});
+  const auto fly_to = [&](double t, Vec2 to, double v) {
+    const Vec2 before = st.position_m;
+    st.position_m = to;
+    st.v_mps = v;
+    rec.flown(t, before, st, {});
+  };
+  fly_to(0.0, c - Vec2{200.0, 0.0}, 10.0);  // into the known one
+  CHECK(rec.record().violations == 1);
+  // The second appears with the vehicle at its centre (both told to the executive).
+  st.position_m = c + Vec2{0.0, 2000.0};
+  rec.popups_due(1.0, st.position_m, [&](int i, const Popup&) { told.push_back(i); });
+  REQUIRE(told == std::vector<int>{0, 1});
+  fly_to(1.0, c + Vec2{0.0, 2100.0}, 10.0);
+  fly_to(1.1, c + Vec2{0.0, 2250.0}, 10.0);  // still inside: no violation
+  CHECK(rec.record().violations == 1);
+  fly_to(1.2, c + Vec2{0.0, 2400.0}, 10.0);  // out, 100 m clear, stops in 5 m: the incursion ends
+  fly_to(1.3, c + Vec2{0.0, 2200.0}, 10.0);  // back in: now a violation
+  CHECK(rec.record().violations == 2);
+  const FlightResult r = rec.finish({});
+  CHECK(r.incursions == 1);
+  CHECK(r.popups[1].incursion);
+  CHECK_FALSE(r.popups[0].incursion);
+  CHECK(r.popups[1].inside_s == Approx(0.2));
+  CHECK(r.popups[1].max_depth_m == Approx(200.0));
 }
 
 TEST_CASE("fly reports bad uav parameters and a planner without a path as errors", "[flight]") {
@@ -155,4 +231,16 @@ TEST_CASE("Flight outputs: the picture has the trajectory and the pop-up markers
   CHECK(speed_svg(s, *r).find("v_max") != std::string::npos);
   CHECK(turn_rate_svg(s, *r).find("omega_max") != std::string::npos);
   CHECK(flight_text(s, *r).find("reached the goal") != std::string::npos);
+}
+
+TEST_CASE("PopupSchedule without the guard: a pop-up appears at its time even on the vehicle", "[flight]") {
+  const std::vector<Popup> popups{{"on", {0, 0}, 500, 1.0}};
+  PopupSchedule sched(popups, 0.0);
+  std::vector<int> seen;
+  sched.due(0.9, {0, 0}, [&](int i, const Popup&) { seen.push_back(i); });
+  CHECK(seen.empty());
+  sched.due(1.0, {0, 0}, [&](int i, const Popup&) { seen.push_back(i); });
+  CHECK(seen == std::vector<int>{0});
+  CHECK_FALSE(sched.events()[0].deferred);
+  CHECK(sched.events()[0].appeared_s == 1.0);
 }

@@ -24,7 +24,7 @@ Mission::Mission(const SimOptions& o, const Scenario& s, const std::string& yaml
       stop_(stop),
       domain_(o.open_domain ? open_domain(o.domain) : std::nullopt),
       topics_(o.domain),
-      rec_(s, c, flight::FlightOptions{}.popup_guard_m, flight::FlightOptions{}.hold_settle_s),
+      rec_(s, c, o.popup_guard_m, flight::FlightOptions{}.hold_settle_s),
       ground_(topics_, o),
       vehicle_(topics_, o, c.limits),
       sensors_(topics_),

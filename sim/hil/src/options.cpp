@@ -81,6 +81,10 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
   app.add_option("--start-timeout", o.start_timeout_s, "Wall seconds to wait for the initial plan, then for the executive")
       ->check(CLI::Range(1e-3, 86400.0))
       ->capture_default_str();
+  app.add_option("--popup-guard", o.popup_guard_m,
+                 "Defer a pop-up while the vehicle is within its radius plus this many metres (default 0: off, "
+                 "as hexnav fly)")
+      ->check(CLI::Range(0.0, 1e6));
   app.add_option("--max-time", o.max_time_s, "Stop after this many simulated seconds (default: automatic, as hexnav fly)")
       ->check(CLI::Range(1.0, 1e7));
   app.add_option("--withhold-state", withhold, "Fault injection: no VehicleState in [FROM, TO) simulated seconds (FROM:TO)");

@@ -62,7 +62,7 @@ FlightResult reference_fly(const Scenario& scenario, const FlightOptions& option
     init.heading_rad = std::atan2(d.y, d.x);
   }
   VehicleModel vehicle(ec.limits, init);
-  for (const Popup& p : scenario.popups) r.popups.push_back({p.name, p.appear_s, -1.0, false, {}});
+  for (const Popup& p : scenario.popups) r.popups.push_back({p.name, p.appear_s, -1.0, false, {}, false, 0.0, 0.0});
   std::vector<bool> appeared(scenario.popups.size(), false);
   const auto steps = static_cast<long>(std::ceil(max_time / dt));
   Sample s0;
@@ -81,7 +81,7 @@ FlightResult reference_fly(const Scenario& scenario, const FlightOptions& option
     for (std::size_t i = 0; i < scenario.popups.size(); ++i) {
       const Popup& p = scenario.popups[i];
       if (appeared[i] || t + 1e-9 < p.appear_s) continue;
-      if (distance(now.position_m, p.center_m) < p.radius_m + options.popup_guard_m) {
+      if (options.popup_guard_m > 0 && distance(now.position_m, p.center_m) < p.radius_m + options.popup_guard_m) {
         r.popups[i].deferred = true;
         continue;
       }

@@ -87,10 +87,12 @@ namespace {
 
 // What one keep-out disk blocks (docs/mission-planner.md#replanning): every move whose flown
 // segment, cell centre to cell centre, passes within radius + inflation of its centre, and the
-// cells whose centre lies that close (but not the vehicle's own cell).
-void close_blocked(Map& map, Cell from, const Keepout& k, double inflation_m) {
+// cells whose centre lies that close (but not the vehicle's own cell). A disk the vehicle is
+// already within radius + inflation of (one appeared close, an incursion) keeps only the
+// vehicle's distance to its centre: the way out stays open, the way deeper is closed.
+void close_blocked(Map& map, Cell from, Vec2 from_m, const Keepout& k, double inflation_m) {
   const Grid& grid = map.grid();
-  const double keep = k.radius_m + inflation_m;
+  const double keep = std::min(k.radius_m + inflation_m, distance(from_m, k.center_m) - 1.0);
   const double reach = keep + grid.spacing_m() * 1.5;  // an edge within keep has an end within this
   for (int i = 0; i < grid.cell_count(); ++i) {
     const Cell c = grid.cell(i);
@@ -123,7 +125,7 @@ ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, 
   }
   a.from = *from;
   Map closed = map;
-  for (const Keepout& k : keepouts) close_blocked(closed, *from, k, inflation_m);
+  for (const Keepout& k : keepouts) close_blocked(closed, *from, from_m, k, inflation_m);
   if (!closed.is_free(goal)) {
     a.plan.message = "a pop-up covers the goal";
   } else if (!closed.reachable(*from, goal)) {

@@ -97,6 +97,14 @@ TEST_CASE("A replan closes a pop-up's cells but not the vehicle's own, and knows
   for (std::size_t i = 2; i < a.plan.cells.size(); ++i) {
     CHECK(distance_to_segment(g.center(a.plan.cells[i - 1]), g.center(a.plan.cells[i]), near[0].center_m) >= 350.0);
   }
+  // Inside a 900 m pop-up, 300 m from its centre: the way out stays open, nothing goes deeper.
+  const std::vector<Keepout> around{{p + Vec2{300.0, 0.0}, 900.0}};
+  const ReplanAnswer in = replan_around(m, model, p, goal, around, 100.0, exact_planner(), 1);
+  INFO(in.plan.message);
+  REQUIRE_FALSE(in.plan.cells.empty());
+  for (std::size_t i = 2; i < in.plan.cells.size(); ++i) {
+    CHECK(distance_to_segment(g.center(in.plan.cells[i - 1]), g.center(in.plan.cells[i]), around[0].center_m) >= 299.0);
+  }
   const std::vector<Keepout> on_goal{{g.center(goal) + Vec2{200.0, 0.0}, 300.0}};
   const ReplanAnswer b = replan_around(m, model, p, goal, on_goal, 100.0, exact_planner(), 1);
   CHECK(b.plan.cells.empty());

@@ -33,9 +33,11 @@ struct FlightOptions {
   std::uint64_t seed = 1;           // the global plan's seed; replan k uses seed + k
   // 0: automatic, 4x the planned path at v_max plus the replanning budget plus 2 minutes.
   double max_time_s = 0.0;
-  // A pop-up does not appear while the vehicle is closer than this to its disk: it is deferred
-  // until the vehicle is (docs/flight.md#pop-ups). Nothing can avoid a threat born on top of it.
-  double popup_guard_m = 300.0;
+  // 0 (the default): every pop-up appears at its scenario's appear_s; one born on top of the
+  // vehicle, or too close to stop, is an incursion (docs/flight.md#pop-ups). > 0: the old guard,
+  // a pop-up does not appear while the vehicle is closer than this to its disk (deferred until
+  // it is not).
+  double popup_guard_m = 0.0;
   // A flight whose executive holds with no way on (no path, replan limit) ends after this long.
   double hold_settle_s = 10.0;
   // Cells within a pop-up's radius plus this are obstacles for a replan (default: the safety radius).
@@ -61,6 +63,11 @@ struct PopupEvent {
   double appeared_s = -1.0;  // -1: never appeared (the flight ended first)
   bool deferred = false;     // it appeared later than scheduled (popup_guard_m)
   Vec2 vehicle_m;            // where the vehicle was when it appeared
+  // It appeared with the vehicle inside it or closer to its edge than the vehicle could stop
+  // in: until the vehicle is out and could stop short of it, it is no violation (docs/flight.md#pop-ups).
+  bool incursion = false;
+  double inside_s = 0.0;     // time the vehicle spent inside it during the incursion
+  double max_depth_m = 0.0;  // deepest the vehicle was inside it during the incursion
 };
 
 struct ReplanEvent {
@@ -96,7 +103,10 @@ struct FlightResult {
   double min_clearance_m = 0.0;         // to obstacles, the boundary and appeared pop-ups
   double min_terrain_clearance_m = 0.0;
   double min_popup_clearance_m = 0.0;   // +inf when no pop-up appeared
-  int violations = 0;                   // periods whose swept segment touched something
+  int violations = 0;                   // periods whose swept segment touched something (not an incursion's pop-up)
+  int incursions = 0;                   // pop-ups that appeared as incursions (PopupEvent::incursion)
+  double incursion_time_s = 0.0;        // summed time inside them
+  double incursion_max_depth_m = 0.0;
   int replans = 0;
   std::vector<Cell> global_path;
   std::vector<Cell> key_nodes;

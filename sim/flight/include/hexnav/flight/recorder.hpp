@@ -20,9 +20,9 @@
 
 namespace hexnav::flight {
 
-// A scenario's pop-ups in time. Each appears at the first tick at or after its appear_s,
-// unless the vehicle is then closer than radius + guard_m to its disk: it is deferred, tick by
-// tick, until the vehicle is not (docs/flight.md#pop-ups).
+// A scenario's pop-ups in time. Each appears at the first tick at or after its appear_s; with
+// guard_m > 0 (off by default), not while the vehicle is then closer than radius + guard_m to
+// its centre: it is deferred, tick by tick, until the vehicle is not (docs/flight.md#pop-ups).
 class PopupSchedule {
  public:
   PopupSchedule(std::span<const Popup> popups, double guard_m);
@@ -34,7 +34,7 @@ class PopupSchedule {
     for (std::size_t i = 0; i < popups_.size(); ++i) {
       const Popup& p = popups_[i];
       if (appeared_[i] || t + 1e-9 < p.appear_s) continue;
-      if (distance(vehicle_m, p.center_m) < p.radius_m + guard_m_) {
+      if (guard_m_ > 0 && distance(vehicle_m, p.center_m) < p.radius_m + guard_m_) {
         events_[i].deferred = true;
         continue;
       }
@@ -48,6 +48,7 @@ class PopupSchedule {
   std::size_t size() const { return popups_.size(); }
   bool appeared(std::size_t i) const { return appeared_[i]; }
   const std::vector<PopupEvent>& events() const { return events_; }
+  PopupEvent& event(std::size_t i) { return events_[i]; }
 
  private:
   std::vector<Popup> popups_;
@@ -106,10 +107,18 @@ class FlightRecorder {
   // The take-off sample (t = 0); reserves room for `ticks` periods.
   void start(const VehicleState& initial, long ticks);
 
+  // A pop-up appearing with the vehicle inside it, or closer to its edge than the vehicle can
+  // stop in (v^2 / 2 decel plus one period at its speed), is an incursion: it joins the truth
+  // (and counts in violations) only once the vehicle is out of it and could stop short of it.
   template <class F>
   void popups_due(double t, Vec2 vehicle_m, F&& on_appear) {
     schedule_.due(t, vehicle_m, [&](int i, const Popup& p) {
-      truth_.set_popup(i, p.center_m, p.radius_m);
+      if (appears_on_vehicle(vehicle_m, p)) {
+        schedule_.event(static_cast<std::size_t>(i)).incursion = true;
+        incursions_.push_back(i);
+      } else {
+        truth_.set_popup(i, p.center_m, p.radius_m);
+      }
       on_appear(i, p);
     });
   }
@@ -129,6 +138,9 @@ class FlightRecorder {
 
  private:
   void close_subpaths(double t, int subpath);
+  bool appears_on_vehicle(Vec2 vehicle_m, const Popup& p) const;
+  // The incursions' time and depth for the period ending at `after`; ends those the vehicle left.
+  void track_incursions(const VehicleState& after);
 
   const Scenario& scenario_;
   executive::ExecutiveConfig config_;
@@ -141,6 +153,7 @@ class FlightRecorder {
   std::vector<double> subpath_end_{0.0};
   int last_subpath_ = 0;
   double terminal_hold_since_ = -1.0;
+  std::vector<int> incursions_;  // pop-ups whose incursion has not ended
 };
 
 }  // namespace hexnav::flight

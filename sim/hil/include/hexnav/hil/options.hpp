@@ -35,6 +35,7 @@ struct SimOptions {
   double plan_timeout_s = 120.0;   // wall: lockstep wait for a replan answer
   double start_timeout_s = 60.0;   // wall: wait for the initial plan, then for the executive
   double max_time_s = 0.0;         // simulated; 0: the automatic time limit (as hexnav fly)
+  double popup_guard_m = 0.0;      // > 0: defer pop-ups near the vehicle (as hexnav fly --popup-guard)
   // Fault injection: no VehicleState in [from, to) simulated seconds, SimClock.state_seq = 0.
   std::optional<double> withhold_from_s;
   std::optional<double> withhold_to_s;

@@ -46,7 +46,9 @@ std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m
 // within radius + inflation_m of its centre, so a narrow passage stays open when the line
 // through it keeps that distance (docs/mission-planner.md#replanning); cells whose centre lies
 // that close are closed too. The vehicle's own cell stays open, and of a move out of it only the
-// half beyond the cell's edge counts (the vehicle is somewhere in the cell).
+// half beyond the cell's edge counts (the vehicle is somewhere in the cell). A disk whose
+// radius + inflation_m the vehicle is already within keeps only the vehicle's distance to its
+// centre (a pop-up that appeared on or near the vehicle: the way out stays open).
 // plan.cells is empty, with a message, when the vehicle is not over a free cell, a disk covers
 // the goal, the disks cut every way, or the planner finds none.
 struct ReplanAnswer {
