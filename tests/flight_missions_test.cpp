@@ -7,6 +7,7 @@
 #include <string>
 
 #include "flight_checks.hpp"
+#include "hexnav/flight/campaign.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/scengen/popups.hpp"
 #include "library.hpp"
@@ -140,4 +141,30 @@ TEST_CASE("Random missions: u-trap-20 with 1..3 pop-ups", "[flight][missions]") 
   // the vehicle's limits); most must arrive, as on the terrain maps (24 of 24 when this was written).
   CHECK(t.reached >= 22);
   WARN("u-trap-20: " << t.reached << " reached, " << t.held << " held, " << t.replans << " replans");
+}
+
+// The campaign of docs/experiments.md#pop-up-campaign, 50 missions of it (popup_campaign runs
+// 1000): no violation, and the holds with a flyable route (false dead ends) reported.
+TEST_CASE("Pop-up campaign: 50 seeded missions, no violation", "[flight][campaign][long]") {
+  std::vector<CampaignMap> maps;
+  for (const char* name : {"terrain-20", "terrain-30"}) {
+    auto m = prepare_campaign_map(load(name), exact_planner());
+    REQUIRE(m.ok());
+    maps.push_back(std::move(*m));
+  }
+  int reached = 0, held = 0, false_dead = 0, incursions = 0;
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    const CampaignMap& m = maps[static_cast<std::size_t>((seed - 1) % 2)];
+    const MissionOutcome o = run_campaign_mission(m, campaign_mission(m, CampaignParams{}, seed), seed, exact_planner());
+    INFO(campaign_csv_line(o));
+    CHECK(o.violations == 0);
+    CHECK(o.end_reason.rfind("error", 0) != 0);
+    reached += o.reached;
+    held += o.held;
+    false_dead += o.false_dead_end;
+    incursions += o.incursions;
+  }
+  CHECK(reached + held == 50);
+  WARN("campaign, 50 missions: " << reached << " reached, " << held << " held, " << false_dead << " false dead ends, "
+                                 << incursions << " pop-ups entered after their time");
 }

@@ -1,4 +1,5 @@
 #include "library.hpp"
+#include "hexnav/flight/campaign.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/flight/recorder.hpp"
 
@@ -243,4 +244,28 @@ TEST_CASE("PopupSchedule without the guard: a pop-up appears at its time even on
   CHECK(seen == std::vector<int>{0});
   CHECK_FALSE(sched.events()[0].deferred);
   CHECK(sched.events()[0].appeared_s == 1.0);
+}
+
+TEST_CASE("safe_route_exists: the campaign's independent check of a hold", "[flight][campaign]") {
+  // 12 x 12 hex, 1 km, walled across row 6 but for the gap cell (6, 6).
+  Map m(Grid(Layout::hex, 12, 12, 1000.0));
+  for (int col = 0; col < 12; ++col) {
+    if (col != 6) m.set_obstacle({6, col});
+  }
+  const Grid& g = m.grid();
+  const Vec2 from = g.center({2, 6});
+  const Vec2 to = g.center({10, 6});
+  CHECK(safe_route_exists(m, from, to, {}, 100.0));
+  // The gap cell is ~1 km wide: a 300 m keep-out (200 m + 100 m) on its centre leaves ~200 m
+  // each side, a 550 m one closes it.
+  const std::vector<Disk> small{{g.center({6, 6}), 200.0}};
+  CHECK(safe_route_exists(m, from, to, small, 100.0));
+  const std::vector<Disk> big{{g.center({6, 6}), 450.0}};
+  CHECK_FALSE(safe_route_exists(m, from, to, big, 100.0));
+  // The goal inside a keep-out: no route.
+  const std::vector<Disk> on_goal{{to + Vec2{150.0, 0.0}, 100.0}};
+  CHECK_FALSE(safe_route_exists(m, from, to, on_goal, 100.0));
+  // The start inside a keep-out: the vehicle may leave it (not go deeper).
+  const std::vector<Disk> on_start{{from + Vec2{100.0, 0.0}, 400.0}};
+  CHECK(safe_route_exists(m, from, to, on_start, 100.0));
 }
