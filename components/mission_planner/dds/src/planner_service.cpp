@@ -97,6 +97,8 @@ const params::Table<PlannerServiceOptions>& planner_service_params() {
           "PlannerStatus.planner_id (the key of this planner's status)").flag("--planner-id");
     t.add("status_period_s", "s", &O::status_period_s, Range::closed(0.01, 3600), "ours",
           "seconds between PlannerStatus samples (they also go out on every change)").flag("--status-period");
+    t.add("max_vehicles", "", &O::max_vehicles, Range::closed(1, 65536), "ours",
+          "vehicles served at once; a request needing a slot beyond them is rejected naming the limit").flag("--max-vehicles");
     t.rule([](const O& o) -> std::optional<std::string> {
       if (!o.log) return "log: must be set";
       return std::nullopt;
@@ -169,7 +171,35 @@ void PlannerService::stop() {
 
 PlannerCounters PlannerService::counters() const {
   std::lock_guard lk(mutex_);
-  return counters_;
+  PlannerCounters c = counters_;
+  c.slots = slots_.size();
+  return c;
+}
+
+std::shared_ptr<PlannerService::Slot> PlannerService::slot_for(std::uint32_t vehicle_id) {
+  const auto it = slots_.find(vehicle_id);
+  if (it != slots_.end()) return it->second;
+  if (slots_.size() >= static_cast<std::size_t>(options_.max_vehicles)) return nullptr;
+  auto s = std::make_shared<Slot>();
+  slots_.emplace(vehicle_id, s);
+  return s;
+}
+
+std::string PlannerService::full_error(const std::string& who) const {
+  return who + ": the planner serves at most " + std::to_string(options_.max_vehicles) +
+         " vehicles (max_vehicles) and all are taken";
+}
+
+void PlannerService::on_mission_gone(std::uint32_t vehicle_id, dds_instance_state_t state) {
+  const auto it = slots_.find(vehicle_id);
+  if (it == slots_.end()) return;
+  // A run for it is cancelled; the worker finds the slot gone and drops whatever it was doing.
+  if (running_.active && running_.vehicle_id == vehicle_id) cancel_.store(true);
+  slots_.erase(it);
+  ++counters_.freed;
+  info("mission_request(vehicle " + std::to_string(vehicle_id) + "): " +
+       (state == DDS_IST_NOT_ALIVE_DISPOSED ? "disposed" : "no writers") + ", the vehicle's state freed");
+  publish_status();
 }
 
 void PlannerService::info(const std::string& line) const {
@@ -222,7 +252,7 @@ void PlannerService::publish(const Answer& a, const Mission* mission) {
 }
 
 void PlannerService::enqueue(std::uint32_t vehicle_id) {
-  Slot& s = *slots_[vehicle_id];
+  Slot& s = *slots_.at(vehicle_id);
   if (s.queued) return;
   s.queued = true;
   queue_.push_back(vehicle_id);
@@ -237,12 +267,22 @@ void PlannerService::cancel_running_if(std::uint32_t vehicle_id, std::uint64_t m
 void PlannerService::on_mission(std::unique_ptr<Sample<hexnav_msg_MissionRequest>> sample) {
   const hexnav_msg_MissionRequest& r = **sample;  // stays valid: the Sample moves into the slot by pointer
   const std::uint32_t vehicle = r.vehicle_id;
-  auto& slot_ptr = slots_[vehicle];
-  if (!slot_ptr) slot_ptr = std::make_unique<Slot>();
-  Slot& s = *slot_ptr;
+  const std::string who = hexnav::dds::describe(r);
   status_vehicle_ = vehicle;
   status_mission_ = r.mission_id;
-  const std::string who = hexnav::dds::describe(r);
+  const std::shared_ptr<Slot> slot = slot_for(vehicle);
+  if (!slot) {
+    // No state for it: answered PLAN_REJECTED (plan 1), as a bad mission is.
+    const std::string error = full_error(who);
+    Answer a = rejection(vehicle, r.mission_id, 1, error);
+    a.seed = r.seed;
+    a.algorithm = algorithm_from_msg(r.algorithm);
+    publish(a, nullptr);
+    ++counters_.full;
+    reject(error, 1);
+    return;
+  }
+  Slot& s = *slot;
   if (r.mission_id != 0 && r.mission_id == s.mission_id && !s.rejected) {
     // The same mission again (a re-sent sample): it is planned or being planned already.
     info(who + ": already the current mission, ignored");
@@ -275,17 +315,24 @@ void PlannerService::on_mission(std::unique_ptr<Sample<hexnav_msg_MissionRequest
 }
 
 void PlannerService::on_replan(const hexnav_msg_ReplanRequest& r) {
-  auto& slot_ptr = slots_[r.vehicle_id];
-  if (!slot_ptr) slot_ptr = std::make_unique<Slot>();
-  Slot& s = *slot_ptr;
   status_vehicle_ = r.vehicle_id;
   status_mission_ = r.mission_id;
   const std::string who = describe(r);
   if (r.request_id == 0 || r.request_id > kMaxRequestId) {
-    // No GlobalPath for it: its plan_id (1 + request_id) would be plan 1's, or not fit.
+    // No GlobalPath for it: its plan_id (1 + request_id) would be plan 1's, or not fit. No state.
     reject(replan_from_request(r).error().to_string());
     return;
   }
+  const std::shared_ptr<Slot> slot = slot_for(r.vehicle_id);
+  if (!slot) {
+    const std::string error = full_error(who);
+    Answer a = rejection(r.vehicle_id, r.mission_id, r.request_id + 1, error);
+    publish(a, nullptr);
+    ++counters_.full;
+    reject(error, r.request_id + 1);
+    return;
+  }
+  Slot& s = *slot;
   if (s.mission_id == 0 && !s.rejected) {
     // A restarted planner may get the durable replan before the durable mission.
     s.replan = PendingReplan{r.mission_id, r.request_id, replan_from_request(r)};
@@ -340,8 +387,16 @@ void PlannerService::dds_loop() {
       auto sample = std::make_unique<Sample<hexnav_msg_MissionRequest>>();
       dds_sample_info_t info;
       if (mission_reader_.take_one(*sample, info) <= 0) break;
-      // Not-alive notices (the ground station gone or disposing) do not end a mission.
-      if (!info.valid_data) continue;
+      // Not-alive notices: the mission disposed (it ended) or its writer gone frees the
+      // vehicle's slot (the key is in the invalid sample).
+      if (!info.valid_data) {
+        if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED || info.instance_state == DDS_IST_NOT_ALIVE_NO_WRITERS) {
+          took = true;
+          std::lock_guard lk(mutex_);
+          on_mission_gone((**sample).vehicle_id, info.instance_state);
+        }
+        continue;
+      }
       took = true;
       std::lock_guard lk(mutex_);
       on_mission(std::move(sample));
@@ -371,7 +426,14 @@ void PlannerService::worker_loop() {
     if (stopping_) return;
     const std::uint32_t vehicle = queue_.front();
     queue_.pop_front();
-    Slot& s = *slots_[vehicle];  // slots are never erased: the reference outlives the unlocks below
+    const auto found = slots_.find(vehicle);
+    if (found == slots_.end()) continue;  // freed since it was queued
+    const std::shared_ptr<Slot> slot = found->second;  // kept across the unlocks below
+    const auto freed = [&] {
+      const auto it = slots_.find(vehicle);
+      return it == slots_.end() || it->second != slot;
+    };
+    Slot& s = *slot;
     s.queued = false;
 
     if (s.raw) {
@@ -381,6 +443,7 @@ void PlannerService::worker_loop() {
       Result<Mission> parsed = parse_guarded(**raw);
       lk.lock();
       if (stopping_) return;
+      if (freed()) continue;                               // the mission ended while parsing
       if (s.mission_id != mission_id || s.raw) continue;  // superseded while parsing: queued again
       if (!parsed) {
         s.rejected = true;
@@ -445,6 +508,13 @@ void PlannerService::worker_loop() {
     lk.lock();
     running_.active = false;
     if (stopping_) return;
+    if (freed()) {
+      // The vehicle's mission ended while it was planned: nobody waits for the answer.
+      ++counters_.cancelled;
+      state_ = settled_state_;
+      publish_status();
+      continue;
+    }
     if (a.cancelled || s.mission != mission) {
       // Superseded: the newer request is queued already.
       ++counters_.cancelled;

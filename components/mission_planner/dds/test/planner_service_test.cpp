@@ -118,6 +118,8 @@ class Bus {
 
   void send(const hexnav_msg_MissionRequest& r) { REQUIRE(missions_.write(r) == DDS_RETCODE_OK); }
   void send(const hexnav_msg_ReplanRequest& r) { REQUIRE(replans_.write(r) == DDS_RETCODE_OK); }
+  void dispose(const hexnav_msg_MissionRequest& key) { REQUIRE(missions_.dispose(key) == DDS_RETCODE_OK); }
+  void unregister(const hexnav_msg_MissionRequest& key) { REQUIRE(missions_.unregister(key) == DDS_RETCODE_OK); }
 
   // Waits (bounded) for a recorded GlobalPath matching pred; the first one that does.
   std::optional<PathRecord> wait_path(const std::function<bool(const PathRecord&)>& pred, std::chrono::milliseconds timeout = kTimeout) {
@@ -688,4 +690,74 @@ TEST_CASE("the hexnav-mission-planner executable serves a mission and exits clea
     CHECK(p.wait_exit(20s) == std::optional<int>(0));
     CHECK_THAT(p.log(), Catch::Contains("--exit-after reached"));
   }
+}
+
+// Waits (bounded) until pred holds of the service's counters.
+bool counters_reach(const PlannerService& service, const std::function<bool(const PlannerCounters&)>& pred) {
+  const auto end = std::chrono::steady_clock::now() + kTimeout;
+  while (!pred(service.counters())) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(20ms);
+  }
+  return true;
+}
+
+TEST_CASE("the planner serves at most max_vehicles: beyond, a rejection naming the limit and no state; a mission's end frees its slot", "[planner_dds][service][slots]") {
+  Bus bus(120);
+  LogCapture log;
+  PlannerServiceOptions o = options_for(bus, &log);
+  o.max_vehicles = 2;
+  PlannerService service(o);
+  const std::string yaml = library_yaml("u-trap-20.yaml");
+  Sample<hexnav_msg_MissionRequest> m1, m2, m3, m4;
+  mission_yaml(m1, 1, 11, 1, yaml, "u-trap-20.yaml", hexnav_msg_ALGO_EXACT);
+  mission_yaml(m2, 2, 21, 1, yaml, "u-trap-20.yaml", hexnav_msg_ALGO_EXACT);
+  mission_yaml(m3, 3, 31, 1, yaml, "u-trap-20.yaml", hexnav_msg_ALGO_EXACT);
+  mission_yaml(m4, 4, 41, 1, yaml, "u-trap-20.yaml", hexnav_msg_ALGO_EXACT);
+  bus.send(*m1);
+  bus.send(*m2);
+  REQUIRE(bus.wait_plan(1, 11, 1));
+  REQUIRE(bus.wait_plan(2, 21, 1));
+
+  // A third vehicle: PLAN_REJECTED naming the limit, counted, no slot.
+  bus.send(*m3);
+  const auto r3 = bus.wait_plan(3, 31, 1);
+  REQUIRE(r3);
+  CHECK(r3->status == hexnav_msg_PLAN_REJECTED);
+  CHECK(r3->reason.find("at most 2 vehicles (max_vehicles)") != std::string::npos);
+  const auto st = bus.wait_status([](const StatusRecord& s) { return s.last_error.find("max_vehicles") != std::string::npos; });
+  REQUIRE(st);
+  CHECK(st->rejected >= 1);
+  // A replan request of a fourth vehicle: the same, as plan 1 + request_id.
+  Sample<hexnav_msg_ReplanRequest> rp;
+  replan_request(rp, 4, 41, 1, {1500.0, 866.0}, {{{5000.0, 5000.0}, 300.0}}, 100.0);
+  bus.send(*rp);
+  const auto r4 = bus.wait_plan(4, 41, 2);
+  REQUIRE(r4);
+  CHECK(r4->status == hexnav_msg_PLAN_REJECTED);
+  CHECK(r4->reason.find("max_vehicles") != std::string::npos);
+  CHECK(counters_reach(service, [](const PlannerCounters& c) { return c.full == 2 && c.slots == 2; }));
+  CHECK(log.error_contains("at most 2 vehicles"));
+
+  // Vehicle 1's mission disposed (it ended), vehicle 2's writer unregistered: both slots freed.
+  bus.dispose(*m1);
+  REQUIRE(counters_reach(service, [](const PlannerCounters& c) { return c.freed == 1 && c.slots == 1; }));
+  bus.send(*m3);
+  const auto ok3 = bus.wait_path([](const PathRecord& p) { return p.vehicle_id == 3 && p.plan_id == 1 && p.status == hexnav_msg_PLAN_OK; });
+  REQUIRE(ok3);
+  bus.unregister(*m2);
+  REQUIRE(counters_reach(service, [](const PlannerCounters& c) { return c.freed == 2 && c.slots == 1; }));
+  bus.send(*m4);
+  REQUIRE(bus.wait_path([](const PathRecord& p) { return p.vehicle_id == 4 && p.plan_id == 1 && p.status == hexnav_msg_PLAN_OK; }));
+  CHECK(service.counters().slots == 2);
+}
+
+TEST_CASE("a rejected replan request (request_id 0) creates no state", "[planner_dds][service][slots]") {
+  Bus bus(121);
+  PlannerService service(options_for(bus));
+  Sample<hexnav_msg_ReplanRequest> rp;
+  replan_request(rp, 7, 71, 0, {1500.0, 866.0}, {}, 100.0);
+  bus.send(*rp);
+  REQUIRE(counters_reach(service, [](const PlannerCounters& c) { return c.rejected == 1; }));
+  CHECK(service.counters().slots == 0);
 }

@@ -42,6 +42,10 @@ struct PlannerServiceOptions {
   dds_domainid_t domain_id = 0;  // the participant's domain (a Domain on it, if any, must outlive the service)
   std::uint32_t planner_id = 1;  // PlannerStatus key
   double status_period_s = 1.0;  // PlannerStatus also goes out on every change
+  // Vehicles served at once: one slot each, taken by a vehicle's first mission or replan request
+  // and freed when its mission_request instance is disposed, unregistered or has no writers.
+  // A request that would need a slot beyond this is rejected naming the limit.
+  int max_vehicles = 64;
   bool quiet = false;            // drop info lines (requests, answers); errors are always logged
   LogFn log = log_to_spdlog;     // one line per call; called from the service's threads
 
@@ -61,6 +65,9 @@ struct PlannerCounters {
   std::uint64_t no_path = 0;   // sound requests with no path (missions and replans)
   std::uint64_t answers = 0;   // GlobalPath samples written
   std::uint64_t cancelled = 0; // runs stopped because a newer request superseded them
+  std::uint64_t full = 0;      // requests rejected because max_vehicles slots were taken (also in rejected)
+  std::uint64_t freed = 0;     // slots freed (the vehicle's mission disposed or its writer gone)
+  std::uint64_t slots = 0;     // vehicles with state now
   std::string last_error;
 };
 
@@ -94,6 +101,11 @@ class PlannerService {
   // DDS thread, lock held:
   void on_mission(std::unique_ptr<hexnav::dds::Sample<hexnav_msg_MissionRequest>> sample);
   void on_replan(const hexnav_msg_ReplanRequest& r);
+  // The mission_request instance of vehicle_id was disposed or lost its writers: drop its state.
+  void on_mission_gone(std::uint32_t vehicle_id, dds_instance_state_t state);
+  // The vehicle's slot, a new one when there is room; nullptr when max_vehicles are taken.
+  std::shared_ptr<PlannerService::Slot> slot_for(std::uint32_t vehicle_id);
+  std::string full_error(const std::string& who) const;
   void enqueue(std::uint32_t vehicle_id);
   void cancel_running_if(std::uint32_t vehicle_id, std::uint64_t mission_id, std::uint32_t below_plan_id);
   // Lock held:
@@ -120,7 +132,7 @@ class PlannerService {
   mutable std::mutex mutex_;
   std::condition_variable work_cv_;
   bool stopping_ = false;
-  std::map<std::uint32_t, std::unique_ptr<Slot>> slots_;
+  std::map<std::uint32_t, std::shared_ptr<Slot>> slots_;  // shared: the worker keeps one across unlocks
   std::deque<std::uint32_t> queue_;  // vehicles with something owed, each at most once
   Running running_;
   std::atomic<bool> cancel_{false};  // polled by the planner of the running job
