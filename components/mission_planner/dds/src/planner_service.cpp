@@ -1,3 +1,5 @@
+// Over 500 lines on purpose: the service is one unit (its two threads share the slots under one
+// mutex, and every rule of docs/mission-planner.md#the-dds-service-hexnav-mission-planner is here).
 #include "hexnav/mission_planner/adapter/planner_service.hpp"
 
 #include <algorithm>
