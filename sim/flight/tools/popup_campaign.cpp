@@ -1,5 +1,6 @@
 // popup_campaign: the seeded random pop-up campaign of docs/experiments.md#pop-up-campaign.
 //   popup_campaign --scenarios DIR [--missions N] [--seed S] [--csv FILE] [--planner icaco|exact]
+//                  [--dump DIR]   (also writes each mission as DIR/campaign-<seed>.yaml, for hexnav fly)
 // Missions alternate terrain-20 and terrain-30 (mission i uses seed S + i). Prints a summary;
 // --csv writes one line per mission. Exit status 1 when any flight had a violation.
 #include <chrono>
@@ -16,6 +17,7 @@ using namespace hexnav::flight;
 int main(int argc, char** argv) {
   std::string dir = "sim/scenarios";
   std::string csv;
+  std::string dump;
   std::string planner_name = "icaco";
   long missions = 1000;
   std::uint64_t seed0 = 1;
@@ -31,6 +33,7 @@ int main(int argc, char** argv) {
     try {
       if (a == "--scenarios") dir = value();
       else if (a == "--csv") csv = value();
+      else if (a == "--dump") dump = value();
       else if (a == "--planner") planner_name = value();
       else if (a == "--missions") missions = std::stol(value());
       else if (a == "--seed") seed0 = std::stoull(value());
@@ -76,6 +79,7 @@ int main(int argc, char** argv) {
     const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(i);
     const CampaignMap& m = maps[static_cast<std::size_t>(i % 2)];
     const Scenario s = campaign_mission(m, params, seed);
+    if (!dump.empty()) std::ofstream(dump + "/campaign-" + std::to_string(seed) + ".yaml") << to_yaml(s);
     const MissionOutcome o = run_campaign_mission(m, s, seed, planner);
     if (out.is_open()) out << campaign_csv_line(o) << std::flush;
     if (o.end_reason.rfind("error", 0) == 0) ++errors;

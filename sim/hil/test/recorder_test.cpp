@@ -322,10 +322,11 @@ TEST_CASE("fly() on the shared recorder gives the record of the loop before it (
     CHECK(a->end_reason == "holding: no_path (a pop-up covers the goal)");
     check_same_record(s, *a, reference_fly(s, o, planner));
   }
-  SECTION("a pop-up on the start at t = 0: deferred; and a time limit") {
+  SECTION("a pop-up on the start at t = 0: deferred (the guard on); and a time limit") {
     Scenario s = load("u-trap-20");
     s.popups = {{"on-start", s.map.grid().center(s.start), 200.0, 0.0}};
     FlightOptions o = options_for(s);
+    o.popup_guard_m = 300.0;
     const Result<FlightResult> a = fly(s, o, planner);
     REQUIRE(a.ok());
     CHECK(a->popups[0].deferred);

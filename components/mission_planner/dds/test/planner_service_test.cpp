@@ -457,7 +457,14 @@ TEST_CASE("replan requests get plan 1 + k: around the disks, no path or rejected
   SECTION("disks that cut every way: PLAN_NO_PATH with the planner's message") {
     Sample<hexnav_msg_ReplanRequest> r;
     const Vec2 from = g.center(plan1->cells[1]);
-    replan_request(r, 1, 7, 1, from, {{from, 3000.0}}, 0.0);
+    // A ring of six overlapping 1100 m disks 2 km around the vehicle (a disk the vehicle is
+    // inside keeps only its distance, so the ring must not contain it).
+    std::vector<Disk> ring;
+    for (int k = 0; k < 6; ++k) {
+      const double a = k * 3.14159265358979 / 3.0;
+      ring.push_back({from + Vec2{2000.0 * std::cos(a), 2000.0 * std::sin(a)}, 1100.0});
+    }
+    replan_request(r, 1, 7, 1, from, ring, 0.0);
     bus.send(*r);
     const auto p = bus.wait_plan(1, 7, 2);
     REQUIRE(p);
@@ -702,7 +709,7 @@ bool counters_reach(const PlannerService& service, const std::function<bool(cons
   return true;
 }
 
-TEST_CASE("the planner serves at most max_vehicles: beyond, a rejection naming the limit and no state; a mission's end frees its slot", "[planner_dds][service][slots]") {
+TEST_CASE("the planner serves at most max_vehicles: beyond, a rejection naming the limit and no state, and a mission's end frees its slot", "[planner_dds][service][slots]") {
   Bus bus(120);
   LogCapture log;
   PlannerServiceOptions o = options_for(bus, &log);
