@@ -12,6 +12,9 @@ packages=(
   libbenchmark-dev libspdlog-dev libfmt-dev
   cyclonedds-dev cyclonedds-tools libfcl-dev libccd-dev
   iproute2
+  # DDS Security (docs/security.md): the plugins ship in libddsc0debian (cyclonedds-dev pulls it
+  # in); openssl makes the credentials, libssl-dev lets the services check them before starting.
+  openssl libssl-dev
 )
 
 missing=()

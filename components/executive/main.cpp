@@ -11,6 +11,7 @@
 #include "hexnav/common/stop_signals.hpp"
 
 #include "hexnav/dds/config.hpp"
+#include "hexnav/dds/security.hpp"
 #include "hexnav/log/log.hpp"
 #include "hexnav/executive/adapter/service.hpp"
 
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   bool realtime = false;
   bool no_mlock = false;
   int domain = 0;
+  std::string security;
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 230));
   app.add_option("--vehicle-id", o.vehicle_id, "the vehicle this executive flies (the key of its topics)")->capture_default_str();
   auto* ls = app.add_flag("--lockstep", lockstep, "step once per SimClock tick (the simulator is the clock)");
@@ -42,6 +44,7 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority of the loop thread (0: do not ask)")
       ->capture_default_str()
       ->check(CLI::Range(0, 99));
+  app.add_option("--security", security, "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; neither: plain)");
   app.add_flag("--no-mlock", no_mlock, "do not lock memory (mlockall)");
   app.add_option("--status-hz", o.status_hz, "ExecutiveStatus rate, besides every change")->capture_default_str()->check(CLI::Range(0.1, 100.0));
   app.add_option("--exit-after", o.exit_after_s, "stop after this many wall seconds (0: until SIGINT/SIGTERM)")
@@ -73,6 +76,14 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
+
+  // Told to be secure and unable to: refuse to start, naming the file and the fault.
+  std::string security_banner;
+  if (auto bad = hexnav::dds::setup_security(security, &security_banner)) {
+    log->error("{}", *bad);
+    return kExitUsage;
+  }
+  log->info("{}", security_banner);
 
   // SIGINT/SIGTERM are taken synchronously (below), blocked in every thread: DDS's and the
   // service's threads never run a handler.

@@ -20,6 +20,7 @@
 #include "hexnav/common/stop_signals.hpp"
 
 #include "hexnav/dds/config.hpp"
+#include "hexnav/dds/security.hpp"
 #include "hexnav/mission_planner/adapter/planner_service.hpp"
 
 namespace {
@@ -35,11 +36,13 @@ int main(int argc, char** argv) {
   CLI::App app{"hexnav-mission-planner: plans global paths for missions and replan requests over DDS (docs/mission-planner.md)."};
   adapter::PlannerServiceOptions options;
   double exit_after_s = 0.0;
+  std::string security;
   // --domain, --planner-id, --status-period: their ranges and help from the service's table.
   hexnav::params::add_cli_options(app, adapter::planner_service_params(), options);
   app.add_option("--exit-after", exit_after_s, "Exit 0 after this many seconds (0: run until SIGINT or SIGTERM)")
       ->check(CLI::Range(0.0, 1e9))
       ->capture_default_str();
+  app.add_option("--security", security, "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; neither: plain)");
   app.add_flag("--quiet", options.quiet, "Log only errors and failed plans, not every request and answer");
   hexnav::log::Options log_options;
   hexnav::log::add_cli_options(app, log_options);
@@ -59,6 +62,14 @@ int main(int argc, char** argv) {
     log->error("{}", *bad);
     return kExitUsage;
   }
+
+  // Told to be secure and unable to: refuse to start, naming the file and the fault.
+  std::string security_banner;
+  if (auto bad = hexnav::dds::setup_security(security, &security_banner)) {
+    log->error("{}", *bad);
+    return kExitUsage;
+  }
+  log->info("{}", security_banner);
 
   // Before any thread exists (Cyclone starts its own with the domain).
   const hexnav::StopSignals stop_signals;

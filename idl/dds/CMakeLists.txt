@@ -3,9 +3,9 @@
 # the MissionRequest <-> Scenario conversion the three services share. It lives beside the types,
 # not in common/: common/ and every components/*/core never include DDS
 # (tests/architecture_test.cpp checks).
-add_library(hexnav_dds src/dds.cpp src/config.cpp src/mission.cpp)
+add_library(hexnav_dds src/dds.cpp src/config.cpp src/mission.cpp src/security.cpp)
 target_include_directories(hexnav_dds PUBLIC include)
-target_link_libraries(hexnav_dds PUBLIC hexnav_msgs hexnav_common hexnav_options)
+target_link_libraries(hexnav_dds PUBLIC hexnav_msgs hexnav_common hexnav_options PRIVATE OpenSSL::Crypto)
 
 hexnav_add_test(NAME dds_layer_tests
   SOURCES test/dds_layer_test.cpp test/mission_conversion_test.cpp

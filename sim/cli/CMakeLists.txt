@@ -19,3 +19,7 @@ target_link_libraries(hexnav PRIVATE
   nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt hexnav_options)
 # Where `hexnav experiment` finds the scenario library when not run from the repository root.
 target_compile_definitions(hexnav PRIVATE HEXNAV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim/scenarios")
+# `hexnav mission --secure` makes throw-away credentials with deploy/security/make-credentials.sh,
+# found beside the services as hexnav-make-credentials (install-services.sh installs it too).
+configure_file(${PROJECT_SOURCE_DIR}/deploy/security/make-credentials.sh
+  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/hexnav-make-credentials COPYONLY)

@@ -19,6 +19,7 @@
 #include "hexnav/common/child_process.hpp"
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/dds/config.hpp"
+#include "hexnav/dds/security.hpp"
 #include "hexnav/executive/executive.hpp"
 #include "support.hpp"
 
@@ -39,6 +40,8 @@ struct MissionOptions {
   std::string algo = "icaco";
   double timeout_s = 0.0;
   bool keep_logs = false;
+  bool secure = false;     // --secure [DIR]
+  std::string secure_dir;  // empty with --secure: throw-away credentials for this run
 };
 
 std::atomic<int> g_signal{0};
@@ -93,6 +96,29 @@ fs::path bin_dir() {
   return ec ? fs::current_path() : self.parent_path();
 }
 
+// The roles of the three services in a credentials directory (deploy/security/make-credentials.sh).
+constexpr const char* kRoles[] = {"mission-planner", "executive-1", "sim-1"};
+
+// --secure without DIR: credentials made for this run only (one day), removed afterwards.
+struct ThrowAwayCredentials {
+  fs::path dir;
+  ~ThrowAwayCredentials() {
+    std::error_code ec;
+    if (!dir.empty()) fs::remove_all(dir, ec);
+  }
+};
+
+void make_credentials(const fs::path& bin, const fs::path& dir) {
+  const fs::path script = bin / "hexnav-make-credentials";
+  if (::access(script.c_str(), X_OK) != 0)
+    throw UsageError("cannot find " + script.string() + " (deploy/security/make-credentials.sh, copied there by the build)");
+  ChildProcess::Options po;
+  po.args = {"--out", dir.string(), "--days", "1", "--quiet", "--roles", std::string(kRoles[0]) + " " + kRoles[1] + " " + kRoles[2]};
+  ChildProcess p(script, po);
+  const auto st = p.wait_exit(std::chrono::milliseconds(120000));
+  if (!st || *st != 0) throw UsageError("could not make throw-away credentials in " + dir.string() + " with " + script.string());
+}
+
 int run_mission(const MissionOptions& o) {
   // A scenario error is reported before anything starts (the simulator would report the same).
   const Result<Scenario> s = load_scenario(o.scenario);
@@ -113,6 +139,32 @@ int run_mission(const MissionOptions& o) {
     if (::access((bin / n).c_str(), X_OK) != 0)
       throw UsageError("cannot find " + (bin / n).string() + " (build it beside hexnav, or set HEXNAV_BIN_DIR)");
   }
+  // Secured: every service gets its role's directory, checked here first (each service checks
+  // it again and refuses to start on a fault, exit status 2).
+  ThrowAwayCredentials throw_away;
+  fs::path credentials;
+  if (o.secure) {
+    if (o.secure_dir.empty()) {
+      std::string tmpl = (fs::temp_directory_path() / "hexnav-secure-XXXXXX").string();
+      if (::mkdtemp(tmpl.data()) == nullptr) throw UsageError("cannot create a temporary directory for credentials");
+      throw_away.dir = tmpl;
+      make_credentials(bin, throw_away.dir);
+      credentials = throw_away.dir;
+    } else {
+      credentials = o.secure_dir;
+    }
+    for (const char* role : kRoles) {
+      const dds::CredentialCheck c = dds::check_credentials(credentials / role);
+      if (!c.credentials) {
+        std::fprintf(stderr, "hexnav mission: --secure: %s\n", c.error.c_str());
+        return kExitBadInput;
+      }
+    }
+  }
+  const auto security_args = [&](int i) {
+    return o.secure ? std::vector<std::string>{"--security", (credentials / kRoles[i]).string()} : std::vector<std::string>{};
+  };
+
   // Cyclone takes XML text in the variable as well as a file URI: without one, loopback only.
   if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri == nullptr || *uri == '\0')
     ::setenv("CYCLONEDDS_URI", dds::loopback_config_xml().c_str(), 1);
@@ -146,15 +198,22 @@ int run_mission(const MissionOptions& o) {
                                     "--algo", o.algo};
   sim_args.insert(sim_args.end(), mode_args.begin(), mode_args.end());
   if (!stderr_is_tty()) sim_args.push_back("--quiet");
+  std::vector<std::string> planner_args{"--domain", domain};
+  for (auto* v : {&planner_args, &exec_args, &sim_args}) {
+    const int i = v == &planner_args ? 0 : v == &exec_args ? 1 : 2;
+    const auto extra = security_args(i);
+    v->insert(v->end(), extra.begin(), extra.end());
+  }
 
   std::vector<std::unique_ptr<Child>> services;
-  services.push_back(std::make_unique<Child>("hexnav-mission-planner", bin / names[0], std::vector<std::string>{"--domain", domain},
-                                             logs / "planner.log"));
+  services.push_back(std::make_unique<Child>("hexnav-mission-planner", bin / names[0], planner_args, logs / "planner.log"));
   services.push_back(std::make_unique<Child>("hexnav-executive", bin / names[1], exec_args, logs / "executive.log"));
   Child sim("hexnav-sim", bin / names[2], sim_args, {});
-  std::fprintf(stderr, "hexnav mission: hexnav-mission-planner (pid %d), hexnav-executive (pid %d, %s), hexnav-sim (pid %d) on DDS domain %s\n",
+  std::fprintf(stderr, "hexnav mission: hexnav-mission-planner (pid %d), hexnav-executive (pid %d, %s), hexnav-sim (pid %d) on DDS domain %s, %s\n",
                static_cast<int>(services[0]->pid()), static_cast<int>(services[1]->pid()),
-               o.realtime ? "real time" : "lockstep", static_cast<int>(sim.pid()), domain.c_str());
+               o.realtime ? "real time" : "lockstep", static_cast<int>(sim.pid()), domain.c_str(),
+               !o.secure ? "plain (no DDS Security)"
+                         : ("secured with " + (throw_away.dir.empty() ? credentials.string() : "throw-away credentials")).c_str());
 
   // Wait for the simulator; stop it early when a service dies, on the overall timeout or a signal
   // (it then ends the mission "interrupted" and still writes what it recorded).
@@ -225,8 +284,15 @@ Command add_mission_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--timeout", o->timeout_s, "Stop the mission after this many wall seconds (default: none)")
       ->check(CLI::Range(1.0, 1e7));
+  auto* secure = sub->add_option("--secure", o->secure_dir,
+                                  "Fly with DDS Security: the credentials directory of make-credentials.sh (its mission-planner, "
+                                  "executive-1 and sim-1 roles); without DIR, throw-away credentials for this run")
+                      ->expected(0, 1);
   sub->add_flag("--keep-logs", o->keep_logs, "Keep DIR/logs (the services' logs) after a clean run too");
-  return {sub, [o] { return run_mission(*o); }};
+  return {sub, [o, secure] {
+            o->secure = secure->count() > 0;
+            return run_mission(*o);
+          }};
 }
 
 }  // namespace hexnav::cli

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "hexnav/dds/security.hpp"
 #include "hexnav/hil/options.hpp"
 #include "hexnav/hil/simulator.hpp"
 
@@ -19,6 +20,13 @@ int main(int argc, char** argv) {
   std::fputs(parsed.out.c_str(), stdout);
   std::fputs(parsed.err.c_str(), stderr);
   if (!parsed.options) return parsed.exit_code;
+  // Told to be secure and unable to: refuse to start, naming the file and the fault (status 2).
+  std::string banner;
+  if (auto bad = hexnav::dds::setup_security(parsed.options->security, &banner)) {
+    std::fprintf(stderr, "hexnav-sim: %s\n", bad->c_str());
+    return 2;
+  }
+  if (!parsed.options->quiet) std::fprintf(stderr, "hexnav-sim: %s\n", banner.c_str());
 
   // SIGINT/SIGTERM end the mission early: the record so far is still written (exit 1).
   struct sigaction sa {};

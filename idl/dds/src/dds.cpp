@@ -4,6 +4,7 @@
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/entity.hpp"
 #include "hexnav/dds/qos.hpp"
+#include "hexnav/dds/security.hpp"
 
 namespace hexnav::dds {
 
@@ -18,8 +19,42 @@ dds_return_t check(dds_return_t rc, const char* what) {
 Domain::Domain(dds_domainid_t id, const std::string& xml_config)
     : Entity(check(dds_create_domain(id, xml_config.c_str()), "dds_create_domain")), id_(id) {}
 
+namespace {
+
+// The participant QoS of DDS Security: Cyclone's builtin plugins (shipped in libddsc0debian)
+// and the role's files (docs/security.md).
+dds_entity_t create_participant(dds_domainid_t domain, const Credentials* c) {
+  if (c == nullptr) return check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
+  dds_qos_t* qos = dds_create_qos();
+  const auto file = [](const std::filesystem::path& p) { return "file:" + p.string(); };
+  dds_qset_prop(qos, "dds.sec.auth.library.path", "dds_security_auth");
+  dds_qset_prop(qos, "dds.sec.auth.library.init", "init_authentication");
+  dds_qset_prop(qos, "dds.sec.auth.library.finalize", "finalize_authentication");
+  dds_qset_prop(qos, "dds.sec.crypto.library.path", "dds_security_crypto");
+  dds_qset_prop(qos, "dds.sec.crypto.library.init", "init_crypto");
+  dds_qset_prop(qos, "dds.sec.crypto.library.finalize", "finalize_crypto");
+  dds_qset_prop(qos, "dds.sec.access.library.path", "dds_security_ac");
+  dds_qset_prop(qos, "dds.sec.access.library.init", "init_access_control");
+  dds_qset_prop(qos, "dds.sec.access.library.finalize", "finalize_access_control");
+  dds_qset_prop(qos, "dds.sec.auth.identity_ca", file(c->identity_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.identity_certificate", file(c->identity).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.private_key", file(c->private_key).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions_ca", file(c->permissions_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.access.governance", file(c->governance).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions", file(c->permissions).c_str());
+  if (c->crl) dds_qset_prop(qos, "org.eclipse.cyclonedds.sec.auth.crl", file(*c->crl).c_str());
+  const dds_entity_t p = dds_create_participant(domain, qos, nullptr);
+  dds_delete_qos(qos);
+  return check(p, "dds_create_participant (secured)");
+}
+
+}  // namespace
+
 Participant::Participant(dds_domainid_t domain)
-    : Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant")) {}
+    : Entity(create_participant(domain, credentials_in_use() ? &*credentials_in_use() : nullptr)) {}
+
+Participant::Participant(dds_domainid_t domain, const Credentials* credentials)
+    : Entity(create_participant(domain, credentials)) {}
 
 GuardCondition::GuardCondition(const Participant& p)
     : Entity(check(dds_create_guardcondition(p.handle()), "dds_create_guardcondition")) {}

@@ -84,6 +84,7 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
   app.add_option("--max-time", o.max_time_s, "Stop after this many simulated seconds (default: automatic, as hexnav fly)")
       ->check(CLI::Range(1.0, 1e7));
   app.add_option("--withhold-state", withhold, "Fault injection: no VehicleState in [FROM, TO) simulated seconds (FROM:TO)");
+  app.add_option("--security", o.security, "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; neither: plain)");
   app.add_flag("--field-form", o.field_form, "Send the map as MissionRequest fields instead of the scenario's YAML text");
   app.add_flag("--quiet", o.quiet, "No progress lines on stderr (warnings and errors still)");
   log::add_cli_options(app, o.log);

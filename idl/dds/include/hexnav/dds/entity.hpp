@@ -64,10 +64,15 @@ class Domain : public Entity {
   dds_domainid_t id_;
 };
 
+struct Credentials;
+
 class Participant : public Entity {
  public:
-  // DDS_DOMAIN_DEFAULT: the domain of CYCLONEDDS_URI's config (0 when it says "any").
+  // DDS_DOMAIN_DEFAULT: the domain of CYCLONEDDS_URI's config (0 when it says "any"). Secured
+  // with the process's credentials when use_credentials() installed some (security.hpp).
   explicit Participant(dds_domainid_t domain = DDS_DOMAIN_DEFAULT);
+  // Secured with `credentials` (nullptr: plain), whatever the process uses (tests, intruders).
+  Participant(dds_domainid_t domain, const Credentials* credentials);
 };
 
 // A guard condition: wakes a waitset from another thread or a signal handler (shutdown).

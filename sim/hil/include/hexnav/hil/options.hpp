@@ -38,6 +38,7 @@ struct SimOptions {
   // Fault injection: no VehicleState in [from, to) simulated seconds, SimClock.state_seq = 0.
   std::optional<double> withhold_from_s;
   std::optional<double> withhold_to_s;
+  std::string security;            // --security DIR (or $HEXNAV_SECURITY_DIR): the role's credentials
   bool field_form = false;         // send the map as MissionRequest fields, not the YAML text
   bool quiet = false;              // no progress lines on stderr (the summary is still printed)
   log::Options log;                // --log-level, --log-sink (hexnav_log); --quiet: warnings and errors only

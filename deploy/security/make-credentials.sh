@@ -1,0 +1,337 @@
+#!/usr/bin/env bash
+# Makes the DDS Security credentials of a hexnav flight system (docs/security.md):
+#   deploy/security/make-credentials.sh [--out DIR] [--vehicles "1 2 ..."] [--days N]
+#                                       [--ca-days N] [--domains MIN-MAX] [--roles "R1 R2 ..."] [--quiet]
+#   deploy/security/make-credentials.sh --out DIR --role ROLE --start YYYYMMDDHHMMSSZ --end YYYYMMDDHHMMSSZ
+#   deploy/security/make-credentials.sh --out DIR --revoke ROLE
+# DIR (default ./hexnav-credentials) gets:
+#   ca/            the CA's key and database: keep it off the vehicles (mode 0700)
+#   governance.xml the domain's rules (what is encrypted, what is signed, why)
+#   ROLE/          one directory per role, mode 0700, to copy to the host that runs it:
+#                  identity_ca.pem permissions_ca.pem identity.pem identity_key.pem (0600)
+#                  governance.p7s permissions.xml permissions.p7s crl.pem
+# Roles: mission-planner, executive-N, vehicle-N (autopilot and sensors), sim-N (hexnav-sim in
+# HIL: vehicle N, its clock and the ground station in one participant), ground-station, observer
+# (read-only), ddsperf (benchmarks). One CA signs identities and permissions (identity CA =
+# permissions CA). Keys are EC P-256. Idempotent: an existing CA and identities are kept (an
+# identity is re-issued only when missing, expired or not from this CA); documents are signed
+# again only when their text changed. --role with --start/--end issues that role's identity with
+# the given validity (tests: an expired certificate). --revoke ROLE revokes its certificate and
+# writes the CRL every role directory then carries (docs/security.md#revoke-a-role). --roles
+# makes only the roles named (`hexnav mission --secure`'s throw-away credentials).
+set -euo pipefail
+umask 077
+
+out=hexnav-credentials
+vehicles="1"
+days=365
+ca_days=3650
+domains="0-230"
+quiet=0
+only_role=
+start=
+end=
+revoke=
+roles=
+while (($#)); do
+  case $1 in
+    --out) out=${2:?--out needs a directory}; shift 2 ;;
+    --vehicles) vehicles=${2:?--vehicles needs ids}; shift 2 ;;
+    --days) days=${2:?--days needs a number}; shift 2 ;;
+    --ca-days) ca_days=${2:?--ca-days needs a number}; shift 2 ;;
+    --domains) domains=${2:?--domains needs MIN-MAX}; shift 2 ;;
+    --role) only_role=${2:?--role needs a role}; shift 2 ;;
+    --start) start=${2:?--start needs a date}; shift 2 ;;
+    --end) end=${2:?--end needs a date}; shift 2 ;;
+    --revoke) revoke=${2:?--revoke needs a role}; shift 2 ;;
+    --roles) roles=${2:?--roles needs role names}; shift 2 ;;
+    --quiet) quiet=1; shift ;;
+    -h|--help) awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "${BASH_SOURCE[0]}"; exit 0 ;;
+    *) echo "make-credentials: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[[ $domains =~ ^([0-9]+)-([0-9]+)$ ]] || { echo "make-credentials: --domains wants MIN-MAX, got '$domains'" >&2; exit 2; }
+dmin=${BASH_REMATCH[1]}
+dmax=${BASH_REMATCH[2]}
+for v in $vehicles; do
+  [[ $v =~ ^[0-9]+$ ]] || { echo "make-credentials: vehicle id '$v' is not a number" >&2; exit 2; }
+done
+command -v openssl >/dev/null || { echo "make-credentials: openssl is not installed" >&2; exit 1; }
+say() { ((quiet)) || echo "make-credentials: $*"; }
+
+# ---- The permissions table: docs/dds.md#topics, one line per topic. ------------------------
+# topic (without hexnav/) | roles that write it | roles that read it
+# Role "executive", "vehicle" and "sim" stand for every executive-N, vehicle-N, sim-N.
+# flight_command: the ground station's commands to the executive (fail-safe flight).
+TOPICS=(
+  "mission_request  | ground-station sim                  | mission-planner executive"
+  "global_path      | mission-planner                     | executive sim ground-station observer"
+  "replan_request   | executive                           | mission-planner sim ground-station"
+  "threat_report    | vehicle sim                         | executive ground-station observer"
+  "vehicle_state    | vehicle sim                         | executive ground-station observer"
+  "velocity_command | executive                           | vehicle sim"
+  "sim_clock        | sim                                 | executive observer"
+  "executive_status | executive                           | sim ground-station observer"
+  "planner_status   | mission-planner                     | executive sim ground-station observer"
+  "flight_command   | ground-station sim                  | executive"
+)
+# Data protection per topic (governance), with the reason (docs/security.md#governance).
+#   ENCRYPT: the mission's plans, threats and commands: confidential and tamper-proof.
+#   SIGN:    the 10 Hz streams (state, command, clock) are authenticated and tamper-proof by
+#            RTPS protection (ENCRYPT) already; a second pass per sample would double the work.
+declare -A PROTECT=(
+  [mission_request]=ENCRYPT [global_path]=ENCRYPT [replan_request]=ENCRYPT
+  [threat_report]=ENCRYPT [flight_command]=ENCRYPT [executive_status]=ENCRYPT [planner_status]=ENCRYPT
+  [vehicle_state]=NONE [velocity_command]=NONE [sim_clock]=NONE
+)
+RTPS_PROTECTION=${HEXNAV_RTPS_PROTECTION:-ENCRYPT}
+STREAM_PROTECTION=${HEXNAV_STREAM_PROTECTION:-}
+ddsperf_topics="DDSPerf*"
+
+base_roles() {  # the generic role names: executive/vehicle/sim expand per vehicle
+  echo "mission-planner ground-station observer ddsperf"
+  for v in $vehicles; do echo "executive-$v vehicle-$v sim-$v"; done
+}
+generic() { local r=$1; r=${r%-[0-9]*}; echo "$r"; }  # executive-3 -> executive
+
+mkdir -p "$out"
+chmod 0700 "$out"
+ca=$out/ca
+mkdir -p "$ca"
+chmod 0700 "$ca"
+
+# ---- The CA ---------------------------------------------------------------------------
+cat > "$ca/openssl.cnf" <<EOF
+[ ca ]
+default_ca = hexnav_ca
+[ hexnav_ca ]
+dir = $ca
+database = \$dir/index.txt
+serial = \$dir/serial
+crlnumber = \$dir/crlnumber
+new_certs_dir = \$dir/issued
+certificate = \$dir/ca.pem
+private_key = \$dir/ca_key.pem
+default_md = sha256
+default_days = $days
+default_crl_days = $days
+policy = anything
+unique_subject = no
+copy_extensions = none
+[ anything ]
+commonName = supplied
+organizationName = optional
+organizationalUnitName = optional
+[ req ]
+distinguished_name = dn
+prompt = no
+[ dn ]
+CN = hexnav
+[ v3_ca ]
+basicConstraints = critical, CA:true
+keyUsage = critical, keyCertSign, cRLSign, digitalSignature
+subjectKeyIdentifier = hash
+[ v3_identity ]
+basicConstraints = critical, CA:false
+keyUsage = critical, digitalSignature, keyAgreement
+EOF
+mkdir -p "$ca/issued"
+[[ -e $ca/index.txt ]] || : > "$ca/index.txt"
+[[ -e $ca/serial ]] || echo 1000 > "$ca/serial"
+[[ -e $ca/crlnumber ]] || echo 1000 > "$ca/crlnumber"
+
+ca_valid() { [[ -s $ca/ca.pem && -s $ca/ca_key.pem ]] && openssl x509 -in "$ca/ca.pem" -noout -checkend 86400 >/dev/null 2>&1; }
+if ! ca_valid; then
+  openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$ca/ca_key.pem" 2>/dev/null
+  chmod 0600 "$ca/ca_key.pem"
+  openssl req -new -x509 -config "$ca/openssl.cnf" -extensions v3_ca -key "$ca/ca_key.pem" \
+    -subj "/CN=hexnav CA/O=hexnav" -days "$ca_days" -sha256 -out "$ca/ca.pem"
+  say "new CA $ca/ca.pem, valid until $(openssl x509 -in "$ca/ca.pem" -noout -enddate | cut -d= -f2)"
+fi
+
+subject_of() { echo "CN=$1,O=hexnav"; }
+
+# issue ROLE [START END]: the role's key (kept when present) and certificate
+issue() {
+  local role=$1 s=${2:-} e=${3:-} dir=$out/$1
+  mkdir -p "$dir"
+  chmod 0700 "$dir"
+  if [[ ! -s $dir/identity_key.pem ]]; then
+    openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$dir/identity_key.pem" 2>/dev/null
+  fi
+  chmod 0600 "$dir/identity_key.pem"
+  if [[ -z $s && -s $dir/identity.pem ]] &&
+     openssl verify -CAfile "$ca/ca.pem" "$dir/identity.pem" >/dev/null 2>&1 &&
+     openssl x509 -in "$dir/identity.pem" -noout -checkend 86400 >/dev/null 2>&1 &&
+     [[ $(openssl x509 -in "$dir/identity.pem" -noout -pubkey) == $(openssl pkey -in "$dir/identity_key.pem" -pubout) ]]; then
+    return 0
+  fi
+  openssl req -new -config "$ca/openssl.cnf" -key "$dir/identity_key.pem" -subj "/CN=$role/O=hexnav" \
+    -out "$dir/identity.csr"
+  local dates=(-days "$days")
+  [[ -n $s ]] && dates=(-startdate "$s" -enddate "$e")
+  openssl ca -batch -config "$ca/openssl.cnf" -extensions v3_identity -notext "${dates[@]}" \
+    -in "$dir/identity.csr" -out "$dir/identity.pem" 2>/dev/null
+  rm -f "$dir/identity.csr"
+  chmod 0644 "$dir/identity.pem"
+  say "$role: identity $(subject_of "$role"), valid until $(openssl x509 -in "$dir/identity.pem" -noout -enddate | cut -d= -f2)"
+}
+
+# sign_if_changed XML P7S: S/MIME-signs XML with the CA when the signed copy is not of this text
+sign_if_changed() {
+  local xml=$1 p7s=$2
+  # -text wraps the document in a text/plain MIME part with CRLF line ends: compare without them
+  if [[ -s $p7s ]] && openssl smime -verify -text -in "$p7s" -CAfile "$ca/ca.pem" 2>/dev/null | tr -d '\r' > "$p7s.text" &&
+     cmp -s "$p7s.text" "$xml"; then
+    rm -f "$p7s.text"
+    return 0
+  fi
+  rm -f "$p7s.text"
+  openssl smime -sign -in "$xml" -text -out "$p7s" -signer "$ca/ca.pem" -inkey "$ca/ca_key.pem"
+  chmod 0644 "$p7s"
+}
+
+iso() { date -u -d "$1" +%Y-%m-%dT%H:%M:%S; }  # openssl's date -> the permissions' format
+
+# ---- Governance -----------------------------------------------------------------------
+topic_rule() {  # topic_rule EXPRESSION DATA_PROTECTION
+  cat <<EOF
+        <topic_rule>
+          <topic_expression>$1</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>NONE</metadata_protection_kind>
+          <data_protection_kind>$2</data_protection_kind>
+        </topic_rule>
+EOF
+}
+{
+  cat <<EOF
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- hexnav's domain governance (made by deploy/security/make-credentials.sh; docs/security.md):
+     only authenticated participants join; discovery and liveliness are encrypted; every RTPS
+     message is protected ($RTPS_PROTECTION); each topic's payload as listed. -->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
+  <domain_access_rules>
+    <domain_rule>
+      <domains><id_range><min>$dmin</min><max>$dmax</max></id_range></domains>
+      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
+      <enable_join_access_control>true</enable_join_access_control>
+      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
+      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
+      <rtps_protection_kind>$RTPS_PROTECTION</rtps_protection_kind>
+      <topic_access_rules>
+EOF
+  for row in "${TOPICS[@]}"; do
+    t=$(echo "${row%%|*}" | xargs)
+    p=${PROTECT[$t]:?"make-credentials: no protection kind for topic $t"}
+    [[ -n $STREAM_PROTECTION && $p == NONE ]] && p=$STREAM_PROTECTION
+    topic_rule "hexnav/$t" "$p"
+  done
+  topic_rule "$ddsperf_topics" "${STREAM_PROTECTION:-NONE}"
+  cat <<EOF
+      </topic_access_rules>
+    </domain_rule>
+  </domain_access_rules>
+</dds>
+EOF
+} > "$out/governance.xml.new"
+if cmp -s "$out/governance.xml.new" "$out/governance.xml"; then rm "$out/governance.xml.new"; else mv "$out/governance.xml.new" "$out/governance.xml"; fi
+chmod 0644 "$out/governance.xml"
+sign_if_changed "$out/governance.xml" "$out/governance.p7s"
+
+# ---- Revocation -----------------------------------------------------------------------
+if [[ -n $revoke ]]; then
+  [[ -s $out/$revoke/identity.pem ]] || { echo "make-credentials: no identity for role '$revoke' in $out" >&2; exit 2; }
+  openssl ca -config "$ca/openssl.cnf" -revoke "$out/$revoke/identity.pem" 2>/dev/null || true
+  say "$revoke: revoked"
+fi
+if [[ -n $revoke || ! -s $ca/crl.pem ]]; then
+  openssl ca -config "$ca/openssl.cnf" -gencrl -out "$ca/crl.pem" 2>/dev/null
+fi
+chmod 0644 "$ca/crl.pem"
+
+# ---- Identities and permissions -------------------------------------------------------
+# topics_of ROLE COLUMN (2 = writes, 3 = reads): the role's topics, one a line
+topics_of() {
+  local g
+  g=$(generic "$1")
+  for row in "${TOPICS[@]}"; do
+    IFS='|' read -r t w r <<<"$row"
+    local col=$w
+    [[ $2 == 3 ]] && col=$r
+    for x in $col; do
+      if [[ $x == "$g" || $x == "$1" ]]; then echo "hexnav/$(echo "$t" | xargs)"; break; fi
+    done
+  done
+  if [[ $g == ddsperf ]]; then echo "$ddsperf_topics"; fi
+}
+
+permissions() {  # permissions ROLE: the role's permissions document on stdout
+  local role=$1 dir=$out/$1 nb na
+  nb=$(iso "$(openssl x509 -in "$dir/identity.pem" -noout -startdate | cut -d= -f2)")
+  na=$(iso "$(openssl x509 -in "$dir/identity.pem" -noout -enddate | cut -d= -f2)")
+  cat <<EOF
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Permissions of hexnav role $role (deploy/security/make-credentials.sh; docs/security.md). -->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name="$role">
+      <subject_name>$(subject_of "$role")</subject_name>
+      <validity><not_before>$nb</not_before><not_after>$na</not_after></validity>
+      <allow_rule>
+        <domains><id_range><min>$dmin</min><max>$dmax</max></id_range></domains>
+EOF
+  local w r parts=
+  # ddsperf puts its ping/pong endpoints in partitions of its own (DDSPerf:...); hexnav uses none
+  [[ $(generic "$role") == ddsperf ]] && parts="<partitions><partition>*</partition></partitions>"
+  w=$(topics_of "$role" 2)
+  r=$(topics_of "$role" 3)
+  if [[ -n $w ]]; then
+    echo "        <publish><topics>"
+    for t in $w; do echo "          <topic>$t</topic>"; done
+    echo "        </topics>$parts</publish>"
+  fi
+  if [[ -n $r ]]; then
+    echo "        <subscribe><topics>"
+    for t in $r; do echo "          <topic>$t</topic>"; done
+    echo "        </topics>$parts</subscribe>"
+  fi
+  cat <<EOF
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>
+EOF
+}
+
+finish_role() {  # the role directory's documents
+  local role=$1 dir=$out/$1
+  cp "$ca/ca.pem" "$dir/identity_ca.pem.new"
+  cp "$ca/ca.pem" "$dir/permissions_ca.pem.new"
+  cp "$out/governance.p7s" "$dir/governance.p7s.new"
+  cp "$ca/crl.pem" "$dir/crl.pem.new"
+  for f in identity_ca.pem permissions_ca.pem governance.p7s crl.pem; do
+    if cmp -s "$dir/$f.new" "$dir/$f"; then rm "$dir/$f.new"; else mv "$dir/$f.new" "$dir/$f"; fi
+    chmod 0644 "$dir/$f"
+  done
+  permissions "$role" > "$dir/permissions.xml.new"
+  if cmp -s "$dir/permissions.xml.new" "$dir/permissions.xml"; then rm "$dir/permissions.xml.new"; else mv "$dir/permissions.xml.new" "$dir/permissions.xml"; fi
+  chmod 0644 "$dir/permissions.xml"
+  sign_if_changed "$dir/permissions.xml" "$dir/permissions.p7s"
+}
+
+if [[ -n $only_role ]]; then
+  [[ -z $start || -n $end ]] || { echo "make-credentials: --start needs --end" >&2; exit 2; }
+  issue "$only_role" "$start" "$end"
+  finish_role "$only_role"
+  exit 0
+fi
+for role in ${roles:-$(base_roles)}; do
+  issue "$role"
+  finish_role "$role"
+done
+say "credentials in $out (CA valid until $(openssl x509 -in "$ca/ca.pem" -noout -enddate | cut -d= -f2); identities for $days days)"

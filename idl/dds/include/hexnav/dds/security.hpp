@@ -1,0 +1,54 @@
+#pragma once
+
+// DDS Security for hexnav's participants (docs/security.md): one role directory of credentials
+// (deploy/security/make-credentials.sh), checked here before any participant exists so that a
+// service told to be secure and unable to be says which file is wrong and why, then handed to
+// Cyclone's plugins (authentication PKI-DH, access control, AES-GCM-GMAC) as participant QoS
+// properties.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace hexnav::dds {
+
+// The environment variable every service and `hexnav mission` read when --security is not given.
+inline constexpr const char* kSecurityEnv = "HEXNAV_SECURITY_DIR";
+
+// One role's files, absolute paths (the names make-credentials.sh writes).
+struct Credentials {
+  std::filesystem::path dir;
+  std::filesystem::path identity_ca, identity, private_key, permissions_ca, governance, permissions;
+  std::optional<std::filesystem::path> crl;  // crl.pem when present
+  std::string subject;                       // the identity's subject, e.g. "CN=executive-1,O=hexnav"
+  std::string not_after;                     // the identity's expiry, e.g. "Dec 18 18:03:11 2027 GMT"
+};
+
+// Either the checked credentials or an error naming the file and the fault (missing,
+// unreadable, readable by others, not PEM, expired, not yet valid, not signed by the CA,
+// revoked, key not the certificate's, bad S/MIME signature, permissions for another subject or
+// expired).
+struct CredentialCheck {
+  std::optional<Credentials> credentials;
+  std::string error;
+};
+
+// Checks the role directory `dir` with OpenSSL: certificates against the CAs (and the CRL),
+// the key against the certificate, governance and permissions against the permissions CA, the
+// permissions' subject and validity against the identity.
+CredentialCheck check_credentials(const std::filesystem::path& dir);
+
+// Process-wide: every Participant created after this call authenticates with `c` (nullopt:
+// plain participants again). Services call it once in main, before their participants exist.
+void use_credentials(std::optional<Credentials> c);
+const std::optional<Credentials>& credentials_in_use();
+
+// --security's value when given, else $HEXNAV_SECURITY_DIR, else empty (plain).
+std::string security_dir(const std::string& flag_value);
+
+// For services' main: resolves the directory (flag, then environment), checks it and installs
+// it. Returns nothing when the process runs plain or secured as asked, else the message to print
+// before exiting with status 2. `banner` gets "plain (no --security)" or the role and expiry.
+std::optional<std::string> setup_security(const std::string& flag_value, std::string* banner);
+
+}  // namespace hexnav::dds

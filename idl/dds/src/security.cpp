@@ -1,0 +1,268 @@
+#include "hexnav/dds/security.hpp"
+
+#include <openssl/bio.h>
+#include <openssl/err.h>
+#include <openssl/pem.h>
+#include <openssl/pkcs7.h>
+#include <openssl/x509.h>
+#include <openssl/x509_vfy.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <ctime>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+namespace hexnav::dds {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+template <class T, void (*F)(T*)>
+struct Free {
+  void operator()(T* p) const { F(p); }
+};
+using Bio = std::unique_ptr<BIO, Free<BIO, BIO_free_all>>;
+using Cert = std::unique_ptr<X509, Free<X509, X509_free>>;
+using Key = std::unique_ptr<EVP_PKEY, Free<EVP_PKEY, EVP_PKEY_free>>;
+using Store = std::unique_ptr<X509_STORE, Free<X509_STORE, X509_STORE_free>>;
+using StoreCtx = std::unique_ptr<X509_STORE_CTX, Free<X509_STORE_CTX, X509_STORE_CTX_free>>;
+using Pkcs7 = std::unique_ptr<PKCS7, Free<PKCS7, PKCS7_free>>;
+using Crl = std::unique_ptr<X509_CRL, Free<X509_CRL, X509_CRL_free>>;
+
+struct Fault {
+  std::string text;
+};
+
+std::string openssl_error() {
+  const unsigned long e = ERR_get_error();
+  ERR_clear_error();
+  if (e == 0) return "no detail from OpenSSL";
+  char buf[256];
+  ERR_error_string_n(e, buf, sizeof buf);
+  return buf;
+}
+
+std::string asn1_time(const ASN1_TIME* t) {
+  Bio b(BIO_new(BIO_s_mem()));
+  ASN1_TIME_print(b.get(), t);
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(b.get(), &data);
+  return std::string(data, static_cast<size_t>(n));
+}
+
+// The file must exist and be readable; returns it opened.
+Bio open_file(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::exists(p, ec)) throw Fault{p.string() + ": missing"};
+  Bio b(BIO_new_file(p.c_str(), "r"));
+  if (!b) throw Fault{p.string() + ": cannot be read (" + openssl_error() + ")"};
+  return b;
+}
+
+Cert load_cert(const fs::path& p) {
+  Bio b = open_file(p);
+  Cert c(PEM_read_bio_X509(b.get(), nullptr, nullptr, nullptr));
+  if (!c) throw Fault{p.string() + ": not a PEM certificate (" + openssl_error() + ")"};
+  return c;
+}
+
+// A CA certificate: parses, and is valid now.
+Cert load_ca(const fs::path& p) {
+  Cert c = load_cert(p);
+  if (X509_cmp_current_time(X509_get0_notAfter(c.get())) < 0)
+    throw Fault{p.string() + ": the CA certificate expired on " + asn1_time(X509_get0_notAfter(c.get()))};
+  if (X509_cmp_current_time(X509_get0_notBefore(c.get())) > 0)
+    throw Fault{p.string() + ": the CA certificate is not valid before " + asn1_time(X509_get0_notBefore(c.get()))};
+  return c;
+}
+
+Store store_of(const Cert& ca, const Crl* crl) {
+  Store s(X509_STORE_new());
+  X509_STORE_add_cert(s.get(), ca.get());
+  if (crl != nullptr) {
+    X509_STORE_add_crl(s.get(), crl->get());
+    X509_STORE_set_flags(s.get(), X509_V_FLAG_CRL_CHECK);
+  }
+  return s;
+}
+
+std::string subject_of(X509* c) {
+  // RFC 2253 order is reversed (most specific first), the one make-credentials.sh writes too.
+  Bio b(BIO_new(BIO_s_mem()));
+  X509_NAME_print_ex(b.get(), X509_get_subject_name(c), 0, XN_FLAG_RFC2253);
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(b.get(), &data);
+  return std::string(data, static_cast<size_t>(n));
+}
+
+// "CN=a,O=b" and "O=b, CN=a" are the same name: compare the sorted, trimmed parts.
+std::vector<std::string> name_parts(const std::string& name) {
+  std::vector<std::string> parts;
+  std::stringstream in(name);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    const auto b = part.find_first_not_of(" \t\n");
+    const auto e = part.find_last_not_of(" \t\n");
+    if (b != std::string::npos) parts.push_back(part.substr(b, e - b + 1));
+  }
+  std::sort(parts.begin(), parts.end());
+  return parts;
+}
+
+// Verifies an S/MIME-signed document against the permissions CA; returns its text.
+std::string verified_document(const fs::path& p, const Cert& ca, const fs::path& ca_path, const char* what) {
+  Bio in = open_file(p);
+  BIO* content = nullptr;
+  Pkcs7 p7(SMIME_read_PKCS7(in.get(), &content));
+  Bio content_owner(content);
+  if (!p7) throw Fault{p.string() + ": not an S/MIME signed " + std::string(what) + " (" + openssl_error() + ")"};
+  Store store = store_of(ca, nullptr);
+  Bio out(BIO_new(BIO_s_mem()));
+  if (PKCS7_verify(p7.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1)
+    throw Fault{p.string() + ": bad S/MIME signature: the " + std::string(what) + " was changed after signing or is not signed by the permissions CA " +
+                ca_path.string() + " (" + openssl_error() + ")"};
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(out.get(), &data);
+  return std::string(data, static_cast<size_t>(n));
+}
+
+std::string element(const std::string& doc, const std::string& name) {
+  const std::string open = "<" + name + ">", close = "</" + name + ">";
+  const auto b = doc.find(open);
+  if (b == std::string::npos) return {};
+  const auto e = doc.find(close, b);
+  if (e == std::string::npos) return {};
+  return doc.substr(b + open.size(), e - b - open.size());
+}
+
+// "2027-12-18T18:03:11" (UTC) -> seconds since the epoch; -1 when not that form.
+long long iso_utc(const std::string& s) {
+  std::tm tm{};
+  std::istringstream in(s);
+  in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
+  if (in.fail()) return -1;
+  return static_cast<long long>(timegm(&tm));
+}
+
+Credentials check(const fs::path& dir_in) {
+  std::error_code ec;
+  if (!fs::is_directory(dir_in, ec)) throw Fault{dir_in.string() + ": missing (not a directory of credentials)"};
+  const fs::path dir = fs::absolute(dir_in);
+  Credentials c;
+  c.dir = dir;
+  c.identity_ca = dir / "identity_ca.pem";
+  c.identity = dir / "identity.pem";
+  c.private_key = dir / "identity_key.pem";
+  c.permissions_ca = dir / "permissions_ca.pem";
+  c.governance = dir / "governance.p7s";
+  c.permissions = dir / "permissions.p7s";
+
+  const Cert ca = load_ca(c.identity_ca);
+  Crl crl;
+  if (fs::exists(dir / "crl.pem", ec)) {
+    c.crl = dir / "crl.pem";
+    Bio b = open_file(*c.crl);
+    crl.reset(PEM_read_bio_X509_CRL(b.get(), nullptr, nullptr, nullptr));
+    if (!crl) throw Fault{c.crl->string() + ": not a PEM certificate revocation list (" + openssl_error() + ")"};
+  }
+  const Cert id = load_cert(c.identity);
+  const Store store = store_of(ca, crl ? &crl : nullptr);
+  StoreCtx ctx(X509_STORE_CTX_new());
+  X509_STORE_CTX_init(ctx.get(), store.get(), id.get(), nullptr);
+  if (X509_verify_cert(ctx.get()) != 1) {
+    const int err = X509_STORE_CTX_get_error(ctx.get());
+    const std::string why = X509_verify_cert_error_string(err);
+    if (err == X509_V_ERR_CERT_HAS_EXPIRED)
+      throw Fault{c.identity.string() + ": the identity certificate expired on " + asn1_time(X509_get0_notAfter(id.get()))};
+    if (err == X509_V_ERR_CERT_NOT_YET_VALID)
+      throw Fault{c.identity.string() + ": the identity certificate is not valid before " + asn1_time(X509_get0_notBefore(id.get()))};
+    if (err == X509_V_ERR_CERT_REVOKED) throw Fault{c.identity.string() + ": the identity certificate is revoked (" + c.crl->string() + ")"};
+    if (err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY || err == X509_V_ERR_CERT_SIGNATURE_FAILURE ||
+        err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT)
+      throw Fault{c.identity.string() + ": wrong CA: the identity certificate is not signed by the identity CA " + c.identity_ca.string() + " (" + why + ")"};
+    throw Fault{c.identity.string() + ": does not verify against " + c.identity_ca.string() + " (" + why + ")"};
+  }
+  c.subject = subject_of(id.get());
+  c.not_after = asn1_time(X509_get0_notAfter(id.get()));
+
+  struct stat st {};
+  if (::stat(c.private_key.c_str(), &st) != 0) throw Fault{c.private_key.string() + ": missing"};
+  if ((st.st_mode & 0077) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+    throw Fault{c.private_key.string() + ": the private key is readable by others (mode " + mode + "; chmod 600 it)"};
+  }
+  {
+    Bio b = open_file(c.private_key);
+    Key key(PEM_read_bio_PrivateKey(b.get(), nullptr, nullptr, nullptr));
+    if (!key) throw Fault{c.private_key.string() + ": not a PEM private key (" + openssl_error() + ")"};
+    if (X509_check_private_key(id.get(), key.get()) != 1) {
+      ERR_clear_error();
+      throw Fault{c.private_key.string() + ": not the key of the identity certificate " + c.identity.string()};
+    }
+  }
+
+  const Cert pca = load_ca(c.permissions_ca);
+  const std::string governance = verified_document(c.governance, pca, c.permissions_ca, "governance");
+  if (governance.find("<domain_access_rules>") == std::string::npos)
+    throw Fault{c.governance.string() + ": signed, but not a governance document (no <domain_access_rules>)"};
+  const std::string permissions = verified_document(c.permissions, pca, c.permissions_ca, "permissions");
+  const std::string subject = element(permissions, "subject_name");
+  if (subject.empty()) throw Fault{c.permissions.string() + ": signed, but not a permissions document (no <subject_name>)"};
+  if (name_parts(subject) != name_parts(c.subject))
+    throw Fault{c.permissions.string() + ": the permissions are for " + subject + ", the identity " + c.identity.string() + " is " + c.subject};
+  const long long not_after = iso_utc(element(permissions, "not_after"));
+  const long long not_before = iso_utc(element(permissions, "not_before"));
+  const long long now = static_cast<long long>(std::time(nullptr));
+  if (not_after < 0 || not_before < 0) throw Fault{c.permissions.string() + ": <validity> has no readable not_before/not_after (YYYY-MM-DDTHH:MM:SS)"};
+  if (now > not_after) throw Fault{c.permissions.string() + ": the permissions expired on " + element(permissions, "not_after") + " UTC"};
+  if (now < not_before) throw Fault{c.permissions.string() + ": the permissions are not valid before " + element(permissions, "not_before") + " UTC"};
+  return c;
+}
+
+std::optional<Credentials>& process_credentials() {
+  static std::optional<Credentials> c;
+  return c;
+}
+
+}  // namespace
+
+CredentialCheck check_credentials(const fs::path& dir) {
+  try {
+    return {check(dir), {}};
+  } catch (const Fault& f) {
+    return {std::nullopt, f.text};
+  }
+}
+
+void use_credentials(std::optional<Credentials> c) { process_credentials() = std::move(c); }
+const std::optional<Credentials>& credentials_in_use() { return process_credentials(); }
+
+std::string security_dir(const std::string& flag_value) {
+  if (!flag_value.empty()) return flag_value;
+  const char* env = std::getenv(kSecurityEnv);
+  return env != nullptr ? std::string(env) : std::string();
+}
+
+std::optional<std::string> setup_security(const std::string& flag_value, std::string* banner) {
+  const std::string dir = security_dir(flag_value);
+  if (dir.empty()) {
+    if (banner != nullptr) *banner = "plain: no DDS Security (no --security, $HEXNAV_SECURITY_DIR unset)";
+    use_credentials(std::nullopt);
+    return std::nullopt;
+  }
+  CredentialCheck r = check_credentials(dir);
+  if (!r.credentials) return "security: cannot load the credentials: " + r.error;
+  if (banner != nullptr)
+    *banner = "secured: DDS Security as " + r.credentials->subject + " from " + r.credentials->dir.string() + " (identity valid until " +
+              r.credentials->not_after + ")";
+  use_credentials(std::move(r.credentials));
+  return std::nullopt;
+}
+
+}  // namespace hexnav::dds
