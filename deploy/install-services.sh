@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
 # Installs hexnav's services on this host from a build (docs/deploy.md):
-#   deploy/install-services.sh [--build DIR] [--root DIR] [--multihost IFACE PEER...] ROLE...
+#   deploy/install-services.sh [--build DIR] [--root DIR] [--multihost IFACE PEER...]
+#                              [--security CRED_DIR [--vehicle-id N]] ROLE...
 # ROLE: planner | executive | sim (any of them; a single-host system takes all three).
 # Copies the binaries to ROOT/usr/local/bin, the unit files to ROOT/etc/systemd/system, the
 # settings to ROOT/etc/hexnav (hexnav.env, cyclonedds.xml: the loopback config, or the multi-host
 # template filled in with IFACE and the PEER addresses), the scenario library to
 # ROOT/etc/hexnav/scenarios, and creates the `hexnav` user. With --root (staging, packaging,
 # tests) it only copies files: no user, no systemctl. Existing /etc/hexnav files are kept.
+# --security: CRED_DIR is deploy/security/make-credentials.sh's output; each ROLE's credentials
+# (planner: mission-planner, executive: executive-N, sim: sim-N; N from --vehicle-id, default 1)
+# go to /etc/hexnav/security/<role> (mode 0700, files 0600, owned by the hexnav user) and a
+# drop-in <unit>.d/security.conf sets HEXNAV_SECURITY_DIR for the unit (docs/security.md).
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -15,6 +20,8 @@ root=
 iface=
 peers=()
 roles=()
+security=
+vehicle=1
 while (($#)); do
   case $1 in
     --build) build=${2:?--build needs a directory}; shift 2 ;;
@@ -23,8 +30,10 @@ while (($#)); do
       iface=${2:?--multihost needs IFACE and at least one PEER}; shift 2
       while (($#)) && [[ $1 != -* && $1 != planner && $1 != executive && $1 != sim ]]; do peers+=("$1"); shift; done
       ((${#peers[@]})) || { echo "install-services: --multihost needs at least one PEER address" >&2; exit 2; } ;;
+    --security) security=${2:?--security needs the credentials directory}; shift 2 ;;
+    --vehicle-id) vehicle=${2:?--vehicle-id needs a number}; shift 2 ;;
     planner|executive|sim) roles+=("$1"); shift ;;
-    -h|--help) sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "install-services: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -57,6 +66,28 @@ if [[ ! -e $root/etc/hexnav/cyclonedds.xml ]]; then
     install -m 0644 "$here/deploy/cyclonedds-loopback.xml" "$root/etc/hexnav/cyclonedds.xml"
     echo "install-services: /etc/hexnav/cyclonedds.xml: loopback (all services on this host)"
   fi
+fi
+
+if [[ -n $security ]]; then
+  [[ $vehicle =~ ^[0-9]+$ ]] || { echo "install-services: --vehicle-id wants a number, got '$vehicle'" >&2; exit 2; }
+  declare -A cred_role=([planner]=mission-planner [executive]=executive-$vehicle [sim]=sim-$vehicle)
+  if [[ -z $root ]]; then id hexnav >/dev/null 2>&1 || useradd --system --no-create-home --shell /usr/sbin/nologin hexnav; fi
+  install -d -m 0755 "$root/etc/hexnav/security"
+  for r in "${roles[@]}"; do
+    c=${cred_role[$r]}
+    [[ -s $security/$c/identity.pem && -s $security/$c/permissions.p7s ]] ||
+      { echo "install-services: $security/$c: no credentials for role $c (deploy/security/make-credentials.sh --out $security --vehicles $vehicle)" >&2; exit 1; }
+    dest=$root/etc/hexnav/security/$c
+    install -d -m 0700 "$dest"
+    for f in identity_ca.pem permissions_ca.pem identity.pem identity_key.pem governance.p7s permissions.p7s crl.pem; do
+      [[ -e $security/$c/$f ]] && install -m 0600 "$security/$c/$f" "$dest/$f"
+    done
+    [[ -z $root ]] && chown -R hexnav:hexnav "$dest"
+    install -d "$root/etc/systemd/system/${unit[$r]}.d"
+    printf '# DDS Security for this unit (deploy/install-services.sh --security; docs/security.md)\n[Service]\nEnvironment=HEXNAV_SECURITY_DIR=/etc/hexnav/security/%s\n' \
+      "$c" > "$root/etc/systemd/system/${unit[$r]}.d/security.conf"
+    echo "install-services: $r: credentials of $c in /etc/hexnav/security/$c (0700), ${unit[$r]}.d/security.conf"
+  done
 fi
 
 if [[ -z $root ]]; then

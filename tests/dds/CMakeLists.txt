@@ -14,9 +14,22 @@ hexnav_add_test(NAME dds_mission_tests
 add_dependencies(dds_mission_tests hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
 target_compile_definitions(dds_mission_tests PRIVATE HEXNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
+# DDS Security (docs/security.md): secured mission, intruders, refused credentials.
+hexnav_add_test(NAME dds_security_tests
+  SOURCES security_dds_test.cpp
+  LIBS hexnav_dds nlohmann_json::nlohmann_json
+  LABELS dds process)
+add_dependencies(dds_security_tests hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
+target_compile_definitions(dds_security_tests PRIVATE HEXNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+
 add_test(NAME dds_netns_three_hosts
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_mission.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR})
 set_tests_properties(dds_netns_three_hosts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+  LABELS "dds;process")
+
+add_test(NAME dds_netns_three_hosts_secured
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_mission.sh --secure ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR})
+set_tests_properties(dds_netns_three_hosts_secured PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
   LABELS "dds;process")
 
 add_test(NAME dds_service_units

@@ -6,11 +6,16 @@
 # trajectory `hexnav fly` gives; then removes the network under planner and executive and checks
 # they still stop on SIGTERM. Needs root (ip netns); exits 77 (CTest: skipped) without it.
 #
-#   tests/dds/netns_mission.sh BIN_DIR SOURCE_DIR [SCENARIO]
+# --secure: the same, secured (docs/security.md): credentials from make-credentials.sh, installed
+# per host with install-services.sh --security, each service started with its role's directory.
+#
+#   tests/dds/netns_mission.sh [--secure] BIN_DIR SOURCE_DIR [SCENARIO]
 set -euo pipefail
 
-bin=${1:?usage: netns_mission.sh BIN_DIR SOURCE_DIR [SCENARIO]}
-src=${2:?usage: netns_mission.sh BIN_DIR SOURCE_DIR [SCENARIO]}
+secure=0
+if [[ ${1:-} == --secure ]]; then secure=1; shift; fi
+bin=${1:?usage: netns_mission.sh [--secure] BIN_DIR SOURCE_DIR [SCENARIO]}
+src=${2:?usage: netns_mission.sh [--secure] BIN_DIR SOURCE_DIR [SCENARIO]}
 scenario=${3:-$src/sim/scenarios/u-trap-20.yaml}
 
 if ((EUID != 0)); then echo "netns_mission: SKIPPED: needs root for ip netns"; exit 77; fi
@@ -19,6 +24,12 @@ if ! command -v ip >/dev/null; then echo "netns_mission: SKIPPED: no ip command 
 tag=hx$$
 work=$(mktemp -d /tmp/hexnav-netns-XXXXXX)
 hosts=(planner executive sim)
+declare -A cred_role=([planner]=mission-planner [executive]=executive-1 [sim]=sim-1)
+install_security=()
+if ((secure)); then
+  "$src/deploy/security/make-credentials.sh" --out "$work/cred" --quiet --roles "mission-planner executive-1 sim-1"
+  install_security=(--security "$work/cred")
+fi
 declare -A addr=([planner]=10.231.7.1 [executive]=10.231.7.2 [sim]=10.231.7.3)
 pids=()
 
@@ -48,17 +59,19 @@ for h in "${hosts[@]}"; do
   ip netns exec "$tag-br" ip link set "p-$h" master br0
   ip netns exec "$tag-br" ip link set "p-$h" up
   role=$h
-  "$src/deploy/install-services.sh" --build "$(dirname "$bin")" --root "$work/$h" \
+  "$src/deploy/install-services.sh" --build "$(dirname "$bin")" --root "$work/$h" "${install_security[@]}" \
     --multihost eth0 "${addr[planner]}" "${addr[executive]}" "${addr[sim]}" "$role" >"$work/install-$h.log"
 done
 echo "netns_mission: hosts ${addr[planner]} (planner) ${addr[executive]} (executive) ${addr[sim]} (sim), bridge in $tag-br"
 
 run_in() {  # run_in HOST LOG EXE ARGS...: the host's installed EXE, in its namespace, with its config
   local h=$1 log=$2 exe=$3; shift 3
+  local sec=()
+  ((secure)) && sec=(--security "$work/$h/etc/hexnav/security/${cred_role[$h]}")
   # exec: in a background job the service itself is then the job, so cleanup's kill reaches it
   # (and not only a subshell whose child would live on in the namespace).
   exec ip netns exec "$tag-$h" env CYCLONEDDS_URI="file://$work/$h/etc/hexnav/cyclonedds.xml" \
-    "$work/$h/usr/local/bin/$exe" "$@" >"$log" 2>&1
+    "$work/$h/usr/local/bin/$exe" "$@" "${sec[@]}" >"$log" 2>&1
 }
 
 run_in planner "$work/planner.log" hexnav-mission-planner --domain 7 & pids+=($!)
@@ -76,6 +89,13 @@ if ! cmp -s "$work/mission/trajectory.csv" "$work/fly/trajectory.csv"; then
   echo "netns_mission: FAILED: the three-host trajectory differs from hexnav fly's"; exit 1
 fi
 grep -q '"reached": true' "$work/mission/summary.json" || { echo "netns_mission: FAILED: goal not reached"; exit 1; }
+if ((secure)); then
+  for h in "${hosts[@]}"; do
+    grep -q "secured: DDS Security as O=hexnav,CN=${cred_role[$h]}" "$work/$h.log" ||
+      { echo "netns_mission: FAILED: $h did not run secured as ${cred_role[$h]}"; exit 1; }
+  done
+  echo "netns_mission: OK: all three ran secured (DDS Security, one role each)"
+fi
 echo "netns_mission: OK: three hosts flew $(basename "$scenario") to the goal, trajectory identical to hexnav fly"
 
 # Told to stop, a service stops even when the network under it is gone (Cyclone's teardown can

@@ -1,0 +1,334 @@
+// The secured flight system (docs/security.md), end to end on loopback: a secured lockstep mission
+// flies hexnav fly's trajectory; a participant without credentials on the same domain sees nothing
+// and changes nothing; authenticated identities are refused the topics their role may not write;
+// a service with bad credentials refuses to start, naming the file and the fault (exit 2).
+#include <catch2/catch.hpp>
+
+#include <sys/prctl.h>
+#include <sys/wait.h>
+
+#include <csignal>
+#include <unistd.h>
+
+#include <cstdio>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/qos.hpp"
+#include "hexnav/dds/security.hpp"
+#include "process.hpp"
+#include "services.hpp"
+
+using namespace hexnav::test;
+namespace dds = hexnav::dds;
+
+namespace {
+
+// make-credentials.sh as the build copies it beside the services.
+void make_credentials(const fs::path& log, const std::vector<std::string>& args) {
+  Process p(bin("hexnav-make-credentials"), args, log, {});
+  const auto st = p.wait_exit(120s);
+  INFO(read_text(log));
+  REQUIRE(st.has_value());
+  REQUIRE(*st == 0);
+}
+
+// One set of credentials for the whole test binary (each make-credentials run costs seconds).
+const fs::path& credentials() {
+  static TempDir dir;
+  static const bool made = [] {
+    make_credentials(dir / "make.log",
+                     {"--out", (dir / "cred").string(), "--quiet", "--roles", "mission-planner executive-1 sim-1 observer vehicle-1"});
+    return true;
+  }();
+  (void)made;
+  static const fs::path cred = dir / "cred";
+  return cred;
+}
+
+dds::Credentials role(const std::string& name) {
+  dds::CredentialCheck c = dds::check_credentials(credentials() / name);
+  INFO(c.error);
+  REQUIRE(c.credentials.has_value());
+  return *c.credentials;
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (auto i = s.find(from); i != std::string::npos; i = s.find(from, i + to.size())) s.replace(i, from.size(), to);
+  return s;
+}
+
+// The intruder: a plain participant on the mission's domain, reading and writing every topic
+// until `stop` exists. Exit status 0 when it matched no secured endpoint and received nothing from
+// one, 1 otherwise (the reason on stderr), 3 on an error. It runs in a child process: Cyclone 0.10
+// crashes with plain and secured participants in one domain of one process.
+int run_intruder(int domain, const std::string& other_yaml, const fs::path& stop) {
+  try {
+    dds::Participant plain(domain, nullptr);
+    dds::Topic<hexnav_msg_MissionRequest> t_mission(plain, dds::profile::mission_request());
+    dds::Topic<hexnav_msg_GlobalPath> t_path(plain, dds::profile::global_path());
+    dds::Topic<hexnav_msg_ThreatReport> t_threat(plain, dds::profile::threat_report());
+    dds::Topic<hexnav_msg_VelocityCommand> t_command(plain, dds::profile::velocity_command());
+    dds::Topic<hexnav_msg_VehicleState> t_state(plain, dds::profile::vehicle_state());
+    dds::Topic<hexnav_msg_ExecutiveStatus> t_status(plain, dds::profile::executive_status());
+    dds::Writer<hexnav_msg_MissionRequest> w_mission(plain, t_mission, dds::profile::mission_request());
+    dds::Writer<hexnav_msg_GlobalPath> w_path(plain, t_path, dds::profile::global_path());
+    dds::Writer<hexnav_msg_ThreatReport> w_threat(plain, t_threat, dds::profile::threat_report());
+    dds::Writer<hexnav_msg_VelocityCommand> w_command(plain, t_command, dds::profile::velocity_command());
+    dds::Reader<hexnav_msg_MissionRequest> r_mission(plain, t_mission, dds::profile::mission_request());
+    dds::Reader<hexnav_msg_GlobalPath> r_path(plain, t_path, dds::profile::global_path());
+    dds::Reader<hexnav_msg_VelocityCommand> r_command(plain, t_command, dds::profile::velocity_command());
+    dds::Reader<hexnav_msg_VehicleState> r_state(plain, t_state, dds::profile::vehicle_state());
+    dds::Reader<hexnav_msg_ExecutiveStatus> r_status(plain, t_status, dds::profile::executive_status());
+
+    // Another mission, a path, a threat over the start, full-speed turning commands: any of
+    // them taken would change the flight.
+    hexnav_msg_MissionRequest m{};
+    m.vehicle_id = 1;
+    m.mission_id = 424242;
+    m.seed = 9;
+    m.source = const_cast<char*>("intruder");
+    m.scenario_yaml = const_cast<char*>(other_yaml.c_str());
+    hexnav_msg_GlobalPath p{};
+    p.vehicle_id = 1;
+    p.plan_id = 1000;
+    hexnav_msg_ThreatReport t{};
+    t.threat_id = 77;
+    t.radius_m = 5000.0;
+    hexnav_msg_VelocityCommand c{};
+    c.vehicle_id = 1;
+    c.v_mps = 40.0;
+    c.omega_radps = 1.0;
+    int foreign = 0;
+    std::string why;
+    const auto count = [&](bool is_foreign, const char* what) {
+      if (is_foreign && why.empty()) why = what;
+      foreign += is_foreign;
+    };
+    const auto give_up = std::chrono::steady_clock::now() + 600s;
+    for (std::uint64_t k = 0; !fs::exists(stop) && std::chrono::steady_clock::now() < give_up; ++k) {
+      t.generation = k + 1;
+      c.tick = k;
+      c.seq = k + 1;
+      w_mission.write(m);
+      w_path.write(p);
+      w_threat.write(t);
+      w_command.write(c);
+      // A participant's readers match its own writers: only samples not its own count.
+      r_path.take_each([&](const hexnav_msg_GlobalPath& x, const dds_sample_info_t& i) { count(i.valid_data && x.plan_id != 1000, "a path"); });
+      r_command.take_each([&](const hexnav_msg_VelocityCommand& x, const dds_sample_info_t& i) { count(i.valid_data && x.v_mps != 40.0, "a command"); });
+      r_mission.take_each([&](const hexnav_msg_MissionRequest& x, const dds_sample_info_t& i) { count(i.valid_data && x.mission_id != 424242, "a mission"); });
+      r_state.take_each([&](const hexnav_msg_VehicleState&, const dds_sample_info_t&) { count(true, "a vehicle state"); });
+      r_status.take_each([&](const hexnav_msg_ExecutiveStatus&, const dds_sample_info_t&) { count(true, "an executive status"); });
+      count(r_state.matched() != 0 || r_status.matched() != 0, "a state or status writer matched");
+      count(w_mission.matched() > 1 || w_command.matched() > 1 || r_path.matched() > 1, "a secured endpoint matched");
+      std::this_thread::sleep_for(20ms);
+    }
+    if (foreign > 0) std::fprintf(stderr, "intruder: %d foreign samples or matches, first: %s\n", foreign, why.c_str());
+    return foreign == 0 ? 0 : 1;
+  } catch (const std::exception& ex) {
+    std::fprintf(stderr, "intruder: %s\n", ex.what());
+    return 3;
+  }
+}
+
+// A party of the intruder test: `run` in a forked child; finish() (or the destructor) creates
+// `stop` and reaps it, returning its exit status (-1: it did not exit normally).
+class Party {
+ public:
+  template <class F>
+  Party(const fs::path& stop, F run) : stop_(stop) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlives a failed test
+      ::_exit(run());
+    }
+  }
+  Party(const Party&) = delete;
+  Party& operator=(const Party&) = delete;
+  ~Party() { finish(); }
+  int finish() {
+    if (pid_ > 0) {
+      std::ofstream(stop_).put('x');
+      int st = 0;
+      status_ = ::waitpid(pid_, &st, 0) == pid_ && WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+      pid_ = 0;
+    }
+    return status_;
+  }
+
+ private:
+  fs::path stop_;
+  pid_t pid_ = -1;
+  int status_ = -1;
+};
+
+// `make` must throw DdsError "Not Allowed By Security"; false (and why on stderr) otherwise.
+template <class F>
+bool refused(const char* what, F make) {
+  try {
+    make();
+  } catch (const dds::DdsError& e) {
+    if (std::string(e.what()).find("Not Allowed By Security") != std::string::npos) return true;
+    std::fprintf(stderr, "%s: refused, but not by security: %s\n", what, e.what());
+    return false;
+  }
+  std::fprintf(stderr, "%s: allowed\n", what);
+  return false;
+}
+
+// The observer: may read the executive's status, may not write a path, may not even create the
+// command topic (its role neither writes nor reads it). 0 when all of that held and it received
+// a status before `stop`.
+int run_observer(int domain, const dds::Credentials& cred, const fs::path& stop) {
+  try {
+    dds::Participant p(domain, &cred);
+    dds::Topic<hexnav_msg_GlobalPath> path(p, dds::profile::global_path());
+    dds::Topic<hexnav_msg_ExecutiveStatus> status(p, dds::profile::executive_status());
+    bool ok = refused("observer writing global_path", [&] { dds::Writer<hexnav_msg_GlobalPath> w(p, path, dds::profile::global_path()); });
+    ok &= refused("observer creating velocity_command", [&] { dds::Topic<hexnav_msg_VelocityCommand> t(p, dds::profile::velocity_command()); });
+    dds::Reader<hexnav_msg_ExecutiveStatus> r(p, status, dds::profile::executive_status());
+    const auto give_up = std::chrono::steady_clock::now() + 600s;
+    while (!fs::exists(stop) && std::chrono::steady_clock::now() < give_up) {
+      r.take_latest();
+      std::this_thread::sleep_for(20ms);
+    }
+    r.take_latest();
+    if (r.counts().valid == 0) std::fprintf(stderr, "observer: no executive status received\n");
+    return ok && r.counts().valid > 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "observer: %s\n", e.what());
+    return 3;
+  }
+}
+
+// The vehicle: may write its state, may not write a velocity command.
+int run_vehicle(int domain, const dds::Credentials& cred) {
+  try {
+    dds::Participant p(domain, &cred);
+    dds::Topic<hexnav_msg_VelocityCommand> command(p, dds::profile::velocity_command());
+    dds::Topic<hexnav_msg_VehicleState> state(p, dds::profile::vehicle_state());
+    const bool ok = refused("vehicle writing velocity_command", [&] {
+      dds::Writer<hexnav_msg_VelocityCommand> w(p, command, dds::profile::velocity_command());
+    });
+    dds::Writer<hexnav_msg_VehicleState> allowed(p, state, dds::profile::vehicle_state());
+    return ok ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vehicle: %s\n", e.what());
+    return 3;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a secured lockstep mission (hexnav mission --secure, throw-away credentials) flies hexnav fly's trajectory", "[dds][security]") {
+  Services s(121);
+  const std::string scen = scenario("terrain-20-popups");
+  Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "121", "--secure", "--keep-logs"},
+                  s.dir / "mission.log", dds_env());
+  const auto st = mission.wait_exit(300s);
+  INFO(s.logs() << read_text(s.dir / "mission" / "logs" / "executive.log"));
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);
+  CHECK(read_text(s.dir / "mission.log").find("secured with throw-away credentials") != std::string::npos);
+  CHECK(read_text(s.dir / "mission" / "logs" / "executive.log").find("secured: DDS Security as O=hexnav,CN=executive-1") != std::string::npos);
+  check_same_flight(s.dir / "mission", s.fly(scen));
+}
+
+TEST_CASE("intruders change nothing: a participant without credentials sees no topic and its writes have no effect, "
+          "an observer and a vehicle are refused the topics their roles may not write",
+          "[dds][security][intruder]") {
+  Services s(122);
+  const fs::path cred = credentials();
+  const std::string scen = scenario("terrain-20-popups");
+
+  // Each party in a child process of its own, forked before this process touches DDS: Cyclone
+  // 0.10 mixes up plain and secured participants, or secured ones with different permissions,
+  // in one domain of one process (a crash; topics refused by another participant's permissions).
+  const fs::path stop = s.dir / "parties.stop";
+  const std::string other_yaml = read_text(scenario("u-trap-20"));
+  const dds::Credentials observer_cred = role("observer");
+  const dds::Credentials vehicle_cred = role("vehicle-1");
+  Party intruder(stop, [&] { return run_intruder(s.domain, other_yaml, stop); });
+  Party observer(stop, [&] { return run_observer(s.domain, observer_cred, stop); });
+  Party vehicle(stop, [&] { return run_vehicle(s.domain, vehicle_cred); });
+
+  Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "122", "--secure", cred.string(), "--keep-logs"},
+                  s.dir / "mission.log", dds_env());
+  const auto st = mission.wait_exit(300s);
+  INFO(s.logs() << read_text(s.dir / "mission" / "logs" / "executive.log"));
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);
+  check_same_flight(s.dir / "mission", s.fly(scen));
+
+  // The intruder matched no secured endpoint and received nothing from one; the observer and the
+  // vehicle were refused what their roles may not do, and the observer saw the executive's status.
+  CHECK(intruder.finish() == 0);
+  CHECK(observer.finish() == 0);
+  CHECK(vehicle.finish() == 0);
+  const std::string exec_log = read_text(s.dir / "mission" / "logs" / "executive.log");
+  CHECK(exec_log.find("424242") == std::string::npos);
+}
+
+TEST_CASE("a service with bad credentials refuses to start with exit status 2 and names the file and the fault", "[dds][security][refuse]") {
+  Services s(123);
+  const fs::path good = credentials() / "executive-1";
+
+  // Another CA: a complete, self-consistent set from another make-credentials run.
+  make_credentials(s.dir / "other.log", {"--out", (s.dir / "other").string(), "--quiet", "--roles", "executive-1"});
+  fs::path other = s.dir / "mixed";
+  fs::copy(good, other);
+  fs::copy_file(s.dir / "other" / "executive-1" / "identity.pem", other / "identity.pem", fs::copy_options::overwrite_existing);
+  fs::copy_file(s.dir / "other" / "executive-1" / "identity_key.pem", other / "identity_key.pem", fs::copy_options::overwrite_existing);
+  // An expired identity (valid one day in 2020), from its own CA.
+  make_credentials(s.dir / "expired.log", {"--out", (s.dir / "expired").string(), "--quiet", "--role", "executive-1", "--start",
+                                           "20200101000000Z", "--end", "20200102000000Z"});
+  // A tampered permissions file: one topic changed after signing.
+  const fs::path tampered = s.dir / "tampered";
+  fs::copy(good, tampered);
+  const std::string p7s = read_text(tampered / "permissions.p7s");
+  REQUIRE(p7s.find("hexnav/sim_clock") != std::string::npos);
+  std::ofstream(tampered / "permissions.p7s", std::ios::binary | std::ios::trunc) << replace_all(p7s, "hexnav/sim_clock", "hexnav/flight_cmds");
+
+  struct Case {
+    fs::path dir;
+    std::string file, fault;
+  };
+  const Case cases[] = {
+      {other, (other / "identity.pem").string(), "wrong CA: the identity certificate is not signed by the identity CA"},
+      {s.dir / "expired" / "executive-1", (s.dir / "expired" / "executive-1" / "identity.pem").string(), "the identity certificate expired on Jan  2"},
+      {tampered, (tampered / "permissions.p7s").string(), "bad S/MIME signature"},
+      {s.dir / "nowhere", (s.dir / "nowhere").string(), "missing"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.dir);
+    Process exec(bin("hexnav-executive"), {"--domain", "123", "--lockstep", "--rt-priority", "0", "--no-mlock", "--security", c.dir.string()},
+                 s.dir / "executive.log", dds_env());
+    const auto st = exec.wait_exit(60s);
+    const std::string log = exec.log();
+    INFO(log);
+    REQUIRE(st.has_value());
+    CHECK(*st == 2);
+    CHECK(log.find(c.file + ": " + c.fault) != std::string::npos);
+  }
+  // The environment variable says the same as the flag; the planner and the simulator refuse too.
+  Process planner(bin("hexnav-mission-planner"), {"--domain", "123"}, s.dir / "planner.log",
+                  {{"CYCLONEDDS_URI", dds_env().begin()->second}, {dds::kSecurityEnv, tampered.string()}});
+  REQUIRE(planner.wait_exit(60s) == std::optional<int>(2));
+  CHECK(planner.log().find((tampered / "permissions.p7s").string() + ": bad S/MIME signature") != std::string::npos);
+  Process sim(bin("hexnav-sim"), {scenario("terrain-20"), "--domain", "123", "--security", other.string(), "--out", (s.dir / "m").string()},
+              s.dir / "sim.log", dds_env());
+  REQUIRE(sim.wait_exit(60s) == std::optional<int>(2));
+  CHECK(sim.log().find("wrong CA") != std::string::npos);
+  // hexnav mission --secure DIR checks the roles it hands out before starting anything.
+  Process mission(bin("hexnav"), {"mission", scenario("terrain-20"), "--domain", "123", "--secure", (s.dir / "other").string(), "--out",
+                                  (s.dir / "m2").string()},
+                  s.dir / "mission.log", dds_env());
+  REQUIRE(mission.wait_exit(60s) == std::optional<int>(2));
+  CHECK(mission.log().find((s.dir / "other" / "mission-planner").string() + ": missing") != std::string::npos);
+}
