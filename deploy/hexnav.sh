@@ -4,7 +4,8 @@
 #
 #   deploy/hexnav.sh run   [OUT_DIR]  plan the default scenario with ICACO, then fly it as the real
 #                                     system: mission planner, executive and simulator as three
-#                                     processes over DDS on loopback (summaries, JSON, CSV, pictures)
+#                                     processes over DDS on loopback (summaries, JSON, CSV, pictures),
+#                                     secured with DDS Security (HEXNAV_PLAIN=1: without)
 #   deploy/hexnav.sh test             CI: three builds, each with its tests (docs/architecture.md#what-ci-runs):
 #                                     ci (optimised, asserts on, warnings as errors) with the whole
 #                                     suite; asan (ASan + UBSan) over the unit tests (not the
@@ -80,6 +81,9 @@ else
   echo "wrote $out/plan.json and $out/plan.svg"
   echo
   # The flight system: hexnav-mission-planner, hexnav-executive and hexnav-sim as separate
-  # processes over DDS, in lockstep (the trajectory `hexnav fly` gives with the same seed).
-  build/release/bin/hexnav mission "$scenario" --out "$out"
+  # processes over DDS, in lockstep (the trajectory `hexnav fly` gives with the same seed),
+  # secured with DDS Security and throw-away credentials (docs/security.md); HEXNAV_PLAIN=1: plain.
+  secure=(--secure)
+  [[ ${HEXNAV_PLAIN:-0} == 1 ]] && secure=()
+  build/release/bin/hexnav mission "$scenario" --out "$out" "${secure[@]}"
 fi

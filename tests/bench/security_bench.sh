@@ -38,7 +38,7 @@ trap cleanup EXIT
 
 "$here/deploy/security/make-credentials.sh" --out "$work/cred" --quiet --roles "mission-planner executive-1 sim-1 ddsperf"
 grep -o '<rtps_protection_kind>[A-Z]*' "$work/cred/governance.xml" | sed 's/<rtps_protection_kind>/governance: rtps_protection_kind /'
-echo "governance: data_protection_kind $(grep -A8 'hexnav/vehicle_state<' "$work/cred/governance.xml" | grep -o 'data_protection_kind>[A-Z]*' | cut -d'>' -f2) for the 10 Hz streams, ENCRYPT for the rest"
+echo "governance: data_protection_kind $(grep -A8 'hexnav/vehicle_state<' "$work/cred/governance.xml" | grep -o 'data_protection_kind>[A-Z]*' | head -n1 | cut -d'>' -f2) for the 10 Hz streams, ENCRYPT for the rest"
 
 # ddsperf's config: the loopback settings plus the ddsperf role's Domain/Security.
 d=$work/cred/ddsperf
