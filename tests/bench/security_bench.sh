@@ -94,11 +94,13 @@ rows = [list(map(float, l.split())) for l in open(sys.argv[1]) if l.strip()]
 col = lambda i: statistics.median(r[i] for r in rows)
 names = ["ddsperf round trip p50 (us)", "ddsperf round trip p99 (us)", "lockstep mission wall (ms)",
          "state->command p50 (us)", "state->command p99 (us)"]
-print(f"== medians of {len(rows)} interleaved runs: plain, secured, ratio")
+# Per-run ratios too: on a loaded machine a run's plain and secured halves share its load.
+ratio = lambda i: statistics.median(r[2 * i + 1] / r[2 * i] for r in rows)
+print(f"== medians of {len(rows)} interleaved runs: plain, secured, ratio of medians, median of per-run ratios")
 for k, n in enumerate(names):
     a, b = col(2 * k), col(2 * k + 1)
-    print(f"{n:30s} {a:9.1f} {b:9.1f}  {b / a:5.2f}x")
-lat, wall = col(7) / col(6), col(5) / col(4)
-print(f"target latency p50 within 1.5x: {'met' if lat <= 1.5 else 'NOT met'} ({lat:.2f}x); "
+    print(f"{n:30s} {a:9.1f} {b:9.1f}  {b / a:5.2f}x  {ratio(k):5.2f}x")
+lat, wall = ratio(3), ratio(2)
+print(f"target (per-run ratios) latency p50 within 1.5x: {'met' if lat <= 1.5 else 'NOT met'} ({lat:.2f}x); "
       f"mission within 1.5x: {'met' if wall <= 1.5 else 'NOT met'} ({wall:.2f}x)")
 PY
