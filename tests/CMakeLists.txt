@@ -28,6 +28,11 @@ if(TARGET lockstep_fly_tests)
   target_compile_definitions(lockstep_fly_tests PRIVATE HEXNAV_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
 endif()
 
+# deploy/security/make-credentials.sh: modes, expiry, signatures, the permissions table, idempotence.
+add_test(NAME security_credentials
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/credentials_test.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(security_credentials PROPERTIES TIMEOUT 300 LABELS process)
+
 # The DDS flight system end to end (three processes; three network-namespace hosts).
 add_subdirectory(dds)
 

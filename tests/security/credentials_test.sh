@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# deploy/security/make-credentials.sh (docs/security.md#the-files): keys and directories not
+# readable by others, expiry stated, every document signed and verifying against the CA, each
+# role allowed exactly its table's topics, and a second run changing nothing (idempotent).
+#
+#   tests/security/credentials_test.sh SOURCE_DIR
+set -euo pipefail
+src=${1:?usage: credentials_test.sh SOURCE_DIR}
+work=$(mktemp -d /tmp/hexnav-cred-test-XXXXXX)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "credentials_test: FAILED: $*"; exit 1; }
+
+out=$work/c
+"$src/deploy/security/make-credentials.sh" --out "$out" --roles "executive-1 observer ground-station" > "$work/first.log"
+grep -q "executive-1: identity CN=executive-1,O=hexnav, valid until" "$work/first.log" || fail "no expiry stated: $(cat "$work/first.log")"
+grep -q "new CA .*valid until" "$work/first.log" || fail "no CA expiry stated"
+
+[[ $(stat -c %a "$out") == 700 && $(stat -c %a "$out/ca") == 700 ]] || fail "credential directories not 0700"
+[[ $(stat -c %a "$out/ca/ca_key.pem") == 600 ]] || fail "CA key not 0600"
+for r in executive-1 observer ground-station; do
+  [[ $(stat -c %a "$out/$r") == 700 ]] || fail "$r/ not 0700"
+  [[ $(stat -c %a "$out/$r/identity_key.pem") == 600 ]] || fail "$r key not 0600"
+  openssl verify -CAfile "$out/$r/identity_ca.pem" "$out/$r/identity.pem" >/dev/null || fail "$r identity does not verify"
+  for d in governance permissions; do
+    openssl smime -verify -text -in "$out/$r/$d.p7s" -CAfile "$out/$r/permissions_ca.pem" >/dev/null 2>&1 || fail "$r $d.p7s does not verify"
+  done
+done
+
+# The table: the executive reads flight_command and writes velocity_command; the ground station
+# writes flight_command; the observer writes nothing and reads no command topic.
+perm() { sed -n "/<$2>/,/<\/$2>/p" "$out/$1/permissions.xml"; }
+perm executive-1 publish | grep -q "hexnav/velocity_command" || fail "executive-1 may not publish velocity_command"
+perm executive-1 subscribe | grep -q "hexnav/flight_command" || fail "executive-1 may not read flight_command"
+perm ground-station publish | grep -q "hexnav/flight_command" || fail "ground-station may not publish flight_command"
+[[ -z $(perm observer publish) ]] || fail "the observer may publish: $(perm observer publish)"
+perm observer subscribe | grep -qE "velocity_command|flight_command|mission_request|replan_request" && fail "the observer may read a command topic"
+perm observer subscribe | grep -q "hexnav/executive_status" || fail "the observer may not read executive_status"
+
+# Idempotent: a second run keeps every file as it is.
+before=$(cd "$out" && find . -type f ! -name '*.old' -print0 | sort -z | xargs -0 sha256sum)
+"$src/deploy/security/make-credentials.sh" --out "$out" --roles "executive-1 observer ground-station" --quiet
+after=$(cd "$out" && find . -type f ! -name '*.old' -print0 | sort -z | xargs -0 sha256sum)
+[[ $before == "$after" ]] || fail "a second run changed: $(diff <(echo "$before") <(echo "$after") | head -5)"
+echo "credentials_test: OK: modes, expiry, signatures, the permissions table, idempotent"
