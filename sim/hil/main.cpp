@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hexnav-sim: %s\n", bad->c_str());
     return 2;
   }
-  if (!parsed.options->quiet) std::fprintf(stderr, "hexnav-sim: %s\n", banner.c_str());
+  // Plain is the default and says nothing (the first line on stderr stays the mission's own).
+  if (!parsed.options->quiet && hexnav::dds::credentials_in_use()) std::fprintf(stderr, "hexnav-sim: %s\n", banner.c_str());
 
   // SIGINT/SIGTERM end the mission early: the record so far is still written (exit 1).
   struct sigaction sa {};
