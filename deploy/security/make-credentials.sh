@@ -76,9 +76,11 @@ TOPICS=(
   "flight_command   | ground-station sim                  | executive"
 )
 # Data protection per topic (governance), with the reason (docs/security.md#governance).
-#   ENCRYPT: the mission's plans, threats and commands: confidential and tamper-proof.
-#   SIGN:    the 10 Hz streams (state, command, clock) are authenticated and tamper-proof by
-#            RTPS protection (ENCRYPT) already; a second pass per sample would double the work.
+#   ENCRYPT: the mission, its plans, threats, replans, statuses and the ground station's commands:
+#            confidential and tamper-proof end to end, on top of RTPS protection.
+#   NONE:    the 10 Hz streams (state, command, clock): RTPS protection (ENCRYPT) already encrypts
+#            and authenticates every message carrying them; a second pass per sample cost 2.5-3.5
+#            us per message and took the secured latency past 1.5x of plain (docs/dds.md).
 declare -A PROTECT=(
   [mission_request]=ENCRYPT [global_path]=ENCRYPT [replan_request]=ENCRYPT
   [threat_report]=ENCRYPT [flight_command]=ENCRYPT [executive_status]=ENCRYPT [planner_status]=ENCRYPT
@@ -195,7 +197,12 @@ iso() { date -u -d "$1" +%Y-%m-%dT%H:%M:%S; }  # openssl's date -> the permissio
 
 # ---- Governance -----------------------------------------------------------------------
 topic_rule() {  # topic_rule EXPRESSION DATA_PROTECTION
+  local why="confidential and tamper-proof end to end"
+  [[ $2 == NONE ]] && why="a 10 Hz stream: encrypted and authenticated by RTPS protection ($RTPS_PROTECTION) only"
+  [[ $2 == SIGN ]] && why="authenticated per sample, readable on the wire without RTPS protection"
+  [[ -n ${3:-} ]] && why=$3
   cat <<EOF
+        <!-- $1: $why -->
         <topic_rule>
           <topic_expression>$1</topic_expression>
           <enable_discovery_protection>true</enable_discovery_protection>
@@ -230,7 +237,7 @@ EOF
     [[ -n $STREAM_PROTECTION && $p == NONE ]] && p=$STREAM_PROTECTION
     topic_rule "hexnav/$t" "$p"
   done
-  topic_rule "$ddsperf_topics" "${STREAM_PROTECTION:-NONE}"
+  topic_rule "$ddsperf_topics" "${STREAM_PROTECTION:-NONE}" "ddsperf's benchmark topics, protected as the streams are"
   cat <<EOF
       </topic_access_rules>
     </domain_rule>
