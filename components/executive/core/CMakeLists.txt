@@ -10,6 +10,7 @@ hexnav_add_test(NAME executive_tests
   SOURCES
     test/idwa_test.cpp
     test/executive_test.cpp
+    test/failsafe_test.cpp
   LIBS hexnav_executive_core
   LABELS unit)
 

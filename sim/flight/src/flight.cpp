@@ -68,6 +68,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   const long steps = rec.max_ticks(options.max_time_s);
   rec.start(init, steps);
 
+  int dropped = 0;
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     // Pop-ups appear at their time, unless the vehicle is too close to dodge them.
@@ -85,7 +86,9 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count();
     rec.cycle(us);
 
-    if (out.replan_requested) {
+    if (out.replan_requested && dropped < options.drop_replan_requests) {
+      ++dropped;  // lost: no answer
+    } else if (out.replan_requested) {
       // The mission planner's role, instantly in simulated time: a new path from the cell the
       // vehicle is in, the known pop-ups closed.
       const executive::ReplanRequest& req = exec.replan_request();
@@ -93,7 +96,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
       ev.t_s = t;
       ev.reason = req.reason;
       const ReplanAnswer a = replan_around(map, model, req.from_m, scenario.goal, exec.known_popups(), inflation, planner,
-                                           options.seed + static_cast<std::uint64_t>(exec.replans()));
+                                           options.seed + static_cast<std::uint64_t>(req.id));
       ev.from = a.from;
       ev.planner_ms = a.plan.runtime_ms;
       if (a.plan.cells.empty()) {

@@ -110,8 +110,10 @@ bool FlightRecorder::flown(double t, Vec2 before, const VehicleState& after, con
   r_.samples.push_back(smp);
   close_subpaths(t, step.subpath);
 
-  // Holding with no way on (no path, replan limit) for hold_settle_s without a break ends it.
-  const bool terminal_hold = step.mode == Mode::holding && (step.reason == Reason::no_path || step.reason == Reason::replan_limit);
+  // Holding with no way on (no path, replan limit, replans unanswered) for hold_settle_s without
+  // a break ends it.
+  const bool terminal_hold = step.mode == Mode::holding && (step.reason == Reason::no_path || step.reason == Reason::replan_limit ||
+                                                            step.reason == Reason::replan_unanswered);
   if (!terminal_hold) {
     terminal_hold_since_ = -1.0;
     return false;

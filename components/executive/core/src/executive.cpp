@@ -37,8 +37,46 @@ const char* to_string(Reason reason) {
     case Reason::key_node_covered: return "key_node_covered";
     case Reason::subpath_blocked: return "subpath_blocked";
     case Reason::abort_requested: return "abort_requested";
+    case Reason::replan_unanswered: return "replan_unanswered";
+    case Reason::hold_commanded: return "hold_commanded";
+    case Reason::new_goal: return "new_goal";
   }
   return "?";
+}
+
+const char* to_string(FlightCommandKind kind) {
+  switch (kind) {
+    case FlightCommandKind::abort: return "abort";
+    case FlightCommandKind::hold: return "hold";
+    case FlightCommandKind::resume: return "resume";
+    case FlightCommandKind::new_goal: return "new_goal";
+  }
+  return "?";
+}
+
+namespace {
+double segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double len2 = dx * dx + dy * dy;
+  double u = len2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / len2 : 0.0;
+  u = std::clamp(u, 0.0, 1.0);
+  return distance(p, {a.x + u * dx, a.y + u * dy});
+}
+}  // namespace
+
+int resume_key_node(std::span<const Vec2> nodes, Vec2 p, double acceptance_radius_m) {
+  if (nodes.size() <= 1) return 0;
+  if (distance(p, nodes[0]) <= acceptance_radius_m) return 1;
+  std::size_t best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
+    const double d = segment_distance(p, nodes[i], nodes[i + 1]);
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  return static_cast<int>(best + 1);
 }
 
 const params::Table<ExecutiveConfig>& executive_params() {
@@ -56,6 +94,10 @@ const params::Table<ExecutiveConfig>& executive_params() {
     t.add("stall_speed_mps", "m/s", &C::stall_speed_mps, Range::at_least(0), "ours", "stall threshold");
     t.add("stall_timeout_s", "s", &C::stall_timeout_s, Range::above(0), "ours", "stall duration before a replan");
     t.add("max_replans", "", &C::max_replans, Range::closed(0, 1000), "ours", "replan requests per flight");
+    t.add("replan_timeout_s", "s", &C::replan_timeout_s, Range::above(0), "ours",
+          "no answer to a replan request for this long (mission time): ask again");
+    t.add("replan_retries", "", &C::replan_retries, Range::closed(0, 100), "ours",
+          "unanswered requests asked again before holding `replan_unanswered`");
     t.add("max_key_nodes", "", &C::max_key_nodes, Range::closed(2, 1 << 24), "ours", "capacity of the path buffer").internal();
     t.add("popup_capacity", "", &C::popup_capacity, Range::closed(1, 4096), "ours",
           "pop-ups known at once (`hexnav fly` raises it to the scenario's pop-up count, the DDS service to 64)")
@@ -81,6 +123,7 @@ Result<ExecutiveConfig> ExecutiveConfig::from_overrides(const std::vector<UavOve
 
 Executive::Executive(const Map& map, const ExecutiveConfig& config)
     : config_(config),
+      map_(map),
       field_(map, config.popup_capacity),
       idwa_(config.idwa, config.limits),
       state_limits_(StateLimits::from(config.limits, map.grid())) {
@@ -108,8 +151,12 @@ bool Executive::set_path(std::span<const Vec2> key_nodes_m, const char** why) {
   // Key node 0 is where the path starts: the vehicle is there (take-off, or the cell it
   // asked to replan from).
   target_ = path_len_ > 1 ? 1 : 0;
+  // The first path this executive flies may be one of a mission under way (a restart): the
+  // first key node is chosen where the vehicle is, at the next fresh state.
+  resume_pending_ = !paths_flown_;
+  paths_flown_ = true;
   awaiting_path_ = false;
-  if (reason_ == Reason::no_path || reason_ == Reason::replan_limit || reason_ == Reason::replan_pending) reason_ = Reason::none;
+  if (dead_end() || reason_ == Reason::replan_pending) reason_ = Reason::none;
   subpath_started_ = false;
   return true;
 }
@@ -117,6 +164,54 @@ bool Executive::set_path(std::span<const Vec2> key_nodes_m, const char** why) {
 void Executive::path_unavailable() {
   awaiting_path_ = false;
   reason_ = Reason::no_path;
+}
+
+void Executive::continue_numbering(std::uint32_t plan_id) {
+  if (plan_id < 2 || plan_id - 1 <= request_.id) return;
+  request_.id = plan_id - 1;
+  replans_ = std::max(replans_, static_cast<int>(std::min<std::uint32_t>(request_.id, static_cast<std::uint32_t>(config_.max_replans))));
+}
+
+const char* Executive::command(FlightCommandKind kind, Vec2 goal_m) {
+  const char* why = nullptr;
+  if (mode_ == Mode::arrived || mode_ == Mode::aborted || abort_commanded_) {
+    why = "the flight has ended";
+  } else {
+    switch (kind) {
+      case FlightCommandKind::abort: abort_commanded_ = true; break;
+      case FlightCommandKind::hold: hold_commanded_ = true; break;
+      case FlightCommandKind::resume:
+        if (hold_commanded_) subpath_started_ = false;  // time on hold is not time without progress
+        hold_commanded_ = false;
+        // After a replan_unanswered hold: ask again, with a fresh set of retries.
+        if (reason_ == Reason::replan_unanswered) reask_ = true;
+        break;
+      case FlightCommandKind::new_goal: {
+        const std::optional<Cell> c = finite(goal_m) ? map_.grid().cell_at(goal_m) : std::nullopt;
+        if (!finite(goal_m)) {
+          why = "goal_m is not finite";
+        } else if (!c) {
+          why = "goal_m is off the map";
+        } else if (!map_.is_free(*c)) {
+          why = "goal_m is in an obstacle cell";
+        } else if (path_len_ == 0) {
+          why = "no path flown yet (no mission under way)";
+        } else {
+          pending_goal_ = true;
+          goal_m_ = goal_m;
+          if (hold_commanded_) subpath_started_ = false;
+          hold_commanded_ = false;
+        }
+        break;
+      }
+    }
+  }
+  if (why != nullptr) {
+    ++counters_.commands_rejected;
+  } else {
+    ++counters_.commands_accepted;
+  }
+  return why;
 }
 
 bool Executive::report_popup(std::int32_t id, Vec2 center_m, double radius_m) {
@@ -212,16 +307,25 @@ void Executive::start_subpath(double now_s, Vec2 position_m) {
 }
 
 void Executive::request_replan(Reason why, const ExecutiveInputs& in) {
-  if (replans_ >= config_.max_replans) {
-    reason_ = Reason::replan_limit;
-    return;
+  if (why != Reason::new_goal) {
+    if (replans_ >= config_.max_replans) {
+      reason_ = Reason::replan_limit;
+      return;
+    }
+    ++replans_;
   }
-  ++replans_;
+  request_.has_goal = why == Reason::new_goal;
+  if (request_.has_goal) request_.goal_m = goal_m_;
+  request_.retry = 0;
+  ask(why, in.state.position_m, in.now_s);
+}
+
+void Executive::ask(Reason why, Vec2 from_m, double now_s) {
   ++counters_.replans_requested;
   request_.id += 1;
   request_.reason = why;
-  request_.from_m = in.state.position_m;
-  request_.time_s = in.now_s;
+  request_.from_m = from_m;
+  request_.time_s = now_s;
   out_.replan_requested = true;
   awaiting_path_ = true;
   reason_ = Reason::replan_pending;
@@ -240,7 +344,7 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
     out_.mode = mode_;
     return out_;
   }
-  if (in.abort) {
+  if (in.abort || abort_commanded_) {
     mode_ = Mode::aborted;
     reason_ = Reason::abort_requested;
     out_.mode = mode_;
@@ -281,7 +385,35 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
     return out_;
   }
 
-  if (!awaiting_path_ && reason_ != Reason::no_path && reason_ != Reason::replan_limit) {
+  if (resume_pending_) {
+    resume_pending_ = false;
+    target_ = resume_key_node(path(), p, config_.acceptance_radius_m);
+    subpath_ = std::max(subpath_, target_ - 1);
+  }
+  if (awaiting_path_ && in.now_s - request_.time_s > config_.replan_timeout_s) {
+    // Replans always end: asked again a few times, then a stated hold.
+    if (request_.retry < config_.replan_retries) {
+      const int retry = request_.retry + 1;
+      ++counters_.replan_retries;
+      ask(request_.reason, p, in.now_s);
+      request_.retry = retry;
+    } else {
+      awaiting_path_ = false;
+      reason_ = Reason::replan_unanswered;
+      ++counters_.replans_unanswered;
+    }
+  }
+  if (reask_ && !awaiting_path_) {
+    reask_ = false;
+    reason_ = Reason::none;
+    request_.retry = 0;
+    ask(request_.reason, p, in.now_s);
+  }
+  if (pending_goal_) {
+    pending_goal_ = false;
+    request_replan(Reason::new_goal, in);
+  }
+  if (!awaiting_path_ && !dead_end() && !hold_commanded_) {
     // After a blind spell the timers restart: time without a state is not time without progress.
     if (!subpath_started_ || blind_) start_subpath(in.now_s, p);
     blind_ = false;
@@ -318,15 +450,15 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
       stall_since_ = in.now_s;
     }
     const bool stalled = in.now_s - stall_since_ > config_.stall_timeout_s;
-    if (!awaiting_path_ && reason_ != Reason::replan_limit && (in.now_s - best_time_ > config_.block_timeout_s || stalled)) {
+    if (!awaiting_path_ && !dead_end() && (in.now_s - best_time_ > config_.block_timeout_s || stalled)) {
       request_replan(Reason::subpath_blocked, in);
     }
   }
   out_.subpath = subpath_;
   out_.key_node = target_;
-  if (awaiting_path_ || reason_ == Reason::no_path || reason_ == Reason::replan_limit) {
+  if (awaiting_path_ || dead_end() || hold_commanded_) {
     mode_ = Mode::holding;
-    out_.reason = reason_;
+    out_.reason = awaiting_path_ || dead_end() ? reason_ : Reason::hold_commanded;
     hold(in, true);
     return out_;
   }

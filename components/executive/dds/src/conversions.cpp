@@ -162,6 +162,8 @@ void fill_replan_request(hexnav_msg_ReplanRequest& r, std::uint32_t vehicle_id, 
   }
   r.avoid._length = static_cast<std::uint32_t>(n);
   r.inflation_m = inflation_m;
+  r.has_goal = request.has_goal;
+  r.goal_m = {request.goal_m.x, request.goal_m.y};
 }
 
 void fill_status(hexnav_msg_ExecutiveStatus& s, const StatusContext& ctx) noexcept {

@@ -37,6 +37,9 @@ hexnav_msg_HoldReason to_msg(Reason r) {
     case Reason::key_node_covered: return hexnav_msg_HOLD_KEY_NODE_COVERED;
     case Reason::subpath_blocked: return hexnav_msg_HOLD_SUBPATH_BLOCKED;
     case Reason::abort_requested: return hexnav_msg_HOLD_ABORT_REQUESTED;
+    case Reason::replan_unanswered: return hexnav_msg_HOLD_REPLAN_UNANSWERED;
+    case Reason::hold_commanded: return hexnav_msg_HOLD_COMMANDED;
+    case Reason::new_goal: return hexnav_msg_HOLD_NEW_GOAL;
   }
   return hexnav_msg_HOLD_NONE;
 }
@@ -52,6 +55,9 @@ std::optional<Reason> from_msg(hexnav_msg_HoldReason r) {
     case hexnav_msg_HOLD_KEY_NODE_COVERED: return Reason::key_node_covered;
     case hexnav_msg_HOLD_SUBPATH_BLOCKED: return Reason::subpath_blocked;
     case hexnav_msg_HOLD_ABORT_REQUESTED: return Reason::abort_requested;
+    case hexnav_msg_HOLD_REPLAN_UNANSWERED: return Reason::replan_unanswered;
+    case hexnav_msg_HOLD_COMMANDED: return Reason::hold_commanded;
+    case hexnav_msg_HOLD_NEW_GOAL: return Reason::new_goal;
   }
   return std::nullopt;
 }
@@ -59,6 +65,7 @@ std::optional<Reason> from_msg(hexnav_msg_HoldReason r) {
 std::optional<hexnav_msg_ReplanReason> to_replan_msg(Reason r) {
   if (r == Reason::key_node_covered) return hexnav_msg_REPLAN_KEY_NODE_COVERED;
   if (r == Reason::subpath_blocked) return hexnav_msg_REPLAN_SUBPATH_BLOCKED;
+  if (r == Reason::new_goal) return hexnav_msg_REPLAN_NEW_GOAL;
   return std::nullopt;
 }
 
@@ -66,6 +73,7 @@ std::optional<Reason> from_msg(hexnav_msg_ReplanReason r) {
   switch (r) {
     case hexnav_msg_REPLAN_KEY_NODE_COVERED: return Reason::key_node_covered;
     case hexnav_msg_REPLAN_SUBPATH_BLOCKED: return Reason::subpath_blocked;
+    case hexnav_msg_REPLAN_NEW_GOAL: return Reason::new_goal;
   }
   return std::nullopt;
 }

@@ -59,7 +59,13 @@ Answer answer_replan(const Mission& mission, const Replan& replan, const std::at
   a.seed = replan.seed(mission);
   const Scenario& s = mission.scenario;
   const auto t0 = std::chrono::steady_clock::now();
-  const ReplanAnswer r = replan_around(s.map, s.cost_model(), replan.from_m, s.goal, replan.avoid, replan.inflation_m,
+  // A new goal (a ground station's NEW_GOAL) replaces the mission's; off the grid it is the
+  // mission's (the executive checked it against the same map).
+  Cell goal = s.goal;
+  if (replan.goal_m) {
+    if (const std::optional<Cell> c = s.map.grid().cell_at(*replan.goal_m)) goal = *c;
+  }
+  const ReplanAnswer r = replan_around(s.map, s.cost_model(), replan.from_m, goal, replan.avoid, replan.inflation_m,
                                        planner_for(mission.algorithm, cancel), a.seed);
   a.runtime_ms = ms_since(t0);
   return finish(std::move(a), r.plan, cancel);

@@ -47,6 +47,7 @@ std::optional<ReplanReason> reason_from_msg(const hexnav_msg_ReplanReason& r) {
   switch (wire_value(r)) {
     case hexnav_msg_REPLAN_KEY_NODE_COVERED: return ReplanReason::key_node_covered;
     case hexnav_msg_REPLAN_SUBPATH_BLOCKED: return ReplanReason::subpath_blocked;
+    case hexnav_msg_REPLAN_NEW_GOAL: return ReplanReason::new_goal;
     default: return std::nullopt;
   }
 }
@@ -80,7 +81,7 @@ Result<Replan> replan_from_request(const hexnav_msg_ReplanRequest& r) {
     return bad("request_id", "must be in 1.." + std::to_string(kMaxRequestId) + ", got " + std::to_string(r.request_id));
   const auto reason = reason_from_msg(r.reason);
   if (!reason)
-    return bad("reason", "unknown reason " + std::to_string(wire_value(r.reason)) + " (REPLAN_KEY_NODE_COVERED, REPLAN_SUBPATH_BLOCKED)");
+    return bad("reason", "unknown reason " + std::to_string(wire_value(r.reason)) + " (REPLAN_KEY_NODE_COVERED, REPLAN_SUBPATH_BLOCKED, REPLAN_NEW_GOAL)");
   if (!std::isfinite(r.from_m.x_m) || !std::isfinite(r.from_m.y_m))
     return bad("from_m", "must be finite, got [" + num(r.from_m.x_m) + ", " + num(r.from_m.y_m) + "]");
   Replan out;
@@ -101,6 +102,11 @@ Result<Replan> replan_from_request(const hexnav_msg_ReplanRequest& r) {
   }
   if (!(std::isfinite(r.inflation_m) && r.inflation_m >= 0.0)) return bad("inflation_m", "must be finite and >= 0, got " + num(r.inflation_m));
   out.inflation_m = r.inflation_m;
+  if (r.has_goal) {
+    if (!std::isfinite(r.goal_m.x_m) || !std::isfinite(r.goal_m.y_m))
+      return bad("goal_m", "must be finite, got [" + num(r.goal_m.x_m) + ", " + num(r.goal_m.y_m) + "]");
+    out.goal_m = Vec2{r.goal_m.x_m, r.goal_m.y_m};
+  }
   return out;
 }
 

@@ -24,6 +24,7 @@ std::string_view to_string(ReplanReason r) {
   switch (r) {
     case ReplanReason::key_node_covered: return "key node covered";
     case ReplanReason::subpath_blocked: return "sub-path blocked";
+    case ReplanReason::new_goal: return "new goal";
   }
   return "?";
 }

@@ -40,6 +40,10 @@ struct FlightOptions {
   double hold_settle_s = 10.0;
   // Cells within a pop-up's radius plus this are obstacles for a replan (default: the safety radius).
   double popup_inflation_m = -1.0;
+  // Fault injection: the first this many replan requests go unanswered (a lost request); the
+  // executive asks again after replan_timeout_s and holds `replan_unanswered` after
+  // replan_retries (docs/executive.md#replanning).
+  int drop_replan_requests = 0;
 };
 
 // One control period, recorded after the vehicle moved.

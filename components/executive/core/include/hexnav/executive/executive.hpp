@@ -38,6 +38,9 @@ enum class Reason : std::uint8_t {
   key_node_covered, // (replan) a known pop-up covers the next key node
   subpath_blocked,  // (replan) no progress toward the key node for block_timeout_s, or stalled
   abort_requested,
+  replan_unanswered, // no answer to a replan request after replan_retries retries (stated hold)
+  hold_commanded,    // a ground station's HOLD (until its RESUME)
+  new_goal,          // (replan) a ground station's NEW_GOAL
 };
 const char* to_string(Reason reason);
 
@@ -56,6 +59,10 @@ struct ExecutiveConfig {
   double stall_speed_mps = 1.0;
   double stall_timeout_s = 10.0;
   int max_replans = 16;
+  // A replan request unanswered for replan_timeout_s (mission time) is asked again (a new
+  // request id), at most replan_retries times; then the executive holds, replan_unanswered.
+  double replan_timeout_s = 20.0;
+  int replan_retries = 2;
   int max_key_nodes = 4096;            // capacity of the path buffer
   int popup_capacity = 32;             // pop-ups known at once
 
@@ -80,6 +87,11 @@ struct ExecutiveInputs {
   bool abort = false;
 };
 
+// A ground station's command (docs/executive.md#ground-station-commands), as the core takes it.
+enum class FlightCommandKind : std::uint8_t { abort, hold, resume, new_goal };
+const char* to_string(FlightCommandKind kind);
+
+
 // A request for a new global path from where the vehicle is. Whoever answers it (the mission
 // planner) treats the pop-ups it knows as obstacles: known_popups() is the executive's list
 // (docs/executive.md#replanning).
@@ -88,6 +100,9 @@ struct ReplanRequest {
   Reason reason = Reason::none;
   Vec2 from_m;
   double time_s = 0.0;
+  bool has_goal = false;  // a new goal (Reason::new_goal): plan to goal_m instead of the mission's
+  Vec2 goal_m;
+  int retry = 0;          // 0: the first ask; 1..replan_retries: asked again after replan_timeout_s
 };
 
 // A pop-up the executive knows of (from a threat report).
@@ -106,7 +121,17 @@ struct ExecutiveCounters {
   std::uint64_t rejected_threats = 0;
   std::uint64_t replans_requested = 0;
   std::uint64_t key_nodes_reached = 0;
+  std::uint64_t replan_retries = 0;     // requests asked again after replan_timeout_s
+  std::uint64_t replans_unanswered = 0; // holds with Reason::replan_unanswered
+  std::uint64_t commands_accepted = 0;  // ground-station commands
+  std::uint64_t commands_rejected = 0;
 };
+
+// Which key node an executive that starts during a mission flies to first: with the vehicle
+// within acceptance_radius_m of key node 0 (take-off, or the cell a replan started from) node 1;
+// else the end of the path segment nearest to the vehicle, the next one not yet flown. 0 for a
+// path of one node.
+int resume_key_node(std::span<const Vec2> key_nodes_m, Vec2 position_m, double acceptance_radius_m);
 
 struct ExecutiveOutput {
   VelocityCommand command;
@@ -138,6 +163,17 @@ class Executive {
   bool set_path(std::span<const Vec2> key_nodes_m, const char** why = nullptr);
   // The mission planner could not give a new path: hold with Reason::no_path.
   void path_unavailable();
+  // A path of a plan that answered request plan_id - 1 was flown (an executive restarted during
+  // a mission learns where the numbering was): later requests number above it, and the replans
+  // made before count toward max_replans.
+  void continue_numbering(std::uint32_t plan_id);
+
+  // A ground station's command. nullptr when accepted, else why not (a static string; counted):
+  // the flight has ended, a NEW_GOAL that is not finite, off the map or in an obstacle, no path
+  // yet. ABORT ends the flight at the next step; HOLD holds (Reason::hold_commanded) until RESUME;
+  // RESUME also asks again after a replan_unanswered hold; NEW_GOAL requests a path to the goal
+  // (Reason::new_goal, not counted toward max_replans). Never allocates or throws.
+  const char* command(FlightCommandKind kind, Vec2 goal_m = {});
 
   // Threat reports. Rejected (false, counted) with a non-finite centre, a radius outside
   // (0, 1e6] m, or when the capacity is full. Reporting a known id moves/resizes it.
@@ -163,6 +199,9 @@ class Executive {
   // check_state() on the state, then its stamp (finite, not from the future).
   StateFault state_fault(const ExecutiveInputs& in) const;
   void request_replan(Reason why, const ExecutiveInputs& in);
+  void ask(Reason why, Vec2 from_m, double now_s);
+  // Holds that wait for nothing the executive does itself: they end with a path or a command.
+  bool dead_end() const { return reason_ == Reason::no_path || reason_ == Reason::replan_limit || reason_ == Reason::replan_unanswered; }
   void hold(const ExecutiveInputs& in, bool state_ok);
   // Runs IDWA toward goal and makes its decision this tick's command and status.
   void fly_to(const VehicleState& s, Vec2 goal, double v_cap_mps);
@@ -170,6 +209,7 @@ class Executive {
   void stop_command(double dt_s);
 
   ExecutiveConfig config_;
+  Map map_;  // NEW_GOAL's check
   ThreatField field_;
   Idwa idwa_;
   StateLimits state_limits_;
@@ -184,6 +224,13 @@ class Executive {
   int subpath_ = 0;
   int replans_ = 0;
   bool awaiting_path_ = false;
+  bool hold_commanded_ = false;
+  bool abort_commanded_ = false;
+  bool reask_ = false;           // RESUME after replan_unanswered: ask again at the next step
+  bool pending_goal_ = false;    // a NEW_GOAL to ask for at the next step with a fresh state
+  Vec2 goal_m_;
+  bool paths_flown_ = false;     // a path was flown: later paths start where the vehicle is
+  bool resume_pending_ = false;  // choose the first key node (resume_key_node) at the next fresh state
   bool have_hold_point_ = false;
   Vec2 hold_point_;
   double best_dist_ = 0.0;

@@ -18,7 +18,7 @@ std::optional<Mode> from_msg(hexnav_msg_ExecMode m);
 hexnav_msg_HoldReason to_msg(Reason r);
 std::optional<Reason> from_msg(hexnav_msg_HoldReason r);
 
-// Only the two replan reasons exist on the wire; other reasons are not replan reasons (nullopt).
+// Only the three replan reasons exist on the wire; other reasons are not replan reasons (nullopt).
 std::optional<hexnav_msg_ReplanReason> to_replan_msg(Reason r);
 std::optional<Reason> from_msg(hexnav_msg_ReplanReason r);
 

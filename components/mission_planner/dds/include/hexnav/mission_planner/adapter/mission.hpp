@@ -30,7 +30,7 @@ struct Mission {
   Scenario scenario;
 };
 
-enum class ReplanReason : std::uint8_t { key_node_covered, subpath_blocked };
+enum class ReplanReason : std::uint8_t { key_node_covered, subpath_blocked, new_goal };
 std::string_view to_string(ReplanReason r);
 
 // A replan request whose fields are valid (finite, in range); whether it belongs to the
@@ -44,6 +44,7 @@ struct Replan {
   Vec2 from_m;                   // where the vehicle was, map frame
   std::vector<Keepout> avoid;    // the pop-ups the executive knows
   double inflation_m = 0.0;      // added to every disk's radius
+  std::optional<Vec2> goal_m;    // a new goal (a ground station's NEW_GOAL); else the mission's
 
   std::uint32_t plan_id() const { return request_id + 1; }
   std::uint64_t seed(const Mission& m) const { return m.seed + request_id; }
