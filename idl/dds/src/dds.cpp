@@ -131,12 +131,21 @@ Qos global_path() { return Qos().reliable().transient_local().keep_last(1).autod
 Qos replan_request() { return Qos().reliable().transient_local().keep_last(1).autodispose(false); }
 Qos threat_report() { return Qos().reliable().transient_local().keep_last(1); }
 Qos vehicle_state() { return Qos().reliable().volatile_durability().keep_last(1); }
-Qos velocity_command() { return Qos().reliable().volatile_durability().keep_last(1); }
-Qos executive_status() { return Qos().reliable().transient_local().keep_last(1).autodispose(false); }
+Qos velocity_command(dds_duration_t deadline) {
+  Qos q = Qos().reliable().volatile_durability().keep_last(1);
+  if (deadline != DDS_INFINITY) q.deadline(deadline);
+  return q;
+}
+Qos executive_status() {
+  return Qos().reliable().transient_local().keep_last(1).liveliness_automatic(kExecutiveLease).autodispose(false);
+}
 Qos planner_status() {
   return Qos().reliable().transient_local().keep_last(1).liveliness_automatic(kPlannerLease).autodispose(false);
 }
 Qos sim_clock() { return Qos().reliable().volatile_durability().keep_last(1); }
+// Commands are events, not state: volatile (a restarted executive does not replay an old ABORT),
+// a few deep so that HOLD then RESUME written at once both arrive.
+Qos flight_command() { return Qos().reliable().volatile_durability().keep_last(8); }
 }  // namespace profile
 
 }  // namespace hexnav::dds

@@ -156,3 +156,31 @@ TEST_CASE("Flight outputs: the picture has the trajectory and the pop-up markers
   CHECK(turn_rate_svg(s, *r).find("omega_max") != std::string::npos);
   CHECK(flight_text(s, *r).find("reached the goal") != std::string::npos);
 }
+
+TEST_CASE("hexnav fly: a lost replan request is asked again; never answered, it ends in a stated hold", "[flight][failsafe]") {
+  Scenario s = load("terrain-20");
+  FlightOptions o = options_for(s);
+  const PlanAnswer plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
+  const Grid& g = s.map.grid();
+  const std::vector<Cell> kn = key_nodes(g, plan.cells);
+  REQUIRE(kn.size() >= 3);
+  // A pop-up on the first key node after the start: a replan at once.
+  s.popups = {{"on-node", g.center(kn[1]), 300.0, 0.0}};
+  o.drop_replan_requests = 1;
+  const Result<FlightResult> a = fly(s, o, exact_planner());
+  REQUIRE(a.ok());
+  CHECK(a->reached);
+  CHECK(a->violations == 0);
+  CHECK(a->exec.replan_retries == 1);
+  CHECK(a->exec.replans_unanswered == 0);
+
+  o.drop_replan_requests = 1000;
+  const Result<FlightResult> b = fly(s, o, exact_planner());
+  REQUIRE(b.ok());
+  CHECK_FALSE(b->reached);
+  CHECK(b->violations == 0);
+  CHECK(b->end_mode == executive::Mode::holding);
+  CHECK(b->end_reason.find("holding: replan_unanswered") == 0);
+  CHECK(b->exec.replan_retries == static_cast<std::uint64_t>(o.exec.replan_retries));
+  CHECK(b->exec.replans_unanswered == 1);
+}

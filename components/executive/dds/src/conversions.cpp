@@ -129,6 +129,40 @@ ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_inf
   return {ThreatAction::report, {}};
 }
 
+FlightCommandResult check_flight_command(const hexnav_msg_FlightCommand& m, std::uint32_t vehicle_id, std::uint64_t last_seq) noexcept {
+  FlightCommandResult r;
+  if (m.vehicle_id != vehicle_id) {
+    r.verdict = Verdict::ignored;
+    return r;
+  }
+  if (m.seq == 0 || m.seq <= last_seq) {
+    r.why = reject("seq", "not above the last command taken (stale or duplicate)", static_cast<double>(m.seq));
+    return r;
+  }
+  switch (wire_value(m.kind)) {
+    case hexnav_msg_FLIGHT_COMMAND_ABORT: r.kind = FlightCommandKind::abort; break;
+    case hexnav_msg_FLIGHT_COMMAND_HOLD: r.kind = FlightCommandKind::hold; break;
+    case hexnav_msg_FLIGHT_COMMAND_RESUME: r.kind = FlightCommandKind::resume; break;
+    case hexnav_msg_FLIGHT_COMMAND_NEW_GOAL: r.kind = FlightCommandKind::new_goal; break;
+    default:
+      r.why = reject("kind", "unknown kind (ABORT, HOLD, RESUME, NEW_GOAL)", wire_value(m.kind));
+      return r;
+  }
+  if (r.kind == FlightCommandKind::new_goal) {
+    if (!std::isfinite(m.goal_m.x_m)) {
+      r.why = reject("goal_m.x_m", "not finite", m.goal_m.x_m);
+      return r;
+    }
+    if (!std::isfinite(m.goal_m.y_m)) {
+      r.why = reject("goal_m.y_m", "not finite", m.goal_m.y_m);
+      return r;
+    }
+    r.goal_m = {m.goal_m.x_m, m.goal_m.y_m};
+  }
+  r.verdict = Verdict::accepted;
+  return r;
+}
+
 void fill_command(hexnav_msg_VelocityCommand& c, const ExecutiveOutput& out, const CommandContext& ctx) noexcept {
   c.vehicle_id = ctx.vehicle_id;
   c.stamp_ns = ctx.stamp_ns;
@@ -185,6 +219,18 @@ void fill_status(hexnav_msg_ExecutiveStatus& s, const StatusContext& ctx) noexce
   s.fallbacks = ctx.counters.fallbacks;
   s.sync_timeouts = ctx.counters.sync_timeouts;
   s.planner_alive = ctx.planner_alive;
+  s.replan_retries = ctx.counters.replan_retries;
+  s.replans_unanswered = ctx.counters.replans_unanswered;
+  s.commands_accepted = ctx.counters.commands_accepted;
+  s.commands_rejected = ctx.counters.commands_rejected;
+  s.command_seq = ctx.ack != nullptr ? ctx.ack->seq : 0;
+  s.command_accepted = ctx.ack != nullptr && ctx.ack->accepted;
+  {
+    const char* why = ctx.ack != nullptr ? ctx.ack->reason.c_str() : "";
+    std::size_t i = 0;
+    for (; i + 1 < sizeof s.command_reason && why[i] != '\0'; ++i) s.command_reason[i] = why[i];
+    s.command_reason[i] = '\0';
+  }
   if (ctx.exec != nullptr) {
     const ExecutiveOutput& out = ctx.exec->last();
     s.mode = to_msg(out.mode);
@@ -221,6 +267,12 @@ void describe_rejection(ErrorText& out, const hexnav_msg_GlobalPath& m, const Ba
   out.clear();
   out.add("global_path(vehicle ").add_uint(m.vehicle_id).add(", mission ").add_uint(m.mission_id).add(", plan ");
   out.add_uint(m.plan_id).add(")");
+  add_why(out, why);
+}
+
+void describe_rejection(ErrorText& out, const hexnav_msg_FlightCommand& m, const BadField& why) noexcept {
+  out.clear();
+  out.add("flight_command(vehicle ").add_uint(m.vehicle_id).add(", seq ").add_uint(m.seq).add(")");
   add_why(out, why);
 }
 

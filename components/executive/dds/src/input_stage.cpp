@@ -28,6 +28,9 @@ void InputStage::poll(InputReaders& r) noexcept {
   r.threat.take_each([this](const hexnav_msg_ThreatReport& m, const dds_sample_info_t& i) { offer_threat(m, i); });
   end_threats();
   r.state.take_each([this](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) { offer_state(m, i.valid_data); });
+  if (r.command != nullptr) {
+    r.command->take_each([this](const hexnav_msg_FlightCommand& m, const dds_sample_info_t& i) { offer_command(m, i.valid_data); });
+  }
 }
 
 LoopEvent InputStage::event(LoopEvent::Kind kind) const noexcept {
@@ -58,6 +61,8 @@ ServiceCounters InputStage::counters() const noexcept {
   c.rejected_missions = channel_.rejected.load(std::memory_order_relaxed);
   c.stale_ticks = base_stale_ticks_ + (current_ != nullptr ? current_->exec->counters().stale_ticks : 0);
   c.fallbacks = base_fallbacks_ + (current_ != nullptr ? current_->exec->idwa().counters().fallbacks : 0);
+  c.replan_retries = base_retries_ + (current_ != nullptr ? current_->exec->counters().replan_retries : 0);
+  c.replans_unanswered = base_unanswered_ + (current_ != nullptr ? current_->exec->counters().replans_unanswered : 0);
   return c;
 }
 
@@ -77,6 +82,8 @@ void InputStage::swap_in_mission() noexcept {
   if (old != nullptr) {
     base_stale_ticks_ += old->exec->counters().stale_ticks;
     base_fallbacks_ += old->exec->idwa().counters().fallbacks;
+    base_retries_ += old->exec->counters().replan_retries;
+    base_unanswered_ += old->exec->counters().replans_unanswered;
   }
   current_ = fresh;
   ++mission_serial_;
@@ -156,6 +163,8 @@ void InputStage::apply_path(const hexnav_msg_GlobalPath& m) noexcept {
         return;
       }
       last_plan_id_ = flown_plan_id_ = m.plan_id;
+      // A restarted executive numbers its requests above the plan it flies.
+      ex.continue_numbering(m.plan_id);
       e.b = nodes.size();
       events_.emit(e);
       return;
@@ -267,6 +276,47 @@ void InputStage::offer_state(const hexnav_msg_VehicleState& m, bool valid_data) 
   // Real time: stamped by arrival on the executive's clock (hosts' clocks are not
   // synchronised). Lockstep: the simulator's mission time, on the tick grid.
   state_stamp_s_ = by_arrival_ ? now_s_ : mission_time_s(m.stamp_ns, period_ns_, period_s_);
+}
+
+// ---- ground-station commands ----------------------------------------------------------------------
+
+void InputStage::offer_command(const hexnav_msg_FlightCommand& m, bool valid_data) noexcept {
+  ++taken_.commands;
+  if (!valid_data) return;
+  const FlightCommandResult res = check_flight_command(m, vehicle_id_, command_seq_);
+  if (res.verdict == Verdict::ignored) return;
+  command_seq_ = std::max(command_seq_, m.seq);
+  ack_.seq = m.seq;
+  ack_.reason.clear();
+  const char* why = nullptr;
+  if (res.verdict == Verdict::rejected) {
+    describe_rejection(scratch_error_, m, res.why);
+  } else if (current_ == nullptr) {
+    why = "no mission";
+  } else {
+    why = current_->exec->command(res.kind, res.goal_m);
+  }
+  if (why != nullptr) {
+    BadField b;
+    const bool goal = std::strncmp(why, "goal_m ", 7) == 0;
+    b.field = goal ? "goal_m" : "kind";
+    b.what = goal ? why + 7 : why;
+    describe_rejection(scratch_error_, m, b);
+  }
+  ack_.accepted = res.verdict == Verdict::accepted && why == nullptr;
+  LoopEvent e = event(LoopEvent::Kind::flight_command);
+  e.a = m.seq;
+  e.b = ack_.accepted ? 1 : 0;
+  if (ack_.accepted) {
+    ++counters_.commands_accepted;
+    e.text.add(to_string(res.kind));
+  } else {
+    ++counters_.commands_rejected;
+    ack_.reason.add(scratch_error_.c_str());
+    e.text.add(scratch_error_.c_str());
+    last_error_ = scratch_error_;
+  }
+  events_.emit(e);
 }
 
 }  // namespace hexnav::executive::adapter

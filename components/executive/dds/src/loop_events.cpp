@@ -38,6 +38,8 @@ std::string describe(const LoopEvent& e) {
     case K::period_mismatch:
       return fmt::format("{}SimClock.period_ns {} is not the mission's control period ({} ns): stepping on the mission's", at, e.a,
                          e.b);
+    case K::flight_command:
+      return fmt::format("{}flight command {} {}: {}", at, e.a, e.b != 0 ? "accepted" : "rejected", e.text.view());
     case K::sim_finished:
       return fmt::format("{}the simulator finished mission {}", at, e.a);
   }
@@ -47,7 +49,7 @@ std::string describe(const LoopEvent& e) {
 bool is_warning(const LoopEvent& e) noexcept {
   using K = LoopEvent::Kind;
   return e.kind == K::sync_timeout || e.kind == K::seq_restarted || e.kind == K::period_mismatch || e.kind == K::no_plan ||
-         e.kind == K::path_unavailable;
+         e.kind == K::path_unavailable || (e.kind == K::flight_command && e.b == 0);
 }
 
 }  // namespace hexnav::executive::adapter

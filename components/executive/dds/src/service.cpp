@@ -37,6 +37,8 @@ std::optional<std::string> ServiceOptions::validate() const {
     return bad("sync_timeout_s", "must be in (0, 60] s");
   if (window_ticks < 1 || window_ticks > 100000) return bad("window_ticks", "must be in 1..100000");
   if (path_cells_capacity < 1 || path_cells_capacity > (1U << 24)) return bad("path_cells_capacity", "must be in 1..2^24");
+  if (!std::isfinite(command_deadline_s) || command_deadline_s < 0.0 || command_deadline_s > 3600.0)
+    return bad("command_deadline_s", "must be in [0, 3600] s (0: 0.3 simulated s at the speed)");
   return std::nullopt;
 }
 
@@ -88,7 +90,8 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
       stats_(options.window_ticks),
       realtime_(options.speed) {
   if (auto bad = opts_.validate()) throw std::invalid_argument("executive service options: " + *bad);
-  dds_ = std::make_unique<Endpoints>(opts_.domain);
+  const double deadline_s = opts_.command_deadline_s > 0 ? opts_.command_deadline_s : dds::profile::kCommandDeadlineSimS / opts_.speed;
+  dds_ = std::make_unique<Endpoints>(opts_.domain, to_ns(deadline_s));
   channel_ = std::make_unique<MissionChannel>();
   events_ = std::make_unique<EventRing>();
   supervisor_ = std::make_unique<Supervisor>(opts_.vehicle_id, *channel_, *events_, opts_.log ? service_logger() : nullptr);
@@ -100,6 +103,7 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
   dds_->loop_ws.attach(dds_->state.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->path.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->threat.data_condition(), kTokenInput);
+  dds_->loop_ws.attach(dds_->flight_command.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->stop_guard.handle(), kTokenStop);
   dds_->sync_ws.attach(dds_->state.data_condition(), kTokenInput);
   dds_->sync_ws.attach(dds_->path.data_condition(), kTokenInput);
@@ -364,7 +368,9 @@ void ExecutiveService::publish_status(bool force) noexcept {
   const Mode mode = m != nullptr ? m->exec->last().mode : Mode::idle;
   const Reason reason = m != nullptr ? m->exec->last().reason : Reason::none;
   const std::uint32_t plan = input_->flown_plan_id();
-  const bool changed = mission != published_mission_ || plan != published_plan_ || mode != published_mode_ || reason != published_reason_;
+  const std::uint64_t ack = input_->ack().seq;
+  const bool changed = mission != published_mission_ || plan != published_plan_ || mode != published_mode_ || reason != published_reason_ ||
+                       ack != published_ack_;
   if (!force && !changed && wall < next_status_ns_) return;
   next_status_ns_ = wall + status_period_ns_;
   StatusContext ctx;
@@ -391,12 +397,14 @@ void ExecutiveService::publish_status(bool force) noexcept {
   dds_liveliness_changed_status_t live{};
   ctx.planner_alive = dds_get_liveliness_changed_status(dds_->planner.handle(), &live) == DDS_RETCODE_OK && live.alive_count > 0;
   ctx.last_error = input_->last_error().c_str();
+  ctx.ack = &input_->ack();
   fill_status(outbox_->status(), ctx);
   outbox_->post_status();
   published_mission_ = mission;
   published_plan_ = plan;
   published_mode_ = mode;
   published_reason_ = reason;
+  published_ack_ = ack;
 }
 
 ServiceCounters ExecutiveService::counters() const noexcept {

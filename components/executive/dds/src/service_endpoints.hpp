@@ -11,7 +11,7 @@
 namespace hexnav::executive::adapter {
 
 struct ExecutiveService::Endpoints {
-  explicit Endpoints(dds_domainid_t domain)
+  Endpoints(dds_domainid_t domain, dds_duration_t command_deadline)
       : participant(domain),
         mission_topic(participant, dds::profile::mission_request()),
         mission(participant, mission_topic, dds::profile::mission_request()),
@@ -26,7 +26,9 @@ struct ExecutiveService::Endpoints {
         planner_topic(participant, dds::profile::planner_status()),
         planner(participant, planner_topic, dds::profile::planner_status()),
         command_topic(participant, dds::profile::velocity_command()),
-        command(participant, command_topic, dds::profile::velocity_command()),
+        command(participant, command_topic, dds::profile::velocity_command(command_deadline)),
+        flight_command_topic(participant, dds::profile::flight_command()),
+        flight_command(participant, flight_command_topic, dds::profile::flight_command()),
         replan_topic(participant, dds::profile::replan_request()),
         replan(participant, replan_topic, dds::profile::replan_request()),
         status_topic(participant, dds::profile::executive_status()),
@@ -38,7 +40,7 @@ struct ExecutiveService::Endpoints {
         clock_unread(dds::check(dds_create_readcondition(clock.handle(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE |
                                                                                DDS_ANY_INSTANCE_STATE),
                                 "sim_clock")),
-        inputs{path, threat, state} {}
+        inputs{path, threat, state, &flight_command} {}
 
   dds::Participant participant;
   dds::Topic<hexnav_msg_MissionRequest> mission_topic;
@@ -55,6 +57,8 @@ struct ExecutiveService::Endpoints {
   dds::Reader<hexnav_msg_PlannerStatus> planner;
   dds::Topic<hexnav_msg_VelocityCommand> command_topic;
   dds::Writer<hexnav_msg_VelocityCommand> command;
+  dds::Topic<hexnav_msg_FlightCommand> flight_command_topic;
+  dds::Reader<hexnav_msg_FlightCommand> flight_command;
   dds::Topic<hexnav_msg_ReplanRequest> replan_topic;
   dds::Writer<hexnav_msg_ReplanRequest> replan;
   dds::Topic<hexnav_msg_ExecutiveStatus> status_topic;

@@ -42,12 +42,20 @@ Qos global_path();
 Qos replan_request();
 Qos threat_report();
 Qos vehicle_state();
-Qos velocity_command();
-Qos executive_status();
+// deadline: what the executive's writer offers and the vehicle's reader requests (wall time;
+// docs/dds.md#topics, "Command deadline"); a reader matches a writer offering at most its own.
+// DDS_INFINITY: none (a reader requesting none matches every writer).
+Qos velocity_command(dds_duration_t deadline = DDS_INFINITY);
+Qos executive_status();  // the executive's writer offers kExecutiveLease
 Qos planner_status();
 Qos sim_clock();
+Qos flight_command();
 // The lease a planner offers on planner_status: readers see it die within this (AUTOMATIC).
 inline constexpr dds_duration_t kPlannerLease = DDS_SECS(2);
+// The lease the executive offers on executive_status (AUTOMATIC): a crash shows within it.
+inline constexpr dds_duration_t kExecutiveLease = DDS_SECS(1);
+// The default command deadline: 3 control periods of 0.1 s (simulated; wall = this / speed).
+inline constexpr double kCommandDeadlineSimS = 0.3;
 }  // namespace profile
 
 }  // namespace hexnav::dds

@@ -4,6 +4,7 @@
 // services: algorithm cores never see it (docs/architecture.md).
 
 #include "executive_status.h"
+#include "flight_command.h"
 #include "global_path.h"
 #include "mission_request.h"
 #include "planner_status.h"
@@ -34,6 +35,7 @@ HEXNAV_DDS_TOPIC(hexnav_msg_VelocityCommand, "hexnav/velocity_command");
 HEXNAV_DDS_TOPIC(hexnav_msg_ExecutiveStatus, "hexnav/executive_status");
 HEXNAV_DDS_TOPIC(hexnav_msg_PlannerStatus, "hexnav/planner_status");
 HEXNAV_DDS_TOPIC(hexnav_msg_SimClock, "hexnav/sim_clock");
+HEXNAV_DDS_TOPIC(hexnav_msg_FlightCommand, "hexnav/flight_command");
 
 #undef HEXNAV_DDS_TOPIC
 

@@ -114,6 +114,21 @@ struct ThreatResult {
 // threat_id >= 0, a finite centre and a radius in (0, 1e6] m (the core's own rule).
 ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept;
 
+// ---- FlightCommand --------------------------------------------------------------------------
+
+struct FlightCommandResult {
+  Verdict verdict = Verdict::rejected;
+  BadField why;
+  FlightCommandKind kind = FlightCommandKind::hold;
+  Vec2 goal_m;
+};
+
+// A ground station's command for `vehicle_id`, in this order: another vehicle -> ignored; seq 0
+// or not above `last_seq` -> rejected (stale or duplicate); an unknown kind -> rejected; a
+// NEW_GOAL with a non-finite goal -> rejected. Whether the goal is on the map, in a free cell,
+// and whether the flight takes commands at all is the core's (Executive::command).
+FlightCommandResult check_flight_command(const hexnav_msg_FlightCommand& m, std::uint32_t vehicle_id, std::uint64_t last_seq) noexcept;
+
 // ---- what the executive writes ---------------------------------------------------------------
 
 struct CommandContext {
@@ -147,6 +162,7 @@ struct StatusContext {
   ServiceCounters counters;
   bool planner_alive = false;
   const char* last_error = "";
+  const CommandAck* ack = nullptr;  // nullptr: none yet
 };
 void fill_status(hexnav_msg_ExecutiveStatus& s, const StatusContext& ctx) noexcept;
 
@@ -158,5 +174,7 @@ void describe_rejection(ErrorText& out, const hexnav_msg_VehicleState& m, const 
 void describe_rejection(ErrorText& out, const hexnav_msg_GlobalPath& m, const BadField& why) noexcept;
 // "threat_report(threat 3).radius_m: must be finite and in (0, 1e6] m (got nan)"
 void describe_rejection(ErrorText& out, const hexnav_msg_ThreatReport& m, const BadField& why) noexcept;
+// "flight_command(vehicle 1, seq 4).kind: unknown kind (got 9)"
+void describe_rejection(ErrorText& out, const hexnav_msg_FlightCommand& m, const BadField& why) noexcept;
 
 }  // namespace hexnav::executive::adapter

@@ -28,6 +28,7 @@ struct InputReaders {
   dds::Reader<hexnav_msg_GlobalPath>& path;
   dds::Reader<hexnav_msg_ThreatReport>& threat;
   dds::Reader<hexnav_msg_VehicleState>& state;
+  dds::Reader<hexnav_msg_FlightCommand>* command = nullptr;  // ground-station commands (none: not read)
 };
 
 class InputStage {
@@ -63,6 +64,9 @@ class InputStage {
   void offer_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept;
   void end_threats() noexcept;
   void offer_state(const hexnav_msg_VehicleState& m, bool valid_data) noexcept;
+  // A ground station's command: checked (check_flight_command), then given to the current
+  // mission's Executive::command(); every command taken for this vehicle is answered in ack().
+  void offer_command(const hexnav_msg_FlightCommand& m, bool valid_data) noexcept;
 
   // ---- what the tick uses ----
   Mission* mission() noexcept { return current_; }
@@ -82,6 +86,7 @@ class InputStage {
   // sync_timeouts is the pacer's: 0 here.
   ServiceCounters counters() const noexcept;
   const InputCounts& taken() const noexcept { return taken_; }
+  const CommandAck& ack() const noexcept { return ack_; }
   const ErrorText& last_error() const noexcept { return last_error_; }
   const ErrorText& last_state_error() const noexcept { return last_state_error_; }
   const ErrorText& last_path_error() const noexcept { return last_path_error_; }
@@ -125,6 +130,10 @@ class InputStage {
   ThreatTable threats_;
   ThreatBatch batch_;
   std::uint64_t max_generation_ = 0;
+  // Ground-station commands.
+  std::uint64_t command_seq_ = 0;  // the highest seq taken
+  CommandAck ack_;
+  std::uint64_t base_retries_ = 0, base_unanswered_ = 0;  // of the missions before the current one
   // Counters and errors.
   ServiceCounters counters_;
   std::uint64_t base_stale_ticks_ = 0;  // of the missions before the current one

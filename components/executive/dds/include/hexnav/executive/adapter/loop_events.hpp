@@ -26,6 +26,7 @@ struct LoopEvent {
     sim_finished,      // a: mission id (SimClock state SIM_FINISHED)
     seq_restarted,     // a: the last seq accepted before, b: the seq accepted now
     period_mismatch,   // a: SimClock.period_ns, b: the mission's control period (ns)
+    flight_command,    // a: seq, b: 1 accepted / 0 rejected; text: the kind, or why rejected
   };
   Kind kind = Kind::mission_started;
   std::uint64_t tick = 0;

@@ -48,6 +48,9 @@ struct ServiceOptions {
   // GlobalPath.cells room reserved in the path buffers: a longer path still arrives, but its
   // buffer grows (allocates) in the loop once.
   std::uint32_t path_cells_capacity = 65536;
+  // The deadline the VelocityCommand writer offers (wall s; docs/dds.md#topics): the vehicle's
+  // reader must request at least this. 0: dds::profile::kCommandDeadlineSimS / speed.
+  double command_deadline_s = 0.0;
   bool log = true;             // the supervisor logs (spdlog logger "hexnav-executive")
   // Called on the loop thread once, after its scheduling request and before its first tick:
   // per-thread set-up a deployment needs (CPU affinity, a thread name, per-thread accounting).
@@ -157,6 +160,7 @@ class ExecutiveService {
   std::uint32_t published_plan_ = ~0U;
   Mode published_mode_ = Mode::idle;
   Reason published_reason_ = Reason::none;
+  std::uint64_t published_ack_ = 0;
   std::uint64_t stepped_serial_ = 0;  // the input stage's mission serial the modes below are of
   Mode last_mode_ = Mode::idle;
   Reason last_reason_ = Reason::none;

@@ -20,6 +20,17 @@ struct ServiceCounters {
   std::uint64_t rejected_missions = 0;
   std::uint64_t fallbacks = 0;
   std::uint64_t sync_timeouts = 0;
+  std::uint64_t commands_accepted = 0;  // FlightCommands
+  std::uint64_t commands_rejected = 0;
+  std::uint64_t replan_retries = 0;     // the missions' (summed over the run)
+  std::uint64_t replans_unanswered = 0;
+};
+
+// The answer to the latest FlightCommand taken (ExecutiveStatus.command_*).
+struct CommandAck {
+  std::uint64_t seq = 0;  // 0: none yet
+  bool accepted = false;
+  FixedText<128> reason;  // why rejected; empty when accepted
 };
 
 // Samples the loop took from its readers (valid or not, any vehicle): how a test or a log
@@ -28,6 +39,7 @@ struct InputCounts {
   std::uint64_t states = 0;
   std::uint64_t paths = 0;
   std::uint64_t threats = 0;
+  std::uint64_t commands = 0;  // FlightCommands
 };
 
 // A snapshot the loop publishes after every tick.
