@@ -29,6 +29,7 @@ hexnav_add_test(NAME executive_dds_tests
     test/run_stats_test.cpp
     test/service_test.cpp
     test/service_realtime_test.cpp
+    test/service_failsafe_test.cpp
   LIBS hexnav_executive_dds nlohmann_json::nlohmann_json
   LABELS unit concurrency dds)
 
