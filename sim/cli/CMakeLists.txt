@@ -1,4 +1,4 @@
-# The `hexnav` command-line tool: plan, fly, mission, experiment, generate. `hexnav mission` starts
+# The `hexnav` command-line tool: plan, fly, mission, experiment, generate, params, command. `hexnav mission` starts
 # hexnav-mission-planner, hexnav-executive and hexnav-sim from its own directory (build them too).
 add_executable(hexnav
   main.cpp
@@ -13,6 +13,7 @@ add_executable(hexnav
   mission_command.cpp
   table4.cpp
   params_command.cpp
+  command_command.cpp
 )
 target_link_libraries(hexnav PRIVATE
   hexnav_mission_planner_core hexnav_mission_planner_dds hexnav_scengen hexnav_viz hexnav_flight hexnav_dds

@@ -19,5 +19,6 @@ Command add_experiment_command(CLI::App& app);
 Command add_fly_command(CLI::App& app);
 Command add_mission_command(CLI::App& app);
 Command add_params_command(CLI::App& app);
+Command add_command_command(CLI::App& app);
 
 }  // namespace hexnav::cli
