@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
   auto* rt = app.add_flag("--realtime", realtime, "run on CLOCK_MONOTONIC deadlines (the default)");
   ls->excludes(rt);
   app.add_option("--speed", o.speed, "real time: simulated seconds per wall second")->capture_default_str()->check(CLI::Range(1e-3, 1000.0));
+  app.add_option("--command-deadline", o.command_deadline_s,
+                 "simulated seconds between VelocityCommands the writer promises (its DDS deadline is this / speed; hexnav-sim's must be at least this)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 3600.0));
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority of the loop thread (0: do not ask)")
       ->capture_default_str()
       ->check(CLI::Range(0, 99));

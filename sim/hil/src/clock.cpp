@@ -90,7 +90,10 @@ ClockRun run_lockstep(ClockedFlight& f, const ClockOptions& o, const Log& log, c
     }
 
     run.end_mode = cmd.mode;
-    if (f.fly(t, cmd)) break;
+    // No fail-safe in lockstep: simulated time does not pass without the executive's command
+    // (a missed tick flies the previous one, the third in a row ends the mission), so no command
+    // is ever flown for longer than the deadline's 3 periods (docs/hil-sim.md).
+    if (f.fly(t, cmd, false)) break;
   }
   run.latency_us = percentiles(std::move(latency));
   return run;
@@ -113,6 +116,8 @@ ClockRun run_realtime(ClockedFlight& f, const ClockOptions& o, const std::atomic
   rt::PeriodicDeadline pacer(period_ns, rt::OverrunPolicy::catch_up);
   pacer.start(rt::monotonic_ns());  // release 0 at once
   auto last_new_command = Clock::now();
+  const Clock::duration deadline = seconds(o.command_deadline_s / o.speed);
+  bool failsafe = false;
   const std::int64_t slice_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kStopSlice).count();
   for (long k = 0;; ++k) {
     // Toward the release in slices, so a stop is seen within kStopSlice at any --speed (a period
@@ -125,6 +130,7 @@ ClockRun run_realtime(ClockedFlight& f, const ClockOptions& o, const std::atomic
       break;
     }
     f.take();
+    const bool missed = f.deadline_missed();  // read every release: a miss counts for this one only
     if (k > 0) {
       // The period [t_prev, t_prev + dt] is flown with the newest command.
       const double t_prev = static_cast<double>(k - 1) * dt;
@@ -135,17 +141,24 @@ ClockRun run_realtime(ClockedFlight& f, const ClockOptions& o, const std::atomic
         last_new_command = Clock::now();
         for (std::uint32_t id = run.replans + 1; id <= cmd.replan_request_id; ++id) requested_at[id] = t_prev;
         run.replans = std::max(run.replans, cmd.replan_request_id);
+        failsafe = false;  // commands are back: the executive flies again
       } else if (Clock::now() - last_new_command > seconds(o.step_timeout_s)) {
         run.early_end = "executive not responding";
         break;
+      } else if (!failsafe && flown_seq != 0 && (missed || Clock::now() - last_new_command > deadline)) {
+        // The command is lost (PX4's offboard loss): brake to a hold until commands return.
+        failsafe = true;
+        ++run.failsafe_events;
+        run.failsafe_engage_ms.push_back(us_since(last_new_command) / 1000.0);
       }
+      run.failsafe_ticks += failsafe ? 1 : 0;
       // Replan answers come when they come; they are recorded in request order.
       while (recorded < run.replans && f.answered(recorded + 1)) {
         ++recorded;
         f.record_replan(recorded, requested_at[recorded]);
       }
       run.end_mode = cmd.mode;
-      if (f.fly(t_prev, cmd)) break;
+      if (f.fly(t_prev, cmd, failsafe)) break;
       if (k >= o.steps) break;  // the time limit: periods 0 .. steps - 1 flown
     }
     f.publish_tick(k, static_cast<double>(k) * dt);

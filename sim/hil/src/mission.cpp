@@ -48,11 +48,30 @@ void Mission::publish_tick(long k, double t) {
   clock_.running(k, t, {seq, sensors_.generation(), ground_.newest_plan()});
 }
 
-bool Mission::fly(double t, const Command& c) {
-  if (rec_.decided(t, c.mode, c.subpath)) return true;
+bool Mission::fly(double t, const Command& c, bool failsafe) {
+  if (!failsafe) {
+    failsafe_ = false;
+    if (rec_.decided(t, c.mode, c.subpath)) return true;
+    const Vec2 before = vehicle_.state().position_m;
+    vehicle_.fly(c.rates, rec_.period_s());
+    const flight::StepRecord step{c.subpath, c.mode, c.reason, c.fallback, c.cycle_us};
+    return rec_.flown(t, before, vehicle_.state(), step);
+  }
+  // The autopilot's own hold: full braking within the limits, recorded as holding.
+  if (!failsafe_) {
+    failsafe_ = true;
+    held_ = false;
+    failsafe_since_s_ = t;
+    log("t " + std::to_string(t) + " s: no command within the deadline (" + std::to_string(o_.command_deadline_s) +
+        " s): the vehicle brakes to a hold");
+  }
   const Vec2 before = vehicle_.state().position_m;
-  vehicle_.fly(c.rates, rec_.period_s());
-  const flight::StepRecord step{c.subpath, c.mode, c.reason, c.fallback, c.cycle_us};
+  vehicle_.fly(vehicle_.failsafe_rates(rec_.period_s()), rec_.period_s());
+  if (!held_ && vehicle_.state().v_mps <= vehicle_.limits().v_min_mps + 1e-6) {
+    held_ = true;
+    brake_s_.push_back(t + rec_.period_s() - failsafe_since_s_);
+  }
+  const flight::StepRecord step{c.subpath, executive::Mode::holding, executive::Reason::none, false, 0.0};
   return rec_.flown(t, before, vehicle_.state(), step);
 }
 
@@ -129,6 +148,10 @@ DdsStats Mission::stats(const ClockRun& run) const {
   d.jitter_us = run.jitter_us;
   d.work_us = run.work_us;
   d.overruns = run.overruns;
+  d.failsafe_events = run.failsafe_events;
+  d.failsafe_ticks = run.failsafe_ticks;
+  d.failsafe_engage_ms = run.failsafe_engage_ms;
+  d.failsafe_brake_s = brake_s_;
   const ExecutiveReport& e = ground_.executive();
   d.have_status = e.have_status;
   d.exec_sync_timeouts = e.sync_timeouts;
@@ -152,7 +175,7 @@ SimOutcome Mission::run() {
   vehicle_.take_off(init);
   const long steps = rec_.max_ticks(o_.max_time_s);
   rec_.start(init, steps);
-  const ClockOptions co{rec_.period_s(), steps, o_.speed, o_.step_timeout_s, o_.plan_timeout_s};
+  const ClockOptions co{rec_.period_s(), steps, o_.speed, o_.step_timeout_s, o_.plan_timeout_s, o_.command_deadline_s};
   const ClockRun run = o_.mode == ClockMode::lockstep ? run_lockstep(*this, co, log_, stop_) : run_realtime(*this, co, stop_);
   const std::string early_end = run.interrupted ? "interrupted" : run.early_end;
   if (!early_end.empty()) rec_.end(early_end);

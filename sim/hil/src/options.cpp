@@ -83,6 +83,10 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
       ->capture_default_str();
   app.add_option("--max-time", o.max_time_s, "Stop after this many simulated seconds (default: automatic, as hexnav fly)")
       ->check(CLI::Range(1.0, 1e7));
+  app.add_option("--command-deadline", o.command_deadline_s,
+                 "Real time: simulated seconds without a new command before the vehicle brakes to a hold (the DDS deadline is this / speed)")
+      ->check(CLI::Range(0.01, 3600.0))
+      ->capture_default_str();
   app.add_option("--withhold-state", withhold, "Fault injection: no VehicleState in [FROM, TO) simulated seconds (FROM:TO)");
   app.add_flag("--field-form", o.field_form, "Send the map as MissionRequest fields instead of the scenario's YAML text");
   app.add_flag("--quiet", o.quiet, "No progress lines on stderr (warnings and errors still)");

@@ -30,6 +30,10 @@ std::string dds_json(const DdsStats& d) {
   j["withheld_states"] = d.withheld_states;
   j["threat_reports"] = d.threat_reports;
   j["loop"] = {{"jitter_us", to_json(d.jitter_us)}, {"work_us", to_json(d.work_us)}, {"overruns", d.overruns}};
+  j["failsafe"] = {{"events", d.failsafe_events},
+                   {"ticks", d.failsafe_ticks},
+                   {"engage_ms", d.failsafe_engage_ms},
+                   {"brake_s", d.failsafe_brake_s}};
   if (d.have_status) {
     j["executive"] = {{"sync_timeouts", d.exec_sync_timeouts},   {"stale_ticks", d.exec_stale_ticks},
                       {"rejected_states", d.exec_rejected_states}, {"rejected_threats", d.exec_rejected_threats},
@@ -54,6 +58,7 @@ std::string dds_text(const DdsStats& d) {
                      d.jitter_us.max, d.overruns);
   }
   if (d.withheld_states > 0) s += fmt::format("; {} states withheld", d.withheld_states);
+  if (d.failsafe_events > 0) s += fmt::format("; command-loss fail-safe {} times ({} periods)", d.failsafe_events, d.failsafe_ticks);
   return s + "\n";
 }
 

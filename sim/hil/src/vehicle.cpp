@@ -1,5 +1,6 @@
 #include "hexnav/hil/vehicle.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hexnav/executive/wire/modes.hpp"
@@ -29,9 +30,22 @@ std::optional<Command> command_of(const hexnav_msg_VelocityCommand& m) {
 
 Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& limits)
     : o_(o),
-      commands_(t.participant, t.command, profile::velocity_command()),
+      // Real time: the deadline the executive's writer offers must not exceed this (RxO).
+      commands_(t.participant, t.command,
+                profile::velocity_command(o.mode == ClockMode::realtime ? profile::command_deadline(o.command_deadline_s, o.speed)
+                                                                        : DDS_INFINITY)),
       states_(t.participant, t.state, profile::vehicle_state()),
       model_(limits) {}
+
+VelocityCommand Vehicle::failsafe_rates(double dt) const {
+  const DynamicWindow w = dynamic_window(model_.limits(), model_.state(), dt);
+  return {w.v_lo, std::clamp(0.0, w.omega_lo, w.omega_hi)};
+}
+
+bool Vehicle::deadline_missed() {
+  dds_requested_deadline_missed_status_t st{};
+  return dds_get_requested_deadline_missed_status(commands_.handle(), &st) == DDS_RETCODE_OK && st.total_count_change > 0;
+}
 
 void Vehicle::attach(WaitSet& ws) const { ws.attach(commands_.data_condition(), 3); }
 

@@ -86,13 +86,15 @@ class ScriptedFlight final : public ClockedFlight {
     published_at_replan.push_back(published.size());
   }
   void command_taken(const Command& c) override { cycles.push_back(c.cycle_us); }
-  bool fly(double t, const Command& c) override {
+  bool fly(double t, const Command& c, bool failsafe) override {
     if (decided_at >= 0 && static_cast<long>(c.tick) >= decided_at && c.seq != 0) return true;
+    failsafes += failsafe ? 1 : 0;
     flown.push_back({t, c});
     return false;
   }
 
   bool realtime = false;
+  int failsafes = 0;  // periods flown with the fail-safe
 
  private:
   long awaited_ = -1;

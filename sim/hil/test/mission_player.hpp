@@ -49,7 +49,8 @@ class Player {
         clocks_(p_, clock_topic_, dds::profile::sim_clock()),
         paths_(p_, path_topic_, dds::profile::global_path()),
         requests_(p_, request_topic_, dds::profile::replan_request()),
-        commands_(p_, command_topic_, dds::profile::velocity_command()),
+        // Offers a deadline (1 ms) a real-time vehicle's reader accepts at any speed (RxO).
+        commands_(p_, command_topic_, dds::profile::velocity_command(DDS_MSECS(1))),
         status_(p_, status_topic_, dds::profile::executive_status()),
         ws_(p_) {
     ws_.attach(missions_.data_condition(), 1);

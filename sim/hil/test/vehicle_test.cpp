@@ -81,7 +81,7 @@ TEST_CASE("lockstep vehicle: keeps the awaited tick's command, counts a late one
   Vehicle vehicle(sides.sim, o, VehicleLimits{});
   WaitSet ws(sides.sim.participant);
   vehicle.attach(ws);
-  Writer<hexnav_msg_VelocityCommand> commands(sides.peer.participant, sides.peer.command, profile::velocity_command());
+  Writer<hexnav_msg_VelocityCommand> commands(sides.peer.participant, sides.peer.command, profile::velocity_command(DDS_MSECS(1)));
   Reader<hexnav_msg_VehicleState> states(sides.peer.participant, sides.peer.state, profile::vehicle_state());
   REQUIRE(eventually(ws, [&] { return vehicle.connected(); }));
   CHECK(commands.matched() == 1);
@@ -130,7 +130,7 @@ TEST_CASE("real-time vehicle: keeps the newest command", "[hil][vehicle][dds]") 
   Vehicle vehicle(sides.sim, o, VehicleLimits{});
   WaitSet ws(sides.sim.participant);
   vehicle.attach(ws);
-  Writer<hexnav_msg_VelocityCommand> commands(sides.peer.participant, sides.peer.command, profile::velocity_command());
+  Writer<hexnav_msg_VelocityCommand> commands(sides.peer.participant, sides.peer.command, profile::velocity_command(DDS_MSECS(1)));
   Reader<hexnav_msg_VehicleState> states(sides.peer.participant, sides.peer.state, profile::vehicle_state());
   REQUIRE(eventually(ws, [&] { return vehicle.connected(); }));
   for (std::uint64_t seq = 1; seq <= 3; ++seq) REQUIRE(commands.write(wire_command(1, seq, seq, static_cast<double>(seq))) == 0);
@@ -150,7 +150,7 @@ TEST_CASE("vehicle: writes its state seq 1, 2, ... at the mission time, none ins
   o.withhold_to_s = 0.3;
   const VehicleLimits limits{};
   Vehicle vehicle(sides.sim, o, limits);
-  Writer<hexnav_msg_VelocityCommand> commands(sides.peer.participant, sides.peer.command, profile::velocity_command());
+  Writer<hexnav_msg_VelocityCommand> commands(sides.peer.participant, sides.peer.command, profile::velocity_command(DDS_MSECS(1)));
   Reader<hexnav_msg_VehicleState> states(sides.peer.participant, sides.peer.state, profile::vehicle_state());
   WaitSet peer_ws(sides.peer.participant);
   peer_ws.attach(states.data_condition(), 1);

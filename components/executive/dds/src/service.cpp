@@ -37,8 +37,8 @@ std::optional<std::string> ServiceOptions::validate() const {
     return bad("sync_timeout_s", "must be in (0, 60] s");
   if (window_ticks < 1 || window_ticks > 100000) return bad("window_ticks", "must be in 1..100000");
   if (path_cells_capacity < 1 || path_cells_capacity > (1U << 24)) return bad("path_cells_capacity", "must be in 1..2^24");
-  if (!std::isfinite(command_deadline_s) || command_deadline_s < 0.0 || command_deadline_s > 3600.0)
-    return bad("command_deadline_s", "must be in [0, 3600] s (0: 0.3 simulated s at the speed)");
+  if (!std::isfinite(command_deadline_s) || command_deadline_s < 0.01 || command_deadline_s > 3600.0)
+    return bad("command_deadline_s", "must be in [0.01, 3600] simulated s");
   return std::nullopt;
 }
 
@@ -90,8 +90,7 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
       stats_(options.window_ticks),
       realtime_(options.speed) {
   if (auto bad = opts_.validate()) throw std::invalid_argument("executive service options: " + *bad);
-  const double deadline_s = opts_.command_deadline_s > 0 ? opts_.command_deadline_s : dds::profile::kCommandDeadlineSimS / opts_.speed;
-  dds_ = std::make_unique<Endpoints>(opts_.domain, to_ns(deadline_s));
+  dds_ = std::make_unique<Endpoints>(opts_.domain, dds::profile::command_deadline(opts_.command_deadline_s, opts_.speed));
   channel_ = std::make_unique<MissionChannel>();
   events_ = std::make_unique<EventRing>();
   supervisor_ = std::make_unique<Supervisor>(opts_.vehicle_id, *channel_, *events_, opts_.log ? service_logger() : nullptr);

@@ -56,6 +56,11 @@ inline constexpr dds_duration_t kPlannerLease = DDS_SECS(2);
 inline constexpr dds_duration_t kExecutiveLease = DDS_SECS(1);
 // The default command deadline: 3 control periods of 0.1 s (simulated; wall = this / speed).
 inline constexpr double kCommandDeadlineSimS = 0.3;
+// A deadline of sim_s simulated seconds at `speed` simulated seconds per wall second, in wall
+// ns: the one conversion both ends use, so equal settings always match.
+inline dds_duration_t command_deadline(double sim_s, double speed) {
+  return static_cast<dds_duration_t>(sim_s / speed * 1e9);
+}
 }  // namespace profile
 
 }  // namespace hexnav::dds

@@ -11,6 +11,8 @@
 //   real time  its own absolute deadlines, dt / speed apart (hexnav_rt's PeriodicDeadline, catch
 //              up: the simulated world keeps pace with the wall): at release k >= 1 fly the
 //              period k - 1 with the newest command, then publish tick k; waits for nothing.
+//              No new command for the command deadline: the vehicle's fail-safe flies the
+//              period (brakes to a hold) until commands return.
 //
 // Both run on the caller's thread (the mission's one thread) until the flight ends.
 
@@ -58,7 +60,10 @@ class ClockedFlight {
   virtual void command_taken(const Command& c) = 0;
   // Flies the period [t, t + dt] with c; true when the flight is over (arrived, aborted, a
   // terminal hold): the vehicle does not move when the command's mode already decided it.
-  virtual bool fly(double t, const Command& c) = 0;
+  // failsafe: the command is lost (real time, past the deadline): the vehicle brakes to a hold.
+  virtual bool fly(double t, const Command& c, bool failsafe) = 0;
+  // Real time: the vehicle reader's DDS deadline expired since the last call.
+  virtual bool deadline_missed() { return false; }
 };
 
 // Takes until done() holds, the deadline passes or `stop` is set, waiting for data at most
@@ -83,6 +88,7 @@ struct ClockOptions {
   double speed = 1.0;            // real time: simulated seconds per wall second
   double step_timeout_s = 5.0;   // wall: lockstep wait per tick; real time: longest without a new command
   double plan_timeout_s = 120.0; // wall: lockstep wait for a replan answer
+  double command_deadline_s = 0.3; // real time, simulated: no new command this long engages the fail-safe
 };
 
 // What a clock loop did (summary.json "dds" and the record's counters).
@@ -97,6 +103,10 @@ struct ClockRun {
   Percentiles work_us;                // real time: wake-up -> end of the tick's work
   long overruns = 0;                  // real time: work ended past the next deadline
   std::uint32_t replans = 0;          // the highest replan_request_id flown
+  // Real time: the command-loss fail-safe (docs/hil-sim.md#command-loss-fail-safe).
+  long failsafe_events = 0;           // times it engaged
+  long failsafe_ticks = 0;            // periods flown by it
+  std::vector<double> failsafe_engage_ms;  // per event: wall ms from the last new command to engaging
   executive::Mode end_mode = executive::Mode::idle;
   bool interrupted = false;           // `stop` was set
   std::string early_end;              // why the loop ended the flight itself ("" if it did not)

@@ -47,7 +47,8 @@ class Mission final : private ClockedFlight {
   bool request_seen(std::uint32_t id) const override { return ground_.request(id) != nullptr; }
   void record_replan(std::uint32_t id, double t) override { rec_.replan(ground_.replan_event(id, t, scenario_.map)); }
   void command_taken(const Command& c) override { rec_.cycle(c.cycle_us); }
-  bool fly(double t, const Command& c) override;
+  bool fly(double t, const Command& c, bool failsafe) override;
+  bool deadline_missed() override { return vehicle_.deadline_missed(); }
 
   bool stopped() const { return stop_ != nullptr && stop_->load(); }
   void log(const std::string& line) const {
@@ -75,6 +76,12 @@ class Mission final : private ClockedFlight {
   Sensors sensors_;
   SimClockWriter clock_;
   dds::WaitSet ws_;
+  // The command-loss fail-safe's record: when the current hold began, whether the vehicle is
+  // down to its hold speed yet, and per event the simulated time that took.
+  bool failsafe_ = false;
+  bool held_ = false;
+  double failsafe_since_s_ = 0.0;
+  std::vector<double> brake_s_;
 };
 
 }  // namespace hexnav::hil

@@ -35,6 +35,10 @@ struct SimOptions {
   double plan_timeout_s = 120.0;   // wall: lockstep wait for a replan answer
   double start_timeout_s = 60.0;   // wall: wait for the initial plan, then for the executive
   double max_time_s = 0.0;         // simulated; 0: the automatic time limit (as hexnav fly)
+  // Real time: the autopilot's command-loss fail-safe (docs/hil-sim.md#command-loss-fail-safe):
+  // no new VelocityCommand for this long (simulated s; the reader's DDS deadline is this / speed
+  // wall) and the vehicle brakes to a hold within its limits until commands return.
+  double command_deadline_s = 0.3;
   // Fault injection: no VehicleState in [from, to) simulated seconds, SimClock.state_seq = 0.
   std::optional<double> withhold_from_s;
   std::optional<double> withhold_to_s;

@@ -41,6 +41,11 @@ struct DdsStats {
   Percentiles jitter_us;          // |wake-up - deadline|
   Percentiles work_us;            // wake-up to the end of the tick's work
   long overruns = 0;              // ticks whose work ran past the next deadline
+  // Real time: the command-loss fail-safe (docs/hil-sim.md#command-loss-fail-safe).
+  long failsafe_events = 0;
+  long failsafe_ticks = 0;                 // periods the vehicle flew its own hold
+  std::vector<double> failsafe_engage_ms;  // per event: wall ms from the last new command to braking
+  std::vector<double> failsafe_brake_s;    // per event reaching it: simulated s from braking to the hold speed
   // The executive's last status (ExecutiveStatus) of this mission, when one came.
   bool have_status = false;
   std::uint64_t exec_sync_timeouts = 0;

@@ -48,6 +48,12 @@ class Vehicle {
   const VehicleState& state() const { return model_.state(); }
   // Flies the rates for dt (clamped into the dynamic window by the model).
   void fly(const VelocityCommand& rates, double dt) { model_.step(rates, dt); }
+  // The command-loss fail-safe's rates for the next dt: the lowest speed of the dynamic window
+  // (full braking down to v_min) and the turn rate nearest to straight, from the state flown.
+  VelocityCommand failsafe_rates(double dt) const;
+  const VehicleLimits& limits() const { return model_.limits(); }
+  // Real time: the reader's requested deadline expired since the last call (DDS deadline QoS).
+  bool deadline_missed();
   long clamped_commands() const { return model_.clamped_commands(); }
 
   long ignored_commands() const { return ignored_; }

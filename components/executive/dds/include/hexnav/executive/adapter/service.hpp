@@ -48,9 +48,10 @@ struct ServiceOptions {
   // GlobalPath.cells room reserved in the path buffers: a longer path still arrives, but its
   // buffer grows (allocates) in the loop once.
   std::uint32_t path_cells_capacity = 65536;
-  // The deadline the VelocityCommand writer offers (wall s; docs/dds.md#topics): the vehicle's
-  // reader must request at least this. 0: dds::profile::kCommandDeadlineSimS / speed.
-  double command_deadline_s = 0.0;
+  // The deadline the VelocityCommand writer offers, in simulated seconds (wall: this / speed;
+  // docs/dds.md#topics): the vehicle's reader must request at least this (hexnav-sim
+  // --command-deadline, the same default).
+  double command_deadline_s = 0.3;
   bool log = true;             // the supervisor logs (spdlog logger "hexnav-executive")
   // Called on the loop thread once, after its scheduling request and before its first tick:
   // per-thread set-up a deployment needs (CPU affinity, a thread name, per-thread accounting).

@@ -1,0 +1,127 @@
+#pragma once
+
+// What the DDS integration tests share (mission_dds_test.cpp, failsafe_dds_test.cpp): the three
+// services as processes on a case's own domain, hexnav fly's reference, the outputs' readers.
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "hexnav/dds/config.hpp"
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/mission.hpp"
+#include "process.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using hexnav::test::Process;
+using hexnav::test::read_text;
+using hexnav::test::TempDir;
+using nlohmann::json;
+
+namespace mission_test {
+
+inline fs::path source_dir() {
+  const char* s = std::getenv("HEXNAV_SOURCE_DIR");
+  return s != nullptr ? fs::path(s) : fs::current_path();
+}
+inline fs::path bin(const std::string& name) { return fs::path(HEXNAV_BIN_DIR) / name; }
+inline std::string scenario(const std::string& name) { return (source_dir() / "sim" / "scenarios" / (name + ".yaml")).string(); }
+
+// Loopback only (docs/platform.md): the test process and every child.
+inline std::map<std::string, std::string> dds_env() {
+  return {{"CYCLONEDDS_URI", "file://" + (source_dir() / "deploy" / "cyclonedds-loopback.xml").string()}};
+}
+
+struct Services {
+  explicit Services(int domain_id) : domain(domain_id) { ::setenv("CYCLONEDDS_URI", dds_env().begin()->second.c_str(), 1); }
+
+  std::unique_ptr<Process> planner(const std::string& log = "planner.log") {
+    return std::make_unique<Process>(bin("hexnav-mission-planner"), std::vector<std::string>{"--domain", std::to_string(domain)},
+                                     dir / log, dds_env());
+  }
+  std::unique_ptr<Process> executive(std::vector<std::string> extra = {"--lockstep"}, const std::string& log = "executive.log") {
+    std::vector<std::string> args{"--domain", std::to_string(domain), "--rt-priority", "0", "--no-mlock"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return std::make_unique<Process>(bin("hexnav-executive"), args, dir / log, dds_env());
+  }
+  std::unique_ptr<Process> sim(const std::string& scen, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{scen, "--domain", std::to_string(domain), "--seed", "1", "--out", (dir / "mission").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return std::make_unique<Process>(bin("hexnav-sim"), args, dir / "sim.log", dds_env());
+  }
+  // hexnav fly on the same scenario and seed: the reference trajectory.
+  fs::path fly(const std::string& scen) {
+    Process p(bin("hexnav"), {"fly", scen, "--seed", "1", "--out", (dir / "fly").string()}, dir / "fly.log", dds_env());
+    const auto st = p.wait_exit(120s);
+    REQUIRE(st.has_value());
+    return dir / "fly";
+  }
+  std::string logs() {
+    std::string all;
+    for (const char* f : {"planner.log", "planner2.log", "executive.log", "executive2.log", "executive3.log", "sim.log", "mission.log"}) {
+      if (fs::exists(dir / f)) all += std::string("---- ") + f + "\n" + read_text(dir / f) + "\n";
+    }
+    return all;
+  }
+
+  int domain;
+  TempDir dir;
+};
+
+inline json summary(const fs::path& out) { return json::parse(read_text(out / "summary.json")); }
+
+// The same flight: byte-identical trajectory.csv, and the Table-4 numbers of summary.json.
+inline void check_same_flight(const fs::path& mission, const fs::path& fly) {
+  const std::string a = read_text(mission / "trajectory.csv");
+  const std::string b = read_text(fly / "trajectory.csv");
+  REQUIRE_FALSE(a.empty());
+  CHECK(a.size() == b.size());
+  CHECK(a == b);
+  const json m = summary(mission);
+  const json f = summary(fly);
+  for (const char* k : {"reached", "cost", "total_time_s", "subpath_times_s", "min_clearance_m", "violations", "replans"}) {
+    INFO(k);
+    CHECK(m.at(k) == f.at(k));
+  }
+}
+
+// Polls until pred() holds or timeout; true when it held.
+template <class Pred>
+bool eventually(Pred pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return pred();
+}
+
+struct CsvRow {
+  double t_s;
+  std::string mode;
+};
+inline std::vector<CsvRow> modes(const fs::path& csv) {
+  std::istringstream in(read_text(csv));
+  std::string line;
+  std::getline(in, line);  // header: t_s,x_m,y_m,heading_rad,v_mps,omega_radps,subpath,mode,...
+  std::vector<CsvRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    if (f.size() >= 8) rows.push_back({std::stod(f[0]), f[7]});
+  }
+  return rows;
+}
+
+}  // namespace mission_test
+
+using namespace mission_test;
