@@ -65,6 +65,23 @@ int run_command(const CommandOptions& o) {
                  o.timeout_s);
     return kExitNoAnswer;
   }
+  // The answers already given (the status is durable: an old answer to the same seq must not
+  // count): the latest status of this vehicle before the command, if the executive has one.
+  std::uint64_t answered_before = 0;
+  bool have_status = false;
+  const auto take_status = [&](auto&& on) {
+    status.take_each([&](const hexnav_msg_ExecutiveStatus& s, const dds_sample_info_t& info) {
+      if (info.valid_data && s.vehicle_id == o.vehicle_id) on(s);
+    });
+  };
+  const auto baseline_end = Clock::now() + std::chrono::seconds(1);
+  while (!have_status && Clock::now() < std::min(end, baseline_end)) {
+    take_status([&](const hexnav_msg_ExecutiveStatus& s) {
+      have_status = true;
+      answered_before = s.commands_accepted + s.commands_rejected;
+    });
+    if (!have_status) ws.wait(DDS_MSECS(50));
+  }
   hexnav_msg_FlightCommand c{};
   c.vehicle_id = o.vehicle_id;
   c.seq = seq;
@@ -77,8 +94,8 @@ int run_command(const CommandOptions& o) {
   }
   for (;;) {
     std::optional<std::pair<bool, std::string>> answer;
-    status.take_each([&](const hexnav_msg_ExecutiveStatus& s, const dds_sample_info_t& info) {
-      if (info.valid_data && s.vehicle_id == o.vehicle_id && s.command_seq == seq) answer = {s.command_accepted, s.command_reason};
+    take_status([&](const hexnav_msg_ExecutiveStatus& s) {
+      if (s.command_seq == seq && s.commands_accepted + s.commands_rejected > answered_before) answer = {s.command_accepted, s.command_reason};
     });
     if (answer) {
       if (answer->first) {
