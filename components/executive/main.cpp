@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
                  "simulated seconds between VelocityCommands the writer promises (its DDS deadline is this / speed; hexnav-sim's must be at least this)")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 3600.0));
+  app.add_flag("--deadline-qos", o.deadline_qos,
+               "offer --command-deadline as the VelocityCommand writer's DDS deadline QoS (for a vehicle that requests one)");
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority of the loop thread (0: do not ask)")
       ->capture_default_str()
       ->check(CLI::Range(0, 99));

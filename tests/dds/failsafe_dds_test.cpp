@@ -42,7 +42,8 @@ TEST_CASE("the executive SIGKILLed at random ticks of a real-time flight and res
           "[dds][mission][restart][failsafe]") {
   Services s(67);
   const std::string scen = write_zigzag(s.dir.path());
-  const std::vector<std::string> rt{"--realtime", "--speed", "10"};
+  // The command's DDS deadline QoS offered and requested (the wall-clock check backs it up).
+  const std::vector<std::string> rt{"--realtime", "--speed", "10", "--deadline-qos"};
   auto planner = s.planner();
   auto exec = s.executive(rt);
   auto sim = s.sim(scen, rt);

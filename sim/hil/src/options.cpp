@@ -87,6 +87,8 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
                  "Real time: simulated seconds without a new command before the vehicle brakes to a hold (the DDS deadline is this / speed)")
       ->check(CLI::Range(0.01, 3600.0))
       ->capture_default_str();
+  app.add_flag("--deadline-qos", o.deadline_qos,
+               "Real time: also request the command deadline as DDS deadline QoS (needs hexnav-executive --deadline-qos)");
   app.add_option("--withhold-state", withhold, "Fault injection: no VehicleState in [FROM, TO) simulated seconds (FROM:TO)");
   app.add_flag("--field-form", o.field_form, "Send the map as MissionRequest fields instead of the scenario's YAML text");
   app.add_flag("--quiet", o.quiet, "No progress lines on stderr (warnings and errors still)");

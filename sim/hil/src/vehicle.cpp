@@ -32,8 +32,9 @@ Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& l
     : o_(o),
       // Real time: the deadline the executive's writer offers must not exceed this (RxO).
       commands_(t.participant, t.command,
-                profile::velocity_command(o.mode == ClockMode::realtime ? profile::command_deadline(o.command_deadline_s, o.speed)
-                                                                        : DDS_INFINITY)),
+                profile::velocity_command(o.mode == ClockMode::realtime && o.deadline_qos
+                                              ? profile::command_deadline(o.command_deadline_s, o.speed)
+                                              : DDS_INFINITY)),
       states_(t.participant, t.state, profile::vehicle_state()),
       model_(limits) {}
 

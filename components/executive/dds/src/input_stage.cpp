@@ -28,7 +28,8 @@ void InputStage::poll(InputReaders& r) noexcept {
   r.threat.take_each([this](const hexnav_msg_ThreatReport& m, const dds_sample_info_t& i) { offer_threat(m, i); });
   end_threats();
   r.state.take_each([this](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) { offer_state(m, i.valid_data); });
-  if (r.command != nullptr) {
+  // Commands are rare: look at the reader's condition before taking (no take on an empty reader).
+  if (r.command != nullptr && dds_triggered(r.command->data_condition()) > 0) {
     r.command->take_each([this](const hexnav_msg_FlightCommand& m, const dds_sample_info_t& i) { offer_command(m, i.valid_data); });
   }
 }

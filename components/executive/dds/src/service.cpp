@@ -90,7 +90,8 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
       stats_(options.window_ticks),
       realtime_(options.speed) {
   if (auto bad = opts_.validate()) throw std::invalid_argument("executive service options: " + *bad);
-  dds_ = std::make_unique<Endpoints>(opts_.domain, dds::profile::command_deadline(opts_.command_deadline_s, opts_.speed));
+  dds_ = std::make_unique<Endpoints>(opts_.domain, opts_.deadline_qos ? dds::profile::command_deadline(opts_.command_deadline_s, opts_.speed)
+                                                                      : DDS_INFINITY);
   channel_ = std::make_unique<MissionChannel>();
   events_ = std::make_unique<EventRing>();
   supervisor_ = std::make_unique<Supervisor>(opts_.vehicle_id, *channel_, *events_, opts_.log ? service_logger() : nullptr);

@@ -99,8 +99,6 @@ class Peer {
         replan_r_(p_, replan_t_, dds::profile::replan_request()),
         status_t_(p_, dds::profile::executive_status()),
         status_r_(p_, status_t_, dds::profile::executive_status()),
-        flight_t_(p_, dds::profile::flight_command()),
-        flight_w_(p_, flight_t_, dds::profile::flight_command()),
         command_ws_(p_),
         status_ws_(p_),
         replan_ws_(p_) {
@@ -152,19 +150,29 @@ class Peer {
   }
 
   // A ground station's command (volatile: waits for the executive's reader first).
+  // The writer is made on first use: the other cases' traffic stays as it was.
+  dds::Writer<hexnav_msg_FlightCommand>& flight_writer() {
+    if (!flight_t_) {
+      flight_t_.emplace(p_, dds::profile::flight_command());
+      flight_w_.emplace(p_, *flight_t_, dds::profile::flight_command());
+    }
+    return *flight_w_;
+  }
   void send_flight_command(std::uint64_t seq, hexnav_msg_FlightCommandKind kind, Vec2 goal = {}) {
-    REQUIRE(flight_w_.wait_for_readers(1, DDS_SECS(10)));
+    dds::Writer<hexnav_msg_FlightCommand>& w = flight_writer();
+    REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
     hexnav_msg_FlightCommand c{};
     c.vehicle_id = vehicle_id_;
     c.seq = seq;
     c.kind = kind;
     c.goal_m = {goal.x, goal.y};
     c.issued_ns = 0;
-    REQUIRE(flight_w_.write(c) == DDS_RETCODE_OK);
+    REQUIRE(w.write(c) == DDS_RETCODE_OK);
   }
   void send_raw_flight_command(const hexnav_msg_FlightCommand& c) {
-    REQUIRE(flight_w_.wait_for_readers(1, DDS_SECS(10)));
-    REQUIRE(flight_w_.write(c) == DDS_RETCODE_OK);
+    dds::Writer<hexnav_msg_FlightCommand>& w = flight_writer();
+    REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
+    REQUIRE(w.write(c) == DDS_RETCODE_OK);
   }
 
   void send_threat(std::int32_t id, Vec2 center, double radius_m) {
@@ -330,8 +338,8 @@ class Peer {
   dds::Reader<hexnav_msg_ReplanRequest> replan_r_;
   dds::Topic<hexnav_msg_ExecutiveStatus> status_t_;
   dds::Reader<hexnav_msg_ExecutiveStatus> status_r_;
-  dds::Topic<hexnav_msg_FlightCommand> flight_t_;
-  dds::Writer<hexnav_msg_FlightCommand> flight_w_;
+  std::optional<dds::Topic<hexnav_msg_FlightCommand>> flight_t_;
+  std::optional<dds::Writer<hexnav_msg_FlightCommand>> flight_w_;
   dds::WaitSet command_ws_;
   dds::WaitSet status_ws_;
   dds::WaitSet replan_ws_;

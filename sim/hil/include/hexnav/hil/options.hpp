@@ -39,6 +39,9 @@ struct SimOptions {
   // no new VelocityCommand for this long (simulated s; the reader's DDS deadline is this / speed
   // wall) and the vehicle brakes to a hold within its limits until commands return.
   double command_deadline_s = 0.3;
+  // Also request it as the velocity_command reader's DDS deadline QoS (the executive must offer
+  // one: hexnav-executive --deadline-qos); without, the wall-clock check alone engages it.
+  bool deadline_qos = false;
   // Fault injection: no VehicleState in [from, to) simulated seconds, SimClock.state_seq = 0.
   std::optional<double> withhold_from_s;
   std::optional<double> withhold_to_s;

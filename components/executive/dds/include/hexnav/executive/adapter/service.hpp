@@ -52,6 +52,11 @@ struct ServiceOptions {
   // docs/dds.md#topics): the vehicle's reader must request at least this (hexnav-sim
   // --command-deadline, the same default).
   double command_deadline_s = 0.3;
+  // Offer command_deadline_s as the writer's DDS deadline QoS (hexnav-sim --deadline-qos may then
+  // request it). Off by default: with a deadline on the writer Cyclone 0.10 now and then mallocs a
+  // pooled sample in the loop's command write (executive_dds_alloc_tests: ~9 per 200 ticks in
+  // about half the runs under load, docs/dds.md#topics).
+  bool deadline_qos = false;
   bool log = true;             // the supervisor logs (spdlog logger "hexnav-executive")
   // Called on the loop thread once, after its scheduling request and before its first tick:
   // per-thread set-up a deployment needs (CPU affinity, a thread name, per-thread accounting).
