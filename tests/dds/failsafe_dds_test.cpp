@@ -1,10 +1,16 @@
 // Fail-safe flight end to end (docs/hil-sim.md#command-loss-fail-safe, docs/executive.md#fail-safe-flight):
 // the executive SIGKILLed at random ticks of a real-time flight and restarted, and ground-station
 // commands through `hexnav command`. Domains 67 and 68.
+#include <signal.h>
+
 #include <fstream>
 #include <random>
 
+#include "hexnav/dds/config.hpp"
+#include "hexnav/dds/endpoint.hpp"
 #include "services.hpp"
+
+using namespace hexnav::test;
 
 namespace {
 

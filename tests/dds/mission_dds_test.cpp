@@ -1,7 +1,31 @@
 // The DDS flight system end to end: hexnav's three services as separate processes on loopback
 // (every case on its own DDS domain), driven and observed the way users drive them. What each
 // case asserts is in its name (issue: "DDS integration tests").
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "hexnav/dds/config.hpp"
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/mission.hpp"
+#include "process.hpp"
 #include "services.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using hexnav::test::Process;
+using hexnav::test::read_text;
+using hexnav::test::TempDir;
+using nlohmann::json;
+
+using namespace hexnav::test;
+
 
 TEST_CASE("hexnav mission flies the default scenario over DDS with the trajectory hexnav fly flies", "[dds][mission]") {
   Services s(61);

@@ -1,31 +1,28 @@
 #pragma once
 
-// What the DDS integration tests share (mission_dds_test.cpp, failsafe_dds_test.cpp): the three
-// services as processes on a case's own domain, hexnav fly's reference, the outputs' readers.
-
+// What the DDS integration tests share (mission_dds_test.cpp, security_dds_test.cpp,
+// failsafe_dds_test.cpp): the
+// services as processes on one domain, hexnav fly's reference flight, the comparison.
 #include <catch2/catch.hpp>
 
 #include <chrono>
-#include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
-#include "hexnav/dds/config.hpp"
-#include "hexnav/dds/endpoint.hpp"
-#include "hexnav/dds/mission.hpp"
 #include "process.hpp"
+
+namespace hexnav::test {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-using hexnav::test::Process;
-using hexnav::test::read_text;
-using hexnav::test::TempDir;
 using nlohmann::json;
 
-namespace mission_test {
 
 inline fs::path source_dir() {
   const char* s = std::getenv("HEXNAV_SOURCE_DIR");
@@ -42,9 +39,10 @@ inline std::map<std::string, std::string> dds_env() {
 struct Services {
   explicit Services(int domain_id) : domain(domain_id) { ::setenv("CYCLONEDDS_URI", dds_env().begin()->second.c_str(), 1); }
 
-  std::unique_ptr<Process> planner(const std::string& log = "planner.log") {
-    return std::make_unique<Process>(bin("hexnav-mission-planner"), std::vector<std::string>{"--domain", std::to_string(domain)},
-                                     dir / log, dds_env());
+  std::unique_ptr<Process> planner(const std::string& log = "planner.log", std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"--domain", std::to_string(domain)};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return std::make_unique<Process>(bin("hexnav-mission-planner"), args, dir / log, dds_env());
   }
   std::unique_ptr<Process> executive(std::vector<std::string> extra = {"--lockstep"}, const std::string& log = "executive.log") {
     std::vector<std::string> args{"--domain", std::to_string(domain), "--rt-priority", "0", "--no-mlock"};
@@ -103,6 +101,7 @@ bool eventually(Pred pred, std::chrono::milliseconds timeout) {
   return pred();
 }
 
+// The mode column of a trajectory.csv, by time.
 struct CsvRow {
   double t_s;
   std::string mode;
@@ -122,6 +121,4 @@ inline std::vector<CsvRow> modes(const fs::path& csv) {
   return rows;
 }
 
-}  // namespace mission_test
-
-using namespace mission_test;
+}  // namespace hexnav::test
