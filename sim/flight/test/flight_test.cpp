@@ -157,7 +157,7 @@ TEST_CASE("Flight outputs: the picture has the trajectory and the pop-up markers
   CHECK(flight_text(s, *r).find("reached the goal") != std::string::npos);
 }
 
-TEST_CASE("hexnav fly: a lost replan request is asked again; never answered, it ends in a stated hold", "[flight][failsafe]") {
+TEST_CASE("hexnav fly: a lost replan request is asked again, never answered it ends in a stated hold", "[flight][failsafe]") {
   Scenario s = load("terrain-20");
   FlightOptions o = options_for(s);
   const PlanAnswer plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);

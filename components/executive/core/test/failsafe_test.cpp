@@ -139,7 +139,7 @@ TEST_CASE("A restarted executive numbers its requests above the plan it flies", 
   CHECK(e.replan_request().id == 4);
 }
 
-TEST_CASE("Ground-station HOLD holds in place until RESUME; ABORT ends the flight", "[executive][failsafe]") {
+TEST_CASE("Ground-station HOLD holds in place until RESUME, ABORT ends the flight", "[executive][failsafe]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
   e.set_path(w.path);
@@ -162,7 +162,7 @@ TEST_CASE("Ground-station HOLD holds in place until RESUME; ABORT ends the fligh
   CHECK(e.counters().commands_rejected == 1);
 }
 
-TEST_CASE("NEW_GOAL asks for a path to the goal; bad goals are refused with a reason", "[executive][failsafe]") {
+TEST_CASE("NEW_GOAL asks for a path to the goal, bad goals are refused with a reason", "[executive][failsafe]") {
   World w;
   ExecutiveConfig cfg;
   cfg.max_replans = 0;  // a commanded goal is not a replan of the flight's own

@@ -57,7 +57,7 @@ TEST_CASE("a replan request never answered is asked again, then the executive ho
   CHECK(st.replans == 1);
 }
 
-TEST_CASE("flight commands: HOLD holds, RESUME flies on, NEW_GOAL asks for a path to it, ABORT ends; each acknowledged",
+TEST_CASE("flight commands: HOLD holds, RESUME flies on, NEW_GOAL asks for a path to it, ABORT ends, each acknowledged",
           "[executive][dds][failsafe][command]") {
   Flying f(121);
   LockstepSim sim(f.peer, 1, mission_config().limits, f.world.start_state());
@@ -102,7 +102,7 @@ TEST_CASE("flight commands: HOLD holds, RESUME flies on, NEW_GOAL asks for a pat
   CHECK(ack.commands_rejected == 1);
 }
 
-TEST_CASE("bad flight commands are rejected with the field and counted; the flight goes on", "[executive][dds][failsafe][command][bad-input]") {
+TEST_CASE("bad flight commands are rejected with the field and counted, the flight goes on", "[executive][dds][failsafe][command][bad-input]") {
   Flying f(122);
   LockstepSim sim(f.peer, 1, mission_config().limits, f.world.start_state());
   f.peer.set_plan_id(1);
