@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/security.hpp"
 #include "support.hpp"
 
 namespace hexnav::cli {
@@ -31,6 +32,7 @@ struct CommandOptions {
   int domain = 0;
   std::uint64_t seq = 0;  // 0: microseconds of the wall clock (increasing across invocations)
   double timeout_s = 5.0;
+  std::string security;  // the ground-station role's credentials (docs/security.md); empty: $HEXNAV_SECURITY_DIR or plain
 };
 
 hexnav_msg_FlightCommandKind kind_of(const std::string& k) {
@@ -47,6 +49,11 @@ int run_command(const CommandOptions& o) {
       o.seq != 0 ? o.seq
                  : static_cast<std::uint64_t>(
                        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  std::string banner;
+  if (const auto bad = dds::setup_security(o.security, &banner)) {
+    std::fprintf(stderr, "hexnav command: %s\n", bad->c_str());
+    return kExitBadInput;
+  }
   const auto domain_id = static_cast<dds_domainid_t>(o.domain);
   const std::optional<dds::Domain> domain = dds::open_domain(domain_id);
   dds::Participant p(domain_id);
@@ -128,6 +135,8 @@ Command add_command_command(CLI::App& app) {
   sub->add_option("--vehicle", o->vehicle_id, "The vehicle's id")->capture_default_str();
   sub->add_option("--domain", o->domain, "DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
   sub->add_option("--seq", o->seq, "Sequence number (default: microseconds of the wall clock)");
+  sub->add_option("--security", o->security,
+                  "DDS Security: the ground-station role's credentials directory (default $HEXNAV_SECURITY_DIR; neither: plain)");
   sub->add_option("--timeout", o->timeout_s, "Wall seconds to wait for the executive and its answer")
       ->check(CLI::Range(0.1, 3600.0))
       ->capture_default_str();
