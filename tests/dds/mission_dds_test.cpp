@@ -26,28 +26,6 @@ using nlohmann::json;
 
 using namespace hexnav::test;
 
-namespace {
-
-struct CsvRow {
-  double t_s;
-  std::string mode;
-};
-std::vector<CsvRow> modes(const fs::path& csv) {
-  std::istringstream in(read_text(csv));
-  std::string line;
-  std::getline(in, line);  // header: t_s,x_m,y_m,heading_rad,v_mps,omega_radps,subpath,mode,...
-  std::vector<CsvRow> rows;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
-    if (f.size() >= 8) rows.push_back({std::stod(f[0]), f[7]});
-  }
-  return rows;
-}
-
-}  // namespace
 
 TEST_CASE("hexnav mission flies the default scenario over DDS with the trajectory hexnav fly flies", "[dds][mission]") {
   Services s(61);

@@ -1,6 +1,7 @@
 #pragma once
 
-// What the DDS integration tests share (mission_dds_test.cpp, security_dds_test.cpp): the
+// What the DDS integration tests share (mission_dds_test.cpp, security_dds_test.cpp,
+// failsafe_dds_test.cpp): the
 // services as processes on one domain, hexnav fly's reference flight, the comparison.
 #include <catch2/catch.hpp>
 
@@ -9,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,10 +44,10 @@ struct Services {
     args.insert(args.end(), extra.begin(), extra.end());
     return std::make_unique<Process>(bin("hexnav-mission-planner"), args, dir / log, dds_env());
   }
-  std::unique_ptr<Process> executive(std::vector<std::string> extra = {"--lockstep"}) {
+  std::unique_ptr<Process> executive(std::vector<std::string> extra = {"--lockstep"}, const std::string& log = "executive.log") {
     std::vector<std::string> args{"--domain", std::to_string(domain), "--rt-priority", "0", "--no-mlock"};
     args.insert(args.end(), extra.begin(), extra.end());
-    return std::make_unique<Process>(bin("hexnav-executive"), args, dir / "executive.log", dds_env());
+    return std::make_unique<Process>(bin("hexnav-executive"), args, dir / log, dds_env());
   }
   std::unique_ptr<Process> sim(const std::string& scen, std::vector<std::string> extra = {}) {
     std::vector<std::string> args{scen, "--domain", std::to_string(domain), "--seed", "1", "--out", (dir / "mission").string()};
@@ -61,7 +63,7 @@ struct Services {
   }
   std::string logs() {
     std::string all;
-    for (const char* f : {"planner.log", "planner2.log", "executive.log", "sim.log", "mission.log"}) {
+    for (const char* f : {"planner.log", "planner2.log", "executive.log", "executive2.log", "executive3.log", "sim.log", "mission.log"}) {
       if (fs::exists(dir / f)) all += std::string("---- ") + f + "\n" + read_text(dir / f) + "\n";
     }
     return all;
@@ -97,6 +99,26 @@ bool eventually(Pred pred, std::chrono::milliseconds timeout) {
     std::this_thread::sleep_for(20ms);
   }
   return pred();
+}
+
+// The mode column of a trajectory.csv, by time.
+struct CsvRow {
+  double t_s;
+  std::string mode;
+};
+inline std::vector<CsvRow> modes(const fs::path& csv) {
+  std::istringstream in(read_text(csv));
+  std::string line;
+  std::getline(in, line);  // header: t_s,x_m,y_m,heading_rad,v_mps,omega_radps,subpath,mode,...
+  std::vector<CsvRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    if (f.size() >= 8) rows.push_back({std::stod(f[0]), f[7]});
+  }
+  return rows;
 }
 
 }  // namespace hexnav::test

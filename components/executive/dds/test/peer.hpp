@@ -149,6 +149,32 @@ class Peer {
     plan_id_ = std::max(plan_id_, plan_id);  // SimClock.plan_id: the latest the simulator saw
   }
 
+  // A ground station's command (volatile: waits for the executive's reader first).
+  // The writer is made on first use: the other cases' traffic stays as it was.
+  dds::Writer<hexnav_msg_FlightCommand>& flight_writer() {
+    if (!flight_t_) {
+      flight_t_.emplace(p_, dds::profile::flight_command());
+      flight_w_.emplace(p_, *flight_t_, dds::profile::flight_command());
+    }
+    return *flight_w_;
+  }
+  void send_flight_command(std::uint64_t seq, hexnav_msg_FlightCommandKind kind, Vec2 goal = {}) {
+    dds::Writer<hexnav_msg_FlightCommand>& w = flight_writer();
+    REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
+    hexnav_msg_FlightCommand c{};
+    c.vehicle_id = vehicle_id_;
+    c.seq = seq;
+    c.kind = kind;
+    c.goal_m = {goal.x, goal.y};
+    c.issued_ns = 0;
+    REQUIRE(w.write(c) == DDS_RETCODE_OK);
+  }
+  void send_raw_flight_command(const hexnav_msg_FlightCommand& c) {
+    dds::Writer<hexnav_msg_FlightCommand>& w = flight_writer();
+    REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
+    REQUIRE(w.write(c) == DDS_RETCODE_OK);
+  }
+
   void send_threat(std::int32_t id, Vec2 center, double radius_m) {
     hexnav_msg_ThreatReport t{};
     t.threat_id = id;
@@ -312,6 +338,8 @@ class Peer {
   dds::Reader<hexnav_msg_ReplanRequest> replan_r_;
   dds::Topic<hexnav_msg_ExecutiveStatus> status_t_;
   dds::Reader<hexnav_msg_ExecutiveStatus> status_r_;
+  std::optional<dds::Topic<hexnav_msg_FlightCommand>> flight_t_;
+  std::optional<dds::Writer<hexnav_msg_FlightCommand>> flight_w_;
   dds::WaitSet command_ws_;
   dds::WaitSet status_ws_;
   dds::WaitSet replan_ws_;

@@ -48,6 +48,15 @@ struct ServiceOptions {
   // GlobalPath.cells room reserved in the path buffers: a longer path still arrives, but its
   // buffer grows (allocates) in the loop once.
   std::uint32_t path_cells_capacity = 65536;
+  // The deadline the VelocityCommand writer offers, in simulated seconds (wall: this / speed;
+  // docs/dds.md#topics): the vehicle's reader must request at least this (hexnav-sim
+  // --command-deadline, the same default).
+  double command_deadline_s = 0.3;
+  // Offer command_deadline_s as the writer's DDS deadline QoS (hexnav-sim --deadline-qos may then
+  // request it). Off by default: with a deadline on the writer Cyclone 0.10 now and then mallocs a
+  // pooled sample in the loop's command write (executive_dds_alloc_tests: ~9 per 200 ticks in
+  // about half the runs under load, docs/dds.md#topics).
+  bool deadline_qos = false;
   bool log = true;             // the supervisor logs (spdlog logger "hexnav-executive")
   // Called on the loop thread once, after its scheduling request and before its first tick:
   // per-thread set-up a deployment needs (CPU affinity, a thread name, per-thread accounting).
@@ -157,6 +166,7 @@ class ExecutiveService {
   std::uint32_t published_plan_ = ~0U;
   Mode published_mode_ = Mode::idle;
   Reason published_reason_ = Reason::none;
+  std::uint64_t published_ack_ = 0;
   std::uint64_t stepped_serial_ = 0;  // the input stage's mission serial the modes below are of
   Mode last_mode_ = Mode::idle;
   Reason last_reason_ = Reason::none;
