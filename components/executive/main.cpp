@@ -11,6 +11,7 @@
 #include "hexnav/common/stop_signals.hpp"
 
 #include "hexnav/dds/config.hpp"
+#include "hexnav/dds/security.hpp"
 #include "hexnav/log/log.hpp"
 #include "hexnav/executive/adapter/service.hpp"
 
@@ -33,15 +34,23 @@ int main(int argc, char** argv) {
   bool realtime = false;
   bool no_mlock = false;
   int domain = 0;
+  std::string security;
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 230));
   app.add_option("--vehicle-id", o.vehicle_id, "the vehicle this executive flies (the key of its topics)")->capture_default_str();
   auto* ls = app.add_flag("--lockstep", lockstep, "step once per SimClock tick (the simulator is the clock)");
   auto* rt = app.add_flag("--realtime", realtime, "run on CLOCK_MONOTONIC deadlines (the default)");
   ls->excludes(rt);
   app.add_option("--speed", o.speed, "real time: simulated seconds per wall second")->capture_default_str()->check(CLI::Range(1e-3, 1000.0));
+  app.add_option("--command-deadline", o.command_deadline_s,
+                 "simulated seconds between VelocityCommands the writer promises (its DDS deadline is this / speed; hexnav-sim's must be at least this)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 3600.0));
+  app.add_flag("--deadline-qos", o.deadline_qos,
+               "offer --command-deadline as the VelocityCommand writer's DDS deadline QoS (for a vehicle that requests one)");
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority of the loop thread (0: do not ask)")
       ->capture_default_str()
       ->check(CLI::Range(0, 99));
+  app.add_option("--security", security, "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; neither: plain)");
   app.add_flag("--no-mlock", no_mlock, "do not lock memory (mlockall)");
   app.add_option("--status-hz", o.status_hz, "ExecutiveStatus rate, besides every change")->capture_default_str()->check(CLI::Range(0.1, 100.0));
   app.add_option("--exit-after", o.exit_after_s, "stop after this many wall seconds (0: until SIGINT/SIGTERM)")
@@ -73,6 +82,14 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
+
+  // Told to be secure and unable to: refuse to start, naming the file and the fault.
+  std::string security_banner;
+  if (auto bad = hexnav::dds::setup_security(security, &security_banner)) {
+    log->error("{}", *bad);
+    return kExitUsage;
+  }
+  log->info("{}", security_banner);
 
   // SIGINT/SIGTERM are taken synchronously (below), blocked in every thread: DDS's and the
   // service's threads never run a handler.

@@ -36,9 +36,17 @@ struct SimOptions {
   double start_timeout_s = 60.0;   // wall: wait for the initial plan, then for the executive
   double max_time_s = 0.0;         // simulated; 0: the automatic time limit (as hexnav fly)
   double popup_guard_m = 0.0;      // > 0: defer pop-ups near the vehicle (as hexnav fly --popup-guard)
+  // Real time: the autopilot's command-loss fail-safe (docs/hil-sim.md#command-loss-fail-safe):
+  // no new VelocityCommand for this long (simulated s; the reader's DDS deadline is this / speed
+  // wall) and the vehicle brakes to a hold within its limits until commands return.
+  double command_deadline_s = 0.3;
+  // Also request it as the velocity_command reader's DDS deadline QoS (the executive must offer
+  // one: hexnav-executive --deadline-qos); without, the wall-clock check alone engages it.
+  bool deadline_qos = false;
   // Fault injection: no VehicleState in [from, to) simulated seconds, SimClock.state_seq = 0.
   std::optional<double> withhold_from_s;
   std::optional<double> withhold_to_s;
+  std::string security;            // --security DIR (or $HEXNAV_SECURITY_DIR): the role's credentials
   bool field_form = false;         // send the map as MissionRequest fields, not the YAML text
   bool quiet = false;              // no progress lines on stderr (the summary is still printed)
   log::Options log;                // --log-level, --log-sink (hexnav_log); --quiet: warnings and errors only
