@@ -41,8 +41,10 @@ ClockRun run_lockstep(ClockedFlight& f, const ClockOptions& o, const Log& log, c
     }
     const double t = static_cast<double>(k) * dt;
     f.expect_tick(k);
-    f.publish_tick(k, t);
+    // Stamped before the write: the executive may take the tick (and the test's player start a
+    // hold) before this thread is scheduled again after dds_write returns.
     const auto t0 = Clock::now();
+    f.publish_tick(k, t);
     const bool got = wait_for(f, stop, t0 + seconds(o.step_timeout_s), [&] { return f.tick_command().has_value(); });
     if (got) {
       latency.push_back(us_since(t0));
