@@ -138,7 +138,7 @@ Scenario campaign_mission(const CampaignMap& map, const CampaignParams& params, 
 }
 
 MissionOutcome run_campaign_mission(const CampaignMap& map, const Scenario& mission, std::uint64_t seed,
-                                    const Planner& planner) {
+                                    const Planner& planner, FlightResult* flight) {
   MissionOutcome o;
   o.map = map.scenario.name;
   o.seed = seed;
@@ -148,6 +148,7 @@ MissionOutcome run_campaign_mission(const CampaignMap& map, const Scenario& miss
     o.end_reason = "error: " + r.error().what;
     return o;
   }
+  if (flight != nullptr) *flight = *r;
   o.reached = r->reached;
   o.end_reason = r->end_reason;
   o.violations = r->violations;
@@ -191,6 +192,37 @@ MissionOutcome run_campaign_mission(const CampaignMap& map, const Scenario& miss
                                          map.options.exec.idwa.safety_radius_m);
   }
   return o;
+}
+
+std::string explain_flight(const Scenario& mission, const FlightResult& r) {
+  std::ostringstream s;
+  s.precision(6);
+  const Grid& g = mission.map.grid();
+  for (std::size_t i = 0; i < r.popups.size(); ++i) {
+    const Popup& p = mission.popups[i];
+    s << "  pop-up " << p.name << " at (" << p.center_m.x << ", " << p.center_m.y << ") r " << p.radius_m
+      << " m, appeared " << r.popups[i].appeared_s << " s" << (r.popups[i].incursion ? " (incursion)" : "") << "\n";
+  }
+  for (const ReplanEvent& e : r.replan_events) {
+    const Sample* at = &r.samples.front();
+    for (const Sample& smp : r.samples) {
+      if (smp.t_s <= e.t_s) at = &smp;
+    }
+    const VehicleState& v = at->state;
+    s << "  replan t " << e.t_s << " s " << executive::to_string(e.reason) << " from (" << v.position_m.x << ", "
+      << v.position_m.y << ") heading " << v.heading_rad << " rad, " << v.v_mps << " m/s, " << v.omega_radps
+      << " rad/s, clearance " << at->clearance_m << " m" << (at->fallback ? ", IDWA fallback" : "") << ", "
+      << (e.from ? to_string(*e.from) : std::string("-")) << ": ";
+    if (!e.ok) {
+      s << "none, " << e.message << "\n";
+      continue;
+    }
+    for (const Cell c : key_nodes(g, e.cells)) s << to_string(c) << ' ';
+    s << "\n";
+  }
+  s << "  end " << r.end_reason << " at t " << r.total_time_s << " s, (" << r.samples.back().state.position_m.x << ", "
+    << r.samples.back().state.position_m.y << ")\n";
+  return s.str();
 }
 
 std::string campaign_csv_header() {

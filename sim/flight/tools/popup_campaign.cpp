@@ -1,7 +1,8 @@
 // popup_campaign: the seeded random pop-up campaign of docs/experiments.md#pop-up-campaign.
 //   popup_campaign --scenarios DIR [--missions N] [--seed S] [--csv FILE] [--planner icaco|exact]
 //                  [--dump DIR]   (also writes each mission as DIR/campaign-<seed>.yaml, for hexnav fly)
-// Missions alternate terrain-20 and terrain-30 (mission i uses seed S + i). Prints a summary;
+//                  [--explain]    (prints the pop-ups and replans of every flight that held)
+// Missions alternate terrain-20 (odd seeds) and terrain-30 (even seeds); mission i uses seed S + i. Prints a summary;
 // --csv writes one line per mission. Exit status 1 when any flight had a violation.
 #include <chrono>
 #include <cstdio>
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   std::string csv;
   std::string dump;
   std::string planner_name = "icaco";
+  bool explain = false;
   long missions = 1000;
   std::uint64_t seed0 = 1;
   for (int i = 1; i < argc; ++i) {
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
       else if (a == "--csv") csv = value();
       else if (a == "--dump") dump = value();
       else if (a == "--planner") planner_name = value();
+      else if (a == "--explain") explain = true;
       else if (a == "--missions") missions = std::stol(value());
       else if (a == "--seed") seed0 = std::stoull(value());
       else {
@@ -77,10 +80,16 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   for (long i = 0; i < missions; ++i) {
     const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(i);
-    const CampaignMap& m = maps[static_cast<std::size_t>(i % 2)];
+    // Odd seeds fly terrain-20, even ones terrain-30, whatever --seed is.
+    const CampaignMap& m = maps[static_cast<std::size_t>((seed - 1) % 2)];
     const Scenario s = campaign_mission(m, params, seed);
     if (!dump.empty()) std::ofstream(dump + "/campaign-" + std::to_string(seed) + ".yaml") << to_yaml(s);
-    const MissionOutcome o = run_campaign_mission(m, s, seed, planner);
+    FlightResult flight;
+    const MissionOutcome o = run_campaign_mission(m, s, seed, planner, explain ? &flight : nullptr);
+    if (explain && o.held) {
+      std::printf("mission %llu (%s): %s%s\n%s", static_cast<unsigned long long>(seed), o.map.c_str(), o.end_reason.c_str(),
+                  o.false_dead_end ? ", a false dead end" : "", explain_flight(s, flight).c_str());
+    }
     if (out.is_open()) out << campaign_csv_line(o) << std::flush;
     if (o.end_reason.rfind("error", 0) == 0) ++errors;
     reached += o.reached;

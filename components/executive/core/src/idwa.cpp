@@ -127,9 +127,12 @@ double Idwa::rollout_clearance(double v, double omega, double d0, ThreatField& f
   } else {
     swept_clearance(v, omega, d0, field, queries, threshold, clearance, breach);
   }
-  if (!breach && d0 < config_.safety_radius_m) {
+  if (!breach && d0 < config_.safety_radius_m && v > 0.0) {
     // Recovering: the rollout must take the vehicle out, not along the edge (which, one
-    // tolerance per cycle, would creep inwards).
+    // tolerance per cycle, would creep inwards). A turn in place (v = 0, a vehicle at rest that
+    // may hover) moves nothing, so it cannot creep: it stays admissible, and that is how a
+    // vehicle that stopped facing the edge of the band turns away from it (it deadlocked
+    // before, docs/executive.md#safety-radius-and-braking).
     const Proximity end = field.nearest(rollout_[n], config_.safety_radius_m);
     ++queries;
     if (end.contact || end.distance_m <= d0) breach = true;

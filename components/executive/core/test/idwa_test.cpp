@@ -300,6 +300,44 @@ TEST_CASE("Inside the safety radius IDWA admits only rollouts that get no closer
   CHECK(d.command.v_mps > 0.0);
 }
 
+TEST_CASE("At rest just inside the safety radius, facing the pop-up, IDWA turns in place and leaves", "[idwa]") {
+  // Campaign seeds 3 and 37 (docs/experiments.md#pop-up-campaign): the vehicle braked to a stop
+  // 99.97 m from a pop-up, heading at it. Every rollout that moves ends closer, and one that does
+  // not move did not end farther out, so all were rejected; the fallback's turn flipped as the
+  // heading crossed the bearing, and the vehicle stood there until its replans ran out.
+  const Map map = open_map();
+  ThreatField field(map);
+  const Vec2 c{3000, 3000};
+  const double r = 800.0;
+  field.set_popup(0, c, r);
+  const VehicleLimits limits;
+  Idwa idwa(IdwaConfig{}, limits);
+  const double band = r + idwa.config().safety_radius_m;
+  // Bearing 30 deg from the pop-up's centre, heading back at it (a few degrees off), at rest.
+  const Vec2 dir{std::cos(kPi / 6), std::sin(kPi / 6)};
+  VehicleModel vehicle(limits, cruising(c + dir * (band - 0.03), kPi / 6 + kPi + 0.1, 0.0));
+  const Vec2 goal = c + Vec2{-dir.y, dir.x} * 3000.0 + dir * 1500.0;  // beside the pop-up, out of the band
+  const IdwaDecision& first = idwa.step(vehicle.state(), goal, field);
+  CHECK_FALSE(first.fallback);
+  CHECK(first.command.v_mps == 0.0);
+  CHECK(first.command.omega_radps != 0.0);
+  const double dt = idwa.config().control_period_s;
+  double closest = distance(vehicle.state().position_m, c);
+  // It turns on the spot, then flies off: out of the band within a bounded number of ticks.
+  int ticks = 0;
+  while (distance(vehicle.state().position_m, c) < band + 50.0 && ticks < 600) {
+    const IdwaDecision& d = idwa.step(vehicle.state(), goal, field);
+    vehicle.step(d.command, dt);
+    closest = std::min(closest, distance(vehicle.state().position_m, c));
+    ++ticks;
+  }
+  INFO("ticks " << ticks << ", closest " << closest - r << " m from the disk");
+  CHECK(distance(vehicle.state().position_m, c) >= band + 50.0);
+  // Leaving, the recovery rule lets a rollout dip 1 m below the cycle's clearance (its
+  // tolerance): a few metres in all (3.9 m when written), never toward the disk itself.
+  CHECK(closest >= band - 5.0);
+}
+
 TEST_CASE("Inside an obstacle every turning rollout is rejected and the swept query asks no negative range", "[idwa]") {
   // Deep inside an obstacle cell: every chunk of every rollout is in contact, so the swept
   // minimum is -sag of a 10-step chunk, and the last chunk (9 steps, a smaller sagitta) would

@@ -70,8 +70,13 @@ struct MissionOutcome {
   int deferred = 0;             // pop-ups that appeared later than scheduled
   double time_s = 0.0;
 };
+// `flight`, when given, receives the flight itself (popup_campaign --explain).
 MissionOutcome run_campaign_mission(const CampaignMap& map, const Scenario& mission, std::uint64_t seed,
-                                    const Planner& planner);
+                                    const Planner& planner, FlightResult* flight = nullptr);
+
+// What a flight did, for a person: its pop-ups (centre, radius, when they appeared) and every
+// replan (time, reason, where from, the answer's key nodes or why none).
+std::string explain_flight(const Scenario& mission, const FlightResult& r);
 
 // One CSV line per mission (campaign_csv_header() first).
 std::string campaign_csv_header();
