@@ -1,6 +1,7 @@
 #include "hexnav/flight/campaign.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <sstream>
@@ -10,9 +11,47 @@
 
 namespace hexnav::flight {
 
-bool safe_route_exists(const Map& map, Vec2 from, Vec2 to, std::span<const Disk> disks, double margin_m,
-                       double step_m) {
+namespace {
+
+// Distance from p to the polygon (counter-clockwise corners), 0 inside.
+double distance_to_polygon(const std::array<Vec2, 6>& corners, int n, Vec2 p) {
+  bool inside = true;
+  double best = 1e300;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = corners[static_cast<std::size_t>(i)];
+    const Vec2 ab = corners[static_cast<std::size_t>((i + 1) % n)] - a;
+    if (ab.cross(p - a) < 0) inside = false;
+    const double t = std::clamp((p - a).dot(ab) / ab.dot(ab), 0.0, 1.0);
+    best = std::min(best, distance(p, a + ab * t));
+  }
+  return inside ? 0.0 : best;
+}
+
+// Distance from p to the nearest obstacle cell or off-grid cell whose polygon could lie within
+// one cell of p (the 3 x 3 offset block around p's cell holds every cell touching its own).
+double terrain_distance(const Map& map, Vec2 p) {
   const Grid& g = map.grid();
+  const auto c = g.cell_at(p);
+  if (!c || !map.is_free(*c)) return 0.0;
+  double best = 1e300;
+  for (int dr = -1; dr <= 1; ++dr) {
+    for (int dc = -1; dc <= 1; ++dc) {
+      const Cell n{c->row + dr, c->col + dc};
+      if (g.contains(n) && map.is_free(n)) continue;
+      best = std::min(best, distance_to_polygon(g.corners(n), g.corner_count(), p));
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+bool safe_route_exists(const Map& map, Vec2 from, Vec2 to, std::span<const Disk> disks, double margin_m,
+                       double step_m, double terrain_margin_m) {
+  const Grid& g = map.grid();
+  // Terrain keeps terrain_margin_m, or the start's distance when it is already closer (it may leave).
+  const double terrain_keep =
+      terrain_margin_m > 0.0 ? std::min(terrain_margin_m, terrain_distance(map, from) - 1e-6) : 0.0;
   // The raster covers the grid's cells' bounding box, with one step of slack.
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   for (int i = 0; i < g.cell_count(); ++i) {
@@ -32,6 +71,7 @@ bool safe_route_exists(const Map& map, Vec2 from, Vec2 to, std::span<const Disk>
   const auto free_at = [&](Vec2 p) {
     const auto c = g.cell_at(p);
     if (!c || !map.is_free(*c)) return false;
+    if (terrain_keep > 0.0 && terrain_distance(map, p) < terrain_keep) return false;
     for (std::size_t k = 0; k < disks.size(); ++k) {
       if (distance(p, disks[k].center_m) < keep[k]) return false;
     }
@@ -188,8 +228,10 @@ MissionOutcome run_campaign_mission(const CampaignMap& map, const Scenario& miss
         disks.push_back({p.center_m, p.radius_m});
       }
     }
-    o.false_dead_end = safe_route_exists(mission.map, where, mission.map.grid().center(mission.goal), disks,
-                                         map.options.exec.idwa.safety_radius_m);
+    const double safety = map.options.exec.idwa.safety_radius_m;
+    const Vec2 goal = mission.map.grid().center(mission.goal);
+    o.false_dead_end = safe_route_exists(mission.map, where, goal, disks, safety);
+    o.false_dead_end_strict = o.false_dead_end && safe_route_exists(mission.map, where, goal, disks, safety, 50.0, safety);
   }
   return o;
 }
@@ -217,7 +259,7 @@ std::string explain_flight(const Scenario& mission, const FlightResult& r) {
       s << "none, " << e.message << "\n";
       continue;
     }
-    for (const Cell c : key_nodes(g, e.cells)) s << to_string(c) << ' ';
+    for (const Cell c : planner::replan_key_nodes(g, e.cells)) s << to_string(c) << ' ';
     s << "\n";
   }
   s << "  end " << r.end_reason << " at t " << r.total_time_s << " s, (" << r.samples.back().state.position_m.x << ", "
@@ -226,13 +268,13 @@ std::string explain_flight(const Scenario& mission, const FlightResult& r) {
 }
 
 std::string campaign_csv_header() {
-  return "map,seed,popups,reached,held,false_dead_end,violations,replans,incursions,incursion_depth_m,"
+  return "map,seed,popups,reached,held,false_dead_end,false_dead_end_strict,violations,replans,incursions,incursion_depth_m,"
          "incursion_time_s,deferred,time_s,end_reason\n";
 }
 
 std::string campaign_csv_line(const MissionOutcome& o) {
   std::ostringstream s;
-  s << o.map << ',' << o.seed << ',' << o.popups << ',' << o.reached << ',' << o.held << ',' << o.false_dead_end << ','
+  s << o.map << ',' << o.seed << ',' << o.popups << ',' << o.reached << ',' << o.held << ',' << o.false_dead_end << ',' << o.false_dead_end_strict << ','
     << o.violations << ',' << o.replans << ',' << o.incursions << ',' << o.incursion_depth_m << ',' << o.incursion_time_s
     << ',' << o.deferred << ',' << o.time_s << ",\"" << o.end_reason << "\"\n";
   return s.str();

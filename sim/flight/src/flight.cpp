@@ -105,7 +105,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
       } else {
         ev.ok = true;
         ev.cells = a.plan.cells;
-        exec.set_path(path_points(grid, key_nodes(grid, a.plan.cells)));
+        exec.set_path(path_points(grid, a.key_nodes));
       }
       rec.replan(std::move(ev));
     }

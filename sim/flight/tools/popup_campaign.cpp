@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
     out << campaign_csv_header();
   }
   const CampaignParams params;
-  long reached = 0, held = 0, false_dead = 0, violating = 0, violations = 0, incursions = 0, with_incursion = 0,
+  long reached = 0, held = 0, false_dead = 0, false_strict = 0, violating = 0, violations = 0, incursions = 0, with_incursion = 0,
        deferred = 0, errors = 0;
   double depth = 0.0, inside_s = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -88,13 +88,14 @@ int main(int argc, char** argv) {
     const MissionOutcome o = run_campaign_mission(m, s, seed, planner, explain ? &flight : nullptr);
     if (explain && o.held) {
       std::printf("mission %llu (%s): %s%s\n%s", static_cast<unsigned long long>(seed), o.map.c_str(), o.end_reason.c_str(),
-                  o.false_dead_end ? ", a false dead end" : "", explain_flight(s, flight).c_str());
+                  o.false_dead_end_strict ? ", a false dead end (terrain margin kept too)" : o.false_dead_end ? ", a false dead end (pop-up margin only)" : "", explain_flight(s, flight).c_str());
     }
     if (out.is_open()) out << campaign_csv_line(o) << std::flush;
     if (o.end_reason.rfind("error", 0) == 0) ++errors;
     reached += o.reached;
     held += o.held;
     false_dead += o.false_dead_end;
+    false_strict += o.false_dead_end_strict;
     violating += o.violations > 0;
     violations += o.violations;
     incursions += o.incursions;
@@ -107,8 +108,9 @@ int main(int argc, char** argv) {
   std::printf("missions %ld (seeds %llu..%llu, planner %s), wall %.1f s (%.2f s/mission)\n", missions,
               static_cast<unsigned long long>(seed0), static_cast<unsigned long long>(seed0 + missions - 1),
               planner_name.c_str(), wall, wall / static_cast<double>(std::max(1L, missions)));
-  std::printf("reached %ld (%.1f %%), held %ld, false dead ends %ld, errors %ld\n", reached,
-              100.0 * static_cast<double>(reached) / static_cast<double>(std::max(1L, missions)), held, false_dead, errors);
+  std::printf("reached %ld (%.1f %%), held %ld, false dead ends %ld (%ld also keeping the safety radius from terrain), errors %ld\n",
+              reached, 100.0 * static_cast<double>(reached) / static_cast<double>(std::max(1L, missions)), held, false_dead,
+              false_strict, errors);
   std::printf("violations %ld periods in %ld flights\n", violations, violating);
   std::printf("inside a pop-up after its appear_s: %ld pop-ups in %ld flights, %.1f s in all, max depth %.0f m; "
               "deferred pop-ups %ld\n",

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "hexnav/common/path.hpp"
 #include "hexnav/mission_planner/caco.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
@@ -103,11 +104,13 @@ void close_blocked(Map& map, Cell from, Vec2 from_m, const Keepout& k, double in
       const auto n = grid.neighbor(c, d);
       if (!n) continue;
       const Vec2 b = grid.center(*n);
-      // The vehicle is somewhere in its cell: of a move out of it, only the half beyond the
-      // cell's edge is sure to be flown.
-      const Vec2 s0 = c == from ? (a + b) * 0.5 : a;
-      const Vec2 s1 = *n == from ? (a + b) * 0.5 : b;
-      if (distance_to_segment(s0, s1, k.center_m) < keep) map.close_edge(c, d);
+      // A move out of the vehicle's cell is flown from where the vehicle is (the answer makes
+      // its end a key node, replan_key_nodes). Edges close both ways, and one into the
+      // vehicle's cell is never flown (a path does not come back to its start): it is decided
+      // from the vehicle's side only.
+      if (*n == from) continue;
+      const Vec2 s0 = c == from ? from_m : a;
+      if (distance_to_segment(s0, b, k.center_m) < keep) map.close_edge(c, d);
     }
   }
 }
@@ -132,8 +135,15 @@ ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, 
     a.plan.message = "the known pop-ups cut every way to the goal";
   } else {
     a.plan = planner(closed, model, *from, goal, seed);
+    a.key_nodes = replan_key_nodes(grid, a.plan.cells);
   }
   return a;
+}
+
+std::vector<Cell> replan_key_nodes(const Grid& grid, std::span<const Cell> cells) {
+  std::vector<Cell> keys = key_nodes(grid, cells);
+  if (cells.size() > 2 && keys.size() > 1 && keys[1] != cells[1]) keys.insert(keys.begin() + 1, cells[1]);
+  return keys;
 }
 
 }  // namespace hexnav::planner

@@ -68,7 +68,9 @@ Answer answer_replan(const Mission& mission, const Replan& replan, const std::at
   const ReplanAnswer r = replan_around(s.map, s.cost_model(), replan.from_m, goal, replan.avoid, replan.inflation_m,
                                        planner_for(mission.algorithm, cancel), a.seed);
   a.runtime_ms = ms_since(t0);
-  return finish(std::move(a), r.plan, cancel);
+  a = finish(std::move(a), r.plan, cancel);
+  if (a.status == AnswerStatus::ok) a.key_nodes = r.key_nodes;
+  return a;
 }
 
 Answer rejection(std::uint32_t vehicle_id, std::uint64_t mission_id, std::uint32_t plan_id, std::string reason) {

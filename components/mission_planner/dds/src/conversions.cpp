@@ -152,7 +152,7 @@ void to_global_path(const Answer& a, const Mission* mission, std::int64_t stamp_
   out.turns = pm.turns;
   set_length(out.cells, a.cells.size());
   for (std::size_t i = 0; i < a.cells.size(); ++i) out.cells._buffer[i] = {a.cells[i].row, a.cells[i].col};
-  const std::vector<Cell> keys = key_nodes(grid, a.cells);
+  const std::vector<Cell> keys = a.key_nodes.empty() ? key_nodes(grid, a.cells) : a.key_nodes;
   const std::vector<Vec2> points = path_points(grid, keys);
   set_length(out.key_node_cells, keys.size());
   set_length(out.key_nodes_m, points.size());

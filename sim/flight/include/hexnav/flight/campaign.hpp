@@ -16,16 +16,18 @@
 namespace hexnav::flight {
 
 // The independent check of a hold: is there a route from `from` to `to` that stays over free
-// cells of `map` and keeps margin_m beyond the radius of every disk? A raster search (8-connected
-// points step_m apart, straight steps between them), sharing no code with the planner's graph.
-// A disk the start already lies within radius + margin of keeps only the start's distance to
-// its centre (the vehicle may leave it, not go deeper). `to` inside a disk's keep-out: false.
+// cells of `map` and keeps margin_m beyond the radius of every disk (and, with terrain_margin_m
+// > 0, that far from every obstacle cell and the grid's edge, as IDWA's safety radius does)? A
+// raster search (8-connected points step_m apart, straight steps between them), sharing no code
+// with the planner's graph. A disk (or terrain) the start already lies that close to keeps only
+// the start's distance (the vehicle may leave it, not go deeper). `to` inside a disk's
+// keep-out: false.
 struct Disk {
   Vec2 center_m;
   double radius_m = 0.0;
 };
 bool safe_route_exists(const Map& map, Vec2 from, Vec2 to, std::span<const Disk> disks, double margin_m,
-                       double step_m = 50.0);
+                       double step_m = 50.0, double terrain_margin_m = 0.0);
 
 // What one campaign mission draws (all uniform): 1..max_popups pop-ups, radius in
 // [radius_min_m, radius_max_m], centred on the nominal route ahead_min_m..ahead_max_m ahead of
@@ -63,7 +65,8 @@ struct MissionOutcome {
   int violations = 0;
   int replans = 0;
   bool held = false;
-  bool false_dead_end = false;  // held although safe_route_exists found a route
+  bool false_dead_end = false;  // held although safe_route_exists found a route keeping the safety radius from pop-ups
+  bool false_dead_end_strict = false;  // ... and from terrain (obstacle cells, the grid's edge) too
   int incursions = 0;           // flight samples inside a pop-up's disk after its appear_s, counted per pop-up
   double incursion_depth_m = 0.0;
   double incursion_time_s = 0.0;

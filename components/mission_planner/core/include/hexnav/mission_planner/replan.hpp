@@ -45,16 +45,23 @@ std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m
 // keep-out disk. A disk closes each move whose flown segment (cell centre to cell centre) passes
 // within radius + inflation_m of its centre, so a narrow passage stays open when the line
 // through it keeps that distance (docs/mission-planner.md#replanning); cells whose centre lies
-// that close are closed too. The vehicle's own cell stays open, and of a move out of it only the
-// half beyond the cell's edge counts (the vehicle is somewhere in the cell). A disk whose
-// radius + inflation_m the vehicle is already within keeps only the vehicle's distance to its
-// centre (a pop-up that appeared on or near the vehicle: the way out stays open).
+// that close are closed too. The vehicle's own cell stays open, and a move out of it is tested
+// from from_m, where the vehicle is: the answer's key nodes (replan_key_nodes) make that move's
+// end the first one flown to. A disk whose radius + inflation_m the vehicle is already within
+// keeps only the vehicle's distance to its centre (a pop-up that appeared on or near the
+// vehicle: the way out stays open).
 // plan.cells is empty, with a message, when the vehicle is not over a free cell, a disk covers
 // the goal, the disks cut every way, or the planner finds none.
 struct ReplanAnswer {
   std::optional<Cell> from;
   PlanAnswer plan;
+  std::vector<Cell> key_nodes;  // replan_key_nodes(plan.cells): what the executive flies
 };
+// The key nodes of a replanned path: key_nodes(cells) (start, turns, goal) with cells[1] always
+// one. The executive flies from where it is to key node 1, so the first leg ends at the first
+// move's cell, the segment replan_around tested from the vehicle, not at the first turn.
+std::vector<Cell> replan_key_nodes(const Grid& grid, std::span<const Cell> cells);
+
 ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal, std::span<const Keepout> keepouts,
                            double inflation_m, const PlanFunction& planner, std::uint64_t seed);
 

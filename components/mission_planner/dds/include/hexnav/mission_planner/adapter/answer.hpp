@@ -31,6 +31,8 @@ struct Answer {
   std::optional<Algorithm> algorithm;  // empty when a rejected request named none usable
   std::uint64_t seed = 0;
   std::vector<Cell> cells;    // start (the vehicle's cell for a replan) .. goal; empty unless ok
+  // The key nodes to fly; empty: key_nodes(cells). A replan's are planner::replan_key_nodes.
+  std::vector<Cell> key_nodes;
   double runtime_ms = 0.0;    // wall time of the planning call
   // The run was stopped by the cancel flag: a superseded request or a shutdown. Not an answer:
   // the service publishes nothing for it.
