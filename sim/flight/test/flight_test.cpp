@@ -268,6 +268,16 @@ TEST_CASE("safe_route_exists: the campaign's independent check of a hold", "[fli
   // The start inside a keep-out: the vehicle may leave it (not go deeper).
   const std::vector<Disk> on_start{{from + Vec2{100.0, 0.0}, 400.0}};
   CHECK(safe_route_exists(m, from, to, on_start, 100.0));
+  // A 320 m + 100 m keep-out on the gap's centre leaves 80 m to the wall cells' flat sides
+  // (500 m from it) each side: a route for the pop-up margin alone, none that also keeps
+  // 100 m from the terrain; 200 m + 100 m leaves 200 m, enough for both.
+  const std::vector<Disk> tight{{g.center({6, 6}), 320.0}};
+  CHECK(safe_route_exists(m, from, to, tight, 100.0));
+  CHECK_FALSE(safe_route_exists(m, from, to, tight, 100.0, 50.0, 100.0));
+  CHECK(safe_route_exists(m, from, to, small, 100.0, 50.0, 100.0));
+  // A start already closer to the terrain than the margin may leave it.
+  const Vec2 by_wall = g.center({5, 5}) + Vec2{0.0, 480.0};  // 84 m from the wall cells above
+  CHECK(safe_route_exists(m, by_wall, to, {}, 100.0, 50.0, 100.0));
 }
 
 TEST_CASE("hexnav fly: a lost replan request is asked again, never answered it ends in a stated hold", "[flight][failsafe]") {

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "hexnav/common/path.hpp"
@@ -109,4 +110,60 @@ TEST_CASE("A replan closes a pop-up's cells but not the vehicle's own, and knows
   const ReplanAnswer b = replan_around(m, model, p, goal, on_goal, 100.0, exact_planner(), 1);
   CHECK(b.plan.cells.empty());
   CHECK(b.plan.message == "a pop-up covers the goal");
+}
+
+TEST_CASE("A replan tests the vehicle's moves from where it is, and a move into its cell does not close the way out", "[replan]") {
+  // Campaign seed 574 (docs/experiments.md#pop-up-campaign): the vehicle stopped at the edge of a
+  // pop-up's band, near the edge of its cell, with the pop-up's centre beside its cell's centre.
+  // The only way on is the move west, away from the pop-up. Tested from the neighbour's side
+  // (centre to the shared edge's midpoint) that move passes within the band; close_edge closes
+  // both ways, so the vehicle's exit closed with it and the replan answered no_path.
+  Map m(Grid(Layout::hex, 9, 9, 1000.0));
+  const Grid& g = m.grid();
+  const Cell from{4, 4}, west{4, 3}, goal{4, 0};
+  // Walls: every neighbour of the vehicle's cell but west, and the west cell's other exits but west.
+  for (int d = 0; d < 6; ++d) {
+    const Cell n = *g.neighbor(from, d);
+    if (n != west) m.set_obstacle(n);
+  }
+  for (int d = 0; d < 6; ++d) {
+    const Cell n = *g.neighbor(west, d);
+    if (n != from && n != Cell{4, 2}) m.set_obstacle(n);
+  }
+  const CostModel model({}, {});
+  const Vec2 c = g.center(from) + Vec2{250.0, -40.0};  // the pop-up's centre, east of the cell's centre
+  const double r = 664.0, inflation = 100.0;
+  // The vehicle on the band's edge (plus 0.6 m), up and west of the pop-up's centre.
+  const Vec2 dir = Vec2{-0.954, 0.30} * (1.0 / std::hypot(0.954, 0.30));
+  const Vec2 p = c + dir * (r + inflation + 0.6);
+  REQUIRE(g.cell_at(p) == from);
+  const Vec2 mid = (g.center(from) + g.center(west)) * 0.5;
+  REQUIRE(distance_to_segment(g.center(west), mid, c) < r + inflation);  // the old, neighbour-side test closes it
+  const std::vector<Keepout> pop{{c, r}};
+  const ReplanAnswer a = replan_around(m, model, p, goal, pop, inflation, exact_planner(), 1);
+  INFO(a.plan.message);
+  REQUIRE_FALSE(a.plan.cells.empty());
+  REQUIRE(a.plan.cells.size() >= 2);
+  CHECK(a.plan.cells[1] == west);
+  // The first leg flown, vehicle to the first move's cell, is a key node and keeps the vehicle's distance.
+  REQUIRE(a.key_nodes.size() >= 2);
+  CHECK(a.key_nodes[1] == west);
+  CHECK(distance_to_segment(p, g.center(west), c) >= r + inflation - 0.4);
+}
+
+TEST_CASE("A replanned path's key nodes include its first move's cell", "[replan]") {
+  const Grid g(Layout::hex, 5, 8, 1000.0);
+  // Straight east from (2, 1) to (2, 5), then one move NE: key_nodes gives start, turn, goal.
+  std::vector<Cell> cells{{2, 1}, {2, 2}, {2, 3}, {2, 4}, {2, 5}, *g.neighbor({2, 5}, 5)};
+  const std::vector<Cell> plain = key_nodes(g, cells);
+  REQUIRE(plain.size() == 3);
+  const std::vector<Cell> keys = replan_key_nodes(g, cells);
+  REQUIRE(keys.size() == 4);
+  CHECK(keys[0] == Cell{2, 1});
+  CHECK(keys[1] == Cell{2, 2});
+  CHECK(keys[2] == plain[1]);
+  CHECK(keys[3] == plain[2]);
+  // A path whose first move already ends at a key node: nothing added.
+  const std::vector<Cell> two{{2, 1}, {2, 2}};
+  CHECK(replan_key_nodes(g, two) == key_nodes(g, two));
 }
