@@ -17,7 +17,7 @@ namespace {
 executive::ExecutiveConfig config_of(const Scenario& s) { return *executive::ExecutiveConfig::from_overrides(s.uav, s.source); }
 
 void write_path(Writer<hexnav_msg_GlobalPath>& w, const Grid& g, std::uint64_t mission, std::uint32_t plan_id, const std::vector<Cell>& cells,
-                const std::string& reason, hexnav_msg_PlanStatus status) {
+                const std::string& reason, hexnav_msg_PlanStatus status, std::vector<Cell> keys = {}) {
   Sample<hexnav_msg_GlobalPath> m;
   m->vehicle_id = 1;
   m->mission_id = mission;
@@ -29,7 +29,8 @@ void write_path(Writer<hexnav_msg_GlobalPath>& w, const Grid& g, std::uint64_t m
   reserve(m->cells, static_cast<uint32_t>(cells.size()));
   m->cells._length = static_cast<uint32_t>(cells.size());
   for (std::size_t i = 0; i < cells.size(); ++i) m->cells._buffer[i] = {cells[i].row, cells[i].col};
-  const std::vector<Cell> keys = cells.empty() ? std::vector<Cell>{} : key_nodes(g, cells);
+  // A replan's key nodes come with it (planner::replan_key_nodes); a mission's are key_nodes(cells).
+  if (keys.empty() && !cells.empty()) keys = key_nodes(g, cells);
   reserve(m->key_node_cells, static_cast<uint32_t>(keys.size()));
   reserve(m->key_nodes_m, static_cast<uint32_t>(keys.size()));
   m->key_node_cells._length = m->key_nodes_m._length = static_cast<uint32_t>(keys.size());
@@ -195,8 +196,8 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
       exec_->path_unavailable();
       write_path(paths_, g, mission_id_, 1 + req.id, {}, a.plan.message, hexnav_msg_PLAN_NO_PATH);
     } else {
-      exec_->set_path(path_points(g, key_nodes(g, a.plan.cells)));
-      write_path(paths_, g, mission_id_, 1 + req.id, a.plan.cells, "", hexnav_msg_PLAN_OK);
+      exec_->set_path(path_points(g, a.key_nodes));
+      write_path(paths_, g, mission_id_, 1 + req.id, a.plan.cells, "", hexnav_msg_PLAN_OK, a.key_nodes);
     }
     plan_id_ = 1 + req.id;
   }

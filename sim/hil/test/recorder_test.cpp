@@ -113,7 +113,7 @@ FlightResult reference_fly(const Scenario& scenario, const FlightOptions& option
       } else {
         ev.ok = true;
         ev.cells = a.plan.cells;
-        exec.set_path(path_points(grid, key_nodes(grid, a.plan.cells)));
+        exec.set_path(path_points(grid, a.key_nodes));
       }
       r.replan_events.push_back(std::move(ev));
     }

@@ -247,8 +247,10 @@ std::vector<planner::Keepout> keepouts(const std::vector<Disk>& d) {
   return k;
 }
 
-void check_key_nodes(const PathRecord& p, const Grid& g) {
-  CHECK(p.key_node_cells == key_nodes(g, p.cells));
+// A mission's plan flies key_nodes(cells); a replan's, planner::replan_key_nodes (the first
+// move's cell too: docs/mission-planner.md#replanning).
+void check_key_nodes(const PathRecord& p, const Grid& g, bool replan = false) {
+  CHECK(p.key_node_cells == (replan ? planner::replan_key_nodes(g, p.cells) : key_nodes(g, p.cells)));
   REQUIRE(p.key_nodes_m.size() == p.key_node_cells.size());
   for (std::size_t i = 0; i < p.key_nodes_m.size(); ++i) {
     CHECK(p.key_nodes_m[i].x == g.center(p.key_node_cells[i]).x);
@@ -445,7 +447,8 @@ TEST_CASE("replan requests get plan 1 + k: around the disks, no path or rejected
     CHECK(p->cells == want.plan.cells);
     CHECK(p->cells.front() == plan1->cells[1]);
     CHECK(std::find(p->cells.begin(), p->cells.end(), b.covered) == p->cells.end());
-    check_key_nodes(*p, g);
+    check_key_nodes(*p, g, true);
+    CHECK(p->key_node_cells == want.key_nodes);
     const PathMetrics pm = path_metrics(s.map, s.cost_model(), p->cells);
     CHECK(p->cost == pm.cost.cost);
     CHECK(p->turns == pm.turns);
