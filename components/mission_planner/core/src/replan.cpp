@@ -86,9 +86,6 @@ std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m
 
 namespace {
 
-// How much closer than the vehicle is to a disk's centre a move out of its cell may pass.
-constexpr double kOwnMoveSlackM = 10.0;
-
 // What one keep-out disk blocks (docs/mission-planner.md#replanning): every move whose flown
 // segment, cell centre to cell centre, passes within radius + inflation of its centre, and the
 // cells whose centre lies that close (but not the vehicle's own cell). A disk the vehicle is
@@ -97,10 +94,6 @@ constexpr double kOwnMoveSlackM = 10.0;
 void close_blocked(Map& map, Cell from, Vec2 from_m, const Keepout& k, double inflation_m) {
   const Grid& grid = map.grid();
   const double keep = std::min(k.radius_m + inflation_m, distance(from_m, k.center_m) - 1.0);
-  // The vehicle's own moves start where it is, often parked by IDWA right at the band's edge: a
-  // move sideways from there grazes the band by a few metres, as IDWA flies it (its recovery
-  // rule lets a rollout dip 1 m below the vehicle's clearance each cycle).
-  const double keep_own = std::min(k.radius_m + inflation_m, distance(from_m, k.center_m) - kOwnMoveSlackM);
   const double reach = keep + grid.spacing_m() * 1.5;  // an edge within keep has an end within this
   for (int i = 0; i < grid.cell_count(); ++i) {
     const Cell c = grid.cell(i);
@@ -117,7 +110,7 @@ void close_blocked(Map& map, Cell from, Vec2 from_m, const Keepout& k, double in
       // from the vehicle's side only.
       if (*n == from) continue;
       const Vec2 s0 = c == from ? from_m : a;
-      if (distance_to_segment(s0, b, k.center_m) < (c == from ? keep_own : keep)) map.close_edge(c, d);
+      if (distance_to_segment(s0, b, k.center_m) < keep) map.close_edge(c, d);
     }
   }
 }

@@ -167,37 +167,3 @@ TEST_CASE("A replanned path's key nodes include its first move's cell", "[replan
   const std::vector<Cell> two{{2, 1}, {2, 2}};
   CHECK(replan_key_nodes(g, two) == key_nodes(g, two));
 }
-
-TEST_CASE("A vehicle parked at a band's edge may leave sideways, grazing the band as IDWA flies it", "[replan]") {
-  // Campaign seed 71: the vehicle stopped 0.4 m inside a pop-up's band; its one way on runs
-  // sideways and passes 2.6 m closer to the centre than the vehicle is. Holding it to the
-  // vehicle's distance less 1 m closed it (no_path); the vehicle's moves get 10 m.
-  Map m(Grid(Layout::hex, 9, 9, 1000.0));
-  const Grid& g = m.grid();
-  const Cell from{4, 4};
-  const Cell exit = *g.neighbor(from, 1);  // SE
-  for (int d = 0; d < 6; ++d) {
-    if (d != 1) m.set_obstacle(*g.neighbor(from, d));
-  }
-  const Cell goal{0, 4};
-  const CostModel model({}, {});
-  const Vec2 o = g.center(from);
-  const Vec2 c = o + Vec2{-94.9, 136.6};
-  const double r = 388.66, inflation = 100.0;
-  const Vec2 p = o + Vec2{381.9, 240.3};
-  const double d = distance(p, c);
-  REQUIRE(d < r + inflation);
-  const double graze = distance_to_segment(p, g.center(exit), c);
-  REQUIRE(graze < d - 1.0);
-  REQUIRE(graze > d - 10.0);
-  const std::vector<Keepout> pop{{c, r}};
-  const ReplanAnswer a = replan_around(m, model, p, goal, pop, inflation, exact_planner(), 1);
-  INFO(a.plan.message);
-  REQUIRE(a.plan.cells.size() >= 2);
-  CHECK(a.plan.cells[1] == exit);
-  // Straight at the centre (the move west, were it free) stays closed.
-  Map open(Grid(Layout::hex, 9, 9, 1000.0));
-  const ReplanAnswer b = replan_around(open, model, p, Cell{4, 0}, pop, inflation, exact_planner(), 1);
-  REQUIRE(b.plan.cells.size() >= 2);
-  CHECK(b.plan.cells[1] != *g.neighbor(from, 3));
-}
