@@ -144,8 +144,8 @@ TEST_CASE("Random missions: u-trap-20 with 1..3 pop-ups", "[flight][missions]") 
 }
 
 // The campaign of docs/experiments.md#pop-up-campaign, 50 missions of it (popup_campaign runs
-// 1000): no violation, and the holds with a flyable route (false dead ends) reported.
-TEST_CASE("Pop-up campaign: 50 seeded missions, no violation", "[flight][campaign][long]") {
+// 1000): no violation, no hold with a flyable route (false dead end).
+TEST_CASE("Pop-up campaign: 50 seeded missions, no violation, no false dead end", "[flight][campaign][long]") {
   std::vector<CampaignMap> maps;
   for (const char* name : {"terrain-20", "terrain-30"}) {
     auto m = prepare_campaign_map(load(name), exact_planner());
@@ -165,6 +165,9 @@ TEST_CASE("Pop-up campaign: 50 seeded missions, no violation", "[flight][campaig
     incursions += o.incursions;
   }
   CHECK(reached + held == 50);
+  // Issue 14 item 6: no hold with a flyable route on these seeds (main had two, seeds 3 and 37:
+  // IDWA stood at a pop-up's band until the replans ran out; docs/experiments.md#pop-up-campaign).
+  CHECK(false_dead == 0);
   WARN("campaign, 50 missions: " << reached << " reached, " << held << " held, " << false_dead << " false dead ends, "
                                  << incursions << " pop-ups entered after their time");
 }
