@@ -42,6 +42,7 @@ struct MissionOptions {
   bool keep_logs = false;
   bool secure = false;     // --secure [DIR]
   std::string secure_dir;  // empty with --secure: throw-away credentials for this run
+  int loss_permille = 0;   // --loss: injected packet loss, built-in loopback config only
 };
 
 std::atomic<int> g_signal{0};
@@ -166,8 +167,18 @@ int run_mission(const MissionOptions& o) {
   };
 
   // Cyclone takes XML text in the variable as well as a file URI: without one, loopback only.
-  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri == nullptr || *uri == '\0')
+  // Injected loss goes only into hexnav's own loopback config, never into a config of the user's
+  // (which may face a real network): --loss replaces CYCLONEDDS_URI for the three services.
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  const bool uri_set = uri != nullptr && *uri != '\0';
+  if (o.loss_permille > 0) {
+    if (uri_set)
+      std::fprintf(stderr, "hexnav mission: --loss %d: flying on the built-in loopback config with loss, not CYCLONEDDS_URI (%s)\n",
+                   o.loss_permille, uri);
+    ::setenv("CYCLONEDDS_URI", dds::loopback_config_xml(32, o.loss_permille).c_str(), 1);
+  } else if (!uri_set) {
     ::setenv("CYCLONEDDS_URI", dds::loopback_config_xml().c_str(), 1);
+  }
 
   const fs::path logs = out / "logs";
   std::error_code ec;
@@ -209,11 +220,14 @@ int run_mission(const MissionOptions& o) {
   services.push_back(std::make_unique<Child>("hexnav-mission-planner", bin / names[0], planner_args, logs / "planner.log"));
   services.push_back(std::make_unique<Child>("hexnav-executive", bin / names[1], exec_args, logs / "executive.log"));
   Child sim("hexnav-sim", bin / names[2], sim_args, {});
-  std::fprintf(stderr, "hexnav mission: hexnav-mission-planner (pid %d), hexnav-executive (pid %d, %s), hexnav-sim (pid %d) on DDS domain %s, %s\n",
+  const std::string loss =
+      o.loss_permille > 0 ? ", " + fixed(o.loss_permille / 10.0, 1) + " % of every process's outgoing packets dropped" : std::string();
+  std::fprintf(stderr, "hexnav mission: hexnav-mission-planner (pid %d), hexnav-executive (pid %d, %s), hexnav-sim (pid %d) on DDS domain %s, %s%s\n",
                static_cast<int>(services[0]->pid()), static_cast<int>(services[1]->pid()),
                o.realtime ? "real time" : "lockstep", static_cast<int>(sim.pid()), domain.c_str(),
                !o.secure ? "plain (no DDS Security)"
-                         : ("secured with " + (throw_away.dir.empty() ? credentials.string() : "throw-away credentials")).c_str());
+                         : ("secured with " + (throw_away.dir.empty() ? credentials.string() : "throw-away credentials")).c_str(),
+               loss.c_str());
 
   // Wait for the simulator; stop it early when a service dies, on the overall timeout or a signal
   // (it then ends the mission "interrupted" and still writes what it recorded).
@@ -288,6 +302,11 @@ Command add_mission_command(CLI::App& app) {
                                   "Fly with DDS Security: the credentials directory of make-credentials.sh (its mission-planner, "
                                   "executive-1 and sim-1 roles); without DIR, throw-away credentials for this run")
                       ->expected(0, 1);
+  sub->add_option("--loss", o->loss_permille,
+                  "Drop this many per mille of every DDS packet each service sends (Cyclone's Internal/Test/XmitLossiness), "
+                  "on the built-in loopback config, CYCLONEDDS_URI or not: for tests and benchmarks (docs/dds.md)")
+      ->check(CLI::Range(0, 500))
+      ->capture_default_str();
   sub->add_flag("--keep-logs", o->keep_logs, "Keep DIR/logs (the services' logs) after a clean run too");
   return {sub, [o, secure] {
             o->secure = secure->count() > 0;

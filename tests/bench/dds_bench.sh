@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Benchmarks of the DDS flight system (docs/dds.md#benchmarks). Prints numbers; asserts nothing.
 #
-#   tests/bench/dds_bench.sh [--bin DIR] latency | jitter [SECONDS] | speed | all
+#   tests/bench/dds_bench.sh [--bin DIR] latency | jitter [SECONDS] | speed | loss [RUNS] | all
 #
 # latency  state-to-command latency through the executive in a lockstep 30x30 mission (the
 #          simulator times clock tick -> command, p50/p99) next to `ddsperf` ping/pong round trip
@@ -12,6 +12,12 @@
 #          Target: jitter p99 <= 1 ms with no overrun.
 # speed    wall time of the lockstep 30x30 mission over DDS against `hexnav fly` of the same
 #          scenario and seed. Target: within 10x.
+# loss     packet loss (`hexnav mission --loss`, Cyclone's XmitLossiness on the built-in loopback
+#          config): RUNS (default 3) lockstep 30x30 missions at 0, 10 and 20 % loss, alternating,
+#          wall time (median) and state-to-command latency, each trajectory compared with
+#          `hexnav fly`'s; then real-time flights of terrain-20-popups at 10x under 10 and 20 %
+#          loss: outcome, violations, the simulator's loop jitter, fail-safe events.
+#          Target: lockstep at 10 % loss within 3x of lossless. Not part of `all`.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 bin=$here/build/release/bin
@@ -102,10 +108,50 @@ speed() {
   cmp -s "$work/fly/trajectory.csv" "$work/speed/trajectory.csv" && echo "trajectories identical" || echo "trajectories DIFFER"
 }
 
+loss() {
+  local runs=${1:-3} r l ms
+  echo "== lockstep terrain-30-popups under packet loss, $runs runs each, alternating (wall ms incl. start-up and planning)"
+  "$bin/hexnav" fly "$scenario" --seed 1 --out "$work/lfly" >/dev/null 2>&1 || true
+  for ((r = 1; r <= runs; r++)); do
+    for l in 0 100 200; do
+      ms=$(mission "$work/loss-$l-$r" --loss "$l") || ms=failed
+      local same=differs
+      cmp -s "$work/lfly/trajectory.csv" "$work/loss-$l-$r/trajectory.csv" && same=identical
+      echo "$l $ms $same $(json "$work/loss-$l-$r/summary.json" "'%.1f %.1f %.1f %d %d %d' % (d['dds']['latency_us']['p50'], d['dds']['latency_us']['p99'], d['dds']['latency_us']['max'], d['dds']['step_timeouts'], d['dds']['rexmit_bytes']['vehicle_state'], d['dds']['rexmit_bytes']['sim_clock'])")" \
+        | tee -a "$work/loss.txt" | awk '{printf "  loss %4.1f %%  %6s ms  %s  state->command p50 %s us p99 %s us max %s us  step timeouts %s  rexmit state %s B clock %s B\n", $1/10, $2, $3, $4, $5, $6, $7, $8, $9}'
+    done
+  done
+  python3 - "$work/loss.txt" <<'PY'
+import statistics, sys
+rows = [l.split() for l in open(sys.argv[1])]
+med = {}
+for loss in ("0", "100", "200"):
+    ms = [float(r[1]) for r in rows if r[0] == loss and r[1] != "failed"]
+    p50 = [float(r[3]) for r in rows if r[0] == loss]
+    p99 = [float(r[4]) for r in rows if r[0] == loss]
+    ident = sum(r[2] == "identical" for r in rows if r[0] == loss)
+    med[loss] = statistics.median(ms) if ms else float("nan")
+    print(f"loss {int(loss) / 10:4.1f} %: wall median {med[loss]:.0f} ms ({min(ms):.0f}-{max(ms):.0f}), "
+          f"state->command p50 median {statistics.median(p50):.1f} us, p99 median {statistics.median(p99):.1f} us, "
+          f"{ident}/{len(p50)} trajectories identical to hexnav fly")
+for loss in ("100", "200"):
+    r = med[loss] / med["0"]
+    note = (": target <= 3x " + ("met" if r <= 3 else "NOT met")) if loss == "100" else ""
+    print(f"loss {int(loss) / 10:4.1f} % / lossless: {r:.2f}x{note}")
+PY
+  echo "== real time under packet loss (terrain-20-popups, 10x)"
+  local rt=$here/sim/scenarios/terrain-20-popups.yaml
+  for l in 100 200; do
+    "$bin/hexnav" mission "$rt" --seed 1 --realtime --speed 10 --loss "$l" --out "$work/rt-$l" --domain 91 >"$work/rt-$l.log" 2>&1 || true
+    json "$work/rt-$l/summary.json" "'  loss %4.1f %%: reached %s, violations %d, min clearance %.1f m, %.1f s simulated; sim loop jitter p50 %.1f us p99 %.1f us max %.1f us, overruns %d; fail-safe events %d (%d periods); rexmit state %d B clock %d B' % ($l / 10, d['reached'], d['violations'], d['min_clearance_m'], d['total_time_s'], d['dds']['loop']['jitter_us']['p50'], d['dds']['loop']['jitter_us']['p99'], d['dds']['loop']['jitter_us']['max'], d['dds']['loop']['overruns'], d['dds']['failsafe']['events'], d['dds']['failsafe']['ticks'], d['dds']['rexmit_bytes']['vehicle_state'], d['dds']['rexmit_bytes']['sim_clock'])"
+  done
+}
+
 case $what in
   latency) latency ;;
   jitter) jitter "${2:-300}" ;;
   speed) speed ;;
+  loss) loss "${2:-3}" ;;
   all) latency; echo; speed; echo; jitter "${2:-300}" ;;
-  *) echo "usage: dds_bench.sh [--bin DIR] latency | jitter [SECONDS] | speed | all" >&2; exit 2 ;;
+  *) echo "usage: dds_bench.sh [--bin DIR] latency | jitter [SECONDS] | speed | loss [RUNS] | all" >&2; exit 2 ;;
 esac

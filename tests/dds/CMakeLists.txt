@@ -8,7 +8,7 @@ foreach(service hexnav-mission-planner hexnav-executive hexnav-sim)
 endforeach()
 
 hexnav_add_test(NAME dds_mission_tests
-  SOURCES mission_dds_test.cpp failsafe_dds_test.cpp
+  SOURCES mission_dds_test.cpp failsafe_dds_test.cpp loss_dds_test.cpp
   LIBS hexnav_dds nlohmann_json::nlohmann_json
   LABELS dds process)
 add_dependencies(dds_mission_tests hexnav hexnav-mission-planner hexnav-executive hexnav-sim)

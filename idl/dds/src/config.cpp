@@ -1,15 +1,30 @@
 #include "hexnav/dds/config.hpp"
 
 #include <cstdlib>
+#include <stdexcept>
 
 namespace hexnav::dds {
 
-std::string loopback_config_xml(int max_participants) {
+std::string reliability_timing_xml() {
+  // docs/dds.md#reliability-under-packet-loss says why each value; deploy/cyclonedds-loopback.xml
+  // has the same (dds_layer_tests checks).
+  return "<Internal><HeartbeatInterval min=\"500 us\" minsched=\"500 us\" max=\"100 ms\">500 us</HeartbeatInterval>"
+         "<NackDelay>500 us</NackDelay><AutoReschedNackDelay>100 ms</AutoReschedNackDelay></Internal>";
+}
+
+std::string loopback_config_xml(int max_participants, int loss_permille) {
+  if (loss_permille < 0 || loss_permille > 1000)
+    throw std::invalid_argument("packet loss " + std::to_string(loss_permille) + " per mille is outside [0, 1000]");
+  std::string timing = reliability_timing_xml();
+  if (loss_permille > 0) {
+    const std::string close = "</Internal>";
+    timing.insert(timing.size() - close.size(), "<Test><XmitLossiness>" + std::to_string(loss_permille) + "</XmitLossiness></Test>");
+  }
   return "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
          "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
          "<MaxAutoParticipantIndex>" +
          std::to_string(max_participants) +
-         "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>";
+         "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>" + timing + "</Domain></CycloneDDS>";
 }
 
 namespace {

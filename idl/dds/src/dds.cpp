@@ -1,6 +1,8 @@
 #include <chrono>
 #include <thread>
 
+#include <dds/ddsc/dds_statistics.h>
+
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/entity.hpp"
 #include "hexnav/dds/qos.hpp"
@@ -91,6 +93,18 @@ bool wait_matched(dds_entity_t endpoint, bool is_writer, int n, dds_duration_t t
     if (std::chrono::steady_clock::now() >= deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+}
+
+long long writer_rexmit_bytes(dds_entity_t writer) noexcept {
+  dds_statistics* st = dds_create_statistics(writer);
+  if (st == nullptr) return -1;
+  long long bytes = -1;
+  if (dds_refresh_statistics(st) == DDS_RETCODE_OK) {
+    if (const dds_stat_keyvalue* kv = dds_lookup_statistic(st, "rexmit_bytes"); kv != nullptr && kv->kind == DDS_STAT_KIND_UINT64)
+      bytes = static_cast<long long>(kv->u.u64);
+  }
+  dds_delete_statistics(st);
+  return bytes;
 }
 
 Qos::Qos() : q_(dds_create_qos()) {}

@@ -2,6 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -147,4 +151,39 @@ TEST_CASE("the built-in loopback config has what docs/platform.md requires", "[d
   CHECK_THAT(xml, Catch::Contains("<ParticipantIndex>auto</ParticipantIndex>"));
   CHECK_THAT(xml, Catch::Contains("<MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>"));
   CHECK_THAT(xml, Catch::Contains("<Peer address=\"127.0.0.1\"/>"));
+  // The reliable protocol's repair timing (docs/dds.md#reliability-under-packet-loss), no loss.
+  CHECK_THAT(xml, Catch::Contains(reliability_timing_xml()));
+  CHECK_THAT(xml, Catch::Contains("<HeartbeatInterval"));
+  CHECK_THAT(xml, Catch::Contains("<NackDelay>"));
+  CHECK_THAT(xml, !Catch::Contains("XmitLossiness"));
+}
+
+TEST_CASE("deploy/cyclonedds-loopback.xml has the built-in config's reliability timing", "[dds]") {
+  const char* src = std::getenv("HEXNAV_SOURCE_DIR");
+  REQUIRE(src != nullptr);
+  std::ifstream in(std::string(src) + "/deploy/cyclonedds-loopback.xml");
+  REQUIRE(in.good());
+  std::stringstream text;
+  text << in.rdbuf();
+  // Comments out, no white space between tags: the file's Internal element as one line.
+  std::string xml = std::regex_replace(text.str(), std::regex("<!--[\\s\\S]*?-->"), "");
+  xml = std::regex_replace(xml, std::regex(">\\s+<"), "><");
+  CHECK_THAT(xml, Catch::Contains(reliability_timing_xml()));
+  CHECK_THAT(xml, !Catch::Contains("XmitLossiness"));
+}
+
+TEST_CASE("the built-in loopback config with injected loss drops that many per mille, and Cyclone takes it", "[dds]") {
+  const std::string lossy = loopback_config_xml(32, 150);
+  CHECK_THAT(lossy, Catch::Contains("<Internal>"));
+  CHECK_THAT(lossy, Catch::Contains("<Test><XmitLossiness>150</XmitLossiness></Test>"));
+  CHECK_THAT(lossy, Catch::Contains("<NetworkInterface name=\"lo\"/>"));
+  CHECK_THAT(loopback_config_xml(32, 0), !Catch::Contains("XmitLossiness"));
+  CHECK_THROWS_WITH(loopback_config_xml(32, -1), Catch::Contains("-1 per mille is outside [0, 1000]"));
+  CHECK_THROWS_WITH(loopback_config_xml(32, 1001), Catch::Contains("1001 per mille"));
+  // Cyclone 0.10 refuses a config with an element it does not know: both are valid.
+  for (const std::string& xml : {loopback_config_xml(), lossy}) {
+    Domain domain(kDomainBase + 5, xml);
+    Participant p(domain.id());
+    CHECK(p.handle() > 0);
+  }
 }

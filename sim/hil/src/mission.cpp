@@ -145,6 +145,8 @@ DdsStats Mission::stats(const ClockRun& run) const {
   d.plan_wait_ms = run.plan_wait_ms;
   d.withheld_states = vehicle_.withheld_states();
   d.threat_reports = sensors_.reports();
+  d.rexmit_bytes_state = vehicle_.state_rexmit_bytes();
+  d.rexmit_bytes_clock = clock_.rexmit_bytes();
   d.jitter_us = run.jitter_us;
   d.work_us = run.work_us;
   d.overruns = run.overruns;

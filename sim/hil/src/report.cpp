@@ -29,6 +29,7 @@ std::string dds_json(const DdsStats& d) {
   j["plan_waits"] = {{"count", d.plan_waits}, {"total_ms", d.plan_wait_ms}};
   j["withheld_states"] = d.withheld_states;
   j["threat_reports"] = d.threat_reports;
+  j["rexmit_bytes"] = {{"vehicle_state", d.rexmit_bytes_state}, {"sim_clock", d.rexmit_bytes_clock}};
   j["loop"] = {{"jitter_us", to_json(d.jitter_us)}, {"work_us", to_json(d.work_us)}, {"overruns", d.overruns}};
   j["failsafe"] = {{"events", d.failsafe_events},
                    {"ticks", d.failsafe_ticks},
@@ -57,6 +58,8 @@ std::string dds_text(const DdsStats& d) {
     s += fmt::format("loop jitter p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us, {} overruns", d.jitter_us.p50, d.jitter_us.p99,
                      d.jitter_us.max, d.overruns);
   }
+  if (d.rexmit_bytes_state > 0 || d.rexmit_bytes_clock > 0)
+    s += fmt::format("; retransmitted (lost packets repaired): state {} B, clock {} B", d.rexmit_bytes_state, d.rexmit_bytes_clock);
   if (d.withheld_states > 0) s += fmt::format("; {} states withheld", d.withheld_states);
   if (d.failsafe_events > 0) s += fmt::format("; command-loss fail-safe {} times ({} periods)", d.failsafe_events, d.failsafe_ticks);
   return s + "\n";

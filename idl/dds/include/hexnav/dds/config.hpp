@@ -7,9 +7,18 @@
 
 namespace hexnav::dds {
 
+// The reliable protocol's timing in every hexnav config, a fragment of <Domain>: Cyclone's
+// Internal/HeartbeatInterval, NackDelay and AutoReschedNackDelay set so that a lost packet is
+// repaired within about a millisecond instead of Cyclone's default 100 ms heartbeat
+// (docs/dds.md#reliability-under-packet-loss). deploy/cyclonedds-loopback.xml carries the same.
+std::string reliability_timing_xml();
+
 // A loopback-only Cyclone configuration (docs/platform.md): interface lo, no multicast,
-// unicast discovery to 127.0.0.1 with automatic participant indices.
-std::string loopback_config_xml(int max_participants = 32);
+// unicast discovery to 127.0.0.1 with automatic participant indices, and
+// reliability_timing_xml(). loss_permille > 0 adds Cyclone's Internal/Test/XmitLossiness:
+// every participant of the domain drops that many per mille of its outgoing packets (tests and
+// benchmarks only; `hexnav mission --loss`). Throws std::invalid_argument outside [0, 1000].
+std::string loopback_config_xml(int max_participants = 32, int loss_permille = 0);
 
 // Opens the DDS domain a service runs in. With CYCLONEDDS_URI set, Cyclone reads it and this
 // returns nothing (participants on `id` use that config). Without it, the domain is created

@@ -63,6 +63,9 @@ dds_return_t matched_publications(dds_entity_t reader) noexcept;
 dds_return_t matched_subscriptions(dds_entity_t writer) noexcept;
 // Polls a matched count until it reaches n or timeout passes; true when reached.
 bool wait_matched(dds_entity_t endpoint, bool is_writer, int n, dds_duration_t timeout) noexcept;
+// Cyclone's statistic "rexmit_bytes" of a writer: the bytes it has sent again because a reader
+// asked (NACK); -1 when Cyclone does not say. Allocates (dds_create_statistics): not in a loop.
+long long writer_rexmit_bytes(dds_entity_t writer) noexcept;
 
 template <class T>
 class Writer : public Entity {
@@ -75,6 +78,7 @@ class Writer : public Entity {
   dds_return_t unregister(const T& key) noexcept { return dds_unregister_instance(handle(), &key); }
   int matched() const noexcept { return matched_subscriptions(handle()); }
   bool wait_for_readers(int n, dds_duration_t timeout) const noexcept { return wait_matched(handle(), true, n, timeout); }
+  long long rexmit_bytes() const noexcept { return writer_rexmit_bytes(handle()); }
 };
 
 // Counts of what a reader has taken (for status topics and tests).

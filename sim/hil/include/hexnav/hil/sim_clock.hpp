@@ -32,6 +32,8 @@ class SimClockWriter {
   void finished(const TickNews& news);
   long ticks() const { return ticks_; }
   void wait_for_acks(dds_duration_t timeout) const;
+  // Bytes the clock writer sent again on readers' NACKs (Cyclone's statistic; -1: unknown).
+  long long rexmit_bytes() const { return clocks_.rexmit_bytes(); }
 
  private:
   void write(long k, double t, hexnav_msg_SimState state, const TickNews& news);

@@ -37,6 +37,10 @@ struct DdsStats {
   double plan_wait_ms = 0.0;      // lockstep: wall time spent waiting for them
   long withheld_states = 0;       // ticks without a VehicleState (--withhold-state)
   long threat_reports = 0;
+  // Bytes the state and clock writers sent again because a reader NACKed them (lost packets
+  // repaired; Cyclone's writer statistic "rexmit_bytes", -1: unknown).
+  long long rexmit_bytes_state = -1;
+  long long rexmit_bytes_clock = -1;
   // Real time: the simulator's own loop.
   Percentiles jitter_us;          // |wake-up - deadline|
   Percentiles work_us;            // wake-up to the end of the tick's work

@@ -60,6 +60,8 @@ class Vehicle {
   // VelocityCommands taken, of any vehicle (kept, ignored or dropped): what has come in.
   unsigned long long commands_taken() const { return commands_.counts().valid; }
   long withheld_states() const { return withheld_; }
+  // Bytes the state writer sent again on readers' NACKs (Cyclone's statistic; -1: unknown).
+  long long state_rexmit_bytes() const { return states_.rexmit_bytes(); }
 
  private:
   const SimOptions& o_;
