@@ -15,7 +15,7 @@
 # loss     packet loss (`hexnav mission --loss`, Cyclone's XmitLossiness on the built-in loopback
 #          config): RUNS (default 3) lockstep 30x30 missions at 0, 10 and 20 % loss, alternating,
 #          wall time (median) and state-to-command latency, each trajectory compared with
-#          `hexnav fly`'s; then real-time flights of terrain-20-popups at 10x under 10 and 20 %
+#          `hexnav fly`'s; then real-time flights of terrain-20-popups at 10x under 0, 10 and 20 %
 #          loss: outcome, violations, the simulator's loop jitter, fail-safe events.
 #          Target: lockstep at 10 % loss within 3x of lossless. Not part of `all`.
 set -euo pipefail
@@ -141,7 +141,7 @@ for loss in ("100", "200"):
 PY
   echo "== real time under packet loss (terrain-20-popups, 10x)"
   local rt=$here/sim/scenarios/terrain-20-popups.yaml
-  for l in 100 200; do
+  for l in 0 100 200; do
     "$bin/hexnav" mission "$rt" --seed 1 --realtime --speed 10 --loss "$l" --out "$work/rt-$l" --domain 91 >"$work/rt-$l.log" 2>&1 || true
     json "$work/rt-$l/summary.json" "'  loss %4.1f %%: reached %s, violations %d, min clearance %.1f m, %.1f s simulated; sim loop jitter p50 %.1f us p99 %.1f us max %.1f us, overruns %d; fail-safe events %d (%d periods); rexmit state %d B clock %d B' % ($l / 10, d['reached'], d['violations'], d['min_clearance_m'], d['total_time_s'], d['dds']['loop']['jitter_us']['p50'], d['dds']['loop']['jitter_us']['p99'], d['dds']['loop']['jitter_us']['max'], d['dds']['loop']['overruns'], d['dds']['failsafe']['events'], d['dds']['failsafe']['ticks'], d['dds']['rexmit_bytes']['vehicle_state'], d['dds']['rexmit_bytes']['sim_clock'])"
   done
