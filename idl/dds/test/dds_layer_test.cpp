@@ -1,10 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -166,8 +166,27 @@ TEST_CASE("deploy/cyclonedds-loopback.xml has the built-in config's reliability 
   std::stringstream text;
   text << in.rdbuf();
   // Comments out, no white space between tags: the file's Internal element as one line.
-  std::string xml = std::regex_replace(text.str(), std::regex("<!--[\\s\\S]*?-->"), "");
-  xml = std::regex_replace(xml, std::regex(">\\s+<"), "><");
+  const std::string raw = text.str();
+  std::string xml;
+  for (std::size_t i = 0; i < raw.size();) {
+    if (raw.compare(i, 4, "<!--") == 0) {
+      const std::size_t end = raw.find("-->", i);
+      REQUIRE(end != std::string::npos);
+      i = end + 3;
+    } else {
+      xml += raw[i++];
+    }
+  }
+  std::string compact;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    compact += xml[i];
+    if (xml[i] == '>') {
+      std::size_t j = i + 1;
+      while (j < xml.size() && std::isspace(static_cast<unsigned char>(xml[j]))) ++j;
+      if (j < xml.size() && xml[j] == '<') i = j - 1;
+    }
+  }
+  xml = compact;
   CHECK_THAT(xml, Catch::Contains(reliability_timing_xml()));
   CHECK_THAT(xml, !Catch::Contains("XmitLossiness"));
 }
