@@ -206,3 +206,20 @@ TEST_CASE("the built-in loopback config with injected loss drops that many per m
     CHECK(p.handle() > 0);
   }
 }
+
+TEST_CASE("a writer says how many bytes it sent again, 0 when nothing was lost, -1 for no writer", "[dds]") {
+  Domain domain(kDomainBase + 6, loopback_config_xml());
+  Participant p(domain.id());
+  Topic<hexnav_msg_VehicleState> topic(p, profile::vehicle_state());
+  Writer<hexnav_msg_VehicleState> w(p, topic, profile::vehicle_state());
+  Reader<hexnav_msg_VehicleState> r(p, topic, profile::vehicle_state());
+  REQUIRE(w.wait_for_readers(1, DDS_SECS(5)));
+  hexnav_msg_VehicleState s{};
+  s.vehicle_id = 1;
+  s.seq = 1;
+  REQUIRE(w.write(s) == DDS_RETCODE_OK);
+  // In one process Cyclone delivers without the network: nothing to repair.
+  CHECK(w.rexmit_bytes() == 0);
+  CHECK(writer_rexmit_bytes(r.handle()) == -1);  // a reader has no such statistic
+  CHECK(writer_rexmit_bytes(0) == -1);
+}
