@@ -11,6 +11,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <initializer_list>
 #include <limits>
@@ -390,7 +391,7 @@ void read_list(const Field& f, std::string_view what, ReadItem read_item) {
 
 Scenario read_scenario(const YAML::Node& root, std::string_view text, std::string_view source_name) {
   const MappingFields top(Field{root, node_line(root, 1), ""},
-                          {"name", "grid", "start", "goal", "cost", "threats", "popups", "uav"});
+                          {"name", "grid", "start", "goal", "vehicles", "fleet", "cost", "threats", "popups", "uav"});
   const Field nf = top.require("name");
   const std::string name = read_string(nf, "a name of letters, digits, '_', '.' and '-'");
   if (!is_scenario_name(name)) {
@@ -404,24 +405,82 @@ Scenario read_scenario(const YAML::Node& root, std::string_view text, std::strin
   s.map = std::move(grid_part.map);
   const Grid& grid = s.map.grid();
 
-  const Field sf = top.require("start");
-  const Field gf = top.require("goal");
-  s.start = read_cell(sf, grid);
-  s.goal = read_cell(gf, grid);
   const auto check_mark = [](const std::optional<std::pair<Cell, int>>& mark, char ch, const Field& f, Cell c) {
     if (mark && mark->first != c) {
       fail(mark->second, "grid.map puts '" + std::string(1, ch) + "' at " + to_string(mark->first) + " but " + f.path +
                              " is " + to_string(c) + " (line " + std::to_string(f.line) + ")");
     }
   };
-  check_mark(grid_part.start_mark, 'S', sf, s.start);
-  check_mark(grid_part.goal_mark, 'G', gf, s.goal);
-  if (!s.map.is_free(s.start)) fail(sf.line, "start " + to_string(s.start) + " is on an obstacle");
-  if (!s.map.is_free(s.goal)) fail(gf.line, "goal " + to_string(s.goal) + " is on an obstacle");
-  if (s.start == s.goal) fail(gf.line, "goal " + to_string(s.goal) + " is the same cell as start");
-  if (!s.map.reachable(s.start, s.goal)) {
-    fail(gf.line, "goal " + to_string(s.goal) + " cannot be reached from start " + to_string(s.start) +
-                      " over free cells");
+  // A start/goal pair: free cells, distinct, the goal reachable. `what` names them in messages.
+  const auto check_pair = [&s](const Field& sf, const Field& gf, Cell start, Cell goal, const std::string& what) {
+    if (!s.map.is_free(start)) fail(sf.line, what + "start " + to_string(start) + " is on an obstacle");
+    if (!s.map.is_free(goal)) fail(gf.line, what + "goal " + to_string(goal) + " is on an obstacle");
+    if (start == goal) fail(gf.line, what + "goal " + to_string(goal) + " is the same cell as start");
+    if (!s.map.reachable(start, goal)) {
+      fail(gf.line, what + "goal " + to_string(goal) + " cannot be reached from start " + to_string(start) +
+                        " over free cells");
+    }
+  };
+
+  const auto fleet_f = top.get("vehicles", true);
+  if (!fleet_f) {
+    if (const auto ff = top.get("fleet", true)) fail(ff->line, "fleet is only allowed with vehicles: (a fleet scenario)");
+    const Field sf = top.require("start");
+    const Field gf = top.require("goal");
+    s.start = read_cell(sf, grid);
+    s.goal = read_cell(gf, grid);
+    check_mark(grid_part.start_mark, 'S', sf, s.start);
+    check_mark(grid_part.goal_mark, 'G', gf, s.goal);
+    check_pair(sf, gf, s.start, s.goal, "");
+  } else {
+    // A fleet: `vehicles:` replaces start and goal (docs/scenarios.md#fleets).
+    for (const char* key : {"start", "goal"}) {
+      if (const auto f = top.get(key)) {
+        fail(f->line, std::string(key) + " is not allowed with vehicles: (each vehicle gives its own start and goal)");
+      }
+    }
+    for (const auto& mark : {grid_part.start_mark, grid_part.goal_mark}) {
+      if (mark) fail(mark->second, "grid.map must not mark 'S' or 'G' in a fleet scenario (vehicles: gives the starts and goals)");
+    }
+    if (!fleet_f->node.IsSequence() || fleet_f->node.size() == 0 || fleet_f->node.size() > static_cast<std::size_t>(kMaxFleetVehicles)) {
+      fail(fleet_f->line, "vehicles must be a list of 1.." + std::to_string(kMaxFleetVehicles) +
+                         " vehicles ({id, start, goal, launch_s}), got " + describe(fleet_f->node));
+    }
+    read_list(*fleet_f, "vehicles", [&](const Field& item) {
+      const MappingFields m(item, {"id", "start", "goal", "launch_s"});
+      FleetVehicle v;
+      v.line = item.line;
+      const Field idf = m.require("id");
+      v.id = read_int_in(idf, 1, std::numeric_limits<std::int32_t>::max());
+      for (const FleetVehicle& o : s.vehicles) {
+        if (o.id == v.id) {
+          fail(idf.line, idf.path + " " + std::to_string(v.id) + " is already used by the vehicle on line " + std::to_string(o.line));
+        }
+      }
+      const Field sf = m.require("start");
+      const Field gf = m.require("goal");
+      v.start = read_cell(sf, grid);
+      v.goal = read_cell(gf, grid);
+      check_pair(sf, gf, v.start, v.goal, "vehicle " + std::to_string(v.id) + ": ");
+      for (const FleetVehicle& o : s.vehicles) {
+        if (o.start == v.start) {
+          fail(sf.line, sf.path + " " + to_string(v.start) + " is vehicle " + std::to_string(o.id) + "'s start too (line " +
+                            std::to_string(o.line) + "); starts must be distinct cells");
+        }
+      }
+      if (const auto lf = m.get("launch_s")) {
+        v.launch_s = read_number(*lf, "a finite number >= 0 (seconds after the mission starts)", [](double x) { return x >= 0.0; });
+      }
+      s.vehicles.push_back(v);
+    });
+    s.start = s.vehicles.front().start;
+    s.goal = s.vehicles.front().goal;
+    if (const auto ff = top.get("fleet", true)) {
+      const MappingFields m(*ff, {"separation_m"});
+      if (const auto sep = m.get("separation_m")) {
+        s.separation_m = read_number(*sep, "a finite number > 0 (metres)", [](double x) { return x > 0.0; });
+      }
+    }
   }
 
   if (const auto cf = top.get("cost", true)) s.weights = read_cost(*cf);
@@ -539,6 +598,16 @@ Result<Scenario> parse_scenario(std::string_view yaml, std::string_view source_n
   }
 }
 
+Scenario vehicle_scenario(const Scenario& scenario, std::size_t i) {
+  Scenario one = scenario;
+  if (scenario.is_fleet()) {
+    one.start = scenario.vehicles.at(i).start;
+    one.goal = scenario.vehicles.at(i).goal;
+    one.vehicles.clear();
+  }
+  return one;
+}
+
 Result<Scenario> load_scenario(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return Error{file.string(), "cannot open the scenario file"};
@@ -562,12 +631,24 @@ std::string to_yaml(const Scenario& s) {
     out += "    ";
     for (int col = 0; col < grid.cols(); ++col) {
       const Cell c{row, col};
-      out += c == s.start ? 'S' : c == s.goal ? 'G' : s.map.is_free(c) ? '.' : '#';
+      const bool marks = !s.is_fleet();
+      out += marks && c == s.start ? 'S' : marks && c == s.goal ? 'G' : s.map.is_free(c) ? '.' : '#';
     }
     out += '\n';
   }
-  out += "start: " + to_string(s.start) + "\n";
-  out += "goal: " + to_string(s.goal) + "\n";
+  if (!s.is_fleet()) {
+    out += "start: " + to_string(s.start) + "\n";
+    out += "goal: " + to_string(s.goal) + "\n";
+  } else {
+    out += "vehicles:\n";
+    for (const FleetVehicle& v : s.vehicles) {
+      out += "  - {id: " + std::to_string(v.id) + ", start: " + to_string(v.start) + ", goal: " + to_string(v.goal);
+      if (v.launch_s != 0.0) out += ", launch_s: " + number_text(v.launch_s);
+      out += "}\n";
+    }
+    out += "fleet:\n";
+    out += "  separation_m: " + number_text(s.separation_m) + "\n";
+  }
   out += "cost:\n";
   out += "  k1: " + number_text(s.weights.k1) + "\n";
   out += "  k2: " + number_text(s.weights.k2) + "\n";

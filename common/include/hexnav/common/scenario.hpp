@@ -20,6 +20,18 @@ struct UavOverride {
   int line = 0;
 };
 
+// One vehicle of a fleet (`vehicles:`, docs/scenarios.md#fleets).
+struct FleetVehicle {
+  int id = 1;            // > 0, unique in the scenario
+  Cell start;            // a free cell, distinct from every other vehicle's start
+  Cell goal;             // a free cell reachable from start
+  double launch_s = 0.0; // take-off, seconds after the mission starts
+  int line = 0;          // the entry's line in the file
+};
+
+inline constexpr int kMaxFleetVehicles = 32;
+inline constexpr double kDefaultSeparationM = 150.0;
+
 // A scenario file (docs/scenarios.md), validated.
 struct Scenario {
   std::string name;
@@ -31,9 +43,18 @@ struct Scenario {
   std::vector<Popup> popups;
   std::vector<UavOverride> uav;
   std::string source;  // the file it was read from, or "<string>"
+  // A fleet (`vehicles:`): empty for a one-vehicle scenario. When given, start and goal above are
+  // vehicles[0]'s (so single-vehicle tools see the first vehicle).
+  std::vector<FleetVehicle> vehicles;
+  double separation_m = kDefaultSeparationM;  // fleet.separation_m: least distance between two vehicles
 
   CostModel cost_model() const { return CostModel(threats, weights); }
+  bool is_fleet() const { return !vehicles.empty(); }
 };
+
+// The scenario as vehicle i of its fleet sees it alone: start and goal that vehicle's, no fleet.
+// For a one-vehicle scenario (i = 0) the scenario itself.
+Scenario vehicle_scenario(const Scenario& scenario, std::size_t i);
 
 // Reads and validates a scenario. Every error is an Error with where = "FILE:LINE" (the line of
 // the offending YAML node, 1-based) and what = what is wrong with it.
