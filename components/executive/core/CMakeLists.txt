@@ -11,6 +11,7 @@ hexnav_add_test(NAME executive_tests
     test/idwa_test.cpp
     test/executive_test.cpp
     test/failsafe_test.cpp
+    test/fleet_test.cpp
   LIBS hexnav_executive_core
   LABELS unit)
 

@@ -40,6 +40,7 @@ const char* to_string(Reason reason) {
     case Reason::replan_unanswered: return "replan_unanswered";
     case Reason::hold_commanded: return "hold_commanded";
     case Reason::new_goal: return "new_goal";
+    case Reason::separation: return "separation";
   }
   return "?";
 }
@@ -259,6 +260,25 @@ StateFault Executive::state_fault(const ExecutiveInputs& in) const {
   return {};
 }
 
+void Executive::set_fleet(std::int32_t vehicle_id, double separation_m) {
+  vehicle_id_ = vehicle_id;
+  if (std::isfinite(separation_m) && separation_m > 0.0) separation_m_ = separation_m;
+}
+
+void Executive::load_others(const ExecutiveInputs& in) {
+  int n = 0;
+  for (const OtherVehicle& o : in.others) {
+    if (n >= kMaxMovingDisks) break;
+    if (o.id == vehicle_id_) continue;
+    const VehicleState& st = o.state;
+    if (!finite(st.position_m) || !std::isfinite(st.heading_rad) || !std::isfinite(st.v_mps) || !std::isfinite(o.stamp_s)) continue;
+    const Vec2 vel = Vec2{std::cos(st.heading_rad), std::sin(st.heading_rad)} * st.v_mps;
+    const double age = std::max(0.0, in.now_s - o.stamp_s);
+    disks_[static_cast<std::size_t>(n++)] = {st.position_m + vel * age, vel, separation_m_};
+  }
+  idwa_.set_moving_disks({disks_.data(), static_cast<std::size_t>(n)});
+}
+
 void Executive::stop_command(double dt_s) {
   // From the last command (the vehicle is taken to have followed it): its window's lowest
   // speed, and the turn rate closest to straight.
@@ -376,6 +396,7 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
     return out_;
   }
   const Vec2 p = in.state.position_m;
+  if (!in.others.empty() || !idwa_.moving_disks().empty()) load_others(in);
 
   if (path_len_ == 0) {
     mode_ = Mode::idle;
@@ -479,6 +500,11 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
   }
   mode_ = near_popup ? Mode::avoiding : Mode::following;
   out_.mode = mode_;
+  if (idwa_.last().separation_hold) {
+    // Fleets: nothing safe keeps the separation; IDWA brakes and turns away (a stated hold).
+    out_.mode = Mode::holding;
+    out_.reason = Reason::separation;
+  }
   return out_;
 }
 

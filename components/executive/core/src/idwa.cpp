@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "hexnav/common/param_table.hpp"
@@ -28,6 +29,13 @@ int sample_count(double lo, double hi, double step) {
 double sample_at(double lo, double hi, double step, int k, int n) {
   return k == n - 1 ? hi : lo + k * step;
 }
+
+// A candidate ending more than this left of the line of sight to a conflicting vehicle breaks
+// the keep-right rule.
+constexpr double kRightOfWayToleranceM = 1.0;
+// Another vehicle whose closest approach on the present courses is within this many separation
+// radii (and lies ahead) is in conflict: keep right of it.
+constexpr double kConflictRadii = 2.0;
 
 }  // namespace
 
@@ -79,6 +87,75 @@ Idwa::Idwa(const IdwaConfig& config, const VehicleLimits& limits) : config_(conf
   candidates_.resize(static_cast<std::size_t>(nv) * static_cast<std::size_t>(nw));
   rollout_.resize(static_cast<std::size_t>(config_.predict_steps) + 1);
   best_rollout_.resize(static_cast<std::size_t>(config_.predict_steps));
+}
+
+int Idwa::set_moving_disks(std::span<const MovingDisk> disks) {
+  const std::size_t n = std::min(disks.size(), movers_.size());
+  std::copy(disks.begin(), disks.begin() + static_cast<std::ptrdiff_t>(n), movers_.begin());
+  mover_count_ = static_cast<int>(n);
+  return mover_count_;
+}
+
+void Idwa::select_movers(const VehicleState& s, double reach_m) {
+  IdwaDecision& d = decision_;
+  active_count_ = 0;
+  const double horizon = config_.predict_dt_s * config_.predict_steps;
+  const double cap = config_.clearance_cap_m;
+  const Vec2 fwd{std::cos(s.heading_rad), std::sin(s.heading_rad)};
+  const Vec2 own_vel = fwd * s.v_mps;
+  for (int i = 0; i < mover_count_; ++i) {
+    const MovingDisk& m = movers_[i];
+    const Vec2 rel = m.position_m - s.position_m;
+    const double d0 = rel.norm();
+    d.nearest_vehicle_m = std::min(d.nearest_vehicle_m, d0);
+    // Beyond the cap from every point either can reach over the horizon: it cannot matter.
+    if (d0 - reach_m - m.velocity_mps.norm() * horizon - m.radius_m > cap) continue;
+    ActiveDisk& a = active_[active_count_++];
+    a.disk = m;
+    a.d0_m = d0;
+    // Already inside the separation (it launched or turned close): do not get any closer.
+    a.threshold_m = std::min(m.radius_m, d0 - kRecoverToleranceM);
+    // Closest approach on the present courses, within the horizon.
+    const Vec2 w = m.velocity_mps - own_vel;
+    const double w2 = w.dot(w);
+    const double t = w2 > 1e-12 ? std::clamp(-rel.dot(w) / w2, 0.0, horizon) : 0.0;
+    a.conflict = rel.dot(fwd) > 0.0 && (rel + w * t).norm() < kConflictRadii * m.radius_m;
+  }
+}
+
+double Idwa::separation_clearance(bool& breach) const {
+  const int n = config_.predict_steps;
+  const double dt = config_.predict_dt_s;
+  double clearance = config_.clearance_cap_m;
+  breach = false;
+  for (int i = 0; i < active_count_; ++i) {
+    const ActiveDisk& a = active_[i];
+    double min2 = std::numeric_limits<double>::infinity();
+    for (int k = 1; k <= n; ++k) {
+      const Vec2 q = a.disk.position_m + a.disk.velocity_mps * (dt * k);
+      const Vec2 e = rollout_[k] - q;
+      min2 = std::min(min2, e.dot(e));
+    }
+    const double dmin = std::sqrt(min2);
+    if (dmin < a.threshold_m) {
+      breach = true;
+      return 0.0;
+    }
+    clearance = std::min(clearance, dmin - a.disk.radius_m);
+  }
+  return std::max(clearance, 0.0);
+}
+
+bool Idwa::wrong_side(Vec2 from_m) const {
+  const Vec2 end = rollout_[config_.predict_steps] - from_m;
+  for (int i = 0; i < active_count_; ++i) {
+    const ActiveDisk& a = active_[i];
+    if (!a.conflict) continue;
+    const Vec2 los = a.disk.position_m - from_m;
+    const double len = los.norm();
+    if (len > 0 && los.cross(end) / len > kRightOfWayToleranceM) return true;
+  }
+  return false;
 }
 
 void Idwa::roll_out(const VehicleState& s, double v, double omega) {
@@ -187,6 +264,8 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
   ++queries;
   const double d0 = d.nearest.contact ? 0.0 : d.nearest.distance_m;
   count_ = 0;
+  active_count_ = 0;
+  if (mover_count_ > 0) select_movers(s, reach);
   if (d.nearest.contact && d.nearest.kind == ThreatKind::popup) {
     // With contact the field gives the pop-up's centre as the point.
     escape(s, w, d.nearest.point_m, field, queries);
@@ -196,6 +275,11 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
   double sum_heading = 0.0;
   double sum_clearance = 0.0;
   double sum_speed = 0.0;
+  // The candidates rejected only by the keep-right rule, summed apart: when nothing else is
+  // admissible the rule is waived and they are scored (a rule of the road never forces a stop).
+  double row_heading = 0.0;
+  double row_clearance = 0.0;
+  double row_speed = 0.0;
   for (int iv = 0; iv < nv; ++iv) {
     const double v = sample_at(w.v_lo, v_hi, config_.speed_resolution_mps, iv, nv);
     for (int iw = 0; iw < nw; ++iw) {
@@ -207,6 +291,12 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
       bool breach = false;
       roll_out(s, v, om);
       c.clearance_m = rollout_clearance(v, om, d0, field, queries, breach);
+      bool sep_breach = false;
+      bool wrong = false;
+      if (active_count_ > 0 && !breach) {
+        c.clearance_m = std::min(c.clearance_m, separation_clearance(sep_breach));
+        if (!sep_breach) wrong = wrong_side(s.position_m);
+      }
       const Vec2 end = rollout_[config_.predict_steps];
       const double end_heading = s.heading_rad + om * horizon;
       const Vec2 to_goal = local_goal_m - end;
@@ -215,11 +305,20 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
       if (breach) {
         c.rejection = Rejection::safety_radius;
         ++d.stats.rejected_safety;
+      } else if (sep_breach) {
+        c.rejection = Rejection::separation;
+        ++d.stats.rejected_separation;
       } else if (iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * c.clearance_m)) {
         // Eq. 14 (speed part), D = the rollout's predicted clearance (docs/model.md). The window's
         // lowest speed is kept: it already brakes hardest.
         c.rejection = Rejection::braking;
         ++d.stats.rejected_braking;
+      } else if (wrong) {
+        c.rejection = Rejection::right_of_way;
+        ++d.stats.rejected_right_of_way;
+        row_heading += c.heading;
+        row_clearance += c.clearance_m;
+        row_speed += v;
       } else {
         sum_heading += c.heading;
         sum_clearance += c.clearance_m;
@@ -230,6 +329,16 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
     }
   }
   d.stats.candidates = count_;
+  if (d.stats.admissible == 0 && d.stats.rejected_right_of_way > 0) {
+    d.right_of_way_waived = true;
+    for (int i = 0; i < count_; ++i) {
+      if (candidates_[i].rejection == Rejection::right_of_way) candidates_[i].rejection = Rejection::none;
+    }
+    d.stats.admissible = d.stats.rejected_right_of_way;
+    sum_heading = row_heading;
+    sum_clearance = row_clearance;
+    sum_speed = row_speed;
+  }
 
   // Eq. 17: each term over its sum across the admissible candidates, then eq. 16.
   double best_score = -1.0;
@@ -266,7 +375,22 @@ const IdwaDecision& Idwa::finish_cycle(const VehicleState& s, int queries) {
     d.fallback = true;
     d.stats.fallback = true;
     v_cmd = w.v_lo;
-    if (d.nearest.kind == ThreatKind::none) {
+    // Fleets: the other vehicle whose disk edge is nearest, when it is nearer than any threat.
+    int vehicle = -1;
+    double vehicle_edge = d.nearest.kind == ThreatKind::none ? std::numeric_limits<double>::infinity() : d0;
+    for (int i = 0; i < active_count_; ++i) {
+      const double edge = active_[i].d0_m - active_[i].disk.radius_m;
+      if (edge < vehicle_edge) {
+        vehicle_edge = edge;
+        vehicle = i;
+      }
+    }
+    d.separation_hold = d.stats.rejected_separation > 0;
+    if (vehicle >= 0) {
+      const Vec2 fwd{std::cos(s.heading_rad), std::sin(s.heading_rad)};
+      const bool other_left = fwd.cross(active_[vehicle].disk.position_m - s.position_m) > 0.0;
+      w_cmd = other_left ? w.omega_lo : w.omega_hi;
+    } else if (d.nearest.kind == ThreatKind::none) {
       w_cmd = std::clamp(s.omega_radps, w.omega_lo, w.omega_hi);
     } else {
       const Vec2 fwd{std::cos(s.heading_rad), std::sin(s.heading_rad)};
@@ -288,6 +412,8 @@ const IdwaDecision& Idwa::finish_cycle(const VehicleState& s, int queries) {
   counters_.queries += static_cast<std::uint64_t>(queries);
   if (d.fallback) ++counters_.fallbacks;
   if (d.escaping) ++counters_.escapes;
+  counters_.rejected_separation += static_cast<std::uint64_t>(d.stats.rejected_separation);
+  if (d.separation_hold) ++counters_.separation_holds;
   return d;
 }
 
@@ -323,11 +449,16 @@ void Idwa::escape(const VehicleState& s, const Window& w, Vec2 centre_m, ThreatF
         clearance = std::min(clearance, p.contact ? 0.0 : p.distance_m);
       }
       c.clearance_m = std::max(clearance, 0.0);
+      bool sep_breach = false;
+      if (active_count_ > 0 && clearance >= threshold) c.clearance_m = std::min(c.clearance_m, separation_clearance(sep_breach));
       const double out = distance(rollout_[n], centre_m) - now_out;
       c.heading = out;
       if (clearance < threshold || !(out > 0.0)) {
         c.rejection = Rejection::safety_radius;
         ++d.stats.rejected_safety;
+      } else if (sep_breach) {
+        c.rejection = Rejection::separation;
+        ++d.stats.rejected_separation;
       } else if (iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * c.clearance_m)) {
         c.rejection = Rejection::braking;
         ++d.stats.rejected_braking;

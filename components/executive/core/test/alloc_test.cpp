@@ -87,3 +87,44 @@ TEST_CASE("An IDWA cycle makes no heap allocation in either clearance mode", "[i
     CHECK(queries > 200);
   }
 }
+
+TEST_CASE("An executive cycle with 31 other vehicles makes no heap allocation", "[executive][fleet][alloc]") {
+  const Map map = cluttered();
+  ExecutiveConfig cfg;
+  Executive e(map, cfg);
+  e.set_fleet(1, 150.0);
+  const Grid& g = map.grid();
+  const std::vector<Vec2> path{g.center({1, 1}), g.center({1, 20}), g.center({25, 20})};
+  REQUIRE(e.set_path(path));
+  VehicleModel vehicle(cfg.limits, {g.center({1, 1}), 0.0, 0.0, 0.0});
+  // 31 others plus one beyond the capacity (dropped) and the vehicle itself.
+  std::vector<OtherVehicle> sky;
+  for (int i = 0; i < 33; ++i) {
+    VehicleState s;
+    // Along the first leg, just beside it, coming head-on.
+    s.position_m = g.center({1, 1}) + Vec2{1500.0 + 150.0 * i, i % 2 == 0 ? 60.0 : -60.0};
+    s.heading_rad = 3.1;
+    s.v_mps = 40.0;
+    sky.push_back({i + 2, s, 0.0});
+  }
+  double t = 0.0;
+  ExecutiveInputs in;
+  in.has_state = true;
+  in.others = sky;
+  int separation_rejections = 0;  // candidates the disks ruled out (separation, or braking short of them)
+  const auto allocations = hexnav::test::count_allocations([&] {
+    for (int k = 0; k < 300; ++k, t += 0.1) {
+      in.now_s = t;
+      in.state = vehicle.state();
+      in.state_stamp_s = t;
+      for (OtherVehicle& o : sky) o.stamp_s = t;
+      const ExecutiveOutput& o = e.step(in);
+      separation_rejections += o.idwa.rejected_separation + o.idwa.rejected_braking;
+      vehicle.step(o.command, 0.1);
+    }
+  });
+  CHECK(allocations.news == 0);
+  CHECK(allocations.mallocs == 0);
+  CHECK(e.idwa().moving_disks().size() == 31);
+  CHECK(separation_rejections > 0);
+}

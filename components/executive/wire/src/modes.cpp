@@ -40,6 +40,7 @@ hexnav_msg_HoldReason to_msg(Reason r) {
     case Reason::replan_unanswered: return hexnav_msg_HOLD_REPLAN_UNANSWERED;
     case Reason::hold_commanded: return hexnav_msg_HOLD_COMMANDED;
     case Reason::new_goal: return hexnav_msg_HOLD_NEW_GOAL;
+    case Reason::separation: return hexnav_msg_HOLD_SEPARATION;
   }
   return hexnav_msg_HOLD_NONE;
 }
@@ -58,6 +59,7 @@ std::optional<Reason> from_msg(hexnav_msg_HoldReason r) {
     case hexnav_msg_HOLD_REPLAN_UNANSWERED: return Reason::replan_unanswered;
     case hexnav_msg_HOLD_COMMANDED: return Reason::hold_commanded;
     case hexnav_msg_HOLD_NEW_GOAL: return Reason::new_goal;
+    case hexnav_msg_HOLD_SEPARATION: return Reason::separation;
   }
   return std::nullopt;
 }

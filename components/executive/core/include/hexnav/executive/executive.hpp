@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -41,6 +42,7 @@ enum class Reason : std::uint8_t {
   replan_unanswered, // no answer to a replan request after replan_retries retries (stated hold)
   hold_commanded,    // a ground station's HOLD (until its RESUME)
   new_goal,          // (replan) a ground station's NEW_GOAL
+  separation,        // fleets: no safe way on keeps the separation from another vehicle (IDWA's fallback)
 };
 const char* to_string(Reason reason);
 
@@ -78,6 +80,13 @@ struct ExecutiveConfig {
 // validate(), from_overrides() and the docs/executive.md#parameters table.
 const params::Table<ExecutiveConfig>& executive_params();
 
+// Another vehicle of the fleet, as its own VehicleState reports it (docs/executive.md#fleets).
+struct OtherVehicle {
+  std::int32_t id = 0;
+  VehicleState state;
+  double stamp_s = 0.0;  // when it was measured
+};
+
 // What the executive is given each tick. The vehicle state comes with the time it was measured.
 struct ExecutiveInputs {
   double now_s = 0.0;
@@ -85,6 +94,10 @@ struct ExecutiveInputs {
   VehicleState state;
   double state_stamp_s = 0.0;
   bool abort = false;
+  // Fleets: the other vehicles' latest states (not owned; valid during step()). Each is a disk of
+  // the fleet's separation moving straight along its velocity, extrapolated from its stamp to
+  // now_s (set_fleet). Empty for a lone vehicle. Non-finite states are ignored.
+  std::span<const OtherVehicle> others;
 };
 
 // A ground station's command (docs/executive.md#ground-station-commands), as the core takes it.
@@ -183,6 +196,11 @@ class Executive {
 
   const ExecutiveOutput& step(const ExecutiveInputs& in);
 
+  // Fleets: this vehicle's id (others with it are ignored) and the separation to keep from the
+  // others (their disks' radius, > 0).
+  void set_fleet(std::int32_t vehicle_id, double separation_m);
+  std::int32_t vehicle_id() const { return vehicle_id_; }
+
   // The latest replan request (valid once one was made; its id increments per request).
   const ReplanRequest& replan_request() const { return request_; }
   int replans() const { return replans_; }
@@ -207,6 +225,8 @@ class Executive {
   void fly_to(const VehicleState& s, Vec2 goal, double v_cap_mps);
   void start_subpath(double now_s, Vec2 position_m);
   void stop_command(double dt_s);
+  // The others of in.others as IDWA's moving disks (fixed storage, no allocation).
+  void load_others(const ExecutiveInputs& in);
 
   ExecutiveConfig config_;
   Map map_;  // NEW_GOAL's check
@@ -243,6 +263,9 @@ class Executive {
   ReplanRequest request_;
   ExecutiveOutput out_;
   ExecutiveCounters counters_;
+  std::int32_t vehicle_id_ = 0;
+  double separation_m_ = kDefaultSeparationM;
+  std::array<MovingDisk, kMaxMovingDisks> disks_{};
 };
 
 }  // namespace hexnav::executive

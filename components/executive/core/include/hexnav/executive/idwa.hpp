@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -57,11 +58,24 @@ struct IdwaConfig {
 // IDWA's parameter table (common/param_table.hpp; the executive's table includes it).
 const params::Table<IdwaConfig>& idwa_params();
 
+// Another vehicle of the fleet as IDWA sees it (docs/executive.md#fleets): a disk of radius_m
+// (the fleet's separation) centred on the vehicle, moving straight at velocity_mps over the
+// horizon.
+struct MovingDisk {
+  Vec2 position_m;
+  Vec2 velocity_mps;
+  double radius_m = 0.0;
+};
+// A fleet has at most 32 vehicles: a vehicle sees at most 31 others (fixed storage).
+inline constexpr int kMaxMovingDisks = 31;
+
 // Why a candidate (v, omega) was not scored.
 enum class Rejection : std::uint8_t {
   none,           // admissible
   safety_radius,  // its rollout comes closer than safety_radius_m to something
   braking,        // v > sqrt(2 * decel * clearance) (eq. 14), except the window's lowest speed
+  separation,     // its rollout comes closer to another vehicle's predicted position than the separation
+  right_of_way,   // it would pass a conflicting vehicle on the wrong side (keep right), though safe
 };
 
 // One sampled velocity and how it fared.
@@ -80,6 +94,8 @@ struct IdwaCycleStats {
   int admissible = 0;
   int rejected_safety = 0;
   int rejected_braking = 0;
+  int rejected_separation = 0;
+  int rejected_right_of_way = 0;  // before the rule was waived (nothing else admissible)
   int queries = 0;  // FCL queries made
   bool fallback = false;
 };
@@ -91,6 +107,11 @@ struct IdwaDecision {
   int best = -1;                  // index into candidates(), -1 on fallback
   double predicted_clearance_m = 0.0;  // of the chosen rollout (capped)
   Proximity nearest;              // nearest thing to the vehicle now, within cap + reach
+  // Fleets: the nearest other vehicle's distance now (+inf with none), and whether the fallback
+  // was forced by the separation (some candidates were rejected only for it).
+  double nearest_vehicle_m = std::numeric_limits<double>::infinity();
+  bool separation_hold = false;
+  bool right_of_way_waived = false;  // every safe candidate broke the keep-right rule: it was waived this cycle
   IdwaCycleStats stats;
 };
 
@@ -103,6 +124,8 @@ struct IdwaCounters {
   std::uint64_t rejected_braking = 0;
   std::uint64_t queries = 0;
   std::uint64_t escapes = 0;  // cycles spent leaving a pop-up the vehicle was inside
+  std::uint64_t rejected_separation = 0;
+  std::uint64_t separation_holds = 0;
 };
 
 // The dynamic window of eq. 12-13 (common/vehicle.hpp: the vehicle model clamps into the same).
@@ -139,6 +162,12 @@ class Idwa {
   const IdwaCounters& counters() const { return counters_; }
   void reset_counters() { counters_ = {}; }
 
+  // The other vehicles for the next step() calls (copied; beyond kMaxMovingDisks they are
+  // dropped and the count says how many were kept). Empty: a lone vehicle, IDWA exactly as the
+  // paper's. Never allocates.
+  int set_moving_disks(std::span<const MovingDisk> disks);
+  std::span<const MovingDisk> moving_disks() const { return {movers_.data(), static_cast<std::size_t>(mover_count_)}; }
+
   // Capacity: the largest number of candidates a window can hold with this config.
   int max_candidates() const { return static_cast<int>(candidates_.size()); }
 
@@ -156,8 +185,28 @@ class Idwa {
   void swept_clearance(double v, double omega, double d0, ThreatField& field, int& queries, double threshold,
                        double& clearance, bool& breach);
 
+  // The separation part of a rollout's clearance: the smallest distance, over the horizon, from
+  // rollout_ to each relevant moving disk's predicted edge (capped); breach when it comes closer
+  // to one than its radius (or, already inside, closer than now less the tolerance).
+  double separation_clearance(bool& breach) const;
+  // The keep-right rule: true when rollout_ ends left of the line of sight to a conflicting
+  // vehicle (docs/executive.md#fleets).
+  bool wrong_side(Vec2 from_m) const;
+  // Picks the disks that can matter this cycle (within cap + reaches) into active_.
+  void select_movers(const VehicleState& s, double reach_m);
+
   IdwaConfig config_;
   VehicleLimits limits_;
+  std::array<MovingDisk, kMaxMovingDisks> movers_{};
+  int mover_count_ = 0;
+  struct ActiveDisk {
+    MovingDisk disk;
+    double d0_m = 0.0;       // distance now
+    double threshold_m = 0;  // a rollout closer than this is rejected
+    bool conflict = false;   // on the current course it comes within 2 radii: keep right of it
+  };
+  std::array<ActiveDisk, kMaxMovingDisks> active_{};
+  int active_count_ = 0;
   std::vector<Candidate> candidates_;
   std::vector<Vec2> rollout_;
   std::vector<Vec2> best_rollout_;
