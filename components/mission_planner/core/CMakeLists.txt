@@ -5,6 +5,7 @@ add_library(hexnav_mission_planner_core
   src/icaco.cpp
   src/caco.cpp
   src/replan.cpp
+  src/fleet.cpp
 )
 target_include_directories(hexnav_mission_planner_core PUBLIC include)
 target_link_libraries(hexnav_mission_planner_core PUBLIC hexnav_common Threads::Threads)
@@ -15,5 +16,6 @@ hexnav_add_test(NAME mission_planner_core_tests
     test/icaco_test.cpp
     test/caco_test.cpp
     test/replan_test.cpp
+    test/fleet_test.cpp
   LIBS hexnav_mission_planner_core
   LABELS unit concurrency)
