@@ -16,6 +16,12 @@ hexnav_add_test(NAME flight_system_tests
   LIBS hexnav_flight hexnav_scengen
   LABELS long)
 
+# Fleets flown offline: the library's fleets and a seeded random campaign of fleets.
+hexnav_add_test(NAME fleet_system_tests
+  SOURCES fleet_missions_test.cpp
+  LIBS hexnav_flight
+  LABELS long)
+
 # The lockstep contract end to end in one process: the executive service over DDS flies
 # hexnav fly's trajectory bit for bit (the test plays simulator and planner with sim/flight's
 # parts, which the executive component may not link).

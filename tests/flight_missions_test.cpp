@@ -86,6 +86,7 @@ TEST_CASE("Every scenario of the library is flown to the goal with no violation"
     const std::string name = entry.path().stem().string();
     if (name == "random-300") continue;  // flown by its own case (long)
     const Scenario s = load(name);
+    if (s.is_fleet()) continue;  // flown as fleets: fleet_system_tests
     const FlightOptions o = options_for(s);
     const Result<FlightResult> r = fly(s, o, icaco_planner());
     INFO(name);

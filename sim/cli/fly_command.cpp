@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "hexnav/common/scenario.hpp"
+#include "hexnav/flight/fleet.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/flight/report.hpp"
 #include "support.hpp"
@@ -46,6 +47,22 @@ int run_fly(const FlyOptions& o) {
   const flight::Planner planner = o.planner == "exact" ? flight::exact_planner() : flight::icaco_planner();
   ProgressLine progress;
   progress.update("fly " + sc.name + ": planning and flying ...", true);
+  if (sc.is_fleet()) {
+    // Several vehicles: all in one loop (docs/flight.md#fleets).
+    const Result<flight::FleetResult> f = flight::fly_fleet(sc, fo, planner);
+    progress.clear();
+    if (!f) {
+      std::fprintf(stderr, "%s\n", f.error().to_string().c_str());
+      return kExitNoPath;
+    }
+    std::fputs(flight::fleet_text(sc, *f).c_str(), stdout);
+    if (auto w = flight::write_fleet_outputs(out, sc, *f, o.seed); !w) {
+      std::fprintf(stderr, "%s\n", w.error().to_string().c_str());
+      return kExitBadInput;
+    }
+    std::fputs(("  wrote       " + out.string() + "/{summary.json, flight.svg, vehicle-<id>/...}\n").c_str(), stdout);
+    return f->all_reached() && f->violations() == 0 && f->separation_violations == 0 ? kExitOk : kExitNoPath;
+  }
   const Result<flight::FlightResult> r = flight::fly(sc, fo, planner);
   progress.clear();
   if (!r) {
