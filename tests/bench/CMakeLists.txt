@@ -8,3 +8,10 @@ target_link_libraries(hexnav_bench_executive PRIVATE hexnav_flight hexnav_execut
 target_compile_definitions(hexnav_bench_executive PRIVATE HEXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The allocation counter the tests use (replaces operator new and malloc in this executable).
 target_include_directories(hexnav_bench_executive PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+
+# `hexnav_bench_fleet [FLEET_SCENARIO]`: the 8-vehicle fleet flown offline (wall time, planner
+# time per vehicle) and IDWA's cycle with 0, 4 and 8 other vehicles (docs/flight.md#fleets).
+add_executable(hexnav_bench_fleet fleet_bench.cpp)
+target_link_libraries(hexnav_bench_fleet PRIVATE hexnav_flight hexnav_executive_core hexnav_threat_field hexnav_options)
+target_compile_definitions(hexnav_bench_fleet PRIVATE HEXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(hexnav_bench_fleet PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
