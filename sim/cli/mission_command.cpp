@@ -126,6 +126,12 @@ int run_mission(const MissionOptions& o) {
     std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
     return kExitBadInput;
   }
+  if (s->is_fleet()) {
+    // Not yet: one simulator flies one vehicle (docs/flight.md#fleets).
+    std::fprintf(stderr, "%s:%d: a fleet scenario (vehicles:) is flown offline only for now: use hexnav fly\n", s->source.c_str(),
+                 s->vehicles.front().line);
+    return kExitBadInput;
+  }
   if (const auto exec = executive::ExecutiveConfig::from_overrides(s->uav, s->source); !exec) {
     std::fprintf(stderr, "%s\n", exec.error().to_string().c_str());
     return kExitBadInput;

@@ -1,6 +1,7 @@
 #include "hexnav/dds/mission.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <regex>
 #include <string>
@@ -103,7 +104,15 @@ Result<Scenario> scenario_from_request(const hexnav_msg_MissionRequest& r) {
   const std::string who = describe(r);
   if (r.mission_id == 0) return Error{who, "mission_id must be > 0"};
   const std::string source = r.source && *r.source ? r.source : who;
-  if (r.scenario_yaml && *r.scenario_yaml) return parse_scenario(r.scenario_yaml, source);
+  if (r.scenario_yaml && *r.scenario_yaml) {
+    Result<Scenario> s = parse_scenario(r.scenario_yaml, source);
+    if (!s || !s->is_fleet()) return s;
+    // A fleet scenario: the mission is the request's vehicle's (its start and goal).
+    for (std::size_t i = 0; i < s->vehicles.size(); ++i) {
+      if (s->vehicles[i].id >= 0 && static_cast<std::uint32_t>(s->vehicles[i].id) == r.vehicle_id) return vehicle_scenario(*s, i);
+    }
+    return Error{who + ".vehicle_id", std::to_string(r.vehicle_id) + " is not one of the fleet scenario's vehicles"};
+  }
 
   const auto bad = [&](const std::string& field, const std::string& what) { return Error{who + "." + field, what}; };
   // Enums off the wire may hold any value: read them as integers (a load of an out-of-range

@@ -94,3 +94,32 @@ TEST_CASE("bad mission requests are errors naming the sample and the field", "[d
   REQUIRE_FALSE(s);
   CHECK_THAT(s.error().to_string(), Catch::StartsWith("bad.yaml:2"));
 }
+
+TEST_CASE("a mission request with a fleet scenario gives its vehicle's mission", "[dds][mission][fleet]") {
+  const char* fleet = R"(name: pair
+grid:
+  rows: 4
+  cols: 5
+  spacing_m: 1000
+vehicles:
+  - {id: 1, start: [0, 0], goal: [3, 4]}
+  - {id: 7, start: [3, 0], goal: [0, 4]}
+)";
+  Sample<hexnav_msg_MissionRequest> r;
+  r->mission_id = 3;
+  set_scenario_yaml(*r, fleet, "pair.yaml");
+  r->vehicle_id = 7;
+  auto s = scenario_from_request(*r);
+  REQUIRE(s);
+  CHECK_FALSE(s->is_fleet());
+  CHECK(s->start == Cell{3, 0});
+  CHECK(s->goal == Cell{0, 4});
+  r->vehicle_id = 1;
+  s = scenario_from_request(*r);
+  REQUIRE(s);
+  CHECK(s->start == Cell{0, 0});
+  r->vehicle_id = 2;
+  s = scenario_from_request(*r);
+  REQUIRE_FALSE(s);
+  CHECK_THAT(s.error().to_string(), Catch::Matchers::Contains("2 is not one of the fleet scenario's vehicles"));
+}

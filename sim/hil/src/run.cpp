@@ -18,6 +18,12 @@ int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
     std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
     return 2;
   }
+  if (s->is_fleet()) {
+    // One simulator flies one vehicle; fleets fly offline (hexnav fly, docs/flight.md#fleets).
+    std::fprintf(stderr, "%s:%d: a fleet scenario (vehicles:) is flown offline only for now: use hexnav fly\n", s->source.c_str(),
+                 s->vehicles.front().line);
+    return 2;
+  }
   const auto config = executive::ExecutiveConfig::from_overrides(s->uav, s->source);
   if (!config) {
     std::fprintf(stderr, "%s\n", config.error().to_string().c_str());
