@@ -123,6 +123,33 @@ TEST_CASE("A fleet flight is deterministic: the same seed gives the same traject
   }
 }
 
+TEST_CASE("A vehicle held mid-flight in the corridor: the other keeps the separation from it", "[fleet]") {
+  const Scenario s = hexnav::test::load("fleet-corridor-2");
+  FlightOptions o = options_for(s);
+  // Vehicle 2 stops (a ground station's HOLD) at 80 s, near the corridor, for 160 s: vehicle 1
+  // meets a vehicle that does not move out of its way.
+  o.holds.push_back({2, 80.0, 240.0});
+  const Result<FleetResult> r = fly_fleet(s, o, icaco_planner());
+  REQUIRE(r.ok());
+  INFO(fleet_text(s, *r));
+  check_fleet(s, *r, o);
+  CHECK(r->all_reached());
+  CHECK(r->separation_violations == 0);
+  // Vehicle 2 did hold; vehicle 1 came to it during the hold and stayed off (in a corridor one cell
+  // wide it does not squeeze past a stopped vehicle: it waits, replans, and goes on once vehicle 2
+  // moves again).
+  const auto& v2 = r->vehicles[1].flight;
+  long held = 0;
+  for (const Sample& m : v2.samples) held += m.reason == executive::Reason::hold_commanded ? 1 : 0;
+  CHECK(held > 1500);
+  REQUIRE(r->closest.size() == 1);
+  const double t_close = r->closest[0].t_s;
+  INFO("closest at " << t_close << " s");
+  CHECK(t_close > 80.0);
+  CHECK(t_close <= 240.0 + 1e-9);
+  CHECK(r->min_separation_m >= s.separation_m);
+}
+
 TEST_CASE("Seeded random campaign: fleets of 2 to 8 vehicles, 0 violations", "[fleet][campaign]") {
   const Scenario base = hexnav::test::load("terrain-20");
   int flights = 0, vehicles = 0, reached = 0;

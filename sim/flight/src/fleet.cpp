@@ -146,6 +146,11 @@ Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& opt
       s->rec.popups_due(t, s->vehicle.state().position_m, [&](int i, const Popup& p) {
         exec.report_popup(static_cast<std::int32_t>(i), p.center_m, p.radius_m);
       });
+      for (const FlightOptions::Hold& h : options.holds) {
+        if (h.vehicle_id != s->id) continue;
+        if (t + 1e-9 >= h.from_s && t + 1e-9 - dt < h.from_s) exec.command(executive::FlightCommandKind::hold);
+        if (t + 1e-9 >= h.to_s && t + 1e-9 - dt < h.to_s) exec.command(executive::FlightCommandKind::resume);
+      }
       for (OtherVehicle& o : others) o.stamp_s = tau;
       ExecutiveInputs in;
       in.now_s = tau;

@@ -46,6 +46,14 @@ struct FlightOptions {
   // executive asks again after replan_timeout_s and holds `replan_unanswered` after
   // replan_retries (docs/executive.md#replanning).
   int drop_replan_requests = 0;
+  // Fleets (fly_fleet): a ground station's HOLD to vehicle `vehicle_id` at mission time from_s and
+  // its RESUME at to_s, each at the first tick at or after it (a vehicle stopped among the others).
+  struct Hold {
+    int vehicle_id = 0;
+    double from_s = 0.0;
+    double to_s = 0.0;
+  };
+  std::vector<Hold> holds;
 };
 
 // One control period, recorded after the vehicle moved.
