@@ -1,7 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -147,4 +151,75 @@ TEST_CASE("the built-in loopback config has what docs/platform.md requires", "[d
   CHECK_THAT(xml, Catch::Contains("<ParticipantIndex>auto</ParticipantIndex>"));
   CHECK_THAT(xml, Catch::Contains("<MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>"));
   CHECK_THAT(xml, Catch::Contains("<Peer address=\"127.0.0.1\"/>"));
+  // The reliable protocol's repair timing (docs/dds.md#reliability-under-packet-loss), no loss.
+  CHECK_THAT(xml, Catch::Contains(reliability_timing_xml()));
+  CHECK_THAT(xml, Catch::Contains("<HeartbeatInterval"));
+  CHECK_THAT(xml, Catch::Contains("<NackDelay>"));
+  CHECK_THAT(xml, !Catch::Contains("XmitLossiness"));
+}
+
+TEST_CASE("deploy/cyclonedds-loopback.xml has the built-in config's reliability timing", "[dds]") {
+  const char* src = std::getenv("HEXNAV_SOURCE_DIR");
+  REQUIRE(src != nullptr);
+  std::ifstream in(std::string(src) + "/deploy/cyclonedds-loopback.xml");
+  REQUIRE(in.good());
+  std::stringstream text;
+  text << in.rdbuf();
+  // Comments out, no white space between tags: the file's Internal element as one line.
+  const std::string raw = text.str();
+  std::string xml;
+  for (std::size_t i = 0; i < raw.size();) {
+    if (raw.compare(i, 4, "<!--") == 0) {
+      const std::size_t end = raw.find("-->", i);
+      REQUIRE(end != std::string::npos);
+      i = end + 3;
+    } else {
+      xml += raw[i++];
+    }
+  }
+  std::string compact;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    compact += xml[i];
+    if (xml[i] == '>') {
+      std::size_t j = i + 1;
+      while (j < xml.size() && std::isspace(static_cast<unsigned char>(xml[j]))) ++j;
+      if (j < xml.size() && xml[j] == '<') i = j - 1;
+    }
+  }
+  xml = compact;
+  CHECK_THAT(xml, Catch::Contains(reliability_timing_xml()));
+  CHECK_THAT(xml, !Catch::Contains("XmitLossiness"));
+}
+
+TEST_CASE("the built-in loopback config with injected loss drops that many per mille, and Cyclone takes it", "[dds]") {
+  const std::string lossy = loopback_config_xml(32, 150);
+  CHECK_THAT(lossy, Catch::Contains("<Internal>"));
+  CHECK_THAT(lossy, Catch::Contains("<Test><XmitLossiness>150</XmitLossiness></Test>"));
+  CHECK_THAT(lossy, Catch::Contains("<NetworkInterface name=\"lo\"/>"));
+  CHECK_THAT(loopback_config_xml(32, 0), !Catch::Contains("XmitLossiness"));
+  CHECK_THROWS_WITH(loopback_config_xml(32, -1), Catch::Contains("-1 per mille is outside [0, 1000]"));
+  CHECK_THROWS_WITH(loopback_config_xml(32, 1001), Catch::Contains("1001 per mille"));
+  // Cyclone 0.10 refuses a config with an element it does not know: both are valid.
+  for (const std::string& xml : {loopback_config_xml(), lossy}) {
+    Domain domain(kDomainBase + 5, xml);
+    Participant p(domain.id());
+    CHECK(p.handle() > 0);
+  }
+}
+
+TEST_CASE("a writer says how many bytes it sent again, 0 when nothing was lost, -1 for no writer", "[dds]") {
+  Domain domain(kDomainBase + 6, loopback_config_xml());
+  Participant p(domain.id());
+  Topic<hexnav_msg_VehicleState> topic(p, profile::vehicle_state());
+  Writer<hexnav_msg_VehicleState> w(p, topic, profile::vehicle_state());
+  Reader<hexnav_msg_VehicleState> r(p, topic, profile::vehicle_state());
+  REQUIRE(w.wait_for_readers(1, DDS_SECS(5)));
+  hexnav_msg_VehicleState s{};
+  s.vehicle_id = 1;
+  s.seq = 1;
+  REQUIRE(w.write(s) == DDS_RETCODE_OK);
+  // In one process Cyclone delivers without the network: nothing to repair.
+  CHECK(w.rexmit_bytes() == 0);
+  CHECK(writer_rexmit_bytes(r.handle()) == -1);  // a reader has no such statistic
+  CHECK(writer_rexmit_bytes(0) == -1);
 }
