@@ -16,6 +16,7 @@ option(HEXNAV_BUILD_BENCH "Build the benchmarks" ON)
 option(HEXNAV_ASAN "Build with AddressSanitizer and UBSan" OFF)
 option(HEXNAV_TSAN "Build with ThreadSanitizer" OFF)
 
+include(GNUInstallDirs)
 include(cmake/hexnav_options.cmake)
 
 find_package(Threads REQUIRED)
@@ -47,6 +48,9 @@ endif()
 if(HEXNAV_BUILD_BENCH)
   add_subdirectory(tests/bench)
 endif()
+
+# Install rules, find_package(hexnav) and the Debian packages (docs/deploy.md#the-debian-package).
+include(cmake/hexnav_install.cmake)
 
 # Every target and what it links, for the dependency-direction test (tests/architecture_test.cpp).
 include(cmake/hexnav_link_graph.cmake)

@@ -1,16 +1,18 @@
 # Project-wide compile settings, applied through one INTERFACE target so every hexnav
-# target gets the same warnings and sanitizers.
+# target gets the same warnings and sanitizers. Every setting is a $<BUILD_INTERFACE:...>: the
+# installed libraries (find_package(hexnav), cmake/hexnav_install.cmake) link hexnav_options too,
+# and a component built against them must not inherit hexnav's warnings or -Werror.
 add_library(hexnav_options INTERFACE)
 target_compile_options(hexnav_options INTERFACE
-  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-    -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference>)
+  $<BUILD_INTERFACE:$<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference>>)
 # GCC 12 reports -Wrestrict on ordinary std::string concatenation at -O3 (a known false
 # positive from libstdc++'s inlined string code); it would make every Release build fail with -Werror.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(hexnav_options INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Wno-restrict>)
+  target_compile_options(hexnav_options INTERFACE $<BUILD_INTERFACE:$<$<COMPILE_LANGUAGE:CXX>:-Wno-restrict>>)
 endif()
 if(HEXNAV_WERROR)
-  target_compile_options(hexnav_options INTERFACE -Werror)
+  target_compile_options(hexnav_options INTERFACE $<BUILD_INTERFACE:-Werror>)
 endif()
 if(HEXNAV_ASAN AND HEXNAV_TSAN)
   message(FATAL_ERROR "HEXNAV_ASAN and HEXNAV_TSAN cannot be combined (one sanitizer runtime per process)")
@@ -18,12 +20,12 @@ endif()
 # UBSan does not recover: a report is a failure (exit code, CTest sees it), not a line in a log.
 if(HEXNAV_ASAN)
   target_compile_options(hexnav_options INTERFACE
-    -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  target_link_options(hexnav_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
+    $<BUILD_INTERFACE:-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer>)
+  target_link_options(hexnav_options INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined -fno-sanitize-recover=all>)
 endif()
 if(HEXNAV_TSAN)
-  target_compile_options(hexnav_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
-  target_link_options(hexnav_options INTERFACE -fsanitize=thread)
+  target_compile_options(hexnav_options INTERFACE $<BUILD_INTERFACE:-fsanitize=thread -fno-omit-frame-pointer>)
+  target_link_options(hexnav_options INTERFACE $<BUILD_INTERFACE:-fsanitize=thread>)
 endif()
 
 # hexnav_add_test(NAME name SOURCES ... LIBS ... LABELS ...): one Catch2 executable, cases

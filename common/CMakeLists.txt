@@ -12,7 +12,9 @@ add_library(hexnav_common
   src/stop_signals.cpp
   src/child_process.cpp
 )
-target_include_directories(hexnav_common PUBLIC include)
+target_include_directories(hexnav_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(hexnav_common PROPERTIES EXPORT_NAME common)
 target_link_libraries(hexnav_common PUBLIC hexnav_options Threads::Threads PRIVATE yaml-cpp)
 
 hexnav_add_test(NAME common_tests

@@ -72,8 +72,10 @@ if [[ $what == test ]]; then
   # The plain closing line over the three selections (a test can count in more than one).
   echo "hexnav-test: $passed passed, 0 failed"
 else
+  # Only what the run runs: the CLI and the three services (target hexnav_programs), not the
+  # test suite or the benchmarks (docs/deploy.md#what-deployhexnavsh-run-builds).
   cmake --preset release
-  cmake --build --preset release -j "$jobs"
+  cmake --build --preset release -j "$jobs" --target hexnav_programs
   out=${2:-out/default}
   mkdir -p "$out"
   scenario=sim/scenarios/terrain-30-popups.yaml

@@ -15,6 +15,9 @@ packages=(
   # DDS Security (docs/security.md): the plugins ship in libddsc0debian (cyclonedds-dev pulls it
   # in); openssl makes the credentials, libssl-dev lets the services check them before starting.
   openssl libssl-dev
+  # The Debian packages (cpack, docs/deploy.md#the-debian-package): dpkg-shlibdeps computes their
+  # Depends, file is how CPack finds the ELF files to give it; script(1) for the progress-line test.
+  dpkg-dev file bsdutils
 )
 
 missing=()

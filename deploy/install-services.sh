@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs hexnav's services on this host from a build (docs/deploy.md):
 #   deploy/install-services.sh [--build DIR] [--root DIR] [--multihost IFACE PEER...]
-#                              [--security CRED_DIR [--vehicle-id N]] ROLE...
+#                              [--security CRED_DIR [--vehicle-id N]] [--config-only] ROLE...
 # ROLE: planner | executive | sim (any of them; a single-host system takes all three).
 # Copies the binaries to ROOT/usr/local/bin, the unit files to ROOT/etc/systemd/system, the
 # settings to ROOT/etc/hexnav (hexnav.env, cyclonedds.xml: the loopback config, or the multi-host
@@ -12,6 +12,9 @@
 # (planner: mission-planner, executive: executive-N, sim: sim-N; N from --vehicle-id, default 1)
 # go to /etc/hexnav/security/<role> (mode 0700, files 0600, owned by the hexnav user) and a
 # drop-in <unit>.d/security.conf sets HEXNAV_SECURITY_DIR for the unit (docs/security.md).
+# --config-only: the Debian package (docs/deploy.md#the-debian-package) already installed the
+# binaries, units, settings and scenarios; write only this host's /etc/hexnav/cyclonedds.xml
+# (--multihost: replaces the package's loopback one), the credentials and drop-ins, then enable.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -22,6 +25,7 @@ peers=()
 roles=()
 security=
 vehicle=1
+config_only=0
 while (($#)); do
   case $1 in
     --build) build=${2:?--build needs a directory}; shift 2 ;;
@@ -32,8 +36,9 @@ while (($#)); do
       ((${#peers[@]})) || { echo "install-services: --multihost needs at least one PEER address" >&2; exit 2; } ;;
     --security) security=${2:?--security needs the credentials directory}; shift 2 ;;
     --vehicle-id) vehicle=${2:?--vehicle-id needs a number}; shift 2 ;;
+    --config-only) config_only=1; shift ;;
     planner|executive|sim) roles+=("$1"); shift ;;
-    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "install-services: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -42,18 +47,28 @@ if [[ -z $root && $EUID -ne 0 ]]; then echo "install-services: needs root (or --
 
 declare -A exe=([planner]=hexnav-mission-planner [executive]=hexnav-executive [sim]=hexnav-sim)
 declare -A unit=([planner]=hexnav-mission-planner.service [executive]=hexnav-executive.service [sim]=hexnav-sim@.service)
-for r in "${roles[@]}"; do
-  [[ -x $build/bin/${exe[$r]} ]] || { echo "install-services: $build/bin/${exe[$r]} is missing: build first (cmake --build --preset release)" >&2; exit 1; }
-done
+if ((config_only)); then
+  for r in "${roles[@]}"; do
+    [[ -e $root/usr/lib/systemd/system/${unit[$r]} || -e $root/lib/systemd/system/${unit[$r]} ]] ||
+      { echo "install-services: --config-only: ${unit[$r]} is not installed: install the hexnav package first (docs/deploy.md)" >&2; exit 1; }
+  done
+  # The package's cyclonedds.xml is the loopback one: a multi-host config replaces it.
+  [[ -n $iface ]] && rm -f "$root/etc/hexnav/cyclonedds.xml"
+else
+  for r in "${roles[@]}"; do
+    [[ -x $build/bin/${exe[$r]} ]] || { echo "install-services: $build/bin/${exe[$r]} is missing: build first (cmake --build --preset release)" >&2; exit 1; }
+  done
 
-install -d "$root/usr/local/bin" "$root/etc/systemd/system" "$root/etc/hexnav/scenarios"
-for r in "${roles[@]}"; do
-  install -m 0755 "$build/bin/${exe[$r]}" "$root/usr/local/bin/"
-  install -m 0644 "$here/deploy/systemd/${unit[$r]}" "$root/etc/systemd/system/"
-  echo "install-services: $r: /usr/local/bin/${exe[$r]}, /etc/systemd/system/${unit[$r]}"
-done
-install -m 0644 "$here"/sim/scenarios/*.yaml "$root/etc/hexnav/scenarios/"
-[[ -e $root/etc/hexnav/hexnav.env ]] || install -m 0644 "$here/deploy/systemd/hexnav.env" "$root/etc/hexnav/hexnav.env"
+  install -d "$root/usr/local/bin" "$root/etc/systemd/system" "$root/etc/hexnav/scenarios"
+  for r in "${roles[@]}"; do
+    install -m 0755 "$build/bin/${exe[$r]}" "$root/usr/local/bin/"
+    install -m 0644 "$here/deploy/systemd/${unit[$r]}" "$root/etc/systemd/system/"
+    echo "install-services: $r: /usr/local/bin/${exe[$r]}, /etc/systemd/system/${unit[$r]}"
+  done
+  install -m 0644 "$here"/sim/scenarios/*.yaml "$root/etc/hexnav/scenarios/"
+  [[ -e $root/etc/hexnav/hexnav.env ]] || install -m 0644 "$here/deploy/systemd/hexnav.env" "$root/etc/hexnav/hexnav.env"
+fi
+install -d "$root/etc/hexnav"
 if [[ ! -e $root/etc/hexnav/cyclonedds.xml ]]; then
   if [[ -n $iface ]]; then
     # One <Peer> per address, in place of the template's placeholders.

@@ -22,8 +22,17 @@ idlc_generate(TARGET hexnav_msgs_generated FILES ${HEXNAV_IDL_FILES}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(hexnav_msgs STATIC)
-target_link_libraries(hexnav_msgs PRIVATE hexnav_msgs_generated PUBLIC CycloneDDS::ddsc)
-target_include_directories(hexnav_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+# The generated target is the build's own (its INTERFACE sources compile here); the installed
+# hexnav::msgs (cmake/hexnav_install.cmake) carries the compiled library and the headers, which
+# install to include/hexnav/msgs.
+target_link_libraries(hexnav_msgs PRIVATE $<BUILD_INTERFACE:hexnav_msgs_generated> PUBLIC CycloneDDS::ddsc)
+target_include_directories(hexnav_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hexnav/msgs>)
+set_target_properties(hexnav_msgs PROPERTIES EXPORT_NAME msgs)
+# The generated headers (one per IDL file), for the install rules.
+set(HEXNAV_MSGS_HEADERS ${HEXNAV_IDL_FILES})
+list(TRANSFORM HEXNAV_MSGS_HEADERS REPLACE "^.*/([^/]+)\\.idl$" "${CMAKE_CURRENT_BINARY_DIR}/\\1.h")
+set(HEXNAV_MSGS_HEADERS ${HEXNAV_MSGS_HEADERS} PARENT_SCOPE)
 # Generated C is not ours to lint.
 set_target_properties(hexnav_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

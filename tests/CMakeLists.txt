@@ -33,6 +33,13 @@ add_test(NAME security_credentials
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/credentials_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(security_credentials PROPERTIES TIMEOUT 300 LABELS process)
 
+# The Debian packages: cpack on this build, contents, unpacked into a staging root where the
+# binaries run, and examples/monitor built against the staged find_package(hexnav) watching a
+# mission the staged binaries fly (DDS domain 72).
+add_test(NAME package_deb
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} 72)
+set_tests_properties(package_deb PROPERTIES TIMEOUT 300 LABELS "dds;process")
+
 # The DDS flight system end to end (three processes; three network-namespace hosts).
 add_subdirectory(dds)
 

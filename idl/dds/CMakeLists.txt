@@ -4,7 +4,9 @@
 # not in common/: common/ and every components/*/core never include DDS
 # (tests/architecture_test.cpp checks).
 add_library(hexnav_dds src/dds.cpp src/config.cpp src/mission.cpp src/security.cpp)
-target_include_directories(hexnav_dds PUBLIC include)
+target_include_directories(hexnav_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(hexnav_dds PROPERTIES EXPORT_NAME dds)
 target_link_libraries(hexnav_dds PUBLIC hexnav_msgs hexnav_common hexnav_options PRIVATE OpenSSL::Crypto)
 
 hexnav_add_test(NAME dds_layer_tests

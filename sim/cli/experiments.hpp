@@ -59,8 +59,13 @@ class Context {
       dir_ = o.scenarios;
     } else if (std::filesystem::is_directory("sim/scenarios")) {
       dir_ = "sim/scenarios";
-    } else {
+    } else if (std::filesystem::is_directory(HEXNAV_SCENARIO_DIR)) {
       dir_ = HEXNAV_SCENARIO_DIR;
+    } else {
+      // Installed (the Debian package): PREFIX/bin/hexnav, the library in PREFIX/share/hexnav/scenarios.
+      std::error_code ec;
+      const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+      dir_ = ec ? std::filesystem::path(HEXNAV_SCENARIO_DIR) : self.parent_path().parent_path() / "share/hexnav/scenarios";
     }
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     workers_ = o.jobs > 0 ? o.jobs : static_cast<int>(hw);

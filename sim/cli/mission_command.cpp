@@ -197,7 +197,13 @@ int run_mission(const MissionOptions& o) {
   std::vector<std::string> sim_args{o.scenario, "--seed", std::to_string(o.seed), "--out", out.string(), "--domain", domain,
                                     "--algo", o.algo};
   sim_args.insert(sim_args.end(), mode_args.begin(), mode_args.end());
-  if (!stderr_is_tty()) sim_args.push_back("--quiet");
+  // On a terminal the simulator's log lines and its progress line (simulated time, ETA) show
+  // there; anything else (logs, pipes, the tests comparing outputs) gets neither.
+  if (stderr_is_tty()) {
+    sim_args.push_back("--progress");
+  } else {
+    sim_args.push_back("--quiet");
+  }
   std::vector<std::string> planner_args{"--domain", domain};
   for (auto* v : {&planner_args, &exec_args, &sim_args}) {
     const int i = v == &planner_args ? 0 : v == &exec_args ? 1 : 2;

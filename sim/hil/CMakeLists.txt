@@ -3,7 +3,7 @@
 # hexnav_flight's FlightRecorder so a lockstep mission gives `hexnav fly`'s record.
 add_library(hexnav_hil
   src/options.cpp src/topics.cpp src/ground_station.cpp src/vehicle.cpp src/sensors.cpp src/sim_clock.cpp
-  src/clock.cpp src/mission.cpp src/report.cpp src/run.cpp)
+  src/clock.cpp src/mission.cpp src/progress.cpp src/report.cpp src/run.cpp)
 target_include_directories(hexnav_hil PUBLIC include)
 target_link_libraries(hexnav_hil
   PUBLIC hexnav_flight hexnav_dds hexnav_rt hexnav_log hexnav_options
@@ -11,6 +11,13 @@ target_link_libraries(hexnav_hil
 
 add_executable(hexnav-sim main.cpp)
 target_link_libraries(hexnav-sim PRIVATE hexnav_hil hexnav_options)
+
+# --progress's arithmetic (the distance left along a plan, the line); the line itself needs a
+# terminal: cli_test's `hexnav mission` case runs under script(1).
+hexnav_add_test(NAME hil_progress_tests
+  SOURCES test/progress_test.cpp
+  LIBS hexnav_hil
+  LABELS unit)
 
 hexnav_add_test(NAME hil_tests
   SOURCES test/recorder_test.cpp test/sim_args_test.cpp test/sim_dds_test.cpp

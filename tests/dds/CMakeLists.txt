@@ -35,3 +35,8 @@ set_tests_properties(dds_netns_three_hosts_secured PROPERTIES SKIP_RETURN_CODE 7
 add_test(NAME dds_service_units
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/units_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 69)
 set_tests_properties(dds_service_units PROPERTIES TIMEOUT 120 LABELS "dds;process")
+
+# hexnav mission's progress line: on a terminal (script(1)'s pty) it shows, otherwise not.
+add_test(NAME dds_mission_progress_tty
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/progress_tty_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 71)
+set_tests_properties(dds_mission_progress_tty PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 LABELS "dds;process")

@@ -29,7 +29,8 @@ Mission::Mission(const SimOptions& o, const Scenario& s, const std::string& yaml
       vehicle_(topics_, o, c.limits),
       sensors_(topics_),
       clock_(topics_, o, rec_.period_s()),
-      ws_(topics_.participant) {
+      ws_(topics_.participant),
+      progress_(o.progress) {
   ground_.attach(ws_);
   vehicle_.attach(ws_);
 }
@@ -46,6 +47,13 @@ void Mission::publish_tick(long k, double t) {
   const std::uint64_t seq = vehicle_.publish_state(t);
   take();  // the latest plan_id seen goes into the clock
   clock_.running(k, t, {seq, sensors_.generation(), ground_.newest_plan()});
+  if (progress_.due()) show_progress(t);
+}
+
+void Mission::show_progress(double t) {
+  const double left = remaining_along(rec_.key_node_points(), vehicle_.state().position_m);
+  const double wall = std::chrono::duration<double>(Clock::now() - flying_since_).count();
+  progress_.update(progress_text(t, left, route_m_, wall));
 }
 
 bool Mission::fly(double t, const Command& c, bool failsafe) {
@@ -175,8 +183,13 @@ SimOutcome Mission::run() {
   vehicle_.take_off(init);
   const long steps = rec_.max_ticks(o_.max_time_s);
   rec_.start(init, steps);
+  route_m_ = remaining_along(rec_.key_node_points(), init.position_m);
+  flying_since_ = Clock::now();
   const ClockOptions co{rec_.period_s(), steps, o_.speed, o_.step_timeout_s, o_.plan_timeout_s, o_.command_deadline_s};
-  const ClockRun run = o_.mode == ClockMode::lockstep ? run_lockstep(*this, co, log_, stop_) : run_realtime(*this, co, stop_);
+  // The clock loops' lines go through log(), which clears the progress line first.
+  const Log clock_log = [this](const std::string& line) { log(line); };
+  const ClockRun run = o_.mode == ClockMode::lockstep ? run_lockstep(*this, co, clock_log, stop_) : run_realtime(*this, co, stop_);
+  progress_.clear();
   const std::string early_end = run.interrupted ? "interrupted" : run.early_end;
   if (!early_end.empty()) rec_.end(early_end);
   finish_dds();

@@ -97,6 +97,9 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
   app.add_option("--security", o.security, "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; neither: plain)");
   app.add_flag("--field-form", o.field_form, "Send the map as MissionRequest fields instead of the scenario's YAML text");
   app.add_flag("--quiet", o.quiet, "No progress lines on stderr (warnings and errors still)");
+  app.add_flag("--progress", o.progress,
+               "While flying, one self-overwriting line on stderr (simulated time, distance to the goal, wall-clock ETA); "
+               "only when stderr is a terminal");
   log::add_cli_options(app, o.log);
 
   ParsedArgs r;

@@ -18,6 +18,7 @@
 #include "hexnav/flight/recorder.hpp"
 #include "hexnav/hil/clock.hpp"
 #include "hexnav/hil/ground_station.hpp"
+#include "hexnav/hil/progress.hpp"
 #include "hexnav/hil/sensors.hpp"
 #include "hexnav/hil/sim_clock.hpp"
 #include "hexnav/hil/simulator.hpp"
@@ -52,8 +53,11 @@ class Mission final : private ClockedFlight {
 
   bool stopped() const { return stop_ != nullptr && stop_->load(); }
   void log(const std::string& line) const {
+    progress_.clear();  // a log line never lands after the progress line's text
     if (log_) log_(line);
   }
+  // --progress: the terminal line, redrawn from publish_tick.
+  void show_progress(double t);
   bool executive_ready() const { return ground_.executive_has_plan() && vehicle_.connected() && clock_.connected(); }
   // Sends the mission, waits for the initial plan and for the executive: exit_code 0 and no
   // error when the flight can start.
@@ -82,6 +86,10 @@ class Mission final : private ClockedFlight {
   bool held_ = false;
   double failsafe_since_s_ = 0.0;
   std::vector<double> brake_s_;
+  // --progress (progress.hpp): the line, the route's length at take-off, the wall time then.
+  mutable ProgressLine progress_;
+  double route_m_ = 0.0;
+  std::chrono::steady_clock::time_point flying_since_{};
 };
 
 }  // namespace hexnav::hil
