@@ -13,11 +13,16 @@ add_executable(hexnav-sim main.cpp)
 target_link_libraries(hexnav-sim PRIVATE hexnav_hil hexnav_options)
 
 # --progress's arithmetic (the distance left along a plan, the line); the line itself needs a
-# terminal: cli_test's `hexnav mission` case runs under script(1).
+# terminal: tests/dds/progress_tty_test.sh runs `hexnav mission` under script(1). Compiled from
+# its one source rather than linking hexnav_hil, so that the asan stage (label unit) does not
+# build the whole simulator for it.
 hexnav_add_test(NAME hil_progress_tests
-  SOURCES test/progress_test.cpp
-  LIBS hexnav_hil
+  SOURCES test/progress_test.cpp src/progress.cpp
+  LIBS hexnav_common
   LABELS unit)
+if(TARGET hil_progress_tests)
+  target_include_directories(hil_progress_tests PRIVATE include)
+endif()
 
 hexnav_add_test(NAME hil_tests
   SOURCES test/recorder_test.cpp test/sim_args_test.cpp test/sim_dds_test.cpp
