@@ -48,13 +48,14 @@ TEST_CASE("parse_args: defaults and every option", "[hil][args]") {
   CHECK(d.options->plan_timeout_s == 120.0);
   CHECK(d.options->start_timeout_s == 60.0);
   CHECK(d.options->max_time_s == 0.0);
+  CHECK_FALSE(d.options->progress);
   CHECK_FALSE(d.options->withhold_from_s);
   CHECK_FALSE(d.options->field_form);
 
   const ParsedArgs a = parse_args({"s.yaml", "--seed", "7", "--out", "/tmp/x", "--realtime", "--speed", "20", "--domain", "45",
                                    "--vehicle-id", "3", "--mission-id", "99", "--algo", "exact", "--step-timeout", "0.5",
                                    "--plan-timeout", "9", "--start-timeout", "2", "--max-time", "30", "--withhold-state",
-                                   "10:12.5", "--field-form", "--quiet", "--log-level", "debug", "--log-sink", "journal"});
+                                   "10:12.5", "--field-form", "--quiet", "--progress", "--log-level", "debug", "--log-sink", "journal"});
   REQUIRE(a.options);
   const SimOptions& o = *a.options;
   CHECK(o.seed == 7);
@@ -77,6 +78,7 @@ TEST_CASE("parse_args: defaults and every option", "[hil][args]") {
   CHECK_FALSE(o.withholds(9.9));
   CHECK(o.field_form);
   CHECK(o.quiet);
+  CHECK(o.progress);
   CHECK(o.log.level == spdlog::level::debug);
   CHECK(o.log.sink == hexnav::log::Sink::journal);
 
