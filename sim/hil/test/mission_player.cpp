@@ -169,11 +169,14 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
   m.cycle_us = 7.0f;
   const bool replan = out.replan_requested;
   const executive::ReplanRequest req = exec_->replan_request();
+  // The hold ends where the write begins: the simulator may take the command before dds_write
+  // returns to this thread (under load by a few hundred microseconds), so the hold is measured
+  // before the write, never including it.
+  if (k == cfg_.delay_tick) held_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - hold_start).count();
   if (cfg_.skip_ticks.count(k) == 0) {
     commands_.write(m);
     answered.push_back(k);
   }
-  if (k == cfg_.delay_tick) held_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - hold_start).count();
   if (replan) {
     Sample<hexnav_msg_ReplanRequest> r;
     r->vehicle_id = 1;
