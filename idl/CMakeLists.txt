@@ -17,6 +17,8 @@ set(HEXNAV_IDL_FILES
   clock_mode.idl sim_state.idl sim_clock.idl
   flight_command_kind.idl flight_command.idl)
 list(TRANSFORM HEXNAV_IDL_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+# tests/interop runs fastddsgen on them.
+set(HEXNAV_IDL_FILES ${HEXNAV_IDL_FILES} PARENT_SCOPE)
 
 idlc_generate(TARGET hexnav_msgs_generated FILES ${HEXNAV_IDL_FILES}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR})
@@ -41,4 +43,43 @@ if(HEXNAV_BUILD_TESTS)
   add_test(NAME idl_rules_catch_bad_idl
     COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/idl_rules_test
             -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/test -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/idl_rules_test.cmake)
+endif()
+
+# ROS 2's form of the status and state types (docs/dds.md#ros-2-names): keyless copies in module
+# hexnav_msgs::msg::dds_, made at build time from the files above (idl/cmake/ros2_types.cmake),
+# compiled into hexnav_msgs beside them. The services publish them with --ros2-names.
+# ros2/hexnav_msgs/msg/ holds the same types as ROS 2 .msg files; ros2_msgs_match_idl checks them.
+set(HEXNAV_ROS2_TYPES point2 cycle_stats vehicle_state executive_status planner_status)
+set(HEXNAV_ROS2_TYPES ${HEXNAV_ROS2_TYPES} PARENT_SCOPE)
+set(_ros2_dir ${CMAKE_CURRENT_BINARY_DIR}/ros2)
+set(HEXNAV_ROS2_IDL_DIR ${_ros2_dir} PARENT_SCOPE)
+set(_ros2_idl "")
+set(_ros2_src "")
+foreach(t ${HEXNAV_ROS2_TYPES})
+  list(APPEND _ros2_idl ${_ros2_dir}/ros2_${t}.idl)
+  list(APPEND _ros2_src ${CMAKE_CURRENT_SOURCE_DIR}/${t}.idl)
+endforeach()
+set(HEXNAV_ROS2_IDL_FILES ${_ros2_idl} PARENT_SCOPE)
+string(REPLACE ";" "," _ros2_types_arg "${HEXNAV_ROS2_TYPES}")
+add_custom_command(OUTPUT ${_ros2_idl} ${_ros2_dir}/ros2_layout_check.cpp
+  COMMAND ${CMAKE_COMMAND} -DIDL_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${_ros2_dir} -DTYPES=${_ros2_types_arg}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros2_types.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros2_types.cmake ${HEXNAV_IDL_FILES}
+  COMMENT "idl: ROS 2 keyless types from ${_ros2_types_arg}"
+  VERBATIM)
+add_custom_target(hexnav_ros2_idl DEPENDS ${_ros2_idl})
+idlc_generate(TARGET hexnav_msgs_ros2_generated FILES ${_ros2_idl} INCLUDES ${_ros2_dir})
+target_link_libraries(hexnav_msgs PRIVATE hexnav_msgs_ros2_generated)
+# The layout check compiles with the library: a keyless copy that drifted fails the build.
+target_sources(hexnav_msgs PRIVATE ${_ros2_dir}/ros2_layout_check.cpp)
+if(HEXNAV_BUILD_TESTS)
+  add_test(NAME ros2_msgs_match_idl
+    COMMAND ${CMAKE_COMMAND} -DIDL_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/ros2_msgs_check
+            -DTYPES=${_ros2_types_arg} -DMODE=check -DMSG_DIR=${CMAKE_SOURCE_DIR}/ros2/hexnav_msgs/msg
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros2_types.cmake)
+  add_test(NAME ros2_msgs_check_catches_drift
+    COMMAND ${CMAKE_COMMAND} -DIDL_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DMSG_DIR=${CMAKE_SOURCE_DIR}/ros2/hexnav_msgs/msg
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/ros2_msgs_drift -DTYPES=${_ros2_types_arg}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros2_types_test.cmake)
+  set_tests_properties(ros2_msgs_match_idl ros2_msgs_check_catches_drift PROPERTIES LABELS unit)
 endif()

@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+# The .msg check can fail: a field whose type drifted, a field missing, and a .msg no IDL makes
+# are each refused, naming FILE:LINE or the file.
+# cmake -DIDL_DIR=idl -DMSG_DIR=ros2/hexnav_msgs/msg -DWORK=dir -DTYPES=a,b -P ros2_types_test.cmake
+function(run_check dir expect)
+  execute_process(COMMAND ${CMAKE_COMMAND} -DIDL_DIR=${IDL_DIR} -DOUT=${WORK}/gen -DTYPES=${TYPES} -DMODE=check -DMSG_DIR=${dir}
+                          -P ${CMAKE_CURRENT_LIST_DIR}/ros2_types.cmake
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(REGEX REPLACE "[ \n]+" " " err "${err}")
+  if(expect STREQUAL "pass")
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "the committed messages were refused: ${err}")
+    endif()
+  elseif(rc EQUAL 0)
+    message(FATAL_ERROR "${dir}: drift not caught (expected: ${expect})")
+  elseif(NOT err MATCHES "${expect}")
+    message(FATAL_ERROR "${dir}: refused without saying '${expect}': ${err}")
+  endif()
+endfunction()
+
+file(REMOVE_RECURSE ${WORK})
+run_check(${MSG_DIR} pass)
+foreach(case type missing extra)
+  file(COPY ${MSG_DIR}/ DESTINATION ${WORK}/${case})
+endforeach()
+file(READ ${WORK}/type/VehicleState.msg t)
+string(REPLACE "float64 heading_rad" "float32 heading_rad" t "${t}")
+file(WRITE ${WORK}/type/VehicleState.msg "${t}")
+run_check(${WORK}/type "VehicleState.msg:9: 'float32 heading_rad")
+file(READ ${WORK}/missing/PlannerStatus.msg t)
+string(REGEX REPLACE "uint64 no_path[^\n]*\n" "" t "${t}")
+file(WRITE ${WORK}/missing/PlannerStatus.msg "${t}")
+run_check(${WORK}/missing "PlannerStatus.msg:[0-9]+:")
+file(WRITE ${WORK}/extra/Extra.msg "int32 x\n")
+run_check(${WORK}/extra "Extra.msg: no idl/ type makes it")
+message(STATUS "ros2 message check: passes the committed files, refuses 3 kinds of drift")
