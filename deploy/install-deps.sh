@@ -15,6 +15,10 @@ packages=(
   # DDS Security (docs/security.md): the plugins ship in libddsc0debian (cyclonedds-dev pulls it
   # in); openssl makes the credentials, libssl-dev lets the services check them before starting.
   openssl libssl-dev
+  # Another vendor's DDS for the interop tests (tests/interop, docs/dds.md#interoperability):
+  # eProsima Fast DDS 2.9 and fastddsgen, which makes its C++ types from idl/ at build time.
+  # fastddsgen is Java: where no JRE is installed it pulls openjdk-17-jre-headless (~44 MB download).
+  libfastrtps-dev libfastcdr-dev fastddsgen
 )
 
 missing=()

@@ -35,6 +35,8 @@ set_tests_properties(security_credentials PROPERTIES TIMEOUT 300 LABELS process)
 
 # The DDS flight system end to end (three processes; three network-namespace hosts).
 add_subdirectory(dds)
+# Fast DDS (another vendor) reading and writing a mission, and the ROS 2 names.
+add_subdirectory(interop)
 
 # The repository stands on its own: no file points at notes outside it (docs/platform.md etc.).
 add_test(NAME self_contained

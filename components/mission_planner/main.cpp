@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e9))
       ->capture_default_str();
   app.add_option("--security", security, "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; neither: plain)");
+  app.add_flag("--ros2-names", options.ros2_names,
+               "Also publish PlannerStatus for ROS 2: topic rt/hexnav/planner_status, keyless type hexnav_msgs::msg::dds_::PlannerStatus_ (ros2/hexnav_msgs; docs/dds.md#ros-2-names)");
   app.add_flag("--quiet", options.quiet, "Log only errors and failed plans, not every request and answer");
   hexnav::log::Options log_options;
   hexnav::log::add_cli_options(app, log_options);

@@ -42,6 +42,7 @@ struct MissionOptions {
   bool keep_logs = false;
   bool secure = false;     // --secure [DIR]
   std::string secure_dir;  // empty with --secure: throw-away credentials for this run
+  bool ros2_names = false; // --ros2-names to all three services
 };
 
 std::atomic<int> g_signal{0};
@@ -199,6 +200,9 @@ int run_mission(const MissionOptions& o) {
   sim_args.insert(sim_args.end(), mode_args.begin(), mode_args.end());
   if (!stderr_is_tty()) sim_args.push_back("--quiet");
   std::vector<std::string> planner_args{"--domain", domain};
+  if (o.ros2_names) {
+    for (auto* v : {&planner_args, &exec_args, &sim_args}) v->push_back("--ros2-names");
+  }
   for (auto* v : {&planner_args, &exec_args, &sim_args}) {
     const int i = v == &planner_args ? 0 : v == &exec_args ? 1 : 2;
     const auto extra = security_args(i);
@@ -288,6 +292,9 @@ Command add_mission_command(CLI::App& app) {
                                   "Fly with DDS Security: the credentials directory of make-credentials.sh (its mission-planner, "
                                   "executive-1 and sim-1 roles); without DIR, throw-away credentials for this run")
                       ->expected(0, 1);
+  sub->add_flag("--ros2-names", o->ros2_names,
+                "The services also publish status and state for ROS 2 (rt/hexnav/..., hexnav_msgs; docs/dds.md#ros-2-names)")
+      ->excludes(secure);
   sub->add_flag("--keep-logs", o->keep_logs, "Keep DIR/logs (the services' logs) after a clean run too");
   return {sub, [o, secure] {
             o->secure = secure->count() > 0;

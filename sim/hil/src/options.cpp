@@ -93,6 +93,8 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
       ->capture_default_str();
   app.add_flag("--deadline-qos", o.deadline_qos,
                "Real time: also request the command deadline as DDS deadline QoS (needs hexnav-executive --deadline-qos)");
+  app.add_flag("--ros2-names", o.ros2_names,
+               "Also publish VehicleState for ROS 2: topic rt/hexnav/vehicle_state, keyless type hexnav_msgs::msg::dds_::VehicleState_ (ros2/hexnav_msgs; docs/dds.md#ros-2-names)");
   app.add_option("--withhold-state", withhold, "Fault injection: no VehicleState in [FROM, TO) simulated seconds (FROM:TO)");
   app.add_option("--security", o.security, "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; neither: plain)");
   app.add_flag("--field-form", o.field_form, "Send the map as MissionRequest fields instead of the scenario's YAML text");

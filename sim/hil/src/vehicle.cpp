@@ -36,7 +36,9 @@ Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& l
                                               ? profile::command_deadline(o.command_deadline_s, o.speed)
                                               : DDS_INFINITY)),
       states_(t.participant, t.state, profile::vehicle_state()),
-      model_(limits) {}
+      model_(limits) {
+  if (o.ros2_names) ros2_states_.enable(t.participant, profile::vehicle_state());
+}
 
 VelocityCommand Vehicle::failsafe_rates(double dt) const {
   const DynamicWindow w = dynamic_window(model_.limits(), model_.state(), dt);
@@ -91,6 +93,7 @@ std::uint64_t Vehicle::publish_state(double t) {
   m.v_mps = s.v_mps;
   m.omega_radps = s.omega_radps;
   states_.write(m);
+  ros2_states_.write(m);
   return m.seq;
 }
 

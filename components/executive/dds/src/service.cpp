@@ -92,6 +92,7 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
   if (auto bad = opts_.validate()) throw std::invalid_argument("executive service options: " + *bad);
   dds_ = std::make_unique<Endpoints>(opts_.domain, opts_.deadline_qos ? dds::profile::command_deadline(opts_.command_deadline_s, opts_.speed)
                                                                       : DDS_INFINITY);
+  if (opts_.ros2_names) dds_->ros2_status.enable(dds_->participant, dds::profile::executive_status());
   channel_ = std::make_unique<MissionChannel>();
   events_ = std::make_unique<EventRing>();
   supervisor_ = std::make_unique<Supervisor>(opts_.vehicle_id, *channel_, *events_, opts_.log ? service_logger() : nullptr);
@@ -264,7 +265,13 @@ void ExecutiveService::run_publisher_thread() {
 }
 
 int ExecutiveService::publish_outbox() {
-  return outbox_->publish([this](const hexnav_msg_ExecutiveStatus& s) { return dds_->status.write(s) == DDS_RETCODE_OK; },
+  return outbox_->publish(
+      [this](const hexnav_msg_ExecutiveStatus& s) {
+        const bool ok = dds_->status.write(s) == DDS_RETCODE_OK;
+        // The ROS 2 copy is a courtesy to ROS 2 tools: its failure does not hold the status back.
+        dds_->ros2_status.write(s);
+        return ok;
+      },
                           [this](const hexnav_msg_ReplanRequest& r) { return dds_->replan.write(r) == DDS_RETCODE_OK; });
 }
 

@@ -5,6 +5,7 @@
 // and the samples the loop takes and writes in place.
 
 #include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/ros2.hpp"
 #include "hexnav/executive/adapter/input_stage.hpp"
 #include "hexnav/executive/adapter/service.hpp"
 
@@ -63,6 +64,8 @@ struct ExecutiveService::Endpoints {
   dds::Writer<hexnav_msg_ReplanRequest> replan;
   dds::Topic<hexnav_msg_ExecutiveStatus> status_topic;
   dds::Writer<hexnav_msg_ExecutiveStatus> status;
+  // --ros2-names: the status again on rt/hexnav/executive_status (docs/dds.md#ros-2-names).
+  dds::Ros2Mirror<hexnav_msg_ExecutiveStatus> ros2_status;
   dds::GuardCondition stop_guard;
   dds::WaitSet loop_ws;        // lockstep: clock, inputs, stop
   dds::WaitSet sync_ws;        // lockstep sync: inputs, stop

@@ -145,6 +145,7 @@ PlannerService::PlannerService(PlannerServiceOptions options)
       status_writer_(participant_, status_topic_, profile::planner_status()),
       stop_guard_(participant_),
       waitset_(participant_) {
+  if (options_.ros2_names) ros2_status_.enable(participant_, profile::planner_status());
   waitset_.attach(mission_reader_.data_condition(), kMissionToken);
   waitset_.attach(replan_reader_.data_condition(), kReplanToken);
   waitset_.attach(stop_guard_.handle(), kStopToken);
@@ -233,6 +234,8 @@ void PlannerService::publish_status() {
   hexnav::dds::set_bounded(st.last_error, counters_.last_error);
   const dds_return_t rc = status_writer_.write(st);
   if (rc < 0) options_.log(LogLevel::error, std::string("planner_status write failed: ") + dds_strretcode(rc));
+  const dds_return_t rc2 = ros2_status_.write(st);
+  if (rc2 < 0) options_.log(LogLevel::error, std::string("rt/hexnav/planner_status write failed: ") + dds_strretcode(rc2));
 }
 
 void PlannerService::publish(const Answer& a, const Mission* mission) {

@@ -43,6 +43,9 @@ struct SimOptions {
   // Also request it as the velocity_command reader's DDS deadline QoS (the executive must offer
   // one: hexnav-executive --deadline-qos); without, the wall-clock check alone engages it.
   bool deadline_qos = false;
+  // Also publish VehicleState under ROS 2's conventions: rt/hexnav/vehicle_state, keyless
+  // hexnav_msgs::msg::dds_::VehicleState_ (docs/dds.md#ros-2-names).
+  bool ros2_names = false;
   // Fault injection: no VehicleState in [from, to) simulated seconds, SimClock.state_seq = 0.
   std::optional<double> withhold_from_s;
   std::optional<double> withhold_to_s;

@@ -13,6 +13,7 @@
 
 #include "hexnav/common/vehicle.hpp"
 #include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/ros2.hpp"
 #include "hexnav/hil/command.hpp"
 #include "hexnav/hil/options.hpp"
 #include "hexnav/hil/topics.hpp"
@@ -65,6 +66,7 @@ class Vehicle {
   const SimOptions& o_;
   dds::Reader<hexnav_msg_VelocityCommand> commands_;
   dds::Writer<hexnav_msg_VehicleState> states_;
+  dds::Ros2Mirror<hexnav_msg_VehicleState> ros2_states_;  // --ros2-names
   VehicleModel model_;
   long awaiting_tick_ = -1;
   std::optional<Command> tick_command_;

@@ -57,6 +57,9 @@ struct ServiceOptions {
   // pooled sample in the loop's command write (executive_dds_alloc_tests: ~9 per 200 ticks in
   // about half the runs under load, docs/dds.md#topics).
   bool deadline_qos = false;
+  // Also publish ExecutiveStatus under ROS 2's conventions: topic rt/hexnav/executive_status,
+  // keyless type hexnav_msgs::msg::dds_::ExecutiveStatus_ (docs/dds.md#ros-2-names).
+  bool ros2_names = false;
   bool log = true;             // the supervisor logs (spdlog logger "hexnav-executive")
   // Called on the loop thread once, after its scheduling request and before its first tick:
   // per-thread set-up a deployment needs (CPU affinity, a thread name, per-thread accounting).

@@ -26,6 +26,7 @@
 
 #include "hexnav/common/param_table.hpp"
 #include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/ros2.hpp"
 #include "hexnav/mission_planner/adapter/answer.hpp"
 #include "hexnav/mission_planner/adapter/mission.hpp"
 
@@ -47,6 +48,9 @@ struct PlannerServiceOptions {
   // A request that would need a slot beyond this is rejected naming the limit.
   int max_vehicles = 64;
   bool quiet = false;            // drop info lines (requests, answers); errors are always logged
+  // Also publish PlannerStatus under ROS 2's conventions: topic rt/hexnav/planner_status, keyless
+  // type hexnav_msgs::msg::dds_::PlannerStatus_ (docs/dds.md#ros-2-names).
+  bool ros2_names = false;
   LogFn log = log_to_spdlog;     // one line per call; called from the service's threads
 
   // nullopt when usable, else the bad field and why (planner_service_params()).
@@ -125,6 +129,7 @@ class PlannerService {
   hexnav::dds::Reader<hexnav_msg_ReplanRequest> replan_reader_;
   hexnav::dds::Writer<hexnav_msg_GlobalPath> path_writer_;
   hexnav::dds::Writer<hexnav_msg_PlannerStatus> status_writer_;
+  hexnav::dds::Ros2Mirror<hexnav_msg_PlannerStatus> ros2_status_;  // --ros2-names
   hexnav::dds::GuardCondition stop_guard_;
   hexnav::dds::WaitSet waitset_;
 
