@@ -74,7 +74,7 @@ set_target_properties(hexnav_fastdds_types PROPERTIES UNITY_BUILD ON UNITY_BUILD
 
 hexnav_add_test(NAME dds_interop_tests
   SOURCES fastdds_interop_test.cpp ros2_names_test.cpp
-  LIBS hexnav_fastdds_types nlohmann_json::nlohmann_json
+  LIBS hexnav_fastdds_types hexnav_common nlohmann_json::nlohmann_json
   LABELS dds process)
 target_include_directories(dds_interop_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/dds)
 add_dependencies(dds_interop_tests hexnav-mission-planner hexnav-executive hexnav-sim)

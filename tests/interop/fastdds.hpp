@@ -167,6 +167,10 @@ class FastWriter {
     q.durability().kind = d == Durability::durable ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;
+    // Fast DDS heartbeats every 3 s by default, and a Cyclone reader that matched it stays
+    // out of sync (delivers nothing) until the first heartbeat: a durable sample reaches a
+    // late-joining Cyclone reader up to 3 s late. Heartbeat at the control period instead.
+    q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
     w_ = p.publisher()->create_datawriter(p.topic<PubSub>(topic), q);
     if (w_ == nullptr) throw std::runtime_error("Fast DDS: create_datawriter " + topic);
   }
@@ -175,6 +179,8 @@ class FastWriter {
   FastWriter& operator=(const FastWriter&) = delete;
 
   bool write(T& s) { return w_->write(&s); }
+  // Every matched reliable reader acknowledged every sample written (within `seconds`).
+  bool acknowledged(int seconds) { return w_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds, 0)) == ReturnCode_t::RETCODE_OK; }
   int matched() const {
     fdds::PublicationMatchedStatus st;
     w_->get_publication_matched_status(st);

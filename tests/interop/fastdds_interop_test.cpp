@@ -242,27 +242,42 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
 
 TEST_CASE("a ThreatReport written by Fast DDS on the planned path is known to the executive, which flies around it",
           "[interop][fastdds]") {
+  const std::string scen = scenario("terrain-20");  // no pop-ups of its own: the only one is ours
+  // The plan the mission will fly: the same scenario and seed give the same plan 1 (checked
+  // below), made here by a first planner and simulator on a domain of their own.
+  m::GlobalPath plan;
+  {
+    Services scout(134);
+    FastParticipant fp(134);
+    Collector<m::GlobalPath, m::GlobalPathPubSubType> paths(fp, "hexnav/global_path", reader_qos(Durability::durable));
+    auto planner = scout.planner();
+    auto sim = scout.sim(scen, {"--start-timeout", "120"});
+    const bool planned = eventually(
+        [&] {
+          const auto p = paths.samples();
+          return !p.empty() && p.back().plan_id() == 1 && as_int(p.back().status()) == as_int(m::PLAN_OK);
+        },
+        120s);
+    INFO(scout.logs());
+    REQUIRE(planned);
+    plan = paths.samples().back();
+    sim->signal(SIGTERM);
+    REQUIRE(sim->wait_exit(30s).has_value());
+    CHECK(planner->stop() == 0);
+  }
+
   Services s(132);
   FastParticipant fp(132);
   Collector<m::GlobalPath, m::GlobalPathPubSubType> paths(fp, "hexnav/global_path", reader_qos(Durability::durable));
   Collector<m::ExecutiveStatus, m::ExecutiveStatusPubSubType> statuses(fp, "hexnav/executive_status", reader_qos(Durability::durable));
   FastWriter<m::ThreatReport, m::ThreatReportPubSubType> threats(fp, "hexnav/threat_report", Durability::durable);
-  const std::string scen = scenario("terrain-20");  // no pop-ups of its own: the only one is ours
-
   auto planner = s.planner();
-  auto sim = s.sim(scen, {"--start-timeout", "120"});
-  const bool planned = eventually(
-      [&] {
-        const auto p = paths.samples();
-        return !p.empty() && p.back().plan_id() == 1 && as_int(p.back().status()) == as_int(m::PLAN_OK);
-      },
-      120s);
+  auto exec = s.executive();
+  // A sensor of another vendor reports a threat half-way along that plan before take-off, and
+  // the executive's reader has it (acknowledged) before the mission starts.
+  const bool matched = eventually([&] { return threats.matched() == 1; }, 60s);
   INFO(s.logs());
-  REQUIRE(planned);
-  const m::GlobalPath plan = paths.samples().back();
-
-  // A sensor of another vendor reports a threat half-way along the plan, before the executive
-  // takes off: durable, it reaches the executive when it joins.
+  REQUIRE(matched);
   const m::Point2 centre = half_way(plan.key_nodes_m());
   const double radius_m = 400;
   m::ThreatReport t;
@@ -273,8 +288,9 @@ TEST_CASE("a ThreatReport written by Fast DDS on the planned path is known to th
   t.radius_m(radius_m);
   t.generation(1);
   REQUIRE(threats.write(t));
+  REQUIRE(threats.acknowledged(30));
 
-  auto exec = s.executive();
+  auto sim = s.sim(scen, {"--start-timeout", "120"});
   const auto st = sim->wait_exit(300s);
   INFO(s.logs());
   REQUIRE(st.has_value());
@@ -294,6 +310,14 @@ TEST_CASE("a ThreatReport written by Fast DDS on the planned path is known to th
   CHECK(last.known_threats() == 1);
   CHECK(last.rejected_threats() == 0);
   CHECK(last.plan_id() >= 2);
+  // The mission's plan 1 was the scout's, through the threat; the flown plan is another.
+  const auto flown = paths.samples();
+  REQUIRE(flown.size() >= 2);
+  CHECK(flown.front().plan_id() == 1);
+  CHECK(flown.front().cost() == plan.cost());
+  CHECK(flown.front().key_nodes_m() == plan.key_nodes_m());
+  CHECK(flown.back().plan_id() >= 2);
+  CHECK(flown.back().key_nodes_m() != plan.key_nodes_m());
   // ...and the trajectory (the simulator's truth) never entered it.
   const auto [closest, rows] = closest_approach(s.dir / "mission" / "trajectory.csv", centre.x_m(), centre.y_m());
   REQUIRE(rows > 100);

@@ -10,6 +10,7 @@
 
 #include "executive_statusPubSubTypes.h"
 #include "fastdds.hpp"
+#include "planner_status.h"
 #include "ros2_executive_statusPubSubTypes.h"
 #include "ros2_planner_statusPubSubTypes.h"
 #include "ros2_vehicle_statePubSubTypes.h"
