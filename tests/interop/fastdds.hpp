@@ -53,6 +53,12 @@ class FastParticipant {
     q.wire_protocol().builtin.initialPeersList.push_back(lo);  // port 0: every index up to the range
     q.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(lo);  // port 0: the well-known one
     q.wire_protocol().default_unicast_locator_list.push_back(lo);
+    // Cyclone drops endpoint discovery from a participant it has not seen announce itself, and
+    // Fast DDS announces every 3 s by default (after 5 initial announcements at start): a service
+    // started later than this participant would find its endpoints up to 3 s late, after a
+    // lockstep mission has flown. Announce every 250 ms (40 ports on loopback, nothing to it).
+    q.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 250'000'000);
+    q.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(10, 0);
     p_ = fdds::DomainParticipantFactory::get_instance()->create_participant(static_cast<fdds::DomainId_t>(domain), q);
     if (p_ == nullptr) throw std::runtime_error("Fast DDS: create_participant failed on domain " + std::to_string(domain));
     sub_ = p_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -119,6 +119,9 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
       60s);
   INFO(s.logs());
   REQUIRE(matched);
+  // Matched on our side; on theirs once their durable samples arrive (a Cyclone writer sends
+  // to a reader it has discovered itself).
+  REQUIRE(eventually([&] { return r.mission.count() == 1 && r.path.count() == 1 && r.planner_status.count() >= 1; }, 60s));
   auto exec = s.executive();
   REQUIRE(eventually([&] { return r.command.matched() == 1 && r.replan.matched() == 1 && r.exec_status.matched() == 1; }, 60s));
 

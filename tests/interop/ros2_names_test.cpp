@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "executive_statusPubSubTypes.h"
+#include "mission_requestPubSubTypes.h"
 #include "fastdds.hpp"
 #include "planner_status.h"
 #include "ros2_executive_statusPubSubTypes.h"
@@ -50,6 +51,11 @@ TEST_CASE("with --ros2-names the services publish state and status that ROS 2-st
   const bool matched = eventually([&] { return state.matched() == 1 && planner_status.matched() == 1 && keyed_state.matched() == 1; }, 60s);
   INFO(s.logs());
   REQUIRE(matched);
+  // And on their side: the planner's status (1 Hz) arrives under its ROS 2 name, the simulator's
+  // durable mission on the hexnav one (the simulator writes no state before take-off).
+  Collector<hexnav::msg::MissionRequest, hexnav::msg::MissionRequestPubSubType> mission(fp, "hexnav/mission_request",
+                                                                                        reader_qos(Durability::durable));
+  REQUIRE(eventually([&] { return planner_status.count() >= 1 && mission.count() == 1; }, 60s));
   auto exec = s.executive({"--lockstep", "--ros2-names"});
   REQUIRE(eventually([&] { return exec_status.matched() == 1; }, 60s));
 
