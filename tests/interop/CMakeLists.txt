@@ -69,7 +69,7 @@ target_include_directories(hexnav_fastdds_types SYSTEM PUBLIC ${_gen}/hexnav ${_
 target_link_libraries(hexnav_fastdds_types PUBLIC fastrtps fastcdr)
 target_compile_options(hexnav_fastdds_types PRIVATE -w)
 # One Fast DDS header parse per batch instead of per file: two translation units (two cores)
-# instead of 42 (measured: the library's build goes from MEASURE to MEASURE).
+# instead of 42 (docs/dds.md#interoperability has what the build costs).
 set_target_properties(hexnav_fastdds_types PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 24)
 
 hexnav_add_test(NAME dds_interop_tests
