@@ -18,6 +18,10 @@ packages=(
   # The Debian packages (cpack, docs/deploy.md#the-debian-package): dpkg-shlibdeps computes their
   # Depends, file is how CPack finds the ELF files to give it; script(1) for the progress-line test.
   dpkg-dev file bsdutils
+  # Another vendor's DDS for the interop tests (tests/interop, docs/dds.md#interoperability):
+  # eProsima Fast DDS 2.9 and fastddsgen, which makes its C++ types from idl/ at build time.
+  # fastddsgen is Java: where no JRE is installed it pulls openjdk-17-jre-headless (~44 MB download).
+  libfastrtps-dev libfastcdr-dev fastddsgen
 )
 
 missing=()

@@ -43,6 +43,7 @@ struct MissionOptions {
   bool secure = false;     // --secure [DIR]
   std::string secure_dir;  // empty with --secure: throw-away credentials for this run
   int loss_permille = 0;   // --loss: injected packet loss, built-in loopback config only
+  bool ros2_names = false; // --ros2-names to all three services
 };
 
 std::atomic<int> g_signal{0};
@@ -222,6 +223,9 @@ int run_mission(const MissionOptions& o) {
     sim_args.push_back("--quiet");
   }
   std::vector<std::string> planner_args{"--domain", domain};
+  if (o.ros2_names) {
+    for (auto* v : {&planner_args, &exec_args, &sim_args}) v->push_back("--ros2-names");
+  }
   for (auto* v : {&planner_args, &exec_args, &sim_args}) {
     const int i = v == &planner_args ? 0 : v == &exec_args ? 1 : 2;
     const auto extra = security_args(i);
@@ -319,6 +323,9 @@ Command add_mission_command(CLI::App& app) {
                   "on the built-in loopback config, CYCLONEDDS_URI or not: for tests and benchmarks (docs/dds.md)")
       ->check(CLI::Range(0, 500))
       ->capture_default_str();
+  sub->add_flag("--ros2-names", o->ros2_names,
+                "The services also publish status and state for ROS 2 (rt/hexnav/..., hexnav_msgs; docs/dds.md#ros-2-names)")
+      ->excludes(secure);
   sub->add_flag("--keep-logs", o->keep_logs, "Keep DIR/logs (the services' logs) after a clean run too");
   return {sub, [o, secure] {
             o->secure = secure->count() > 0;
