@@ -69,6 +69,11 @@ foreach(t ${HEXNAV_ROS2_TYPES})
   list(APPEND _ros2_src ${CMAKE_CURRENT_SOURCE_DIR}/${t}.idl)
 endforeach()
 set(HEXNAV_ROS2_IDL_FILES ${_ros2_idl} PARENT_SCOPE)
+# Their headers install with the others (hexnav/dds/ros2.hpp includes them).
+set(_ros2_headers ${_ros2_idl})
+list(TRANSFORM _ros2_headers REPLACE "^.*/([^/]+)\\.idl$" "${CMAKE_CURRENT_BINARY_DIR}/\\1.h")
+list(APPEND HEXNAV_MSGS_HEADERS ${_ros2_headers})
+set(HEXNAV_MSGS_HEADERS ${HEXNAV_MSGS_HEADERS} PARENT_SCOPE)
 string(REPLACE ";" "," _ros2_types_arg "${HEXNAV_ROS2_TYPES}")
 add_custom_command(OUTPUT ${_ros2_idl} ${_ros2_dir}/ros2_layout_check.cpp
   COMMAND ${CMAKE_COMMAND} -DIDL_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${_ros2_dir} -DTYPES=${_ros2_types_arg}
@@ -78,7 +83,7 @@ add_custom_command(OUTPUT ${_ros2_idl} ${_ros2_dir}/ros2_layout_check.cpp
   VERBATIM)
 add_custom_target(hexnav_ros2_idl DEPENDS ${_ros2_idl})
 idlc_generate(TARGET hexnav_msgs_ros2_generated FILES ${_ros2_idl} INCLUDES ${_ros2_dir})
-target_link_libraries(hexnav_msgs PRIVATE hexnav_msgs_ros2_generated)
+target_link_libraries(hexnav_msgs PRIVATE $<BUILD_INTERFACE:hexnav_msgs_ros2_generated>)
 # The layout check compiles with the library: a keyless copy that drifted fails the build.
 target_sources(hexnav_msgs PRIVATE ${_ros2_dir}/ros2_layout_check.cpp)
 if(HEXNAV_BUILD_TESTS)

@@ -74,7 +74,6 @@ Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& opt
   if (auto bad = options.exec.validate()) return Error{scenario.source, "uav." + *bad};
   const auto wall0 = std::chrono::steady_clock::now();
   const Map& map = scenario.map;
-  const Grid& grid = map.grid();
   const CostModel model = scenario.cost_model();
   const std::size_t n = scenario.vehicles.size();
 
@@ -166,23 +165,8 @@ Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& opt
       if (out.replan_requested && s->dropped < options.drop_replan_requests) {
         ++s->dropped;
       } else if (out.replan_requested) {
-        const executive::ReplanRequest& req = exec.replan_request();
-        ReplanEvent ev;
-        ev.t_s = tau;
-        ev.reason = req.reason;
-        const ReplanAnswer a = replan_around(map, model, req.from_m, s->scenario.goal, exec.known_popups(), inflation, planner,
-                                             s->seed + static_cast<std::uint64_t>(req.id));
-        ev.from = a.from;
-        ev.planner_ms = a.plan.runtime_ms;
-        if (a.plan.cells.empty()) {
-          ev.message = a.plan.message;
-          exec.path_unavailable();
-        } else {
-          ev.ok = true;
-          ev.cells = a.plan.cells;
-          exec.set_path(path_points(grid, key_nodes(grid, a.plan.cells)));
-        }
-        s->rec.replan(std::move(ev));
+        const auto seed = s->seed + static_cast<std::uint64_t>(exec.replan_request().id);
+        s->rec.replan(answer_replan(exec, map, model, s->scenario.goal, inflation, planner, seed, tau));
       }
       if (s->rec.decided(tau, out.mode, out.subpath)) {
         s->airborne = false;  // arrived or aborted: it has left the sky

@@ -43,11 +43,30 @@ ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, 
   return planner::replan_around(map, model, from_m, goal, keepouts, inflation_m, planner, seed);
 }
 
+ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& model, Cell goal, double inflation_m,
+                          const Planner& planner, std::uint64_t seed, double t_s) {
+  const executive::ReplanRequest& req = exec.replan_request();
+  ReplanEvent ev;
+  ev.t_s = t_s;
+  ev.reason = req.reason;
+  const ReplanAnswer a = replan_around(map, model, req.from_m, goal, exec.known_popups(), inflation_m, planner, seed);
+  ev.from = a.from;
+  ev.planner_ms = a.plan.runtime_ms;
+  if (a.plan.cells.empty()) {
+    ev.message = a.plan.message;
+    exec.path_unavailable();
+  } else {
+    ev.ok = true;
+    ev.cells = a.plan.cells;
+    exec.set_path(path_points(map.grid(), a.key_nodes));
+  }
+  return ev;
+}
+
 Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner) {
   if (auto bad = options.exec.validate()) return Error{scenario.source, "uav." + *bad};
   const auto wall0 = std::chrono::steady_clock::now();
   const Map& map = scenario.map;
-  const Grid& grid = map.grid();
   const CostModel model = scenario.cost_model();
 
   const PlanAnswer plan = planner(map, model, scenario.start, scenario.goal, options.seed);
@@ -91,23 +110,8 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
     } else if (out.replan_requested) {
       // The mission planner's role, instantly in simulated time: a new path from the cell the
       // vehicle is in, the known pop-ups closed.
-      const executive::ReplanRequest& req = exec.replan_request();
-      ReplanEvent ev;
-      ev.t_s = t;
-      ev.reason = req.reason;
-      const ReplanAnswer a = replan_around(map, model, req.from_m, scenario.goal, exec.known_popups(), inflation, planner,
-                                           options.seed + static_cast<std::uint64_t>(req.id));
-      ev.from = a.from;
-      ev.planner_ms = a.plan.runtime_ms;
-      if (a.plan.cells.empty()) {
-        ev.message = a.plan.message;
-        exec.path_unavailable();
-      } else {
-        ev.ok = true;
-        ev.cells = a.plan.cells;
-        exec.set_path(path_points(grid, a.key_nodes));
-      }
-      rec.replan(std::move(ev));
+      const auto seed = options.seed + static_cast<std::uint64_t>(exec.replan_request().id);
+      rec.replan(answer_replan(exec, map, model, scenario.goal, inflation, planner, seed, t));
     }
 
     if (rec.decided(t, out.mode, out.subpath)) break;

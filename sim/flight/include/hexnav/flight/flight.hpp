@@ -146,6 +146,13 @@ ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, 
                            std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
                            std::uint64_t seed);
 
+// The mission planner's part of an offline flight, instantly in simulated time: replan_around
+// from where `exec` asks, its known pop-ups closed; the executive gets the new path (the answer's
+// key nodes, the first move's cell among them) or is told there is none. The event is for the
+// recorder, stamped t_s. One rule for `hexnav fly` and its fleet loop.
+ReplanEvent answer_replan(executive::Executive& exec, const Map& map, const CostModel& model, Cell goal,
+                          double inflation_m, const Planner& planner, std::uint64_t seed, double t_s);
+
 // The stable files of docs/cli.md: trajectory.csv and summary.json. extra_json, when given, is a
 // JSON object whose members are appended to the summary's (the simulator's "dds" section).
 std::string trajectory_csv(const FlightResult& r);
