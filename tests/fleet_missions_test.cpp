@@ -20,13 +20,7 @@ using namespace hexnav::flight;
 
 namespace {
 
-FlightOptions options_for(const Scenario& s) {
-  FlightOptions o;
-  const auto c = executive::ExecutiveConfig::from_overrides(s.uav, s.source);
-  REQUIRE(c.ok());
-  o.exec = *c;
-  return o;
-}
+using hexnav::test::options_for;
 
 // What every fleet flight must show, checked from the records: each vehicle's own flight checks,
 // and the separation re-measured from the trajectories (every pair at every common sample).

@@ -24,13 +24,7 @@ std::filesystem::path library() {
 
 using hexnav::test::load;
 
-FlightOptions options_for(const Scenario& s) {
-  FlightOptions o;
-  const auto c = executive::ExecutiveConfig::from_overrides(s.uav, s.source);
-  REQUIRE(c.ok());
-  o.exec = *c;
-  return o;
-}
+using hexnav::test::options_for;
 
 struct Tally {
   int flights = 0;

@@ -10,6 +10,15 @@
 
 namespace hexnav::test {
 
+// The flight options a scenario asks for: the executive configured from its uav: overrides.
+inline flight::FlightOptions options_for(const Scenario& s) {
+  flight::FlightOptions o;
+  const auto c = executive::ExecutiveConfig::from_overrides(s.uav, s.source);
+  REQUIRE(c.ok());
+  o.exec = *c;
+  return o;
+}
+
 // Every recorded period of a flight keeps the vehicle limits it was flown with (r.limits) and
 // follows the exact arc of its recorded rates.
 inline void check_flight_limits(const flight::FlightResult& r, double period_s) {

@@ -99,23 +99,8 @@ FlightResult reference_fly(const Scenario& scenario, const FlightOptions& option
     const executive::ExecutiveOutput& out = exec.step(in);
     cycle_us.push_back(0.0);
     if (out.replan_requested) {
-      const executive::ReplanRequest& req = exec.replan_request();
-      ReplanEvent ev;
-      ev.t_s = t;
-      ev.reason = req.reason;
-      const ReplanAnswer a = replan_around(map, model, req.from_m, scenario.goal, exec.known_popups(), inflation, planner,
-                                           options.seed + static_cast<std::uint64_t>(exec.replans()));
-      ev.from = a.from;
-      ev.planner_ms = a.plan.runtime_ms;
-      if (a.plan.cells.empty()) {
-        ev.message = a.plan.message;
-        exec.path_unavailable();
-      } else {
-        ev.ok = true;
-        ev.cells = a.plan.cells;
-        exec.set_path(path_points(grid, a.key_nodes));
-      }
-      r.replan_events.push_back(std::move(ev));
+      r.replan_events.push_back(answer_replan(exec, map, model, scenario.goal, inflation, planner,
+                                              options.seed + static_cast<std::uint64_t>(exec.replans()), t));
     }
     if (out.mode == Mode::arrived || out.mode == Mode::aborted) {
       while (last_subpath < out.subpath) {
