@@ -18,6 +18,12 @@
 #include <cstdlib>
 #include <new>
 
+#include <string_view>
+
+#include <dlfcn.h>
+#include <execinfo.h>
+#include <unistd.h>
+
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define HEXNAV_COUNT_MALLOC 0
 #elif defined(__has_feature)
@@ -40,23 +46,97 @@ inline thread_local std::uint64_t g_news = 0;
 inline thread_local std::uint64_t g_mallocs = 0;
 
 // The allocations of a watched thread, readable from any other.
+//
+// Each one is traced (backtrace(3) into fixed storage, no allocation) and attributed: when the
+// frame that called the allocator (the first outside the allocator and these counters) lies in
+// the shared library named by attribute_to_library_of(), the allocation counts in `in_library`
+// as well. A test can then hold its own code to zero allocations while bounding a library's
+// (Cyclone refilling its sample pools on the thread that finds them empty). The first few traces
+// are kept for print_traces() (stderr; the executable's own frames are named only when it is
+// linked with -rdynamic, CMake's ENABLE_EXPORTS, which the attribution relies on too).
 struct ThreadWatch {
+  static constexpr int kTraces = 4;
+  static constexpr int kFrames = 32;
   std::atomic<bool> counting{false};
   std::atomic<std::uint64_t> news{0};
   std::atomic<std::uint64_t> mallocs{0};
+  std::atomic<std::uint64_t> in_library{0};
   std::uint64_t total() const { return news.load() + mallocs.load(); }
+  // Allocations whose caller is not in the attributed library.
+  std::uint64_t outside_library() const { return total() - in_library.load(); }
+  // The shared object holding `symbol` (any function of it); set before counting.
+  void attribute_to_library_of(const void* symbol) {
+    Dl_info info{};
+    if (dladdr(symbol, &info) != 0) library_base = info.dli_fbase;
+  }
+  const void* library_base = nullptr;
+  // Written by the watched thread only, read after counting stopped.
+  void* frames[kTraces][kFrames] = {};
+  int depth[kTraces] = {};
+  std::atomic<int> traces{0};
+  void print_traces() const {
+    for (int i = 0; i < traces.load() && i < kTraces; ++i) {
+      static const char head[] = "--- allocation on the watched thread:\n";
+      [[maybe_unused]] const auto n = ::write(2, head, sizeof head - 1);
+      backtrace_symbols_fd(frames[i], depth[i], 2);
+    }
+  }
 };
 inline thread_local ThreadWatch* g_watch = nullptr;
+inline thread_local bool g_in_trace = false;
 // The calling thread's allocations count in `w` (while w.counting) from now on.
-inline void watch_this_thread(ThreadWatch& w) { g_watch = &w; }
+inline void watch_this_thread(ThreadWatch& w) {
+  // backtrace() loads its unwinder on first use, which allocates: do it now, not while counting.
+  void* warm[2];
+  backtrace(warm, 2);
+  g_watch = &w;
+}
+
+// A frame of the allocator or of these counters (named only with -rdynamic).
+inline bool is_allocator_frame(const Dl_info& info) {
+  if (info.dli_sname == nullptr) return false;
+  const std::string_view name(info.dli_sname);
+  for (std::string_view a : {"malloc", "calloc", "realloc", "aligned_alloc", "memalign", "posix_memalign"})
+    if (name == a) return true;
+  return name.substr(0, 4) == "_Znw" || name.substr(0, 4) == "_Zna" || name.substr(0, 15) == "_ZN6hexnav4test";
+}
+
+inline void record(ThreadWatch& w) {
+  if (g_in_trace) return;
+  g_in_trace = true;
+  void* frames[ThreadWatch::kFrames];
+  const int depth = backtrace(frames, ThreadWatch::kFrames);
+  if (w.library_base != nullptr) {
+    for (int f = 0; f < depth; ++f) {
+      Dl_info info{};
+      if (dladdr(frames[f], &info) == 0) break;
+      if (is_allocator_frame(info)) continue;
+      if (info.dli_fbase == w.library_base) w.in_library.fetch_add(1, std::memory_order_relaxed);
+      break;
+    }
+  }
+  const int i = w.traces.load(std::memory_order_relaxed);
+  if (i < ThreadWatch::kTraces) {
+    for (int f = 0; f < depth; ++f) w.frames[i][f] = frames[f];
+    w.depth[i] = depth;
+    w.traces.store(i + 1, std::memory_order_release);
+  }
+  g_in_trace = false;
+}
 
 inline void count_new() {
   if (g_counting) ++g_news;
-  if (g_watch != nullptr && g_watch->counting.load(std::memory_order_relaxed)) g_watch->news.fetch_add(1, std::memory_order_relaxed);
+  if (g_watch != nullptr && g_watch->counting.load(std::memory_order_relaxed)) {
+    g_watch->news.fetch_add(1, std::memory_order_relaxed);
+    record(*g_watch);
+  }
 }
 inline void count_malloc() {
   if (g_counting) ++g_mallocs;
-  if (g_watch != nullptr && g_watch->counting.load(std::memory_order_relaxed)) g_watch->mallocs.fetch_add(1, std::memory_order_relaxed);
+  if (g_watch != nullptr && g_watch->counting.load(std::memory_order_relaxed)) {
+    g_watch->mallocs.fetch_add(1, std::memory_order_relaxed);
+    record(*g_watch);
+  }
 }
 
 inline void* counted_new(std::size_t size) {

@@ -38,3 +38,4 @@ hexnav_add_test(NAME executive_dds_alloc_tests
   SOURCES test/alloc_test.cpp
   LIBS hexnav_executive_dds
   LABELS alloc dds)
+set_target_properties(executive_dds_alloc_tests PROPERTIES ENABLE_EXPORTS ON)  # -rdynamic: named frames in allocation traces
