@@ -89,6 +89,62 @@ double path_length_km(const ColonyGraph& graph, const AntPath& path) {
   return sum;
 }
 
+GoalField goal_field(const ColonyGraph& graph) {
+  const int dirs = graph.dirs;
+  const auto n = static_cast<std::size_t>(graph.cells);
+  GoalField f;
+  f.cost.assign(n, std::numeric_limits<double>::infinity());
+  f.next_dir.assign(n, -1);
+  struct Entry {
+    double key;
+    int node;
+  };
+  // Min-heap; equal keys pop the lower cell first (deterministic).
+  const auto after = [](const Entry& a, const Entry& b) { return a.key > b.key || (a.key == b.key && a.node > b.node); };
+  std::vector<Entry> heap;
+  heap.reserve(n);
+  f.cost[static_cast<std::size_t>(graph.goal)] = 0.0;
+  heap.push_back({0.0, graph.goal});
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), after);
+    const Entry top = heap.back();
+    heap.pop_back();
+    if (top.key > f.cost[static_cast<std::size_t>(top.node)]) continue;  // stale
+    for (int d = 0; d < dirs; ++d) {
+      // The move p -> top is p's move in the opposite direction (Map::step is symmetric).
+      const int p = graph.neighbor[static_cast<std::size_t>(top.node * dirs + d)];
+      if (p < 0) continue;
+      const int back = (d + dirs / 2) % dirs;
+      const auto k = static_cast<std::size_t>(p * dirs + back);
+      if (graph.neighbor[k] != top.node) continue;
+      const double nd = top.key + graph.move_cost[k];
+      if (nd < f.cost[static_cast<std::size_t>(p)]) {
+        f.cost[static_cast<std::size_t>(p)] = nd;
+        f.next_dir[static_cast<std::size_t>(p)] = static_cast<std::int8_t>(back);
+        heap.push_back({nd, p});
+        std::push_heap(heap.begin(), heap.end(), after);
+      }
+    }
+  }
+  return f;
+}
+
+AntPath field_path(const ColonyGraph& graph, const GoalField& field) {
+  AntPath path;
+  if (!(field.cost[static_cast<std::size_t>(graph.start)] < std::numeric_limits<double>::infinity())) return path;
+  int cur = graph.start;
+  path.cells.push_back(cur);
+  while (cur != graph.goal) {
+    const int d = field.next_dir[static_cast<std::size_t>(cur)];
+    assert(d >= 0);
+    path.dirs.push_back(static_cast<std::uint8_t>(d));
+    cur = graph.neighbor[static_cast<std::size_t>(cur * graph.dirs + d)];
+    path.cells.push_back(cur);
+  }
+  path.cost = path_cost(graph, path);
+  return path;
+}
+
 namespace {
 
 inline void cpu_relax() {
@@ -165,9 +221,21 @@ Colony::Colony(const ColonyGraph& graph, const ColonySettings& settings, std::ve
       scratch_(static_cast<std::size_t>(settings.threads)),
       pool_(settings.threads) {
   assert(weight_.size() == static_cast<std::size_t>(graph.cells * graph.dirs * graph.turn_classes));
+  adj_ = graph.neighbor;
+  for (int& j : adj_) {
+    if (j < 0) j = graph.cells;  // the sentinel
+  }
+  goal_dir_.assign(static_cast<std::size_t>(graph.cells), -1);
+  for (int i = 0; i < graph.cells; ++i) {
+    for (int d = graph.dirs - 1; d >= 0; --d) {  // the lowest direction wins, as the walk's scan did
+      if (graph.neighbor[static_cast<std::size_t>(i * graph.dirs + d)] == graph.goal) {
+        goal_dir_[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(d);
+      }
+    }
+  }
   const int longest = graph.free_count + 1;
   for (auto& s : scratch_) {
-    s.mark.assign(static_cast<std::size_t>(graph.cells), 0);
+    s.mark.assign(static_cast<std::size_t>(graph.cells) + 1, 0);  // + the sentinel
     s.path.reserve(longest);
     s.best.reserve(longest);
   }
@@ -231,9 +299,11 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
   const int dirs = graph_.dirs;
   const int classes = graph_.turn_classes;
   const int goal = graph_.goal;
-  const int* neighbor = graph_.neighbor.data();
+  const int* adj = adj_.data();
+  const std::int8_t* goal_dir = goal_dir_.data();
   const double* product = product_.data();
   std::uint32_t* mark = s.mark.data();
+  mark[graph_.cells] = stamp;  // the sentinel: never a candidate
   AntPath& path = s.path;
   path.cells.clear();
   path.dirs.clear();
@@ -247,27 +317,22 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
   std::array<double, Grid::kMaxDirections> cumulative{};
   std::array<int, Grid::kMaxDirections> choice{};
   for (int moves = 0; moves < settings_.walk_step_cap; ++moves) {
+    if (const int gd = goal_dir[cur]; gd >= 0) {  // the goal is taken at once (docs/model.md)
+      path.cells.push_back(goal);
+      path.dirs.push_back(static_cast<std::uint8_t>(gd));
+      return true;
+    }
     const int base = cur * dirs;
+    const double* w = product + static_cast<std::ptrdiff_t>(base) * classes;
     const auto& turn = graph_.turn_class[static_cast<std::size_t>(prev_dir + 1)];
     int count = 0;
-    int goal_dir = -1;
     double total = 0.0;
     for (int d = 0; d < dirs; ++d) {
-      const int next = neighbor[base + d];
-      if (next < 0 || mark[next] == stamp) continue;
-      if (next == goal) {  // the goal is taken at once (docs/model.md)
-        goal_dir = d;
-        break;
-      }
-      total += product[(base + d) * classes + turn[static_cast<std::size_t>(d)]];
+      if (mark[adj[base + d]] == stamp) continue;  // taken, dead, or no move (the sentinel)
+      total += w[d * classes + turn[static_cast<std::size_t>(d)]];
       cumulative[static_cast<std::size_t>(count)] = total;
       choice[static_cast<std::size_t>(count)] = d;
       ++count;
-    }
-    if (goal_dir >= 0) {
-      path.cells.push_back(goal);
-      path.dirs.push_back(static_cast<std::uint8_t>(goal_dir));
-      return true;
     }
     if (count == 0) {
       // Dead end ("deadlock", Fig. 3): step back; cur stays marked, so this ant never
@@ -294,7 +359,7 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
       pick = std::min(count - 1, static_cast<int>(u * count));
     }
     const int d = choice[static_cast<std::size_t>(pick)];
-    cur = neighbor[base + d];
+    cur = adj[base + d];
     prev_dir = d;
     mark[cur] = stamp;
     path.cells.push_back(cur);
@@ -570,8 +635,10 @@ bool LocalSearch::improve(AntPath& path) {
 Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int iterations,
                 const ProgressFn& progress, std::chrono::steady_clock::time_point t0,
                 void (*improve)(void*, AntPath&),
-                void (*update)(void*, int, int, const AntPath&, const AntPath&, bool), void* policy) {
+                void (*update)(void*, int, int, const AntPath&, const AntPath&, bool), void* policy,
+                std::optional<double> optimum) {
   Plan plan;
+  plan.optimum_cost = optimum;
   const ColonyGraph& graph = colony.graph();
   AntPath best;
   AntPath iteration_best;
@@ -600,6 +667,9 @@ Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int it
     plan.iterations = it;
     plan.convergence.push_back(best.cost);
     if (progress) progress(Progress{it, iterations, best.cost});
+    if (bounds.stop_at_optimum && optimum && best.valid() && at_optimum(best.cost, *optimum)) {
+      break;
+    }
   }
 
   if (best.valid()) {
@@ -616,7 +686,7 @@ Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int it
     plan.status = why;
     plan.message = "deadline passed" + done;
   } else if (best.valid()) {
-    plan.status = Status::ok;
+    plan.status = Status::ok;  // certified or not: Plan::gap_pct() says which
   } else {
     plan.status = Status::no_path;
     plan.message = "no ant reached the goal in " + std::to_string(plan.iterations) + " iterations";

@@ -4,11 +4,14 @@
 // with tabu and dead-end backtracking, pheromone on undirected edges, a small worker pool,
 // the iteration driver and ICACO's local improvement. Internal to the mission planner.
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -68,6 +71,18 @@ struct AntPath {
 };
 
 double path_cost(const ColonyGraph& graph, const AntPath& path);
+
+// The exact cost to the goal of every cell: a Dijkstra from the goal over the reverse moves
+// (binary heap, flat arrays), +inf where the goal cannot be reached. next_dir[cell] is the
+// first move of a cheapest path from the cell (-1 at the goal and where unreachable).
+// cost[start] is the exact optimum (= plan_exact's F up to rounding).
+struct GoalField {
+  std::vector<double> cost;
+  std::vector<std::int8_t> next_dir;
+};
+GoalField goal_field(const ColonyGraph& graph);
+// The cells of the cheapest path from the start along next_dir (empty when unreachable).
+AntPath field_path(const ColonyGraph& graph, const GoalField& field);
 double path_length_km(const ColonyGraph& graph, const AntPath& path);
 
 // Persistent threads for one plan() call: run(f) calls f(thread_index) on every thread (the
@@ -166,6 +181,11 @@ class Colony {
 
   const ColonyGraph& graph_;
   ColonySettings settings_;
+  // The walk's compact adjacency: graph.neighbor with -1 (no move) replaced by a sentinel
+  // cell (index graph.cells) whose mark always reads "visited", so the candidate test is one
+  // load and no branch; goal_dir_[cell] is the move into the goal from a cell next to it, or -1.
+  std::vector<int> adj_;
+  std::vector<std::int8_t> goal_dir_;
   std::vector<double> weight_;
   std::vector<double> tau_;
   std::vector<double> tau_alpha_;
@@ -225,22 +245,29 @@ class LocalSearch {
 //   void improve(AntPath& iteration_best)         (may do nothing)
 //   void update(int iteration, int iterations, const AntPath& iteration_best,
 //               const AntPath& global_best, bool global_improved)
+// optimum: the exact optimum F when known (Plan::optimum_cost, and the end of the run when
+// bounds.stop_at_optimum), else nullopt.
 Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int iterations,
                 const ProgressFn& progress, std::chrono::steady_clock::time_point t0,
                 void (*improve)(void*, AntPath&),
-                void (*update)(void*, int, int, const AntPath&, const AntPath&, bool), void* policy);
+                void (*update)(void*, int, int, const AntPath&, const AntPath&, bool), void* policy,
+                std::optional<double> optimum);
 
 template <typename Policy>
 Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int iterations,
-                const ProgressFn& progress, std::chrono::steady_clock::time_point t0, Policy& policy) {
+                const ProgressFn& progress, std::chrono::steady_clock::time_point t0, Policy& policy,
+                std::optional<double> optimum = std::nullopt) {
   return run_colony(
       colony, bounds, seed, iterations, progress, t0,
       [](void* p, AntPath& ib) { static_cast<Policy*>(p)->improve(ib); },
       [](void* p, int it, int n, const AntPath& ib, const AntPath& gb, bool improved) {
         static_cast<Policy*>(p)->update(it, n, ib, gb, improved);
       },
-      &policy);
+      &policy, optimum);
 }
+
+// True when cost is the optimum within 1e-9 relative (the hit criterion of the docs).
+inline bool at_optimum(double cost, double optimum) { return cost <= optimum + 1e-9 * std::abs(optimum); }
 
 // Checks shared by both colonies before any work: the problem, the bounds, trivial and
 // unreachable goals. Returns true (and fills plan) when the answer is already known.

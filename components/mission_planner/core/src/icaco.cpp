@@ -19,7 +19,9 @@ double safe_cost(double f) { return std::max(f, std::numeric_limits<double>::min
 // log(eta^beta * phi_j) for every (cell, move, turn class), shifted per cell so the largest
 // entry of a cell is 1 after exp: the roulette only needs ratios between the moves of one
 // cell, and the shift keeps d_jE^(-3 beta) * N(0, sigma) far from the line above underflow.
-std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfig& c, double sigma) {
+// geodesic: the exact cost to the goal per cell (IcacoConfig::geodesic_heuristic), else null.
+std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfig& c, double sigma,
+                                  const std::vector<double>* geodesic) {
   const Grid& grid = g.map->grid();
   const double spacing = grid.spacing_m();
   const Vec2 start = grid.center(grid.cell(g.start));
@@ -34,7 +36,8 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
   for (int j = 0; j < g.cells; ++j) {
     if (!g.map->is_free(j)) continue;
     const Vec2 p = grid.center(grid.cell(j));
-    d_goal[static_cast<std::size_t>(j)] = distance(p, goal) / spacing;
+    d_goal[static_cast<std::size_t>(j)] =
+        geodesic != nullptr ? (*geodesic)[static_cast<std::size_t>(j)] / min_move : distance(p, goal) / spacing;
     const double off_line = detail::distance_to_segment(p, start, goal) / spacing / sigma;
     log_phi[static_cast<std::size_t>(j)] = -0.5 * off_line * off_line;  // the constant cancels
   }
@@ -52,7 +55,9 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
       const int j = g.neighbor[static_cast<std::size_t>(i * dirs + d)];
       for (int k = 0; k < classes; ++k) {
         double lw = kNone;
-        if (j >= 0 && j != g.goal) {  // the goal is taken at once, never weighed
+        // The goal is taken at once, never weighed; a cell the goal cannot be reached from
+        // (geodesic: +inf) weighs 0.
+        if (j >= 0 && j != g.goal && d_goal[static_cast<std::size_t>(j)] < std::numeric_limits<double>::infinity()) {
           const double dj = d_goal[static_cast<std::size_t>(j)];
           lw = -c.beta * std::log(dj * dj * dj + bend[static_cast<std::size_t>(k)]) +
                log_phi[static_cast<std::size_t>(j)];
@@ -129,6 +134,7 @@ IcacoConfig IcacoConfig::paper() {
   c.restart_after_stagnant_iterations = 0;
   c.local_search_depth = 0;
   c.move_cost_exponent = 0.0;
+  c.geodesic_heuristic = false;
   c.threads = 1;
   return c;
 }
@@ -165,6 +171,8 @@ const params::Table<IcacoConfig>& icaco_params() {
           "detours of up to this many moves improve each iteration's best");
     t.add("local_search_line_window", "", &C::local_search_line_window, Range::at_least(2), "ours",
           "straight-line shortcuts replace stretches of at most this many path cells");
+    t.add("geodesic_heuristic", "", &C::geodesic_heuristic, Range{}, "ours (paper: off)",
+          "eta's d_jE is the exact cost to the goal (Dijkstra from the goal), not the Euclidean distance");
     t.add("threads", "", &C::threads, Range::closed(1, 64), "ours", "threads the ants walk on");
     t.add("parallel_min_work", "", &C::parallel_min_work, Range::at_least(0), "ours",
           "ants x free cells below which one thread is used");
@@ -195,7 +203,13 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
     settings.walk_step_cap = std::min(settings.walk_step_cap, std::max(by_factor, 8));
   }
   settings.alpha = config_.alpha;
-  detail::Colony colony(graph, settings, icaco_weights(graph, config_, sigma));
+  // The exact cost to the goal of every cell: the geodesic heuristic's d_jE, and the exact
+  // optimum (field.cost[start]) that certifies the gap of whatever path the run returns. One
+  // Dijkstra, ~1/1000 of the colony's time.
+  const detail::GoalField field = detail::goal_field(graph);
+  const double optimum = field.cost[static_cast<std::size_t>(graph.start)];
+  detail::Colony colony(graph, settings,
+                        icaco_weights(graph, config_, sigma, config_.geodesic_heuristic ? &field.cost : nullptr));
 
   // Initial pheromone: the MMAS-style tau_max estimate Q / (rho * F), with F estimated from
   // below by the cheapest move times the straight-line distance in moves.
@@ -209,7 +223,7 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
   }
   IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0};
   const int iterations = std::min(config_.iterations, bounds.max_iterations);
-  return detail::run_colony(colony, bounds, seed, iterations, progress, t0, policy);
+  return detail::run_colony(colony, bounds, seed, iterations, progress, t0, policy, optimum);
 }
 
 }  // namespace hexnav::planner

@@ -57,6 +57,11 @@ struct IcacoConfig {
   // cells (longer ones are rarely straight lines on a map with obstacles, and trying them
   // costs O(n^2) lines per pass).
   int local_search_line_window = 8;
+  // The geodesic heuristic: eta's d_jE is the exact cost from j to the goal (one Dijkstra from
+  // the goal per plan, over the same EdgeCosts), in units of the cheapest move, instead of the
+  // Euclidean distance in spacings. It sees obstacles and threat zones, so ants do not walk
+  // into pockets, and cells that cannot reach the goal weigh 0. false: the paper's eta.
+  bool geodesic_heuristic = false;
   // Ants walk on up to `threads` threads, but only when ants x free cells reaches
   // parallel_min_work (below that the synchronisation costs more than it saves).
   int threads = 2;

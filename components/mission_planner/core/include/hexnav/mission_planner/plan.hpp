@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -29,7 +30,20 @@ struct Bounds {
   int max_iterations = 100;  // ant colonies: iterations to run at most; exact: unused
   std::optional<std::chrono::steady_clock::time_point> deadline;  // stop when passed
   const std::atomic<bool>* cancel = nullptr;                       // stop when set
+  // Stop as soon as the best path is certified optimal (its F within 1e-9 relative of the
+  // exact optimum, which ICACO computes up front): later iterations cannot change the answer
+  // (a new best must be strictly cheaper), only Plan::iterations and the convergence curve.
+  // Off by default so that experiments see every iteration; replans turn it on.
+  bool stop_at_optimum = false;
 };
+
+// A deadline `budget` from now (the anytime replan's bound: docs/mission-planner.md#anytime-replans).
+inline Bounds within(std::chrono::steady_clock::duration budget, const std::atomic<bool>* cancel = nullptr) {
+  Bounds b;
+  b.deadline = std::chrono::steady_clock::now() + budget;
+  b.cancel = cancel;
+  return b;
+}
 
 enum class Status : std::uint8_t {
   ok,                 // a path was found (for ant colonies: the best found within the bounds)
@@ -54,6 +68,18 @@ struct Plan {
   std::int64_t walks = 0;              // ant walks started
   std::int64_t failed_walks = 0;       // walks that backtracked to the start or hit the step cap
   double runtime_ms = 0.0;
+  // The exact optimum F of the problem when the planner knows it (plan_exact; ICACO computes it
+  // by a Dijkstra from the goal before the ants start), so any path it returns, complete or cut
+  // short by the deadline, carries a certified gap. nullopt: unknown (CACO).
+  std::optional<double> optimum_cost;
+
+  // (cost - optimum) / optimum in percent (0 when both are 0); nullopt when there is no path or
+  // no optimum.
+  std::optional<double> gap_pct() const {
+    if (cells.empty() || !optimum_cost || !(cost < std::numeric_limits<double>::infinity())) return std::nullopt;
+    if (*optimum_cost <= 0.0) return cost <= 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+    return std::max(0.0, 100.0 * (cost - *optimum_cost) / *optimum_cost);
+  }
 };
 
 // Called on the calling thread after each iteration (for progress display).
