@@ -27,6 +27,7 @@ struct PlanOptions {
   std::string preset = "default";
   int threads = 0;
   int iterations = 0;
+  double deadline_ms = 0.0;
 };
 
 Json finite_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
@@ -57,6 +58,9 @@ Json run_json(const RunResult& r, const planner::Plan& optimum) {
   for (double c : r.plan.convergence) conv.push_back(finite_or_null(c));
   j["convergence"] = std::move(conv);
   j["runtime_ms"] = r.plan.runtime_ms;
+  // The planner's own certificate (ICACO, exact): its gap to the optimum it computed.
+  const auto certified = r.plan.gap_pct();
+  j["certified_gap_pct"] = certified ? finite_or_null(*certified) : Json(nullptr);
   return j;
 }
 
@@ -75,6 +79,7 @@ int run_plan(const PlanOptions& o) {
   spec.preset = *preset_from_string(o.preset);
   spec.iterations = o.iterations;
   spec.threads = o.threads;
+  spec.deadline_ms = o.deadline_ms;
   if (auto bad = check_spec(spec)) throw UsageError(*bad);
   check_output_dir(o.json, "--json");
   check_output_dir(o.svg, "--svg");
@@ -114,6 +119,13 @@ int run_plan(const PlanOptions& o) {
 
   const Summary sum = summarize(runs, opt.metrics.cost.cost);
   std::fputs(plan_summary_text(ls, spec, runs, opt, sum).c_str(), stdout);
+  if (spec.deadline_ms > 0.0) {
+    int at_deadline = 0;
+    for (const RunResult& r : runs) at_deadline += r.plan.status == planner::Status::deadline_exceeded ? 1 : 0;
+    std::printf("deadline %s ms per run: %d of %zu runs stopped by it (their best path so far is shown); the others "
+                "finished or reached the certified optimum\n",
+                fixed(spec.deadline_ms).c_str(), at_deadline, runs.size());
+  }
 
   if (!o.json.empty()) {
     Json j;
@@ -182,6 +194,10 @@ Command add_plan_command(CLI::App& app) {
       ->check(params::cli_check(planner::icaco_params(), "threads"));
   sub->add_option("--iterations", o->iterations, "Iterations per run (default: the preset's, 100)")
       ->check(params::cli_check(planner::icaco_params(), "iterations"));
+  sub->add_option("--deadline-ms", o->deadline_ms,
+                  "Anytime: stop each run this many ms after it starts (and at the certified optimum); the best path "
+                  "so far and its gap to the optimum (docs/mission-planner.md#anytime-replans)")
+      ->check(CLI::Range(0.0, 3.6e6));
   return {sub, [o] { return run_plan(*o); }};
 }
 

@@ -1,5 +1,6 @@
 // The one place that knows the planner classes and their configs; everything else in the CLI
 // talks PlannerSpec.
+#include <chrono>
 #include <string>
 
 #include "hexnav/mission_planner/caco.hpp"
@@ -57,10 +58,12 @@ std::string describe_config(const PlannerSpec& spec, const planner::Problem& pro
   const int free_cells = problem.map != nullptr ? problem.map->free_count() : 0;
   if (spec.algo == Algo::icaco) {
     const planner::IcacoConfig c = icaco_config(spec);
-    const int ants = c.ants > 0 ? c.ants : free_cells / 6;
+    const bool capped = c.ants == 0 && c.max_ants > 0 && free_cells / 6 > c.max_ants;
+    const int ants = c.ants > 0 ? c.ants : capped ? c.max_ants : free_cells / 6;
     std::string s = "alpha " + num(c.alpha) + ", beta " + num(c.beta) + ", rho " + num(c.rho) + ", Q " + num(c.q) +
                     ", phi " + num(c.turn_cost) + ", psi " + num(c.turn_angle_cost_per_rad) + ", ants " +
-                    std::to_string(ants) + (c.ants > 0 ? "" : " (free/6)");
+                    std::to_string(ants) + (c.ants > 0 ? "" : capped ? " (max_ants)" : " (free/6)");
+    if (c.geodesic_heuristic) s += ", geodesic eta";
     if (c.centre_line_sigma_per_distance > 0) s += ", wide sigma";
     if (c.move_cost_exponent > 0) s += ", move cost^" + num(c.move_cost_exponent);
     if (c.mmas_bounds) s += ", MMAS bounds " + num(c.mmas_min_ratio);
@@ -80,6 +83,11 @@ std::string describe_config(const PlannerSpec& spec, const planner::Problem& pro
 planner::Plan run_planner(const PlannerSpec& spec, const planner::Problem& problem, std::uint64_t seed,
                           const planner::ProgressFn& progress) {
   planner::Bounds bounds;
+  if (spec.deadline_ms > 0.0) {
+    bounds = planner::within(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double, std::milli>(spec.deadline_ms)));
+    bounds.stop_at_optimum = true;
+  }
   switch (spec.algo) {
     case Algo::icaco: {
       const planner::Icaco p(icaco_config(spec));

@@ -74,6 +74,9 @@ struct PlannerSpec {
   std::optional<double> beta;
   std::optional<double> rho;
   std::optional<int> ants;
+  // > 0: each ICACO/CACO run is bounded by a deadline this long after it starts and stops at
+  // the certified optimum (the anytime replan's bounds, docs/mission-planner.md#anytime-replans).
+  double deadline_ms = 0.0;
 };
 
 // Iterations the spec will run (the preset's when iterations is 0; 0 for exact).

@@ -3,7 +3,9 @@
 // planner stops when cancelled or out of time.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
+#include <vector>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -55,15 +57,92 @@ const World& big_world() {
   return *w;
 }
 
-void icaco(benchmark::State& state, IcacoConfig config) {
+// Dijkstra on big_world(), median of 3, measured once per run: every ICACO figure is also given
+// as a ratio to it ("x_dijkstra1000"), which a loaded machine changes much less than the times.
+double dijkstra_1000_ms() {
+  static const double ms = [] {
+    std::vector<double> t;
+    for (int k = 0; k < 3; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(plan_exact(big_world().problem()).cost);
+      t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(t.begin(), t.end());
+    return t[1];
+  }();
+  return ms;
+}
+
+// Runs plan() under the benchmark loop; counters: the ratio to Dijkstra 1000x1000, the gap to
+// the optimum (%) and the iterations run (fewer than 100 when the bounds stop at the optimum).
+void icaco_run(benchmark::State& state, const World& w, const IcacoConfig& config, const Bounds& bounds) {
+  const Icaco planner(config);
+  const double dijkstra = dijkstra_1000_ms();
+  double wall_ms = 0.0;
+  Plan last;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Bounds b = bounds;
+    if (bounds.deadline) b.deadline = t0 + (*bounds.deadline - std::chrono::steady_clock::time_point{});
+    last = planner.plan(w.problem(), b, 1);
+    wall_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(last.cost);
+  }
+  const double per_run = wall_ms / static_cast<double>(state.iterations());
+  state.counters["x_dijkstra1000"] = per_run / dijkstra;
+  state.counters["dijkstra1000_ms"] = dijkstra;
+  state.counters["gap_pct"] = last.gap_pct().value_or(-1.0);
+  state.counters["iterations"] = last.iterations;
+}
+
+void icaco(benchmark::State& state, IcacoConfig config, Bounds bounds = {}) {
   const World& w = world(static_cast<int>(state.range(0)));
   config.threads = static_cast<int>(state.range(1));
-  const Icaco planner(config);
-  for (auto _ : state) benchmark::DoNotOptimize(planner.plan(w.problem(), {}, 1).cost);
+  icaco_run(state, w, config, bounds);
+}
+
+// A deadline relative to the start of each run: icaco_run adds it to the run's start.
+Bounds relative_deadline(double ms, bool stop_at_optimum) {
+  Bounds b;
+  b.deadline = std::chrono::steady_clock::time_point{} +
+               std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double, std::milli>(ms));
+  b.stop_at_optimum = stop_at_optimum;
+  return b;
+}
+
+Bounds certified() {
+  Bounds b;
+  b.stop_at_optimum = true;
+  return b;
 }
 
 void BM_IcacoPaper(benchmark::State& state) { icaco(state, IcacoConfig::paper()); }
 void BM_IcacoDefault(benchmark::State& state) { icaco(state, IcacoConfig::defaults()); }
+// The default preset stopping at the certified optimum (Bounds::stop_at_optimum: the same path),
+// as the planner service and hexnav fly run it.
+void BM_IcacoDefaultCertified(benchmark::State& state) { icaco(state, IcacoConfig::defaults(), certified()); }
+// The default preset before issue 13 (Euclidean eta, every ant of free/6): the "before" row.
+IcacoConfig euclidean() {
+  IcacoConfig c = IcacoConfig::defaults();
+  c.geodesic_heuristic = false;
+  c.max_ants = 0;
+  return c;
+}
+void BM_IcacoEuclidean(benchmark::State& state) { icaco(state, euclidean()); }
+// An anytime replan: 50 ms from the start of the run, stopping at the certified optimum.
+void BM_IcacoReplan50ms(benchmark::State& state) { icaco(state, IcacoConfig::defaults(), relative_deadline(50.0, true)); }
+// random-300 (90 000 cells): the default preset's 100 iterations, and the pre-issue-13 default
+// for 10 (its 100 take minutes). Skipped when the library is not reachable.
+void BM_Icaco300(benchmark::State& state) {
+  static std::unique_ptr<World> w = scenario_world("random-300");
+  if (!w) {
+    state.SkipWithError("random-300 not found (set HEXNAV_SOURCE_DIR)");
+    return;
+  }
+  IcacoConfig c = state.range(0) == 0 ? IcacoConfig::defaults() : euclidean();
+  if (state.range(0) == 1) c.iterations = 10;
+  icaco_run(state, *w, c, {});
+}
 
 void BM_Caco(benchmark::State& state) {
   const World& w = world(static_cast<int>(state.range(0)));
@@ -132,6 +211,10 @@ void sizes_threads(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_IcacoPaper)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_IcacoDefault)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IcacoDefaultCertified)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IcacoEuclidean)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IcacoReplan50ms)->Args({100, 2})->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_Icaco300)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Caco)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Exact)->Arg(20)->Arg(30)->Arg(50)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 

@@ -14,6 +14,7 @@
 // time. --deadline-ms D: every run bounded by a deadline D ms after its start (anytime figures).
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -164,11 +165,13 @@ int main(int argc, char** argv) {
   double gap_max = 0.0;
   std::vector<double> times;
   std::vector<double> exact_times;
+  std::vector<double> cpu_times;  // process CPU time (all threads, spinning included)
   for (int k = 1; k <= maps; ++k) {
     const auto w = scale_world(kind, size, k);
     Plan exact;
     exact_times.push_back(time_ms([&] { exact = plan_exact(w->problem()); }));
     std::vector<double> t;
+    std::vector<double> cpu;
     Plan p;
     for (int r = 0; r < reps; ++r) {
       Bounds b;
@@ -176,11 +179,14 @@ int main(int argc, char** argv) {
       b.stop_at_optimum = stop_at_optimum;
       const auto t0 = std::chrono::steady_clock::now();
       if (deadline_ms > 0) b.deadline = t0 + std::chrono::microseconds(static_cast<long long>(deadline_ms * 1000));
+      const std::clock_t c0 = std::clock();
       p = planner.plan(w->problem(), b, static_cast<std::uint64_t>(k));
       t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      cpu.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     }
     const double ms = median(t);
     times.push_back(ms);
+    cpu_times.push_back(median(cpu));
     if (p.cells.empty()) {
       std::printf("map %2d: no path (%s) %.1f ms\n", k, p.message.c_str(), ms);
       continue;
@@ -200,13 +206,13 @@ int main(int argc, char** argv) {
   const double t_med = median(times);
   std::printf(
       "%s size %d maps %d: hits %d/%d, mean gap %.3f %%, max gap %.3f %%, median ICACO %.1f ms (= %.3f x Dijkstra "
-      "1000x1000 %.1f ms), mean ICACO %.1f ms, median Dijkstra on the map %.3f ms\n",
+      "1000x1000 %.1f ms), mean ICACO %.1f ms, median CPU %.1f ms, median Dijkstra on the map %.3f ms\n",
       kind.c_str(), size, maps, hits, maps, with_path > 0 ? gap_sum / with_path : NAN, gap_max, t_med, t_med / dijkstra, dijkstra,
       [&] {
         double s = 0;
         for (double x : times) s += x;
         return s / static_cast<double>(times.size());
       }(),
-      median(exact_times));
+      median(cpu_times), median(exact_times));
   return 0;
 }

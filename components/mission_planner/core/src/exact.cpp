@@ -150,6 +150,7 @@ Plan plan_exact(const Problem& problem, const Bounds& bounds) {
   std::reverse(plan.cells.begin(), plan.cells.end());
   plan.status = Status::ok;
   plan.cost = dist[goal];
+  plan.optimum_cost = plan.cost;  // the gap certificate of an exact plan: 0
   plan.runtime_ms = elapsed_ms(t0);
   return plan;
 }

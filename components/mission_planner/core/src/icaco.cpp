@@ -36,8 +36,7 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
   for (int j = 0; j < g.cells; ++j) {
     if (!g.map->is_free(j)) continue;
     const Vec2 p = grid.center(grid.cell(j));
-    d_goal[static_cast<std::size_t>(j)] =
-        geodesic != nullptr ? (*geodesic)[static_cast<std::size_t>(j)] / min_move : distance(p, goal) / spacing;
+    d_goal[static_cast<std::size_t>(j)] = distance(p, goal) / spacing;
     const double off_line = detail::distance_to_segment(p, start, goal) / spacing / sigma;
     log_phi[static_cast<std::size_t>(j)] = -0.5 * off_line * off_line;  // the constant cancels
   }
@@ -63,6 +62,18 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
                log_phi[static_cast<std::size_t>(j)];
           if (c.move_cost_exponent > 0.0) {
             lw -= c.move_cost_exponent * std::log(g.move_cost[static_cast<std::size_t>(i * dirs + d)] / min_move);
+          }
+        }
+        if (geodesic != nullptr) {
+          // The move's excess over the cheapest way on, r = F_ij + h(j) - h(i) >= 0 (0 on every
+          // optimal move), in cheapest moves: weight (1 + r)^-beta. Turn and centre-line terms
+          // are off: the field already knows where the optimum goes.
+          const auto& h = *geodesic;
+          lw = kNone;
+          if (j >= 0 && j != g.goal && h[static_cast<std::size_t>(j)] < std::numeric_limits<double>::infinity()) {
+            const double r = std::max(0.0, g.move_cost[static_cast<std::size_t>(i * dirs + d)] +
+                                               h[static_cast<std::size_t>(j)] - h[static_cast<std::size_t>(i)]);
+            lw = -c.beta * std::log1p(r / min_move);
           }
         }
         weight[row + static_cast<std::size_t>(d * classes + k)] = lw;
@@ -128,6 +139,7 @@ IcacoConfig IcacoConfig::paper() {
   c.iterations = 100;
   c.ants = 0;
   c.walk_step_cap = 0;
+  c.max_ants = 0;
   c.walk_cap_factor = 0.0;
   c.centre_line_sigma_per_distance = 0.0;
   c.mmas_bounds = false;
@@ -155,6 +167,8 @@ const params::Table<IcacoConfig>& icaco_params() {
           "sigma of the centre-line density N(0, sigma)");
     t.add("iterations", "", &C::iterations, Range::closed(1, 1000000), "paper Table 2", "colony iterations");
     t.add("ants", "", &C::ants, Range::at_least(1).or_off(0, "free cells / 6"), "paper Table 2", "ants per iteration");
+    t.add("max_ants", "", &C::max_ants, Range::at_least(1).or_off(0, "no limit"), "ours (paper: no limit)",
+          "ants per iteration at most, when ants is free cells / 6");
     t.add("walk_step_cap", "", &C::walk_step_cap, Range::at_least(1).or_off(0, "2 x free cells"), "ours",
           "moves per walk, backtracks included");
     t.add("walk_cap_factor", "", &C::walk_cap_factor, Range::right_open(1, 1e6).or_off(0, "off"), "ours",
@@ -196,6 +210,7 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
 
   detail::ColonySettings settings;
   settings.ants = config_.ants > 0 ? config_.ants : std::max(1, graph.free_count / 6);
+  if (config_.ants == 0 && config_.max_ants > 0) settings.ants = std::min(settings.ants, config_.max_ants);
   settings.threads = detail::choose_threads(config_.threads, config_.parallel_min_work, settings.ants, graph.free_count);
   settings.walk_step_cap = config_.walk_step_cap > 0 ? config_.walk_step_cap : graph.uncapped_walk();
   if (config_.walk_cap_factor > 0.0) {

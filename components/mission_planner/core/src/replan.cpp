@@ -1,6 +1,7 @@
 #include "hexnav/mission_planner/replan.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 
 #include "hexnav/common/path.hpp"
@@ -12,12 +13,20 @@ namespace hexnav::planner {
 
 namespace {
 
-PlanAnswer answer_of(const Plan& plan) {
+// anytime: a run the deadline ended answers its best path so far (a cancelled one never does:
+// it was superseded).
+PlanAnswer answer_of(const Plan& plan, bool anytime = false) {
   PlanAnswer a;
-  // A cancelled or timed-out run may hold the best path so far: not an answer.
-  const bool answered = plan.status == Status::ok && !plan.cells.empty();
-  if (answered) a.cells = plan.cells;
-  a.message = answered ? "" : std::string(to_string(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
+  const bool answered = !plan.cells.empty() &&
+                        (plan.status == Status::ok || (anytime && plan.status == Status::deadline_exceeded));
+  if (answered) {
+    a.cells = plan.cells;
+    a.gap_pct = plan.gap_pct();
+    a.deadline_hit = plan.status == Status::deadline_exceeded;
+  }
+  a.message = plan.status == Status::ok && answered
+                  ? ""
+                  : std::string(to_string(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
   a.runtime_ms = plan.runtime_ms;
   return a;
 }
@@ -61,7 +70,35 @@ PlanFunction colony_planner(const std::atomic<bool>* cancel) {
   };
 }
 
-PlanFunction icaco_planner(const std::atomic<bool>* cancel) { return colony_planner<Icaco>(cancel); }
+PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms) {
+  return [cancel, deadline_ms](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const EdgeCosts costs(map, model);
+    const Problem problem{&map, &costs, start, goal};
+    const Icaco colony;
+    Bounds bounds;
+    bounds.cancel = cancel;
+    bounds.stop_at_optimum = true;
+    const bool anytime = deadline_ms > 0.0;
+    if (anytime) bounds.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                            std::chrono::duration<double, std::milli>(deadline_ms));
+    PlanAnswer a = answer_of(colony.plan(problem, bounds, seed), anytime);
+    if (anytime && a.cells.empty() && a.message.starts_with(to_string(Status::deadline_exceeded))) {
+      // No ant arrived in time: the exact path (a Dijkstra costs ~1/1000 of a colony run).
+      Bounds exact_bounds;
+      exact_bounds.cancel = cancel;
+      const Plan exact = plan_exact(problem, exact_bounds);
+      PlanAnswer e = answer_of(exact);
+      if (!e.cells.empty()) {
+        e.deadline_hit = true;
+        e.message = "deadline passed before an ant reached the goal: the exact path";
+      }
+      a = std::move(e);
+    }
+    a.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return a;
+  };
+}
 
 PlanFunction caco_planner(const std::atomic<bool>* cancel) { return colony_planner<Caco>(cancel); }
 

@@ -20,6 +20,8 @@ Answer finish(Answer a, const PlanAnswer& plan, const std::atomic<bool>* cancel)
   } else {
     a.status = AnswerStatus::ok;
     a.cells = plan.cells;
+    a.gap_pct = plan.gap_pct;
+    a.deadline_hit = plan.deadline_hit;
   }
   return a;
 }
@@ -66,7 +68,7 @@ Answer answer_replan(const Mission& mission, const Replan& replan, const std::at
     if (const std::optional<Cell> c = s.map.grid().cell_at(*replan.goal_m)) goal = *c;
   }
   const ReplanAnswer r = replan_around(s.map, s.cost_model(), replan.from_m, goal, replan.avoid, replan.inflation_m,
-                                       planner_for(mission.algorithm, cancel), a.seed);
+                                       planner_for(mission.algorithm, cancel, mission.replan_deadline_ms), a.seed);
   a.runtime_ms = ms_since(t0);
   a = finish(std::move(a), r.plan, cancel);
   if (a.status == AnswerStatus::ok) a.key_nodes = r.key_nodes;

@@ -11,9 +11,9 @@ std::string_view to_string(Algorithm a) {
   return "?";
 }
 
-PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel) {
+PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel, double deadline_ms) {
   switch (a) {
-    case Algorithm::icaco: return icaco_planner(cancel);
+    case Algorithm::icaco: return icaco_planner(cancel, deadline_ms);
     case Algorithm::caco: return caco_planner(cancel);
     case Algorithm::exact: return exact_planner(cancel);
   }

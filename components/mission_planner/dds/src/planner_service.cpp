@@ -42,6 +42,8 @@ std::string answer_line(const Answer& a, const hexnav_msg_GlobalPath& p) {
   if (a.status == AnswerStatus::ok) {
     s += ", cost " + fixed(p.cost, 3) + ", " + fixed(p.length_km, 2) + " km, " + std::to_string(p.cells._length) + " cells, " +
          std::to_string(p.key_node_cells._length) + " key nodes";
+    if (a.gap_pct) s += ", gap " + fixed(*a.gap_pct, 2) + " %";
+    if (a.deadline_hit) s += " at the deadline";
   } else {
     s += " (" + a.reason + ")";
   }
@@ -101,6 +103,9 @@ const params::Table<PlannerServiceOptions>& planner_service_params() {
           "seconds between PlannerStatus samples (they also go out on every change)").flag("--status-period");
     t.add("max_vehicles", "", &O::max_vehicles, Range::closed(1, 65536), "ours",
           "vehicles served at once; a request needing a slot beyond them is rejected naming the limit").flag("--max-vehicles");
+    t.add("replan_deadline_ms", "ms", &O::replan_deadline_ms, Range::at_least(1).or_off(0, "none"), "ours",
+          "wall-clock budget of an ICACO replan: the best path by then, with its gap to the optimum")
+        .flag("--replan-deadline-ms");
     t.rule([](const O& o) -> std::optional<std::string> {
       if (!o.log) return "log: must be set";
       return std::nullopt;
@@ -475,6 +480,7 @@ void PlannerService::worker_loop() {
       info(hexnav::dds::describe(**raw) + ": accepted (" + std::to_string(sc.map.grid().rows()) + "x" +
            std::to_string(sc.map.grid().cols()) + " " + std::string(to_string(sc.map.grid().layout())) + ", start " +
            to_string(sc.start) + ", goal " + to_string(sc.goal) + ", " + std::string(to_string(parsed->algorithm)) + ")");
+      parsed->replan_deadline_ms = options_.replan_deadline_ms;
       s.mission = std::make_shared<const Mission>(std::move(*parsed));
       publish_status();
     }

@@ -28,6 +28,9 @@ struct IcacoConfig {
   int iterations = 100;
   int ants = 0;           // per iteration; 0: free cells / 6 (the paper's rule)
   int walk_step_cap = 0;  // moves per walk, backtracks included; 0: 2 x free cells (never binds)
+  // At most this many ants per iteration when `ants` is 0 (free cells / 6 grows with the map:
+  // 11 000+ at 300x300, where walks are the whole run time). 0: no limit (the paper's rule).
+  int max_ants = 0;
 
   // Extensions beyond the paper, each a separate switch (all off in paper()).
   // Caps each walk at this many times the fewest moves from start to goal on an open grid
@@ -57,10 +60,12 @@ struct IcacoConfig {
   // cells (longer ones are rarely straight lines on a map with obstacles, and trying them
   // costs O(n^2) lines per pass).
   int local_search_line_window = 8;
-  // The geodesic heuristic: eta's d_jE is the exact cost from j to the goal (one Dijkstra from
-  // the goal per plan, over the same EdgeCosts), in units of the cheapest move, instead of the
-  // Euclidean distance in spacings. It sees obstacles and threat zones, so ants do not walk
-  // into pockets, and cells that cannot reach the goal weigh 0. false: the paper's eta.
+  // The geodesic heuristic: with h the exact cost to the goal (one Dijkstra from the goal per
+  // plan, over the same EdgeCosts), the move i -> j weighs eta^beta = (1 + r_ij / F_min)^-beta
+  // with r_ij = F_ij + h(j) - h(i) >= 0 its excess over the cheapest way on (0 on every optimal
+  // move), in place of eq. 9's d_jE term, the centre-line phi_j and move_cost_exponent. It sees
+  // obstacles and threat zones at any distance, where (d_jE^3)^-beta flattens out; cells that
+  // cannot reach the goal weigh 0. false: the paper's eta.
   bool geodesic_heuristic = false;
   // Ants walk on up to `threads` threads, but only when ants x free cells reaches
   // parallel_min_work (below that the synchronisation costs more than it saves).

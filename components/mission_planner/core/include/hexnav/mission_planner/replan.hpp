@@ -18,15 +18,27 @@ namespace hexnav::planner {
 // both call planners through this, so they give the same answers.
 struct PlanAnswer {
   std::vector<Cell> cells;
-  std::string message;
+  std::string message;  // why there is no path; for a path cut short by the deadline, what happened
   double runtime_ms = 0.0;
+  // The path's certified gap to the exact optimum in percent (>= 0, 0 when it is the optimum),
+  // when the planner knows the optimum (ICACO, exact); nullopt otherwise (CACO) or without a path.
+  std::optional<double> gap_pct;
+  bool deadline_hit = false;  // the deadline ended the run: cells are the best found by then
 };
 using PlanFunction = std::function<PlanAnswer(const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed)>;
 // `cancel` (optional, must outlive the function) stops a run early: the mission planner service
 // sets it when a newer request supersedes the one being planned, or on shutdown. A cancelled run
 // answers no cells ("cancelled"); an uncancelled one is the same with or without the flag.
 // ICACO with its default preset (docs/mission-planner.md), the mission planner's algorithm.
-PlanFunction icaco_planner(const std::atomic<bool>* cancel = nullptr);
+// deadline_ms > 0 makes it anytime (docs/mission-planner.md#anytime-replans): the run stops
+// at deadline_ms after the call and answers the best path found so far with its certified gap
+// (deadline_hit); when no ant has reached the goal by then, the exact (Dijkstra) path, gap 0,
+// saying so in the message. Every run stops as soon as its best path is certified optimal
+// (Bounds::stop_at_optimum: the same path, fewer iterations).
+PlanFunction icaco_planner(const std::atomic<bool>* cancel = nullptr, double deadline_ms = 0.0);
+// The deadline replans get unless a mission says otherwise (the planner service's
+// --replan-deadline-ms, adapter::Mission::replan_deadline_ms).
+inline constexpr double kDefaultReplanDeadlineMs = 50.0;
 // The classic CACO baseline (Table 1 parameters).
 PlanFunction caco_planner(const std::atomic<bool>* cancel = nullptr);
 // Exact Dijkstra (fast, for tests that are about flying, not planning).

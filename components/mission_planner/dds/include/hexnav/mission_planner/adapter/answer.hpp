@@ -34,6 +34,10 @@ struct Answer {
   // The key nodes to fly; empty: key_nodes(cells). A replan's are planner::replan_key_nodes.
   std::vector<Cell> key_nodes;
   double runtime_ms = 0.0;    // wall time of the planning call
+  // The path's certified gap to the exact optimum, % (ICACO, exact; nullopt for CACO), and
+  // whether the replan deadline (Mission::replan_deadline_ms) ended the run.
+  std::optional<double> gap_pct;
+  bool deadline_hit = false;
   // The run was stopped by the cancel flag: a superseded request or a shutdown. Not an answer:
   // the service publishes nothing for it.
   bool cancelled = false;

@@ -18,7 +18,8 @@ enum class Algorithm : std::uint8_t { icaco, caco, exact };
 // "icaco", "caco", "exact": GlobalPath.algorithm and the log.
 std::string_view to_string(Algorithm a);
 // The core planner of an algorithm (replan.hpp), stopped early when *cancel becomes true.
-PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel = nullptr);
+// deadline_ms > 0: ICACO runs anytime (icaco_planner's deadline_ms); the others ignore it.
+PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel = nullptr, double deadline_ms = 0.0);
 
 // A vehicle's current mission: the request's numbering and its validated scenario. Pop-ups in
 // the scenario are the simulator's and are never used here.
@@ -28,6 +29,9 @@ struct Mission {
   std::uint64_t seed = 0;        // of plan 1; the answer to replan request k uses seed + k
   Algorithm algorithm = Algorithm::icaco;
   Scenario scenario;
+  // Wall-clock budget of each replan's ICACO run (anytime: the best path by then and its gap to
+  // the optimum); 0: none. The service sets it from --replan-deadline-ms. The initial plan has none.
+  double replan_deadline_ms = kDefaultReplanDeadlineMs;
 };
 
 enum class ReplanReason : std::uint8_t { key_node_covered, subpath_blocked, new_goal };

@@ -1,0 +1,136 @@
+// Anytime plans (docs/mission-planner.md#anytime-replans): the exact optimum ICACO computes up
+// front, the certified gap of whatever path it returns, stopping at the certified optimum, and
+// icaco_planner's deadline. Behaviour only: no assertion depends on how fast anything ran.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "hexnav/common/path.hpp"
+#include "hexnav/mission_planner/exact.hpp"
+#include "hexnav/mission_planner/icaco.hpp"
+#include "hexnav/mission_planner/replan.hpp"
+#include "plan_checks.hpp"
+#include "test_worlds.hpp"
+
+using namespace hexnav;
+using namespace hexnav::planner;
+using namespace hexnav::planner::testing;
+
+namespace {
+
+bool at_optimum(double cost, double optimum) { return std::abs(cost - optimum) <= 1e-9 * optimum; }
+
+// A path's F through the cell centres.
+double f_of(const World& w, const std::vector<Cell>& cells) { return path_metrics(w.map, w.model, cells).cost.cost; }
+
+}  // namespace
+
+TEST_CASE("ICACO reports the exact optimum and a certified gap", "[icaco][anytime]") {
+  for (const std::uint64_t map_seed : {2, 5, 9}) {
+    auto w = blob_world(Layout::hex, 24, 24, map_seed, 7, 4);
+    const Plan exact = plan_exact(w->problem());
+    REQUIRE(exact.status == Status::ok);
+    REQUIRE(exact.optimum_cost);
+    CHECK(*exact.optimum_cost == exact.cost);
+    CHECK(exact.gap_pct() == 0.0);
+    for (const std::uint64_t seed : {1, 2, 3}) {
+      IcacoConfig c;
+      c.iterations = 5;  // few: some runs end above the optimum
+      const Plan p = Icaco(c).plan(w->problem(), {}, seed);
+      check_plan_is_honest(*w, p);
+      REQUIRE(p.optimum_cost);
+      CHECK(std::abs(*p.optimum_cost - exact.cost) <= 1e-9 * exact.cost);
+      const auto gap = p.gap_pct();
+      REQUIRE(gap);
+      CHECK(*gap >= 0.0);
+      CHECK(std::abs(*gap - 100.0 * (p.cost - exact.cost) / exact.cost) <= 1e-6);
+      if (at_optimum(p.cost, exact.cost)) CHECK(*gap <= 1e-7);
+    }
+  }
+}
+
+TEST_CASE("Stopping at the certified optimum returns the full run's path", "[icaco][anytime]") {
+  auto w = u_trap_world(20);
+  const Plan exact = plan_exact(w->problem());
+  int stopped_early = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const Plan full = Icaco().plan(w->problem(), {}, seed);
+    Bounds b;
+    b.stop_at_optimum = true;
+    const Plan early = Icaco().plan(w->problem(), b, seed);
+    check_plan_is_honest(*w, early);
+    // A new best must be strictly cheaper, so nothing after the optimum changes the answer.
+    CHECK(early.cells == full.cells);
+    CHECK(early.cost == full.cost);
+    CHECK(early.iterations <= full.iterations);
+    if (at_optimum(early.cost, exact.cost)) {
+      CHECK(early.iterations == early.best_iteration);  // stopped in the iteration that found it
+      CHECK(early.gap_pct() <= 1e-7);
+      stopped_early += early.iterations < full.iterations ? 1 : 0;
+    } else {
+      CHECK(early.iterations == full.iterations);
+    }
+  }
+  CHECK(stopped_early >= 1);
+}
+
+TEST_CASE("ICACO with a deadline returns a valid path with its gap, or the exact one", "[icaco][anytime]") {
+  // 60 x 60: far more work than any deadline below allows on any machine, unless the colony
+  // certifies the optimum first (then the answer is the optimum, gap 0).
+  auto w = blob_world(Layout::hex, 60, 60, 4, 20, 8);
+  const Plan exact = plan_exact(w->problem());
+  REQUIRE(exact.status == Status::ok);
+  for (const double deadline_ms : {1e-6, 5.0, 30.0}) {
+    INFO("deadline " << deadline_ms << " ms");
+    const PlanAnswer a = icaco_planner(nullptr, deadline_ms)(w->map, w->model, w->start, w->goal, 1);
+    REQUIRE_FALSE(a.cells.empty());
+    REQUIRE(validate_path(w->map, a.cells, w->start, w->goal).ok());
+    REQUIRE(a.gap_pct);
+    CHECK(*a.gap_pct >= 0.0);
+    const double f = f_of(*w, a.cells);
+    CHECK(std::abs(*a.gap_pct - 100.0 * (f - exact.cost) / exact.cost) <= 1e-6);
+    if (at_optimum(f, exact.cost)) CHECK(*a.gap_pct <= 1e-7);
+    if (!a.deadline_hit) CHECK(a.message.empty());
+    if (a.deadline_hit) CHECK_FALSE(a.message.empty());
+  }
+  // A deadline that has passed before the first iteration: no ant walked, the exact path.
+  const PlanAnswer gone = icaco_planner(nullptr, 1e-6)(w->map, w->model, w->start, w->goal, 1);
+  CHECK(gone.deadline_hit);
+  CHECK(gone.cells == exact.cells);
+  CHECK(gone.gap_pct == 0.0);
+  CHECK(gone.message.find("exact path") != std::string::npos);
+}
+
+TEST_CASE("ICACO with a deadline it does not reach answers as without one", "[icaco][anytime]") {
+  auto w = u_trap_world(20);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const PlanAnswer free_run = icaco_planner()(w->map, w->model, w->start, w->goal, seed);
+    // An hour: the run ends by its iterations or at the certified optimum, never by the clock.
+    const PlanAnswer bounded = icaco_planner(nullptr, 3.6e6)(w->map, w->model, w->start, w->goal, seed);
+    CHECK(bounded.cells == free_run.cells);
+    CHECK_FALSE(bounded.deadline_hit);
+    CHECK(bounded.message.empty());
+    REQUIRE(bounded.gap_pct);
+    CHECK(*bounded.gap_pct >= 0.0);
+  }
+}
+
+TEST_CASE("A deadline or a cancel mid-run keeps the best path found so far", "[icaco][anytime]") {
+  auto w = blob_world(Layout::hex, 30, 30, 2, 8, 4);
+  IcacoConfig c;
+  c.threads = 1;
+  // The deadline is set from the progress callback, after iteration 2 (so the test does not
+  // depend on the machine's speed): the run stops before iteration 3 with iteration 2's best.
+  Bounds b;
+  b.max_iterations = 100;
+  const Plan p = Icaco(c).plan(w->problem(), b, 1, [&](const Progress& pr) {
+    if (pr.iteration == 2) b.deadline = std::chrono::steady_clock::now() - std::chrono::milliseconds(1);
+  });
+  CHECK(p.status == Status::deadline_exceeded);
+  CHECK(p.iterations == 2);
+  REQUIRE_FALSE(p.cells.empty());
+  CHECK(validate_path(w->map, p.cells, w->start, w->goal).ok());
+  REQUIRE(p.gap_pct());
+  CHECK(*p.gap_pct() >= 0.0);
+}
