@@ -30,7 +30,7 @@ struct IcacoConfig {
   int walk_step_cap = 0;  // moves per walk, backtracks included; 0: 2 x free cells (never binds)
   // At most this many ants per iteration when `ants` is 0 (free cells / 6 grows with the map:
   // 11 000+ at 300x300, where walks are the whole run time). 0: no limit (the paper's rule).
-  int max_ants = 0;
+  int max_ants = 200;
 
   // Extensions beyond the paper, each a separate switch (all off in paper()).
   // Caps each walk at this many times the fewest moves from start to goal on an open grid
@@ -66,7 +66,7 @@ struct IcacoConfig {
   // move), in place of eq. 9's d_jE term, the centre-line phi_j and move_cost_exponent. It sees
   // obstacles and threat zones at any distance, where (d_jE^3)^-beta flattens out; cells that
   // cannot reach the goal weigh 0. false: the paper's eta.
-  bool geodesic_heuristic = false;
+  bool geodesic_heuristic = true;
   // Ants walk on up to `threads` threads, but only when ants x free cells reaches
   // parallel_min_work (below that the synchronisation costs more than it saves).
   int threads = 2;
