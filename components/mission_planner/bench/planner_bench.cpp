@@ -79,20 +79,23 @@ void icaco_run(benchmark::State& state, const World& w, const IcacoConfig& confi
   const Icaco planner(config);
   const double dijkstra = dijkstra_1000_ms();
   double wall_ms = 0.0;
-  Plan last;
+  double gap = -1.0;
+  int iterations = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     Bounds b = bounds;
     if (bounds.deadline) b.deadline = t0 + (*bounds.deadline - std::chrono::steady_clock::time_point{});
-    last = planner.plan(w.problem(), b, 1);
+    const Plan p = planner.plan(w.problem(), b, 1);
     wall_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    benchmark::DoNotOptimize(last.cost);
+    benchmark::DoNotOptimize(p.cost);
+    gap = p.gap_pct().value_or(-1.0);
+    iterations = p.iterations;
   }
   const double per_run = wall_ms / static_cast<double>(state.iterations());
   state.counters["x_dijkstra1000"] = per_run / dijkstra;
   state.counters["dijkstra1000_ms"] = dijkstra;
-  state.counters["gap_pct"] = last.gap_pct().value_or(-1.0);
-  state.counters["iterations"] = last.iterations;
+  state.counters["gap_pct"] = gap;  // -1: no path
+  state.counters["iterations"] = iterations;
 }
 
 void icaco(benchmark::State& state, IcacoConfig config, Bounds bounds = {}) {

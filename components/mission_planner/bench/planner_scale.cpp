@@ -197,8 +197,9 @@ int main(int argc, char** argv) {
     hits += hit ? 1 : 0;
     gap_sum += gap;
     gap_max = std::max(gap_max, gap);
-    std::printf("map %2d: F %.4f opt %.4f gap %.3f %% %s  %.1f ms  it %d best_it %d status %s\n", k, p.cost, exact.cost,
-                gap, hit ? "hit" : "   ", ms, p.iterations, p.best_iteration, std::string(to_string(p.status)).c_str());
+    std::printf("map %2d: F %.4f opt %.4f gap %.3f %% (certified %.3f %%) %s  %.1f ms  it %d best_it %d status %s\n", k,
+                p.cost, exact.cost, gap, p.gap_pct().value_or(-1.0), hit ? "hit" : "   ", ms, p.iterations, p.best_iteration,
+                std::string(to_string(p.status)).c_str());
     std::fflush(stdout);
   }
   const double dijkstra_after = dijkstra_1000_ms();

@@ -175,7 +175,8 @@ TEST_CASE("an answer becomes a GlobalPath with key nodes and metrics on the miss
 }
 
 TEST_CASE("a replan answer is replan_around with seed + k and metrics from the vehicle's cell", "[planner_dds][conversions]") {
-  const Mission m = small_mission(10);
+  Mission m = small_mission(10);
+  m.replan_deadline_ms = 0.0;  // compared with a run without a deadline (the deadline: the next test)
   const Grid& g = m.scenario.map.grid();
   ReplanSample s;
   s.r->mission_id = m.mission_id;
@@ -202,6 +203,41 @@ TEST_CASE("a replan answer is replan_around with seed + k and metrics from the v
   CHECK(off.status == AnswerStatus::no_path);
   CHECK(off.reason == "the vehicle is not over a free cell");
   CHECK(off.cells.empty());
+}
+
+TEST_CASE("a replan answer under the mission's deadline carries its certified gap", "[planner_dds][conversions]") {
+  Mission m = small_mission(10);
+  CHECK(m.replan_deadline_ms == planner::kDefaultReplanDeadlineMs);
+  const Grid& g = m.scenario.map.grid();
+  ReplanSample s;
+  s.r->mission_id = m.mission_id;
+  s.r->request_id = 4;
+  s.r->from_m = {g.center({1, 1}).x, g.center({1, 1}).y};
+  s.r->avoid._length = 1;
+  s.r->avoid._buffer[0] = {0, {g.center({3, 5}).x, g.center({3, 5}).y}, 400.0};
+  s.r->inflation_m = 50.0;
+  auto replan = replan_from_request(*s.r);
+  REQUIRE(replan);
+  const auto exact = planner::replan_around(m.scenario.map, m.scenario.cost_model(), replan->from_m, m.scenario.goal,
+                                            replan->avoid, 50.0, planner::exact_planner(), 14);
+  REQUIRE_FALSE(exact.plan.cells.empty());
+  const double optimum = path_metrics(m.scenario.map, m.scenario.cost_model(), exact.plan.cells).cost.cost;
+
+  // The default 50 ms: whether the run finished or the deadline cut it, a valid path and its gap.
+  const Answer a = answer_replan(m, *replan);
+  REQUIRE(a.status == AnswerStatus::ok);
+  REQUIRE(a.gap_pct);
+  CHECK(*a.gap_pct >= 0.0);
+  const double f = path_metrics(m.scenario.map, m.scenario.cost_model(), a.cells).cost.cost;
+  CHECK(std::abs(*a.gap_pct - 100.0 * (f - optimum) / optimum) <= 1e-6);
+
+  // A deadline that passes before the colony's first iteration: the exact path, gap 0.
+  m.replan_deadline_ms = 1e-6;
+  const Answer late = answer_replan(m, *replan);
+  REQUIRE(late.status == AnswerStatus::ok);
+  CHECK(late.deadline_hit);
+  CHECK(late.cells == exact.plan.cells);
+  CHECK(late.gap_pct == 0.0);
 }
 
 TEST_CASE("a cancelled run is marked and carries no path", "[planner_dds][conversions]") {

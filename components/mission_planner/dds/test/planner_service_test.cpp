@@ -200,6 +200,9 @@ PlannerServiceOptions options_for(const Bus& bus, LogCapture* log = nullptr) {
   o.planner_id = 4;
   o.status_period_s = 0.2;
   o.quiet = true;
+  // The tests compare replans with icaco_planner() run without a deadline: a 50 ms one could cut
+  // a run short under a sanitizer on a loaded machine (the deadline has its own tests).
+  o.replan_deadline_ms = 0.0;
   if (log != nullptr) o.log = log->fn();
   return o;
 }

@@ -2,7 +2,9 @@
 
 // The planner's answer to a mission or a replan request, before it becomes a GlobalPath. The
 // functions here are the whole of what the service computes: same inputs, same answer, so a
-// restarted planner repeats itself exactly.
+// restarted planner repeats itself exactly. One exception: an ICACO replan that its deadline
+// (Mission::replan_deadline_ms) cuts short answers the best path found by then, which depends on
+// the machine's speed; Answer::deadline_hit says when that happened.
 
 #include <atomic>
 #include <cstdint>
