@@ -186,7 +186,7 @@ const params::Table<IcacoConfig>& icaco_params() {
     t.add("local_search_line_window", "", &C::local_search_line_window, Range::at_least(2), "ours",
           "straight-line shortcuts replace stretches of at most this many path cells");
     t.add("geodesic_heuristic", "", &C::geodesic_heuristic, Range{}, "ours (paper: off)",
-          "eta's d_jE is the exact cost to the goal (Dijkstra from the goal), not the Euclidean distance");
+          "a move weighs (1 + r / F_min)^-beta, r its excess over the exact cost to the goal (Dijkstra from the goal), instead of eq. 9-10");
     t.add("threads", "", &C::threads, Range::closed(1, 64), "ours", "threads the ants walk on");
     t.add("parallel_min_work", "", &C::parallel_min_work, Range::at_least(0), "ours",
           "ants x free cells below which one thread is used");
