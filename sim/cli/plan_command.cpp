@@ -121,10 +121,16 @@ int run_plan(const PlanOptions& o) {
   std::fputs(plan_summary_text(ls, spec, runs, opt, sum).c_str(), stdout);
   if (spec.deadline_ms > 0.0) {
     int at_deadline = 0;
-    for (const RunResult& r : runs) at_deadline += r.plan.status == planner::Status::deadline_exceeded ? 1 : 0;
-    std::printf("deadline %s ms per run: %d of %zu runs stopped by it (their best path so far is shown); the others "
-                "finished or reached the certified optimum\n",
-                fixed(spec.deadline_ms).c_str(), at_deadline, runs.size());
+    int empty = 0;
+    for (const RunResult& r : runs) {
+      const bool cut = r.plan.status == planner::Status::deadline_exceeded;
+      at_deadline += cut ? 1 : 0;
+      empty += cut && !r.has_path ? 1 : 0;
+    }
+    std::printf("deadline %s ms per run: %d of %zu runs stopped by it (their best path so far is shown; %d before any "
+                "ant reached the goal, where a replan answers the exact path); the others finished or reached the "
+                "certified optimum\n",
+                fixed(spec.deadline_ms).c_str(), at_deadline, runs.size(), empty);
   }
 
   if (!o.json.empty()) {
