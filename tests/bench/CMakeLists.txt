@@ -15,3 +15,10 @@ add_executable(hexnav_bench_fleet fleet_bench.cpp)
 target_link_libraries(hexnav_bench_fleet PRIVATE hexnav_flight hexnav_executive_core hexnav_threat_field hexnav_options)
 target_compile_definitions(hexnav_bench_fleet PRIVATE HEXNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(hexnav_bench_fleet PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+
+# `hexnav_bench_planner_scale [--size N] [--maps K] [--kind cells|scengen|library:NAME] ...`:
+# ICACO's optimum hits, gap and time on seeded maps it was never tuned on, against plan_exact,
+# with the ratio to Dijkstra 1000x1000 (docs/mission-planner.md#icaco-at-scale). Here, not in
+# components/mission_planner/bench, because it links the scenario generator (sim/scengen).
+add_executable(hexnav_bench_planner_scale planner_scale.cpp)
+target_link_libraries(hexnav_bench_planner_scale PRIVATE hexnav_mission_planner_core hexnav_scengen hexnav_options)

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "../core/test/test_worlds.hpp"
+#include "../../components/mission_planner/core/test/test_worlds.hpp"
 #include "hexnav/common/param_table.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
