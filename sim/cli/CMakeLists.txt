@@ -8,6 +8,7 @@ add_executable(hexnav
   plan_command.cpp
   experiment_command.cpp
   experiment_grid.cpp
+  experiment_readings.cpp
   generate_command.cpp
   fly_command.cpp
   mission_command.cpp

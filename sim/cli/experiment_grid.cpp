@@ -164,15 +164,18 @@ std::string experiment_grid(Context& ctx) {
 
 // ---- params: Fig. 6 / Table 1 ----------------------------------------------------------------
 
+namespace {
+
 constexpr const char* kParamsScenario = "terrain-20";
 
-std::string experiment_params(Context& ctx) {
+// One preset's study; `stem` prefixes the pictures ("params-" for the paper preset, as before).
+std::string params_study(Context& ctx, Preset preset, const std::string& stem) {
   const std::string sc = kParamsScenario;
   const RunResult& opt = ctx.optimum(sc);
   const double optimum = opt.metrics.cost.cost;
   // Table 1: the two parameters not studied stay at alpha 1, beta 7, rho 0.3; Q 1, phi 0.5,
   // psi 0.5, 55 ants, 100 iterations, on the paper preset (no extensions).
-  PlannerSpec base = icaco_spec(Preset::paper);
+  PlannerSpec base = icaco_spec(preset);
   base.alpha = 1.0;
   base.beta = 7.0;
   base.rho = 0.3;
@@ -185,8 +188,9 @@ std::string experiment_params(Context& ctx) {
   const std::vector<Param> params{{"alpha", {0.5, 1, 1.5, 2, 3}, "[1, 2]"},
                                   {"beta", {3, 5, 7, 8, 10}, "[5, 8]"},
                                   {"rho", {0.1, 0.3, 0.5, 0.7, 0.9}, "[0.3, 0.6]"}};
-  std::string md = "# Parameter study (Fig. 6, Table 1): ICACO on `" + sc + "`\n\n";
-  md += "ICACO, paper preset, varying one of alpha, beta, rho with the others at Table 1's values (alpha 1, beta 7, "
+  const std::string which = preset == Preset::paper ? "paper preset" : "default preset (its extensions on)";
+  std::string md = "# Parameter study (Fig. 6, Table 1): ICACO, " + which + ", on `" + sc + "`\n\n";
+  md += "ICACO, " + which + ", varying one of alpha, beta, rho with the others at Table 1's values (alpha 1, beta 7, "
         "rho 0.3, Q 1, phi 0.5, psi 0.5, 55 ants, 100 iterations). " +
         settings_line(ctx) + " Exact optimum F = " + fixed(optimum, 3) + ". " + command_line(ctx, "params") +
         "\n\n";
@@ -203,7 +207,7 @@ std::string experiment_params(Context& ctx) {
       if (p.name == "beta") spec.beta = v;
       if (p.name == "rho") spec.rho = v;
       const std::string vs = viz::format_number(v, 2);
-      const auto& runs = ctx.runs(sc, spec, "params: " + p.name + " = " + vs);
+      const auto& runs = ctx.runs(sc, spec, "params (" + std::string(to_string(preset)) + "): " + p.name + " = " + vs);
       const Summary sum = summarize(runs, optimum);
       const std::vector<double> curve = mean_convergence(runs);
       rows.push_back({p.name + " = " + vs, fixed(sum.mean, 3), fixed(sum.variance, 3),
@@ -229,18 +233,24 @@ std::string experiment_params(Context& ctx) {
       series.push_back(std::move(line));
     }
     viz::ChartOptions co;
-    co.title = "ICACO on " + sc + ": mean best cost vs iteration, varying " + p.name;
+    co.title = "ICACO (" + std::string(to_string(preset)) + ") on " + sc + ": mean best cost vs iteration, varying " + p.name;
     co.x_label = "iteration";
     co.y_label = "mean best-so-far cost F";
-    const std::string file = "params-" + p.name + ".svg";
+    const std::string file = stem + p.name + ".svg";
     ctx.write(file, viz::render_line_chart_svg(series, co));
-    md += "\n## " + p.name + " (Fig. 6" + std::string(p.name == "alpha" ? "a" : p.name == "beta" ? "b" : "c") +
+    md += "\n## " + std::string(to_string(preset)) + ": " + p.name + " (Fig. 6" + std::string(p.name == "alpha" ? "a" : p.name == "beta" ? "b" : "c") +
           "; paper: good in " + p.paper_range + ")\n\n";
     md += markdown_table({"value", "final mean cost", "variance", "reaches final at", "hit rate", "mean gap %", "mean turns"},
                          rows);
     md += "\n![" + p.name + "](" + file + ")\n";
   }
   return md;
+}
+
+}  // namespace
+
+std::string experiment_params(Context& ctx) {
+  return params_study(ctx, Preset::paper, "params-") + "\n" + params_study(ctx, Preset::defaults, "params-default-");
 }
 
 }  // namespace hexnav::cli::experiments

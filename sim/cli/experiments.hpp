@@ -47,7 +47,8 @@ inline std::string spec_key(const PlannerSpec& s) {
   const auto opt = [](const std::optional<double>& v) { return v ? viz::format_number(*v, 6) : std::string("-"); };
   return std::string(to_string(s.algo)) + "/" + std::string(to_string(s.preset)) + "/" + opt(s.alpha) + "/" +
          opt(s.beta) + "/" + opt(s.rho) + "/" + (s.ants ? std::to_string(*s.ants) : "-") + "/" +
-         std::to_string(s.iterations);
+         std::to_string(s.iterations) + "/" + s.reading + "/" + opt(s.phi) + "/" + opt(s.psi) + "/" +
+         opt(s.sigma_per_distance);
 }
 
 // Scenarios, exact optima and runs, each computed once per process: `all` shares the runs of
@@ -94,12 +95,24 @@ class Context {
     return optima_.emplace(name, evaluate(s, 0, std::move(p))).first->second;
   }
 
+  bool has_scenario(const std::string& name) const { return scenarios_.count(name) > 0; }
+  // A scenario made in memory (a paper-world map, a generated one) under a name of its own.
+  const LoadedScenario& put_scenario(const std::string& name, Scenario s) {
+    auto it = scenarios_.find(name);
+    if (it != scenarios_.end()) return *it->second;
+    return *scenarios_.emplace(name, std::make_unique<LoadedScenario>(std::move(s))).first->second;
+  }
+
   const std::vector<RunResult>& runs(const std::string& name, const PlannerSpec& spec, const std::string& label) {
-    const std::string key = name + "|" + spec_key(spec);
+    return runs_n(name, spec, o_.runs, label);
+  }
+
+  // Seeds seed .. seed + n - 1 (the first n of runs()'s).
+  const std::vector<RunResult>& runs_n(const std::string& name, const PlannerSpec& spec, int n, const std::string& label) {
+    const std::string key = name + "|" + spec_key(spec) + "|" + std::to_string(n);
     auto it = runs_.find(key);
     if (it != runs_.end()) return it->second;
     const LoadedScenario& s = scenario(name);
-    const int n = o_.runs;
     progress_.update(label + ": run 0/" + std::to_string(n), true);
     auto results = run_many(spec, s, o_.seed, n, workers_, [&](int done, const RunResult&) {
       progress_.update(label + ": run " + std::to_string(done) + "/" + std::to_string(n), done == n);
@@ -140,6 +153,7 @@ inline PlannerSpec icaco_spec(Preset preset) {
 }
 
 inline std::string algo_label(const PlannerSpec& s) {
+  if (!s.reading.empty()) return (s.algo == Algo::icaco ? "ICACO " : "CACO ") + s.reading;
   if (s.algo == Algo::icaco) return s.preset == Preset::paper ? "ICACO (paper preset)" : "ICACO (default preset)";
   return algo_title(s.algo);
 }
@@ -174,5 +188,7 @@ inline std::string command_line(const Context& ctx, const std::string& name) {
 // Experiment 1 / Fig. 5 (grid) and Fig. 6 / Table 1 (params): experiment_grid.cpp.
 std::string experiment_grid(Context& ctx);
 std::string experiment_params(Context& ctx);
+// The readings study (Table 3 per reading, Fig. 6's ranges, the verdicts): experiment_readings.cpp.
+std::string experiment_readings(Context& ctx);
 
 }  // namespace hexnav::cli::experiments

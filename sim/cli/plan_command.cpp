@@ -25,6 +25,8 @@ struct PlanOptions {
   std::string json;
   std::string svg;
   std::string preset = "default";
+  std::string reading;
+  std::string world = "hexnav";
   int threads = 0;
   int iterations = 0;
 };
@@ -73,6 +75,7 @@ int run_plan(const PlanOptions& o) {
   PlannerSpec spec;
   spec.algo = *algo_from_string(o.algo);  // CLI11 checked the names
   spec.preset = *preset_from_string(o.preset);
+  spec.reading = o.reading;
   spec.iterations = o.iterations;
   spec.threads = o.threads;
   if (auto bad = check_spec(spec)) throw UsageError(*bad);
@@ -83,6 +86,14 @@ int run_plan(const PlanOptions& o) {
   if (!loaded) {
     std::fprintf(stderr, "%s\n", loaded.error().to_string().c_str());
     return kExitBadInput;
+  }
+  if (o.world == "paper") {
+    auto w = paper_world((*loaded)->scenario());
+    if (!w) {
+      std::fprintf(stderr, "%s\n", w.error().to_string().c_str());
+      return kExitBadInput;
+    }
+    loaded = std::make_unique<LoadedScenario>(std::move(w).value());
   }
   const LoadedScenario& ls = **loaded;
   const Scenario& sc = ls.scenario();
@@ -122,6 +133,7 @@ int run_plan(const PlanOptions& o) {
     if (spec.algo != Algo::exact) {
       // CACO has only the paper's settings (Table 1), whatever --preset says.
       j["preset"] = spec.algo == Algo::caco ? std::string("paper") : std::string(to_string(spec.preset));
+      if (!spec.reading.empty()) j["reading"] = spec.reading;
       j["max_iterations"] = effective_iterations(spec);
     }
     j["weights"] = {{"k1", sc.weights.k1}, {"k2", sc.weights.k2}};
@@ -176,6 +188,14 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--svg", o->svg, "Write a picture of the map and the best path");
   sub->add_option("--preset", o->preset, "Ant colony parameters: default | paper (Table 1/2)")
       ->check(CLI::IsMember({"default", "paper"}))
+      ->capture_default_str();
+  sub->add_option("--reading", o->reading,
+                  "A named reading of the paper (docs/model.md#readings): icaco paper | paper-sigma | paper-degrees | "
+                  "paper-d1 | ... ; caco caco | caco-die | caco-paper | caco-paper-die. Replaces --preset");
+  sub->add_option("--world", o->world,
+                  "hexnav: threats are passable disks with a cost; paper: their cores (half the radius) are blocked "
+                  "cells, as the paper's rule C_R reads")
+      ->check(CLI::IsMember({"hexnav", "paper"}))
       ->capture_default_str();
   // Ranges from the planners' tables (ICACO's and CACO's agree on these two).
   sub->add_option("--threads", o->threads, "Planner threads (default: the planner's own choice)")

@@ -25,11 +25,46 @@ Config with_overrides(Config c, const PlannerSpec& spec) {
 }
 
 planner::IcacoConfig icaco_config(const PlannerSpec& spec) {
-  return with_overrides(spec.preset == Preset::paper ? planner::IcacoConfig::paper() : planner::IcacoConfig::defaults(), spec);
+  planner::IcacoConfig base = spec.preset == Preset::paper ? planner::IcacoConfig::paper() : planner::IcacoConfig::defaults();
+  if (!spec.reading.empty()) {
+    if (auto r = planner::icaco_reading(spec.reading)) base = *r;  // check_spec rejects unknown names
+  }
+  planner::IcacoConfig c = with_overrides(base, spec);
+  if (spec.phi) c.turn_cost = *spec.phi;
+  if (spec.psi) c.turn_angle_cost_per_rad = *spec.psi;
+  if (spec.sigma_per_distance) c.centre_line_sigma_per_distance = *spec.sigma_per_distance;
+  return c;
 }
 
-// CACO has one setting, the paper's (Table 1); --preset does not change it.
-planner::CacoConfig caco_config(const PlannerSpec& spec) { return with_overrides(planner::CacoConfig::paper(), spec); }
+// CACO: --preset does not change it; a reading (caco, caco-paper, ...) picks the baseline.
+planner::CacoConfig caco_config(const PlannerSpec& spec) {
+  planner::CacoConfig base = planner::CacoConfig::paper();
+  if (!spec.reading.empty()) {
+    if (auto r = planner::caco_reading(spec.reading)) base = *r;
+  }
+  return with_overrides(base, spec);
+}
+
+std::optional<std::string> check_reading(const PlannerSpec& spec) {
+  if (spec.reading.empty()) return std::nullopt;
+  std::string names;
+  bool known = false;
+  if (spec.algo == Algo::icaco) {
+    for (const auto& r : planner::icaco_readings()) {
+      names += (names.empty() ? "" : " | ") + std::string(r.name);
+      known = known || r.name == spec.reading;
+    }
+  } else if (spec.algo == Algo::caco) {
+    for (const auto& r : planner::caco_readings()) {
+      names += (names.empty() ? "" : " | ") + std::string(r.name);
+      known = known || r.name == spec.reading;
+    }
+  } else {
+    return "--reading " + spec.reading + ": the exact planner has no readings";
+  }
+  if (known) return std::nullopt;
+  return "--reading " + spec.reading + ": not a reading of " + std::string(to_string(spec.algo)) + " (" + names + ")";
+}
 
 std::string num(double v) { return viz::format_number(v, 3); }
 
@@ -45,6 +80,7 @@ int effective_iterations(const PlannerSpec& spec) {
 }
 
 std::optional<std::string> check_spec(const PlannerSpec& spec) {
+  if (auto bad = check_reading(spec)) return bad;
   switch (spec.algo) {
     case Algo::icaco: return icaco_config(spec).validate();
     case Algo::caco: return caco_config(spec).validate();
@@ -61,18 +97,22 @@ std::string describe_config(const PlannerSpec& spec, const planner::Problem& pro
     std::string s = "alpha " + num(c.alpha) + ", beta " + num(c.beta) + ", rho " + num(c.rho) + ", Q " + num(c.q) +
                     ", phi " + num(c.turn_cost) + ", psi " + num(c.turn_angle_cost_per_rad) + ", ants " +
                     std::to_string(ants) + (c.ants > 0 ? "" : " (free/6)");
-    if (c.centre_line_sigma_per_distance > 0) s += ", wide sigma";
+    if (c.centre_line_sigma_per_distance > 0) s += ", wide sigma " + num(c.centre_line_sigma_per_distance) + " x distance";
     if (c.move_cost_exponent > 0) s += ", move cost^" + num(c.move_cost_exponent);
     if (c.mmas_bounds) s += ", MMAS bounds " + num(c.mmas_min_ratio);
     if (c.walk_cap_factor > 0) s += ", walk cap " + num(c.walk_cap_factor) + "x";
     if (c.restart_after_stagnant_iterations > 0) s += ", restart " + std::to_string(c.restart_after_stagnant_iterations);
     if (c.local_search_depth > 0) s += ", local search " + std::to_string(c.local_search_depth);
+    if (c.goal_distance_power != 3.0) s += ", d^" + num(c.goal_distance_power);
+    if (c.turn_angle_in_degrees) s += ", theta in degrees";
+    if (!c.backtrack) s += ", no backtracking";
     return s;
   }
   if (spec.algo == Algo::caco) {
     const planner::CacoConfig c = caco_config(spec);
     return "alpha " + num(c.alpha) + ", beta " + num(c.beta) + ", rho " + num(c.rho) + ", Q " + num(c.q) +
-           ", ants " + std::to_string(c.ants);
+           ", ants " + std::to_string(c.ants) + (c.eta_to_goal ? "" : ", eta 1/d_ij") +
+           (c.backtrack ? "" : ", no backtracking");
   }
   return "Dijkstra";
 }

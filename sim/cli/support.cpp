@@ -15,6 +15,11 @@
 
 namespace hexnav::cli {
 
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}  // namespace
+
+
 bool stderr_is_tty() { return ::isatty(STDERR_FILENO) == 1; }
 
 ProgressLine::ProgressLine(bool enabled) : enabled_(enabled) {}
@@ -74,6 +79,42 @@ Result<std::unique_ptr<LoadedScenario>> load(const std::filesystem::path& file) 
   Result<Scenario> s = load_scenario(file);
   if (!s) return s.error();
   return std::make_unique<LoadedScenario>(std::move(s).value());
+}
+
+Result<Scenario> paper_world(const Scenario& scenario, double core_fraction, int* left_open) {
+  Scenario out = scenario;
+  const Grid& grid = out.map.grid();
+  // Core cells, nearest to their zone's centre (relative to its radius) first.
+  std::vector<std::pair<double, int>> core;
+  for (int i = 0; i < grid.cell_count(); ++i) {
+    const Cell c = grid.cell(i);
+    if (c == out.start || c == out.goal || !out.map.is_free(c)) continue;
+    double nearest = kInfinity;
+    for (const ThreatZone& z : out.threats) {
+      if (z.radius_m > 0) nearest = std::min(nearest, distance(grid.center(c), z.center_m) / z.radius_m);
+    }
+    if (nearest <= core_fraction) core.emplace_back(nearest, i);
+  }
+  std::sort(core.begin(), core.end());
+  int open = 0;
+  for (const auto& [ratio, i] : core) {
+    const Cell c = grid.cell(i);
+    out.map.set_obstacle(c);
+    bool ok = out.map.reachable(out.start, out.goal);
+    for (const FleetVehicle& v : out.vehicles) ok = ok && out.map.reachable(v.start, v.goal);
+    if (!ok) {
+      out.map.set_obstacle(c, false);
+      ++open;
+    }
+  }
+  for (const FleetVehicle& v : out.vehicles) {
+    if (!out.map.is_free(v.start) || !out.map.is_free(v.goal)) {
+      return Error{out.source, "paper world: a vehicle's start or goal lies in a threat core"};
+    }
+  }
+  if (left_open != nullptr) *left_open = open;
+  out.name = scenario.name + "-paper-world";
+  return out;
 }
 
 RunResult evaluate(const LoadedScenario& s, std::uint64_t seed, planner::Plan plan) {

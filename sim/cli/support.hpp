@@ -74,6 +74,13 @@ struct PlannerSpec {
   std::optional<double> beta;
   std::optional<double> rho;
   std::optional<int> ants;
+  // A named reading (planner::icaco_readings() / caco_readings(), docs/model.md "Readings"):
+  // replaces the preset as the base the fields above override. Empty: the preset.
+  std::string reading;
+  // ICACO only: phi and psi of eq. 9, and sigma per start-goal distance of eq. 10.
+  std::optional<double> phi;
+  std::optional<double> psi;
+  std::optional<double> sigma_per_distance;
 };
 
 // Iterations the spec will run (the preset's when iterations is 0; 0 for exact).
@@ -104,6 +111,13 @@ class LoadedScenario {
   CostModel model_;
   EdgeCosts costs_;
 };
+
+// The paper's world (docs/model.md "Readings", rule C_R): the cells of every threat zone's
+// core, those whose centre lies within core_fraction x its radius, become blocked, nearest to
+// a centre first, except a cell whose blocking would cut the goal off from the start (a threat
+// watching the only pass leaves the pass open; *left_open counts such cells), and the start
+// and goal. The zones stay, so the cells around a core still pay the threat cost.
+Result<Scenario> paper_world(const Scenario& scenario, double core_fraction = 0.5, int* left_open = nullptr);
 
 // Loads a scenario file; the Error reads "FILE:LINE: what".
 Result<std::unique_ptr<LoadedScenario>> load(const std::filesystem::path& file);

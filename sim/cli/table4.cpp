@@ -36,6 +36,7 @@ const PaperRow kPaper30[] = {{76.70, 235.62, {40.51, 36.22, 23, 26.03, 6.95, 87,
                              {79.07, 279.08, {40.51, 55.54, 25.96, 25.4, 7.16, 107.38, 17.13}}};
 
 struct Job {
+  std::string preset;  // "default" or "paper" (Table 2)
   std::string map;    // scenario name in the library
   std::string scale;  // "20x20"
   int popups = 0;
@@ -55,7 +56,11 @@ std::string join(const std::vector<double>& v, int decimals) {
 Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir, const std::filesystem::path& out_dir,
                                       std::uint64_t seed, int jobs, const std::function<void(const std::string&)>& progress) {
   const std::pair<const char*, const char*> maps[] = {{"terrain-20", "20x20"}, {"terrain-30", "30x30"}};
+  // The default preset (the mission planner's) and Table 2's, which the paper says it flew.
+  const std::pair<std::string, planner::IcacoConfig> presets[] = {{"default", planner::IcacoConfig::defaults()},
+                                                                  {"paper", planner::IcacoConfig::paper()}};
   std::vector<Job> work;
+  for (const auto& [preset, config] : presets)
   for (const auto& [name, scale] : maps) {
     Result<Scenario> s = load_scenario(scenario_dir / (std::string(name) + ".yaml"));
     if (!s) return s.error();
@@ -63,7 +68,7 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
     if (!cfg) return cfg.error();
     // Pop-ups go across the global path the flight will fly (same planner, same seed), and
     // each row adds one to the row before, as in the paper.
-    const flight::PlanAnswer plan = flight::icaco_planner()(s->map, s->cost_model(), s->start, s->goal, seed);
+    const flight::PlanAnswer plan = planner::icaco_planner(config)(s->map, s->cost_model(), s->start, s->goal, seed);
     if (plan.cells.empty()) return Error{s->source, "no global path: " + plan.message};
     scengen::PopupPlacement place;
     place.count = 3;
@@ -72,11 +77,12 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
     if (!pops) return Error{s->source, "placing pop-ups: " + pops.error().to_string()};
     for (int k = 0; k <= 3; ++k) {
       Job j;
+      j.preset = preset;
       j.map = name;
       j.scale = scale;
       j.popups = k;
       j.scenario = *s;
-      j.scenario.name = std::string(name) + "-popups-" + std::to_string(k);
+      j.scenario.name = (preset == "default" ? "" : preset + "-") + std::string(name) + "-popups-" + std::to_string(k);
       j.scenario.popups.assign(pops->begin(), pops->begin() + k);
       work.push_back(std::move(j));
     }
@@ -91,7 +97,9 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
       flight::FlightOptions fo;
       fo.exec = *executive::ExecutiveConfig::from_overrides(j.scenario.uav, j.scenario.source);
       fo.seed = seed;
-      auto r = flight::fly(j.scenario, fo, flight::icaco_planner());
+      auto r = flight::fly(j.scenario, fo,
+                           planner::icaco_planner(j.preset == "default" ? planner::IcacoConfig::defaults()
+                                                                        : planner::IcacoConfig::paper()));
       std::lock_guard<std::mutex> lock(mu);
       if (r) j.result = std::move(r).value(); else j.error = r.error().to_string();
       const int n = ++done;
@@ -111,9 +119,10 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
     if (!j.result) return Error{j.scenario.name, j.error};
     const flight::FlightResult& r = *j.result;
     const PaperRow& p = (j.scale == std::string("20x20") ? kPaper20 : kPaper30)[j.popups];
-    rows.push_back({j.scale, std::to_string(j.popups), fixed(r.cost.cost, 2), fixed(p.cost, 2), fixed(r.total_time_s, 1),
+    const std::string preset = j.preset == "default" ? "default" : "paper (Table 2)";
+    rows.push_back({preset, j.scale, std::to_string(j.popups), fixed(r.cost.cost, 2), fixed(p.cost, 2), fixed(r.total_time_s, 1),
                     fixed(p.total_s, 2), join(r.subpath_times_s, 1), join(p.subpaths, 2)});
-    extra.push_back({j.scale, std::to_string(j.popups), r.reached ? "yes" : "no", fixed(r.plan_metrics.cost.cost, 2),
+    extra.push_back({preset, j.scale, std::to_string(j.popups), r.reached ? "yes" : "no", fixed(r.plan_metrics.cost.cost, 2),
                      fixed(r.cost.length_km, 2), fixed(r.min_clearance_m, 1),
                      std::isfinite(r.min_popup_clearance_m) ? fixed(r.min_popup_clearance_m, 1) : "-",
                      std::to_string(r.violations), std::to_string(r.replans), std::to_string(r.idwa.fallbacks),
@@ -125,24 +134,25 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
                                           {".yaml", to_yaml(j.scenario)}}) {
       if (auto w = write_file_atomic(out_dir / (stem + suffix), content); !w) return w.error();
     }
-    pictures += "### " + j.scale + ", " + std::to_string(j.popups) + " pop-up" + (j.popups == 1 ? "" : "s") + "\n\n";
+    pictures += "### " + preset + ", " + j.scale + ", " + std::to_string(j.popups) + " pop-up" + (j.popups == 1 ? "" : "s") + "\n\n";
     pictures += "![" + stem + "](" + stem + ".svg)\n\n";
     if (j.popups == 3) {
       pictures += "![speed](" + stem + "-speed.svg)\n![turn rate](" + stem + "-turn-rate.svg)\n\n";
     }
   }
   std::string md = "# Table 4: ICACO-IDWA with pop-up threats\n\n";
-  md += "Each scale flies the ICACO path (default preset, seed " + std::to_string(seed) +
-        ") with IDWA at 0.1 s, with 0, 1, 2 and 3 pop-ups placed across that path by `place_popups` (seed " +
+  md += "Each scale flies the ICACO path (the default preset, and Table 2's paper preset, which the paper says it "
+        "used; seed " + std::to_string(seed) +
+        ") with IDWA at 0.1 s, with 0, 1, 2 and 3 pop-ups placed across that path by `place_popups` across that preset's own path (seed " +
         std::to_string(seed) + "; each row adds one to the row before). Costs are F of the flown trajectory; times are "
         "simulated seconds; sub-path i runs from key node i to i+1 (across replans). The scenario files flown are "
         "written beside this table (`table4-*.yaml`): `hexnav fly` on one reproduces its row. `hexnav experiment table4 --seed " +
         std::to_string(seed) + "`\n\n";
-  md += markdown_table({"scale", "pop-ups", "cost", "paper cost", "total time (s)", "paper total (s)", "sub-path times (s)",
+  md += markdown_table({"preset", "scale", "pop-ups", "cost", "paper cost", "total time (s)", "paper total (s)", "sub-path times (s)",
                         "paper sub-path times (s)"},
                        rows);
   md += "\nBeyond the paper:\n\n";
-  md += markdown_table({"scale", "pop-ups", "reached", "planned F", "flown km", "min clearance (m)", "min to pop-ups (m)",
+  md += markdown_table({"preset", "scale", "pop-ups", "reached", "planned F", "flown km", "min clearance (m)", "min to pop-ups (m)",
                         "violations", "replans", "IDWA fallbacks", "cycle p99 (us)", "end"},
                        extra);
   md += "\n" + pictures;

@@ -15,6 +15,7 @@ hexnav_add_test(NAME mission_planner_core_tests
     test/exact_test.cpp
     test/icaco_test.cpp
     test/caco_test.cpp
+    test/readings_test.cpp
     test/replan_test.cpp
     test/fleet_test.cpp
   LIBS hexnav_mission_planner_core

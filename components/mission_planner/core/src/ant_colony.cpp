@@ -271,8 +271,8 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
     }
     if (count == 0) {
       // Dead end ("deadlock", Fig. 3): step back; cur stays marked, so this ant never
-      // enters it again.
-      if (path.cells.size() == 1) return false;
+      // enters it again. Without backtracking the ant dies here.
+      if (path.cells.size() == 1 || !settings_.backtrack) return false;
       path.cells.pop_back();
       path.dirs.pop_back();
       cur = path.cells.back();

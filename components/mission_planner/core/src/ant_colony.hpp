@@ -106,6 +106,7 @@ struct ColonySettings {
   int walk_step_cap = 0;  // moves (forward and back) per walk
   bool keep_all_paths = false;  // CACO: every ant deposits, so every path is kept
   double alpha = 1.0;
+  bool backtrack = true;  // a dead end: step back (true) or the ant dies there (false)
 };
 class LocalSearch;
 

@@ -14,7 +14,8 @@ namespace {
 
 // log(eta^beta) = -beta * log(d_jE), shifted per cell like ICACO's table (no turn term, so
 // every turn class holds the same value).
-std::vector<double> caco_weights(const detail::ColonyGraph& g, double beta) {
+// eta_to_goal false: eq. 7's 1 / d_ij, the length of the move in spacings.
+std::vector<double> caco_weights(const detail::ColonyGraph& g, double beta, bool eta_to_goal) {
   const Grid& grid = g.map->grid();
   const Vec2 goal = grid.center(grid.cell(g.goal));
   const int dirs = g.dirs;
@@ -28,7 +29,10 @@ std::vector<double> caco_weights(const detail::ColonyGraph& g, double beta) {
     for (int d = 0; d < dirs; ++d) {
       const int j = g.neighbor[static_cast<std::size_t>(i * dirs + d)];
       double v = kNone;
-      if (j >= 0 && j != g.goal) v = -beta * std::log(distance(grid.center(grid.cell(j)), goal) / grid.spacing_m());
+      if (j >= 0 && j != g.goal) {
+        const Vec2 to = eta_to_goal ? goal : grid.center(grid.cell(i));
+        v = -beta * std::log(distance(grid.center(grid.cell(j)), to) / grid.spacing_m());
+      }
       lw[static_cast<std::size_t>(d)] = v;
       top = std::max(top, v);
     }
@@ -63,6 +67,30 @@ struct CacoPolicy {
 
 }  // namespace
 
+const std::vector<CacoReading>& caco_readings() {
+  static const std::vector<CacoReading> readings = [] {
+    CacoConfig die = CacoConfig::paper();
+    die.backtrack = false;
+    CacoConfig paper_die = CacoConfig::table1();
+    paper_die.backtrack = false;
+    return std::vector<CacoReading>{
+        {"caco", "ours: 50 ants, eta = 1 / distance to the goal, dead ends backtrack", CacoConfig::paper()},
+        {"caco-die", "ours, but an ant in a dead end dies", die},
+        {"caco-paper", "eq. 7 and Table 1: 55 ants, eta = 1 / distance between the cells; dead ends backtrack",
+         CacoConfig::table1()},
+        {"caco-paper-die", "eq. 7 and Table 1, and an ant in a dead end dies (no step back is described)", paper_die},
+    };
+  }();
+  return readings;
+}
+
+std::optional<CacoConfig> caco_reading(std::string_view name) {
+  for (const CacoReading& r : caco_readings()) {
+    if (r.name == name) return r.config;
+  }
+  return std::nullopt;
+}
+
 const params::Table<CacoConfig>& caco_params() {
   using params::Range;
   using C = CacoConfig;
@@ -79,6 +107,10 @@ const params::Table<CacoConfig>& caco_params() {
     t.add("threads", "", &C::threads, Range::closed(1, 64), "ours", "threads the ants walk on");
     t.add("parallel_min_work", "", &C::parallel_min_work, Range::at_least(0), "ours",
           "ants x free cells below which one thread is used");
+    t.add("eta_to_goal", "", &C::eta_to_goal, Range{}, "ours (paper eq. 7: between cells)",
+          "eta = 1 / distance to the goal (else 1 / distance between the cells)");
+    t.add("backtrack", "", &C::backtrack, Range{}, "ours (paper: not described)",
+          "an ant in a dead end steps back (else it dies)");
     return t;
   }();
   return table;
@@ -97,7 +129,8 @@ Plan Caco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t seed
   settings.walk_step_cap = config_.walk_step_cap > 0 ? config_.walk_step_cap : graph.uncapped_walk();
   settings.keep_all_paths = true;
   settings.alpha = config_.alpha;
-  detail::Colony colony(graph, settings, caco_weights(graph, config_.beta));
+  settings.backtrack = config_.backtrack;
+  detail::Colony colony(graph, settings, caco_weights(graph, config_.beta, config_.eta_to_goal));
 
   // Initial pheromone Q / (rho * L), L the straight start-goal distance in km: the level one
   // ant per edge and iteration would sustain, so early deposits are neither lost nor dominant.

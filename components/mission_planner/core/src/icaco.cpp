@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <vector>
 
 #include "ant_colony.hpp"
@@ -40,7 +41,8 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
   }
   std::vector<double> bend(static_cast<std::size_t>(classes));
   for (int k = 0; k < classes; ++k) {
-    bend[static_cast<std::size_t>(k)] = (k > 0 ? c.turn_cost : 0.0) + c.turn_angle_cost_per_rad * g.turn_angle_rad(k);
+    const double angle = g.turn_angle_rad(k) * (c.turn_angle_in_degrees ? 180.0 / std::numbers::pi : 1.0);
+    bend[static_cast<std::size_t>(k)] = (k > 0 ? c.turn_cost : 0.0) + c.turn_angle_cost_per_rad * angle;
   }
   std::vector<double> weight(static_cast<std::size_t>(g.cells * dirs * classes), 0.0);
   const double kNone = -std::numeric_limits<double>::infinity();
@@ -54,7 +56,8 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
         double lw = kNone;
         if (j >= 0 && j != g.goal) {  // the goal is taken at once, never weighed
           const double dj = d_goal[static_cast<std::size_t>(j)];
-          lw = -c.beta * std::log(dj * dj * dj + bend[static_cast<std::size_t>(k)]) +
+          const double dp = c.goal_distance_power == 3.0 ? dj * dj * dj : std::pow(dj, c.goal_distance_power);
+          lw = -c.beta * std::log(dp + bend[static_cast<std::size_t>(k)]) +
                log_phi[static_cast<std::size_t>(j)];
           if (c.move_cost_exponent > 0.0) {
             lw -= c.move_cost_exponent * std::log(g.move_cost[static_cast<std::size_t>(i * dirs + d)] / min_move);
@@ -133,6 +136,47 @@ IcacoConfig IcacoConfig::paper() {
   return c;
 }
 
+const std::vector<IcacoReading>& icaco_readings() {
+  static const std::vector<IcacoReading> readings = [] {
+    const auto make = [](bool sigma, bool degrees, bool d1, bool die) {
+      IcacoConfig c = IcacoConfig::paper();
+      if (sigma) c.centre_line_sigma_per_distance = 0.25;
+      if (degrees) c.turn_angle_in_degrees = true;
+      if (d1) c.goal_distance_power = 1.0;
+      if (die) c.backtrack = false;
+      return c;
+    };
+    constexpr std::string_view kSigma =
+        "eq. 10: phi follows N(0, 1) of the distance to the centre line; read with sigma = 0.25 x the start-goal "
+        "distance (cells), not one cell";
+    constexpr std::string_view kDegrees = "eq. 9: psi multiplies the turning angle; read in degrees, not radians";
+    constexpr std::string_view kD1 = "eq. 9: d_jE^3; read as d_jE (the cube as a typo)";
+    return std::vector<IcacoReading>{
+        {"paper", "Table 2 and eq. 9-11 word for word: d^3, theta in radians, N(0, 1) in cells, dead ends backtrack",
+         "nothing", make(false, false, false, false)},
+        {"paper-sigma", kSigma, "centre_line_sigma_per_distance 0.25", make(true, false, false, false)},
+        {"paper-degrees", kDegrees, "turn_angle_in_degrees", make(false, true, false, false)},
+        {"paper-d1", kD1, "goal_distance_power 1", make(false, false, true, false)},
+        {"paper-sigma-degrees", "paper-sigma and paper-degrees together", "both", make(true, true, false, false)},
+        {"paper-sigma-d1", "paper-sigma and paper-d1 together", "both", make(true, false, true, false)},
+        {"paper-d1-degrees", "paper-d1 and paper-degrees together", "both", make(false, true, true, false)},
+        {"paper-sigma-d1-degrees", "all three readings of eq. 9 and 10 together", "all three",
+         make(true, true, true, false)},
+        {"paper-die", "section 3.2: ICACO avoids deadlock by its heuristic, no step back is described; an ant in a "
+                      "dead end dies",
+         "backtrack false", make(false, false, false, true)},
+    };
+  }();
+  return readings;
+}
+
+std::optional<IcacoConfig> icaco_reading(std::string_view name) {
+  for (const IcacoReading& r : icaco_readings()) {
+    if (r.name == name) return r.config;
+  }
+  return std::nullopt;
+}
+
 const params::Table<IcacoConfig>& icaco_params() {
   using params::Range;
   using C = IcacoConfig;
@@ -168,6 +212,12 @@ const params::Table<IcacoConfig>& icaco_params() {
     t.add("threads", "", &C::threads, Range::closed(1, 64), "ours", "threads the ants walk on");
     t.add("parallel_min_work", "", &C::parallel_min_work, Range::at_least(0), "ours",
           "ants x free cells below which one thread is used");
+    t.add("goal_distance_power", "", &C::goal_distance_power, Range::closed(0, 6), "paper eq. 9 (3); a reading",
+          "eta = 1 / (d_jE^this + cost(bend))");
+    t.add("turn_angle_in_degrees", "", &C::turn_angle_in_degrees, Range{}, "a reading (paper: no unit)",
+          "eq. 9's theta in degrees (else radians)");
+    t.add("backtrack", "", &C::backtrack, Range{}, "ours (paper: not described)",
+          "an ant in a dead end steps back (else it dies)");
     return t;
   }();
   return table;
@@ -195,6 +245,7 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
     settings.walk_step_cap = std::min(settings.walk_step_cap, std::max(by_factor, 8));
   }
   settings.alpha = config_.alpha;
+  settings.backtrack = config_.backtrack;
   detail::Colony colony(graph, settings, icaco_weights(graph, config_, sigma));
 
   // Initial pheromone: the MMAS-style tau_max estimate Q / (rho * F), with F estimated from

@@ -63,6 +63,16 @@ PlanFunction colony_planner(const std::atomic<bool>* cancel) {
 
 PlanFunction icaco_planner(const std::atomic<bool>* cancel) { return colony_planner<Icaco>(cancel); }
 
+PlanFunction icaco_planner(const IcacoConfig& config, const std::atomic<bool>* cancel) {
+  return [config, cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
+    const EdgeCosts costs(map, model);
+    const Icaco colony(config);
+    Bounds bounds;
+    bounds.cancel = cancel;
+    return answer_of(colony.plan({&map, &costs, start, goal}, bounds, seed));
+  };
+}
+
 PlanFunction caco_planner(const std::atomic<bool>* cancel) { return colony_planner<Caco>(cancel); }
 
 PlanFunction exact_planner(const std::atomic<bool>* cancel) {

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "hexnav/mission_planner/plan.hpp"
 
@@ -62,6 +64,15 @@ struct IcacoConfig {
   int threads = 2;
   long long parallel_min_work = 20000;
 
+  // Readings of the paper's ambiguous sentences (docs/model.md "Readings"); the defaults are
+  // the literal reading, in every preset. The power of d_jE in eq. 9 (the paper's 3; 1 reads
+  // it as a plain distance).
+  double goal_distance_power = 3.0;
+  // The unit of theta in eq. 9's psi * theta: radians (false) or degrees (true).
+  bool turn_angle_in_degrees = false;
+  // A walk in a dead end (Fig. 3) steps back (true) or the ant dies there (false).
+  bool backtrack = true;
+
   // Table 2 exactly: alpha 1.5, beta 7, rho 0.3, Q 1, phi 0.5, psi 0.5, 100 iterations,
   // ants = free cells / 6, N(0, 1), one thread, no extensions.
   static IcacoConfig paper();
@@ -71,6 +82,21 @@ struct IcacoConfig {
   // nullopt when usable, else a message naming the bad field.
   std::optional<std::string> validate() const;
 };
+
+// A named reading of the paper's ICACO (docs/model.md "Readings"): Table 2 with the paper's
+// ambiguous parts read one way. `reads` paraphrases the sentence read, `changes` says what
+// differs from the literal reading "paper".
+struct IcacoReading {
+  std::string_view name;
+  std::string_view reads;
+  std::string_view changes;
+  IcacoConfig config;
+};
+// paper (literal, IcacoConfig::paper()), paper-sigma, paper-degrees, paper-d1, their
+// combinations and paper-die; each starts from IcacoConfig::paper().
+const std::vector<IcacoReading>& icaco_readings();
+// The reading's config, nullopt for an unknown name.
+std::optional<IcacoConfig> icaco_reading(std::string_view name);
 
 // IcacoConfig's parameter table (common/param_table.hpp): validate(), the CLI's ranges,
 // docs/mission-planner.md#parameters.

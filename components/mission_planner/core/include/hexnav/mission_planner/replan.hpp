@@ -10,6 +10,7 @@
 
 #include "hexnav/common/cost.hpp"
 #include "hexnav/common/map.hpp"
+#include "hexnav/mission_planner/icaco.hpp"
 
 namespace hexnav::planner {
 
@@ -27,6 +28,8 @@ using PlanFunction = std::function<PlanAnswer(const Map& map, const CostModel& m
 // answers no cells ("cancelled"); an uncancelled one is the same with or without the flag.
 // ICACO with its default preset (docs/mission-planner.md), the mission planner's algorithm.
 PlanFunction icaco_planner(const std::atomic<bool>* cancel = nullptr);
+// ICACO with the given config (a preset or a reading, e.g. IcacoConfig::paper() for Table 2).
+PlanFunction icaco_planner(const IcacoConfig& config, const std::atomic<bool>* cancel = nullptr);
 // The classic CACO baseline (Table 1 parameters).
 PlanFunction caco_planner(const std::atomic<bool>* cancel = nullptr);
 // Exact Dijkstra (fast, for tests that are about flying, not planning).

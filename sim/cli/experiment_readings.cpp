@@ -1,0 +1,336 @@
+// `hexnav experiment readings` (docs/experiments.md "readings"): Table 3 for every named
+// reading of the paper's ICACO and every CACO baseline, on the library's maps, on the same maps
+// in the paper's world (threat cores blocked) and on generated maps built in the paper's terms,
+// then a verdict per claim of the paper naming the readings under which it holds.
+#include <algorithm>
+#include <set>
+
+#include "experiments.hpp"
+#include "hexnav/mission_planner/caco.hpp"
+#include "hexnav/mission_planner/icaco.hpp"
+#include "hexnav/scengen/generator.hpp"
+
+namespace hexnav::cli::experiments {
+
+namespace {
+
+struct ReadingMap {
+  std::string name;    // the Context's scenario name
+  std::string family;  // "library", "paper world", "paper terms"
+  int scale = 20;
+};
+
+// Largest distance, in cells, from a path's cells to the start-goal segment.
+double max_off_line_cells(const Scenario& s, const std::vector<Cell>& cells) {
+  const Grid& g = s.map.grid();
+  const Vec2 a = g.center(s.start);
+  const Vec2 b = g.center(s.goal);
+  const Vec2 ab = b - a;
+  double worst = 0.0;
+  for (const Cell& c : cells) {
+    const Vec2 p = g.center(c);
+    const double len2 = ab.dot(ab);
+    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    worst = std::max(worst, distance(p, a + ab * t));
+  }
+  return worst / g.spacing_m();
+}
+
+// A map in the paper's terms: a generated rows x rows hex map (obstacle density 0.2, three
+// threat zones), its threat cores blocked (paper_world), whose exact optimum stays within
+// 10 % of the start-goal distance of the centre line (eq. 10's differential search assumes
+// it). The first generator seed from 1 that qualifies; the same every run.
+Scenario paper_terms_map(int rows) {
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    scengen::GeneratorParams p;
+    p.name = "paper-terms-" + std::to_string(rows);
+    p.seed = seed;
+    p.rows = rows;
+    p.cols = rows;
+    p.obstacle_density = 0.2;
+    p.threat_count = 3;
+    p.threat_radius_min_cells = 2.0;
+    p.threat_radius_max_cells = 4.0;
+    auto g = scengen::generate(p);
+    if (!g) continue;
+    int open = 0;
+    auto w = paper_world(*g, 0.5, &open);
+    if (!w || open > 0) continue;  // every core blocked, as in the paper
+    const LoadedScenario ls(*w);
+    const planner::Plan opt = planner::plan_exact(ls.problem(), {});
+    if (opt.cells.empty()) continue;
+    const Grid& grid = w->map.grid();
+    const double sg = distance(grid.center(w->start), grid.center(w->goal)) / grid.spacing_m();
+    const double off = max_off_line_cells(*w, opt.cells);
+    // Near the line, but not on it: a straight free corridor tests nothing.
+    if (off <= 0.1 * sg && off >= 1.0) {
+      Scenario s = std::move(w).value();
+      s.name = "paper-terms-" + std::to_string(rows) + " (generator seed " + std::to_string(seed) + ")";
+      return s;
+    }
+  }
+  throw InputError("readings: no generator seed in 1..400 gives a " + std::to_string(rows) + " x " +
+                   std::to_string(rows) + " map whose optimum stays near the centre line");
+}
+
+std::vector<ReadingMap> reading_maps(Context& ctx, const std::vector<int>& scales) {
+  std::vector<ReadingMap> maps;
+  for (int n : scales) {
+    const std::string lib = "terrain-" + std::to_string(n);
+    maps.push_back({lib, "library", n});
+  }
+  for (int n : scales) {
+    const std::string lib = "terrain-" + std::to_string(n);
+    const std::string name = lib + "-paper-world";
+    if (!ctx.has_scenario(name)) {
+      int open = 0;
+      auto w = paper_world(ctx.scenario(lib).scenario(), 0.5, &open);
+      if (!w) throw InputError(w.error().to_string());
+      std::optional<Scenario> world = std::move(w).value();
+      world->name = lib + " paper world (" + std::to_string(open) + " core cells left open to keep the goal reachable)";
+      ctx.put_scenario(name, std::move(*world));
+    }
+    maps.push_back({name, "paper world", n});
+  }
+  for (int n : scales) {
+    const std::string name = "paper-terms-" + std::to_string(n);
+    if (!ctx.has_scenario(name)) ctx.put_scenario(name, paper_terms_map(n));
+    maps.push_back({name, "paper terms", n});
+  }
+  return maps;
+}
+
+PlannerSpec reading_spec(Algo algo, std::string_view reading) {
+  PlannerSpec s;
+  s.algo = algo;
+  s.preset = Preset::paper;
+  s.reading = std::string(reading);
+  return s;
+}
+
+struct Row {
+  PlannerSpec spec;
+  std::string label;
+  bool icaco = true;
+};
+
+std::vector<Row> reading_rows() {
+  std::vector<Row> rows;
+  for (const auto& r : planner::icaco_readings()) rows.push_back({reading_spec(Algo::icaco, r.name), std::string(r.name), true});
+  rows.push_back({icaco_spec(Preset::defaults), "default (tuned)", true});
+  for (const auto& r : planner::caco_readings()) rows.push_back({reading_spec(Algo::caco, r.name), std::string(r.name), false});
+  return rows;
+}
+
+struct Stats {
+  Summary sum;
+  double failed_walk_pct = 0.0;
+  double runtime_ms = 0.0;
+};
+
+Stats stats_of(const std::vector<RunResult>& runs, double optimum) {
+  Stats s;
+  s.sum = summarize(runs, optimum);
+  long long walks = 0;
+  long long failed = 0;
+  for (const RunResult& r : runs) {
+    walks += r.plan.walks;
+    failed += r.plan.failed_walks;
+    s.runtime_ms += r.plan.runtime_ms;
+  }
+  s.failed_walk_pct = walks > 0 ? 100.0 * static_cast<double>(failed) / static_cast<double>(walks) : 0.0;
+  if (!runs.empty()) s.runtime_ms /= static_cast<double>(runs.size());
+  return s;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  if (v.empty()) return "holds under none";
+  std::string out;
+  for (const std::string& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+double mean_or_inf(const std::optional<double>& v) { return v ? *v : kInf; }
+
+}  // namespace
+
+std::string experiment_readings(Context& ctx) {
+  const auto& o = ctx.options();
+  const std::vector<int> scales{20, 30};
+  const std::vector<ReadingMap> maps = reading_maps(ctx, scales);
+  const std::vector<Row> rows = reading_rows();
+
+  // stats[map][row]
+  std::map<std::string, std::map<std::string, Stats>> st;
+  std::string md = "# Readings: the paper's ICACO and CACO at their word\n\n";
+  md += "Table 3 (30 runs in the paper) for every named reading of ICACO (docs/model.md \"Readings\") and every CACO "
+        "baseline, 100 iterations each, " +
+        settings_line(ctx) + " " + command_line(ctx, "readings") + "\n\n";
+  md += "Maps: *library* (`terrain-20`, `terrain-30`: threats are passable disks with a cost); *paper world* (the "
+        "same maps with every threat core, the cells within half a zone's radius, blocked, as the paper's rule C_R "
+        "says; the rest of the zone keeps its cost); *paper terms* (generated 20 x 20 and 30 x 30 hex maps, density "
+        "0.2, three threats, cores blocked, whose exact optimum stays within 10 % of the start-goal distance of the "
+        "centre line; the generator seed is in the heading).\n\n";
+  md += "Columns: mean and sample variance of F over the runs with a path; *hits*: runs equal to the exact optimum "
+        "(1e-9 relative); *turns*: mean turns; *failed walks*: ants that did not reach the goal (dead end, or the "
+        "walk cap), in % of all walks; *paths*: runs that found a path.\n";
+  for (const ReadingMap& m : maps) {
+    const RunResult& opt = ctx.optimum(m.name);
+    const double f_opt = opt.metrics.cost.cost;
+    std::vector<std::vector<std::string>> table;
+    for (const Row& r : rows) {
+      const auto& runs = ctx.runs(m.name, r.spec, "readings: " + m.name + " " + r.label);
+      const Stats s = stats_of(runs, f_opt);
+      st[m.name][r.label] = s;
+      table.push_back({std::string(r.icaco ? "ICACO " : "") + r.label, fixed(s.sum.mean, 2), fixed(s.sum.variance, 2),
+                       std::to_string(s.sum.optimum_hits), fixed(s.sum.mean_turns, 1), fixed(s.sum.mean_gap_pct, 2),
+                       fixed(s.failed_walk_pct, 1),
+                       std::to_string(s.sum.with_path) + "/" + std::to_string(s.sum.runs), fixed(s.runtime_ms, 1)});
+    }
+    table.push_back({"exact optimum", fixed(f_opt, 2), "0", "-", std::to_string(opt.metrics.turns), "0", "-", "1/1", "-"});
+    md += "\n## " + m.family + ", " + std::to_string(m.scale) + " x " + std::to_string(m.scale) + ": `" +
+          ctx.scenario(m.name).scenario().name + "`\n\n";
+    md += markdown_table({"reading", "mean", "variance", "hits", "turns", "gap %", "failed walks %", "paths", "ms/run"},
+                         table);
+  }
+
+  // Fig. 6's ranges, per ICACO reading, on each family's 20 x 20 map: Table 1's base (alpha 1,
+  // beta 7, rho 0.3, 55 ants) with one parameter at a time on the ends and middle of the range.
+  const int sweep_runs = std::max(1, o.runs / 3);
+  struct Value {
+    std::string param;
+    double v;
+  };
+  const std::vector<Value> values{{"alpha", 1.0}, {"alpha", 1.5}, {"alpha", 2.0}, {"beta", 5.0}, {"beta", 6.5},
+                                  {"beta", 8.0},  {"rho", 0.3},   {"rho", 0.45},  {"rho", 0.6}};
+  std::map<std::string, std::map<std::string, std::pair<int, int>>> range_hits;  // [map][reading] = (values hit, values)
+  std::vector<std::vector<std::string>> fig6;
+  for (const ReadingMap& m : maps) {
+    if (m.scale != scales.front()) continue;
+    const double f_opt = ctx.optimum(m.name).metrics.cost.cost;
+    for (const Row& r : rows) {
+      if (!r.icaco) continue;
+      int hit_values = 0;
+      int total_hits = 0;
+      std::string worst;
+      for (const Value& v : values) {
+        PlannerSpec spec = r.spec;
+        spec.alpha = 1.0;
+        spec.beta = 7.0;
+        spec.rho = 0.3;
+        spec.ants = 55;
+        if (v.param == "alpha") spec.alpha = v.v;
+        if (v.param == "beta") spec.beta = v.v;
+        if (v.param == "rho") spec.rho = v.v;
+        const auto& runs = ctx.runs_n(m.name, spec, sweep_runs,
+                                      "readings fig. 6: " + m.name + " " + r.label + " " + v.param + " " + fixed(v.v, 2));
+        const Summary s = summarize(runs, f_opt);
+        total_hits += s.optimum_hits;
+        if (s.optimum_hits > 0) {
+          ++hit_values;
+        } else if (worst.empty()) {
+          worst = v.param + " " + viz::format_number(v.v, 2);
+        }
+      }
+      range_hits[m.name][r.label] = {hit_values, static_cast<int>(values.size())};
+      fig6.push_back({m.family + " `" + m.name + "`", r.label,
+                      std::to_string(hit_values) + "/" + std::to_string(values.size()),
+                      std::to_string(total_hits) + "/" + std::to_string(sweep_runs * static_cast<int>(values.size())),
+                      worst.empty() ? "-" : worst});
+    }
+  }
+  md += "\n## Fig. 6's ranges per reading\n\n";
+  md += "Each 20 x 20 map, each ICACO reading with Table 1's base (alpha 1, beta 7, rho 0.3, 55 ants; the default "
+        "preset keeps its extensions) and one of alpha in {1, 1.5, 2}, beta in {5, 6.5, 8}, rho in {0.3, 0.45, 0.6}; " +
+        std::to_string(sweep_runs) + " runs per value (seeds " + std::to_string(o.seed) + ".." +
+        std::to_string(o.seed + static_cast<std::uint64_t>(sweep_runs) - 1) +
+        "). *Values that hit*: values at which at least one run found the exact optimum.\n\n";
+  md += markdown_table({"map", "reading", "values that hit", "hits / runs", "first value with no hit"}, fig6);
+
+  // ---- verdicts ---------------------------------------------------------------------------
+  const std::vector<std::string> families{"library", "paper world", "paper terms"};
+  const auto family_maps = [&](const std::string& f) {
+    std::vector<const ReadingMap*> v;
+    for (const ReadingMap& m : maps) {
+      if (m.family == f) v.push_back(&m);
+    }
+    return v;
+  };
+  std::vector<std::string> caco_names;
+  for (const Row& r : rows) {
+    if (!r.icaco) caco_names.push_back(r.label);
+  }
+  std::vector<std::vector<std::string>> verdict;
+  for (const std::string& f : families) {
+    const auto fm = family_maps(f);
+    const std::string where = f + " (" + std::to_string(fm.size()) + " maps)";
+    // 1. ICACO beats CACO: lower mean and variance than the baseline on every map of the family.
+    for (const std::string& caco : {std::string("caco-paper"), std::string("caco")}) {
+      std::vector<std::string> beats;
+      std::vector<std::string> fewer;
+      for (const Row& r : rows) {
+        if (!r.icaco) continue;
+        bool b = true;
+        bool t = true;
+        for (const ReadingMap* m : fm) {
+          const Stats& a = st[m->name][r.label];
+          const Stats& c = st[m->name][caco];
+          b = b && a.sum.with_path == a.sum.runs &&
+              mean_or_inf(a.sum.mean) < mean_or_inf(c.sum.mean) &&
+              mean_or_inf(a.sum.variance) <= mean_or_inf(c.sum.variance);
+          t = t && mean_or_inf(a.sum.mean_turns) < mean_or_inf(c.sum.mean_turns);
+        }
+        if (b) beats.push_back(r.label);
+        if (t) fewer.push_back(r.label);
+      }
+      verdict.push_back({"ICACO beats CACO (lower mean and variance, Table 3)", where, caco, join(beats)});
+      verdict.push_back({"ICACO makes fewer turns than CACO (Table 3)", where, caco, join(fewer)});
+    }
+    // 2. 30/30 hits at 20 x 20 and 26/30 at 30 x 30 (scaled to the run count).
+    std::vector<std::string> hits;
+    for (const Row& r : rows) {
+      if (!r.icaco) continue;
+      bool ok = true;
+      for (const ReadingMap* m : fm) {
+        const Stats& a = st[m->name][r.label];
+        const int need = m->scale == 20 ? a.sum.runs : (26 * a.sum.runs + 29) / 30;
+        ok = ok && a.sum.optimum_hits >= need;
+      }
+      if (ok) hits.push_back(r.label);
+    }
+    verdict.push_back({"ICACO hits the optimum 30/30 (20 x 20) and 26/30 (30 x 30)", where, "-", join(hits)});
+    // 3. Fig. 8: CACO fails to plan a feasible path on 30 x 30 (some run ends without one).
+    std::vector<std::string> deadlock;
+    for (const std::string& caco : caco_names) {
+      for (const ReadingMap* m : fm) {
+        if (m->scale != scales.back()) continue;
+        const Stats& c = st[m->name][caco];
+        if (c.sum.with_path < c.sum.runs) {
+          deadlock.push_back(caco + " (" + std::to_string(c.sum.runs - c.sum.with_path) + "/" +
+                             std::to_string(c.sum.runs) + " runs without a path)");
+        }
+      }
+    }
+    verdict.push_back({"Fig. 8: CACO fails to plan a feasible path (30 x 30)", where, "CACO baselines", join(deadlock)});
+    // 4. Fig. 6: every value in alpha [1, 2], beta [5, 8], rho [0.3, 0.6] finds the optimum.
+    std::vector<std::string> ranges;
+    for (const ReadingMap* m : fm) {
+      if (m->scale != scales.front()) continue;
+      for (const Row& r : rows) {
+        if (!r.icaco) continue;
+        const auto [hit, total] = range_hits[m->name][r.label];
+        if (hit == total) ranges.push_back(r.label);
+      }
+    }
+    verdict.push_back({"Fig. 6: alpha in [1, 2], beta in [5, 8], rho in [0.3, 0.6] find the optimum (20 x 20)", where,
+                       "-", join(ranges)});
+  }
+  md += "\n## Verdict, claim by claim\n\n";
+  md += "A claim *holds under* a reading when it holds on every map of the family (both scales). ICACO rows need a "
+        "path in every run to beat a CACO; \"default (tuned)\" is hexnav's preset, not a reading of the paper, and "
+        "is listed for scale.\n\n";
+  md += markdown_table({"claim", "maps", "against", "holds under"}, verdict);
+  return md;
+}
+
+}  // namespace hexnav::cli::experiments
