@@ -376,14 +376,75 @@ TEST_CASE("hexnav fly: bad uav parameters and bad flags exit 2 naming the proble
   CHECK(not_dir.err.find("not a directory") != std::string::npos);
 }
 
+TEST_CASE("hexnav plan --reading and --world: the reading is run and named, a bad one exits 2", "[cli][readings]") {
+  TempDir dir;
+  const auto r = run_hexnav({"plan", library_scenario("terrain-20").string(), "--reading", "paper-d1-degrees",
+                             "--iterations", "5", "--json", (dir / "r.json").string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("d^1, theta in degrees") != std::string::npos);
+  const json j = json::parse(hexnav::test::read_text(dir / "r.json"));
+  CHECK(j.at("reading") == "paper-d1-degrees");
+
+  const auto c = run_hexnav({"plan", library_scenario("terrain-20").string(), "--algo", "caco", "--reading",
+                             "caco-paper-die", "--iterations", "3"});
+  INFO(c.err);
+  CHECK(c.out.find("ants 55, eta 1/d_ij, no backtracking") != std::string::npos);
+
+  const auto bad = run_hexnav({"plan", library_scenario("terrain-20").string(), "--algo", "caco", "--reading", "paper"});
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("not a reading of caco") != std::string::npos);
+  CHECK(bad.err.find("caco-paper-die") != std::string::npos);
+
+  // The paper's world blocks the threat cores: the exact optimum cannot get cheaper, and its
+  // cells avoid every cell the world blocked.
+  const auto h = run_hexnav({"plan", library_scenario("terrain-20").string(), "--algo", "exact", "--json",
+                             (dir / "h.json").string()});
+  const auto p = run_hexnav({"plan", library_scenario("terrain-20").string(), "--algo", "exact", "--world", "paper",
+                             "--json", (dir / "p.json").string()});
+  REQUIRE(h.status == 0);
+  REQUIRE(p.status == 0);
+  const double fh = json::parse(hexnav::test::read_text(dir / "h.json")).at("optimum").at("cost").get<double>();
+  const double fp = json::parse(hexnav::test::read_text(dir / "p.json")).at("optimum").at("cost").get<double>();
+  CHECK(fp >= fh - 1e-9);
+  const auto free_cells = [](const std::string& out) {
+    const auto at = out.find(" free cells");
+    REQUIRE(at != std::string::npos);
+    auto from = out.rfind(' ', at - 1);
+    return std::stoi(out.substr(from + 1, at - from - 1));
+  };
+  CHECK(free_cells(p.out) < free_cells(h.out));
+}
+
+TEST_CASE("hexnav experiment readings writes Table 3 per reading and the verdicts", "[cli][readings]") {
+  TempDir dir;
+  const auto r = run_hexnav({"experiment", "readings", "--runs", "1", "--jobs", "1", "--out", (dir / "exp").string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string md = hexnav::test::read_text(dir / "exp" / "readings.md");
+  for (const char* row : {"| ICACO paper |", "| ICACO paper-sigma |", "| ICACO paper-degrees |", "| ICACO paper-d1 |",
+                          "| ICACO paper-die |", "| caco |", "| caco-paper |", "| caco-paper-die |"}) {
+    INFO(row);
+    CHECK(md.find(row) != std::string::npos);
+  }
+  CHECK(md.find("## paper world, 30 x 30") != std::string::npos);
+  CHECK(md.find("## paper terms, 20 x 20") != std::string::npos);
+  CHECK(md.find("## Verdict, claim by claim") != std::string::npos);
+  CHECK(md.find("| Fig. 8: CACO fails to plan a feasible path (30 x 30) |") != std::string::npos);
+  CHECK(md.find("| ICACO makes fewer turns than CACO (Table 3) |") != std::string::npos);
+}
+
 TEST_CASE("hexnav experiment table4 writes the table, the pictures and the flown scenarios", "[cli][fly]") {
   TempDir dir;
   const auto r = run_hexnav({"experiment", "table4", "--out", (dir / "exp").string()});
   INFO(r.err);
   REQUIRE(r.status == 0);
   const std::string md = hexnav::test::read_text(dir / "exp" / "table4.md");
-  CHECK(md.find("| 20x20 | 3 |") != std::string::npos);
-  CHECK(md.find("| 30x30 | 0 |") != std::string::npos);
+  CHECK(md.find("| default | 20x20 | 3 |") != std::string::npos);
+  CHECK(md.find("| default | 30x30 | 0 |") != std::string::npos);
+  // Table 2's preset flies beside the default (the paper says it flew Table 2).
+  CHECK(md.find("| paper (Table 2) | 30x30 | 3 |") != std::string::npos);
+  CHECK(std::filesystem::exists(dir / "exp" / "table4-paper-terrain-30-popups-3.svg"));
   CHECK(md.find("paper cost") != std::string::npos);
   CHECK(std::filesystem::exists(dir / "exp" / "table4-terrain-30-popups-3.svg"));
   CHECK(std::filesystem::exists(dir / "exp" / "table4-terrain-30-popups-3-speed.svg"));

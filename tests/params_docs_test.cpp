@@ -46,8 +46,8 @@ TEST_CASE("the generated tables list every parameter of the components' tables",
     CHECK_THAT(md, Catch::Contains("| `" + p.name + "` |"));
   }
   CHECK(hexnav::executive::executive_params().params().size() == 29);
-  CHECK(hexnav::planner::icaco_params().params().size() == 20);
-  CHECK(hexnav::planner::caco_params().params().size() == 9);
+  CHECK(hexnav::planner::icaco_params().params().size() == 23);
+  CHECK(hexnav::planner::caco_params().params().size() == 11);
   const std::string cli = hexnav::planner::adapter::planner_service_params().markdown_cli();
   CHECK_THAT(cli, Catch::Contains("| `--status-period` | s | 1 | [0.01, 3600] |"));
   CHECK_THAT(cli, Catch::Contains("| `--domain` |  | 0 | 4294967295 (Cyclone's default) or 0..230 |"));

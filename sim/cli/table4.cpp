@@ -35,7 +35,44 @@ const PaperRow kPaper30[] = {{76.70, 235.62, {40.51, 36.22, 23, 26.03, 6.95, 87,
                              {78.26, 266.58, {40.51, 55.54, 25.96, 25.4, 7.16, 95.82, 16.19}},
                              {79.07, 279.08, {40.51, 55.54, 25.96, 25.4, 7.16, 107.38, 17.13}}};
 
+// ICACO alone (no IDWA): the vehicle follows the planned cells' polyline at cruise speed and
+// does not react to pop-ups. Counts the pop-ups it is inside of after they appear (entered,
+// or born on it) and the seconds spent inside, sampled every 0.1 s: what IDWA is there to remove.
+struct CellFollowing {
+  int incursions = 0;
+  double inside_s = 0.0;
+};
+CellFollowing follow_cells(const Grid& grid, const std::vector<Cell>& cells, const std::vector<Popup>& popups,
+                           double speed_mps) {
+  CellFollowing out;
+  if (cells.size() < 2 || speed_mps <= 0) return out;
+  constexpr double kDt = 0.1;
+  std::vector<bool> was_inside(popups.size(), false);
+  std::vector<bool> counted(popups.size(), false);
+  double t = 0.0;
+  for (std::size_t i = 0; i + 1 < cells.size(); ++i) {
+    const Vec2 a = grid.center(cells[i]);
+    const Vec2 b = grid.center(cells[i + 1]);
+    const double len = distance(a, b);
+    for (double s = 0.0; s < len; s += speed_mps * kDt, t += kDt) {
+      const Vec2 p = a + (b - a) * (s / len);
+      for (std::size_t k = 0; k < popups.size(); ++k) {
+        const bool inside = t >= popups[k].appear_s && distance(p, popups[k].center_m) < popups[k].radius_m;
+        if (inside) out.inside_s += kDt;
+        if (inside && !was_inside[k] && !counted[k]) {
+          ++out.incursions;
+          counted[k] = true;
+        }
+        was_inside[k] = inside;
+      }
+    }
+  }
+  return out;
+}
+
 struct Job {
+  std::vector<Cell> plan_cells;  // the global plan (ICACO alone flies it as is)
+  double cruise_mps = 0.0;
   std::string preset;  // "default" or "paper" (Table 2)
   std::string map;    // scenario name in the library
   std::string scale;  // "20x20"
@@ -78,6 +115,8 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
     for (int k = 0; k <= 3; ++k) {
       Job j;
       j.preset = preset;
+      j.plan_cells = plan.cells;
+      j.cruise_mps = cfg->limits.v_max_mps;
       j.map = name;
       j.scale = scale;
       j.popups = k;
@@ -126,7 +165,9 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
                      fixed(r.cost.length_km, 2), fixed(r.min_clearance_m, 1),
                      std::isfinite(r.min_popup_clearance_m) ? fixed(r.min_popup_clearance_m, 1) : "-",
                      std::to_string(r.violations), std::to_string(r.replans), std::to_string(r.idwa.fallbacks),
-                     fixed(r.cycle.p99_us, 0), r.end_reason});
+                     fixed(r.cycle.p99_us, 0), r.end_reason, std::to_string(r.incursions)});
+    const CellFollowing alone = follow_cells(j.scenario.map.grid(), j.plan_cells, j.scenario.popups, j.cruise_mps);
+    extra.back().push_back(std::to_string(alone.incursions) + " (" + fixed(alone.inside_s, 1) + " s)");
     const std::string stem = "table4-" + j.scenario.name;
     for (const auto& [suffix, content] : {std::pair<std::string, std::string>{".svg", flight::flight_svg(j.scenario, r)},
                                           {"-speed.svg", flight::speed_svg(j.scenario, r)},
@@ -153,8 +194,13 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
                        rows);
   md += "\nBeyond the paper:\n\n";
   md += markdown_table({"preset", "scale", "pop-ups", "reached", "planned F", "flown km", "min clearance (m)", "min to pop-ups (m)",
-                        "violations", "replans", "IDWA fallbacks", "cycle p99 (us)", "end"},
+                        "violations", "replans", "IDWA fallbacks", "cycle p99 (us)", "end", "ICACO-IDWA incursions",
+                        "ICACO alone: incursions (s inside)"},
                        extra);
+  md += "\n*ICACO alone*: the same plan flown cell centre to cell centre at v_max with no IDWA and no replans "
+        "(the paper's \"ICACO cannot avoid the newly emerging threat\"): pop-ups it is inside of after they appear, "
+        "and the seconds inside, sampled every 0.1 s. *ICACO-IDWA incursions*: pop-ups born on or too close to the "
+        "flying vehicle (docs/flight.md#pop-ups).\n";
   md += "\n" + pictures;
   return md;
 }
