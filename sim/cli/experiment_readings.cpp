@@ -168,7 +168,8 @@ std::string experiment_readings(Context& ctx) {
         settings_line(ctx) + " " + command_line(ctx, "readings") + "\n\n";
   md += "Maps: *library* (`terrain-20`, `terrain-30`: threats are passable disks with a cost); *paper world* (the "
         "same maps with every threat core, the cells within half a zone's radius, blocked, as the paper's rule C_R "
-        "says; the rest of the zone keeps its cost); *paper terms* (generated 20 x 20 and 30 x 30 hex maps, density "
+        "says, but for the cells whose blocking would cut the goal off, counted in the heading; the rest of the zone "
+        "keeps its cost); *paper terms* (generated 20 x 20 and 30 x 30 hex maps, density "
         "0.2, three threats, cores blocked, whose exact optimum stays within 10 % of the start-goal distance of the "
         "centre line; the generator seed is in the heading).\n\n";
   md += "Columns: mean and sample variance of F over the runs with a path; *hits*: runs equal to the exact optimum "

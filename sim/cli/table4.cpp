@@ -184,7 +184,7 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
   std::string md = "# Table 4: ICACO-IDWA with pop-up threats\n\n";
   md += "Each scale flies the ICACO path (the default preset, and Table 2's paper preset, which the paper says it "
         "used; seed " + std::to_string(seed) +
-        ") with IDWA at 0.1 s, with 0, 1, 2 and 3 pop-ups placed across that path by `place_popups` across that preset's own path (seed " +
+        ") with IDWA at 0.1 s, with 0, 1, 2 and 3 pop-ups placed by `place_popups` across that preset's own path (seed " +
         std::to_string(seed) + "; each row adds one to the row before). Costs are F of the flown trajectory; times are "
         "simulated seconds; sub-path i runs from key node i to i+1 (across replans). The scenario files flown are "
         "written beside this table (`table4-*.yaml`): `hexnav fly` on one reproduces its row. `hexnav experiment table4 --seed " +
