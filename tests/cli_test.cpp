@@ -434,6 +434,20 @@ TEST_CASE("hexnav experiment readings writes Table 3 per reading and the verdict
   CHECK(md.find("| ICACO makes fewer turns than CACO (Table 3) |") != std::string::npos);
 }
 
+TEST_CASE("hexnav experiment sweeps writes the phi, psi, sigma, ants and 50 x 50 tables", "[cli][readings]") {
+  TempDir dir;
+  const auto r = run_hexnav({"experiment", "sweeps", "--runs", "1", "--jobs", "1", "--out", (dir / "exp").string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string md = hexnav::test::read_text(dir / "exp" / "sweeps.md");
+  for (const char* h : {"## phi:", "## psi:", "## sigma:", "## ants:", "## 50 x 50"}) {
+    INFO(h);
+    CHECK(md.find(h) != std::string::npos);
+  }
+  CHECK(md.find("| ICACO paper, 355 ants (Table 2) |") != std::string::npos);
+  CHECK(md.find("| `terrain-30` | default | 1/6 (113) |") != std::string::npos);
+}
+
 TEST_CASE("hexnav experiment table4 writes the table, the pictures and the flown scenarios", "[cli][fly]") {
   TempDir dir;
   const auto r = run_hexnav({"experiment", "table4", "--out", (dir / "exp").string()});
