@@ -94,8 +94,11 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
                                       std::uint64_t seed, int jobs, const std::function<void(const std::string&)>& progress) {
   const std::pair<const char*, const char*> maps[] = {{"terrain-20", "20x20"}, {"terrain-30", "30x30"}};
   // The default preset (the mission planner's) and Table 2's, which the paper says it flew.
+  // "dwa": the default preset's plan flown by plain DWA (IdwaConfig::braking_limit off, the
+  // window of eq. 12-13 alone), for IDWA vs DWA on the same flights.
   const std::pair<std::string, planner::IcacoConfig> presets[] = {{"default", planner::IcacoConfig::defaults()},
-                                                                  {"paper", planner::IcacoConfig::paper()}};
+                                                                  {"paper", planner::IcacoConfig::paper()},
+                                                                  {"dwa", planner::IcacoConfig::defaults()}};
   std::vector<Job> work;
   for (const auto& [preset, config] : presets)
   for (const auto& [name, scale] : maps) {
@@ -135,10 +138,11 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
       Job& j = work[i];
       flight::FlightOptions fo;
       fo.exec = *executive::ExecutiveConfig::from_overrides(j.scenario.uav, j.scenario.source);
+      if (j.preset == "dwa") fo.exec.idwa.braking_limit = false;
       fo.seed = seed;
       auto r = flight::fly(j.scenario, fo,
-                           planner::icaco_planner(j.preset == "default" ? planner::IcacoConfig::defaults()
-                                                                        : planner::IcacoConfig::paper()));
+                           planner::icaco_planner(j.preset == "paper" ? planner::IcacoConfig::paper()
+                                                                      : planner::IcacoConfig::defaults()));
       std::lock_guard<std::mutex> lock(mu);
       if (r) j.result = std::move(r).value(); else j.error = r.error().to_string();
       const int n = ++done;
@@ -158,7 +162,7 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
     if (!j.result) return Error{j.scenario.name, j.error};
     const flight::FlightResult& r = *j.result;
     const PaperRow& p = (j.scale == std::string("20x20") ? kPaper20 : kPaper30)[j.popups];
-    const std::string preset = j.preset == "default" ? "default" : "paper (Table 2)";
+    const std::string preset = j.preset == "default" ? "default" : j.preset == "paper" ? "paper (Table 2)" : "default, plain DWA";
     rows.push_back({preset, j.scale, std::to_string(j.popups), fixed(r.cost.cost, 2), fixed(p.cost, 2), fixed(r.total_time_s, 1),
                     fixed(p.total_s, 2), join(r.subpath_times_s, 1), join(p.subpaths, 2)});
     extra.push_back({preset, j.scale, std::to_string(j.popups), r.reached ? "yes" : "no", fixed(r.plan_metrics.cost.cost, 2),
@@ -182,8 +186,8 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
     }
   }
   std::string md = "# Table 4: ICACO-IDWA with pop-up threats\n\n";
-  md += "Each scale flies the ICACO path (the default preset, and Table 2's paper preset, which the paper says it "
-        "used; seed " + std::to_string(seed) +
+  md += "Each scale flies the ICACO path (the default preset, Table 2's paper preset, which the paper says it "
+        "used, and the default preset's path flown by plain DWA: no braking limit, eq. 14-15; seed " + std::to_string(seed) +
         ") with IDWA at 0.1 s, with 0, 1, 2 and 3 pop-ups placed by `place_popups` across that preset's own path (seed " +
         std::to_string(seed) + "; each row adds one to the row before). Costs are F of the flown trajectory; times are "
         "simulated seconds; sub-path i runs from key node i to i+1 (across replans). The scenario files flown are "

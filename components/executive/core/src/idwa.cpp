@@ -65,6 +65,7 @@ const params::Table<IdwaConfig>& idwa_params() {
     t.add("safety_radius_m", "m", &C::safety_radius_m, Range::at_least(0), "ours (paper: none)", "hard rejection radius");
     t.add("clearance_cap_m", "m", &C::clearance_cap_m, Range::above(0), "ours", "dist term saturates here (> safety_radius_m)");
     t.add("sweep_steps", "", &C::sweep_steps, Range::closed(1, 1000), "ours", "prediction steps per swept query (<= predict_steps)");
+    t.add("braking_limit", "", &C::braking_limit, Range{}, "paper eq. 14-15", "reject candidates that cannot brake within their clearance (off: plain DWA)");
     t.rule([](const C& c) -> std::optional<std::string> {
       if (c.heading_weight + c.clearance_weight + c.speed_weight <= 0) return "heading_weight: the three weights must not all be 0";
       if (c.clearance_cap_m <= c.safety_radius_m) return "clearance_cap_m: must be above safety_radius_m";
@@ -311,7 +312,7 @@ const IdwaDecision& Idwa::step(const VehicleState& s, Vec2 local_goal_m, ThreatF
       } else if (sep_breach) {
         c.rejection = Rejection::separation;
         ++d.stats.rejected_separation;
-      } else if (iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * c.clearance_m)) {
+      } else if (config_.braking_limit && iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * c.clearance_m)) {
         // Eq. 14 (speed part), D = the rollout's predicted clearance (docs/model.md). The window's
         // lowest speed is kept: it already brakes hardest.
         c.rejection = Rejection::braking;
@@ -462,7 +463,7 @@ void Idwa::escape(const VehicleState& s, const Window& w, Vec2 centre_m, ThreatF
       } else if (sep_breach) {
         c.rejection = Rejection::separation;
         ++d.stats.rejected_separation;
-      } else if (iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * c.clearance_m)) {
+      } else if (config_.braking_limit && iv > 0 && v > std::sqrt(2.0 * limits_.decel_mps2 * c.clearance_m)) {
         c.rejection = Rejection::braking;
         ++d.stats.rejected_braking;
       } else {

@@ -227,6 +227,39 @@ TEST_CASE("No admissible rollout comes within the safety radius, braking caps sp
   CHECK(rejected_braking > 0);
 }
 
+TEST_CASE("Plain DWA (braking_limit off) drops eq. 14: no braking rejection, the safety radius stays", "[idwa]") {
+  const Map map = open_map();
+  ThreatField field(map);
+  IdwaConfig plain;
+  plain.braking_limit = false;
+  const VehicleLimits lim;
+  Idwa idwa(plain, lim);
+  Idwa full(IdwaConfig{}, lim);
+  const Vec2 obstacle = map.grid().center({5, 6});
+  Rng rng(11);
+  int faster_than_braking = 0;
+  int full_braking = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double bearing = rng.uniform(-kPi, kPi);
+    const double range = 500.0 + rng.uniform(150, 500);
+    const Vec2 p = obstacle + Vec2{std::cos(bearing), std::sin(bearing)} * range;
+    const VehicleState s = cruising(p, wrap_angle(bearing + kPi + rng.uniform(-0.3, 0.3)), rng.uniform(20, 50));
+    const IdwaDecision& d = idwa.step(s, obstacle, field);
+    CHECK(d.stats.rejected_braking == 0);
+    full_braking += full.step(s, obstacle, field).stats.rejected_braking;
+    const Window w = idwa.window(s);
+    for (const Candidate& c : idwa.candidates()) {
+      CHECK(c.rejection != Rejection::braking);
+      if (c.rejection != Rejection::none) continue;
+      if (c.v_mps > w.v_lo + 1e-9 && c.v_mps > std::sqrt(2.0 * lim.decel_mps2 * c.clearance_m) + 1e-9) {
+        ++faster_than_braking;
+      }
+    }
+  }
+  CHECK(full_braking > 0);         // the same scenes make IDWA reject for braking
+  CHECK(faster_than_braking > 0);  // and plain DWA admits those candidates
+}
+
 TEST_CASE("Swept clearance is a lower bound within a step of the per-point clearance", "[idwa]") {
   const Map map = open_map();
   ThreatField field(map);

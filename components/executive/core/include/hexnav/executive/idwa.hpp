@@ -48,6 +48,10 @@ struct IdwaConfig {
   double clearance_cap_m = 300.0;
   ClearanceMode clearance_mode = ClearanceMode::swept;
   int sweep_steps = 10;  // 1 s: the chord is at most 2.2 m off the arc at full speed and turn rate
+  // Eq. 14's braking limit (and so eq. 15's third set): a candidate faster than
+  // sqrt(2 decel clearance) is rejected. false: plain DWA, the window of eq. 12-13 alone (for
+  // the IDWA vs DWA comparison of docs/experiments.md; never for flight).
+  bool braking_limit = true;
 
   // The paper's values (same as default-constructed; named for the preset tables).
   static IdwaConfig paper() { return {}; }
