@@ -100,6 +100,16 @@ PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms) 
   };
 }
 
+PlanFunction icaco_planner(const IcacoConfig& config, const std::atomic<bool>* cancel) {
+  return [config, cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
+    const EdgeCosts costs(map, model);
+    const Icaco colony(config);
+    Bounds bounds;
+    bounds.cancel = cancel;
+    return answer_of(colony.plan({&map, &costs, start, goal}, bounds, seed));
+  };
+}
+
 PlanFunction caco_planner(const std::atomic<bool>* cancel) { return colony_planner<Caco>(cancel); }
 
 PlanFunction exact_planner(const std::atomic<bool>* cancel) {

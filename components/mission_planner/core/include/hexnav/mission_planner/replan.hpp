@@ -10,6 +10,7 @@
 
 #include "hexnav/common/cost.hpp"
 #include "hexnav/common/map.hpp"
+#include "hexnav/mission_planner/icaco.hpp"
 
 namespace hexnav::planner {
 
@@ -39,6 +40,8 @@ PlanFunction icaco_planner(const std::atomic<bool>* cancel = nullptr, double dea
 // The deadline replans get unless a mission says otherwise (the planner service's
 // --replan-deadline-ms, adapter::Mission::replan_deadline_ms).
 inline constexpr double kDefaultReplanDeadlineMs = 50.0;
+// ICACO with the given config (a preset or a reading, e.g. IcacoConfig::paper() for Table 2).
+PlanFunction icaco_planner(const IcacoConfig& config, const std::atomic<bool>* cancel = nullptr);
 // The classic CACO baseline (Table 1 parameters).
 PlanFunction caco_planner(const std::atomic<bool>* cancel = nullptr);
 // Exact Dijkstra (fast, for tests that are about flying, not planning).
