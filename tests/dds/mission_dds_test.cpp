@@ -294,6 +294,7 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   send_bad(old, false, "seq");
 
   hexnav_msg_ThreatReport t{};
+  t.source_id = 1;
   t.threat_id = 3;
   t.radius_m = std::nan("");
   t.generation = 1;

@@ -98,6 +98,7 @@ int run_intruder(int domain, const std::string& other_yaml, const fs::path& stop
     p.vehicle_id = 1;
     p.plan_id = 1000;
     hexnav_msg_ThreatReport t{};
+    t.source_id = 1;
     t.threat_id = 77;
     t.radius_m = 5000.0;
     hexnav_msg_VelocityCommand c{};

@@ -284,6 +284,7 @@ TEST_CASE("a ThreatReport written by Fast DDS on the planned path is known to th
   const m::Point2 centre = half_way(plan.key_nodes_m());
   const double radius_m = 400;
   m::ThreatReport t;
+  t.source_id(9001);  // a source of its own: the simulator's threats (source 1) stay apart
   t.threat_id(7001);
   t.stamp_ns(0);
   t.name("fastdds-sensor-1");

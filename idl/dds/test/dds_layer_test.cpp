@@ -95,6 +95,7 @@ TEST_CASE("a disposed threat reaches the reader as a not-alive notice with its k
   Reader<hexnav_msg_ThreatReport> r(p, topic, profile::threat_report());
   REQUIRE(w.wait_for_readers(1, DDS_SECS(5)));
   hexnav_msg_ThreatReport t{};
+  t.source_id = 3;
   t.threat_id = 4;
   t.radius_m = 800;
   REQUIRE(w.write(t) == DDS_RETCODE_OK);

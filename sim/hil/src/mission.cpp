@@ -27,7 +27,7 @@ Mission::Mission(const SimOptions& o, const Scenario& s, const std::string& yaml
       rec_(s, c, o.popup_guard_m, flight::FlightOptions{}.hold_settle_s),
       ground_(topics_, o),
       vehicle_(topics_, o, c.limits),
-      sensors_(topics_),
+      sensors_(topics_, o.source_id),
       clock_(topics_, o, rec_.period_s()),
       ws_(topics_.participant),
       progress_(o.progress) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "hexnav/common/cli11.hpp"
@@ -67,6 +68,10 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
                     ->capture_default_str();
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
   app.add_option("--vehicle-id", o.vehicle_id, "Vehicle id (the key of the per-vehicle topics)")->capture_default_str();
+  app.add_option("--source-id", o.source_id,
+                 "Source id of the threats it reports, > 0 (ThreatReport.source_id: several sources on one domain never collide)")
+      ->check(CLI::Range(std::uint32_t{1}, std::numeric_limits<std::uint32_t>::max()))
+      ->capture_default_str();
   app.add_option("--mission-id", o.mission_id, "Mission id, > 0 (default: from the time and the pid)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 53));
   app.add_option("--algo", algo, "Global planner the mission asks for: icaco | caco | exact")

@@ -8,7 +8,8 @@ namespace hexnav::hil {
 
 using namespace hexnav::dds;
 
-Sensors::Sensors(const SimTopics& t) : threats_(t.participant, t.threat, profile::threat_report()) {}
+Sensors::Sensors(const SimTopics& t, std::uint32_t source_id)
+    : threats_(t.participant, t.threat, profile::threat_report()), source_id_(source_id) {}
 
 void Sensors::sense(flight::FlightRecorder& recorder, double t, Vec2 vehicle_m) {
   recorder.popups_due(t, vehicle_m, [&](int i, const Popup& p) { report(i, p, t); });
@@ -16,6 +17,7 @@ void Sensors::sense(flight::FlightRecorder& recorder, double t, Vec2 vehicle_m) 
 
 void Sensors::report(int id, const Popup& p, double t) {
   hexnav_msg_ThreatReport r{};
+  r.source_id = source_id_;
   r.threat_id = id;
   r.stamp_ns = static_cast<std::int64_t>(std::llround(t * 1e9));
   set_bounded(r.name, p.name);
@@ -29,6 +31,7 @@ void Sensors::report(int id, const Popup& p, double t) {
 void Sensors::dispose_all() {
   for (int id : reported_) {
     hexnav_msg_ThreatReport key{};
+    key.source_id = source_id_;
     key.threat_id = id;
     threats_.dispose(key);
   }

@@ -1,5 +1,5 @@
 // The sensors role (sensors.hpp) and the clock's writer (sim_clock.hpp) against a peer, on DDS
-// domains 146 and 147: the pop-ups as the recorder's schedule makes them appear, as ThreatReports
+// domains 146-148: the pop-ups as the recorder's schedule makes them appear, as ThreatReports
 // with rising generations, disposed at the end; and what each SimClock sample says.
 #include <catch2/catch.hpp>
 
@@ -27,7 +27,7 @@ TEST_CASE("sensors: pop-ups written as the schedule makes them appear, deferred 
   s.popups = {{"early", far, 200.0, 1.0}, {"near-vehicle", near, 300.0, 1.0}, {"late", {3000.0, 1000.0}, 250.0, 5.0}};
   const auto config = *executive::ExecutiveConfig::from_overrides(s.uav, s.source);
   flight::FlightRecorder rec(s, config, 300.0, 10.0);
-  Sensors sensors(sides.sim);
+  Sensors sensors(sides.sim, 1);
   Reader<hexnav_msg_ThreatReport> threats(sides.peer.participant, sides.peer.threat, profile::threat_report());
   WaitSet ws(sides.peer.participant);
   ws.attach(threats.data_condition(), 1);
@@ -79,6 +79,63 @@ TEST_CASE("sensors: pop-ups written as the schedule makes them appear, deferred 
     return disposed.size() == 3;
   }));
   CHECK(disposed == std::set<int>{0, 1, 2});
+}
+
+TEST_CASE("sensors: two simulators on one domain report the same threat id without overwriting or disposing each other's", "[hil][sensors][dds]") {
+  Sides sides(148);
+  Scenario s = hexnav::test::load("u-trap-20");
+  s.popups = {{"mine", {1000.0, 1000.0}, 200.0, 1.0}};
+  Scenario other = s;
+  other.popups = {{"theirs", {3000.0, 2000.0}, 350.0, 1.0}};
+  const auto config = *executive::ExecutiveConfig::from_overrides(s.uav, s.source);
+  flight::FlightRecorder rec1(s, config, 0.0, 10.0);
+  flight::FlightRecorder rec2(other, config, 0.0, 10.0);
+  // Two simulators: two participants, sources 1 and 2, each with its pop-up 0.
+  SimTopics second(148);
+  Sensors one(sides.sim, 1);
+  Sensors two(second, 2);
+  Reader<hexnav_msg_ThreatReport> threats(sides.peer.participant, sides.peer.threat, profile::threat_report());
+  WaitSet ws(sides.peer.participant);
+  ws.attach(threats.data_condition(), 1);
+  REQUIRE(threats.wait_for_writers(2, DDS_SECS(10)));
+  using Key = std::pair<std::uint32_t, std::int32_t>;
+  std::map<Key, hexnav_msg_ThreatReport> alive;
+  std::set<Key> disposed;
+  const auto take = [&] {
+    threats.take_each([&](const hexnav_msg_ThreatReport& t, const dds_sample_info_t& info) {
+      const Key k{t.source_id, t.threat_id};
+      if (info.instance_state == DDS_IST_ALIVE && info.valid_data) alive[k] = t;
+      if (info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
+        disposed.insert(k);
+        alive.erase(k);
+      }
+    });
+  };
+  one.sense(rec1, 1.0, {9000.0, 9000.0});
+  two.sense(rec2, 1.0, {9000.0, 9000.0});
+  REQUIRE(eventually(ws, [&] {
+    take();
+    return alive.size() == 2;
+  }));
+  CHECK(std::string(alive[Key{1, 0}].name) == "mine");
+  CHECK(alive[Key{1, 0}].radius_m == 200.0);
+  CHECK(std::string(alive[Key{2, 0}].name) == "theirs");
+  CHECK(alive[Key{2, 0}].radius_m == 350.0);
+  // The first simulator's mission ends: its threat is disposed, the other's stays alive.
+  one.dispose_all();
+  REQUIRE(eventually(ws, [&] {
+    take();
+    return disposed.size() == 1;
+  }));
+  CHECK(disposed == std::set<Key>{Key{1, 0}});
+  REQUIRE(alive.size() == 1);
+  CHECK(alive.count(Key{2, 0}) == 1);
+  two.dispose_all();
+  REQUIRE(eventually(ws, [&] {
+    take();
+    return disposed.size() == 2;
+  }));
+  CHECK(alive.empty());
 }
 
 TEST_CASE("clock writer: one SimClock per tick with what was written before it, then SIM_FINISHED", "[hil][clock][dds]") {

@@ -121,6 +121,7 @@ ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_inf
     return {ThreatAction::rejected, reject("valid_data", "an alive instance without data")};
   }
   const auto bad = [](BadField r) { return ThreatResult{ThreatAction::rejected, r}; };
+  if (m.source_id == 0) return bad(reject("source_id", "must be > 0 (the writer's id)", 0.0));
   if (m.threat_id < 0) return bad(reject("threat_id", "must be >= 0", m.threat_id));
   if (!std::isfinite(m.center_m.x_m)) return bad(reject("center_m.x_m", "not finite", m.center_m.x_m));
   if (!std::isfinite(m.center_m.y_m)) return bad(reject("center_m.y_m", "not finite", m.center_m.y_m));
@@ -181,7 +182,8 @@ void fill_command(hexnav_msg_VelocityCommand& c, const ExecutiveOutput& out, con
 }
 
 void fill_replan_request(hexnav_msg_ReplanRequest& r, std::uint32_t vehicle_id, std::uint64_t mission_id,
-                         const ReplanRequest& request, std::span<const KnownPopup> known, double inflation_m) noexcept {
+                         const ReplanRequest& request, std::span<const KnownPopup> known, double inflation_m,
+                         const ThreatTable* threats) noexcept {
   r.vehicle_id = vehicle_id;
   r.stamp_ns = to_ns(request.time_s);
   r.mission_id = mission_id;
@@ -190,7 +192,10 @@ void fill_replan_request(hexnav_msg_ReplanRequest& r, std::uint32_t vehicle_id, 
   r.from_m = {request.from_m.x, request.from_m.y};
   const std::size_t n = std::min<std::size_t>({known.size(), static_cast<std::size_t>(kMaxThreats), r.avoid._maximum});
   for (std::size_t i = 0; i < n; ++i) {
-    r.avoid._buffer[i].threat_id = known[i].id;
+    // The threat's own key (source, id) when the table knows it; the core's id otherwise.
+    const KnownThreat* k = threats != nullptr ? threats->by_core_id(known[i].id) : nullptr;
+    r.avoid._buffer[i].source_id = k != nullptr ? k->source : 0U;
+    r.avoid._buffer[i].threat_id = k != nullptr ? k->id : known[i].id;
     r.avoid._buffer[i].center_m = {known[i].center_m.x, known[i].center_m.y};
     r.avoid._buffer[i].radius_m = known[i].radius_m;
   }
@@ -278,7 +283,7 @@ void describe_rejection(ErrorText& out, const hexnav_msg_FlightCommand& m, const
 
 void describe_rejection(ErrorText& out, const hexnav_msg_ThreatReport& m, const BadField& why) noexcept {
   out.clear();
-  out.add("threat_report(threat ").add_int(m.threat_id).add(")");
+  out.add("threat_report(source ").add_uint(m.source_id).add(", threat ").add_int(m.threat_id).add(")");
   add_why(out, why);
 }
 

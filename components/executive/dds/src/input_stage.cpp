@@ -1,6 +1,7 @@
 #include "hexnav/executive/adapter/input_stage.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cstring>
 
 namespace hexnav::executive::adapter {
@@ -27,7 +28,7 @@ void InputStage::poll(InputReaders& r) noexcept {
   while (r.path.take_one(path_in_, info) > 0) offer_path(info.valid_data);
   r.threat.take_each([this](const hexnav_msg_ThreatReport& m, const dds_sample_info_t& i) { offer_threat(m, i); });
   end_threats();
-  r.state.take_each([this](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) { offer_state(m, i.valid_data); });
+  r.state.take_each([this](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) { offer_state(m, i); });
   // Commands are rare: look at the reader's condition before taking (no take on an empty reader).
   if (r.command != nullptr && dds_triggered(r.command->data_condition()) > 0) {
     r.command->take_each([this](const hexnav_msg_FlightCommand& m, const dds_sample_info_t& i) { offer_command(m, i.valid_data); });
@@ -92,6 +93,7 @@ void InputStage::swap_in_mission() noexcept {
   period_ns_ = fresh->period_ns;
   period_s_ = fresh->config.idwa.control_period_s;
   limits_ = fresh->limits;
+  state_timeout_s_ = fresh->config.state_timeout_s;
   // A new mission starts its own numbering (docs/dds.md#identity-and-numbering).
   state_seq_ = 0;
   seen_state_seq_ = 0;
@@ -101,7 +103,7 @@ void InputStage::swap_in_mission() noexcept {
   seen_plan_id_ = 0;
   // The threats known now are the new executive's too.
   for (const KnownThreat& t : threats_.known()) {
-    if (!fresh->exec->report_popup(t.id, t.center_m, t.radius_m)) ++counters_.rejected_threats;
+    if (!fresh->exec->report_popup(t.core_id, t.center_m, t.radius_m)) ++counters_.rejected_threats;
   }
   LoopEvent e = event(LoopEvent::Kind::mission_started);
   e.tick = 0;
@@ -210,6 +212,7 @@ void InputStage::offer_threat(const hexnav_msg_ThreatReport& m, const dds_sample
   if (batch_.full()) end_threats();
   ThreatChange c;
   c.withdraw = res.action == ThreatAction::withdraw;
+  c.source = m.source_id;
   c.id = m.threat_id;
   c.center_m = {m.center_m.x_m, m.center_m.y_m};
   c.radius_m = m.radius_m;
@@ -222,26 +225,27 @@ void InputStage::end_threats() noexcept {
   batch_.drain([this](const ThreatChange& c) { apply_threat(c); });
 }
 
-void InputStage::refuse_threat(std::int32_t id, const char* why) noexcept {
+void InputStage::refuse_threat(std::uint32_t source, std::int32_t id, const char* why) noexcept {
   ++counters_.rejected_threats;
   scratch_error_.clear();
-  scratch_error_.add("threat_report(threat ").add_int(id).add(").threat_id: ").add(why);
+  scratch_error_.add("threat_report(source ").add_uint(source).add(", threat ").add_int(id).add(").threat_id: ").add(why);
   set_error(last_threat_error_, scratch_error_);
 }
 
 void InputStage::apply_threat(const ThreatChange& c) noexcept {
-  switch (threats_.apply(c)) {
+  KnownThreat k;
+  switch (threats_.apply(c, &k)) {
     case ThreatApplied::withdrawn:
-      if (current_ != nullptr) current_->exec->withdraw_popup(c.id);
+      if (current_ != nullptr) current_->exec->withdraw_popup(k.core_id);
       return;
     case ThreatApplied::not_known:
       return;
     case ThreatApplied::full:
-      return refuse_threat(c.id, "more than 64 threats known at once");
+      return refuse_threat(c.source, c.id, "more than 64 threats known at once");
     case ThreatApplied::added:
     case ThreatApplied::moved:
-      if (current_ != nullptr && !current_->exec->report_popup(c.id, c.center_m, c.radius_m)) {
-        refuse_threat(c.id, "the executive refused it");
+      if (current_ != nullptr && !current_->exec->report_popup(k.core_id, c.center_m, c.radius_m)) {
+        refuse_threat(c.source, c.id, "the executive refused it");
       }
       return;
   }
@@ -249,9 +253,10 @@ void InputStage::apply_threat(const ThreatChange& c) noexcept {
 
 // ---- states -----------------------------------------------------------------------------------------
 
-void InputStage::offer_state(const hexnav_msg_VehicleState& m, bool valid_data) noexcept {
+void InputStage::offer_state(const hexnav_msg_VehicleState& m, const dds_sample_info_t& info) noexcept {
   ++taken_.states;
-  if (!valid_data || m.vehicle_id != vehicle_id_) return;
+  if (m.vehicle_id != vehicle_id_) return offer_other(m, info);
+  if (!info.valid_data) return;
   seen_state_seq_ = std::max(seen_state_seq_, m.seq);
   VehicleState s;
   StateResult res = to_core(m, vehicle_id_, state_seq_, limits_, s);
@@ -277,6 +282,80 @@ void InputStage::offer_state(const hexnav_msg_VehicleState& m, bool valid_data) 
   // Real time: stamped by arrival on the executive's clock (hosts' clocks are not
   // synchronised). Lockstep: the simulator's mission time, on the tick grid.
   state_stamp_s_ = by_arrival_ ? now_s_ : mission_time_s(m.stamp_ns, period_ns_, period_s_);
+}
+
+void InputStage::offer_other(const hexnav_msg_VehicleState& m, const dds_sample_info_t& info) noexcept {
+  int slot = -1;
+  for (int i = 0; i < other_count_; ++i) {
+    if (other_slots_[static_cast<std::size_t>(i)].id == m.vehicle_id) slot = i;
+  }
+  if (info.instance_state != DDS_IST_ALIVE) {
+    // Disposed (it landed), unregistered or its writer gone: no longer in the sky. A sample
+    // that came with the notice is older than the notice.
+    if (slot < 0) return;
+    other_slots_[static_cast<std::size_t>(slot)] = other_slots_[static_cast<std::size_t>(other_count_ - 1)];
+    --other_count_;
+    return;
+  }
+  if (!info.valid_data) return;
+  VehicleState s;
+  const std::uint64_t last = slot >= 0 ? other_slots_[static_cast<std::size_t>(slot)].seq : 0;
+  StateResult res = to_core(m, m.vehicle_id, last, limits_, s);
+  if (res.verdict == Verdict::rejected && std::strcmp(res.why.field, "seq") == 0) {
+    // Another vehicle's numbering restarts with its simulator or autopilot: a lower seq is that
+    // vehicle's newest state (this vehicle's own stream has the careful detector above; for
+    // the others' disks the newest sample is the best guess).
+    if (m.seq == last) return;  // a duplicate
+    res = to_core(m, m.vehicle_id, 0, limits_, s);
+  }
+  if (res.verdict == Verdict::rejected) {
+    ++counters_.rejected_states;
+    describe_rejection(scratch_error_, m, res.why);
+    set_error(last_state_error_, scratch_error_);
+    return;
+  }
+  if (res.verdict != Verdict::accepted) return;
+  if (slot < 0) {
+    if (other_count_ >= kMaxOthers || m.vehicle_id > static_cast<std::uint32_t>(INT32_MAX)) {
+      ++counters_.rejected_states;
+      BadField b;
+      b.field = "vehicle_id";
+      b.what = other_count_ >= kMaxOthers ? "more than 31 other vehicles heard of at once" : "above 2^31 - 1: not a fleet's vehicle id";
+      describe_rejection(scratch_error_, m, b);
+      set_error(last_state_error_, scratch_error_);
+      return;
+    }
+    slot = other_count_++;
+  }
+  OtherSlot& o = other_slots_[static_cast<std::size_t>(slot)];
+  o.id = m.vehicle_id;
+  o.seq = m.seq;
+  o.v.id = static_cast<std::int32_t>(m.vehicle_id);
+  o.v.state = s;
+  // Real time: by arrival on this executive's clock. Lockstep: the simulator writes every
+  // vehicle's state of tick k, and waits for the executives' readers to have them, before any
+  // clock of tick k (docs/hil-sim.md#fleets), so a state taken since the last step is of the tick
+  // about to be stepped: it is stamped with that tick's time when it is used (others()).
+  o.v.stamp_s = now_s_;
+  o.fresh = !by_arrival_;
+}
+
+std::span<const OtherVehicle> InputStage::others(double now_s) noexcept {
+  std::size_t n = 0;
+  for (int i = 0; i < other_count_; ++i) {
+    OtherSlot& o = other_slots_[static_cast<std::size_t>(i)];
+    if (o.fresh) {
+      o.v.stamp_s = now_s;
+      o.fresh = false;
+    }
+    if (now_s - o.v.stamp_s > state_timeout_s_) continue;
+    // In vehicle id order (insertion; at most 31), whatever order DDS delivered them in: the
+    // order hexnav fly gives them in for a fleet whose ids ascend in the scenario.
+    std::size_t j = n++;
+    for (; j > 0 && others_out_[j - 1].id > o.v.id; --j) others_out_[j] = others_out_[j - 1];
+    others_out_[j] = o.v;
+  }
+  return {others_out_.data(), n};
 }
 
 // ---- ground-station commands ----------------------------------------------------------------------

@@ -319,6 +319,7 @@ void ExecutiveService::step_mission(std::uint64_t tick, double now_s, std::int64
   in.has_state = input_->has_state();
   in.state = input_->state();
   in.state_stamp_s = input_->state_stamp_s();
+  in.others = input_->others(now_s);  // the fleet's other vehicles (none for a lone one)
   const ExecutiveOutput& out = ex.step(in);
   const bool blind = !in.has_state || out.reason == Reason::state_stale || out.reason == Reason::state_invalid;
   CommandContext cc;
@@ -341,7 +342,7 @@ void ExecutiveService::step_mission(std::uint64_t tick, double now_s, std::int64
     // larger than its 256-byte pool entries, and a ReplanRequest with pop-ups is.
     hexnav_msg_ReplanRequest& rq = outbox_->replan();
     fill_replan_request(rq, opts_.vehicle_id, mission.mission_id, ex.replan_request(), ex.known_popups(),
-                        mission.config.idwa.safety_radius_m);
+                        mission.config.idwa.safety_radius_m, &input_->threats());
     const std::uint32_t avoided = rq.avoid._length;
     outbox_->post_replan();
     LoopEvent e;

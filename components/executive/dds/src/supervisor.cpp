@@ -1,6 +1,8 @@
 #include "hexnav/executive/adapter/supervisor.hpp"
 
+#include <cstdint>
 #include <exception>
+#include <limits>
 #include <fmt/format.h>
 
 #include "hexnav/dds/mission.hpp"
@@ -34,6 +36,11 @@ Result<Built> build(const hexnav_msg_MissionRequest& m) {
     mission->config = c;
     mission->limits = StateLimits::from(c, scenario->map.grid());
     mission->exec = std::make_unique<Executive>(scenario->map, c);
+    // Who it is among the vehicles whose states share the topic, and the separation to keep
+    // from them (fleet.separation_m; a lone vehicle's scenario has the default and sees none).
+    if (m.vehicle_id > static_cast<std::uint32_t>(std::numeric_limits<std::int32_t>::max()))
+      return Error{dds::describe(m) + ".vehicle_id", "above 2^31 - 1"};
+    mission->exec->set_fleet(static_cast<std::int32_t>(m.vehicle_id), scenario->separation_m);
     mission->key_nodes.resize(static_cast<std::size_t>(c.max_key_nodes));
     mission->period_ns = to_ns(c.idwa.control_period_s);
     return Built{std::move(mission), std::move(*scenario)};

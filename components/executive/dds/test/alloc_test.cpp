@@ -19,6 +19,7 @@ using namespace hexnav::executive::test;
 using hexnav::test::ThreadWatch;
 
 TEST_CASE("after warm-up the loop thread allocates nothing while states, threats and paths arrive", "[executive][dds][alloc]") {
+  // (states: its own and two other vehicles' of a fleet; threats: from two sources, one id in both)
   {  // The watch sees another thread's allocations (else a zero below would prove nothing), and
      // tells those Cyclone makes from ours.
     ThreadWatch probe;
@@ -69,7 +70,17 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
     // time, the next command, answered with the vehicle's next state.
     std::unique_ptr<LockstepSim> sim;
     std::uint64_t seq = 0;
+    std::uint64_t other_seq = 0;
     const auto run_tick = [&] {
+      // Two other vehicles of a fleet, far off in the map's corners, stamped as ours are.
+      const std::int64_t stamp = loop == LoopKind::lockstep && sim ? static_cast<std::int64_t>(sim->tick) * 100'000'000 : 0;
+      ++other_seq;
+      for (std::uint32_t v : {2U, 3U}) {
+        VehicleState other;
+        other.position_m = v == 2 ? g.center({0, 0}) : g.center({g.rows() - 1, g.cols() - 1});
+        other.v_mps = 0.0;
+        peer.send_other_state(v, other_seq, stamp, other);
+      }
       if (loop == LoopKind::lockstep) {
         sim->step();
       } else {
@@ -123,6 +134,8 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
       if (k % 25 == 5) peer.send_threat(10 + k / 25, g.center({10, 1 + k / 25}), 250.0);
       if (k % 25 == 15) peer.send_threat(10 + k / 25, g.center({10, 2 + k / 25}), 300.0);  // moved
       if (k == 120) peer.dispose_threat(10);
+      if (k == 130) peer.send_threat(11, g.center({1, 1}), 200.0, 2);  // source 2's threat 11: another threat
+      if (k == 170) peer.dispose_threat(11, 2);                        // gone; source 1's threat 11 stays
       if (k == 60) peer.send_threat(30, g.center({4, 4}), 400.0);  // covers plan 2's node 1: request 2
       if (k == 62) {
         REQUIRE(peer.wait_replan(2));

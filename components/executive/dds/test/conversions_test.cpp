@@ -263,6 +263,7 @@ TEST_CASE("PLAN_NO_PATH / PLAN_REJECTED make the executive hold only for the rep
 
 TEST_CASE("threat reports: live ones reported, disposed ones withdrawn, orphaned ones kept, bad ones rejected", "[executive][adapter]") {
   hexnav_msg_ThreatReport t{};
+  t.source_id = 2;
   t.threat_id = 3;
   t.center_m = {100, 200};
   t.radius_m = 500;
@@ -303,12 +304,20 @@ TEST_CASE("threat reports: live ones reported, disposed ones withdrawn, orphaned
     CHECK(r.action == ThreatAction::rejected);
     CHECK(std::string(r.why.field) == c.field);
   }
+  // No source: the key would collide with every other source's.
+  t.source_id = 0;
+  t.threat_id = 1;
+  t.center_m = {0, 0};
+  t.radius_m = 10;
+  CHECK(check_threat(t, alive_info()).action == ThreatAction::rejected);
+  CHECK(std::string(check_threat(t, alive_info()).why.field) == "source_id");
+  t.source_id = 2;
   t.threat_id = 4;
   t.center_m = {0, 0};
   t.radius_m = kNaN;
   ErrorText text;
   describe_rejection(text, t, check_threat(t, alive_info()).why);
-  CHECK(std::string(text.view()) == "threat_report(threat 4).radius_m: must be finite and in (0, 1e6] m (got nan)");
+  CHECK(std::string(text.view()) == "threat_report(source 2, threat 4).radius_m: must be finite and in (0, 1e6] m (got nan)");
 }
 
 TEST_CASE("command, replan request and status are filled from the executive's output", "[executive][adapter]") {

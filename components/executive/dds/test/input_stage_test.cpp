@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hexnav/dds/mission.hpp"
+#include "hexnav/executive/adapter/conversions.hpp"
 #include "hexnav/executive/adapter/input_stage.hpp"
 #include "hexnav/executive/adapter/supervisor.hpp"
 #include "peer.hpp"
@@ -68,8 +69,10 @@ struct Stage {
     for (std::size_t i = 0; i < nodes.size(); ++i) g.key_nodes_m._buffer[i] = {nodes[i].x, nodes[i].y};
     in.offer_path(valid);
   }
-  void threat(std::int32_t id, Vec2 c, double r, std::uint64_t gen, dds_instance_state_t state = DDS_IST_ALIVE) {
+  void threat(std::int32_t id, Vec2 c, double r, std::uint64_t gen, dds_instance_state_t state = DDS_IST_ALIVE,
+              std::uint32_t source = 1) {
     hexnav_msg_ThreatReport t{};
+    t.source_id = source;
     t.threat_id = id;
     t.center_m = {c.x, c.y};
     t.radius_m = r;
@@ -170,10 +173,12 @@ TEST_CASE("input stage: states are validated, stamped on the tick grid or by arr
   CHECK(s.in.seen().state_seq == 2);  // taken, though rejected: the lockstep sync counts it
   hexnav_msg_VehicleState other = s.state(50);
   other.vehicle_id = 2;
-  s.in.offer_state(other, true);  // another vehicle's: ignored, not counted
+  s.in.offer_state(other, true);  // another vehicle's: one of the others, not this one's state
   s.in.offer_state(s.state(3), false);  // no data: ignored
   CHECK(s.in.counters().rejected_states == 1);
   CHECK(s.in.taken().states == 4);
+  CHECK(s.in.state_seq() == 1);
+  CHECK(s.in.others_known() == 1);
   s.in.offer_state(s.state(30), true);
   REQUIRE(s.in.state_seq() == 30);
   s.drain_events();
@@ -189,6 +194,75 @@ TEST_CASE("input stage: states are validated, stamped on the tick grid or by arr
   rt.in.set_time(5, 0.73);
   rt.in.offer_state(rt.state(1, 999'000'000'000), true);
   CHECK(rt.in.state_stamp_s() == 0.73);
+}
+
+TEST_CASE("input stage: the other vehicles' states are the core's others, validated, stamped like ours, dropped when gone or quiet", "[executive][input][fleet]") {
+  Stage s;
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  s.in.set_time(20, 2.0);
+  const auto other = [&](std::uint32_t id, std::uint64_t seq, double x, std::int64_t stamp_ns = 2'000'000'000) {
+    hexnav_msg_VehicleState m = s.state(seq, stamp_ns);
+    m.vehicle_id = id;
+    m.x_m = x;
+    return m;
+  };
+  s.in.offer_state(s.state(1, 2'000'000'000), true);
+  s.in.offer_state(other(3, 1, 900.0), true);  // heard of first, listed second: id order
+  s.in.offer_state(other(2, 1, 500.0), true);
+  REQUIRE(s.in.others_known() == 2);
+  auto o = s.in.others(2.0);
+  REQUIRE(o.size() == 2);
+  CHECK(o[0].id == 2);
+  CHECK(o[0].state.position_m.x == 500.0);
+  CHECK(o[0].stamp_s == 2.0);  // lockstep: the time of the step it is first used in
+  CHECK(o[1].id == 3);
+  CHECK(s.in.state().position_m.x != 500.0);  // our own state is ours
+  // A newer state replaces the older; a stale or duplicate one changes nothing.
+  s.in.offer_state(other(2, 2, 520.0), true);
+  s.in.offer_state(other(2, 2, 999.0), true);
+  CHECK(s.in.others(2.0)[0].state.position_m.x == 520.0);
+  // A bad one is rejected by name (the same rule as our own state), the last good one kept.
+  hexnav_msg_VehicleState bad = other(2, 3, kNaN);
+  s.in.offer_state(bad, true);
+  CHECK(s.in.counters().rejected_states == 1);
+  CHECK_THAT(std::string(s.in.last_state_error().view()), Catch::StartsWith("vehicle_state(vehicle 2, seq 3).x_m: not finite"));
+  CHECK(s.in.others(2.0)[0].state.position_m.x == 520.0);
+  // A restarted numbering (its simulator or autopilot restarted): the newest is its state.
+  s.in.offer_state(other(2, 1, 530.0), true);
+  CHECK(s.in.others(2.0)[0].state.position_m.x == 530.0);
+  // Quiet for longer than state_timeout_s (0.35 s): left out, not extrapolated for ever.
+  CHECK(s.in.others(2.0).size() == 2);  // the restarted one first used at 2.0 too
+  CHECK(s.in.others(2.0 + 0.3).size() == 2);
+  CHECK(s.in.others(2.0 + 0.4).empty());
+  CHECK(s.in.others_known() == 2);
+  // Its instance disposed (it landed) or its writer gone: out of the sky.
+  dds_sample_info_t gone{};
+  gone.valid_data = false;
+  gone.instance_state = DDS_IST_NOT_ALIVE_DISPOSED;
+  s.in.offer_state(other(2, 0, 0.0), gone);
+  REQUIRE(s.in.others_known() == 1);
+  CHECK(s.in.others(2.0)[0].id == 3);
+  gone.instance_state = DDS_IST_NOT_ALIVE_NO_WRITERS;
+  s.in.offer_state(other(3, 0, 0.0), gone);
+  CHECK(s.in.others_known() == 0);
+  CHECK(s.in.others(2.0).empty());
+  // 31 others at most (a fleet of 32); the 32nd is refused by name.
+  for (std::uint32_t id = 10; id < 10 + 31; ++id) s.in.offer_state(other(id, 1, 100.0 + id), true);
+  CHECK(s.in.others_known() == 31);
+  s.in.offer_state(other(99, 1, 100.0), true);
+  CHECK(s.in.others_known() == 31);
+  CHECK_THAT(std::string(s.in.last_state_error().view()), Catch::Contains(".vehicle_id: more than 31 other vehicles"));
+
+  Stage rt(true);  // real time: stamped by arrival on the executive's clock
+  rt.post_mission(1);
+  rt.in.swap_in_mission();
+  rt.in.set_time(5, 0.73);
+  hexnav_msg_VehicleState m = rt.state(1, 999'000'000'000);
+  m.vehicle_id = 2;
+  rt.in.offer_state(m, true);
+  REQUIRE(rt.in.others(0.73).size() == 1);
+  CHECK(rt.in.others(0.73)[0].stamp_s == 0.73);
 }
 
 TEST_CASE("input stage: threats in generation order, withdrawn on disposal, kept across missions, 64 at most", "[executive][input]") {
@@ -221,14 +295,61 @@ TEST_CASE("input stage: threats in generation order, withdrawn on disposal, kept
   s.threat(-4, g.center({1, 1}), 300.0, 6);
   s.in.end_threats();
   CHECK(s.in.counters().rejected_threats == 1);
-  CHECK_THAT(std::string(s.in.last_threat_error().view()), Catch::StartsWith("threat_report(threat -4).threat_id: must be >= 0"));
+  CHECK_THAT(std::string(s.in.last_threat_error().view()), Catch::StartsWith("threat_report(source 1, threat -4).threat_id: must be >= 0"));
+  // A report without a source is rejected by name.
+  s.threat(5, g.center({1, 1}), 300.0, 7, DDS_IST_ALIVE, 0);
+  s.in.end_threats();
+  CHECK(s.in.counters().rejected_threats == 2);
+  CHECK_THAT(std::string(s.in.last_threat_error().view()), Catch::StartsWith("threat_report(source 0, threat 5).source_id: must be > 0"));
   // 64 known at once; the 65th is refused.
   for (int i = 0; i < kMaxThreats; ++i) s.threat(100 + i, {static_cast<double>(i) * 50.0, -5000.0}, 10.0, 10 + static_cast<std::uint64_t>(i));
   s.in.end_threats();
   CHECK(s.in.threats().size() == kMaxThreats);
-  CHECK(s.in.counters().rejected_threats == 2);
+  CHECK(s.in.counters().rejected_threats == 3);
   CHECK_THAT(std::string(s.in.last_error().view()), Catch::Contains("more than 64 threats known at once"));
-  CHECK(s.in.taken().threats == 5 + kMaxThreats);
+  CHECK(s.in.taken().threats == 6 + kMaxThreats);
+}
+
+TEST_CASE("input stage: two sources' threats of one id are two pop-ups, a disposal withdraws its source's only", "[executive][input][threats]") {
+  Stage s;
+  const Grid& g = s.world.scenario.map.grid();
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  // Threat 0 of simulator 1 and threat 0 of a second source (another simulator, a sensor node).
+  s.threat(0, g.center({9, 2}), 300.0, 1, DDS_IST_ALIVE, 1);
+  s.threat(0, g.center({2, 9}), 200.0, 1, DDS_IST_ALIVE, 2);
+  s.in.end_threats();
+  REQUIRE(s.in.threats().size() == 2);
+  auto known = s.in.mission()->exec->known_popups();
+  REQUIRE(known.size() == 2);
+  CHECK(known[0].id != known[1].id);
+  CHECK(known[0].radius_m == 300.0);
+  CHECK(known[1].radius_m == 200.0);
+  // The replan request names each by its own key.
+  std::vector<hexnav_msg_Disk> disks(kMaxThreats);
+  hexnav_msg_ReplanRequest r{};
+  r.avoid._buffer = disks.data();
+  r.avoid._maximum = kMaxThreats;
+  fill_replan_request(r, 1, 1, ReplanRequest{}, known, 100.0, &s.in.threats());
+  REQUIRE(r.avoid._length == 2);
+  CHECK(r.avoid._buffer[0].source_id == 1);
+  CHECK(r.avoid._buffer[0].threat_id == 0);
+  CHECK(r.avoid._buffer[1].source_id == 2);
+  CHECK(r.avoid._buffer[1].threat_id == 0);
+  // Source 1 disposes its threat 0: source 2's stays, in the table and the executive.
+  s.threat(0, {}, 0.0, 0, DDS_IST_NOT_ALIVE_DISPOSED, 1);
+  s.in.end_threats();
+  REQUIRE(s.in.threats().size() == 1);
+  CHECK(s.in.threats().known()[0].source == 2);
+  known = s.in.mission()->exec->known_popups();
+  REQUIRE(known.size() == 1);
+  CHECK(known[0].radius_m == 200.0);
+  CHECK(known[0].center_m == g.center({2, 9}));
+  // A new mission is given the one left.
+  s.post_mission(2);
+  s.in.swap_in_mission();
+  REQUIRE(s.in.mission()->exec->known_popups().size() == 1);
+  CHECK(s.in.mission()->exec->known_popups()[0].radius_m == 200.0);
 }
 
 TEST_CASE("input stage: a rejected mission's reason becomes last_error, its count the channel's", "[executive][input]") {

@@ -69,8 +69,8 @@ TEST_CASE("outbox: a replan request carries its pop-ups in the publisher's own c
   const hexnav_msg_Disk* loop_buffer = r.avoid._buffer;
   r.request_id = 3;
   r.avoid._length = 2;
-  r.avoid._buffer[0] = {11, {1.0, 2.0}, 300.0};
-  r.avoid._buffer[1] = {12, {3.0, 4.0}, 400.0};
+  r.avoid._buffer[0] = {1, 11, {1.0, 2.0}, 300.0};
+  r.avoid._buffer[1] = {1, 12, {3.0, 4.0}, 400.0};
   o.post_replan();
   o.status().mission_id = 1;
   o.post_status();

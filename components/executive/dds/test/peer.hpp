@@ -175,8 +175,9 @@ class Peer {
     REQUIRE(w.write(c) == DDS_RETCODE_OK);
   }
 
-  void send_threat(std::int32_t id, Vec2 center, double radius_m) {
+  void send_threat(std::int32_t id, Vec2 center, double radius_m, std::uint32_t source = 1) {
     hexnav_msg_ThreatReport t{};
+    t.source_id = source;
     t.threat_id = id;
     dds::set_bounded(t.name, "popup-" + std::to_string(id));
     t.center_m = {center.x, center.y};
@@ -186,8 +187,9 @@ class Peer {
   }
   // As written, generation included (0: not a report the simulator announces in SimClock).
   void send_raw_threat(const hexnav_msg_ThreatReport& t) { REQUIRE(threat_w_.write(t) == DDS_RETCODE_OK); }
-  void dispose_threat(std::int32_t id) {
+  void dispose_threat(std::int32_t id, std::uint32_t source = 1) {
     hexnav_msg_ThreatReport t{};
+    t.source_id = source;
     t.threat_id = id;
     REQUIRE(threat_w_.dispose(t) == DDS_RETCODE_OK);
   }
@@ -206,6 +208,19 @@ class Peer {
     send_raw_state(m);
   }
   void send_raw_state(const hexnav_msg_VehicleState& m) { REQUIRE(state_w_.write(m) == DDS_RETCODE_OK); }
+  // Another vehicle's state (a fleet's: the same topic, another instance).
+  void send_other_state(std::uint32_t vehicle_id, std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) {
+    hexnav_msg_VehicleState m{};
+    m.vehicle_id = vehicle_id;
+    m.stamp_ns = stamp_ns;
+    m.seq = seq;
+    m.x_m = s.position_m.x;
+    m.y_m = s.position_m.y;
+    m.heading_rad = s.heading_rad;
+    m.v_mps = s.v_mps;
+    m.omega_radps = s.omega_radps;
+    send_raw_state(m);
+  }
 
   void send_clock(std::uint64_t tick, std::uint64_t mission_id, std::uint64_t state_seq) {
     hexnav_msg_SimClock c{};

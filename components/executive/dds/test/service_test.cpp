@@ -221,15 +221,18 @@ TEST_CASE("NaN, inf, out-of-range and stale-seq states are rejected and counted 
   }
   CHECK(restarted_seq == static_cast<std::uint64_t>(adapter::SeqRestartDetector::kSamples));
   sim.seq = adapter::SeqRestartDetector::kSamples;
-  // Another vehicle's samples are not this executive's business: ignored, not counted.
+  // Another vehicle's samples are one of a fleet's others, not this vehicle's state: a bad one is
+  // rejected and counted by the same rule, naming that vehicle, and this vehicle flies on.
   hexnav_msg_VehicleState other{};
   other.vehicle_id = 2;
   other.seq = 1;
   other.x_m = kNaN;
   f.peer.send_raw_state(other);
+  ++rejected;
   for (int k = 0; k < 10; ++k) CHECK(sim.step().mode == hexnav_msg_MODE_FOLLOWING);
   const auto st = f.status_when([](const hexnav_msg_ExecutiveStatus& s) { return s.cycle.cycles >= 50; });
   CHECK(st.rejected_states == rejected);
+  CHECK_THAT(std::string(st.last_error), Catch::StartsWith("vehicle_state(vehicle 2, seq 1).x_m: not finite"));
   CHECK(st.mode == hexnav_msg_MODE_FOLLOWING);
   CHECK(st.sync_timeouts == 0);
 }
@@ -268,17 +271,18 @@ TEST_CASE("bad paths, threats and missions are rejected and counted while the pr
   // Threats: a NaN radius, a negative id, an infinite centre.
   const auto threat = [&](std::int32_t id, double x, double r) {
     hexnav_msg_ThreatReport t{};
+    t.source_id = 1;
     t.threat_id = id;
     t.center_m = {x, 0.0};
     t.radius_m = r;
     f.peer.send_raw_threat(t);
   };
   threat(3, 0.0, kNaN);
-  rejected_after("NaN radius", [](const auto& s) { return s.rejected_threats == 1; }, "threat_report(threat 3).radius_m: must be finite");
+  rejected_after("NaN radius", [](const auto& s) { return s.rejected_threats == 1; }, "threat_report(source 1, threat 3).radius_m: must be finite");
   threat(-4, 0.0, 300.0);
-  rejected_after("negative id", [](const auto& s) { return s.rejected_threats == 2; }, "threat_report(threat -4).threat_id: must be >= 0");
+  rejected_after("negative id", [](const auto& s) { return s.rejected_threats == 2; }, "threat_report(source 1, threat -4).threat_id: must be >= 0");
   threat(6, INFINITY, 300.0);
-  rejected_after("inf centre", [](const auto& s) { return s.rejected_threats == 3; }, "threat_report(threat 6).center_m.x_m: not finite");
+  rejected_after("inf centre", [](const auto& s) { return s.rejected_threats == 3; }, "threat_report(source 1, threat 6).center_m.x_m: not finite");
 
   // Missions: a start off the grid, an unknown uav override, a bad YAML file.
   Scenario off = f.world.scenario;

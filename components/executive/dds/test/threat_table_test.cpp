@@ -83,3 +83,42 @@ TEST_CASE("threat batch: drained in generation order, stable, withdrawals last",
   REQUIRE(gens.size() == static_cast<std::size_t>(ThreatBatch::kCapacity));
   CHECK(std::is_sorted(gens.begin(), gens.end()));
 }
+
+TEST_CASE("threat table: the same id from two sources is two threats, each withdrawn by its own source only", "[executive][threats]") {
+  ThreatTable t;
+  ThreatChange a = report(0, 100.0, 50.0);
+  a.source = 1;
+  ThreatChange b = report(0, 900.0, 80.0);
+  b.source = 2;
+  KnownThreat ka, kb;
+  CHECK(t.apply(a, &ka) == ThreatApplied::added);
+  CHECK(t.apply(b, &kb) == ThreatApplied::added);
+  REQUIRE(t.size() == 2);
+  // The first keeps its id as the core's; the second gets a spare one, so the core tells them apart.
+  CHECK(ka.core_id == 0);
+  CHECK(kb.core_id == kFirstSpareCoreId);
+  CHECK(t.by_core_id(kFirstSpareCoreId)->source == 2);
+  CHECK(t.by_core_id(kFirstSpareCoreId)->center_m.x == 900.0);
+  // Source 2 moving its threat 0 moves its own, not source 1's.
+  b.center_m = {950.0, 0.0};
+  CHECK(t.apply(b, &kb) == ThreatApplied::moved);
+  CHECK(kb.core_id == kFirstSpareCoreId);
+  CHECK(t.by_core_id(0)->center_m.x == 100.0);
+  // Source 1 withdrawing its threat 0 leaves source 2's.
+  ThreatChange gone = withdrawal(0);
+  gone.source = 1;
+  KnownThreat kg;
+  CHECK(t.apply(gone, &kg) == ThreatApplied::withdrawn);
+  CHECK(kg.core_id == 0);
+  REQUIRE(t.size() == 1);
+  CHECK(t.known()[0].source == 2);
+  CHECK(t.known()[0].center_m.x == 950.0);
+  CHECK(t.apply(gone) == ThreatApplied::not_known);
+  // A third source's id that equals a spare core id in use still gets a unique core id.
+  ThreatChange c = report(kFirstSpareCoreId, 0.0, 5.0);
+  c.source = 3;
+  KnownThreat kc;
+  CHECK(t.apply(c, &kc) == ThreatApplied::added);
+  CHECK(kc.core_id != kFirstSpareCoreId);
+  CHECK(t.by_core_id(kc.core_id)->source == 3);
+}

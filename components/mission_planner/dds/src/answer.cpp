@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <chrono>
+#include <mutex>
 
 namespace hexnav::planner::adapter {
 
@@ -35,15 +36,62 @@ std::string_view to_string(AnswerStatus s) {
   return "?";
 }
 
+namespace {
+
+// The fleet's plan, made once for all its members: every vehicle's MissionRequest carries the
+// whole fleet, so the first request plans it and the others take their part (plan_fleet is
+// deterministic, so this is what planning it again would give). One entry: the last fleet.
+struct FleetCache {
+  std::mutex mutex;
+  bool valid = false;
+  std::uint64_t mission_id = 0, seed = 0;
+  Algorithm algorithm = Algorithm::icaco;
+  std::string source;
+  std::size_t members = 0;
+  FleetPlan plan;
+  double runtime_ms = 0.0;
+};
+FleetCache& fleet_cache() {
+  static FleetCache c;
+  return c;
+}
+
+}  // namespace
+
 Answer answer_mission(const Mission& mission, const std::atomic<bool>* cancel) {
   Answer a;
   a.vehicle_id = mission.vehicle_id;
   a.mission_id = mission.mission_id;
   a.plan_id = 1;
   a.algorithm = mission.algorithm;
-  a.seed = mission.seed;
+  a.seed = mission.plan_seed();
   const Scenario& s = mission.scenario;
   const auto t0 = std::chrono::steady_clock::now();
+  if (mission.is_fleet()) {
+    FleetCache& c = fleet_cache();
+    std::lock_guard lock(c.mutex);
+    const bool same = c.valid && c.mission_id == mission.mission_id && c.seed == mission.seed && c.algorithm == mission.algorithm &&
+                      c.source == s.source && c.members == mission.fleet.size();
+    if (!same) {
+      c.valid = false;
+      c.plan = plan_fleet(s.map, s.cost_model(), mission.fleet, mission.fleet_options, planner_for(mission.algorithm, cancel), mission.seed);
+      c.runtime_ms = ms_since(t0);
+      const bool cancelled = cancel != nullptr && cancel->load(std::memory_order_relaxed);
+      c.valid = !cancelled && c.plan.plans.size() == mission.fleet.size();
+      c.mission_id = mission.mission_id;
+      c.seed = mission.seed;
+      c.algorithm = mission.algorithm;
+      c.source = s.source;
+      c.members = mission.fleet.size();
+    }
+    if (mission.fleet_index >= c.plan.plans.size()) {
+      a.runtime_ms = ms_since(t0);
+      return finish(std::move(a), PlanAnswer{}, cancel);
+    }
+    const PlanAnswer plan = c.plan.plans[mission.fleet_index];
+    a.runtime_ms = c.plan.plans[mission.fleet_index].runtime_ms;
+    return finish(std::move(a), plan, cancel);
+  }
   const PlanAnswer plan = planner_for(mission.algorithm, cancel)(s.map, s.cost_model(), s.start, s.goal, a.seed);
   a.runtime_ms = ms_since(t0);
   return finish(std::move(a), plan, cancel);

@@ -70,7 +70,7 @@ Answer plan_guarded(const Mission& m, const Replan* replan, const std::atomic<bo
     a.status = AnswerStatus::no_path;
     a.reason = std::string("the planner failed: ") + e.what();
     a.algorithm = m.algorithm;
-    a.seed = replan != nullptr ? replan->seed(m) : m.seed;
+    a.seed = replan != nullptr ? replan->seed(m) : m.plan_seed();
     return a;
   }
 }
@@ -489,7 +489,7 @@ void PlannerService::worker_loop() {
         const std::string error = s.replan->replan.error().to_string();
         Answer a = rejection(vehicle, s.mission_id, plan_id, error);
         a.algorithm = s.mission->algorithm;
-        a.seed = s.mission->seed + s.replan->request_id;
+        a.seed = s.mission->plan_seed() + s.replan->request_id;
         s.answered = plan_id;
         settled_state_ = state_ = hexnav_msg_PLANNER_FAILED;
         publish(a, s.mission.get());

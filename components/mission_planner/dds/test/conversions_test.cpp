@@ -53,8 +53,8 @@ struct ReplanSample {
     r->from_m = {1500.0, 866.0};
     hexnav::dds::reserve(r->avoid, 2);
     r->avoid._length = 2;
-    r->avoid._buffer[0] = {3, {4000.0, 2000.0}, 600.0};
-    r->avoid._buffer[1] = {5, {7000.0, 5000.0}, 800.0};
+    r->avoid._buffer[0] = {1, 3, {4000.0, 2000.0}, 600.0};
+    r->avoid._buffer[1] = {1, 5, {7000.0, 5000.0}, 800.0};
     r->inflation_m = 100.0;
   }
 };
@@ -182,7 +182,7 @@ TEST_CASE("a replan answer is replan_around with seed + k and metrics from the v
   s.r->request_id = 4;
   s.r->from_m = {g.center({1, 1}).x, g.center({1, 1}).y};
   s.r->avoid._length = 1;
-  s.r->avoid._buffer[0] = {0, {g.center({3, 5}).x, g.center({3, 5}).y}, 400.0};
+  s.r->avoid._buffer[0] = {1, 0, {g.center({3, 5}).x, g.center({3, 5}).y}, 400.0};
   s.r->inflation_m = 50.0;
   auto replan = replan_from_request(*s.r);
   REQUIRE(replan);
@@ -210,4 +210,58 @@ TEST_CASE("a cancelled run is marked and carries no path", "[planner_dds][conver
   const Answer a = answer_mission(m, &cancel);
   CHECK(a.cancelled);
   CHECK(a.cells.empty());
+}
+
+TEST_CASE("a fleet's mission is answered with that vehicle's plan of plan_fleet, its seed the member's", "[planner][adapter][fleet]") {
+  const char* fleet_yaml = R"(name: two
+grid:
+  rows: 8
+  cols: 10
+  spacing_m: 1000
+  obstacles: [[2, 3], [3, 3], [4, 3], [4, 4], [5, 6], [6, 6]]
+vehicles:
+  - {id: 4, start: [0, 0], goal: [7, 9]}
+  - {id: 9, start: [7, 0], goal: [0, 9], launch_s: 20}
+fleet:
+  separation_m: 200
+uav:
+  v_max_mps: 40
+)";
+  const auto mission_of = [&](std::uint32_t vehicle) {
+    Sample<hexnav_msg_MissionRequest> r;
+    r->vehicle_id = vehicle;
+    r->mission_id = 11;
+    r->seed = 5;
+    r->algorithm = hexnav_msg_ALGO_EXACT;
+    hexnav::dds::set_scenario_yaml(*r, fleet_yaml, "two.yaml");
+    auto m = mission_from_request(*r);
+    REQUIRE(m);
+    return std::move(*m);
+  };
+  const Mission a = mission_of(4), b = mission_of(9);
+  REQUIRE(a.is_fleet());
+  REQUIRE(b.fleet.size() == 2);
+  CHECK(a.fleet_index == 0);
+  CHECK(b.fleet_index == 1);
+  CHECK(b.fleet[1].launch_s == 20.0);
+  CHECK(b.fleet_options.separation_m == 200.0);
+  CHECK(b.fleet_options.speed_mps == 40.0);
+  CHECK(b.scenario.start == Cell{7, 0});
+  CHECK(a.plan_seed() == 5);
+  CHECK(b.plan_seed() == planner::member_seed(5, 1));
+
+  // The reference: plan_fleet as hexnav fly calls it.
+  const auto whole = parse_scenario(fleet_yaml, "two.yaml");
+  REQUIRE(whole);
+  const planner::FleetPlan ref =
+      planner::plan_fleet(whole->map, whole->cost_model(), a.fleet, a.fleet_options, planner_for(Algorithm::exact), 5);
+  for (const Mission* m : {&b, &a}) {  // vehicle 9 first: whichever asks first plans the fleet
+    const Answer ans = answer_mission(*m);
+    INFO(m->vehicle_id);
+    REQUIRE(ans.status == AnswerStatus::ok);
+    CHECK(ans.cells == ref.plans[m->fleet_index].cells);
+    CHECK(ans.seed == m->plan_seed());
+  }
+  // A lone vehicle's mission is not a fleet's.
+  CHECK_FALSE(small_mission(1).is_fleet());
 }

@@ -237,7 +237,7 @@ void replan_request(Sample<hexnav_msg_ReplanRequest>& r, std::uint32_t vehicle, 
   reserve(r->avoid, static_cast<std::uint32_t>(avoid.size()));
   r->avoid._length = static_cast<std::uint32_t>(avoid.size());
   for (std::size_t i = 0; i < avoid.size(); ++i)
-    r->avoid._buffer[i] = {static_cast<std::int32_t>(i), {avoid[i].center_m.x, avoid[i].center_m.y}, avoid[i].radius_m};
+    r->avoid._buffer[i] = {1, static_cast<std::int32_t>(i), {avoid[i].center_m.x, avoid[i].center_m.y}, avoid[i].radius_m};
   r->inflation_m = inflation_m;
 }
 

@@ -29,6 +29,7 @@ struct SimOptions {
   double speed = 1.0;              // real time: simulated seconds per wall second
   int domain = 0;                  // DDS domain id
   std::uint32_t vehicle_id = 1;
+  std::uint32_t source_id = 1;     // ThreatReport.source_id of the pop-ups it reports (> 0)
   std::uint64_t mission_id = 0;    // 0: derive one from the time and the pid
   Algorithm algo = Algorithm::icaco;
   double step_timeout_s = 5.0;     // wall: lockstep wait for a tick's command

@@ -17,12 +17,13 @@ namespace hexnav::hil {
 
 class Sensors {
  public:
-  explicit Sensors(const SimTopics& topics);
+  // source_id (> 0) is every report's ThreatReport.source_id: the key is (source_id, threat_id).
+  Sensors(const SimTopics& topics, std::uint32_t source_id);
 
   // The pop-ups appearing at t with the vehicle at vehicle_m (into the recorder's truth field),
   // each written as a ThreatReport.
   void sense(flight::FlightRecorder& recorder, double t, Vec2 vehicle_m);
-  // Writes one: threat_id = index in the scenario's popups:, stamp t, generation 1, 2, ...
+  // Writes one: source_id, threat_id = index in the scenario's popups:, stamp t, generation 1, 2, ...
   void report(int id, const Popup& popup, double t);
 
   // The generation of the last report written (SimClock.threat_generation); 0 before any.
@@ -36,6 +37,7 @@ class Sensors {
 
  private:
   dds::Writer<hexnav_msg_ThreatReport> threats_;
+  std::uint32_t source_id_;
   std::uint64_t generation_ = 0;
   std::vector<int> reported_;  // threat ids written
 };

@@ -111,7 +111,7 @@ struct ThreatResult {
 };
 
 // A threat sample (valid or a key-only notice) into what to do. A live report needs
-// threat_id >= 0, a finite centre and a radius in (0, 1e6] m (the core's own rule).
+// source_id > 0, threat_id >= 0, a finite centre and a radius in (0, 1e6] m (the core's own rule).
 ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept;
 
 // ---- FlightCommand --------------------------------------------------------------------------
@@ -143,9 +143,12 @@ struct CommandContext {
 };
 void fill_command(hexnav_msg_VelocityCommand& c, const ExecutiveOutput& out, const CommandContext& ctx) noexcept;
 
-// avoid must have room for kMaxThreats (reserve()); known pop-ups beyond it are left out.
+// avoid must have room for kMaxThreats (reserve()); known pop-ups beyond it are left out. Each
+// Disk carries its threat's key (source_id, threat_id) as `threats` knows it by the core's id;
+// without a table (or for a pop-up it does not know), source_id 0 and the core's id.
 void fill_replan_request(hexnav_msg_ReplanRequest& r, std::uint32_t vehicle_id, std::uint64_t mission_id,
-                         const ReplanRequest& request, std::span<const KnownPopup> known, double inflation_m) noexcept;
+                         const ReplanRequest& request, std::span<const KnownPopup> known, double inflation_m,
+                         const ThreatTable* threats = nullptr) noexcept;
 
 struct StatusContext {
   std::uint32_t vehicle_id = 1;
@@ -172,7 +175,7 @@ void fill_status(hexnav_msg_ExecutiveStatus& s, const StatusContext& ctx) noexce
 void describe_rejection(ErrorText& out, const hexnav_msg_VehicleState& m, const BadField& why) noexcept;
 // "global_path(vehicle 1, mission 7, plan 2).key_nodes_m[3]: not finite"
 void describe_rejection(ErrorText& out, const hexnav_msg_GlobalPath& m, const BadField& why) noexcept;
-// "threat_report(threat 3).radius_m: must be finite and in (0, 1e6] m (got nan)"
+// "threat_report(source 1, threat 3).radius_m: must be finite and in (0, 1e6] m (got nan)"
 void describe_rejection(ErrorText& out, const hexnav_msg_ThreatReport& m, const BadField& why) noexcept;
 // "flight_command(vehicle 1, seq 4).kind: unknown kind (got 9)"
 void describe_rejection(ErrorText& out, const hexnav_msg_FlightCommand& m, const BadField& why) noexcept;

@@ -6,12 +6,16 @@
 // rules (conversions.hpp), applies paths and threats to the current Executive and keeps the
 // newest accepted state; it counts what it rejects and keeps the reason (last_error). It keeps
 // the threat table across missions, parks a path that came before its mission, and detects a
-// restarted state numbering. Loop thread only: nothing here allocates, blocks or throws.
+// restarted state numbering. It keeps the other vehicles' latest states too (the same topic's
+// other instances: a fleet, docs/executive.md#fleets), checked by the same rule, for the core's
+// ExecutiveInputs::others. Loop thread only: nothing here allocates, blocks or throws.
 //
 // poll(readers) takes from the DDS readers; the offer_*() calls below are the same steps for one
 // sample each, which poll() is made of (tests drive the stage through them, without a domain).
 
+#include <array>
 #include <cstdint>
+#include <span>
 
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/executive/adapter/conversions.hpp"
@@ -63,7 +67,15 @@ class InputStage {
   // Threat samples are batched; end_threats() applies the batch in generation order.
   void offer_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept;
   void end_threats() noexcept;
-  void offer_state(const hexnav_msg_VehicleState& m, bool valid_data) noexcept;
+  // This vehicle's state, or another vehicle's (kept for others()); a not-alive instance
+  // (disposed, unregistered, its writer gone) of another vehicle takes it out of the sky.
+  void offer_state(const hexnav_msg_VehicleState& m, const dds_sample_info_t& info) noexcept;
+  void offer_state(const hexnav_msg_VehicleState& m, bool valid_data) noexcept {
+    dds_sample_info_t info{};
+    info.valid_data = valid_data;
+    info.instance_state = DDS_IST_ALIVE;
+    offer_state(m, info);
+  }
   // A ground station's command: checked (check_flight_command), then given to the current
   // mission's Executive::command(); every command taken for this vehicle is answered in ack().
   void offer_command(const hexnav_msg_FlightCommand& m, bool valid_data) noexcept;
@@ -79,6 +91,14 @@ class InputStage {
   const VehicleState& state() const noexcept { return state_; }
   double state_stamp_s() const noexcept { return state_stamp_s_; }
   std::uint64_t state_seq() const noexcept { return state_seq_; }  // of the accepted state
+  // The other vehicles as the core takes them (ExecutiveInputs::others), as of now_s, in vehicle
+  // id order: each one's newest accepted state, stamped in real time by arrival, in lockstep with
+  // the time of the first step it is used in (the simulator has written it for that tick); those
+  // not heard of for longer than the mission's state_timeout_s left out (a vehicle gone quiet is
+  // not extrapolated for ever). Valid until the next poll().
+  std::span<const OtherVehicle> others(double now_s) noexcept;
+  // Vehicles known (alive instances heard of, fresh or not); at most kMaxOthers.
+  int others_known() const noexcept { return other_count_; }
   std::uint32_t flown_plan_id() const noexcept { return flown_plan_id_; }
   const ThreatTable& threats() const noexcept { return threats_; }
   SeenInputs seen() const noexcept;
@@ -95,7 +115,7 @@ class InputStage {
  private:
   void apply_path(const hexnav_msg_GlobalPath& m) noexcept;
   void apply_threat(const ThreatChange& c) noexcept;
-  void refuse_threat(std::int32_t id, const char* why) noexcept;
+  void refuse_threat(std::uint32_t source, std::int32_t id, const char* why) noexcept;
   void set_error(ErrorText& kind_error, const ErrorText& text) noexcept;
   std::uint32_t outstanding_request() const noexcept;
   LoopEvent event(LoopEvent::Kind kind) const noexcept;
@@ -119,6 +139,20 @@ class InputStage {
   std::uint64_t state_seq_ = 0;       // seq of the accepted state
   std::uint64_t seen_state_seq_ = 0;  // highest seq taken this mission (accepted or not)
   SeqRestartDetector restart_;
+  // The other vehicles: the newest accepted state of each, by vehicle id (fixed storage, a fleet
+  // has at most 32 vehicles); a state of a vehicle beyond kMaxOthers is refused and counted.
+  struct OtherSlot {
+    OtherVehicle v;
+    std::uint32_t id = 0;
+    std::uint64_t seq = 0;
+    bool fresh = false;  // lockstep: taken since the last step, stamped when used
+  };
+  static constexpr int kMaxOthers = kMaxMovingDisks;
+  void offer_other(const hexnav_msg_VehicleState& m, const dds_sample_info_t& info) noexcept;
+  std::array<OtherSlot, kMaxOthers> other_slots_{};
+  int other_count_ = 0;
+  std::array<OtherVehicle, kMaxOthers> others_out_{};
+  double state_timeout_s_ = 0.35;
   // Paths: taken into path_in_; one of another mission (or before any) is parked.
   dds::Sample<hexnav_msg_GlobalPath> path_in_;
   dds::Sample<hexnav_msg_GlobalPath> path_parked_;

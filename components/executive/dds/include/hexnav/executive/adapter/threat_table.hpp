@@ -1,7 +1,7 @@
 #pragma once
 
 // The pop-ups the executive service knows (docs/executive.md#threats): a fixed table of the live
-// threats, by id, which outlives missions (each new mission's Executive is given every threat
+// threats, by (source, id), which outlives missions (each new mission's Executive is given every threat
 // known when it is swapped in), and the batch that puts one poll's changes in the order they
 // were written. Plain values in and out, fixed capacity: nothing here allocates, blocks or
 // throws, and nothing touches DDS. Used by the input stage on the loop thread only.
@@ -18,8 +18,18 @@ namespace hexnav::executive::adapter {
 // the most the service keeps and gives an Executive (popup_capacity).
 inline constexpr int kMaxThreats = 64;
 
+// A threat is named by its source and its id within that source (ThreatReport's key,
+// docs/dds.md#topics): two sources reporting the same id are two threats. The executive core
+// names pop-ups by one int32 (Executive::report_popup), so the table gives each known threat a
+// core id of its own: its threat_id when no other known threat has that core id (one source:
+// the ids the core sees are the wire's, as in hexnav fly), else the first free one from
+// kFirstSpareCoreId up.
+inline constexpr std::int32_t kFirstSpareCoreId = 1 << 30;
+
 struct KnownThreat {
-  std::int32_t id = -1;
+  std::uint32_t source = 0;
+  std::int32_t id = -1;       // the source's threat_id
+  std::int32_t core_id = -1;  // the id the Executive knows it by
   Vec2 center_m;
   double radius_m = 0.0;
 };
@@ -27,6 +37,7 @@ struct KnownThreat {
 // One report or withdrawal of a threat instance.
 struct ThreatChange {
   bool withdraw = false;
+  std::uint32_t source = 0;
   std::int32_t id = -1;
   Vec2 center_m;
   double radius_m = 0.0;
@@ -47,7 +58,10 @@ class ThreatTable {
  public:
   static constexpr int kCapacity = kMaxThreats;
 
-  ThreatApplied apply(const ThreatChange& c) noexcept;
+  // Applies c; the entry it added, moved or withdrew (its core_id) is *entry when given.
+  ThreatApplied apply(const ThreatChange& c, KnownThreat* entry = nullptr) noexcept;
+  // The known threat with that core id, or nullptr.
+  const KnownThreat* by_core_id(std::int32_t core_id) const noexcept;
   void clear() noexcept { count_ = 0; }
 
   // The known threats. A withdrawal moves the last entry into the freed slot: the order is the
@@ -56,6 +70,7 @@ class ThreatTable {
   int size() const noexcept { return count_; }
 
  private:
+  bool core_id_used(std::int32_t core_id) const noexcept;
   std::array<KnownThreat, kCapacity> entries_{};
   int count_ = 0;
 };

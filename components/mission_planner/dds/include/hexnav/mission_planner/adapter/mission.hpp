@@ -10,6 +10,7 @@
 
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/common/vec2.hpp"
+#include "hexnav/mission_planner/fleet.hpp"
 #include "hexnav/mission_planner/replan.hpp"
 
 namespace hexnav::planner::adapter {
@@ -27,7 +28,19 @@ struct Mission {
   std::uint64_t mission_id = 0;  // > 0
   std::uint64_t seed = 0;        // of plan 1; the answer to replan request k uses seed + k
   Algorithm algorithm = Algorithm::icaco;
-  Scenario scenario;
+  Scenario scenario;  // this vehicle's (a fleet's: vehicle_scenario, its start and goal)
+  // A fleet mission (the request's scenario has `vehicles:`): every member in the scenario's
+  // order, this vehicle's index among them and the options `hexnav fly` plans the fleet with
+  // (speed v_max_mps of the uav: overrides, the fleet's separation). Plan 1 is member
+  // fleet_index's plan of plan_fleet, as hexnav fly's; empty for one vehicle.
+  std::vector<FleetMember> fleet;
+  std::size_t fleet_index = 0;
+  FleetPlanOptions fleet_options;
+
+  bool is_fleet() const { return !fleet.empty(); }
+  // The seed of this vehicle's plans: a fleet member's is member_seed(seed, index), as hexnav
+  // fly's; the answer to replan request k uses plan_seed() + k.
+  std::uint64_t plan_seed() const { return is_fleet() ? member_seed(seed, fleet_index) : seed; }
 };
 
 enum class ReplanReason : std::uint8_t { key_node_covered, subpath_blocked, new_goal };
@@ -47,7 +60,7 @@ struct Replan {
   std::optional<Vec2> goal_m;    // a new goal (a ground station's NEW_GOAL); else the mission's
 
   std::uint32_t plan_id() const { return request_id + 1; }
-  std::uint64_t seed(const Mission& m) const { return m.seed + request_id; }
+  std::uint64_t seed(const Mission& m) const { return m.plan_seed() + request_id; }
 };
 
 }  // namespace hexnav::planner::adapter
