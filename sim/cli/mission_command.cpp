@@ -128,12 +128,16 @@ int run_mission(const MissionOptions& o) {
     std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
     return kExitBadInput;
   }
-  if (s->is_fleet()) {
-    // Not yet: one simulator flies one vehicle (docs/flight.md#fleets).
-    std::fprintf(stderr, "%s:%d: a fleet scenario (vehicles:) is flown offline only for now: use hexnav fly\n", s->source.c_str(),
-                 s->vehicles.front().line);
+  if (s->is_fleet() && o.secure) {
+    // The credentials have one executive role (executive-1): a fleet needs one per vehicle.
+    std::fprintf(stderr, "%s:%d: a fleet scenario (vehicles:) is not flown with --secure yet (one executive role per vehicle is needed)\n",
+                 s->source.c_str(), s->vehicles.front().line);
     return kExitBadInput;
   }
+  // One executive per vehicle: a fleet's ids, or vehicle 1.
+  std::vector<int> vehicle_ids;
+  for (const FleetVehicle& v : s->vehicles) vehicle_ids.push_back(v.id);
+  if (vehicle_ids.empty()) vehicle_ids.push_back(1);
   if (const auto exec = executive::ExecutiveConfig::from_overrides(s->uav, s->source); !exec) {
     std::fprintf(stderr, "%s\n", exec.error().to_string().c_str());
     return kExitBadInput;
@@ -208,7 +212,7 @@ int run_mission(const MissionOptions& o) {
   } else {
     mode_args = {"--lockstep"};
   }
-  std::vector<std::string> exec_args{"--domain", domain, "--vehicle-id", "1"};
+  std::vector<std::string> exec_args{"--domain", domain};
   exec_args.insert(exec_args.end(), mode_args.begin(), mode_args.end());
   // Lockstep needs no real-time scheduling (the clock waits); real time asks for the executive's own default.
   if (!o.realtime) exec_args.insert(exec_args.end(), {"--rt-priority", "0", "--no-mlock"});
@@ -233,13 +237,26 @@ int run_mission(const MissionOptions& o) {
   }
 
   std::vector<std::unique_ptr<Child>> services;
+  std::vector<std::string> log_names{"planner.log"};
   services.push_back(std::make_unique<Child>("hexnav-mission-planner", bin / names[0], planner_args, logs / "planner.log"));
-  services.push_back(std::make_unique<Child>("hexnav-executive", bin / names[1], exec_args, logs / "executive.log"));
+  // A lone vehicle's executive logs to executive.log; a fleet's to executive-<id>.log each.
+  std::string exec_pids;
+  for (int id : vehicle_ids) {
+    std::vector<std::string> args = exec_args;
+    args.insert(args.end(), {"--vehicle-id", std::to_string(id)});
+    const std::string log_name = s->is_fleet() ? "executive-" + std::to_string(id) + ".log" : "executive.log";
+    const std::string name = s->is_fleet() ? "hexnav-executive (vehicle " + std::to_string(id) + ")" : "hexnav-executive";
+    services.push_back(std::make_unique<Child>(name, bin / names[1], args, logs / log_name));
+    log_names.push_back(log_name);
+    exec_pids += (exec_pids.empty() ? "" : ", ") + std::to_string(static_cast<int>(services.back()->pid()));
+  }
   Child sim("hexnav-sim", bin / names[2], sim_args, {});
   const std::string loss =
       o.loss_permille > 0 ? ", " + fixed(o.loss_permille / 10.0, 1) + " % of every process's outgoing packets dropped" : std::string();
-  std::fprintf(stderr, "hexnav mission: hexnav-mission-planner (pid %d), hexnav-executive (pid %d, %s), hexnav-sim (pid %d) on DDS domain %s, %s%s\n",
-               static_cast<int>(services[0]->pid()), static_cast<int>(services[1]->pid()),
+  const std::string execs = s->is_fleet() ? std::to_string(vehicle_ids.size()) + " hexnav-executive (pids " + exec_pids + ", one per vehicle"
+                                          : "hexnav-executive (pid " + exec_pids;
+  std::fprintf(stderr, "hexnav mission: hexnav-mission-planner (pid %d), %s, %s), hexnav-sim (pid %d) on DDS domain %s, %s%s\n",
+               static_cast<int>(services[0]->pid()), execs.c_str(),
                o.realtime ? "real time" : "lockstep", static_cast<int>(sim.pid()), domain.c_str(),
                !o.secure ? "plain (no DDS Security)"
                          : ("secured with " + (throw_away.dir.empty() ? credentials.string() : "throw-away credentials")).c_str(),
@@ -257,10 +274,10 @@ int run_mission(const MissionOptions& o) {
     } else if (deadline && Clock::now() >= *deadline) {
       why_stopped = "the mission took longer than --timeout " + fixed(o.timeout_s, 0) + " s";
     } else {
-      for (auto& c : services) {
-        if (const auto st = c->status()) {
-          why_stopped = c->name() + " exited early with status " + std::to_string(*st) + " (see " +
-                        (logs / (c.get() == services[0].get() ? "planner.log" : "executive.log")).string() + ")";
+      for (std::size_t i = 0; i < services.size(); ++i) {
+        if (const auto st = services[i]->status()) {
+          why_stopped = services[i]->name() + " exited early with status " + std::to_string(*st) + " (see " +
+                        (logs / log_names[i]).string() + ")";
           break;
         }
       }

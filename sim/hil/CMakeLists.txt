@@ -3,7 +3,7 @@
 # hexnav_flight's FlightRecorder so a lockstep mission gives `hexnav fly`'s record.
 add_library(hexnav_hil
   src/options.cpp src/topics.cpp src/ground_station.cpp src/vehicle.cpp src/sensors.cpp src/sim_clock.cpp
-  src/clock.cpp src/mission.cpp src/progress.cpp src/report.cpp src/run.cpp)
+  src/clock.cpp src/mission.cpp src/fleet_mission.cpp src/progress.cpp src/report.cpp src/run.cpp)
 target_include_directories(hexnav_hil PUBLIC include)
 target_link_libraries(hexnav_hil
   PUBLIC hexnav_flight hexnav_dds hexnav_rt hexnav_log hexnav_options

@@ -14,6 +14,21 @@ hexnav_add_test(NAME dds_mission_tests
 add_dependencies(dds_mission_tests hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
 target_compile_definitions(dds_mission_tests PRIVATE HEXNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
+# Fleets (docs/hil-sim.md#fleets): lockstep = hexnav fly's fleet; real time, and an executive
+# killed and restarted (long: tens of seconds of wall time each).
+hexnav_add_test(NAME dds_fleet_tests
+  SOURCES fleet_dds_test.cpp
+  LIBS hexnav_dds nlohmann_json::nlohmann_json
+  LABELS dds process)
+hexnav_add_test(NAME dds_fleet_realtime_tests
+  SOURCES fleet_realtime_dds_test.cpp
+  LIBS hexnav_dds nlohmann_json::nlohmann_json
+  LABELS dds process long)
+foreach(t dds_fleet_tests dds_fleet_realtime_tests)
+  add_dependencies(${t} hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
+  target_compile_definitions(${t} PRIVATE HEXNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+endforeach()
+
 # DDS Security (docs/security.md): secured mission, intruders, refused credentials.
 hexnav_add_test(NAME dds_security_tests
   SOURCES security_dds_test.cpp

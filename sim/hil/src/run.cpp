@@ -5,11 +5,44 @@
 #include <sstream>
 
 #include "hexnav/dds/entity.hpp"
+#include "hexnav/flight/fleet.hpp"
 #include "hexnav/flight/report.hpp"
+#include "hexnav/hil/fleet_mission.hpp"
 #include "hexnav/hil/simulator.hpp"
 #include "hexnav/log/log.hpp"
 
 namespace hexnav::hil {
+
+namespace {
+
+// A fleet (docs/hil-sim.md#fleets): every vehicle flown, hexnav fly's fleet outputs.
+int run_fleet(const SimOptions& o, const Scenario& s, const std::string& yaml, const executive::ExecutiveConfig& config, const Log& progress,
+              const std::atomic<bool>* stop) {
+  const auto logger = log::logger("hexnav-sim");
+  FleetOutcome out;
+  try {
+    out = run_fleet_mission(o, s, yaml, config, progress, stop);
+  } catch (const dds::DdsError& e) {
+    logger->error("cannot set up DDS on domain {}: {}", o.domain, e.what());
+    return 1;
+  }
+  if (!out.result) {
+    logger->error(out.error);
+    return out.exit_code;
+  }
+  std::fputs(flight::fleet_text(s, *out.result).c_str(), stdout);
+  std::fputs(dds_text(out.dds).c_str(), stdout);
+  std::fflush(stdout);
+  if (!out.error.empty()) logger->warn("the flight ended early: {}", out.error);
+  if (auto w = flight::write_fleet_outputs(o.out, s, *out.result, o.seed, dds_json(out.dds)); !w) {
+    std::fprintf(stderr, "%s\n", w.error().to_string().c_str());
+    return 2;
+  }
+  std::fputs(("  wrote        " + o.out.string() + "/{summary.json, flight.svg, vehicle-<id>/...}\n").c_str(), stdout);
+  return out.exit_code;
+}
+
+}  // namespace
 
 int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
   // Bad input is reported before anything is sent, as `hexnav fly` reports it.
@@ -18,10 +51,10 @@ int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
     std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
     return 2;
   }
-  if (s->is_fleet()) {
-    // One simulator flies one vehicle; fleets fly offline (hexnav fly, docs/flight.md#fleets).
-    std::fprintf(stderr, "%s:%d: a fleet scenario (vehicles:) is flown offline only for now: use hexnav fly\n", s->source.c_str(),
-                 s->vehicles.front().line);
+  if (s->is_fleet() && (options.field_form || options.withhold_from_s)) {
+    // A fleet's requests carry the scenario's text (each vehicle's mission is its part of it).
+    std::fprintf(stderr, "%s:%d: a fleet scenario (vehicles:) is flown with its YAML text and every state: %s is for one vehicle\n",
+                 s->source.c_str(), s->vehicles.front().line, options.field_form ? "--field-form" : "--withhold-state");
     return 2;
   }
   const auto config = executive::ExecutiveConfig::from_overrides(s->uav, s->source);
@@ -46,6 +79,7 @@ int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
   log::setup(lo);
   const auto logger = log::logger("hexnav-sim");
   const Log progress = [&](const std::string& line) { logger->info(line); };
+  if (s->is_fleet()) return run_fleet(o, *s, text.str(), *config, progress, stop);
   SimOutcome out;
   try {
     out = run_mission(o, *s, text.str(), *config, progress, stop);

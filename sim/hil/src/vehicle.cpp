@@ -77,6 +77,12 @@ void Vehicle::take() {
   });
 }
 
+void Vehicle::land() {
+  hexnav_msg_VehicleState key{};
+  key.vehicle_id = o_.vehicle_id;
+  states_.dispose(key);
+}
+
 std::uint64_t Vehicle::publish_state(double t) {
   if (o_.withholds(t)) {
     ++withheld_;

@@ -26,6 +26,7 @@ class SimClockWriter {
 
   // DDS has matched the writer with a reader (a tick written before would be lost).
   bool connected() const { return clocks_.matched() >= 1; }
+  int readers() const { return clocks_.matched(); }
   // Tick k at mission time t, SIM_RUNNING; counted in ticks().
   void running(long k, double t, const TickNews& news);
   // SIM_FINISHED, tick = ticks(), t = ticks() x period.

@@ -32,6 +32,8 @@ class Vehicle {
   // DDS has matched the command reader with a writer and the state writer with a reader (the
   // topics are volatile: a sample written before the match would be lost).
   bool connected() const { return commands_.matched() >= 1 && states_.matched() >= 1; }
+  // A fleet's: every executive reads every vehicle's state (state readers >= executives).
+  bool connected(int executives) const { return commands_.matched() >= 1 && states_.matched() >= executives; }
 
   // Lockstep: the command of tick k is awaited (-1: none; commands then are dropped uncounted).
   void expect_tick(long k);
@@ -46,6 +48,12 @@ class Vehicle {
   std::uint64_t publish_state(double t);
 
   void take_off(const VehicleState& initial) { model_.reset(initial); }
+  // A fleet's vehicle that has left the sky (arrived, aborted, its time up): its state instance
+  // disposed, so the other vehicles' executives no longer keep their separation from it.
+  void land();
+  // Waits up to timeout for every matched reader to acknowledge the states written (a fleet's
+  // lockstep tick: the other executives have this vehicle's state before any clock of the tick).
+  bool wait_for_state_acks(dds_duration_t timeout) const { return dds_wait_for_acks(states_.handle(), timeout) == DDS_RETCODE_OK; }
   const VehicleState& state() const { return model_.state(); }
   // Flies the rates for dt (clamped into the dynamic window by the model).
   void fly(const VelocityCommand& rates, double dt) { model_.step(rates, dt); }
