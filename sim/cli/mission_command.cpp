@@ -316,7 +316,8 @@ Command add_mission_command(CLI::App& app) {
   auto o = std::make_shared<MissionOptions>();
   CLI::App* sub = app.add_subcommand(
       "mission",
-      "Fly the scenario with the DDS flight system: hexnav-mission-planner, hexnav-executive and hexnav-sim as three processes");
+      "Fly the scenario with the DDS flight system: hexnav-mission-planner, hexnav-executive (one per vehicle of a fleet) and "
+      "hexnav-sim as separate processes");
   sub->add_option("SCENARIO", o->scenario, "Scenario YAML file (docs/scenarios.md)")->required();
   sub->add_option("--seed", o->seed, "Seed of the global plan (replan k uses seed + k)")->capture_default_str();
   sub->add_option("--out", o->out, "Output directory (default out/mission-<scenario name>)");
