@@ -27,3 +27,16 @@ TEST_CASE("a lockstep fleet over DDS (one executive per vehicle) flies hexnav fl
   CHECK(fs::exists(s.dir / "mission" / "flight.svg"));
 }
 
+
+TEST_CASE("a lockstep four-vehicle crossing over DDS flies hexnav fly's fleet byte for byte", "[dds][fleet]") {
+  Services s(78);
+  const std::string scen = scenario("fleet-cross-4");
+  Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "78"},
+                  s.dir / "mission.log", dds_env());
+  const auto st = mission.wait_exit(300s);
+  INFO(fleet_logs(s, s.dir / "mission" / "logs", 4));
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);
+  CHECK_FALSE(fs::exists(s.dir / "mission" / "logs"));  // a clean run keeps no logs
+  check_same_fleet(s.dir / "mission", fly_fleet(s, scen));
+}
