@@ -259,7 +259,11 @@ std::string explain_flight(const Scenario& mission, const FlightResult& r) {
       s << "none, " << e.message << "\n";
       continue;
     }
-    for (const Cell c : planner::replan_key_nodes(g, e.cells)) s << to_string(c) << ' ';
+    if (e.pocket_exit) s << "(pocket exit) ";
+    for (const Vec2 k : e.key_nodes_m) {
+      const auto c = g.cell_at(k);
+      s << (c ? to_string(*c) : std::string("-")) << (k == g.center(c.value_or(Cell{})) ? "" : "@(" + std::to_string(k.x) + ", " + std::to_string(k.y) + ")") << ' ';
+    }
     s << "\n";
   }
   s << "  end " << r.end_reason << " at t " << r.total_time_s << " s, (" << r.samples.back().state.position_m.x << ", "

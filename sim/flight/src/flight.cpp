@@ -36,11 +36,11 @@ CycleStats cycle_stats(std::vector<double> us, double period_s) {
 
 ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal,
                            std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
-                           std::uint64_t seed) {
+                           std::uint64_t seed, double acceptance_radius_m) {
   std::vector<planner::Keepout> keepouts;
   keepouts.reserve(popups.size());
   for (const executive::KnownPopup& kp : popups) keepouts.push_back({kp.center_m, kp.radius_m});
-  return planner::replan_around(map, model, from_m, goal, keepouts, inflation_m, planner, seed);
+  return planner::replan_around(map, model, from_m, goal, keepouts, inflation_m, planner, seed, acceptance_radius_m);
 }
 
 ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& model, Cell goal, double inflation_m,
@@ -49,7 +49,8 @@ ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& mode
   ReplanEvent ev;
   ev.t_s = t_s;
   ev.reason = req.reason;
-  const ReplanAnswer a = replan_around(map, model, req.from_m, goal, exec.known_popups(), inflation_m, planner, seed);
+  const ReplanAnswer a = replan_around(map, model, req.from_m, goal, exec.known_popups(), inflation_m, planner, seed,
+                                       exec.config().acceptance_radius_m);
   ev.from = a.from;
   ev.planner_ms = a.plan.runtime_ms;
   if (a.plan.cells.empty()) {
@@ -58,7 +59,10 @@ ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& mode
   } else {
     ev.ok = true;
     ev.cells = a.plan.cells;
-    exec.set_path(path_points(map.grid(), a.key_nodes));
+    ev.key_nodes_m = path_points(map.grid(), a.key_nodes);
+    if (a.via_m) ev.key_nodes_m.insert(ev.key_nodes_m.begin() + 1, *a.via_m);
+    ev.pocket_exit = a.pocket_exit;
+    exec.set_path(ev.key_nodes_m);
   }
   return ev;
 }

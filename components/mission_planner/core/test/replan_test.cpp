@@ -167,3 +167,108 @@ TEST_CASE("A replanned path's key nodes include its first move's cell", "[replan
   const std::vector<Cell> two{{2, 1}, {2, 2}};
   CHECK(replan_key_nodes(g, two) == key_nodes(g, two));
 }
+
+namespace {
+
+// Distance from p to a cell's polygon (0 inside).
+double distance_to_polygon(const Grid& g, Cell c, Vec2 p) {
+  const auto k = g.corners(c);
+  double best = 1e18;
+  bool inside = true;
+  for (int i = 0; i < g.corner_count(); ++i) {
+    const Vec2 a = k[i], b = k[(i + 1) % g.corner_count()];
+    if ((b - a).cross(p - a) < 0) inside = false;
+    best = std::min(best, distance_to_segment(a, b, p));
+  }
+  return inside ? 0.0 : best;
+}
+
+// The least distance from the polyline to any obstacle cell of m, sampled every 5 m.
+double terrain_clearance(const Map& m, const std::vector<Vec2>& legs) {
+  const Grid& g = m.grid();
+  double best = 1e18;
+  for (std::size_t i = 0; i + 1 < legs.size(); ++i) {
+    const double len = distance(legs[i], legs[i + 1]);
+    for (double t = 0; t <= len; t += 5.0) {
+      const Vec2 p = legs[i] + (legs[i + 1] - legs[i]) * (t / len);
+      for (int j = 0; j < g.cell_count(); ++j) {
+        if (!m.is_free(j)) best = std::min(best, distance_to_polygon(g, g.cell(j), p));
+      }
+    }
+  }
+  return best;
+}
+
+// The least distance from the polyline to a point.
+double polyline_distance(const std::vector<Vec2>& legs, Vec2 c) {
+  double best = 1e18;
+  for (std::size_t i = 0; i + 1 < legs.size(); ++i) best = std::min(best, distance_to_segment(legs[i], legs[i + 1], c));
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("A replan leaves a pocket by legs off the cell graph when every move out of the vehicle's cell heads into a band",
+          "[replan]") {
+  // Campaign seed 579 (docs/experiments.md#pop-up-campaign), shifted ten rows down: the vehicle
+  // stopped at the edge of a 1097 m pop-up's band (south-east of it) in a pocket, terrain west,
+  // north-west and north; the way on runs south-west between the band and the terrain west, which
+  // no straight move to a neighbour's centre does (the south-west one dips into the band), so
+  // the cell graph alone answers no_path.
+  Map m(Grid(Layout::hex, 9, 9, 1000.0));
+  const Grid& g = m.grid();
+  const double dy = -10 * 1000.0 * std::sqrt(3.0) / 2.0;
+  for (const Cell c : {Cell{4, 0}, Cell{4, 1}, Cell{4, 2}, Cell{5, 0}, Cell{5, 2}, Cell{5, 3}, Cell{3, 0}, Cell{2, 3}, Cell{1, 2},
+                       Cell{1, 3}}) {
+    m.set_obstacle(c);
+  }
+  const Cell from{4, 3}, goal{0, 0};
+  const Vec2 p{3419.52, 12342.2 + dy};
+  REQUIRE(g.cell_at(p) == from);
+  const std::vector<Keepout> pops{{{3886.13, 11239.6 + dy}, 1097.31}, {{3841.29, 11385.8 + dy}, 293.053}};
+  const double inflation = 100.0;
+  const Vec2 c = pops[0].center_m;
+  const double keep = std::min(pops[0].radius_m + inflation, distance(p, c) - 1.0);
+  // The move south-west, vehicle to the neighbour's centre, dips into the band.
+  REQUIRE(distance_to_segment(p, g.center({3, 2}), c) < keep - 100.0);
+  const CostModel model({}, {});
+  const ReplanAnswer a = replan_around(m, model, p, goal, pops, inflation, exact_planner(), 1);
+  INFO(a.plan.message);
+  REQUIRE_FALSE(a.plan.cells.empty());
+  CHECK(a.pocket_exit);
+  CHECK(a.plan.cells.front() == from);
+  CHECK(a.plan.cells.back() == goal);
+  REQUIRE(a.key_nodes.size() >= 2);
+  CHECK(a.key_nodes.front() == from);
+  // The legs flown out of the pocket, vehicle (-> via) -> key node 1, keep the vehicle's
+  // distance from the pop-up and the safety radius from terrain.
+  std::vector<Vec2> legs{p};
+  if (a.via_m) legs.push_back(*a.via_m);
+  legs.push_back(g.center(a.key_nodes[1]));
+  CHECK(polyline_distance(legs, c) >= keep);
+  CHECK(polyline_distance(legs, pops[1].center_m) >= pops[1].radius_m + inflation);
+  CHECK(terrain_clearance(m, legs) >= inflation - 1.0);
+  // And the rest is the cell graph's: every later leg keeps radius + inflation.
+  const std::vector<Vec2> rest = path_points(g, std::vector<Cell>(a.key_nodes.begin() + 1, a.key_nodes.end()));
+  CHECK(polyline_distance(rest, c) >= pops[0].radius_m + inflation);
+  // Cells under the legs, each next to the one before.
+  for (std::size_t i = 1; i < a.plan.cells.size(); ++i) CHECK(g.direction_between(a.plan.cells[i - 1], a.plan.cells[i]));
+}
+
+TEST_CASE("A replan with no way out of the vehicle's pocket still answers no_path", "[replan]") {
+  // The same pocket with the gap south-west walled: neither the graph nor legs off it lead on.
+  Map m(Grid(Layout::hex, 9, 9, 1000.0));
+  const Grid& g = m.grid();
+  const double dy = -10 * 1000.0 * std::sqrt(3.0) / 2.0;
+  for (const Cell c : {Cell{4, 0}, Cell{4, 1}, Cell{4, 2}, Cell{5, 0}, Cell{5, 2}, Cell{5, 3}, Cell{3, 0}, Cell{3, 1}, Cell{3, 2},
+                       Cell{5, 4}, Cell{4, 5}}) {
+    m.set_obstacle(c);
+  }
+  const Vec2 p{3419.52, 12342.2 + dy};
+  REQUIRE(g.cell_at(p) == Cell{4, 3});
+  const std::vector<Keepout> pops{{{3886.13, 11239.6 + dy}, 1097.31}};
+  const ReplanAnswer a = replan_around(m, CostModel({}, {}), p, {0, 0}, pops, 100.0, exact_planner(), 1);
+  CHECK(a.plan.cells.empty());
+  CHECK_FALSE(a.pocket_exit);
+  CHECK(a.plan.message == "the known pop-ups cut every way to the goal");
+}

@@ -69,7 +69,10 @@ Answer answer_replan(const Mission& mission, const Replan& replan, const std::at
                                        planner_for(mission.algorithm, cancel), a.seed);
   a.runtime_ms = ms_since(t0);
   a = finish(std::move(a), r.plan, cancel);
-  if (a.status == AnswerStatus::ok) a.key_nodes = r.key_nodes;
+  if (a.status == AnswerStatus::ok) {
+    a.key_nodes = r.key_nodes;
+    a.via_m = r.via_m;
+  }
   return a;
 }
 

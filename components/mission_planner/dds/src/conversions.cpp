@@ -152,8 +152,13 @@ void to_global_path(const Answer& a, const Mission* mission, std::int64_t stamp_
   out.turns = pm.turns;
   set_length(out.cells, a.cells.size());
   for (std::size_t i = 0; i < a.cells.size(); ++i) out.cells._buffer[i] = {a.cells[i].row, a.cells[i].col};
-  const std::vector<Cell> keys = a.key_nodes.empty() ? key_nodes(grid, a.cells) : a.key_nodes;
-  const std::vector<Vec2> points = path_points(grid, keys);
+  std::vector<Cell> keys = a.key_nodes.empty() ? key_nodes(grid, a.cells) : a.key_nodes;
+  std::vector<Vec2> points = path_points(grid, keys);
+  if (a.via_m && keys.size() > 1) {  // a pocket exit's point off the graph: its cell is the one under it
+    const std::optional<Cell> under = grid.cell_at(*a.via_m);
+    keys.insert(keys.begin() + 1, under ? *under : keys.front());
+    points.insert(points.begin() + 1, *a.via_m);
+  }
   set_length(out.key_node_cells, keys.size());
   set_length(out.key_nodes_m, points.size());
   for (std::size_t i = 0; i < keys.size(); ++i) {

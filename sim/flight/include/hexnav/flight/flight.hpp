@@ -89,6 +89,8 @@ struct ReplanEvent {
   bool ok = false;
   std::string message;
   std::vector<Cell> cells;
+  std::vector<Vec2> key_nodes_m;  // what the executive was given to fly (ok only)
+  bool pocket_exit = false;       // planner::ReplanAnswer::pocket_exit
   double planner_ms = 0.0;
 };
 
@@ -144,7 +146,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
 // executive's known pop-ups as the keep-out disks.
 ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal,
                            std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
-                           std::uint64_t seed);
+                           std::uint64_t seed, double acceptance_radius_m = 200.0);
 
 // The mission planner's part of an offline flight, instantly in simulated time: replan_around
 // from where `exec` asks, its known pop-ups closed; the executive gets the new path (the answer's

@@ -50,12 +50,22 @@ std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m
 // end the first one flown to. A disk whose radius + inflation_m the vehicle is already within
 // keeps only the vehicle's distance to its centre (a pop-up that appeared on or near the
 // vehicle: the way out stays open).
+// When the disks close every way on from the vehicle's cell, legs off the graph out of it are
+// searched (ReplanAnswer::pocket_exit); acceptance_radius_m is the executive's (where it turns
+// from one leg onto the next).
 // plan.cells is empty, with a message, when the vehicle is not over a free cell, a disk covers
 // the goal, the disks cut every way, or the planner finds none.
 struct ReplanAnswer {
   std::optional<Cell> from;
   PlanAnswer plan;
   std::vector<Cell> key_nodes;  // replan_key_nodes(plan.cells): what the executive flies
+  // No move out of the vehicle's cell led on, and the path leaves the vehicle's pocket by one or
+  // two straight legs off the cell graph (docs/mission-planner.md#replanning): the executive flies
+  // vehicle -> via_m (when set) -> key node 1 (an exit cell's centre) -> the rest. Each leg was
+  // tested as flown: it keeps every disk's distance and inflation_m from terrain. plan.cells
+  // lists the cells under the legs, then the plan on from the exit cell.
+  bool pocket_exit = false;
+  std::optional<Vec2> via_m;
 };
 // The key nodes of a replanned path: key_nodes(cells) (start, turns, goal) with cells[1] always
 // one. The executive flies from where it is to key node 1, so the first leg ends at the first
@@ -63,6 +73,7 @@ struct ReplanAnswer {
 std::vector<Cell> replan_key_nodes(const Grid& grid, std::span<const Cell> cells);
 
 ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal, std::span<const Keepout> keepouts,
-                           double inflation_m, const PlanFunction& planner, std::uint64_t seed);
+                           double inflation_m, const PlanFunction& planner, std::uint64_t seed,
+                           double acceptance_radius_m = 200.0);
 
 }  // namespace hexnav::planner

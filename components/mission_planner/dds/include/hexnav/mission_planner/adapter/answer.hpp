@@ -33,6 +33,9 @@ struct Answer {
   std::vector<Cell> cells;    // start (the vehicle's cell for a replan) .. goal; empty unless ok
   // The key nodes to fly; empty: key_nodes(cells). A replan's are planner::replan_key_nodes.
   std::vector<Cell> key_nodes;
+  // A replan's way out of a pocket: a point flown to between key nodes 0 and 1
+  // (planner::ReplanAnswer::via_m).
+  std::optional<Vec2> via_m;
   double runtime_ms = 0.0;    // wall time of the planning call
   // The run was stopped by the cancel flag: a superseded request or a shutdown. Not an answer:
   // the service publishes nothing for it.
