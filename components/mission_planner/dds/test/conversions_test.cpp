@@ -174,6 +174,29 @@ TEST_CASE("an answer becomes a GlobalPath with key nodes and metrics on the miss
   CHECK(p->cost == 0.0);
 }
 
+TEST_CASE("a pocket exit's point off the graph is flown between key nodes 0 and 1", "[planner_dds][conversions]") {
+  const Mission m = small_mission(3, hexnav_msg_ALGO_EXACT);
+  Answer a = answer_mission(m);
+  REQUIRE(a.status == AnswerStatus::ok);
+  const Grid& g = m.scenario.map.grid();
+  a.key_nodes = key_nodes(g, a.cells);
+  REQUIRE(a.key_nodes.size() >= 2);
+  const Vec2 via = (g.center(a.key_nodes[0]) + g.center(a.key_nodes[1])) * 0.5 + Vec2{30.0, -20.0};
+  a.via_m = via;
+  Sample<hexnav_msg_GlobalPath> p;
+  to_global_path(a, &m, 1, *p);
+  REQUIRE(p->key_nodes_m._length == a.key_nodes.size() + 1);
+  REQUIRE(p->key_node_cells._length == a.key_nodes.size() + 1);
+  CHECK(p->key_nodes_m._buffer[0].x_m == g.center(a.key_nodes[0]).x);
+  CHECK(p->key_nodes_m._buffer[1].x_m == via.x);
+  CHECK(p->key_nodes_m._buffer[1].y_m == via.y);
+  CHECK(Cell{p->key_node_cells._buffer[1].row, p->key_node_cells._buffer[1].col} == *g.cell_at(via));
+  for (std::size_t i = 1; i < a.key_nodes.size(); ++i) {
+    CHECK(p->key_nodes_m._buffer[i + 1].x_m == g.center(a.key_nodes[i]).x);
+    CHECK(Cell{p->key_node_cells._buffer[i + 1].row, p->key_node_cells._buffer[i + 1].col} == a.key_nodes[i]);
+  }
+}
+
 TEST_CASE("a replan answer is replan_around with seed + k and metrics from the vehicle's cell", "[planner_dds][conversions]") {
   const Mission m = small_mission(10);
   const Grid& g = m.scenario.map.grid();
