@@ -45,8 +45,9 @@ int main(int argc, char** argv) {
                  "simulated seconds between VelocityCommands the writer promises (its DDS deadline is this / speed; hexnav-sim's must be at least this)")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 3600.0));
-  app.add_flag("--deadline-qos", o.deadline_qos,
-               "offer --command-deadline as the VelocityCommand writer's DDS deadline QoS (for a vehicle that requests one)");
+  app.add_flag("--deadline-qos,!--no-deadline-qos", o.deadline_qos,
+               "real time: offer --command-deadline as the VelocityCommand writer's DDS deadline QoS (the default; a vehicle "
+               "requesting one matches only such a writer)");
   app.add_flag("--ros2-names", o.ros2_names,
                "also publish ExecutiveStatus for ROS 2: topic rt/hexnav/executive_status, keyless type hexnav_msgs::msg::dds_::ExecutiveStatus_ (ros2/hexnav_msgs; docs/dds.md#ros-2-names)");
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority of the loop thread (0: do not ask)")

@@ -91,8 +91,9 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
                  "Real time: simulated seconds without a new command before the vehicle brakes to a hold (the DDS deadline is this / speed)")
       ->check(CLI::Range(0.01, 3600.0))
       ->capture_default_str();
-  app.add_flag("--deadline-qos", o.deadline_qos,
-               "Real time: also request the command deadline as DDS deadline QoS (needs hexnav-executive --deadline-qos)");
+  app.add_flag("--deadline-qos,!--no-deadline-qos", o.deadline_qos,
+               "Real time: also request the command deadline as DDS deadline QoS (the default; off: the wall-clock check "
+               "alone, matching an executive with --no-deadline-qos too)");
   app.add_flag("--ros2-names", o.ros2_names,
                "Also publish VehicleState for ROS 2: topic rt/hexnav/vehicle_state, keyless type hexnav_msgs::msg::dds_::VehicleState_ (ros2/hexnav_msgs; docs/dds.md#ros-2-names)");
   app.add_option("--withhold-state", withhold, "Fault injection: no VehicleState in [FROM, TO) simulated seconds (FROM:TO)");

@@ -90,8 +90,9 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
       stats_(options.window_ticks),
       realtime_(options.speed) {
   if (auto bad = opts_.validate()) throw std::invalid_argument("executive service options: " + *bad);
-  dds_ = std::make_unique<Endpoints>(opts_.domain, opts_.deadline_qos ? dds::profile::command_deadline(opts_.command_deadline_s, opts_.speed)
-                                                                      : DDS_INFINITY);
+  const bool offer_deadline = opts_.deadline_qos && opts_.loop == LoopKind::realtime;
+  dds_ = std::make_unique<Endpoints>(opts_.domain, offer_deadline ? dds::profile::command_deadline(opts_.command_deadline_s, opts_.speed)
+                                                                  : DDS_INFINITY);
   if (opts_.ros2_names) dds_->ros2_status.enable(dds_->participant, dds::profile::executive_status());
   channel_ = std::make_unique<MissionChannel>();
   events_ = std::make_unique<EventRing>();

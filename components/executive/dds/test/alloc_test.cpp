@@ -41,14 +41,23 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
     REQUIRE(probe.in_library.load() == 1);
     REQUIRE(probe.outside_library() > 0);  // the make_unique above
   }
-  for (LoopKind loop : {LoopKind::realtime, LoopKind::lockstep}) {
-    const dds_domainid_t id = loop == LoopKind::realtime ? 35 : 36;
-    INFO(to_string(loop));
+  // Real time with the command writer's DDS deadline QoS (the default) and without it
+  // (--no-deadline-qos); lockstep offers none either way.
+  struct Run {
+    LoopKind loop;
+    bool deadline_qos;
+    dds_domainid_t id;
+  };
+  for (const Run run : {Run{LoopKind::realtime, true, 35}, Run{LoopKind::realtime, false, 37}, Run{LoopKind::lockstep, true, 36}}) {
+    const LoopKind loop = run.loop;
+    const dds_domainid_t id = run.id;
+    INFO(to_string(loop) << (loop == LoopKind::realtime ? (run.deadline_qos ? ", command deadline QoS" : ", no deadline QoS") : ""));
     dds::Domain domain(id, dds::loopback_config_xml());
     ThreadWatch watch;
     watch.attribute_to_library_of(reinterpret_cast<const void*>(&dds_write));
     ServiceOptions o = test_options(id, loop);
     o.log = false;
+    o.deadline_qos = run.deadline_qos;
     // The service's default status rate, not the tests' 20 Hz: every status is a sample the
     // publisher thread takes from Cyclone's pool of serialised samples, whose free list is
     // split into a few slots shared by the threads of the process. When the publisher shares

@@ -40,9 +40,10 @@ struct SimOptions {
   // no new VelocityCommand for this long (simulated s; the reader's DDS deadline is this / speed
   // wall) and the vehicle brakes to a hold within its limits until commands return.
   double command_deadline_s = 0.3;
-  // Also request it as the velocity_command reader's DDS deadline QoS (the executive must offer
-  // one: hexnav-executive --deadline-qos); without, the wall-clock check alone engages it.
-  bool deadline_qos = false;
+  // Real time: also request it as the velocity_command reader's DDS deadline QoS (the default;
+  // the executive offers it by default too); off (--no-deadline-qos), the wall-clock check alone
+  // engages it. A command writer offering no deadline matches only a reader with it off.
+  bool deadline_qos = true;
   // Also publish VehicleState under ROS 2's conventions: rt/hexnav/vehicle_state, keyless
   // hexnav_msgs::msg::dds_::VehicleState_ (docs/dds.md#ros-2-names).
   bool ros2_names = false;

@@ -52,11 +52,11 @@ struct ServiceOptions {
   // docs/dds.md#topics): the vehicle's reader must request at least this (hexnav-sim
   // --command-deadline, the same default).
   double command_deadline_s = 0.3;
-  // Offer command_deadline_s as the writer's DDS deadline QoS (hexnav-sim --deadline-qos may then
-  // request it). Off by default: with a deadline on the writer Cyclone 0.10 now and then mallocs a
-  // pooled sample in the loop's command write (executive_dds_alloc_tests: ~9 per 200 ticks in
-  // about half the runs under load, docs/dds.md#topics).
-  bool deadline_qos = false;
+  // Real time: offer command_deadline_s as the writer's DDS deadline QoS (hexnav-sim requests it
+  // by default too; off: --no-deadline-qos). Lockstep offers none (its vehicle requests none).
+  // The loop's allocations with it on are Cyclone's pool refills, as without it, bounded and
+  // rare (executive_dds_alloc_tests runs both; docs/dds.md#topics has the numbers).
+  bool deadline_qos = true;
   // Also publish ExecutiveStatus under ROS 2's conventions: topic rt/hexnav/executive_status,
   // keyless type hexnav_msgs::msg::dds_::ExecutiveStatus_ (docs/dds.md#ros-2-names).
   bool ros2_names = false;
