@@ -126,7 +126,7 @@ void fly_over_dds(const std::string& name, dds_domainid_t domain_id, bool extern
       if (a.plan.cells.empty()) {
         peer.send_path(mission, 1 + req->request_id, std::span<const Vec2>{}, hexnav_msg_PLAN_NO_PATH, a.plan.message.c_str());
       } else {
-        peer.send_path(mission, 1 + req->request_id, path_points(grid, a.key_nodes));
+        peer.send_path(mission, 1 + req->request_id, hexnav::planner::replan_points(grid, a));
       }
       answered = req->request_id;
     }

@@ -59,8 +59,7 @@ ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& mode
   } else {
     ev.ok = true;
     ev.cells = a.plan.cells;
-    ev.key_nodes_m = path_points(map.grid(), a.key_nodes);
-    if (a.via_m) ev.key_nodes_m.insert(ev.key_nodes_m.begin() + 1, *a.via_m);
+    ev.key_nodes_m = planner::replan_points(map.grid(), a);
     ev.pocket_exit = a.pocket_exit;
     exec.set_path(ev.key_nodes_m);
   }

@@ -199,7 +199,7 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
       exec_->path_unavailable();
       write_path(paths_, g, mission_id_, 1 + req.id, {}, a.plan.message, hexnav_msg_PLAN_NO_PATH);
     } else {
-      exec_->set_path(path_points(g, a.key_nodes));
+      exec_->set_path(hexnav::planner::replan_points(g, a));
       write_path(paths_, g, mission_id_, 1 + req.id, a.plan.cells, "", hexnav_msg_PLAN_OK, a.key_nodes);
     }
     plan_id_ = 1 + req.id;

@@ -306,4 +306,10 @@ std::vector<Cell> replan_key_nodes(const Grid& grid, std::span<const Cell> cells
   return keys;
 }
 
+std::vector<Vec2> replan_points(const Grid& grid, const ReplanAnswer& answer) {
+  std::vector<Vec2> points = path_points(grid, answer.key_nodes);
+  if (answer.via_m && !points.empty()) points.insert(points.begin() + 1, *answer.via_m);
+  return points;
+}
+
 }  // namespace hexnav::planner

@@ -251,6 +251,12 @@ TEST_CASE("A replan leaves a pocket by legs off the cell graph when every move o
   // And the rest is the cell graph's: every later leg keeps radius + inflation.
   const std::vector<Vec2> rest = path_points(g, std::vector<Cell>(a.key_nodes.begin() + 1, a.key_nodes.end()));
   CHECK(polyline_distance(rest, c) >= pops[0].radius_m + inflation);
+  // What the executive is given to fly: the same legs, then the key nodes' centres.
+  const std::vector<Vec2> flown = replan_points(g, a);
+  REQUIRE(flown.size() == a.key_nodes.size() + (a.via_m ? 1 : 0));
+  CHECK(flown[0] == g.center(from));
+  for (std::size_t i = 1; i < legs.size(); ++i) CHECK(flown[i] == legs[i]);
+  CHECK(flown.back() == g.center(goal));
   // Cells under the legs, each next to the one before.
   for (std::size_t i = 1; i < a.plan.cells.size(); ++i) CHECK(g.direction_between(a.plan.cells[i - 1], a.plan.cells[i]));
 }

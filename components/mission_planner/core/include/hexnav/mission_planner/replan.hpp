@@ -71,6 +71,9 @@ struct ReplanAnswer {
 // one. The executive flies from where it is to key node 1, so the first leg ends at the first
 // move's cell, the segment replan_around tested from the vehicle, not at the first turn.
 std::vector<Cell> replan_key_nodes(const Grid& grid, std::span<const Cell> cells);
+// The points the executive flies for an answer: its key nodes' centres, with via_m after key
+// node 0 when the answer leaves a pocket by two legs.
+std::vector<Vec2> replan_points(const Grid& grid, const ReplanAnswer& answer);
 
 ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal, std::span<const Keepout> keepouts,
                            double inflation_m, const PlanFunction& planner, std::uint64_t seed,
