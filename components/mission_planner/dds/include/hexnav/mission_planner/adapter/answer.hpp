@@ -35,6 +35,9 @@ struct Answer {
   std::vector<Cell> cells;    // start (the vehicle's cell for a replan) .. goal; empty unless ok
   // The key nodes to fly; empty: key_nodes(cells). A replan's are planner::replan_key_nodes.
   std::vector<Cell> key_nodes;
+  // A replan's way out of a pocket: a point flown to between key nodes 0 and 1
+  // (planner::ReplanAnswer::via_m).
+  std::optional<Vec2> via_m;
   double runtime_ms = 0.0;    // wall time of the planning call
   // The path's certified gap to the exact optimum, % (ICACO, exact; nullopt for CACO), and
   // whether the replan deadline (Mission::replan_deadline_ms) ended the run.
