@@ -227,6 +227,10 @@ int run_mission(const MissionOptions& o) {
     sim_args.push_back("--quiet");
   }
   std::vector<std::string> planner_args{"--domain", domain};
+  // Lockstep is deterministic (`hexnav fly`'s trajectory, byte for byte): no wall-clock cut of
+  // a replan, whose answer would then depend on how fast the machine is. Real time keeps the
+  // planner's anytime budget.
+  if (!o.realtime) planner_args.insert(planner_args.end(), {"--replan-deadline-ms", "0"});
   if (o.ros2_names) {
     for (auto* v : {&planner_args, &exec_args, &sim_args}) v->push_back("--ros2-names");
   }

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+
 // What the DDS integration tests share (mission_dds_test.cpp, security_dds_test.cpp,
 // failsafe_dds_test.cpp): the
 // services as processes on one domain, hexnav fly's reference flight, the comparison.
@@ -41,6 +43,9 @@ struct Services {
 
   std::unique_ptr<Process> planner(const std::string& log = "planner.log", std::vector<std::string> extra = {}) {
     std::vector<std::string> args{"--domain", std::to_string(domain)};
+    // Replans without a wall-clock cut, so that flights compared with hexnav fly's do not depend
+    // on how loaded the machine is (as hexnav mission --lockstep runs it); a test can ask for one.
+    if (std::find(extra.begin(), extra.end(), "--replan-deadline-ms") == extra.end()) args.insert(args.end(), {"--replan-deadline-ms", "0"});
     args.insert(args.end(), extra.begin(), extra.end());
     return std::make_unique<Process>(bin("hexnav-mission-planner"), args, dir / log, dds_env());
   }
