@@ -237,7 +237,7 @@ TEST_CASE("a replan answer under the mission's deadline carries its certified ga
   s.r->request_id = 4;
   s.r->from_m = {g.center({1, 1}).x, g.center({1, 1}).y};
   s.r->avoid._length = 1;
-  s.r->avoid._buffer[0] = {0, {g.center({3, 5}).x, g.center({3, 5}).y}, 400.0};
+  s.r->avoid._buffer[0] = {1, 0, {g.center({3, 5}).x, g.center({3, 5}).y}, 400.0};
   s.r->inflation_m = 50.0;
   auto replan = replan_from_request(*s.r);
   REQUIRE(replan);
