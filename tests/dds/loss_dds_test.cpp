@@ -35,7 +35,7 @@ start: [0, 0]
 goal: [11, 11]
 popups:
   - name: popup-1
-    center_m: [2800, 2900]
+    center_m: [3000, 1250]  # on the plan (ICACO's geodesic default): a key node covered, one replan
     radius_m: 350
     appear_s: 20
 )";

@@ -61,25 +61,8 @@ struct MissionReaders {
   Collector<m::PlannerStatus, m::PlannerStatusPubSubType> planner_status;
 };
 
-// The point half-way along a path's key nodes (m, map frame).
-m::Point2 half_way(const std::vector<m::Point2>& nodes) {
-  double total = 0;
-  for (std::size_t i = 1; i < nodes.size(); ++i) total += std::hypot(nodes[i].x_m() - nodes[i - 1].x_m(), nodes[i].y_m() - nodes[i - 1].y_m());
-  double left = total / 2;
-  m::Point2 p = nodes.front();
-  for (std::size_t i = 1; i < nodes.size(); ++i) {
-    const double dx = nodes[i].x_m() - nodes[i - 1].x_m();
-    const double dy = nodes[i].y_m() - nodes[i - 1].y_m();
-    const double len = std::hypot(dx, dy);
-    if (left <= len && len > 0) {
-      p.x_m(nodes[i - 1].x_m() + dx * left / len);
-      p.y_m(nodes[i - 1].y_m() + dy * left / len);
-      return p;
-    }
-    left -= len;
-  }
-  return nodes.back();
-}
+// The key node half-way along the list (start and goal excluded when there are others).
+m::Point2 middle_key_node(const std::vector<m::Point2>& nodes) { return nodes[nodes.size() / 2]; }
 
 // The trajectory's closest approach to a point, and the number of samples (trajectory.csv: t_s,x_m,y_m,...).
 std::pair<double, std::size_t> closest_approach(const fs::path& csv, double x, double y) {
@@ -102,8 +85,8 @@ std::pair<double, std::size_t> closest_approach(const fs::path& csv, double x, d
 
 TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of a lockstep mission and late-joins its durable state",
           "[interop][fastdds]") {
-  Services s(131);
-  FastParticipant fp(131);
+  Services s(191);
+  FastParticipant fp(191);
   MissionReaders r(fp);
   const std::string scen = scenario("terrain-20-popups");  // pop-ups, one replan
 
@@ -220,7 +203,7 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
 
   // Late join: a second Fast DDS participant, after the flight, gets the durable state the
   // planner and executive still hold (their last sample per instance).
-  FastParticipant late(131);
+  FastParticipant late(191);
   Collector<m::GlobalPath, m::GlobalPathPubSubType> late_path(late, "hexnav/global_path", reader_qos(Durability::durable));
   Collector<m::ReplanRequest, m::ReplanRequestPubSubType> late_replan(late, "hexnav/replan_request", reader_qos(Durability::durable));
   Collector<m::ExecutiveStatus, m::ExecutiveStatusPubSubType> late_status(late, "hexnav/executive_status",
@@ -250,8 +233,8 @@ TEST_CASE("a ThreatReport written by Fast DDS on the planned path is known to th
   // below), made here by a first planner and simulator on a domain of their own.
   m::GlobalPath plan;
   {
-    Services scout(134);
-    FastParticipant fp(134);
+    Services scout(194);
+    FastParticipant fp(194);
     Collector<m::GlobalPath, m::GlobalPathPubSubType> paths(fp, "hexnav/global_path", reader_qos(Durability::durable));
     auto planner = scout.planner();
     auto sim = scout.sim(scen, {"--start-timeout", "120"});
@@ -269,19 +252,20 @@ TEST_CASE("a ThreatReport written by Fast DDS on the planned path is known to th
     CHECK(planner->stop() == 0);
   }
 
-  Services s(132);
-  FastParticipant fp(132);
+  Services s(192);
+  FastParticipant fp(192);
   Collector<m::GlobalPath, m::GlobalPathPubSubType> paths(fp, "hexnav/global_path", reader_qos(Durability::durable));
   Collector<m::ExecutiveStatus, m::ExecutiveStatusPubSubType> statuses(fp, "hexnav/executive_status", reader_qos(Durability::durable));
   FastWriter<m::ThreatReport, m::ThreatReportPubSubType> threats(fp, "hexnav/threat_report", Durability::durable);
   auto planner = s.planner();
   auto exec = s.executive();
-  // A sensor of another vendor reports a threat half-way along that plan before take-off, and
+  // A sensor of another vendor reports a threat on that plan's middle key node before take-off, and
   // the executive's reader has it (acknowledged) before the mission starts.
   const bool matched = eventually([&] { return threats.matched() == 1; }, 60s);
   INFO(s.logs());
   REQUIRE(matched);
-  const m::Point2 centre = half_way(plan.key_nodes_m());
+  // On the middle key node (not merely on a leg, which IDWA may skirt without a replan).
+  const m::Point2 centre = middle_key_node(plan.key_nodes_m());
   const double radius_m = 400;
   m::ThreatReport t;
   t.source_id(9001);  // a source of its own: the simulator's threats (source 1) stay apart

@@ -27,8 +27,8 @@ namespace r2 = hexnav_msgs::msg::dds_;
 
 TEST_CASE("with --ros2-names the services publish state and status that ROS 2-style Fast DDS readers read",
           "[interop][fastdds][ros2]") {
-  Services s(133);
-  FastParticipant fp(133);
+  Services s(193);
+  FastParticipant fp(193);
   // ROS 2's default subscription QoS: reliable, volatile, keep last 10.
   Collector<r2::VehicleState_, r2::VehicleState_PubSubType> state(fp, "rt/hexnav/vehicle_state", reader_qos(Durability::stream, 10));
   Collector<r2::ExecutiveStatus_, r2::ExecutiveStatus_PubSubType> exec_status(fp, "rt/hexnav/executive_status",
