@@ -77,7 +77,7 @@ popups:
   - name: popup-1
     center_m: [20575, 16349]
     radius_m: 494
-    appear_s: 694.8
+    appear_s: 694
   - name: popup-2
     center_m: [25501, 14753]
     radius_m: 583

@@ -77,4 +77,4 @@ popups:
   - name: popup-1
     center_m: [20575, 16349]
     radius_m: 494
-    appear_s: 694.8
+    appear_s: 694
