@@ -261,7 +261,7 @@ TEST_CASE("a ThreatReport written by Fast DDS on the planned path is known to th
   auto exec = s.executive();
   // A sensor of another vendor reports a threat on that plan's middle key node before take-off, and
   // the executive's reader has it (acknowledged) before the mission starts.
-  const bool matched = eventually([&] { return threats.matched() == 1; }, 60s);
+  const bool matched = eventually([&] { return threats.matched() == 1 && paths.matched() == 1 && statuses.matched() == 1; }, 60s);
   INFO(s.logs());
   REQUIRE(matched);
   // On the middle key node (not merely on a leg, which IDWA may skirt without a replan).
@@ -298,12 +298,17 @@ TEST_CASE("a ThreatReport written by Fast DDS on the planned path is known to th
   CHECK(last.known_threats() == 1);
   CHECK(last.rejected_threats() == 0);
   CHECK(last.plan_id() >= 2);
-  // The mission's plan 1 was the scout's, through the threat; the flown plan is another.
+  // The mission's plan 1 was the scout's, through the threat (the simulator's record of it);
+  // the flown plan, read by Fast DDS, is another. Plan 1 itself may never reach the Fast DDS
+  // reader: the planner's writer can discover that reader only after plan 2 replaced plan 1 in
+  // its keep-last-1 history (a lockstep flight takes about a second), so it is checked when seen.
+  CHECK(summ.at("plan").at("cost").get<double>() == plan.cost());
   const auto flown = paths.samples();
-  REQUIRE(flown.size() >= 2);
-  CHECK(flown.front().plan_id() == 1);
-  CHECK(flown.front().cost() == plan.cost());
-  CHECK(flown.front().key_nodes_m() == plan.key_nodes_m());
+  REQUIRE(!flown.empty());
+  if (flown.front().plan_id() == 1) {
+    CHECK(flown.front().cost() == plan.cost());
+    CHECK(flown.front().key_nodes_m() == plan.key_nodes_m());
+  }
   CHECK(flown.back().plan_id() >= 2);
   CHECK(flown.back().key_nodes_m() != plan.key_nodes_m());
   // ...and the trajectory (the simulator's truth) never entered it.
