@@ -206,17 +206,9 @@ FleetOutcome FleetMission::startup() {
   std::vector<std::vector<planner::TimedCell>> timed;
   for (auto& s : slots_) {
     const PathAnswer& a = *s->ground.answer(1);
-    if (a.status == hexnav_msg_PLAN_REJECTED) {
-      out.exit_code = 2;
-      out.error = who(*s) + ": mission " + std::to_string(o_.mission_id) + " rejected by the mission planner: " + a.reason;
-      return out;
-    }
-    if (a.status != hexnav_msg_PLAN_OK || a.cells.empty()) {
-      out.error = scenario_.source + ": " + who(*s) + ": the global planner found no path: " + a.reason;
-      return out;
-    }
-    if (auto ok = validate_path(scenario_.map, a.cells, s->scenario.start, s->scenario.goal); !ok) {
-      out.error = who(*s) + ": the mission planner's initial plan is not a path of the scenario: " + ok.error().to_string();
+    if (const PlanProblem p = initial_plan_problem(a, s->scenario, o_.mission_id); !p.ok()) {
+      out.exit_code = p.exit_code;
+      out.error = who(*s) + ": " + p.message;
       return out;
     }
     s->rec.set_plan(a.cells, a.runtime_ms);

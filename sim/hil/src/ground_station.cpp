@@ -121,4 +121,12 @@ flight::ReplanEvent GroundStation::replan_event(std::uint32_t id, double t, cons
   return ev;
 }
 
+PlanProblem initial_plan_problem(const PathAnswer& a, const Scenario& vehicle, std::uint64_t mission_id) {
+  if (a.status == hexnav_msg_PLAN_REJECTED) return {2, "mission " + std::to_string(mission_id) + " rejected by the mission planner: " + a.reason};
+  if (a.status != hexnav_msg_PLAN_OK || a.cells.empty()) return {1, vehicle.source + ": the global planner found no path: " + a.reason};
+  if (auto ok = validate_path(vehicle.map, a.cells, vehicle.start, vehicle.goal); !ok)
+    return {1, "the mission planner's initial plan is not a path of the scenario: " + ok.error().to_string()};
+  return {};
+}
+
 }  // namespace hexnav::hil

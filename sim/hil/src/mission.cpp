@@ -97,17 +97,9 @@ SimOutcome Mission::startup() {
     return out;
   }
   const PathAnswer& a = *ground_.answer(1);
-  if (a.status == hexnav_msg_PLAN_REJECTED) {
-    out.exit_code = 2;
-    out.error = "mission " + std::to_string(o_.mission_id) + " rejected by the mission planner: " + a.reason;
-    return out;
-  }
-  if (a.status != hexnav_msg_PLAN_OK || a.cells.empty()) {
-    out.error = scenario_.source + ": the global planner found no path: " + a.reason;
-    return out;
-  }
-  if (auto ok = validate_path(scenario_.map, a.cells, scenario_.start, scenario_.goal); !ok) {
-    out.error = "the mission planner's initial plan is not a path of the scenario: " + ok.error().to_string();
+  if (const PlanProblem p = initial_plan_problem(a, scenario_, o_.mission_id); !p.ok()) {
+    out.exit_code = p.exit_code;
+    out.error = p.message;
     return out;
   }
   rec_.set_plan(a.cells, a.runtime_ms);

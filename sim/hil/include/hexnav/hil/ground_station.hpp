@@ -26,6 +26,16 @@ struct PathAnswer {
   double runtime_ms = 0.0;
 };
 
+// Why a mission's initial plan cannot be flown (empty: it can): rejected by the planner (exit 2),
+// no path, or not a path of `vehicle` (its map, start and goal). `mission_id` names the mission in
+// the rejection. Shared by the single-vehicle and the fleet mission.
+struct PlanProblem {
+  int exit_code = 1;
+  std::string message;
+  bool ok() const { return message.empty(); }
+};
+PlanProblem initial_plan_problem(const PathAnswer& a, const Scenario& vehicle, std::uint64_t mission_id);
+
 // A ReplanRequest of this mission.
 struct RequestInfo {
   executive::Reason reason = executive::Reason::none;
