@@ -90,6 +90,12 @@ PathResult check_path(const hexnav_msg_GlobalPath& m, const PathContext& ctx) no
     default:
       return {PathAction::rejected, reject("status", "unknown plan status", static_cast<double>(wire_value(m.status)))};
   }
+  // The certificate (docs/dds.md): -1 (none) or a finite value >= 0; NaN fails both tests.
+  const auto certificate_ok = [](double v) { return v == -1.0 || (std::isfinite(v) && v >= 0.0); };
+  if (!certificate_ok(m.gap_pct))
+    return {PathAction::rejected, reject("gap_pct", "must be -1 (no certificate) or finite and >= 0", m.gap_pct)};
+  if (!certificate_ok(m.optimum_cost))
+    return {PathAction::rejected, reject("optimum_cost", "must be -1 (unknown) or finite and >= 0", m.optimum_cost)};
   const std::uint32_t n = m.key_nodes_m._length;
   if (n < 1 || static_cast<std::int64_t>(n) > ctx.max_key_nodes || m.key_nodes_m._buffer == nullptr)
     return {PathAction::rejected, reject("key_nodes_m", "must hold 1..max_key_nodes (4096) points", static_cast<double>(n))};

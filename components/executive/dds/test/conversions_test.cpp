@@ -244,6 +244,31 @@ TEST_CASE("a global path is flown, ignored, kept for its mission or rejected", "
   PathMsg longest(7, 2, most);
   CHECK(check_path(longest.m, ctx(7, 1)).action == PathAction::fly);
 
+  // The certificate: -1 (none) or finite and >= 0; NaN, inf and other negatives are rejected by name.
+  PathMsg certified(7, 2, nodes);
+  certified.m.optimum_cost = 41.5;
+  certified.m.gap_pct = 2.25;
+  certified.m.deadline_hit = true;
+  CHECK(check_path(certified.m, ctx(7, 1)).action == PathAction::fly);
+  certified.m.optimum_cost = certified.m.gap_pct = -1.0;  // CACO: no certificate
+  CHECK(check_path(certified.m, ctx(7, 1)).action == PathAction::fly);
+  certified.m.gap_pct = kNaN;
+  r = check_path(certified.m, ctx(7, 1));
+  CHECK(r.action == PathAction::rejected);
+  describe_rejection(t, certified.m, r.why);
+  CHECK(std::string(t.view()) == "global_path(vehicle 1, mission 7, plan 2).gap_pct: must be -1 (no certificate) or finite and >= 0 (got nan)");
+  for (double bad : {-0.5, -2.0, kInf}) {
+    certified.m.gap_pct = bad;
+    CHECK(std::string(check_path(certified.m, ctx(7, 1)).why.field) == "gap_pct");
+  }
+  certified.m.gap_pct = 0.0;
+  for (double bad : {kNaN, -3.0, kInf}) {
+    certified.m.optimum_cost = bad;
+    r = check_path(certified.m, ctx(7, 1));
+    CHECK(r.action == PathAction::rejected);
+    CHECK(std::string(r.why.field) == "optimum_cost");
+  }
+
   PathMsg bad_status(7, 2, nodes, wire_status(17));
   r = check_path(bad_status.m, ctx(7, 1));
   CHECK(r.action == PathAction::rejected);

@@ -24,6 +24,7 @@ PlanAnswer answer_of(const Plan& plan, bool anytime = false) {
   if (answered) {
     a.cells = plan.cells;
     a.gap_pct = plan.gap_pct();
+    if (a.gap_pct) a.optimum_cost = plan.optimum_cost;
     a.deadline_hit = plan.status == Status::deadline_exceeded;
   }
   a.message = plan.status == Status::ok && answered

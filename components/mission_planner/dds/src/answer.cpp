@@ -22,6 +22,7 @@ Answer finish(Answer a, const PlanAnswer& plan, const std::atomic<bool>* cancel)
     a.status = AnswerStatus::ok;
     a.cells = plan.cells;
     a.gap_pct = plan.gap_pct;
+    a.optimum_cost = plan.optimum_cost;
     a.deadline_hit = plan.deadline_hit;
   }
   return a;

@@ -53,12 +53,16 @@ std::optional<ReplanReason> reason_from_msg(const hexnav_msg_ReplanReason& r) {
   }
 }
 
-Result<Mission> mission_from_request(const hexnav_msg_MissionRequest& r) {
+Result<Mission> mission_from_request(const hexnav_msg_MissionRequest& r, double default_replan_deadline_ms) {
   const std::string who = hexnav::dds::describe(r);
   // The algorithm first: a request the planner cannot plan is rejected whatever its map says.
   const auto algorithm = algorithm_from_msg(r.algorithm);
   if (r.mission_id != 0 && !algorithm)
     return Error{who + ".algorithm", "unknown algorithm " + std::to_string(wire_value(r.algorithm)) + " (ALGO_ICACO, ALGO_CACO, ALGO_EXACT)"};
+  // Written so that NaN fails too; any negative value means "none".
+  if (r.mission_id != 0 && !(std::isfinite(r.replan_deadline_ms) && r.replan_deadline_ms <= kMaxReplanDeadlineMs))
+    return Error{who + ".replan_deadline_ms", "must be finite and <= 3.6e6 ms (0: the planner's default, < 0: none), got " +
+                                                  num(r.replan_deadline_ms)};
   auto scenario = hexnav::dds::scenario_from_request(r);
   if (!scenario) return scenario.error();
   Mission m;
@@ -66,6 +70,9 @@ Result<Mission> mission_from_request(const hexnav_msg_MissionRequest& r) {
   m.mission_id = r.mission_id;
   m.seed = r.seed;
   m.algorithm = *algorithm;
+  m.replan_deadline_ms = r.replan_deadline_ms > 0.0   ? r.replan_deadline_ms
+                         : r.replan_deadline_ms < 0.0 ? 0.0
+                                                      : default_replan_deadline_ms;
   m.scenario = std::move(*scenario);
   if (r.scenario_yaml && *r.scenario_yaml) {
     // A fleet: scenario_from_request gave this vehicle's part (and checked it is one of them);
@@ -157,6 +164,12 @@ void to_global_path(const Answer& a, const Mission* mission, std::int64_t stamp_
   out.runtime_ms = a.runtime_ms;
   out.cost = out.length_km = out.threat_cost = 0.0;
   out.turns = 0;
+  // The certificate: a finite gap against a known optimum, else -1 (a CACO path has none).
+  const bool certified = a.status == AnswerStatus::ok && a.gap_pct && a.optimum_cost && std::isfinite(*a.gap_pct) &&
+                         std::isfinite(*a.optimum_cost);
+  out.optimum_cost = certified ? *a.optimum_cost : -1.0;
+  out.gap_pct = certified ? *a.gap_pct : -1.0;
+  out.deadline_hit = a.status == AnswerStatus::ok && a.deadline_hit;
   out.cells._length = out.key_node_cells._length = out.key_nodes_m._length = 0;
   if (a.status != AnswerStatus::ok || a.cells.empty()) return;
 

@@ -53,9 +53,9 @@ std::string answer_line(const Answer& a, const hexnav_msg_GlobalPath& p) {
 
 // The worker must outlive any one request: a map too big for memory (a 4096 x 4096 field form
 // on a small machine) becomes that request's answer, not the end of the service.
-Result<Mission> parse_guarded(const hexnav_msg_MissionRequest& r) {
+Result<Mission> parse_guarded(const hexnav_msg_MissionRequest& r, double default_replan_deadline_ms) {
   try {
-    return mission_from_request(r);
+    return mission_from_request(r, default_replan_deadline_ms);
   } catch (const std::exception& e) {
     return Error{hexnav::dds::describe(r), std::string("cannot be taken in: ") + e.what()};
   }
@@ -104,7 +104,8 @@ const params::Table<PlannerServiceOptions>& planner_service_params() {
     t.add("max_vehicles", "", &O::max_vehicles, Range::closed(1, 65536), "ours",
           "vehicles served at once; a request needing a slot beyond them is rejected naming the limit").flag("--max-vehicles");
     t.add("replan_deadline_ms", "ms", &O::replan_deadline_ms, Range::at_least(1).or_off(0, "none"), "ours",
-          "wall-clock budget of an ICACO replan: the best path by then, with its gap to the optimum")
+          "wall-clock budget of an ICACO replan (the best path by then, with its gap to the optimum) for missions whose "
+          "request leaves replan_deadline_ms 0")
         .flag("--replan-deadline-ms");
     t.rule([](const O& o) -> std::optional<std::string> {
       if (!o.log) return "log: must be set";
@@ -450,7 +451,7 @@ void PlannerService::worker_loop() {
       auto raw = std::move(s.raw);
       const std::uint64_t mission_id = s.mission_id;
       lk.unlock();
-      Result<Mission> parsed = parse_guarded(**raw);
+      Result<Mission> parsed = parse_guarded(**raw, options_.replan_deadline_ms);
       lk.lock();
       if (stopping_) return;
       if (freed()) continue;                               // the mission ended while parsing
@@ -479,8 +480,8 @@ void PlannerService::worker_loop() {
       const Scenario& sc = parsed->scenario;
       info(hexnav::dds::describe(**raw) + ": accepted (" + std::to_string(sc.map.grid().rows()) + "x" +
            std::to_string(sc.map.grid().cols()) + " " + std::string(to_string(sc.map.grid().layout())) + ", start " +
-           to_string(sc.start) + ", goal " + to_string(sc.goal) + ", " + std::string(to_string(parsed->algorithm)) + ")");
-      parsed->replan_deadline_ms = options_.replan_deadline_ms;
+           to_string(sc.start) + ", goal " + to_string(sc.goal) + ", " + std::string(to_string(parsed->algorithm)) + ", replans " +
+           (parsed->replan_deadline_ms > 0.0 ? "within " + fixed(parsed->replan_deadline_ms, 1) + " ms" : std::string("without a deadline")) + ")");
       s.mission = std::make_shared<const Mission>(std::move(*parsed));
       publish_status();
     }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <memory>
 
 #include "hexnav/common/path.hpp"
 #include "hexnav/dds/endpoint.hpp"
@@ -127,6 +129,99 @@ TEST_CASE("a mission request needs a known algorithm on top of a valid scenario"
   // mission_id 0 is named first, whatever else is wrong.
   r->mission_id = 0;
   CHECK_THAT(mission_from_request(*r).error().to_string(), Catch::Contains("mission_id must be > 0"));
+}
+
+TEST_CASE("a mission request's replan_deadline_ms: 0 the service's default, > 0 its own, < 0 none; NaN, inf, huge rejected", "[planner_dds][conversions]") {
+  const auto request = [](double deadline_ms) {
+    auto r = std::make_unique<Sample<hexnav_msg_MissionRequest>>();
+    (*r)->vehicle_id = 2;
+    (*r)->mission_id = 9;
+    (*r)->algorithm = hexnav_msg_ALGO_ICACO;
+    (*r)->replan_deadline_ms = deadline_ms;
+    hexnav::dds::set_scenario_yaml(**r, kYaml, "small.yaml");
+    return r;
+  };
+  const auto budget = [&](double deadline_ms, double service_default) {
+    const auto r = request(deadline_ms);
+    auto m = mission_from_request(**r, service_default);
+    REQUIRE(m);
+    return m->replan_deadline_ms;
+  };
+  CHECK(budget(0.0, 50.0) == 50.0);   // a writer that leaves it zero: the service's --replan-deadline-ms
+  CHECK(budget(0.0, 0.0) == 0.0);     // ... which may be "none"
+  CHECK(budget(-0.0, 25.0) == 25.0);
+  CHECK(budget(12.5, 50.0) == 12.5);  // its own
+  CHECK(budget(12.5, 0.0) == 12.5);
+  CHECK(budget(3.6e6, 50.0) == 3.6e6);
+  CHECK(budget(-1.0, 50.0) == 0.0);   // none, whatever the service's default
+  CHECK(budget(-1e300, 50.0) == 0.0);
+  {
+    const auto r = request(0.0);
+    CHECK(mission_from_request(**r)->replan_deadline_ms == planner::kDefaultReplanDeadlineMs);
+  }
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL, 3.6e6 + 1.0, 1e9}) {
+    INFO(bad);
+    const auto r = request(bad);
+    const auto m = mission_from_request(**r, 50.0);
+    REQUIRE_FALSE(m);
+    CHECK_THAT(m.error().to_string(),
+               Catch::StartsWith("mission_request(vehicle 2, mission 9).replan_deadline_ms: must be finite and <= 3.6e6 ms"));
+  }
+  CHECK(mission_from_request(**request(std::nan("")), 50.0).error().to_string() ==
+        "mission_request(vehicle 2, mission 9).replan_deadline_ms: must be finite and <= 3.6e6 ms (0: the planner's default, < 0: none), got nan");
+}
+
+TEST_CASE("a GlobalPath carries its answer's certificate: optimum, gap and deadline_hit, -1 without one", "[planner_dds][conversions]") {
+  Sample<hexnav_msg_GlobalPath> p;
+  // Exact: its own cost is the optimum, gap 0.
+  const Mission exact = small_mission(3, hexnav_msg_ALGO_EXACT);
+  Answer a = answer_mission(exact);
+  REQUIRE(a.status == AnswerStatus::ok);
+  to_global_path(a, &exact, 1, *p);
+  CHECK(p->gap_pct == 0.0);
+  CHECK(std::abs(p->optimum_cost - p->cost) <= 1e-9 * p->cost);
+  CHECK_FALSE(p->deadline_hit);
+
+  // ICACO: the gap to the exact optimum, as the planner certified it.
+  const Mission icaco = small_mission(3);
+  a = answer_mission(icaco);
+  REQUIRE(a.status == AnswerStatus::ok);
+  REQUIRE(a.gap_pct);
+  REQUIRE(a.optimum_cost);
+  to_global_path(a, &icaco, 1, *p);
+  CHECK(p->gap_pct == *a.gap_pct);
+  CHECK(p->optimum_cost == *a.optimum_cost);
+  const double optimum = path_metrics(exact.scenario.map, exact.scenario.cost_model(), answer_mission(exact).cells).cost.cost;
+  CHECK(std::abs(p->optimum_cost - optimum) <= 1e-6 * optimum);
+  CHECK(std::abs(p->gap_pct - 100.0 * (p->cost - optimum) / optimum) <= 1e-6);
+
+  // A replan the deadline ended says so.
+  a.deadline_hit = true;
+  to_global_path(a, &icaco, 1, *p);
+  CHECK(p->deadline_hit);
+
+  // CACO: no certificate.
+  const Mission caco = small_mission(3, hexnav_msg_ALGO_CACO);
+  a = answer_mission(caco);
+  REQUIRE(a.status == AnswerStatus::ok);
+  CHECK_FALSE(a.gap_pct);
+  to_global_path(a, &caco, 1, *p);
+  CHECK(p->gap_pct == -1.0);
+  CHECK(p->optimum_cost == -1.0);
+  CHECK_FALSE(p->deadline_hit);
+
+  // A gap the planner could not make finite is no certificate either; nor is a rejection.
+  Answer odd = answer_mission(icaco);
+  odd.gap_pct = std::numeric_limits<double>::infinity();
+  to_global_path(odd, &icaco, 1, *p);
+  CHECK(p->gap_pct == -1.0);
+  CHECK(p->optimum_cost == -1.0);
+  Answer no = rejection(1, 7, 2, "replan_request(vehicle 1, mission 7, request 1).from_m: must be finite");
+  no.deadline_hit = true;
+  to_global_path(no, nullptr, 1, *p);
+  CHECK(p->gap_pct == -1.0);
+  CHECK(p->optimum_cost == -1.0);
+  CHECK_FALSE(p->deadline_hit);
 }
 
 TEST_CASE("an answer becomes a GlobalPath with key nodes and metrics on the mission's map", "[planner_dds][conversions]") {

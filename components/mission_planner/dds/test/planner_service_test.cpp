@@ -60,6 +60,9 @@ struct PathRecord {
   double length_km = 0.0;
   double threat_cost = 0.0;
   int turns = 0;
+  double optimum_cost = 0.0;
+  double gap_pct = 0.0;
+  bool deadline_hit = false;
   std::vector<Cell> cells;
   std::vector<Cell> key_node_cells;
   std::vector<Vec2> key_nodes_m;
@@ -78,6 +81,9 @@ PathRecord record_of(const hexnav_msg_GlobalPath& p) {
   r.length_km = p.length_km;
   r.threat_cost = p.threat_cost;
   r.turns = p.turns;
+  r.optimum_cost = p.optimum_cost;
+  r.gap_pct = p.gap_pct;
+  r.deadline_hit = p.deadline_hit;
   for (std::uint32_t i = 0; i < p.cells._length; ++i) r.cells.push_back({p.cells._buffer[i].row, p.cells._buffer[i].col});
   for (std::uint32_t i = 0; i < p.key_node_cells._length; ++i)
     r.key_node_cells.push_back({p.key_node_cells._buffer[i].row, p.key_node_cells._buffer[i].col});
@@ -390,6 +396,8 @@ TEST_CASE("bad missions are rejected naming the field, counted, and the next goo
        }, "mission_request(vehicle 1, mission 3).goal: [19, 19] cannot be reached from the start"},
       {0, [&](auto& r) { mission_fields(r, 1, 0, 1, s); }, "mission_request(vehicle 1, mission 0): mission_id must be > 0"},
       {4, [&](auto& r) { mission_yaml(r, 1, 4, 1, "name: x\ngrid: {rows: 1, cols: 5}\nstart: [0,0]\ngoal: [0,1]\n", "bad.yaml"); }, "bad.yaml:2"},
+      {5, [&](auto& r) { mission_fields(r, 1, 5, 1, s); r->replan_deadline_ms = std::nan(""); },
+       "mission_request(vehicle 1, mission 5).replan_deadline_ms: must be finite and <= 3.6e6 ms (0: the planner's default, < 0: none), got nan"},
   };
   std::uint64_t rejected = 0;
   for (const Case& c : cases) {
@@ -419,7 +427,7 @@ TEST_CASE("bad missions are rejected naming the field, counted, and the next goo
   CHECK(p->cells == planner::icaco_planner()(s.map, s.cost_model(), s.start, s.goal, 3).cells);
   const auto st = bus.wait_status([](const StatusRecord& x) { return x.missions == 1 && x.state == hexnav_msg_PLANNER_READY; });
   REQUIRE(st);
-  CHECK(st->rejected == 5);
+  CHECK(st->rejected == 6);
 }
 
 TEST_CASE("replan requests get plan 1 + k: around the disks, no path or rejected, another mission's goes unanswered", "[planner_dds][service]") {
@@ -773,4 +781,78 @@ TEST_CASE("a rejected replan request (request_id 0) creates no state", "[planner
   bus.send(*rp);
   REQUIRE(counters_reach(service, [](const PlannerCounters& c) { return c.rejected == 1; }));
   CHECK(service.counters().slots == 0);
+}
+
+// Domain 207: the planner's cases took 10..19.
+TEST_CASE("a mission's own replan_deadline_ms budgets its replans, and every answer carries its certificate", "[planner_dds][service][anytime]") {
+  Bus bus(207);
+  // The service's default: no deadline (options_for). A mission's own budget overrides it; one
+  // that passes before any ant walks makes the replan the exact path, deadline_hit
+  // (docs/mission-planner.md#anytime-replans). (-1 over a default: conversions_test.cpp.)
+  PlannerService service(options_for(bus));
+  const Scenario s = library("terrain-20.yaml");
+  const Grid& g = s.map.grid();
+  const std::string yaml = library_yaml("terrain-20.yaml");
+
+  // Vehicle 1 leaves the field 0 (the service's default), vehicle 2 asks for 1e-6 ms, vehicle 3
+  // for an hour (the run ends at the certified optimum long before), vehicle 4 flies CACO.
+  const std::vector<double> budgets{0.0, 1e-6, 3.6e6, 0.0};
+  for (std::uint32_t v = 1; v <= 4; ++v) {
+    Sample<hexnav_msg_MissionRequest> m;
+    mission_yaml(m, v, 70 + v, 100, yaml, "terrain-20.yaml", v == 4 ? hexnav_msg_ALGO_CACO : hexnav_msg_ALGO_ICACO);
+    m->replan_deadline_ms = budgets[v - 1];
+    bus.send(*m);
+  }
+  std::vector<PathRecord> plan1;
+  for (std::uint32_t v = 1; v <= 4; ++v) {
+    const auto p = bus.wait_plan(v, 70 + v, 1);
+    REQUIRE(p);
+    REQUIRE(p->status == hexnav_msg_PLAN_OK);
+    CHECK_FALSE(p->deadline_hit);  // the initial plan has no deadline, whatever the mission's budget
+    plan1.push_back(*p);
+  }
+  // Plan 1 by ICACO: certified against the exact optimum; by CACO: no certificate (-1).
+  const double optimum1 = path_metrics(s.map, s.cost_model(), planner::exact_planner()(s.map, s.cost_model(), s.start, s.goal, 0).cells).cost.cost;
+  for (int i = 0; i < 3; ++i) {
+    INFO("vehicle " << i + 1);
+    CHECK(plan1[i].cells == plan1[0].cells);
+    CHECK(std::abs(plan1[i].optimum_cost - optimum1) <= 1e-6 * optimum1);
+    CHECK(plan1[i].gap_pct >= 0.0);
+    CHECK(std::abs(plan1[i].gap_pct - 100.0 * (plan1[i].cost - optimum1) / optimum1) <= 1e-6);
+  }
+  CHECK(plan1[3].algorithm == "caco");
+  CHECK(plan1[3].optimum_cost == -1.0);
+  CHECK(plan1[3].gap_pct == -1.0);
+
+  // The same replan for each of the ICACO missions (their plan 1 is the same path).
+  const Blocked b = block_next_key_node(plan1[0], g, s.goal);
+  for (std::uint32_t v = 1; v <= 3; ++v) {
+    Sample<hexnav_msg_ReplanRequest> r;
+    replan_request(r, v, 70 + v, 1, b.from_m, b.avoid, 50.0);
+    bus.send(*r);
+  }
+  const auto exact = planner::replan_around(s.map, s.cost_model(), b.from_m, s.goal, keepouts(b.avoid), 50.0, planner::exact_planner(), 101);
+  const auto full = planner::replan_around(s.map, s.cost_model(), b.from_m, s.goal, keepouts(b.avoid), 50.0, planner::icaco_planner(), 101);
+  REQUIRE_FALSE(exact.plan.cells.empty());
+  const double optimum = path_metrics(s.map, s.cost_model(), exact.plan.cells).cost.cost;
+
+  const auto tiny = bus.wait_plan(2, 72, 2);
+  REQUIRE(tiny);
+  REQUIRE(tiny->status == hexnav_msg_PLAN_OK);
+  CHECK(tiny->deadline_hit);  // its own 1e-6 ms: the exact path, gap 0
+  CHECK(tiny->cells == exact.plan.cells);
+  CHECK(tiny->gap_pct == 0.0);
+  CHECK(std::abs(tiny->optimum_cost - optimum) <= 1e-6 * optimum);
+
+  for (std::uint32_t v : {1u, 3u}) {
+    INFO("vehicle " << v);
+    const auto p = bus.wait_plan(v, 70 + v, 2);
+    REQUIRE(p);
+    REQUIRE(p->status == hexnav_msg_PLAN_OK);
+    CHECK_FALSE(p->deadline_hit);
+    CHECK(p->cells == full.plan.cells);  // the run without a deadline
+    CHECK(p->gap_pct >= 0.0);
+    CHECK(std::abs(p->gap_pct - 100.0 * (p->cost - optimum) / optimum) <= 1e-6);
+    CHECK(std::abs(p->optimum_cost - optimum) <= 1e-6 * optimum);
+  }
 }

@@ -24,6 +24,8 @@ struct PlanAnswer {
   // The path's certified gap to the exact optimum in percent (>= 0, 0 when it is the optimum),
   // when the planner knows the optimum (ICACO, exact); nullopt otherwise (CACO) or without a path.
   std::optional<double> gap_pct;
+  // The exact optimum F the gap is measured against (Plan::optimum_cost); set with gap_pct.
+  std::optional<double> optimum_cost;
   bool deadline_hit = false;  // the deadline ended the run: cells are the best found by then
 };
 using PlanFunction = std::function<PlanAnswer(const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed)>;

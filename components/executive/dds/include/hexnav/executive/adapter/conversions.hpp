@@ -90,7 +90,8 @@ struct PathResult {
 // no mission yet) -> other_mission; plan_id not above last_plan_id -> ignored (a planner
 // answering again changes nothing, docs/dds.md); unknown status -> rejected; PLAN_NO_PATH /
 // PLAN_REJECTED -> unavailable when plan_id = 1 + the outstanding request, no_plan for plan 1,
-// ignored otherwise; PLAN_OK -> key_nodes_m must hold 1..max_key_nodes finite points, then fly.
+// ignored otherwise; PLAN_OK -> gap_pct and optimum_cost must each be -1 or finite and >= 0,
+// key_nodes_m must hold 1..max_key_nodes finite points, then fly.
 PathResult check_path(const hexnav_msg_GlobalPath& m, const PathContext& ctx) noexcept;
 
 // Copies the key nodes (as check_path accepted them) into out; returns the part filled.

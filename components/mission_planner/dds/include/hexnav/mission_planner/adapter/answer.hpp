@@ -42,6 +42,7 @@ struct Answer {
   // The path's certified gap to the exact optimum, % (ICACO, exact; nullopt for CACO), and
   // whether the replan deadline (Mission::replan_deadline_ms) ended the run.
   std::optional<double> gap_pct;
+  std::optional<double> optimum_cost;  // the exact optimum F the gap is measured against; set with gap_pct
   bool deadline_hit = false;
   // The run was stopped by the cancel flag: a superseded request or a shutdown. Not an answer:
   // the service publishes nothing for it.

@@ -21,10 +21,16 @@ namespace hexnav::planner::adapter {
 std::optional<Algorithm> algorithm_from_msg(const hexnav_msg_PlanAlgorithm& a);
 std::optional<ReplanReason> reason_from_msg(const hexnav_msg_ReplanReason& r);
 
+// The largest per-mission replan budget a request may ask for, ms (an hour).
+inline constexpr double kMaxReplanDeadlineMs = 3.6e6;
+
 // The mission a request describes: hexnav::dds::scenario_from_request (errors "SOURCE:LINE: ..."
-// for the YAML form, "mission_request(vehicle V, mission M).FIELD: ..." for the field form) and
-// a known algorithm.
-Result<Mission> mission_from_request(const hexnav_msg_MissionRequest& r);
+// for the YAML form, "mission_request(vehicle V, mission M).FIELD: ..." for the field form), a
+// known algorithm and a replan budget: the request's replan_deadline_ms 0 gives the mission
+// default_replan_deadline_ms (the service's --replan-deadline-ms; 0 = none), > 0 that many ms
+// (at most kMaxReplanDeadlineMs), < 0 none; NaN, inf and larger values are rejected.
+Result<Mission> mission_from_request(const hexnav_msg_MissionRequest& r,
+                                     double default_replan_deadline_ms = kDefaultReplanDeadlineMs);
 
 // "replan_request(vehicle V, mission M, request K)", the prefix of every error about r.
 std::string describe(const hexnav_msg_ReplanRequest& r);
@@ -44,7 +50,9 @@ std::optional<Error> check_mission(const hexnav_msg_ReplanRequest& r, std::uint6
 // Fills a GlobalPath from an answer. For a path, `mission` is the mission it belongs to: cost,
 // length_km, threat_cost and turns are path_metrics of the cells on the mission's map and costs
 // (for a replan, of the new path from its first cell, the vehicle's); key_node_cells are
-// key_nodes(grid, cells) and key_nodes_m their centres. Sequences reuse out's buffers.
+// key_nodes(grid, cells) and key_nodes_m their centres; optimum_cost and gap_pct the answer's
+// certificate (-1 both without one: CACO, or not a path), deadline_hit the answer's. Sequences
+// reuse out's buffers.
 void to_global_path(const Answer& a, const Mission* mission, std::int64_t stamp_ns, hexnav_msg_GlobalPath& out);
 
 hexnav_msg_PlanStatus to_msg(AnswerStatus s);

@@ -31,7 +31,8 @@ struct Mission {
   Algorithm algorithm = Algorithm::icaco;
   Scenario scenario;  // this vehicle's (a fleet's: vehicle_scenario, its start and goal)
   // Wall-clock budget of each replan's ICACO run (anytime: the best path by then and its gap to
-  // the optimum); 0: none. The service sets it from --replan-deadline-ms. The initial plan has none.
+  // the optimum); 0: none. From the request's replan_deadline_ms, or when that is 0 the service's
+  // --replan-deadline-ms (mission_from_request). The initial plan has none.
   double replan_deadline_ms = kDefaultReplanDeadlineMs;
   // A fleet mission (the request's scenario has `vehicles:`): every member in the scenario's
   // order, this vehicle's index among them and the options `hexnav fly` plans the fleet with

@@ -47,8 +47,9 @@ struct PlannerServiceOptions {
   // and freed when its mission_request instance is disposed, unregistered or has no writers.
   // A request that would need a slot beyond this is rejected naming the limit.
   int max_vehicles = 64;
-  // Every accepted mission's Mission::replan_deadline_ms: an ICACO replan answers the best path
-  // found by then, with its gap to the exact optimum. 0: no deadline.
+  // The Mission::replan_deadline_ms of every accepted mission whose request leaves its own
+  // replan_deadline_ms 0: an ICACO replan answers the best path found by then, with its gap to
+  // the exact optimum. 0: no deadline.
   double replan_deadline_ms = kDefaultReplanDeadlineMs;
   bool quiet = false;            // drop info lines (requests, answers); errors are always logged
   // Also publish PlannerStatus under ROS 2's conventions: topic rt/hexnav/planner_status, keyless
