@@ -4,12 +4,14 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -44,6 +46,7 @@ struct MissionOptions {
   std::string secure_dir;  // empty with --secure: throw-away credentials for this run
   int loss_permille = 0;   // --loss: injected packet loss, built-in loopback config only
   bool ros2_names = false; // --ros2-names to all three services
+  double replan_deadline_ms = 0.0;  // MissionRequest.replan_deadline_ms (0: the planner's default)
 };
 
 std::atomic<int> g_signal{0};
@@ -218,6 +221,14 @@ int run_mission(const MissionOptions& o) {
   if (!o.realtime) exec_args.insert(exec_args.end(), {"--rt-priority", "0", "--no-mlock"});
   std::vector<std::string> sim_args{o.scenario, "--seed", std::to_string(o.seed), "--out", out.string(), "--domain", domain,
                                     "--algo", o.algo};
+  // The mission's own replan budget rides on its MissionRequest (only with --realtime: lockstep
+  // replans have none, below).
+  if (o.replan_deadline_ms != 0.0) {
+    std::ostringstream ms;
+    ms.precision(17);
+    ms << o.replan_deadline_ms;
+    sim_args.insert(sim_args.end(), {"--replan-deadline-ms", ms.str()});
+  }
   sim_args.insert(sim_args.end(), mode_args.begin(), mode_args.end());
   // On a terminal the simulator's log lines and its progress line (simulated time, ETA) show
   // there; anything else (logs, pipes, the tests comparing outputs) gets neither.
@@ -334,6 +345,12 @@ Command add_mission_command(CLI::App& app) {
   sub->add_option("--algo", o->algo, "Global planner: icaco | caco | exact")
       ->check(CLI::IsMember({"icaco", "caco", "exact"}))
       ->capture_default_str();
+  sub->add_option("--replan-deadline-ms", o->replan_deadline_ms,
+                  "Real time: wall-clock budget of each replan of this mission, ms (MissionRequest.replan_deadline_ms): "
+                  "0 the planner's default (50 ms), -1 none, else (0, 3.6e6]; lockstep replans have none")
+      ->check(CLI::Range(-1.0, 3.6e6))
+      ->needs(rt)
+      ->capture_default_str();
   sub->add_option("--timeout", o->timeout_s, "Stop the mission after this many wall seconds (default: none)")
       ->check(CLI::Range(1.0, 1e7));
   auto* secure = sub->add_option("--secure", o->secure_dir,
@@ -350,6 +367,8 @@ Command add_mission_command(CLI::App& app) {
       ->excludes(secure);
   sub->add_flag("--keep-logs", o->keep_logs, "Keep DIR/logs (the services' logs) after a clean run too");
   return {sub, [o, secure] {
+            // CLI::Range lets NaN through (every comparison with it is false).
+            if (!std::isfinite(o->replan_deadline_ms)) throw UsageError("--replan-deadline-ms: must be -1, 0 or in (0, 3.6e6] ms, got nan");
             o->secure = secure->count() > 0;
             return run_mission(*o);
           }};

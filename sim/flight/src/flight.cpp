@@ -61,6 +61,8 @@ ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& mode
     ev.cells = a.plan.cells;
     ev.key_nodes_m = planner::replan_points(map.grid(), a);
     ev.pocket_exit = a.pocket_exit;
+    ev.gap_pct = a.plan.gap_pct;
+    ev.deadline_hit = a.plan.deadline_hit;
     exec.set_path(ev.key_nodes_m);
   }
   return ev;
@@ -175,7 +177,8 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
   Json reps = Json::array();
   for (const ReplanEvent& e : r.replan_events) {
     reps.push_back({{"t_s", e.t_s}, {"reason", executive::to_string(e.reason)}, {"from", e.from ? Json{e.from->row, e.from->col} : Json(nullptr)},
-                    {"ok", e.ok}, {"message", e.message}, {"cells", cells(e.cells)}});
+                    {"ok", e.ok}, {"message", e.message}, {"cells", cells(e.cells)},
+                    {"gap_pct", e.gap_pct ? fin(*e.gap_pct) : Json(nullptr)}, {"deadline_hit", e.deadline_hit}});
   }
   j["replan_events"] = reps;
   j["cycle_time_us"] = {{"cycles", r.cycle.cycles}, {"overruns", r.cycle.overruns}, {"p50", r.cycle.p50_us}, {"p99", r.cycle.p99_us}, {"max", r.cycle.max_us}, {"mean", r.cycle.mean_us}};

@@ -84,6 +84,20 @@ TEST_CASE("trajectory.csv and summary.json have the documented layout", "[flight
   CHECK(j["violations"] == 0);
   CHECK(j["cost"].get<double>() == Approx(r->cost.cost));
   CHECK(j["subpath_times_s"].size() == r->subpath_times_s.size());
+
+  // A replan event records its answer's certificate: gap_pct (null without one) and deadline_hit.
+  FlightResult with_replans = *r;
+  flight::ReplanEvent certified;
+  certified.ok = true;
+  certified.gap_pct = 1.5;
+  certified.deadline_hit = true;
+  with_replans.replan_events = {certified, flight::ReplanEvent{}};
+  const auto k = nlohmann::json::parse(summary_json(s, with_replans, 1));
+  REQUIRE(k["replan_events"].size() == 2);
+  CHECK(k["replan_events"][0]["gap_pct"] == 1.5);
+  CHECK(k["replan_events"][0]["deadline_hit"] == true);
+  CHECK(k["replan_events"][1]["gap_pct"].is_null());
+  CHECK(k["replan_events"][1]["deadline_hit"] == false);
 }
 
 TEST_CASE("A pop-up on the path is avoided, one covering the goal ends holding with a reason", "[flight]") {

@@ -43,6 +43,7 @@ void GroundStation::send_mission(const Scenario& scenario, const std::string& ya
   r->mission_id = o_.mission_id;
   r->seed = o_.seed;
   r->algorithm = to_msg(o_.algo);
+  r->replan_deadline_ms = o_.replan_deadline_ms;
   if (o_.field_form) {
     set_scenario_fields(*r, scenario);
   } else {
@@ -58,6 +59,8 @@ void GroundStation::take() {
     a.status = g.status;
     a.reason = g.reason;
     a.runtime_ms = g.runtime_ms;
+    if (g.gap_pct >= 0.0) a.gap_pct = g.gap_pct;  // -1: no certificate (the executive checked the rest)
+    a.deadline_hit = g.deadline_hit;
     a.cells.reserve(g.cells._length);
     for (uint32_t i = 0; i < g.cells._length; ++i) a.cells.push_back({g.cells._buffer[i].row, g.cells._buffer[i].col});
     newest_plan_ = std::max(newest_plan_, g.plan_id);
@@ -112,6 +115,8 @@ flight::ReplanEvent GroundStation::replan_event(std::uint32_t id, double t, cons
     if (a->status == hexnav_msg_PLAN_OK && !a->cells.empty()) {
       ev.ok = true;
       ev.cells = a->cells;
+      ev.gap_pct = a->gap_pct;
+      ev.deadline_hit = a->deadline_hit;
     } else {
       ev.message = a->reason;
     }

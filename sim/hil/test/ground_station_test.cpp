@@ -32,8 +32,12 @@ SimOptions options(std::uint64_t mission) {
 }
 
 void write_path(Writer<hexnav_msg_GlobalPath>& w, std::uint32_t vehicle, std::uint64_t mission, std::uint32_t plan_id,
-                hexnav_msg_PlanStatus status, const std::vector<Cell>& cells, const std::string& reason) {
+                hexnav_msg_PlanStatus status, const std::vector<Cell>& cells, const std::string& reason,
+                double gap_pct = -1.0, bool deadline_hit = false) {
   Sample<hexnav_msg_GlobalPath> m;
+  m->gap_pct = gap_pct;
+  m->optimum_cost = gap_pct >= 0.0 ? 10.0 : -1.0;
+  m->deadline_hit = deadline_hit;
   m->vehicle_id = vehicle;
   m->mission_id = mission;
   m->plan_id = plan_id;
@@ -82,6 +86,7 @@ TEST_CASE("ground station: the MissionRequest carries the scenario as its text, 
   field_form.vehicle_id = 2;
   field_form.field_form = true;
   field_form.algo = Algorithm::exact;
+  field_form.replan_deadline_ms = 30.0;
   GroundStation a(sides.sim, text_form);
   GroundStation b(sides.sim, field_form);
   Reader<hexnav_msg_MissionRequest> missions(sides.peer.participant, sides.peer.mission, profile::mission_request());
@@ -92,6 +97,7 @@ TEST_CASE("ground station: the MissionRequest carries the scenario as its text, 
   std::map<std::uint32_t, Result<Scenario>> got;
   std::map<std::uint32_t, std::string> yaml_of, source_of;
   std::map<std::uint32_t, std::pair<std::uint64_t, hexnav_msg_PlanAlgorithm>> id_of;
+  std::map<std::uint32_t, double> deadline_of;
   REQUIRE(eventually(ws, [&] {
     missions.take_each([&](const hexnav_msg_MissionRequest& r, const dds_sample_info_t& info) {
       if (!info.valid_data) return;
@@ -99,6 +105,7 @@ TEST_CASE("ground station: the MissionRequest carries the scenario as its text, 
       yaml_of[r.vehicle_id] = r.scenario_yaml != nullptr ? r.scenario_yaml : "";
       source_of[r.vehicle_id] = r.source != nullptr ? r.source : "";
       id_of[r.vehicle_id] = {r.mission_id, r.algorithm};
+      deadline_of[r.vehicle_id] = r.replan_deadline_ms;
       CHECK(r.seed == 7);
       CHECK(r.stamp_ns > 0);
     });
@@ -109,6 +116,8 @@ TEST_CASE("ground station: the MissionRequest carries the scenario as its text, 
   CHECK(id_of[1] == std::make_pair(std::uint64_t{5}, hexnav_msg_ALGO_CACO));
   CHECK(yaml_of[2].empty());
   CHECK(id_of[2] == std::make_pair(std::uint64_t{6}, hexnav_msg_ALGO_EXACT));
+  CHECK(deadline_of[1] == 0.0);  // the planner's default
+  CHECK(deadline_of[2] == 30.0);
   for (std::uint32_t v : {1u, 2u}) {
     INFO("vehicle " << v);
     REQUIRE(got.at(v).ok());
@@ -132,6 +141,8 @@ TEST_CASE("ground station: keeps this mission's answers and requests only, and m
   REQUIRE(gs.answer(1));
   CHECK(gs.answer(1)->cells == plan);
   CHECK(gs.answer(1)->runtime_ms == 1.5);
+  CHECK_FALSE(gs.answer(1)->gap_pct);  // -1: no certificate
+  CHECK_FALSE(gs.answer(1)->deadline_hit);
   CHECK(gs.newest_plan() == 1);
   write_path(peer.paths, 1, 12, 4, hexnav_msg_PLAN_OK, plan, "");  // another mission
   peer.settle();
@@ -169,7 +180,18 @@ TEST_CASE("ground station: keeps this mission's answers and requests only, and m
   CHECK_FALSE(ev.ok);
   CHECK(ev.message == "the goal is covered");
   CHECK(ev.planner_ms == 3.0);
-  const flight::ReplanEvent none = gs.replan_event(2, 6.0, s.map);
+  CHECK_FALSE(ev.gap_pct);
+  // A path the deadline cut short: the event carries its certificate.
+  write_path(peer.paths, 1, 11, 3, hexnav_msg_PLAN_OK, plan, "", 1.25, true);
+  peer.settle();
+  REQUIRE(gs.answer(3));
+  CHECK(gs.answer(3)->gap_pct == 1.25);
+  CHECK(gs.answer(3)->deadline_hit);
+  const flight::ReplanEvent cut = gs.replan_event(2, 5.0, s.map);
+  CHECK(cut.ok);
+  CHECK(cut.gap_pct == 1.25);
+  CHECK(cut.deadline_hit);
+  const flight::ReplanEvent none = gs.replan_event(3, 6.0, s.map);
   CHECK_FALSE(none.ok);
   CHECK(none.message == "no answer before the flight ended");
   CHECK(none.reason == executive::Reason::none);

@@ -17,8 +17,13 @@ namespace {
 executive::ExecutiveConfig config_of(const Scenario& s) { return *executive::ExecutiveConfig::from_overrides(s.uav, s.source); }
 
 void write_path(Writer<hexnav_msg_GlobalPath>& w, const Grid& g, std::uint64_t mission, std::uint32_t plan_id, const std::vector<Cell>& cells,
-                const std::string& reason, hexnav_msg_PlanStatus status, std::vector<Cell> keys = {}) {
+                const std::string& reason, hexnav_msg_PlanStatus status, std::vector<Cell> keys = {},
+                const flight::PlanAnswer* answer = nullptr) {
   Sample<hexnav_msg_GlobalPath> m;
+  // The certificate, as the planner service fills it (-1: none).
+  m->gap_pct = answer != nullptr && answer->gap_pct ? *answer->gap_pct : -1.0;
+  m->optimum_cost = answer != nullptr && answer->optimum_cost ? *answer->optimum_cost : -1.0;
+  m->deadline_hit = answer != nullptr && answer->deadline_hit;
   m->vehicle_id = 1;
   m->mission_id = mission;
   m->plan_id = plan_id;
@@ -88,7 +93,7 @@ void Player::run() {
     return;
   }
   const flight::PlanAnswer plan = flight::exact_planner()(scenario_->map, scenario_->cost_model(), scenario_->start, scenario_->goal, seed_);
-  write_path(paths_, g, mission_id_, 1, plan.cells, "", hexnav_msg_PLAN_OK);
+  write_path(paths_, g, mission_id_, 1, plan.cells, "", hexnav_msg_PLAN_OK, {}, &plan);
   plan_id_ = 1;
   config_ = config_of(*scenario_);
   config_.popup_capacity = std::max(config_.popup_capacity, static_cast<int>(scenario_->popups.size()));
@@ -200,7 +205,7 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
       write_path(paths_, g, mission_id_, 1 + req.id, {}, a.plan.message, hexnav_msg_PLAN_NO_PATH);
     } else {
       exec_->set_path(hexnav::planner::replan_points(g, a));
-      write_path(paths_, g, mission_id_, 1 + req.id, a.plan.cells, "", hexnav_msg_PLAN_OK, a.key_nodes);
+      write_path(paths_, g, mission_id_, 1 + req.id, a.plan.cells, "", hexnav_msg_PLAN_OK, a.key_nodes, &a.plan);
     }
     plan_id_ = 1 + req.id;
   }

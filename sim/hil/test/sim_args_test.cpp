@@ -51,11 +51,13 @@ TEST_CASE("parse_args: defaults and every option", "[hil][args]") {
   CHECK_FALSE(d.options->progress);
   CHECK_FALSE(d.options->withhold_from_s);
   CHECK_FALSE(d.options->field_form);
+  CHECK(d.options->replan_deadline_ms == 0.0);  // the planner's default
 
   const ParsedArgs a = parse_args({"s.yaml", "--seed", "7", "--out", "/tmp/x", "--realtime", "--speed", "20", "--domain", "45",
                                    "--vehicle-id", "3", "--mission-id", "99", "--algo", "exact", "--step-timeout", "0.5",
                                    "--plan-timeout", "9", "--start-timeout", "2", "--max-time", "30", "--withhold-state",
-                                   "10:12.5", "--field-form", "--quiet", "--progress", "--log-level", "debug", "--log-sink", "journal"});
+                                   "10:12.5", "--field-form", "--quiet", "--progress", "--log-level", "debug", "--log-sink", "journal",
+                                   "--replan-deadline-ms", "12.5"});
   REQUIRE(a.options);
   const SimOptions& o = *a.options;
   CHECK(o.seed == 7);
@@ -77,6 +79,8 @@ TEST_CASE("parse_args: defaults and every option", "[hil][args]") {
   CHECK_FALSE(o.withholds(12.5));
   CHECK_FALSE(o.withholds(9.9));
   CHECK(o.field_form);
+  CHECK(o.replan_deadline_ms == 12.5);
+  CHECK(parse_args({"s.yaml", "--replan-deadline-ms", "-1"}).options->replan_deadline_ms == -1.0);  // none
   CHECK(o.quiet);
   CHECK(o.progress);
   CHECK(o.log.level == spdlog::level::debug);
@@ -110,6 +114,9 @@ TEST_CASE("parse_args: bad command lines exit 2 with a message", "[hil][args]") 
   CHECK_THAT(error_of({"s.yaml", "--log-sink", "syslog"}), Catch::Contains("--log-sink"));
   CHECK_THAT(error_of({"s.yaml", "--step-timeout", "-1"}), Catch::Contains("--step-timeout"));
   CHECK_THAT(error_of({"s.yaml", "--max-time", "0.5"}), Catch::Contains("--max-time"));
+  CHECK_THAT(error_of({"s.yaml", "--replan-deadline-ms", "nan"}), Catch::Contains("--replan-deadline-ms"));
+  CHECK_THAT(error_of({"s.yaml", "--replan-deadline-ms", "-2"}), Catch::Contains("--replan-deadline-ms"));
+  CHECK_THAT(error_of({"s.yaml", "--replan-deadline-ms", "4e6"}), Catch::Contains("--replan-deadline-ms"));
 }
 
 TEST_CASE("hexnav-sim: bad input exits 2 before anything is sent or written", "[hil][args]") {
@@ -191,6 +198,17 @@ TEST_CASE("hexnav mission: a bad scenario or a missing service exits 2 before an
     const auto [st, log] = run({"mission", scenario("u-trap-20"), "--speed", "5"}, {});
     CHECK(st == 2);
     CHECK_THAT(log, Catch::Contains("--speed requires --realtime"));
+  }
+  {
+    // Lockstep replans have no deadline (hexnav fly's trajectory, byte for byte).
+    const auto [st, log] = run({"mission", scenario("u-trap-20"), "--replan-deadline-ms", "30"}, {});
+    CHECK(st == 2);
+    CHECK_THAT(log, Catch::Contains("--replan-deadline-ms requires --realtime"));
+  }
+  for (const char* budget : {"nan", "-2", "4e6"}) {
+    const auto [st, log] = run({"mission", scenario("u-trap-20"), "--realtime", "--replan-deadline-ms", budget}, {});
+    CHECK(st == 2);
+    CHECK_THAT(log, Catch::Contains("--replan-deadline-ms"));
   }
   CHECK_FALSE(fs::exists(out));
 }

@@ -85,6 +85,8 @@ void check_same_flight(const flight::FlightResult& sim, const flight::FlightResu
     CHECK(a.ok == b.ok);
     CHECK(a.message == b.message);
     CHECK(a.cells == b.cells);
+    CHECK(a.gap_pct == b.gap_pct);  // the certificate came over the wire (exact: 0)
+    CHECK(a.deadline_hit == b.deadline_hit);
   }
   REQUIRE(sim.popups.size() == fly.popups.size());
   for (std::size_t i = 0; i < sim.popups.size(); ++i) {

@@ -92,6 +92,10 @@ struct ReplanEvent {
   std::vector<Vec2> key_nodes_m;  // what the executive was given to fly (ok only)
   bool pocket_exit = false;       // planner::ReplanAnswer::pocket_exit
   double planner_ms = 0.0;
+  // The answer's certificate (ok only): its certified gap to the exact optimum, % (none for
+  // CACO), and whether the replan's deadline ended the run (docs/mission-planner.md#anytime-replans).
+  std::optional<double> gap_pct;
+  bool deadline_hit = false;
 };
 
 // Wall time of the executive's step() per control period.

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct PathAnswer {
   std::string reason;
   std::vector<Cell> cells;
   double runtime_ms = 0.0;
+  std::optional<double> gap_pct;  // GlobalPath.gap_pct when >= 0 (certified); none for -1 (caco)
+  bool deadline_hit = false;      // GlobalPath.deadline_hit
 };
 
 // Why a mission's initial plan cannot be flown (empty: it can): rejected by the planner (exit 2),

@@ -32,6 +32,9 @@ struct SimOptions {
   std::uint32_t source_id = 1;     // ThreatReport.source_id of the pop-ups it reports (> 0)
   std::uint64_t mission_id = 0;    // 0: derive one from the time and the pid
   Algorithm algo = Algorithm::icaco;
+  // MissionRequest.replan_deadline_ms: 0 the planner's --replan-deadline-ms, > 0 this many ms
+  // for each replan of the mission, < 0 none (docs/mission-planner.md#anytime-replans).
+  double replan_deadline_ms = 0.0;
   double step_timeout_s = 5.0;     // wall: lockstep wait for a tick's command
   double plan_timeout_s = 120.0;   // wall: lockstep wait for a replan answer
   double start_timeout_s = 60.0;   // wall: wait for the initial plan, then for the executive
