@@ -54,6 +54,10 @@ FleetPlan plan_fleet(const Map& map, const CostModel& model, std::span<const Fle
     const FleetMember& m = members[i];
     const std::uint64_t s = member_seed(seed, i);
     PlanAnswer best = planner(map, model, m.start, m.goal, s);
+    // The member's own problem's optimum: a penalised round's certificate is against its
+    // penalised costs, not the mission's, so the chosen path's gap is measured against this.
+    const std::optional<double> optimum = best.gap_pct ? best.optimum_cost : std::nullopt;
+    bool penalised_best = false;
     double best_ms = best.runtime_ms;
     std::vector<int> best_shared;
     double best_cost = std::numeric_limits<double>::infinity();
@@ -91,7 +95,14 @@ FleetPlan plan_fleet(const Map& map, const CostModel& model, std::span<const Fle
         best = std::move(a);
         best_shared = last_shared;
         best_cost = cost;
+        penalised_best = true;
       }
+    }
+    if (penalised_best) {
+      best.optimum_cost = optimum;
+      best.gap_pct = std::nullopt;
+      if (optimum && *optimum > 0.0) best.gap_pct = std::max(0.0, 100.0 * (best_cost - *optimum) / *optimum);
+      if (!best.gap_pct) best.optimum_cost = std::nullopt;
     }
     best.runtime_ms = best_ms;
     if (!best.cells.empty()) timed.push_back(timed_cells(grid, best.cells, m.launch_s, options.speed_mps));

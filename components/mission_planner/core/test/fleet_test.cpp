@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "hexnav/common/path.hpp"
+
 using namespace hexnav;
 using namespace hexnav::planner;
 
@@ -70,6 +72,16 @@ TEST_CASE("The second of two head-on vehicles takes the other corridor", "[plann
   CHECK(a_low != b_low);
   // The first vehicle is planned alone: the same plan as without the rule.
   CHECK(fp.plans[0].cells == alone.plans[0].cells);
+  // The second's path came from a penalised round: its certificate is still against its own
+  // problem's optimum on the mission's costs (what GlobalPath.cost is measured with).
+  REQUIRE(alone.plans[1].optimum_cost);
+  REQUIRE(fp.plans[1].optimum_cost);
+  CHECK(*fp.plans[1].optimum_cost == *alone.plans[1].optimum_cost);
+  REQUIRE(fp.plans[1].gap_pct);
+  const double optimum = *alone.plans[1].optimum_cost;
+  const double cost = path_metrics(map, model, fp.plans[1].cells).cost.cost;
+  CHECK(*fp.plans[1].gap_pct >= 0.0);
+  CHECK(*fp.plans[1].gap_pct == Approx(std::max(0.0, 100.0 * (cost - optimum) / optimum)).margin(1e-9));
 }
 
 TEST_CASE("With one way only the vehicles keep it (a cost, not a ban)", "[planner][fleet]") {
