@@ -84,7 +84,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   const double inflation = options.popup_inflation_m >= 0 ? options.popup_inflation_m : ec.idwa.safety_radius_m;
 
   FlightRecorder rec(scenario, ec, options.popup_guard_m, options.hold_settle_s);
-  rec.set_plan(plan.cells, plan.runtime_ms);
+  rec.set_plan(plan.cells, plan.runtime_ms, plan.gap_pct);
   Executive exec(map, ec);
   exec.set_path(rec.key_node_points());
   const VehicleState init = rec.take_off_state();
@@ -166,6 +166,7 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
   j["min_popup_clearance_m"] = fin(r.min_popup_clearance_m);
   j["plan"] = {{"cost", r.plan_metrics.cost.cost}, {"length_km", r.plan_metrics.cost.length_km},
                {"turns", r.plan_metrics.turns}, {"runtime_ms", r.plan_ms},
+               {"gap_pct", r.plan_gap_pct ? fin(*r.plan_gap_pct) : Json(nullptr)},
                {"cells", cells(r.global_path)}, {"key_nodes", cells(r.key_nodes)}};
   Json pops = Json::array();
   for (const PopupEvent& p : r.popups) {

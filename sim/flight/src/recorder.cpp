@@ -34,7 +34,8 @@ FlightRecorder::FlightRecorder(const Scenario& scenario, const executive::Execut
   r_.end_reason = "time limit";
 }
 
-void FlightRecorder::set_plan(std::vector<Cell> cells, double runtime_ms) {
+void FlightRecorder::set_plan(std::vector<Cell> cells, double runtime_ms, std::optional<double> gap_pct) {
+  r_.plan_gap_pct = gap_pct;
   const Grid& grid = scenario_.map.grid();
   r_.key_nodes = hexnav::key_nodes(grid, cells);
   r_.plan_metrics = path_metrics(scenario_.map, scenario_.cost_model(), cells);

@@ -84,6 +84,7 @@ TEST_CASE("trajectory.csv and summary.json have the documented layout", "[flight
   CHECK(j["violations"] == 0);
   CHECK(j["cost"].get<double>() == Approx(r->cost.cost));
   CHECK(j["subpath_times_s"].size() == r->subpath_times_s.size());
+  CHECK(j["plan"]["gap_pct"] == 0.0);  // the exact planner's plan is the optimum
 
   // A replan event records its answer's certificate: gap_pct (null without one) and deadline_hit.
   FlightResult with_replans = *r;

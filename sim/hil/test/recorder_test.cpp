@@ -44,6 +44,7 @@ FlightResult reference_fly(const Scenario& scenario, const FlightOptions& option
   r.key_nodes = key_nodes(grid, plan.cells);
   r.plan_metrics = path_metrics(map, model, plan.cells);
   r.plan_ms = plan.runtime_ms;
+  r.plan_gap_pct = plan.gap_pct;
   executive::ExecutiveConfig ec = options.exec;
   ec.popup_capacity = std::max(ec.popup_capacity, static_cast<int>(scenario.popups.size()));
   const double dt = ec.idwa.control_period_s;

@@ -75,6 +75,7 @@ void check_same_flight(const flight::FlightResult& sim, const flight::FlightResu
   CHECK(sim.min_clearance_m == fly.min_clearance_m);
   CHECK(sim.violations == fly.violations);
   CHECK(sim.replans == fly.replans);
+  CHECK(sim.plan_gap_pct == fly.plan_gap_pct);  // plan 1's certificate over the wire
   REQUIRE(sim.replan_events.size() == fly.replan_events.size());
   for (std::size_t i = 0; i < sim.replan_events.size(); ++i) {
     const auto& a = sim.replan_events[i];

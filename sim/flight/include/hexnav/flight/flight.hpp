@@ -130,6 +130,7 @@ struct FlightResult {
   std::vector<Cell> key_nodes;
   PathMetrics plan_metrics;
   double plan_ms = 0.0;
+  std::optional<double> plan_gap_pct;  // the initial plan's certified gap to the exact optimum, % (none: CACO)
   std::vector<Sample> samples;  // samples[0] is the take-off state at t = 0
   std::vector<PopupEvent> popups;
   std::vector<ReplanEvent> replan_events;

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -92,8 +93,8 @@ class FlightRecorder {
   FlightRecorder(const Scenario& scenario, const executive::ExecutiveConfig& config, double popup_guard_m,
                  double hold_settle_s);
 
-  // The initial global plan (start ... goal) and the planner's time for it.
-  void set_plan(std::vector<Cell> cells, double runtime_ms);
+  // The initial global plan (start ... goal), the planner's time for it and its certified gap.
+  void set_plan(std::vector<Cell> cells, double runtime_ms, std::optional<double> gap_pct = std::nullopt);
   const std::vector<Cell>& key_nodes() const { return r_.key_nodes; }
   // The key nodes as cell centres, the path the executive flies.
   std::vector<Vec2> key_node_points() const;
