@@ -131,6 +131,7 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
   CHECK(missions[0].vehicle_id() == 1);
   CHECK(missions[0].mission_id() > 0);
   CHECK(missions[0].seed() == 1);
+  CHECK(missions[0].replan_deadline_ms() == 0);  // the planner's default
   CHECK(missions[0].scenario_yaml().find("name: terrain-20-popups") != std::string::npos);
   const std::uint64_t mission_id = missions[0].mission_id();
 
@@ -144,6 +145,12 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
     CHECK(p.cells().size() >= p.key_nodes_m().size());
     CHECK(p.cost() > 0);
     CHECK(p.algorithm().to_string() == "icaco");
+    // The certificate (docs/mission-planner.md#anytime-replans): ICACO's gap to the exact
+    // optimum; lockstep replans have no deadline.
+    CHECK(p.gap_pct() >= 0);
+    CHECK(p.optimum_cost() > 0);
+    CHECK(p.optimum_cost() <= p.cost() * (1 + 1e-9));
+    CHECK_FALSE(p.deadline_hit());
   }
   CHECK(paths.front().plan_id() == 1);
   CHECK(paths.back().plan_id() == 2);
