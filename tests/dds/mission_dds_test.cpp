@@ -57,6 +57,33 @@ TEST_CASE("a lockstep mission with a replan over DDS gives hexnav fly's trajecto
   CHECK(exec->stop() == 0);
 }
 
+// Domain 208.
+TEST_CASE("a mission's own replan_deadline_ms reaches the planner and each answer's certificate reaches summary.json",
+          "[dds][mission][anytime]") {
+  Services s(208);
+  const std::string scen = scenario("terrain-20-popups");  // one replan
+  auto planner = s.planner();  // its own default: no deadline (--replan-deadline-ms 0)
+  auto exec = s.executive();
+  // The mission's budget passes before any ant walks: the replan answers the exact path, with
+  // deadline_hit and gap 0 (docs/mission-planner.md#anytime-replans), however loaded the machine.
+  auto sim = s.sim(scen, {"--replan-deadline-ms", "1e-6"});
+  const auto st = sim->wait_exit(300s);
+  INFO(s.logs());
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);
+  const json m = summary(s.dir / "mission");
+  CHECK(m.at("reached") == true);
+  CHECK(m.at("violations") == 0);
+  const json& events = m.at("replan_events");
+  REQUIRE(events.size() == 1);
+  CHECK(events[0].at("ok") == true);
+  CHECK(events[0].at("deadline_hit") == true);
+  CHECK(events[0].at("gap_pct") == 0.0);
+  CHECK_THAT(read_text(s.dir / "planner.log"), Catch::Contains("replans within 1e-06 ms"));
+  CHECK(planner->stop() == 0);
+  CHECK(exec->stop() == 0);
+}
+
 TEST_CASE("an executive started after the planner published the path still gets it and flies", "[dds][mission][late-join]") {
   Services s(63);
   const std::string scen = scenario("u-trap-20");

@@ -93,6 +93,16 @@ inline void check_same_flight(const fs::path& mission, const fs::path& fly) {
     INFO(k);
     CHECK(m.at(k) == f.at(k));
   }
+  // Plan 1's and each replan answer's certificate, through GlobalPath, as hexnav fly's planner calls gave them.
+  CHECK(m.at("plan").at("gap_pct") == f.at("plan").at("gap_pct"));
+  const json& me = m.at("replan_events");
+  const json& fe = f.at("replan_events");
+  REQUIRE(me.size() == fe.size());
+  for (std::size_t i = 0; i < me.size(); ++i) {
+    INFO("replan event " << i);
+    CHECK(me[i].at("gap_pct") == fe[i].at("gap_pct"));
+    CHECK(me[i].at("deadline_hit") == fe[i].at("deadline_hit"));
+  }
 }
 
 // Polls until pred() holds or timeout; true when it held.

@@ -481,7 +481,7 @@ void PlannerService::worker_loop() {
       info(hexnav::dds::describe(**raw) + ": accepted (" + std::to_string(sc.map.grid().rows()) + "x" +
            std::to_string(sc.map.grid().cols()) + " " + std::string(to_string(sc.map.grid().layout())) + ", start " +
            to_string(sc.start) + ", goal " + to_string(sc.goal) + ", " + std::string(to_string(parsed->algorithm)) + ", replans " +
-           (parsed->replan_deadline_ms > 0.0 ? "within " + fixed(parsed->replan_deadline_ms, 1) + " ms" : std::string("without a deadline")) + ")");
+           (parsed->replan_deadline_ms > 0.0 ? "within " + fmt::format("{:g}", parsed->replan_deadline_ms) + " ms" : std::string("without a deadline")) + ")");
       s.mission = std::make_shared<const Mission>(std::move(*parsed));
       publish_status();
     }
