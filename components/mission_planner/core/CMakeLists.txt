@@ -19,5 +19,6 @@ hexnav_add_test(NAME mission_planner_core_tests
     test/replan_test.cpp
     test/anytime_test.cpp
     test/fleet_test.cpp
+    test/worker_pool_test.cpp
   LIBS hexnav_mission_planner_core
   LABELS unit concurrency)

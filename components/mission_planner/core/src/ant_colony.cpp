@@ -171,24 +171,30 @@ WorkerPool::~WorkerPool() {
 }
 
 void WorkerPool::run_impl(Job job, void* ctx) {
+  ++runs_;
   if (threads_.empty()) {
     job(ctx, 0);
     return;
   }
   job_ = job;
   ctx_ = ctx;
-  pending_.store(static_cast<int>(threads_.size()), std::memory_order_relaxed);
-  epoch_.fetch_add(1, std::memory_order_release);
+  // The previous run has drained (count 0), so no worker reads job_/ctx_ now; the release store
+  // publishes them to the workers that join (their CAS acquires).
+  const std::uint32_t epoch = epoch_.load(std::memory_order_relaxed) + 1;
+  gate_.store(kOpen | tag_of(epoch), std::memory_order_release);
+  epoch_.store(epoch, std::memory_order_release);
   epoch_.notify_all();
   job(ctx, 0);
-  for (int spin = 0;; ++spin) {
-    const int left = pending_.load(std::memory_order_acquire);
-    if (left == 0) break;
+  // Close the run: a worker that has not joined by now never will, and the caller waits only
+  // for those inside.
+  std::uint32_t g = gate_.fetch_and(~kOpen, std::memory_order_acq_rel) & ~kOpen;
+  for (int spin = 0; (g & kCountMask) != 0; ++spin) {
     if (spin < kSpins) {
       cpu_relax();
     } else {
-      pending_.wait(left, std::memory_order_acquire);
+      gate_.wait(g, std::memory_order_acquire);
     }
+    g = gate_.load(std::memory_order_acquire);
   }
 }
 
@@ -206,8 +212,21 @@ void WorkerPool::worker_main(int index) {
     }
     seen = now;
     if (stop_.load(std::memory_order_relaxed)) return;
+    // Join run `now` if it is still open; a later run (the caller moved on while this thread
+    // was not scheduled) is joined on the next turn of the loop, as epoch_ has moved too.
+    std::uint32_t g = gate_.load(std::memory_order_acquire);
+    bool joined = false;
+    while ((g & kOpen) != 0 && (g & ~kOpen & ~kCountMask) == tag_of(now)) {
+      if (gate_.compare_exchange_weak(g, g + 1, std::memory_order_acq_rel, std::memory_order_acquire)) {
+        joined = true;
+        break;
+      }
+    }
+    if (!joined) continue;
+    joined_.fetch_add(1, std::memory_order_relaxed);
     job_(ctx_, index);
-    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();
+    const std::uint32_t after = gate_.fetch_sub(1, std::memory_order_acq_rel) - 1;
+    if ((after & kOpen) == 0 && (after & kCountMask) == 0) gate_.notify_one();
   }
 }
 
@@ -220,7 +239,8 @@ Colony::Colony(const ColonyGraph& graph, const ColonySettings& settings, std::ve
       product_(weight_.size(), 0.0),
       scratch_(static_cast<std::size_t>(settings.threads)),
       pool_(settings.threads) {
-  assert(weight_.size() == static_cast<std::size_t>(graph.cells * graph.dirs * graph.turn_classes));
+  classes_ = weight_.size() == static_cast<std::size_t>(graph.cells * graph.dirs) ? 1 : graph.turn_classes;
+  assert(weight_.size() == static_cast<std::size_t>(graph.cells * graph.dirs * classes_));
   adj_ = graph.neighbor;
   for (int& j : adj_) {
     if (j < 0) j = graph.cells;  // the sentinel
@@ -297,7 +317,7 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
   }
   const std::uint32_t stamp = s.stamp;
   const int dirs = graph_.dirs;
-  const int classes = graph_.turn_classes;
+  const int classes = classes_;
   const int goal = graph_.goal;
   const int* adj = adj_.data();
   const std::int8_t* goal_dir = goal_dir_.data();
@@ -324,7 +344,9 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
     }
     const int base = cur * dirs;
     const double* w = product + static_cast<std::ptrdiff_t>(base) * classes;
-    const auto& turn = graph_.turn_class[static_cast<std::size_t>(prev_dir + 1)];
+    // One class: every turn reads class 0 (row 0 of turn_class, the "no heading yet" row, is
+    // all 0).
+    const auto& turn = graph_.turn_class[static_cast<std::size_t>(classes == 1 ? 0 : prev_dir + 1)];
     int count = 0;
     double total = 0.0;
     for (int d = 0; d < dirs; ++d) {
@@ -377,7 +399,7 @@ bool better(const AntPath& a, const AntPath& b) {
 }  // namespace
 
 Status Colony::walk_all(std::uint64_t seed, int iteration, const StopCheck& stop) {
-  const int classes = graph_.turn_classes;
+  const int classes = classes_;
   const std::size_t slots = graph_.edge.size();
   for (std::size_t k = 0; k < slots; ++k) {
     const int e = graph_.edge[k];

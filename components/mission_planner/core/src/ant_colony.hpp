@@ -85,9 +85,13 @@ GoalField goal_field(const ColonyGraph& graph);
 AntPath field_path(const ColonyGraph& graph, const GoalField& field);
 double path_length_km(const ColonyGraph& graph, const AntPath& path);
 
-// Persistent threads for one plan() call: run(f) calls f(thread_index) on every thread (the
-// caller is thread 0) and returns when all have finished. Workers spin briefly, then sleep
-// on a futex (std::atomic::wait), so a 100-iteration plan creates its threads once.
+// Persistent threads for one plan() call: run(f) calls f(0) on the caller and f(i) on every
+// worker i that wakes up while the caller is still in f(0), and returns when all of those have
+// finished. A worker that wakes late skips that run, so the caller never waits for a thread the
+// machine has not scheduled yet (on a loaded or virtualised machine that wait was up to a
+// scheduler tick per run, 10x the work itself): f must share its work dynamically (walk_all's
+// ants are taken in chunks from a shared counter), not by thread index. Workers spin briefly,
+// then sleep on a futex (std::atomic::wait), so a 100-iteration plan creates its threads once.
 class WorkerPool {
  public:
   explicit WorkerPool(int threads);
@@ -102,15 +106,28 @@ class WorkerPool {
     run_impl([](void* ctx, int index) { (*static_cast<F*>(ctx))(index); }, &f);
   }
 
+  // Runs so far, and the worker calls they had in all (tests and benchmarks: how often the
+  // workers joined).
+  std::uint64_t runs() const { return runs_; }
+  std::uint64_t joined() const { return joined_.load(std::memory_order_relaxed); }
+
  private:
   using Job = void (*)(void*, int);
   void run_impl(Job job, void* ctx);
   void worker_main(int index);
 
+  // gate_: bit 31 open (workers may join), bits 16..30 the run's tag (its epoch's low 15 bits),
+  // bits 0..15 the workers inside the run.
+  static constexpr std::uint32_t kOpen = 1u << 31;
+  static constexpr std::uint32_t kCountMask = 0xffffu;
+  static std::uint32_t tag_of(std::uint32_t epoch) { return (epoch & 0x7fffu) << 16; }
+
   std::vector<std::thread> threads_;
-  std::atomic<std::uint32_t> epoch_{0};
-  std::atomic<int> pending_{0};
+  std::atomic<std::uint32_t> epoch_{0};  // bumped once per run: wakes the workers
+  std::atomic<std::uint32_t> gate_{0};
   std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> joined_{0};
+  std::uint64_t runs_ = 0;
   Job job_ = nullptr;
   void* ctx_ = nullptr;
 };
@@ -140,8 +157,10 @@ class StopCheck {
   const Bounds& bounds_;
 };
 
-// Ants, pheromone and walks. weight[(cell * dirs + dir) * turn_classes + turn_class] is the
-// static part of the transition weight (eta^beta, times phi for ICACO), scaled per cell.
+// Ants, pheromone and walks. weight[(cell * dirs + dir) * classes + turn_class] is the static
+// part of the transition weight (eta^beta, times phi for ICACO), scaled per cell; classes is
+// graph.turn_classes when it depends on the turn (ICACO's eq. 9), else 1 (a 1/turn_classes
+// table: fewer cache lines and, at 100x100, megabytes fewer pages to fault in per plan).
 class Colony {
  public:
   Colony(const ColonyGraph& graph, const ColonySettings& settings, std::vector<double> weight);
@@ -188,6 +207,7 @@ class Colony {
   std::vector<int> adj_;
   std::vector<std::int8_t> goal_dir_;
   std::vector<double> weight_;
+  int classes_ = 1;  // turn classes in weight_ and product_: graph.turn_classes or 1
   std::vector<double> tau_;
   std::vector<double> tau_alpha_;
   // tau^alpha * weight per (cell, dir, turn class), refreshed once per iteration before the

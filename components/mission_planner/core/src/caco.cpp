@@ -12,15 +12,14 @@ namespace hexnav::planner {
 
 namespace {
 
-// log(eta^beta) = -beta * log(d_jE), shifted per cell like ICACO's table (no turn term, so
-// every turn class holds the same value).
+// log(eta^beta) = -beta * log(d_jE), shifted per cell like ICACO's table (no turn term: one
+// turn class).
 // eta_to_goal false: eq. 7's 1 / d_ij, the length of the move in spacings.
 std::vector<double> caco_weights(const detail::ColonyGraph& g, double beta, bool eta_to_goal) {
   const Grid& grid = g.map->grid();
   const Vec2 goal = grid.center(grid.cell(g.goal));
   const int dirs = g.dirs;
-  const int classes = g.turn_classes;
-  std::vector<double> weight(static_cast<std::size_t>(g.cells * dirs * classes), 0.0);
+  std::vector<double> weight(static_cast<std::size_t>(g.cells * dirs), 0.0);
   std::vector<double> lw(static_cast<std::size_t>(dirs));
   const double kNone = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < g.cells; ++i) {
@@ -40,7 +39,7 @@ std::vector<double> caco_weights(const detail::ColonyGraph& g, double beta, bool
     for (int d = 0; d < dirs; ++d) {
       const double v = lw[static_cast<std::size_t>(d)];
       const double w = v == kNone ? 0.0 : std::exp(v - top);
-      for (int k = 0; k < classes; ++k) weight[static_cast<std::size_t>((i * dirs + d) * classes + k)] = w;
+      weight[static_cast<std::size_t>(i * dirs + d)] = w;
     }
   }
   return weight;

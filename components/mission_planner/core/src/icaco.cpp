@@ -28,7 +28,10 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
   const Vec2 start = grid.center(grid.cell(g.start));
   const Vec2 goal = grid.center(grid.cell(g.goal));
   const int dirs = g.dirs;
-  const int classes = g.turn_classes;
+  // One turn class when the weight does not depend on the turn (geodesic, or no turn terms):
+  // a table 1/turn_classes the size (Colony reads either layout).
+  const bool turns = geodesic == nullptr && (c.turn_cost != 0.0 || c.turn_angle_cost_per_rad != 0.0);
+  const int classes = turns ? g.turn_classes : 1;
   double min_move = std::numeric_limits<double>::infinity();
   for (double m : g.move_cost) min_move = std::min(min_move, m);
   min_move = safe_cost(min_move);
@@ -56,27 +59,25 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
       const int j = g.neighbor[static_cast<std::size_t>(i * dirs + d)];
       for (int k = 0; k < classes; ++k) {
         double lw = kNone;
-        // The goal is taken at once, never weighed; a cell the goal cannot be reached from
-        // (geodesic: +inf) weighs 0.
-        if (j >= 0 && j != g.goal && d_goal[static_cast<std::size_t>(j)] < std::numeric_limits<double>::infinity()) {
+        if (geodesic != nullptr) {
+          // The move's excess over the cheapest way on, r = F_ij + h(j) - h(i) >= 0 (0 on every
+          // optimal move), in cheapest moves: weight (1 + r)^-beta. Turn and centre-line terms
+          // are off: the field already knows where the optimum goes. A cell the goal cannot be
+          // reached from (h = +inf) weighs 0; the goal is taken at once, never weighed.
+          const auto& h = *geodesic;
+          if (j >= 0 && j != g.goal && h[static_cast<std::size_t>(j)] < std::numeric_limits<double>::infinity()) {
+            const double r = std::max(0.0, g.move_cost[static_cast<std::size_t>(i * dirs + d)] +
+                                               h[static_cast<std::size_t>(j)] - h[static_cast<std::size_t>(i)]);
+            lw = -c.beta * std::log1p(r / min_move);
+          }
+        } else if (j >= 0 && j != g.goal && d_goal[static_cast<std::size_t>(j)] < std::numeric_limits<double>::infinity()) {
+          // Eq. 9 (and eq. 10's phi_j), in log space.
           const double dj = d_goal[static_cast<std::size_t>(j)];
           const double dp = c.goal_distance_power == 3.0 ? dj * dj * dj : std::pow(dj, c.goal_distance_power);
           lw = -c.beta * std::log(dp + bend[static_cast<std::size_t>(k)]) +
                log_phi[static_cast<std::size_t>(j)];
           if (c.move_cost_exponent > 0.0) {
             lw -= c.move_cost_exponent * std::log(g.move_cost[static_cast<std::size_t>(i * dirs + d)] / min_move);
-          }
-        }
-        if (geodesic != nullptr) {
-          // The move's excess over the cheapest way on, r = F_ij + h(j) - h(i) >= 0 (0 on every
-          // optimal move), in cheapest moves: weight (1 + r)^-beta. Turn and centre-line terms
-          // are off: the field already knows where the optimum goes.
-          const auto& h = *geodesic;
-          lw = kNone;
-          if (j >= 0 && j != g.goal && h[static_cast<std::size_t>(j)] < std::numeric_limits<double>::infinity()) {
-            const double r = std::max(0.0, g.move_cost[static_cast<std::size_t>(i * dirs + d)] +
-                                               h[static_cast<std::size_t>(j)] - h[static_cast<std::size_t>(i)]);
-            lw = -c.beta * std::log1p(r / min_move);
           }
         }
         weight[row + static_cast<std::size_t>(d * classes + k)] = lw;
