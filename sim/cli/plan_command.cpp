@@ -9,6 +9,7 @@
 #include "hexnav/common/param_cli.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
+#include "hexnav/mission_planner/replan.hpp"
 #include "hexnav/viz/map_svg.hpp"
 #include "report.hpp"
 #include "support.hpp"
@@ -132,16 +133,19 @@ int run_plan(const PlanOptions& o) {
   std::fputs(plan_summary_text(ls, spec, runs, opt, sum).c_str(), stdout);
   if (spec.deadline_ms > 0.0) {
     int at_deadline = 0;
+    int exact = 0;
     int empty = 0;
     for (const RunResult& r : runs) {
       const bool cut = r.plan.status == planner::Status::deadline_exceeded;
       at_deadline += cut ? 1 : 0;
+      exact += cut && r.plan.message == planner::kExactFallbackMessage ? 1 : 0;
       empty += cut && !r.has_path ? 1 : 0;
     }
-    std::printf("deadline %s ms per run: %d of %zu runs stopped by it (their best path so far is shown; %d before any "
-                "ant reached the goal, where a replan answers the exact path); the others finished or reached the "
+    std::printf("deadline %s ms per run: %d of %zu runs stopped by it (%d with their best path so far, %d before any "
+                "ant reached the goal: the exact path, as a replan answers%s); the others finished or reached the "
                 "certified optimum\n",
-                fixed(spec.deadline_ms).c_str(), at_deadline, runs.size(), empty);
+                fixed(spec.deadline_ms).c_str(), at_deadline, runs.size(), at_deadline - exact - empty, exact,
+                empty > 0 ? (", " + std::to_string(empty) + " without any path").c_str() : "");
   }
 
   if (!o.json.empty()) {
@@ -222,7 +226,8 @@ Command add_plan_command(CLI::App& app) {
       ->check(params::cli_check(planner::icaco_params(), "iterations"));
   sub->add_option("--deadline-ms", o->deadline_ms,
                   "Anytime: stop each run this many ms after it starts (and at the certified optimum); the best path "
-                  "so far and its gap to the optimum (docs/mission-planner.md#anytime-replans)")
+                  "so far and its gap to the optimum; ICACO answers the exact path when no ant reached the goal in time, as a "
+                  "replan does (docs/mission-planner.md#anytime-replans)")
       ->check(CLI::Range(0.0, 3.6e6));
   return {sub, [o] { return run_plan(*o); }};
 }

@@ -6,6 +6,7 @@
 #include "hexnav/mission_planner/caco.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
+#include "hexnav/mission_planner/replan.hpp"
 #include "hexnav/viz/svg.hpp"
 #include "support.hpp"
 
@@ -132,6 +133,8 @@ planner::Plan run_planner(const PlannerSpec& spec, const planner::Problem& probl
     case Algo::icaco: {
       const planner::Icaco p(icaco_config(spec));
       bounds.max_iterations = p.config().iterations;
+      // Anytime as a replan is: the exact path when no ant arrived by the deadline.
+      if (spec.deadline_ms > 0.0) return planner::plan_anytime(p, problem, bounds, seed, progress);
       return p.plan(problem, bounds, seed, progress);
     }
     case Algo::caco: {

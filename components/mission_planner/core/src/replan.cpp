@@ -72,6 +72,26 @@ PlanFunction colony_planner(const std::atomic<bool>* cancel) {
   };
 }
 
+Plan plan_anytime(const Icaco& colony, const Problem& problem, const Bounds& bounds, std::uint64_t seed,
+                  const ProgressFn& progress) {
+  Plan plan = colony.plan(problem, bounds, seed, progress);
+  if (plan.status != Status::deadline_exceeded || !plan.cells.empty()) return plan;
+  // No ant arrived in time: the exact path (a Dijkstra costs ~1/1000 of a colony run).
+  Bounds exact_bounds;
+  exact_bounds.cancel = bounds.cancel;
+  Plan exact = plan_exact(problem, exact_bounds);
+  if (exact.cells.empty()) return plan;  // cancelled meanwhile, or no path at all: the colony's word
+  exact.status = Status::deadline_exceeded;
+  exact.message = kExactFallbackMessage;
+  exact.iterations = plan.iterations;
+  exact.walks = plan.walks;
+  exact.failed_walks = plan.failed_walks;
+  exact.convergence = std::move(plan.convergence);
+  exact.iteration_best = std::move(plan.iteration_best);
+  exact.runtime_ms += plan.runtime_ms;
+  return exact;
+}
+
 PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms) {
   return [cancel, deadline_ms](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -84,19 +104,9 @@ PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms) 
     const bool anytime = deadline_ms > 0.0;
     if (anytime) bounds.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                             std::chrono::duration<double, std::milli>(deadline_ms));
-    PlanAnswer a = answer_of(colony.plan(problem, bounds, seed), anytime);
-    if (anytime && a.cells.empty() && a.message.starts_with(to_string(Status::deadline_exceeded))) {
-      // No ant arrived in time: the exact path (a Dijkstra costs ~1/1000 of a colony run).
-      Bounds exact_bounds;
-      exact_bounds.cancel = cancel;
-      const Plan exact = plan_exact(problem, exact_bounds);
-      PlanAnswer e = answer_of(exact);
-      if (!e.cells.empty()) {
-        e.deadline_hit = true;
-        e.message = "deadline passed before an ant reached the goal: the exact path";
-      }
-      a = std::move(e);
-    }
+    const Plan plan = anytime ? plan_anytime(colony, problem, bounds, seed) : colony.plan(problem, bounds, seed);
+    PlanAnswer a = answer_of(plan, anytime);
+    if (anytime && plan.message == kExactFallbackMessage) a.message = plan.message;
     a.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return a;
   };

@@ -6,6 +6,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hexnav/common/cost.hpp"
@@ -37,6 +38,13 @@ using PlanFunction = std::function<PlanAnswer(const Map& map, const CostModel& m
 // saying so in the message. Every run stops as soon as its best path is certified optimal
 // (Bounds::stop_at_optimum: the same path, fewer iterations).
 PlanFunction icaco_planner(const std::atomic<bool>* cancel = nullptr, double deadline_ms = 0.0);
+// The anytime run behind icaco_planner(cancel, deadline_ms), for callers that hold a Problem
+// (hexnav plan --deadline-ms): `colony` planned within `bounds`; when the deadline passed before
+// any ant reached the goal, the exact (Dijkstra) plan instead, with status deadline_exceeded,
+// its message saying so, and a gap of 0. Otherwise the colony's plan unchanged.
+inline constexpr std::string_view kExactFallbackMessage = "deadline passed before an ant reached the goal: the exact path";
+Plan plan_anytime(const Icaco& colony, const Problem& problem, const Bounds& bounds, std::uint64_t seed,
+                  const ProgressFn& progress = {});
 // The deadline replans get unless a mission says otherwise (the planner service's
 // --replan-deadline-ms, adapter::Mission::replan_deadline_ms).
 inline constexpr double kDefaultReplanDeadlineMs = 50.0;
