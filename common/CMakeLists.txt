@@ -11,6 +11,7 @@ add_library(hexnav_common
   src/files.cpp
   src/stop_signals.cpp
   src/child_process.cpp
+  src/heap.cpp
 )
 target_include_directories(hexnav_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -29,6 +30,7 @@ hexnav_add_test(NAME common_tests
     test/param_table_test.cpp
     test/stop_signals_test.cpp
     test/child_process_test.cpp
+    test/heap_test.cpp
   LIBS hexnav_common
   LABELS unit concurrency)
 

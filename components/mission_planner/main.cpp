@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "hexnav/common/heap.hpp"
 #include "hexnav/common/cli11.hpp"
 #include "hexnav/common/param_cli.hpp"
 #include "hexnav/log/log.hpp"
@@ -32,6 +33,8 @@ constexpr int kExitUsage = 2;
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Plans reuse the pages of the plans before them (docs/mission-planner.md#icaco-at-scale).
+  hexnav::retain_freed_memory();
   namespace adapter = hexnav::planner::adapter;
   CLI::App app{"hexnav-mission-planner: plans global paths for missions and replan requests over DDS (docs/mission-planner.md)."};
   adapter::PlannerServiceOptions options;

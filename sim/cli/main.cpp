@@ -3,9 +3,12 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "hexnav/common/heap.hpp"
 #include "support.hpp"
 
 int main(int argc, char** argv) {
+  // Plans reuse the pages of the plans before them (docs/mission-planner.md#icaco-at-scale).
+  hexnav::retain_freed_memory();
   CLI::App app{"hexnav: UAV path planning on hexagonal grids (ICACO-IDWA). See docs/cli.md."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hexnav 0.1.0");

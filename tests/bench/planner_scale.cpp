@@ -4,14 +4,15 @@
 // time is also given as a ratio to Dijkstra on the 1000x1000 benchmark map measured in the same
 // run (load-robust on a shared machine).
 //
-//   hexnav_bench_planner_scale [--size N] [--maps K] [--kind scengen|cells] [--reps R] [--deadline-ms D]
+//   hexnav_bench_planner_scale [--size N] [--maps K] [--kind scengen|cells] [--reps R] [--deadline-ms D] [--no-retain]
 //                              [key=value ...]
 //
 // --kind library:NAME: the library scenario NAME (HEXNAV_SOURCE_DIR/sim/scenarios), seed k as
 // "map" k. --stop-at-optimum: Bounds::stop_at_optimum.
 // key=value overrides any icaco_params() key of the default preset (e.g. geodesic_heuristic=0).
 // --maps K: maps 1..K of the size, ICACO seed k on map k. --reps R: each run R times, median
-// time. --deadline-ms D: every run bounded by a deadline D ms after its start (anytime figures).
+// time. --deadline-ms D: every run bounded by a deadline D ms after its start (anytime figures:
+// plan_anytime, as a replan runs). --no-retain: without retain_freed_memory() (glibc's default).
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -22,9 +23,11 @@
 #include <vector>
 
 #include "../../components/mission_planner/core/test/test_worlds.hpp"
+#include "hexnav/common/heap.hpp"
 #include "hexnav/common/param_table.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
+#include "hexnav/mission_planner/replan.hpp"
 #include "hexnav/scengen/generator.hpp"
 
 using namespace hexnav;
@@ -112,6 +115,7 @@ int main(int argc, char** argv) {
   double deadline_ms = 0.0;
   std::string kind = "scengen";
   bool stop_at_optimum = false;
+  bool retain = true;
   IcacoConfig config = IcacoConfig::defaults();
   const auto& table = icaco_params();
   for (int i = 1; i < argc; ++i) {
@@ -131,6 +135,8 @@ int main(int argc, char** argv) {
       reps = std::stoi(value());
     } else if (a == "--stop-at-optimum") {
       stop_at_optimum = true;
+    } else if (a == "--no-retain") {
+      retain = false;
     } else if (a == "--kind") {
       kind = value();
     } else if (a == "--deadline-ms") {
@@ -157,6 +163,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "config: %s\n", bad->c_str());
     return 2;
   }
+  // As the planner service and hexnav do (docs/mission-planner.md#icaco-at-scale); --no-retain
+  // measures glibc's default (fresh pages for every plan's big tables).
+  if (retain) retain_freed_memory();
   const double dijkstra_before = dijkstra_1000_ms();
   const Icaco planner(config);
   int hits = 0;
@@ -180,7 +189,9 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       if (deadline_ms > 0) b.deadline = t0 + std::chrono::microseconds(static_cast<long long>(deadline_ms * 1000));
       const std::clock_t c0 = std::clock();
-      p = planner.plan(w->problem(), b, static_cast<std::uint64_t>(k));
+      // With a deadline, the anytime replan's run (the exact path when no ant arrived in time).
+      p = deadline_ms > 0 ? plan_anytime(planner, w->problem(), b, static_cast<std::uint64_t>(k))
+                          : planner.plan(w->problem(), b, static_cast<std::uint64_t>(k));
       t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       cpu.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     }
@@ -206,9 +217,9 @@ int main(int argc, char** argv) {
   const double dijkstra = median({dijkstra_before, dijkstra_after});
   const double t_med = median(times);
   std::printf(
-      "%s size %d maps %d: hits %d/%d, mean gap %.3f %%, max gap %.3f %%, median ICACO %.1f ms (= %.3f x Dijkstra "
+      "%s%s maps %d: hits %d/%d, mean gap %.3f %%, max gap %.3f %%, median ICACO %.1f ms (= %.3f x Dijkstra "
       "1000x1000 %.1f ms), mean ICACO %.1f ms, median CPU %.1f ms, median Dijkstra on the map %.3f ms\n",
-      kind.c_str(), size, maps, hits, maps, with_path > 0 ? gap_sum / with_path : NAN, gap_max, t_med, t_med / dijkstra, dijkstra,
+      kind.c_str(), kind.rfind("library:", 0) == 0 ? "" : (" size " + std::to_string(size)).c_str(), maps, hits, maps, with_path > 0 ? gap_sum / with_path : NAN, gap_max, t_med, t_med / dijkstra, dijkstra,
       [&] {
         double s = 0;
         for (double x : times) s += x;
