@@ -166,6 +166,27 @@ TEST_CASE("hexnav plan writes the JSON of the spec with consistent values", "[cl
   CHECK(svg.find("</svg>") != std::string::npos);
 }
 
+TEST_CASE("hexnav plan --deadline-ms: a deadline no ant can meet answers the exact path, as a replan does", "[cli]") {
+  TempDir dir;
+  const auto json_file = dir / "plan.json";
+  // 1 ns: every run stops before its first iteration.
+  const auto r = run_hexnav({"plan", library_scenario("random-100").string(), "--runs", "2", "--deadline-ms", "0.000001",
+                             "--json", json_file.string()});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("2 of 2 runs stopped by it (0 with their best path so far, 2 before any ant reached the goal: the "
+                   "exact path") != std::string::npos);
+  CHECK(r.out.find("2/2 runs found a path") != std::string::npos);
+  const json j = json::parse(hexnav::test::read_text(json_file));
+  const double optimum = j.at("optimum").at("cost").get<double>();
+  for (const json& run : j.at("runs")) {
+    CHECK(run.at("status") == "deadline_exceeded");
+    REQUIRE(run.at("cost").is_number());
+    CHECK(run.at("cost").get<double>() == optimum);
+    CHECK(run.at("iterations").get<int>() == 0);
+  }
+}
+
 TEST_CASE("hexnav plan --algo exact gives the optimum, caco runs too", "[cli]") {
   TempDir dir;
   const auto json_file = dir / "exact.json";

@@ -3,6 +3,8 @@
 // icaco_planner's deadline. Behaviour only: no assertion depends on how fast anything ran.
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -133,4 +135,40 @@ TEST_CASE("A deadline or a cancel mid-run keeps the best path found so far", "[i
   CHECK(validate_path(w->map, p.cells, w->start, w->goal).ok());
   REQUIRE(p.gap_pct());
   CHECK(*p.gap_pct() >= 0.0);
+}
+
+TEST_CASE("plan_anytime answers the exact plan when no ant arrived by the deadline, else the colony's", "[icaco][anytime]") {
+  auto w = blob_world(Layout::hex, 40, 40, 3, 12, 5);
+  const Plan exact = plan_exact(w->problem());
+  REQUIRE(exact.status == Status::ok);
+  const Icaco colony;
+  // A deadline already passed: the colony stops before its first iteration.
+  Bounds gone;
+  gone.deadline = std::chrono::steady_clock::now() - std::chrono::milliseconds(1);
+  const Plan cut = colony.plan(w->problem(), gone, 3);
+  REQUIRE(cut.status == Status::deadline_exceeded);
+  REQUIRE(cut.cells.empty());
+  const Plan p = plan_anytime(colony, w->problem(), gone, 3);
+  CHECK(p.status == Status::deadline_exceeded);
+  CHECK(p.message == kExactFallbackMessage);
+  CHECK(p.cells == exact.cells);
+  CHECK(p.cost == exact.cost);
+  REQUIRE(p.gap_pct());
+  CHECK(*p.gap_pct() == 0.0);
+  CHECK(p.iterations == 0);
+  // No deadline: the colony's plan, untouched.
+  Bounds none;
+  const Plan free_run = colony.plan(w->problem(), none, 3);
+  const Plan same = plan_anytime(colony, w->problem(), none, 3);
+  CHECK(same.status == free_run.status);
+  CHECK(same.cells == free_run.cells);
+  CHECK(same.convergence == free_run.convergence);
+  CHECK(same.message == free_run.message);
+  // Cancelled: no fallback (a cancelled run was superseded), the colony's empty answer.
+  std::atomic<bool> cancel{true};
+  Bounds cancelled;
+  cancelled.cancel = &cancel;
+  const Plan c = plan_anytime(colony, w->problem(), cancelled, 3);
+  CHECK(c.status == Status::cancelled);
+  CHECK(c.cells.empty());
 }
