@@ -72,7 +72,7 @@ struct IcacoConfig {
   // Ants walk on up to `threads` threads, but only when ants x free cells reaches
   // parallel_min_work (below that the synchronisation costs more than it saves).
   int threads = 2;
-  long long parallel_min_work = 20000;
+  long long parallel_min_work = 200000;
 
   // Readings of the paper's ambiguous sentences (docs/model.md "Readings"); the defaults are
   // the literal reading, in every preset. The power of d_jE in eq. 9 (the paper's 3; 1 reads
