@@ -99,9 +99,15 @@ struct IcacoPolicy {
   detail::LocalSearch* local_search;
   double tau_max;
   int stagnant = 0;
+  double optimum = std::numeric_limits<double>::infinity();  // the exact optimum F (goal field)
 
   void improve(detail::AntPath& iteration_best) {
-    if (local_search != nullptr && iteration_best.valid()) local_search->improve(iteration_best);
+    if (local_search == nullptr || !iteration_best.valid()) return;
+    // An iteration best at the optimum cannot be improved: the local search takes only savings
+    // above 1e-12 F, and no path is cheaper than the optimum by more than rounding (~1e-15 F).
+    // Skipping it there changes no result and saves a tenth of a 30x30 run.
+    if (iteration_best.cost <= optimum + 0.5e-12 * std::max(1.0, optimum)) return;
+    local_search->improve(iteration_best);
   }
 
   void update(int it, int iterations, const detail::AntPath& ib, const detail::AntPath& gb, bool improved) {
@@ -288,7 +294,7 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
   if (config_.local_search_depth > 0) {
     local_search = std::make_unique<detail::LocalSearch>(graph, config_.local_search_depth, config_.local_search_line_window);
   }
-  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0};
+  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0, optimum};
   const int iterations = std::min(config_.iterations, bounds.max_iterations);
   return detail::run_colony(colony, bounds, seed, iterations, progress, t0, policy, optimum);
 }
