@@ -23,12 +23,15 @@ std::vector<Vec2> positions(const FlightResult& r) {
   return p;
 }
 
+// "1 replan", "2 replans", "0 violations".
+std::string count_of(long n, const std::string& noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
+
 }  // namespace
 
 std::string flight_svg(const Scenario& scenario, const FlightResult& r) {
   viz::MapSvgOptions o;
   o.title = scenario.name + ": ICACO path and IDWA flight (" + (r.reached ? "reached" : "not reached") + ", " +
-            std::to_string(r.violations) + " violations, " + std::to_string(r.replans) + " replans)";
+            count_of(r.violations, "violation") + ", " + count_of(r.replans, "replan") + ")";
   viz::PathLayer plan;
   plan.cells = r.global_path;
   plan.label = "ICACO path (F " + fixed(r.plan_metrics.cost.cost, 2) + ")";
@@ -52,12 +55,15 @@ std::string flight_svg(const Scenario& scenario, const FlightResult& r) {
   traj.width_px = 2.0;
   o.polylines.push_back(traj);
   viz::MarkerLayer appear;
-  appear.label = "vehicle when a pop-up appeared";
+  // The pop-up's disk already carries its name and time; the dot gets only the pop-up's number
+  // (its place in the scenario), so the two labels do not overlap when the vehicle is near it.
+  appear.label = "vehicle when pop-up k appeared";
   appear.color = "#CC79A7";
-  for (const PopupEvent& p : r.popups) {
+  for (std::size_t k = 0; k < r.popups.size(); ++k) {
+    const PopupEvent& p = r.popups[k];
     if (p.appeared_s < 0) continue;
     appear.points_m.push_back(p.vehicle_m);
-    appear.texts.push_back(p.name + " @ " + fixed(p.appeared_s) + " s");
+    appear.texts.push_back(std::to_string(k + 1));
   }
   if (!appear.points_m.empty()) o.markers.push_back(appear);
   // Only the pop-ups that did appear, drawn as such; the others are in summary.json.

@@ -228,7 +228,17 @@ TEST_CASE("Flight outputs: the picture has the trajectory and the pop-up markers
   REQUIRE(r.ok());
   const std::string svg = flight_svg(s, *r);
   CHECK(svg.find("class=\"trajectory\"") != std::string::npos);
-  CHECK(svg.find("sam-9 @ 5.0 s") != std::string::npos);
+  // The pop-up's disk carries its name and time, the vehicle's dot only its number: one label
+  // each, so they cannot overlap.
+  CHECK(svg.find("class=\"popup-label\">sam-9 @") != std::string::npos);
+  CHECK(svg.find("class=\"marker-label\">1</text>") != std::string::npos);
+  CHECK(svg.find("sam-9 @ 5.0 s") == std::string::npos);
+  CHECK(svg.find("class=\"marker-label\"") > svg.find("class=\"popup-label\""));  // the dot's number on top
+  CHECK(svg.find(">vehicle when pop-up k appeared<") != std::string::npos);
+  // Counts in the title agree in number ("1 replan", "0 violations").
+  CHECK(svg.find(std::to_string(r->violations) + (r->violations == 1 ? " violation," : " violations,")) !=
+        std::string::npos);
+  CHECK(svg.find(std::to_string(r->replans) + (r->replans == 1 ? " replan)" : " replans)")) != std::string::npos);
   CHECK(speed_svg(s, *r).find("v_max") != std::string::npos);
   CHECK(turn_rate_svg(s, *r).find("omega_max") != std::string::npos);
   CHECK(flight_text(s, *r).find("reached the goal") != std::string::npos);

@@ -76,7 +76,12 @@ std::string render_line_chart_svg(std::span<const Series> series, const ChartOpt
   }
   if (x_hi - x_lo < 1e-12) x_hi = x_lo + 1.0;
   {
-    const double margin = std::max(1e-9, (y_hi - y_lo) * 0.05);
+    // A flat chart (every curve at the optimum from the first iteration) still needs a readable
+    // axis: a span of 1e-9 gives ticks that all print the same number. Below a millionth of the
+    // values' size, pad by 1 % of it (at least 0.5) instead.
+    const double size = std::max(1.0, std::max(std::abs(y_lo), std::abs(y_hi)));
+    const double margin =
+        y_hi - y_lo <= 1e-6 * size ? std::max(0.5, 0.01 * size) : std::max(1e-9, (y_hi - y_lo) * 0.05);
     y_lo -= margin;
     y_hi += margin;
   }

@@ -344,8 +344,6 @@ std::string render_map_svg(const Scenario& s, const MapSvgOptions& o) {
       const Vec2 c = frame.to_svg(z.center_m);
       svg.circle(c, z.radius_m * frame.scale(),
                  Style{}.with_fill(kThreatColor).with_stroke(kThreatColor).with_stroke_width(1.2).with_fill_opacity(0.2).with_css_class("threat"));
-      svg.text({c.x, c.y + 4}, z.name + " E=" + format_number(z.cost_per_km.expected_value(), 2),
-               TextStyle{}.with_size_px(11.0).with_fill("#7a1f05").with_anchor("middle").with_halo(true).with_css_class("threat-label"));
     }
     svg.end_group();
   }
@@ -356,8 +354,6 @@ std::string render_map_svg(const Scenario& s, const MapSvgOptions& o) {
       const Style edge = o.popups_as_appeared ? Style{}.with_stroke_width(1.8).with_fill_opacity(0.16)
                                               : Style{}.with_stroke_width(1.5).with_fill_opacity(0.08).with_dash("6 4");
       svg.circle(c, p.radius_m * frame.scale(), edge.with_fill(kPopupColor).with_stroke(kPopupColor).with_css_class("popup"));
-      svg.text({c.x, c.y + 4}, p.name + " @" + format_number(p.appear_s, 1) + " s",
-               TextStyle{}.with_size_px(11.0).with_fill(kPopupColor).with_anchor("middle").with_halo(true).with_css_class("popup-label"));
     }
     svg.end_group();
   }
@@ -397,6 +393,27 @@ std::string render_map_svg(const Scenario& s, const MapSvgOptions& o) {
                  Style{}.with_fill("none").with_stroke(color).with_stroke_width(t.width_px).with_dash(t.dashed ? "5 4" : "").with_css_class("trajectory"),
                  kTrajectoryDecimals);
   }
+
+  // The zones' and pop-ups' names go above the paths and trajectories, under the markers (with a
+  // white halo), so no path crossing a zone's centre hides them; clipped like their disks.
+  svg.begin_clip_group(kLeftPx, kTopPx, frame.map_width_px(), frame.map_height_px());
+  svg.begin_group("labels");
+  if (o.threats) {
+    for (const ThreatZone& z : s.threats) {
+      const Vec2 c = frame.to_svg(z.center_m);
+      svg.text({c.x, c.y + 4}, z.name + " E=" + format_number(z.cost_per_km.expected_value(), 2),
+               TextStyle{}.with_size_px(11.0).with_fill("#7a1f05").with_anchor("middle").with_halo(true).with_css_class("threat-label"));
+    }
+  }
+  if (o.popups) {
+    for (const Popup& p : s.popups) {
+      const Vec2 c = frame.to_svg(p.center_m);
+      svg.text({c.x, c.y + 4}, p.name + " @" + format_number(p.appear_s, 1) + " s",
+               TextStyle{}.with_size_px(11.0).with_fill(kPopupColor).with_anchor("middle").with_halo(true).with_css_class("popup-label"));
+    }
+  }
+  svg.end_group();
+  svg.end_group();
 
   const double dot_px = std::max(3.5, mk * 0.55);
   for (std::size_t i = 0; i < o.markers.size(); ++i) {

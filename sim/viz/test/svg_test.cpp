@@ -204,6 +204,10 @@ TEST_CASE("render_map_svg draws obstacles, threats, pop-ups, paths and key nodes
     CHECK(doc.find("radar &lt;1&gt; &amp; &quot;co&quot; E=2.5") != std::string::npos);
     CHECK(doc.find("sam-1 @40 s") != std::string::npos);
     CHECK(doc.find("ICACO &amp; co") != std::string::npos);
+    // Zone and pop-up names are drawn after (above) every path, so a path through a zone's
+    // centre does not hide its name.
+    CHECK(doc.find("class=\"threat-label\"") > doc.rfind("class=\"path\""));
+    CHECK(doc.find("class=\"popup-label\"") > doc.rfind("class=\"key-node\""));
     // The first path's polyline has one point per cell.
     const std::size_t p = doc.find("class=\"path\"");
     const std::size_t open = doc.rfind("<polyline", p);
@@ -448,6 +452,29 @@ TEST_CASE("render_line_chart_svg draws series, ticks, legend and breaks at inf",
 
   const std::string empty = hexnav::viz::render_line_chart_svg({}, o);
   CHECK(xml_error(empty) == "");
+}
+
+TEST_CASE("render_line_chart_svg gives a flat chart distinct, readable y ticks", "[viz]") {
+  // Every curve at the optimum from iteration 1 (the default preset's Fig. 6): the y ticks must
+  // not all print the same number, and the line sits inside the frame, not on its edge.
+  std::vector<hexnav::viz::Series> series(2);
+  for (auto& s : series) {
+    s.x = {1, 2, 3, 100};
+    s.y = {41.642065, 41.642065, 41.642065, 41.642065};
+  }
+  series[0].label = "alpha = 1";
+  series[1].label = "exact optimum";
+  hexnav::viz::ChartOptions o;
+  const std::string doc = hexnav::viz::render_line_chart_svg(series, o);
+  CHECK(xml_error(doc) == "");
+  const std::regex tick("class=\"y-tick\">([^<]*)</text>");
+  std::vector<std::string> labels;
+  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), tick); it != std::sregex_iterator(); ++it) {
+    labels.push_back((*it)[1].str());
+  }
+  REQUIRE(labels.size() >= 3);
+  for (std::size_t i = 1; i < labels.size(); ++i) CHECK(labels[i] != labels[i - 1]);
+  for (const std::string& l : labels) CHECK(l.size() <= 6);  // e.g. "41.6", not "41.642065"
 }
 
 TEST_CASE("nice_ticks uses 1-2-5 steps covering the range", "[viz]") {

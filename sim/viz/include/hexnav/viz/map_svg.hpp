@@ -89,7 +89,8 @@ class MapFrame {
 // The scenario's map as an SVG document: cells, obstacles (dark), threat zones (translucent
 // disks labelled with name and E[cost per km]), pop-ups (dashed, or solid with
 // popups_as_appeared; labelled with appear time), the paths with key nodes, the trajectories,
-// the markers, start and goal, title and legend. North is up.
+// the zones' and pop-ups' names above those, the markers, start and goal, title and legend.
+// North is up.
 // Elements carry classes tests rely on: cells, obstacles, cell-layer, threat, popup, path, key-node,
 // trajectory, marker, marker-label, start, goal, legend.
 std::string render_map_svg(const Scenario& scenario, const MapSvgOptions& options = {});
