@@ -76,8 +76,9 @@ std::string experiment_table3(Context& ctx) {
     pictures += "![" + m.scenario + "](" + file + ")\n";
   }
   std::string md = "# Table 3: stability, CACO vs ICACO\n\n";
-  md += "Each algorithm 100 iterations per run; CACO with the paper's settings (Table 1: alpha 1, beta 7, rho 0.3, "
-        "Q 1, 50 ants), ICACO with the paper preset (Table 2: alpha 1.5, beta 7, rho 0.3, Q 1, phi 0.5, psi 0.5, "
+  md += "Each algorithm 100 iterations per run; CACO is hexnav's baseline `caco` (Table 1's alpha 1, beta 7, rho "
+        "0.3, Q 1; section 6.1's 50 ants; eta = 1 / distance to the goal, stronger than eq. 7's 1 / d_ij, whose "
+        "reading `caco-paper` is in the readings study), ICACO with the paper preset (Table 2: alpha 1.5, beta 7, rho 0.3, Q 1, phi 0.5, psi 0.5, "
         "free cells / 6 ants, no extensions) and with hexnav's default preset. " +
         settings_line(ctx) + " " + command_line(ctx, "table3") + "\n\n";
   md += "Paper's numbers in parentheses. Variance is the sample variance (n-1). *Optimum hits*: runs whose cost "

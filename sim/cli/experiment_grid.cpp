@@ -147,7 +147,8 @@ std::string experiment_grid(Context& ctx) {
     pictures += "![" + c.grid + "](" + file + ")\n";
   }
   std::string md = "# Experiment 1 (Fig. 5): rectangular vs hexagonal grid, CACO\n\n";
-  md += "CACO with the paper's settings (alpha 1, beta 7, rho 0.3, Q 1, 50 ants, 100 iterations) on the same "
+  md += "CACO (`caco`) with the paper's section 6.1 settings (alpha 1, beta 7, rho 0.3, Q 1, 50 ants, 100 "
+        "iterations; eta = 1 / distance to the goal, as eq. 7's 1 / d_ij is a constant on a hex grid) on the same "
         "U-trap map as a square8 grid and a hex grid, both 1 km between adjacent cell centres. " +
         settings_line(ctx) + " " + command_line(ctx, "grid") + "\n\n";
   md += markdown_table({"grid", "mean turns", "turns (seed " + std::to_string(o.seed) + ")", "fewest turns",

@@ -184,7 +184,7 @@ std::string experiment_readings(Context& ctx) {
       const Stats s = stats_of(runs, f_opt);
       st[m.name][r.label] = s;
       table.push_back({std::string(r.icaco ? "ICACO " : "") + r.label, fixed(s.sum.mean, 2), fixed(s.sum.variance, 2),
-                       std::to_string(s.sum.optimum_hits), fixed(s.sum.mean_turns, 1), fixed(s.sum.mean_gap_pct, 2),
+                       std::to_string(s.sum.optimum_hits), fixed(s.sum.mean_turns, 2), fixed(s.sum.mean_gap_pct, 2),
                        fixed(s.failed_walk_pct, 1),
                        std::to_string(s.sum.with_path) + "/" + std::to_string(s.sum.runs), fixed(s.runtime_ms, 1)});
     }

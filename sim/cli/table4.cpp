@@ -202,7 +202,7 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
                         "ICACO alone: incursions (s inside)"},
                        extra);
   md += "\n*ICACO alone*: the same plan flown cell centre to cell centre at v_max with no IDWA and no replans "
-        "(the paper's \"ICACO cannot avoid the newly emerging threat\"): pop-ups it is inside of after they appear, "
+        "(the paper says ICACO alone does not avoid a threat that appears): pop-ups it is inside of after they appear, "
         "and the seconds inside, sampled every 0.1 s. *ICACO-IDWA incursions*: pop-ups born on or too close to the "
         "flying vehicle (docs/flight.md#pop-ups).\n";
   md += "\n" + pictures;

@@ -180,8 +180,8 @@ const std::vector<IcacoReading>& icaco_readings() {
         {"paper-d1-degrees", "paper-d1 and paper-degrees together", "both", make(false, true, true, false)},
         {"paper-sigma-d1-degrees", "all three readings of eq. 9 and 10 together", "all three",
          make(true, true, true, false)},
-        {"paper-die", "section 3.2: ICACO avoids deadlock by its heuristic, no step back is described; an ant in a "
-                      "dead end dies",
+        {"paper-die", "section 3.1: ICACO's changes are to solve CACO's deadlock, no step back is described; an ant "
+                      "in a dead end dies",
          "backtrack false", make(false, false, false, true)},
     };
   }();
