@@ -149,7 +149,7 @@ std::string experiment_convergence(Context& ctx) {
     viz::ChartOptions co;
     co.title = "Fig. 9: convergence on " + m.scale + " (" + m.scenario + ")";
     co.x_label = "iteration";
-    co.y_label = "best-so-far cost F";
+    co.y_label = "best-so-far cost F (km-equivalents)";
     co.width_px = 860;
     co.height_px = 480;
     const std::string file = "convergence-" + m.scenario + ".svg";

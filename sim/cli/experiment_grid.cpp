@@ -236,7 +236,7 @@ std::string params_study(Context& ctx, Preset preset, const std::string& stem) {
     viz::ChartOptions co;
     co.title = "ICACO (" + std::string(to_string(preset)) + ") on " + sc + ": mean best cost vs iteration, varying " + p.name;
     co.x_label = "iteration";
-    co.y_label = "mean best-so-far cost F";
+    co.y_label = "mean best-so-far cost F (km-equivalents)";
     const std::string file = stem + p.name + ".svg";
     ctx.write(file, viz::render_line_chart_svg(series, co));
     md += "\n## " + std::string(to_string(preset)) + ": " + p.name + " (Fig. 6" + std::string(p.name == "alpha" ? "a" : p.name == "beta" ? "b" : "c") +
