@@ -55,15 +55,17 @@ std::string flight_svg(const Scenario& scenario, const FlightResult& r) {
   traj.width_px = 2.0;
   o.polylines.push_back(traj);
   viz::MarkerLayer appear;
-  // The pop-up's disk already carries its name and time; the dot gets only the pop-up's number
-  // (its place in the scenario), so the two labels do not overlap when the vehicle is near it.
+  // The pop-up's disk already carries its name and scheduled time; the dot gets the pop-up's
+  // number (its place in the scenario), so the two labels do not overlap when the vehicle is near
+  // it, and the actual time only when it differs (a pop-up the guard deferred).
   appear.label = "vehicle when pop-up k appeared";
   appear.color = "#CC79A7";
   for (std::size_t k = 0; k < r.popups.size(); ++k) {
     const PopupEvent& p = r.popups[k];
     if (p.appeared_s < 0) continue;
     appear.points_m.push_back(p.vehicle_m);
-    appear.texts.push_back(std::to_string(k + 1));
+    const bool late = k < scenario.popups.size() && std::abs(p.appeared_s - scenario.popups[k].appear_s) > 0.05;
+    appear.texts.push_back(std::to_string(k + 1) + (late ? " @ " + fixed(p.appeared_s) + " s" : ""));
   }
   if (!appear.points_m.empty()) o.markers.push_back(appear);
   // Only the pop-ups that did appear, drawn as such; the others are in summary.json.

@@ -129,6 +129,9 @@ TEST_CASE("With the guard on, a pop-up due while the vehicle is next to it is de
   CHECK_FALSE(r->popups[0].incursion);
   CHECK(r->popups[0].appeared_s > 0.0);
   CHECK(distance(r->popups[0].vehicle_m, g.center(s.start)) >= 200.0 + o.popup_guard_m);
+  // The picture's dot says when it really appeared, since that is not the disk's scheduled time.
+  const std::string svg = flight_svg(s, *r);
+  CHECK(svg.find("class=\"marker-label\">1 @ ") != std::string::npos);
 }
 
 TEST_CASE("A pop-up born on the vehicle appears on time: an incursion, left by the quickest way, no violation", "[flight]") {
