@@ -383,6 +383,7 @@ TEST_CASE("hexnav plan --reading and --world: the reading is run and named, a ba
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK(r.out.find("d^1, theta in degrees") != std::string::npos);
+  CHECK(r.out.find("algorithm icaco (reading paper-d1-degrees, ") != std::string::npos);  // not "preset default"
   const json j = json::parse(hexnav::test::read_text(dir / "r.json"));
   CHECK(j.at("reading") == "paper-d1-degrees");
 
@@ -390,6 +391,12 @@ TEST_CASE("hexnav plan --reading and --world: the reading is run and named, a ba
                              "caco-paper-die", "--iterations", "3"});
   INFO(c.err);
   CHECK(c.out.find("ants 55, eta 1/d_ij, no backtracking") != std::string::npos);
+  CHECK(c.out.find("algorithm caco (reading caco-paper-die, ") != std::string::npos);
+  // Without a reading CACO is hexnav's baseline (eta to the goal), not "the paper's settings".
+  const auto b = run_hexnav({"plan", library_scenario("terrain-20").string(), "--algo", "caco", "--iterations", "3"});
+  INFO(b.err);
+  CHECK(b.out.find("algorithm caco (caco baseline, 3 iterations; ") != std::string::npos);
+  CHECK(b.out.find("ants 50, eta 1/d_jE") != std::string::npos);
 
   const auto bad = run_hexnav({"plan", library_scenario("terrain-20").string(), "--algo", "caco", "--reading", "paper"});
   CHECK(bad.status == 2);

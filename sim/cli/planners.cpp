@@ -114,7 +114,7 @@ std::string describe_config(const PlannerSpec& spec, const planner::Problem& pro
   if (spec.algo == Algo::caco) {
     const planner::CacoConfig c = caco_config(spec);
     return "alpha " + num(c.alpha) + ", beta " + num(c.beta) + ", rho " + num(c.rho) + ", Q " + num(c.q) +
-           ", ants " + std::to_string(c.ants) + (c.eta_to_goal ? "" : ", eta 1/d_ij") +
+           ", ants " + std::to_string(c.ants) + (c.eta_to_goal ? ", eta 1/d_jE" : ", eta 1/d_ij") +
            (c.backtrack ? "" : ", no backtracking");
   }
   return "Dijkstra";

@@ -90,9 +90,12 @@ std::string plan_summary_text(const LoadedScenario& s, const PlannerSpec& spec,
   out += "scenario " + sc.name + ": " + grid_text(sc) + "\n";
   out += "algorithm " + std::string(to_string(spec.algo));
   if (spec.algo != Algo::exact) {
-    out += std::string(spec.algo == Algo::caco ? " (paper settings, " : " (preset ") +
-           (spec.algo == Algo::caco ? std::string() : std::string(to_string(spec.preset)) + ", ") +
-           std::to_string(effective_iterations(spec)) + " iterations; " + describe_config(spec, s.problem()) + ")";
+    // A reading replaces the preset (docs/model.md "Readings"); CACO without one is hexnav's
+    // baseline `caco`, not the paper's Table 1 CACO (`caco-paper`).
+    out += !spec.reading.empty()    ? " (reading " + spec.reading + ", "
+           : spec.algo == Algo::caco ? std::string(" (caco baseline, ")
+                                     : " (preset " + std::string(to_string(spec.preset)) + ", ";
+    out += std::to_string(effective_iterations(spec)) + " iterations; " + describe_config(spec, s.problem()) + ")";
   }
   out += ", " + std::to_string(runs.size()) + (runs.size() == 1 ? " run" : " runs");
   if (!runs.empty()) {
