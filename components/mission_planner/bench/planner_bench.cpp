@@ -12,6 +12,7 @@
 #include <string>
 
 #include "../core/test/test_worlds.hpp"
+#include "hexnav/common/heap.hpp"
 #include "hexnav/mission_planner/caco.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
@@ -57,10 +58,13 @@ const World& big_world() {
   return *w;
 }
 
-// Dijkstra on big_world(), median of 3, measured once per run: every ICACO figure is also given
-// as a ratio to it ("x_dijkstra1000"), which a loaded machine changes much less than the times.
+// Dijkstra on big_world(), median of 3 after a warm-up run (its first run faults ~20 MB of
+// pages in: 94 ms against 65 ms warm on this VM), measured once per run: every ICACO figure is
+// also given as a ratio to it ("x_dijkstra1000"), which a loaded machine changes much less than
+// the times. It matches BM_Exact/1000.
 double dijkstra_1000_ms() {
   static const double ms = [] {
+    benchmark::DoNotOptimize(plan_exact(big_world().problem()).cost);
     std::vector<double> t;
     for (int k = 0; k < 3; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -224,4 +228,13 @@ BENCHMARK(BM_Exact)->Arg(20)->Arg(30)->Arg(50)->Arg(100)->Arg(1000)->Unit(benchm
 BENCHMARK(BM_StopBeforeStart)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DeadlineOvershoot)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // As the planner service and hexnav run (docs/mission-planner.md#icaco-at-scale): freed pages
+  // stay for the next plan.
+  hexnav::retain_freed_memory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
