@@ -147,7 +147,8 @@ std::string experiment_grid(Context& ctx) {
     pictures += "![" + c.grid + "](" + file + ")\n";
   }
   std::string md = "# Experiment 1 (Fig. 5): rectangular vs hexagonal grid, CACO\n\n";
-  md += "CACO with the paper's settings (alpha 1, beta 7, rho 0.3, Q 1, 50 ants, 100 iterations) on the same "
+  md += "CACO (`caco`) with the paper's section 6.1 settings (alpha 1, beta 7, rho 0.3, Q 1, 50 ants, 100 "
+        "iterations; eta = 1 / distance to the goal, as eq. 7's 1 / d_ij is a constant on a hex grid) on the same "
         "U-trap map as a square8 grid and a hex grid, both 1 km between adjacent cell centres. " +
         settings_line(ctx) + " " + command_line(ctx, "grid") + "\n\n";
   md += markdown_table({"grid", "mean turns", "turns (seed " + std::to_string(o.seed) + ")", "fewest turns",
@@ -235,7 +236,7 @@ std::string params_study(Context& ctx, Preset preset, const std::string& stem) {
     viz::ChartOptions co;
     co.title = "ICACO (" + std::string(to_string(preset)) + ") on " + sc + ": mean best cost vs iteration, varying " + p.name;
     co.x_label = "iteration";
-    co.y_label = "mean best-so-far cost F";
+    co.y_label = "mean best-so-far cost F (km-equivalents)";
     const std::string file = stem + p.name + ".svg";
     ctx.write(file, viz::render_line_chart_svg(series, co));
     md += "\n## " + std::string(to_string(preset)) + ": " + p.name + " (Fig. 6" + std::string(p.name == "alpha" ? "a" : p.name == "beta" ? "b" : "c") +
