@@ -304,11 +304,13 @@ void Executive::hold(const ExecutiveInputs& in, bool state_ok) {
   }
   // Brake to v_min while IDWA keeps the turn safe; a fixed-wing (v_min > 0) loiters back
   // toward the hold point.
-  fly_to(in.state, hold_point_, config_.limits.v_min_mps);
+  fly_to(in.state, hold_point_, hold_point_, config_.limits.v_min_mps);
 }
 
-void Executive::fly_to(const VehicleState& s, Vec2 goal, double v_cap_mps) {
-  const IdwaDecision& d = idwa_.step(s, goal, field_, v_cap_mps);
+void Executive::fly_to(const VehicleState& s, Vec2 goal, Vec2 final_goal, double v_cap_mps) {
+  // IDWA's heading term aims at `goal` (the key node), or at `final_goal` with
+  // idwa.heading_to_goal (classic DWA); local_goal_m stays the key node the mode logic flies to.
+  const IdwaDecision& d = idwa_.step(s, goal, final_goal, field_, v_cap_mps);
   out_.idwa_ran = true;
   out_.idwa = d.stats;
   out_.clearance_m = d.nearest.distance_m;
@@ -488,7 +490,7 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
   reason_ = Reason::none;
   out_.reason = Reason::none;
   const Vec2 goal = path_[target_];
-  fly_to(in.state, goal, std::numeric_limits<double>::infinity());
+  fly_to(in.state, goal, path_[path_len_ - 1], std::numeric_limits<double>::infinity());
   const double dist = distance(p, goal);
   if (dist < best_dist_ - config_.progress_m) {
     best_dist_ = dist;

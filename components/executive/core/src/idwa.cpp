@@ -66,6 +66,8 @@ const params::Table<IdwaConfig>& idwa_params() {
     t.add("clearance_cap_m", "m", &C::clearance_cap_m, Range::above(0), "ours", "dist term saturates here (> safety_radius_m)");
     t.add("sweep_steps", "", &C::sweep_steps, Range::closed(1, 1000), "ours", "prediction steps per swept query (<= predict_steps)");
     t.add("braking_limit", "", &C::braking_limit, Range{}, "paper eq. 14-15", "reject candidates that cannot brake within their clearance (off: plain DWA)");
+    t.add("heading_to_goal", "", &C::heading_to_goal, Range{}, "paper section 4 (classic DWA)",
+          "eq. 16 heading aims at the final goal, not the next key node (on: classic DWA)");
     t.rule([](const C& c) -> std::optional<std::string> {
       if (c.heading_weight + c.clearance_weight + c.speed_weight <= 0) return "heading_weight: the three weights must not all be 0";
       if (c.clearance_cap_m <= c.safety_radius_m) return "clearance_cap_m: must be above safety_radius_m";

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
+#include "hexnav/common/param_table.hpp"
 #include "hexnav/common/rng.hpp"
 #include "hexnav/common/vehicle.hpp"
 #include "test_maps.hpp"
@@ -258,6 +260,79 @@ TEST_CASE("Plain DWA (braking_limit off) drops eq. 14: no braking rejection, the
   }
   CHECK(full_braking > 0);         // the same scenes make IDWA reject for braking
   CHECK(faster_than_braking > 0);  // and plain DWA admits those candidates
+}
+
+TEST_CASE("heading_to_goal aims eq. 16's heading at the final goal: the turn follows the goal, not the key node", "[idwa]") {
+  const Map map = open_map();
+  ThreatField field(map);
+  IdwaConfig classic;
+  classic.heading_to_goal = true;
+  Idwa dwa(classic, VehicleLimits{});
+  Idwa idwa(IdwaConfig{}, VehicleLimits{});
+  const VehicleState s = cruising({2000, 2000}, 0.0);  // heading east, open space
+
+  // Key node to the left (north), final goal to the right (south-east).
+  const Vec2 key_node{2000, 7000};
+  const Vec2 goal{6000, -2000};
+  const IdwaDecision di = idwa.step(s, key_node, goal, field);
+  const std::vector<Candidate> ci(idwa.candidates().begin(), idwa.candidates().end());
+  const IdwaDecision dd = dwa.step(s, key_node, goal, field);
+  REQUIRE_FALSE(di.fallback);
+  REQUIRE_FALSE(dd.fallback);
+  CHECK(di.command.omega_radps > 0.0);  // IDWA turns left, toward the key node
+  CHECK(dd.command.omega_radps < 0.0);  // classic DWA turns right, toward the goal
+  // The heading term is measured to the goal with the option, to the key node without it, and
+  // nothing else of the candidates changes.
+  const double horizon = classic.predict_dt_s * classic.predict_steps;
+  REQUIRE(dwa.candidates().size() == ci.size());
+  for (std::size_t i = 0; i < ci.size(); ++i) {
+    const Candidate& c = dwa.candidates()[i];
+    VehicleState e = s;
+    for (int k = 0; k < classic.predict_steps; ++k) e = integrate_arc(e, c.v_mps, c.omega_radps, classic.predict_dt_s);
+    const auto heading_to = [&](Vec2 target) {
+      const double bearing = std::atan2(target.y - e.position_m.y, target.x - e.position_m.x);
+      return kPi - std::abs(wrap_angle(bearing - (s.heading_rad + c.omega_radps * horizon)));
+    };
+    REQUIRE(c.heading == Approx(heading_to(goal)).margin(1e-9));
+    REQUIRE(ci[i].heading == Approx(heading_to(key_node)).margin(1e-9));
+    REQUIRE(c.v_mps == ci[i].v_mps);
+    REQUIRE(c.omega_radps == ci[i].omega_radps);
+    REQUIRE(c.rejection == ci[i].rejection);
+    REQUIRE(c.clearance_m == ci[i].clearance_m);
+  }
+
+  // Key node and goal in the same direction (both north): the same choice either way.
+  const Vec2 far_goal{2500, 8000};
+  const IdwaDecision si = idwa.step(s, key_node, far_goal, field);
+  const IdwaDecision sd = dwa.step(s, key_node, far_goal, field);
+  CHECK(si.command.omega_radps > 0.0);
+  CHECK(sd.command.omega_radps == si.command.omega_radps);
+  CHECK(sd.command.v_mps == si.command.v_mps);
+  // With one target for both (holding on a point), the option changes nothing.
+  const IdwaDecision hi = idwa.step(s, goal, field);
+  const IdwaDecision hd = dwa.step(s, goal, goal, field);
+  CHECK(hi.command.omega_radps < 0.0);
+  CHECK(hd.command.omega_radps == hi.command.omega_radps);
+  CHECK(hd.command.v_mps == hi.command.v_mps);
+}
+
+TEST_CASE("heading_to_goal is an IDWA parameter: off by default, 0 or 1 from uav:, anything else named", "[idwa]") {
+  CHECK_FALSE(IdwaConfig{}.heading_to_goal);
+  CHECK_FALSE(IdwaConfig::paper().heading_to_goal);
+  const auto on = idwa_params().apply({{"heading_to_goal", 1.0, 3}}, "s.yaml");
+  REQUIRE(on);
+  CHECK(on->heading_to_goal);
+  CHECK_FALSE(on->validate().has_value());
+  const auto off = idwa_params().apply({{"heading_to_goal", 0.0, 3}}, "s.yaml");
+  REQUIRE(off);
+  CHECK_FALSE(off->heading_to_goal);
+  for (const double bad : {0.5, 2.0, -1.0}) {
+    const auto r = idwa_params().apply({{"heading_to_goal", bad, 7}}, "s.yaml");
+    REQUIRE_FALSE(r);
+    const std::string msg = r.error().to_string();
+    CHECK(msg.find("s.yaml:7") != std::string::npos);
+    CHECK(msg.find("uav.heading_to_goal") != std::string::npos);
+  }
 }
 
 TEST_CASE("Swept clearance is a lower bound within a step of the per-point clearance", "[idwa]") {

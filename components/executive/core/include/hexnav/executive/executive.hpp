@@ -221,8 +221,9 @@ class Executive {
   // Holds that wait for nothing the executive does itself: they end with a path or a command.
   bool dead_end() const { return reason_ == Reason::no_path || reason_ == Reason::replan_limit || reason_ == Reason::replan_unanswered; }
   void hold(const ExecutiveInputs& in, bool state_ok);
-  // Runs IDWA toward goal and makes its decision this tick's command and status.
-  void fly_to(const VehicleState& s, Vec2 goal, double v_cap_mps);
+  // Runs IDWA toward goal (its heading term toward final_goal with idwa.heading_to_goal) and
+  // makes its decision this tick's command and status.
+  void fly_to(const VehicleState& s, Vec2 goal, Vec2 final_goal, double v_cap_mps);
   void start_subpath(double now_s, Vec2 position_m);
   void stop_command(double dt_s);
   // The others of in.others as IDWA's moving disks (fixed storage, no allocation).

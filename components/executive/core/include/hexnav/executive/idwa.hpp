@@ -52,6 +52,12 @@ struct IdwaConfig {
   // sqrt(2 decel clearance) is rejected. false: plain DWA, the window of eq. 12-13 alone (for
   // the IDWA vs DWA comparison of docs/experiments.md; never for flight).
   bool braking_limit = true;
+  // What eq. 16's heading term aims at: false (IDWA, paper section 4) the current key node of
+  // the global path; true the mission's final goal, as the classic DWA the paper improves on
+  // (for the IDWA vs DWA comparison of docs/experiments.md; never for flight). Only the heading
+  // term changes: clearance, speed, the safety radius, eq. 14 and the executive's key-node
+  // sequencing (sub-paths, replans, stall and progress timers) stay as they are.
+  bool heading_to_goal = false;
 
   // The paper's values (same as default-constructed; named for the preset tables).
   static IdwaConfig paper() { return {}; }
@@ -157,6 +163,12 @@ class Idwa {
   // each rollout ends, terrain still kept at the safety radius (docs/executive.md#incursions).
   const IdwaDecision& step(const VehicleState& s, Vec2 local_goal_m, ThreatField& field,
                            double v_cap_mps = std::numeric_limits<double>::infinity());
+  // The same cycle with the heading target chosen by config().heading_to_goal: the heading term
+  // aims at key_node_m (IDWA), or at goal_m (classic DWA). The executive's flying cycles call this.
+  const IdwaDecision& step(const VehicleState& s, Vec2 key_node_m, Vec2 goal_m, ThreatField& field,
+                           double v_cap_mps = std::numeric_limits<double>::infinity()) {
+    return step(s, config_.heading_to_goal ? goal_m : key_node_m, field, v_cap_mps);
+  }
 
   // The last cycle's candidates, in sampling order (speed-major).
   std::span<const Candidate> candidates() const { return {candidates_.data(), static_cast<std::size_t>(count_)}; }
