@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -494,4 +495,34 @@ TEST_CASE("hexnav experiment table4 writes the table, the pictures and the flown
   const auto s = hexnav::load_scenario(dir / "exp" / "table4-terrain-20-popups-2.yaml");
   REQUIRE(s.ok());
   CHECK(s->popups.size() == 2);
+  // IDWA vs DWA on the same flights: plain DWA (no braking limit), DWA heading to the final goal
+  // (eq. 16's heading, the paper's named change) and classic DWA (both), every scale and row.
+  for (const char* row : {"| default, plain DWA | 20x20 | 3 |", "| default, DWA heading to goal | 20x20 | 0 |",
+                          "| default, DWA heading to goal | 30x30 | 3 |", "| default, classic DWA | 20x20 | 1 |",
+                          "| default, classic DWA | 30x30 | 3 |"}) {
+    INFO(row);
+    // Once in the paper's columns, once beyond them.
+    const auto first = md.find(row);
+    REQUIRE(first != std::string::npos);
+    CHECK(md.find(row, first + 1) != std::string::npos);
+  }
+  // The variant is in the scenario file flown, so `hexnav fly` on it flies the same DWA.
+  const auto uav_value = [](const hexnav::Scenario& sc, const std::string& key) -> std::optional<double> {
+    for (const hexnav::UavOverride& o : sc.uav) {
+      if (o.key == key) return o.value;
+    }
+    return std::nullopt;
+  };
+  const auto goal = hexnav::load_scenario(dir / "exp" / "table4-dwa-goal-terrain-30-popups-2.yaml");
+  REQUIRE(goal.ok());
+  CHECK(uav_value(*goal, "heading_to_goal") == 1.0);
+  CHECK_FALSE(uav_value(*goal, "braking_limit").has_value());
+  const auto classic = hexnav::load_scenario(dir / "exp" / "table4-classic-dwa-terrain-20-popups-3.yaml");
+  REQUIRE(classic.ok());
+  CHECK(uav_value(*classic, "heading_to_goal") == 1.0);
+  CHECK(uav_value(*classic, "braking_limit") == 0.0);
+  const auto plain = hexnav::load_scenario(dir / "exp" / "table4-dwa-terrain-20-popups-0.yaml");
+  REQUIRE(plain.ok());
+  CHECK(uav_value(*plain, "braking_limit") == 0.0);
+  CHECK_FALSE(uav_value(*s, "heading_to_goal").has_value());
 }

@@ -73,7 +73,7 @@ CellFollowing follow_cells(const Grid& grid, const std::vector<Cell>& cells, con
 struct Job {
   std::vector<Cell> plan_cells;  // the global plan (ICACO alone flies it as is)
   double cruise_mps = 0.0;
-  std::string preset;  // "default" or "paper" (Table 2)
+  std::string preset;  // "default", "paper" (Table 2), or a DWA variant: "dwa", "dwa-goal", "classic-dwa"
   std::string map;    // scenario name in the library
   std::string scale;  // "20x20"
   int popups = 0;
@@ -81,6 +81,34 @@ struct Job {
   std::optional<flight::FlightResult> result;
   std::string error;
 };
+
+// The `uav:` overrides that make a preset's flights a DWA variant (none for IDWA).
+std::vector<std::pair<std::string, double>> dwa_overrides(const std::string& preset) {
+  if (preset == "dwa") return {{"braking_limit", 0.0}};
+  if (preset == "dwa-goal") return {{"heading_to_goal", 1.0}};
+  if (preset == "classic-dwa") return {{"braking_limit", 0.0}, {"heading_to_goal", 1.0}};
+  return {};
+}
+
+std::string preset_label(const std::string& preset) {
+  if (preset == "default") return "default";
+  if (preset == "paper") return "paper (Table 2)";
+  if (preset == "dwa") return "default, plain DWA";
+  if (preset == "dwa-goal") return "default, DWA heading to goal";
+  if (preset == "classic-dwa") return "default, classic DWA";
+  return preset;
+}
+
+// Sets (or replaces) one `uav:` override of s.
+void set_override(Scenario& s, const std::string& key, double value) {
+  for (UavOverride& o : s.uav) {
+    if (o.key == key) {
+      o.value = value;
+      return;
+    }
+  }
+  s.uav.push_back({key, value, 0});
+}
 
 std::string join(const std::vector<double>& v, int decimals) {
   std::string s;
@@ -94,11 +122,17 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
                                       std::uint64_t seed, int jobs, const std::function<void(const std::string&)>& progress) {
   const std::pair<const char*, const char*> maps[] = {{"terrain-20", "20x20"}, {"terrain-30", "30x30"}};
   // The default preset (the mission planner's) and Table 2's, which the paper says it flew.
-  // "dwa": the default preset's plan flown by plain DWA (IdwaConfig::braking_limit off, the
-  // window of eq. 12-13 alone), for IDWA vs DWA on the same flights.
+  // Then the default preset's plan flown by three DWA variants, for IDWA vs DWA on the same
+  // flights (docs/experiments.md#table4-table-4-figs-10-12-icaco-idwa-with-pop-up-threats):
+  //  "dwa": no braking limit (IdwaConfig::braking_limit off: the window of eq. 12-13 alone);
+  //  "dwa-goal": eq. 16's heading aimed at the final goal, not the next key node
+  //    (IdwaConfig::heading_to_goal on), the change the paper names as its improvement of DWA;
+  //  "classic-dwa": both, the classic DWA the paper improves on.
   const std::pair<std::string, planner::IcacoConfig> presets[] = {{"default", planner::IcacoConfig::defaults()},
                                                                   {"paper", planner::IcacoConfig::paper()},
-                                                                  {"dwa", planner::IcacoConfig::defaults()}};
+                                                                  {"dwa", planner::IcacoConfig::defaults()},
+                                                                  {"dwa-goal", planner::IcacoConfig::defaults()},
+                                                                  {"classic-dwa", planner::IcacoConfig::defaults()}};
   std::vector<Job> work;
   for (const auto& [preset, config] : presets)
   for (const auto& [name, scale] : maps) {
@@ -126,6 +160,9 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
       j.scenario = *s;
       j.scenario.name = (preset == "default" ? "" : preset + "-") + std::string(name) + "-popups-" + std::to_string(k);
       j.scenario.popups.assign(pops->begin(), pops->begin() + k);
+      // The DWA variants are `uav:` overrides of the scenario flown, so that `hexnav fly` on the
+      // file written beside the table flies the same variant.
+      for (const auto& [key, value] : dwa_overrides(preset)) set_override(j.scenario, key, value);
       work.push_back(std::move(j));
     }
   }
@@ -137,8 +174,14 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
     for (std::size_t i = next++; i < work.size(); i = next++) {
       Job& j = work[i];
       flight::FlightOptions fo;
-      fo.exec = *executive::ExecutiveConfig::from_overrides(j.scenario.uav, j.scenario.source);
-      if (j.preset == "dwa") fo.exec.idwa.braking_limit = false;
+      const auto exec = executive::ExecutiveConfig::from_overrides(j.scenario.uav, j.scenario.source);
+      if (!exec) {
+        std::lock_guard<std::mutex> lock(mu);
+        j.error = exec.error().to_string();
+        ++done;
+        continue;
+      }
+      fo.exec = *exec;
       fo.seed = seed;
       auto r = flight::fly(j.scenario, fo,
                            planner::icaco_planner(j.preset == "paper" ? planner::IcacoConfig::paper()
@@ -162,7 +205,7 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
     if (!j.result) return Error{j.scenario.name, j.error};
     const flight::FlightResult& r = *j.result;
     const PaperRow& p = (j.scale == std::string("20x20") ? kPaper20 : kPaper30)[j.popups];
-    const std::string preset = j.preset == "default" ? "default" : j.preset == "paper" ? "paper (Table 2)" : "default, plain DWA";
+    const std::string preset = preset_label(j.preset);
     rows.push_back({preset, j.scale, std::to_string(j.popups), fixed(r.cost.cost, 2), fixed(p.cost, 2), fixed(r.total_time_s, 1),
                     fixed(p.total_s, 2), join(r.subpath_times_s, 1), join(p.subpaths, 2)});
     extra.push_back({preset, j.scale, std::to_string(j.popups), r.reached ? "yes" : "no", fixed(r.plan_metrics.cost.cost, 2),
@@ -187,8 +230,10 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
   }
   std::string md = "# Table 4: ICACO-IDWA with pop-up threats\n\n";
   md += "Each scale flies the ICACO path (the default preset, Table 2's paper preset, which the paper says it "
-        "used, and the default preset's path flown by plain DWA: no braking limit, eq. 14-15; seed " + std::to_string(seed) +
-        ") with IDWA at 0.1 s, with 0, 1, 2 and 3 pop-ups placed by `place_popups` across that preset's own path (seed " +
+        "used, and the default preset's path flown by three DWA variants: plain DWA, no braking limit of eq. 14-15; "
+        "DWA heading to goal, eq. 16's heading term aimed at the final goal instead of the next key node; classic DWA, "
+        "both; seed " + std::to_string(seed) +
+        ") with IDWA (or the DWA variant) at 0.1 s, with 0, 1, 2 and 3 pop-ups placed by `place_popups` across that preset's own path (seed " +
         std::to_string(seed) + "; each row adds one to the row before). Costs are F of the flown trajectory; times are "
         "simulated seconds; sub-path i runs from key node i to i+1 (across replans). The scenario files flown are "
         "written beside this table (`table4-*.yaml`): `hexnav fly` on one reproduces its row. `hexnav experiment table4 --seed " +
