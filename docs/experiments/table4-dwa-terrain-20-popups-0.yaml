@@ -51,3 +51,5 @@ threats:
     center_m: [16300, 7200]
     radius_m: 2400
     cost_per_km: {dist: constant, params: [1.8]}
+uav:
+  braking_limit: 0

@@ -56,3 +56,5 @@ popups:
     center_m: [2842, 7213]
     radius_m: 361
     appear_s: 147.5
+uav:
+  braking_limit: 0

@@ -60,3 +60,5 @@ popups:
     center_m: [8828, 15315]
     radius_m: 494
     appear_s: 405.8
+uav:
+  braking_limit: 0

@@ -64,3 +64,5 @@ popups:
     center_m: [11700, 16486]
     radius_m: 583
     appear_s: 463.2
+uav:
+  braking_limit: 0

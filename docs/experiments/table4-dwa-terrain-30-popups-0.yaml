@@ -73,3 +73,5 @@ threats:
     center_m: [17200, 26400]
     radius_m: 3400
     cost_per_km: {dist: normal, params: [2.2, 0.3]}
+uav:
+  braking_limit: 0

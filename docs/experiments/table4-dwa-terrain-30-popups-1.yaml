@@ -78,3 +78,5 @@ popups:
     center_m: [20575, 16349]
     radius_m: 494
     appear_s: 694
+uav:
+  braking_limit: 0

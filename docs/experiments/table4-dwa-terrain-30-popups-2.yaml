@@ -82,3 +82,5 @@ popups:
     center_m: [25501, 14753]
     radius_m: 583
     appear_s: 799.2
+uav:
+  braking_limit: 0

@@ -86,3 +86,5 @@ popups:
     center_m: [27085, 15939]
     radius_m: 500
     appear_s: 849.3
+uav:
+  braking_limit: 0
