@@ -44,6 +44,27 @@ TEST_CASE("Mode table: idle until a path, then following", "[executive]") {
   CHECK(o.idwa_ran);
 }
 
+TEST_CASE("idwa.heading_to_goal steers IDWA's heading at the path's last node; the key-node logic is unchanged", "[executive]") {
+  World w;
+  // Key node 1 is straight ahead (east, row 2), the goal up and to the right (row 8): a left turn.
+  ExecutiveConfig classic;
+  classic.idwa.heading_to_goal = true;
+  Executive idwa(w.map, ExecutiveConfig{});
+  Executive dwa(w.map, classic);
+  REQUIRE(idwa.set_path(w.path));
+  REQUIRE(dwa.set_path(w.path));
+  const ExecutiveOutput i = idwa.step(at(0.1, w.path[0]));
+  const ExecutiveOutput d = dwa.step(at(0.1, w.path[0]));
+  REQUIRE(i.mode == Mode::following);
+  REQUIRE(d.mode == Mode::following);
+  CHECK(std::abs(i.command.omega_radps) < deg_to_rad(1.5));  // holds the course for the key node
+  CHECK(d.command.omega_radps > deg_to_rad(2.0));             // turns left, for the goal
+  // The mode logic still flies to the key node.
+  CHECK(d.key_node == 1);
+  CHECK(d.local_goal_m == w.path[1]);
+  CHECK(i.local_goal_m == w.path[1]);
+}
+
 TEST_CASE("Mode table: stale state holds and brakes, fresh state resumes", "[executive]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
