@@ -44,7 +44,7 @@ TEST_CASE("Mode table: idle until a path, then following", "[executive]") {
   CHECK(o.idwa_ran);
 }
 
-TEST_CASE("idwa.heading_to_goal steers IDWA's heading at the path's last node; the key-node logic is unchanged", "[executive]") {
+TEST_CASE("idwa.heading_to_goal steers IDWA's heading at the path's last node, the key-node logic unchanged", "[executive]") {
   World w;
   // Key node 1 is straight ahead (east, row 2), the goal up and to the right (row 8): a left turn.
   ExecutiveConfig classic;

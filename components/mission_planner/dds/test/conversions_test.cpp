@@ -131,7 +131,7 @@ TEST_CASE("a mission request needs a known algorithm on top of a valid scenario"
   CHECK_THAT(mission_from_request(*r).error().to_string(), Catch::Contains("mission_id must be > 0"));
 }
 
-TEST_CASE("a mission request's replan_deadline_ms: 0 the service's default, > 0 its own, < 0 none; NaN, inf, huge rejected", "[planner_dds][conversions]") {
+TEST_CASE("a mission request's replan_deadline_ms: 0 the service's default, > 0 its own, < 0 none, NaN, inf, huge rejected", "[planner_dds][conversions]") {
   const auto request = [](double deadline_ms) {
     auto r = std::make_unique<Sample<hexnav_msg_MissionRequest>>();
     (*r)->vehicle_id = 2;
