@@ -270,6 +270,8 @@ TEST_CASE("bad flags exit 2 with a message", "[cli]") {
       {"plan", sc, "--preset", "fast"},
       {"plan", sc, "--threads", "0"},
       {"plan", sc, "--iterations", "0"},
+      {"plan", sc, "--deadline-ms", "nan"},  // CLI::Range alone let NaN through
+      {"plan", sc, "--deadline-ms", "-1"},
       {"plan", sc, "--bogus"},
       {"plan", sc, "--json", (dir / "no-such-dir" / "x.json").string()},
       {"plan", (dir / "missing.yaml").string()},

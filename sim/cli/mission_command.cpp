@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +18,7 @@
 
 #include "commands.hpp"
 #include "hexnav/common/child_process.hpp"
+#include "hexnav/common/param_cli.hpp"
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/security.hpp"
@@ -348,7 +348,7 @@ Command add_mission_command(CLI::App& app) {
   sub->add_option("--replan-deadline-ms", o->replan_deadline_ms,
                   "Real time: wall-clock budget of each replan of this mission, ms (MissionRequest.replan_deadline_ms): "
                   "0 the planner's default (50 ms), -1 none, else (0, 3.6e6]; lockstep replans have none")
-      ->check(CLI::Range(-1.0, 3.6e6))
+      ->check(params::cli_check(params::Range::closed(-1.0, 3.6e6), "ms"))
       ->needs(rt)
       ->capture_default_str();
   sub->add_option("--timeout", o->timeout_s, "Stop the mission after this many wall seconds (default: none)")
@@ -367,8 +367,6 @@ Command add_mission_command(CLI::App& app) {
       ->excludes(secure);
   sub->add_flag("--keep-logs", o->keep_logs, "Keep DIR/logs (the services' logs) after a clean run too");
   return {sub, [o, secure] {
-            // CLI::Range lets NaN through (every comparison with it is false).
-            if (!std::isfinite(o->replan_deadline_ms)) throw UsageError("--replan-deadline-ms: must be -1, 0 or in (0, 3.6e6] ms, got nan");
             o->secure = secure->count() > 0;
             return run_mission(*o);
           }};

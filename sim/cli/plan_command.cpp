@@ -228,7 +228,7 @@ Command add_plan_command(CLI::App& app) {
                   "Anytime: stop each run this many ms after it starts (and at the certified optimum); the best path "
                   "so far and its gap to the optimum; ICACO answers the exact path when no ant reached the goal in time, as a "
                   "replan does (docs/mission-planner.md#anytime-replans)")
-      ->check(CLI::Range(0.0, 3.6e6));
+      ->check(params::cli_check(params::Range::closed(0.0, 3.6e6), "ms"));
   return {sub, [o] { return run_plan(*o); }};
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "hexnav/common/cli11.hpp"
+#include "hexnav/common/param_cli.hpp"
 
 namespace hexnav::hil {
 
@@ -80,7 +81,7 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
   app.add_option("--replan-deadline-ms", o.replan_deadline_ms,
                  "Wall-clock budget of each replan of the mission, ms (MissionRequest.replan_deadline_ms): 0 the "
                  "planner's own --replan-deadline-ms, -1 none, else (0, 3.6e6]")
-      ->check(CLI::Range(-1.0, 3.6e6))
+      ->check(params::cli_check(params::Range::closed(-1.0, 3.6e6), "ms"))
       ->capture_default_str();
   app.add_option("--step-timeout", o.step_timeout_s, "Lockstep: wall seconds to wait for a tick's command")
       ->check(CLI::Range(1e-3, 3600.0))
@@ -121,9 +122,6 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
     std::vector<std::string> reversed(args.rbegin(), args.rend());
     app.parse(reversed);
     if (!realtime && speed->count() > 0) throw CLI::ValidationError("--speed", "needs --realtime");
-    // CLI::Range lets NaN through (every comparison with it is false).
-    if (!std::isfinite(o.replan_deadline_ms))
-      throw CLI::ValidationError("--replan-deadline-ms", "must be -1, 0 or in (0, 3.6e6] ms, got " + std::to_string(o.replan_deadline_ms));
     if (!withhold.empty()) {
       double from = 0, to = 0;
       if (!parse_window(withhold, from, to))

@@ -3,6 +3,8 @@
 // Command-line options from a parameter table (param_table.hpp): the flag's range check and its
 // help text come from the table, so the CLI accepts exactly what validate() accepts.
 
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "hexnav/common/cli11.hpp"
@@ -10,24 +12,45 @@
 
 namespace hexnav::params {
 
+namespace detail {
+// The number `text` spells, whole ("12", "1e-6", "nan"); nullopt for anything else.
+inline std::optional<double> cli_number(const std::string& text) {
+  std::size_t used = 0;
+  try {
+    const double v = std::stod(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+}  // namespace detail
+
 // A CLI11 check that takes what the parameter's range takes ("must be a finite number, (0, 10]
 // s, got 12" otherwise).
 template <typename C>
 CLI::Validator cli_check(const Param<C>& p) {
   return CLI::Validator(
       [p](std::string& text) -> std::string {
-        double v = 0.0;
-        std::size_t used = 0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          return "must be a number, got " + text;
-        }
-        if (used != text.size()) return "must be a number, got " + text;
-        if (!p.range.contains(v, p.kind)) return p.rule() + ", got " + text;
+        const auto v = detail::cli_number(text);
+        if (!v) return "must be a number, got " + text;
+        if (!p.range.contains(*v, p.kind)) return p.rule() + ", got " + text;
         return {};
       },
       p.range.text(p.kind) + (p.unit.empty() ? "" : " " + p.unit));
+}
+
+// The same check for an option that is no table's parameter: a finite number in `range`
+// (CLI::Range lets NaN through: every comparison with it is false).
+inline CLI::Validator cli_check(const Range& range, const std::string& unit = {}) {
+  const std::string u = unit.empty() ? "" : " " + unit;
+  return CLI::Validator(
+      [range, u](std::string& text) -> std::string {
+        const auto v = detail::cli_number(text);
+        if (!v) return "must be a number, got " + text;
+        if (!range.contains(*v, Kind::real)) return "must be a finite number " + range.text(Kind::real) + u + ", got " + text;
+        return {};
+      },
+      range.text(Kind::real) + u);
 }
 
 // The check for table parameter `name` (which must exist: a typo is a bug, so it throws).
