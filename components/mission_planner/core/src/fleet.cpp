@@ -99,10 +99,8 @@ FleetPlan plan_fleet(const Map& map, const CostModel& model, std::span<const Fle
       }
     }
     if (penalised_best) {
-      best.optimum_cost = optimum;
-      best.gap_pct = std::nullopt;
-      if (optimum && *optimum > 0.0) best.gap_pct = std::max(0.0, 100.0 * (best_cost - *optimum) / *optimum);
-      if (!best.gap_pct) best.optimum_cost = std::nullopt;
+      best.gap_pct = certified_gap_pct(best_cost, optimum);
+      best.optimum_cost = best.gap_pct ? optimum : std::nullopt;
     }
     best.runtime_ms = best_ms;
     if (!best.cells.empty()) timed.push_back(timed_cells(grid, best.cells, m.launch_s, options.speed_mps));

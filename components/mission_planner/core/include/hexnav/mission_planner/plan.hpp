@@ -75,12 +75,21 @@ struct Plan {
 
   // (cost - optimum) / optimum in percent (0 when both are 0); nullopt when there is no path or
   // no optimum.
-  std::optional<double> gap_pct() const {
-    if (cells.empty() || !optimum_cost || !(cost < std::numeric_limits<double>::infinity())) return std::nullopt;
-    if (*optimum_cost <= 0.0) return cost <= 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
-    return std::max(0.0, 100.0 * (cost - *optimum_cost) / *optimum_cost);
-  }
+  std::optional<double> gap_pct() const;
 };
+
+// The certified gap of a path of F `cost` to the exact optimum `optimum`, in percent: >= 0, 0
+// when both are 0; nullopt without an optimum or with an infinite cost (no path).
+inline std::optional<double> certified_gap_pct(double cost, std::optional<double> optimum) {
+  if (!optimum || !(cost < std::numeric_limits<double>::infinity())) return std::nullopt;
+  if (*optimum <= 0.0) return cost <= 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  return std::max(0.0, 100.0 * (cost - *optimum) / *optimum);
+}
+
+inline std::optional<double> Plan::gap_pct() const {
+  if (cells.empty()) return std::nullopt;
+  return certified_gap_pct(cost, optimum_cost);
+}
 
 // Called on the calling thread after each iteration (for progress display).
 struct Progress {
