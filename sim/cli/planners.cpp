@@ -133,9 +133,9 @@ planner::Plan run_planner(const PlannerSpec& spec, const planner::Problem& probl
     case Algo::icaco: {
       const planner::Icaco p(icaco_config(spec));
       bounds.max_iterations = p.config().iterations;
-      // Anytime as a replan is: the exact path when no ant arrived by the deadline.
-      if (spec.deadline_ms > 0.0) return planner::plan_anytime(p, problem, bounds, seed, progress);
-      return p.plan(problem, bounds, seed, progress);
+      // Anytime as a replan is: the exact path when no ant arrived by the deadline (without
+      // one, the colony's plan as it is).
+      return planner::plan_anytime(p, problem, bounds, seed, progress);
     }
     case Algo::caco: {
       const planner::Caco p(caco_config(spec));

@@ -59,7 +59,7 @@ void GroundStation::take() {
     a.status = g.status;
     a.reason = g.reason;
     a.runtime_ms = g.runtime_ms;
-    if (g.gap_pct >= 0.0) a.gap_pct = g.gap_pct;  // -1: no certificate (the executive checked the rest)
+    if (g.gap_pct >= 0.0) a.gap_pct = g.gap_pct;  // -1 (no certificate) and NaN: none
     a.deadline_hit = g.deadline_hit;
     a.cells.reserve(g.cells._length);
     for (uint32_t i = 0; i < g.cells._length; ++i) a.cells.push_back({g.cells._buffer[i].row, g.cells._buffer[i].col});

@@ -106,8 +106,7 @@ class WorkerPool {
     run_impl([](void* ctx, int index) { (*static_cast<F*>(ctx))(index); }, &f);
   }
 
-  // Runs so far, and the worker calls they had in all (tests and benchmarks: how often the
-  // workers joined).
+  // Runs so far, and the worker calls they had in all (for the tests: how often workers joined).
   std::uint64_t runs() const { return runs_; }
   std::uint64_t joined() const { return joined_.load(std::memory_order_relaxed); }
 

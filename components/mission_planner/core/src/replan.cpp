@@ -105,9 +105,9 @@ PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms) 
     const bool anytime = deadline_ms > 0.0;
     if (anytime) bounds.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                             std::chrono::duration<double, std::milli>(deadline_ms));
-    const Plan plan = anytime ? plan_anytime(colony, problem, bounds, seed) : colony.plan(problem, bounds, seed);
+    const Plan plan = plan_anytime(colony, problem, bounds, seed);  // without a deadline: the colony's plan
     PlanAnswer a = answer_of(plan, anytime);
-    if (anytime && plan.message == kExactFallbackMessage) a.message = plan.message;
+    if (plan.message == kExactFallbackMessage) a.message = plan.message;
     a.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return a;
   };
