@@ -89,12 +89,11 @@ double path_length_km(const ColonyGraph& graph, const AntPath& path) {
   return sum;
 }
 
-GoalField goal_field(const ColonyGraph& graph) {
+std::vector<double> length_to_goal(const ColonyGraph& graph) {
   const int dirs = graph.dirs;
   const auto n = static_cast<std::size_t>(graph.cells);
-  GoalField f;
-  f.cost.assign(n, std::numeric_limits<double>::infinity());
-  f.next_dir.assign(n, -1);
+  const double spacing_km = graph.map->grid().spacing_m() / 1000.0;
+  std::vector<double> d(n, std::numeric_limits<double>::infinity());
   struct Entry {
     double key;
     int node;
@@ -103,46 +102,33 @@ GoalField goal_field(const ColonyGraph& graph) {
   const auto after = [](const Entry& a, const Entry& b) { return a.key > b.key || (a.key == b.key && a.node > b.node); };
   std::vector<Entry> heap;
   heap.reserve(n);
-  f.cost[static_cast<std::size_t>(graph.goal)] = 0.0;
+  d[static_cast<std::size_t>(graph.goal)] = 0.0;
   heap.push_back({0.0, graph.goal});
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), after);
     const Entry top = heap.back();
     heap.pop_back();
-    if (top.key > f.cost[static_cast<std::size_t>(top.node)]) continue;  // stale
-    for (int d = 0; d < dirs; ++d) {
-      // The move p -> top is p's move in the opposite direction (Map::step is symmetric).
-      const int p = graph.neighbor[static_cast<std::size_t>(top.node * dirs + d)];
+    if (top.key > d[static_cast<std::size_t>(top.node)]) continue;  // stale
+    for (int dir = 0; dir < dirs; ++dir) {
+      // Moves are symmetric (Map::step), and so are their lengths.
+      const auto k = static_cast<std::size_t>(top.node * dirs + dir);
+      const int p = graph.neighbor[k];
       if (p < 0) continue;
-      const int back = (d + dirs / 2) % dirs;
-      const auto k = static_cast<std::size_t>(p * dirs + back);
-      if (graph.neighbor[k] != top.node) continue;
-      const double nd = top.key + graph.move_cost[k];
-      if (nd < f.cost[static_cast<std::size_t>(p)]) {
-        f.cost[static_cast<std::size_t>(p)] = nd;
-        f.next_dir[static_cast<std::size_t>(p)] = static_cast<std::int8_t>(back);
+      const double nd = top.key + graph.move_length_km[k] / spacing_km;
+      if (nd < d[static_cast<std::size_t>(p)]) {
+        d[static_cast<std::size_t>(p)] = nd;
         heap.push_back({nd, p});
         std::push_heap(heap.begin(), heap.end(), after);
       }
     }
   }
-  return f;
+  return d;
 }
 
-AntPath field_path(const ColonyGraph& graph, const GoalField& field) {
-  AntPath path;
-  if (!(field.cost[static_cast<std::size_t>(graph.start)] < std::numeric_limits<double>::infinity())) return path;
-  int cur = graph.start;
-  path.cells.push_back(cur);
-  while (cur != graph.goal) {
-    const int d = field.next_dir[static_cast<std::size_t>(cur)];
-    assert(d >= 0);
-    path.dirs.push_back(static_cast<std::uint8_t>(d));
-    cur = graph.neighbor[static_cast<std::size_t>(cur * graph.dirs + d)];
-    path.cells.push_back(cur);
-  }
-  path.cost = path_cost(graph, path);
-  return path;
+int path_turns(const AntPath& path) {
+  int turns = 0;
+  for (std::size_t k = 1; k < path.dirs.size(); ++k) turns += path.dirs[k] != path.dirs[k - 1] ? 1 : 0;
+  return turns;
 }
 
 namespace {
@@ -392,7 +378,15 @@ bool Colony::walk(int ant, Rng& rng, Scratch& s) const {
 
 namespace {
 
-bool better(const AntPath& a, const AntPath& b) {
+bool same_cost(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max({1.0, std::abs(a), std::abs(b)}); }
+
+bool better(const AntPath& a, const AntPath& b, bool prefer_fewer_turns) {
+  if (prefer_fewer_turns && a.valid() && b.valid() && same_cost(a.cost, b.cost)) {
+    const int ta = path_turns(a);
+    const int tb = path_turns(b);
+    if (ta != tb) return ta < tb;
+    return a.ant < b.ant;
+  }
   return a.cost < b.cost || (a.cost == b.cost && a.ant < b.ant);
 }
 
@@ -439,7 +433,7 @@ Status Colony::walk_all(std::uint64_t seed, int iteration, const StopCheck& stop
           s.path.cost = path_cost(graph_, s.path);
           ++s.arrived;
           if (settings_.keep_all_paths) paths_[static_cast<std::size_t>(a)].assign(s.path);
-          if (better(s.path, s.best)) s.best.assign(s.path);
+          if (better(s.path, s.best, settings_.prefer_fewer_turns)) s.best.assign(s.path);
         } else {
           ++s.failed;
           if (settings_.keep_all_paths) {
@@ -462,7 +456,7 @@ Status Colony::walk_all(std::uint64_t seed, int iteration, const StopCheck& stop
   for (const auto& s : scratch_) {
     arrived_ += s.arrived;
     failed_ += s.failed;
-    if (s.best.valid() && (best == nullptr || better(s.best, best->best))) best = &s;
+    if (s.best.valid() && (best == nullptr || better(s.best, best->best, settings_.prefer_fewer_turns))) best = &s;
   }
   if (best != nullptr) {
     iteration_best_.assign(best->best);
@@ -475,8 +469,8 @@ Status Colony::walk_all(std::uint64_t seed, int iteration, const StopCheck& stop
   return Status::ok;
 }
 
-LocalSearch::LocalSearch(const ColonyGraph& graph, int depth, int line_window)
-    : graph_(graph), depth_(depth), line_window_(line_window), pos_(static_cast<std::size_t>(graph.cells), -1) {
+LocalSearch::LocalSearch(const ColonyGraph& graph, int depth, int line_window, int span)
+    : graph_(graph), depth_(depth), line_window_(std::min(line_window, span)), span_(span), pos_(static_cast<std::size_t>(graph.cells), -1) {
   prefix_.reserve(static_cast<std::size_t>(graph.free_count + 2));
   scratch_.reserve(graph.free_count + 1);
 }
@@ -494,7 +488,7 @@ void LocalSearch::search(int from_pos, int cell, int len, double acc, std::array
     if (p >= 0) {
       // Back on the path: a detour replacing the stretch from_pos .. p. Not through path
       // cells (that would revisit them), not backwards, not the path's own next move.
-      if (p <= from_pos || (len == 0 && p == from_pos + 1)) continue;
+      if (p <= from_pos || (len == 0 && p == from_pos + 1) || p - from_pos > span_) continue;
       const double saving = prefix_[static_cast<std::size_t>(p)] - prefix_[static_cast<std::size_t>(from_pos)] - cost;
       if (saving > best.saving) {
         best.saving = saving;
@@ -654,11 +648,101 @@ bool LocalSearch::improve(AntPath& path) {
   return improved;
 }
 
+bool LocalSearch::straighten(AntPath& path) {
+  bool changed = false;
+  const int dirs = graph_.dirs;
+  for (int round = 0; round < 256; ++round) {
+    const int n = static_cast<int>(path.cells.size());
+    if (n < 3) break;
+    prefix_.assign(1, 0.0);
+    for (int k = 0; k + 1 < n; ++k) {
+      prefix_.push_back(prefix_.back() + graph_.move_cost[static_cast<std::size_t>(path.cells[k] * dirs + path.dirs[k])]);
+      pos_[static_cast<std::size_t>(path.cells[k])] = k;
+    }
+    pos_[static_cast<std::size_t>(path.cells[n - 1])] = n - 1;
+    const double eps = 1e-12 * std::max(1.0, prefix_.back());
+    const double tie = 1e-13 * std::max(1.0, prefix_.back());
+    const int turns_now = path_turns(path);
+    // Turns of the path with p[i] .. p[j] replaced by way_ (way_ from p[i] to p[j]).
+    const auto turns_with = [&](int i, int j) {
+      int t = 0;
+      int prev = -1;
+      const auto step = [&](int d) {
+        if (prev >= 0 && d != prev) ++t;
+        prev = d;
+      };
+      for (int k = 0; k < i; ++k) step(path.dirs[k]);
+      for (std::size_t k = 0; k + 1 < way_.size(); ++k) step(graph_.direction(way_[k], way_[k + 1]));
+      for (int k = j; k + 1 < n; ++k) step(path.dirs[k]);
+      return t;
+    };
+    bool found = false;
+    for (int i = 0; i + 2 < n && !found; ++i) {
+      for (int a = 0; a < dirs && !found; ++a) {
+        // Straight on in a for k moves (k = 0: no first leg), then straight in b to a path cell.
+        int corner = path.cells[i];
+        double cost_a = 0.0;
+        for (int k = 0; k <= span_ && !found; ++k) {
+          if (k > 0) {
+            const auto ka = static_cast<std::size_t>(corner * dirs + a);
+            const int next = graph_.neighbor[ka];
+            if (next < 0 || pos_[static_cast<std::size_t>(next)] >= 0) break;  // wall, or back on the path
+            cost_a += graph_.move_cost[ka];
+            corner = next;
+          }
+          for (int b = 0; b < dirs && !found; ++b) {
+            if (k > 0 && (b == a || b == (a + dirs / 2) % dirs)) continue;  // the first leg, longer or retraced
+            int cell = corner;
+            double cost = cost_a;
+            for (int m = 1; k + m <= span_; ++m) {
+              const auto kb = static_cast<std::size_t>(cell * dirs + b);
+              const int next = graph_.neighbor[kb];
+              if (next < 0) break;
+              cost += graph_.move_cost[kb];
+              const int j = pos_[static_cast<std::size_t>(next)];
+              if (j >= 0) {
+                // Back on the path at p[j]: a replacement of p[i] .. p[j] when j is ahead, within
+                // the span, and not the same moves.
+                if (j > i + 1 && j - i <= span_) {
+                  const double old_cost = prefix_[static_cast<std::size_t>(j)] - prefix_[static_cast<std::size_t>(i)];
+                  if (cost <= old_cost + tie) {
+                    way_.clear();
+                    int c = path.cells[i];
+                    way_.push_back(c);
+                    for (int s = 0; s < k; ++s) way_.push_back(c = graph_.neighbor[static_cast<std::size_t>(c * dirs + a)]);
+                    for (int s = 0; s < m; ++s) way_.push_back(c = graph_.neighbor[static_cast<std::size_t>(c * dirs + b)]);
+                    const bool cheaper = cost < old_cost - eps;
+                    if (cheaper || turns_with(i, j) < turns_now) found = true;
+                    if (found) {
+                      scratch_.cells.assign(path.cells.begin(), path.cells.begin() + i);
+                      scratch_.cells.insert(scratch_.cells.end(), way_.begin(), way_.end() - 1);
+                      scratch_.cells.insert(scratch_.cells.end(), path.cells.begin() + j, path.cells.end());
+                    }
+                  }
+                }
+                break;  // a path cell ends the leg either way
+              }
+              cell = next;
+            }
+          }
+        }
+      }
+    }
+    for (const int c : path.cells) pos_[static_cast<std::size_t>(c)] = -1;
+    if (!found) break;
+    path.cells.swap(scratch_.cells);
+    rebuild_dirs(path);
+    changed = true;
+  }
+  path.cost = path_cost(graph_, path);
+  return changed;
+}
+
 Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int iterations,
                 const ProgressFn& progress, std::chrono::steady_clock::time_point t0,
                 void (*improve)(void*, AntPath&),
                 void (*update)(void*, int, int, const AntPath&, const AntPath&, bool), void* policy,
-                std::optional<double> optimum) {
+                std::optional<double> optimum, std::optional<int> optimum_turns) {
   Plan plan;
   plan.optimum_cost = optimum;
   const ColonyGraph& graph = colony.graph();
@@ -680,7 +764,16 @@ Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int it
     iteration_best.assign(colony.iteration_best());
     plan.iteration_best.push_back(iteration_best.cost);
     if (iteration_best.valid()) improve(policy, iteration_best);
-    const bool improved = iteration_best.valid() && iteration_best.cost < best.cost;
+    bool improved = false;
+    if (iteration_best.valid()) {
+      if (!best.valid()) {
+        improved = true;
+      } else if (colony.prefer_fewer_turns() && same_cost(iteration_best.cost, best.cost)) {
+        improved = path_turns(iteration_best) < path_turns(best);
+      } else {
+        improved = iteration_best.cost < best.cost;
+      }
+    }
     if (improved) {
       best.assign(iteration_best);
       plan.best_iteration = it;
@@ -689,7 +782,8 @@ Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int it
     plan.iterations = it;
     plan.convergence.push_back(best.cost);
     if (progress) progress(Progress{it, iterations, best.cost});
-    if (bounds.stop_at_optimum && optimum && best.valid() && at_optimum(best.cost, *optimum)) {
+    if (bounds.stop_at_optimum && optimum && best.valid() && at_optimum(best.cost, *optimum) &&
+        (!colony.prefer_fewer_turns() || !optimum_turns || path_turns(best) <= *optimum_turns)) {
       break;
     }
   }

@@ -72,17 +72,13 @@ struct AntPath {
 
 double path_cost(const ColonyGraph& graph, const AntPath& path);
 
-// The exact cost to the goal of every cell: a Dijkstra from the goal over the reverse moves
-// (binary heap, flat arrays), +inf where the goal cannot be reached. next_dir[cell] is the
-// first move of a cheapest path from the cell (-1 at the goal and where unreachable).
-// cost[start] is the exact optimum (= plan_exact's F up to rounding).
-struct GoalField {
-  std::vector<double> cost;
-  std::vector<std::int8_t> next_dir;
-};
-GoalField goal_field(const ColonyGraph& graph);
-// The cells of the cheapest path from the start along next_dir (empty when unreachable).
-AntPath field_path(const ColonyGraph& graph, const GoalField& field);
+// The fewest-length way from every cell to the goal over the graph's moves, in spacings (a
+// Dijkstra on move lengths only, from the goal: it knows the walls, never the threat cost),
+// +inf where the goal cannot be reached. On a hex grid every move is one spacing: a
+// breadth-first search.
+std::vector<double> length_to_goal(const ColonyGraph& graph);
+// Direction changes along a path.
+int path_turns(const AntPath& path);
 double path_length_km(const ColonyGraph& graph, const AntPath& path);
 
 // Persistent threads for one plan() call: run(f) calls f(0) on the caller and f(i) on every
@@ -138,6 +134,9 @@ struct ColonySettings {
   bool keep_all_paths = false;  // CACO: every ant deposits, so every path is kept
   double alpha = 1.0;
   bool backtrack = true;  // a dead end: step back (true) or the ant dies there (false)
+  // Of two paths of equal F (1e-12 relative) the one with fewer turns is the better
+  // (IcacoConfig::prefer_fewer_turns); else the lower ant index.
+  bool prefer_fewer_turns = false;
 };
 class LocalSearch;
 
@@ -170,6 +169,7 @@ class Colony {
   // Between iterations only (walks read it).
   void set_walk_step_cap(int cap) { settings_.walk_step_cap = cap; }
   int threads() const { return pool_.size(); }
+  bool prefer_fewer_turns() const { return settings_.prefer_fewer_turns; }
 
   // Pheromone. tau_alpha (tau^alpha per edge) is kept in step, so walks only look it up.
   void set_all(double tau);
@@ -222,17 +222,23 @@ class Colony {
   WorkerPool pool_;
 };
 
-// Improves a path by replacing any stretch of it with a cheaper detour of at most `depth`
-// moves through cells off the path, or with the straight grid line between the stretch's
-// ends (first improvement, repeated until none is left). A bounded neighbourhood search in
+// Improves a path by replacing any stretch of it of at most `span` moves with a cheaper
+// detour of at most `depth` moves through cells off the path, or with the straight grid line
+// between the stretch's ends (first improvement, repeated until none is left). A bounded neighbourhood search in
 // the spirit of 2-opt and string pulling, not a shortest-path search.
 class LocalSearch {
  public:
   // depth: longest detour in moves; line_window: longest stretch (in path cells) that the
-  // straight-line shortcut tries to replace.
-  LocalSearch(const ColonyGraph& graph, int depth, int line_window);
+  // straight-line shortcut tries to replace; span: no stretch replaced is longer than this
+  // many moves of the path (docs/model.md: at most 10).
+  LocalSearch(const ColonyGraph& graph, int depth, int line_window, int span);
   // Returns true when the path got cheaper; path.cost is recomputed.
   bool improve(AntPath& path);
+  // Replaces a stretch of at most `span` moves by a way of at most one turn (straight on in one
+  // direction, then straight in another) through cells off the path when that is cheaper, or
+  // as cheap (1e-12 relative) with fewer turns on the whole path; repeated while one is found.
+  // Returns true when the path changed; path.cost is recomputed.
+  bool straighten(AntPath& path);
 
  private:
   struct Best {
@@ -254,10 +260,12 @@ class LocalSearch {
   const ColonyGraph& graph_;
   int depth_;
   int line_window_;
+  int span_;
   std::vector<int> pos_;  // index of a cell on the path, or -1
   std::vector<double> prefix_;
   AntPath scratch_;
   std::vector<int> line_;
+  std::vector<int> way_;
 };
 
 // The iteration loop every colony shares: walks, the algorithm's hooks, best tracking,
@@ -266,28 +274,32 @@ class LocalSearch {
 //   void update(int iteration, int iterations, const AntPath& iteration_best,
 //               const AntPath& global_best, bool global_improved)
 // optimum: the exact optimum F when known (Plan::optimum_cost, and the end of the run when
-// bounds.stop_at_optimum), else nullopt.
+// bounds.stop_at_optimum), else nullopt. optimum_turns: the fewest turns of an optimal path;
+// with prefer_fewer_turns a run that stops at the optimum stops only when its best also has
+// that many turns (a later best could still have fewer).
+// The global best changes to an iteration best that is cheaper, or, with
+// prefer_fewer_turns, as cheap (1e-12 relative) with fewer turns.
 Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int iterations,
                 const ProgressFn& progress, std::chrono::steady_clock::time_point t0,
                 void (*improve)(void*, AntPath&),
                 void (*update)(void*, int, int, const AntPath&, const AntPath&, bool), void* policy,
-                std::optional<double> optimum);
+                std::optional<double> optimum, std::optional<int> optimum_turns);
 
 template <typename Policy>
 Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int iterations,
                 const ProgressFn& progress, std::chrono::steady_clock::time_point t0, Policy& policy,
-                std::optional<double> optimum = std::nullopt) {
+                std::optional<double> optimum = std::nullopt, std::optional<int> optimum_turns = std::nullopt) {
   return run_colony(
       colony, bounds, seed, iterations, progress, t0,
       [](void* p, AntPath& ib) { static_cast<Policy*>(p)->improve(ib); },
       [](void* p, int it, int n, const AntPath& ib, const AntPath& gb, bool improved) {
         static_cast<Policy*>(p)->update(it, n, ib, gb, improved);
       },
-      &policy, optimum);
+      &policy, optimum, optimum_turns);
 }
 
 // True when cost is the optimum within 1e-9 relative (the hit criterion of the docs).
-inline bool at_optimum(double cost, double optimum) { return cost <= optimum + 1e-9 * std::abs(optimum); }
+inline bool at_optimum(double cost, double optimum) { return cost <= optimum + kCostTieTolerance * std::abs(optimum); }
 
 // Checks shared by both colonies before any work: the problem, the bounds, trivial and
 // unreachable goals. Returns true (and fills plan) when the answer is already known.

@@ -9,6 +9,7 @@
 
 #include "ant_colony.hpp"
 #include "hexnav/common/param_table.hpp"
+#include "hexnav/mission_planner/exact.hpp"
 
 namespace hexnav::planner {
 
@@ -20,17 +21,18 @@ double safe_cost(double f) { return std::max(f, std::numeric_limits<double>::min
 // log(eta^beta * phi_j) for every (cell, move, turn class), shifted per cell so the largest
 // entry of a cell is 1 after exp: the roulette only needs ratios between the moves of one
 // cell, and the shift keeps d_jE^(-3 beta) * N(0, sigma) far from the line above underflow.
-// geodesic: the exact cost to the goal per cell (IcacoConfig::geodesic_heuristic), else null.
+// walls: the length-only distance to the goal around the obstacles, in spacings
+// (IcacoConfig::wall_distance), else null (Euclidean d_jE).
 std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfig& c, double sigma,
-                                  const std::vector<double>* geodesic) {
+                                  const std::vector<double>* walls) {
   const Grid& grid = g.map->grid();
   const double spacing = grid.spacing_m();
   const Vec2 start = grid.center(grid.cell(g.start));
   const Vec2 goal = grid.center(grid.cell(g.goal));
   const int dirs = g.dirs;
-  // One turn class when the weight does not depend on the turn (geodesic, or no turn terms):
-  // a table 1/turn_classes the size (Colony reads either layout).
-  const bool turns = geodesic == nullptr && (c.turn_cost != 0.0 || c.turn_angle_cost_per_rad != 0.0);
+  // One turn class when the weight does not depend on the turn (no turn terms): a table
+  // 1/turn_classes the size (Colony reads either layout).
+  const bool turns = c.turn_cost != 0.0 || c.turn_angle_cost_per_rad != 0.0;
   const int classes = turns ? g.turn_classes : 1;
   double min_move = std::numeric_limits<double>::infinity();
   for (double m : g.move_cost) min_move = std::min(min_move, m);
@@ -40,7 +42,7 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
   for (int j = 0; j < g.cells; ++j) {
     if (!g.map->is_free(j)) continue;
     const Vec2 p = grid.center(grid.cell(j));
-    d_goal[static_cast<std::size_t>(j)] = distance(p, goal) / spacing;
+    d_goal[static_cast<std::size_t>(j)] = walls != nullptr ? (*walls)[static_cast<std::size_t>(j)] : distance(p, goal) / spacing;
     const double off_line = detail::distance_to_segment(p, start, goal) / spacing / sigma;
     log_phi[static_cast<std::size_t>(j)] = -0.5 * off_line * off_line;  // the constant cancels
   }
@@ -59,18 +61,7 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
       const int j = g.neighbor[static_cast<std::size_t>(i * dirs + d)];
       for (int k = 0; k < classes; ++k) {
         double lw = kNone;
-        if (geodesic != nullptr) {
-          // The move's excess over the cheapest way on, r = F_ij + h(j) - h(i) >= 0 (0 on every
-          // optimal move), in cheapest moves: weight (1 + r)^-beta. Turn and centre-line terms
-          // are off: the field already knows where the optimum goes. A cell the goal cannot be
-          // reached from (h = +inf) weighs 0; the goal is taken at once, never weighed.
-          const auto& h = *geodesic;
-          if (j >= 0 && j != g.goal && h[static_cast<std::size_t>(j)] < std::numeric_limits<double>::infinity()) {
-            const double r = std::max(0.0, g.move_cost[static_cast<std::size_t>(i * dirs + d)] +
-                                               h[static_cast<std::size_t>(j)] - h[static_cast<std::size_t>(i)]);
-            lw = -c.beta * std::log1p(r / min_move);
-          }
-        } else if (j >= 0 && j != g.goal && d_goal[static_cast<std::size_t>(j)] < std::numeric_limits<double>::infinity()) {
+        if (j >= 0 && j != g.goal && d_goal[static_cast<std::size_t>(j)] < std::numeric_limits<double>::infinity()) {
           // Eq. 9 (and eq. 10's phi_j), in log space.
           const double dj = d_goal[static_cast<std::size_t>(j)];
           const double dp = c.goal_distance_power == 3.0 ? dj * dj * dj : std::pow(dj, c.goal_distance_power);
@@ -99,15 +90,17 @@ struct IcacoPolicy {
   detail::LocalSearch* local_search;
   double tau_max;
   int stagnant = 0;
-  double optimum = std::numeric_limits<double>::infinity();  // the exact optimum F (goal field)
+  double best_cost = std::numeric_limits<double>::infinity();  // of the iteration bests so far
 
   void improve(detail::AntPath& iteration_best) {
     if (local_search == nullptr || !iteration_best.valid()) return;
-    // An iteration best at the optimum cannot be improved: the local search takes only savings
-    // above 1e-12 F, and no path is cheaper than the optimum by more than rounding (~1e-15 F).
-    // Skipping it there changes no result and saves a tenth of a 30x30 run.
-    if (iteration_best.cost <= optimum + 0.5e-12 * std::max(1.0, optimum)) return;
     local_search->improve(iteration_best);
+    // A candidate for the global best: fewer turns at the same F (or a cheaper way of one turn).
+    // Only then: it tries every short stretch against every one-turn way.
+    if (config.prefer_fewer_turns && iteration_best.cost <= best_cost * (1.0 + 1e-12)) {
+      local_search->straighten(iteration_best);
+    }
+    best_cost = std::min(best_cost, iteration_best.cost);
   }
 
   void update(int it, int iterations, const detail::AntPath& ib, const detail::AntPath& gb, bool improved) {
@@ -156,7 +149,8 @@ IcacoConfig IcacoConfig::paper() {
   c.restart_after_stagnant_iterations = 0;
   c.local_search_depth = 0;
   c.move_cost_exponent = 0.0;
-  c.geodesic_heuristic = false;
+  c.wall_distance = false;
+  c.prefer_fewer_turns = false;
   c.threads = 1;
   return c;
 }
@@ -236,8 +230,12 @@ const params::Table<IcacoConfig>& icaco_params() {
           "detours of up to this many moves improve each iteration's best");
     t.add("local_search_line_window", "", &C::local_search_line_window, Range::at_least(2), "ours",
           "straight-line shortcuts replace stretches of at most this many path cells");
-    t.add("geodesic_heuristic", "", &C::geodesic_heuristic, Range{}, "ours (paper: off)",
-          "a move weighs (1 + r / F_min)^-beta, r its excess over the exact cost to the goal (Dijkstra from the goal), instead of eq. 9-10");
+    t.add("local_search_span", "", &C::local_search_span, Range::closed(2, 10), "ours (rule: <= 10)",
+          "the local search reworks a path only between two of its cells at most this many moves apart");
+    t.add("wall_distance", "", &C::wall_distance, Range{}, "ours (paper: off)",
+          "eq. 9's d_jE around the walls (length-only breadth-first search from the goal, no threat cost), not the straight line");
+    t.add("prefer_fewer_turns", "", &C::prefer_fewer_turns, Range{}, "ours (paper: off)",
+          "of two bests of equal F (1e-12 relative), keep the one with fewer turns");
     t.add("threads", "", &C::threads, Range::closed(1, 64), "ours", "threads the ants walk on");
     t.add("parallel_min_work", "", &C::parallel_min_work, Range::at_least(0), "ours",
           "ants x free cells below which one thread is used");
@@ -276,13 +274,10 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
   }
   settings.alpha = config_.alpha;
   settings.backtrack = config_.backtrack;
-  // The exact cost to the goal of every cell: the geodesic heuristic's h, and the exact
-  // optimum (field.cost[start]) that certifies the gap of whatever path the run returns. One
-  // Dijkstra, ~1/1000 of the colony's time.
-  const detail::GoalField field = detail::goal_field(graph);
-  const double optimum = field.cost[static_cast<std::size_t>(graph.start)];
-  detail::Colony colony(graph, settings,
-                        icaco_weights(graph, config_, sigma, config_.geodesic_heuristic ? &field.cost : nullptr));
+  settings.prefer_fewer_turns = config_.prefer_fewer_turns;
+  // The walls distance (lengths only: the obstacles, never the threats), once per plan.
+  const std::vector<double> walls = config_.wall_distance ? detail::length_to_goal(graph) : std::vector<double>{};
+  detail::Colony colony(graph, settings, icaco_weights(graph, config_, sigma, config_.wall_distance ? &walls : nullptr));
 
   // Initial pheromone: the MMAS-style tau_max estimate Q / (rho * F), with F estimated from
   // below by the cheapest move times the straight-line distance in moves.
@@ -292,11 +287,27 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
 
   std::unique_ptr<detail::LocalSearch> local_search;
   if (config_.local_search_depth > 0) {
-    local_search = std::make_unique<detail::LocalSearch>(graph, config_.local_search_depth, config_.local_search_line_window);
+    local_search = std::make_unique<detail::LocalSearch>(graph, config_.local_search_depth, config_.local_search_line_window,
+                                                         config_.local_search_span);
   }
-  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0, optimum};
+  // The exact search beside the colony, never inside it: its optimum F, fewest turns and path
+  // only certify the plan (Plan::optimum_cost, optimum_turns) and are the flight's fallback
+  // (docs/mission-planner.md "What flies"); the colony never reads them. It also ends a run
+  // that asks to stop at the optimum (Bounds::stop_at_optimum). It answers to the cancel flag,
+  // not the deadline: a deadline cut-short plan still gets its certificate.
+  Bounds exact_bounds;
+  exact_bounds.cancel = bounds.cancel;
+  Plan exact = plan_exact(problem, exact_bounds);
+  const std::optional<double> optimum = exact.status == Status::ok ? exact.optimum_cost : std::nullopt;
+  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0};
   const int iterations = std::min(config_.iterations, bounds.max_iterations);
-  return detail::run_colony(colony, bounds, seed, iterations, progress, t0, policy, optimum);
+  Plan plan = detail::run_colony(colony, bounds, seed, iterations, progress, t0, policy, optimum,
+                                 optimum ? exact.optimum_turns : std::nullopt);
+  if (optimum) {
+    plan.optimum_turns = exact.optimum_turns;
+    plan.optimum_cells = std::move(exact.cells);
+  }
+  return plan;
 }
 
 }  // namespace hexnav::planner

@@ -34,7 +34,7 @@ TEST_CASE("ICACO reports the exact optimum and a certified gap", "[icaco][anytim
     const Plan exact = plan_exact(w->problem());
     REQUIRE(exact.status == Status::ok);
     REQUIRE(exact.optimum_cost);
-    CHECK(*exact.optimum_cost == exact.cost);
+    CHECK(std::abs(*exact.optimum_cost - exact.cost) <= kCostTieTolerance * exact.cost);
     CHECK(exact.gap_pct() == 0.0);
     for (const std::uint64_t seed : {1, 2, 3}) {
       IcacoConfig c;
@@ -62,11 +62,14 @@ TEST_CASE("Stopping at the certified optimum returns the full run's path", "[ica
     b.stop_at_optimum = true;
     const Plan early = Icaco().plan(w->problem(), b, seed);
     check_plan_is_honest(*w, early);
-    // A new best must be strictly cheaper, so nothing after the optimum changes the answer.
+    // A new best must be cheaper, or as cheap with fewer turns, so nothing after the optimum
+    // at the fewest turns changes the answer.
     CHECK(early.cells == full.cells);
     CHECK(early.cost == full.cost);
     CHECK(early.iterations <= full.iterations);
-    if (at_optimum(early.cost, exact.cost)) {
+    REQUIRE(early.optimum_turns);
+    CHECK(*early.optimum_turns == *exact.optimum_turns);
+    if (at_optimum(early.cost, exact.cost) && count_turns(w->map.grid(), early.cells) <= *exact.optimum_turns) {
       CHECK(early.iterations == early.best_iteration);  // stopped in the iteration that found it
       CHECK(early.gap_pct() <= 1e-7);
       stopped_early += early.iterations < full.iterations ? 1 : 0;

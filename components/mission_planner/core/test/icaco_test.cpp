@@ -52,9 +52,11 @@ TEST_CASE("IcacoConfig presets and validation", "[icaco]") {
   CHECK(p.local_search_depth == 0);
   CHECK(p.centre_line_sigma_per_distance == 0.0);
   CHECK(p.threads == 1);
-  CHECK_FALSE(p.geodesic_heuristic);
+  CHECK_FALSE(p.wall_distance);
+  CHECK_FALSE(p.prefer_fewer_turns);
   CHECK(p.max_ants == 0);  // no limit
-  CHECK(IcacoConfig::defaults().geodesic_heuristic);
+  CHECK(IcacoConfig::defaults().wall_distance);
+  CHECK(IcacoConfig::defaults().local_search_span <= 10);
   CHECK(IcacoConfig::defaults().max_ants == 200);
   CHECK_FALSE(p.validate());
   CHECK_FALSE(IcacoConfig::defaults().validate());
@@ -120,12 +122,9 @@ TEST_CASE("ICACO: same seed, same result, with one thread or two", "[icaco]") {
     const Plan c = Icaco(two_threads(base)).plan(w->problem(), {}, 42);
     CHECK(same_plan(a, b));
     CHECK(same_plan(b, c));
-    // The seed matters. Not visible in the default preset here: with the geodesic heuristic
-    // every iteration's best on this map is the optimum whatever the seed.
-    if (!base.geodesic_heuristic) {
-      const Plan other = Icaco(one).plan(w->problem(), {}, 43);
-      CHECK(other.iteration_best != a.iteration_best);
-    }
+    // The seed matters.
+    const Plan other = Icaco(one).plan(w->problem(), {}, 43);
+    CHECK(other.iteration_best != a.iteration_best);
   }
 }
 

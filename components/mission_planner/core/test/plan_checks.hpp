@@ -26,7 +26,11 @@ inline void check_plan_is_honest(const World& w, const Plan& plan) {
   REQUIRE(plan.convergence.size() == static_cast<std::size_t>(plan.iterations));
   REQUIRE(plan.iteration_best.size() == static_cast<std::size_t>(plan.iterations));
   CHECK(plan.convergence.back() == plan.cost);
-  for (std::size_t i = 1; i < plan.convergence.size(); ++i) CHECK(plan.convergence[i] <= plan.convergence[i - 1]);
+  // Non-increasing; an equally cheap best (1e-12 relative) with fewer turns may replace the best
+  // (IcacoConfig::prefer_fewer_turns).
+  for (std::size_t i = 1; i < plan.convergence.size(); ++i) {
+    CHECK(plan.convergence[i] <= plan.convergence[i - 1] * (1 + 1e-12));
+  }
   CHECK(plan.best_iteration >= 1);
   CHECK(plan.best_iteration <= plan.iterations);
   CHECK(plan.convergence[static_cast<std::size_t>(plan.best_iteration - 1)] == plan.cost);

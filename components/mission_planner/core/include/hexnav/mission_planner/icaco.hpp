@@ -62,13 +62,18 @@ struct IcacoConfig {
   // cells (longer ones are rarely straight lines on a map with obstacles, and trying them
   // costs O(n^2) lines per pass).
   int local_search_line_window = 8;
-  // The geodesic heuristic: with h the exact cost to the goal (one Dijkstra from the goal per
-  // plan, over the same EdgeCosts), the move i -> j weighs eta^beta = (1 + r_ij / F_min)^-beta
-  // with r_ij = F_ij + h(j) - h(i) >= 0 its excess over the cheapest way on (0 on every optimal
-  // move), in place of eq. 9's d_jE term, the centre-line phi_j and move_cost_exponent. It sees
-  // obstacles and threat zones at any distance, where (d_jE^3)^-beta flattens out; cells that
-  // cannot reach the goal weigh 0. false: the paper's eta.
-  bool geodesic_heuristic = true;
+  // The local search reworks a path only between two of its cells at most this many moves
+  // apart along it (at most 10: the rule of docs/model.md "The colony is never handed the
+  // answer"; a search over whole paths would be a shortest-path search).
+  int local_search_span = 10;
+  // eq. 9's d_jE measured around the walls: the fewest-length way from j to the goal over free
+  // cells (one breadth-first search from the goal per plan, on move lengths only: it knows the
+  // obstacles, never the threat zones), instead of the straight line through them. Cells that
+  // cannot reach the goal weigh 0. false: the paper's Euclidean d_jE.
+  bool wall_distance = true;
+  // Among paths of equal F (within 1e-12 relative) the colony keeps the one with fewer turns as
+  // its iteration and global best (the paper's second criterion, Table 3). false: the first found.
+  bool prefer_fewer_turns = true;
   // Ants walk on up to `threads` threads, but only when ants x free cells reaches
   // parallel_min_work (below that the synchronisation costs more than it saves).
   int threads = 2;

@@ -72,18 +72,33 @@ struct Plan {
   // by a Dijkstra from the goal before the ants start), so any path it returns, complete or cut
   // short by the deadline, carries a certified gap. nullopt: unknown (CACO).
   std::optional<double> optimum_cost;
+  // The fewest turns of any path of F optimum_cost (within kCostTieTolerance, exact.hpp), when
+  // the planner knows it (plan_exact; ICACO runs it beside the colony): what the plan's own turns
+  // are certified against. nullopt: unknown (CACO, plan_exact's cost_only objective).
+  std::optional<int> optimum_turns;
+  // That fewest-turn optimal path (start .. goal) when known: the mission planner flies it when
+  // the plan's gap is too large (docs/mission-planner.md "What flies"). Empty otherwise.
+  std::vector<Cell> optimum_cells;
 
   // (cost - optimum) / optimum in percent (0 when both are 0); nullopt when there is no path or
   // no optimum.
   std::optional<double> gap_pct() const;
 };
 
+// Two paths whose F differ by at most this, relative to the optimum, are equally cheap (a tie):
+// F is a sum of the same edge costs in another order on tied paths, so real ties differ by
+// ~1e-15. It is the hit criterion of the docs too (a plan within it is at the optimum, gap 0),
+// and the exact planner's tolerance when it looks for the fewest turns among optimal paths.
+inline constexpr double kCostTieTolerance = 1e-9;
+
 // The certified gap of a path of F `cost` to the exact optimum `optimum`, in percent: >= 0, 0
-// when both are 0; nullopt without an optimum or with an infinite cost (no path).
+// when both are 0 or the cost is within kCostTieTolerance of the optimum; nullopt without an
+// optimum or with an infinite cost (no path).
 inline std::optional<double> certified_gap_pct(double cost, std::optional<double> optimum) {
   if (!optimum || !(cost < std::numeric_limits<double>::infinity())) return std::nullopt;
   if (*optimum <= 0.0) return cost <= 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
-  return std::max(0.0, 100.0 * (cost - *optimum) / *optimum);
+  if (cost <= *optimum * (1.0 + kCostTieTolerance)) return 0.0;
+  return 100.0 * (cost - *optimum) / *optimum;
 }
 
 inline std::optional<double> Plan::gap_pct() const {
