@@ -10,7 +10,7 @@
 // --kind library:NAME: the library scenario NAME (HEXNAV_SOURCE_DIR/sim/scenarios), seed k as
 // "map" k. --stop-at-optimum: Bounds::stop_at_optimum.
 // key=value overrides any icaco_params() key of the default preset (e.g. geodesic_heuristic=0).
-// --maps K: maps 1..K of the size, ICACO seed k on map k. --reps R: each run R times, median
+// --first-map F: maps F.. instead of 1.. (fresh seeds). --maps K: maps 1..K of the size, ICACO seed k on map k. --reps R: each run R times, median
 // time. --deadline-ms D: every run bounded by a deadline D ms after its start (anytime figures:
 // plan_anytime, as a replan runs). --no-retain: without retain_freed_memory() (glibc's default).
 #include <algorithm>
@@ -70,7 +70,8 @@ double time_ms(const auto& f) {
 double dijkstra_1000_ms() {
   static const auto w = big_world();
   std::vector<double> t;
-  for (int k = 0; k < 5; ++k) t.push_back(time_ms([&] { (void)plan_exact(w->problem()); }));
+  // The plain Dijkstra (F only), as BM_Exact/1000: the reference the ratios have always used.
+  for (int k = 0; k < 5; ++k) t.push_back(time_ms([&] { (void)plan_exact(w->problem(), {}, ExactObjective::cost_only); }));
   return median(t);
 }
 
@@ -111,6 +112,7 @@ std::unique_ptr<World> scale_world(const std::string& kind, int size, int k) {
 int main(int argc, char** argv) {
   int size = 100;
   int maps = 30;
+  int first_map = 1;  // maps first_map .. first_map + maps - 1: fresh seeds for tuning
   int reps = 1;
   double deadline_ms = 0.0;
   std::string kind = "scengen";
@@ -131,6 +133,8 @@ int main(int argc, char** argv) {
       size = std::stoi(value());
     } else if (a == "--maps") {
       maps = std::stoi(value());
+    } else if (a == "--first-map") {
+      first_map = std::stoi(value());
     } else if (a == "--reps") {
       reps = std::stoi(value());
     } else if (a == "--stop-at-optimum") {
@@ -175,7 +179,9 @@ int main(int argc, char** argv) {
   std::vector<double> times;
   std::vector<double> exact_times;
   std::vector<double> cpu_times;  // process CPU time (all threads, spinning included)
-  for (int k = 1; k <= maps; ++k) {
+  double turns_sum = 0.0;
+  double fewest_sum = 0.0;
+  for (int k = first_map; k < first_map + maps; ++k) {
     const auto w = scale_world(kind, size, k);
     Plan exact;
     exact_times.push_back(time_ms([&] { exact = plan_exact(w->problem()); }));
@@ -203,13 +209,17 @@ int main(int argc, char** argv) {
       continue;
     }
     ++with_path;
+    const int turns = count_turns(w->map.grid(), p.cells);
+    const int fewest = exact.optimum_turns.value_or(-1);
+    turns_sum += turns;
+    fewest_sum += fewest;
     const double gap = 100.0 * (p.cost / exact.cost - 1.0);
     const bool hit = std::abs(p.cost - exact.cost) <= 1e-9 * exact.cost;
     hits += hit ? 1 : 0;
     gap_sum += gap;
     gap_max = std::max(gap_max, gap);
-    std::printf("map %2d: F %.4f opt %.4f gap %.3f %% (certified %.3f %%) %s  %.1f ms  it %d best_it %d status %s\n", k,
-                p.cost, exact.cost, gap, p.gap_pct().value_or(-1.0), hit ? "hit" : "   ", ms, p.iterations, p.best_iteration,
+    std::printf("map %2d: F %.4f opt %.4f gap %.3f %% (certified %.3f %%) %s turns %d (fewest at opt %d)  %.1f ms  it %d best_it %d status %s\n", k,
+                p.cost, exact.cost, gap, p.gap_pct().value_or(-1.0), hit ? "hit" : "   ", turns, fewest, ms, p.iterations, p.best_iteration,
                 std::string(to_string(p.status)).c_str());
     std::fflush(stdout);
   }
@@ -218,13 +228,15 @@ int main(int argc, char** argv) {
   const double t_med = median(times);
   std::printf(
       "%s%s maps %d: hits %d/%d, mean gap %.3f %%, max gap %.3f %%, median ICACO %.1f ms (= %.3f x Dijkstra "
-      "1000x1000 %.1f ms), mean ICACO %.1f ms, median CPU %.1f ms, median Dijkstra on the map %.3f ms\n",
+      "1000x1000 %.1f ms), mean ICACO %.1f ms, median CPU %.1f ms, median exact (fewest turns) on the map %.3f ms, "
+      "mean turns %.2f against %.2f fewest at the optimum (%.3f x)\n",
       kind.c_str(), kind.rfind("library:", 0) == 0 ? "" : (" size " + std::to_string(size)).c_str(), maps, hits, maps, with_path > 0 ? gap_sum / with_path : NAN, gap_max, t_med, t_med / dijkstra, dijkstra,
       [&] {
         double s = 0;
         for (double x : times) s += x;
         return s / static_cast<double>(times.size());
       }(),
-      median(cpu_times), median(exact_times));
+      median(cpu_times), median(exact_times), with_path > 0 ? turns_sum / with_path : NAN,
+      with_path > 0 ? fewest_sum / with_path : NAN, fewest_sum > 0 ? turns_sum / fewest_sum : NAN);
   return 0;
 }

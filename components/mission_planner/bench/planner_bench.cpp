@@ -64,11 +64,11 @@ const World& big_world() {
 // the times. It matches BM_Exact/1000.
 double dijkstra_1000_ms() {
   static const double ms = [] {
-    benchmark::DoNotOptimize(plan_exact(big_world().problem()).cost);
+    benchmark::DoNotOptimize(plan_exact(big_world().problem(), {}, ExactObjective::cost_only).cost);
     std::vector<double> t;
     for (int k = 0; k < 3; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      benchmark::DoNotOptimize(plan_exact(big_world().problem()).cost);
+      benchmark::DoNotOptimize(plan_exact(big_world().problem(), {}, ExactObjective::cost_only).cost);
       t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     std::sort(t.begin(), t.end());
@@ -128,10 +128,13 @@ void BM_IcacoDefault(benchmark::State& state) { icaco(state, IcacoConfig::defaul
 // The default preset stopping at the certified optimum (Bounds::stop_at_optimum: the same path),
 // as the planner service and hexnav fly run it.
 void BM_IcacoDefaultCertified(benchmark::State& state) { icaco(state, IcacoConfig::defaults(), certified()); }
-// The default preset before issue 13 (Euclidean eta, every ant of free/6): the "before" row.
+// The default preset before issue 13 (Euclidean eta, every ant of free/6, the local search
+// unbounded in span, no turn preference): the "before" row of the geodesic default.
 IcacoConfig euclidean() {
   IcacoConfig c = IcacoConfig::defaults();
-  c.geodesic_heuristic = false;
+  c.wall_distance = false;
+  c.prefer_fewer_turns = false;
+  c.local_search_span = 10;  // the rule's bound (it had none)
   c.max_ants = 0;
   return c;
 }
@@ -159,14 +162,28 @@ void BM_Caco(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(planner.plan(w.problem(), {}, 1).cost);
 }
 
+// The plain Dijkstra (F only, ExactObjective::cost_only): BM_Exact/1000 is the reference of
+// every ratio, as it was before the exact planner looked for the fewest turns.
 void BM_Exact(benchmark::State& state) {
   const World& w = state.range(0) == 1000 ? big_world() : world(static_cast<int>(state.range(0)));
   double cost = 0;
   for (auto _ : state) {
-    cost = plan_exact(w.problem()).cost;
+    cost = plan_exact(w.problem(), {}, ExactObjective::cost_only).cost;
     benchmark::DoNotOptimize(cost);
   }
   state.counters["cost"] = cost;
+}
+// The exact planner as it runs (fewest turns among optimal paths: two Dijkstras and a 0-1
+// search over cell x direction).
+void BM_ExactFewestTurns(benchmark::State& state) {
+  const World& w = state.range(0) == 1000 ? big_world() : world(static_cast<int>(state.range(0)));
+  double turns = 0;
+  for (auto _ : state) {
+    const Plan p = plan_exact(w.problem());
+    turns = p.optimum_turns.value_or(-1);
+    benchmark::DoNotOptimize(p.cost);
+  }
+  state.counters["turns"] = turns;
 }
 
 // How fast a planner gives up. BM_StopBeforeStart: the cancel flag already set (the figure the
@@ -223,6 +240,7 @@ BENCHMARK(BM_IcacoEuclidean)->Apply(sizes_threads)->Unit(benchmark::kMillisecond
 BENCHMARK(BM_IcacoReplan50ms)->Args({100, 2})->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Icaco300)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Caco)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_ExactFewestTurns)->Arg(20)->Arg(30)->Arg(50)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Exact)->Arg(20)->Arg(30)->Arg(50)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 BENCHMARK(BM_StopBeforeStart)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);

@@ -662,19 +662,22 @@ bool LocalSearch::straighten(AntPath& path) {
     pos_[static_cast<std::size_t>(path.cells[n - 1])] = n - 1;
     const double eps = 1e-12 * std::max(1.0, prefix_.back());
     const double tie = 1e-13 * std::max(1.0, prefix_.back());
-    const int turns_now = path_turns(path);
-    // Turns of the path with p[i] .. p[j] replaced by way_ (way_ from p[i] to p[j]).
-    const auto turns_with = [&](int i, int j) {
-      int t = 0;
-      int prev = -1;
-      const auto step = [&](int d) {
+    // Turns change only around the stretch: compare the moves into p[i] .. out of p[j] before
+    // and after replacing p[i] .. p[j] by way_.
+    const auto fewer_turns = [&](int i, int j) {
+      const auto count = [](int prev, int d, int& t) {
         if (prev >= 0 && d != prev) ++t;
-        prev = d;
+        return d;
       };
-      for (int k = 0; k < i; ++k) step(path.dirs[k]);
-      for (std::size_t k = 0; k + 1 < way_.size(); ++k) step(graph_.direction(way_[k], way_[k + 1]));
-      for (int k = j; k + 1 < n; ++k) step(path.dirs[k]);
-      return t;
+      int before = 0;
+      int after = 0;
+      int prev = i > 0 ? path.dirs[static_cast<std::size_t>(i - 1)] : -1;
+      for (int k = i; k < j; ++k) prev = count(prev, path.dirs[static_cast<std::size_t>(k)], before);
+      if (j + 1 < n) count(prev, path.dirs[static_cast<std::size_t>(j)], before);
+      prev = i > 0 ? path.dirs[static_cast<std::size_t>(i - 1)] : -1;
+      for (std::size_t k = 0; k + 1 < way_.size(); ++k) prev = count(prev, graph_.direction(way_[k], way_[k + 1]), after);
+      if (j + 1 < n) count(prev, path.dirs[static_cast<std::size_t>(j)], after);
+      return after < before;
     };
     bool found = false;
     for (int i = 0; i + 2 < n && !found; ++i) {
@@ -712,7 +715,7 @@ bool LocalSearch::straighten(AntPath& path) {
                     for (int s = 0; s < k; ++s) way_.push_back(c = graph_.neighbor[static_cast<std::size_t>(c * dirs + a)]);
                     for (int s = 0; s < m; ++s) way_.push_back(c = graph_.neighbor[static_cast<std::size_t>(c * dirs + b)]);
                     const bool cheaper = cost < old_cost - eps;
-                    if (cheaper || turns_with(i, j) < turns_now) found = true;
+                    if (cheaper || fewer_turns(i, j)) found = true;
                     if (found) {
                       scratch_.cells.assign(path.cells.begin(), path.cells.begin() + i);
                       scratch_.cells.insert(scratch_.cells.end(), way_.begin(), way_.end() - 1);

@@ -91,14 +91,23 @@ struct IcacoPolicy {
   double tau_max;
   int stagnant = 0;
   double best_cost = std::numeric_limits<double>::infinity();  // of the iteration bests so far
+  std::vector<int> straightened_from;  // the last path straightened, and what it gave
+  detail::AntPath straightened_to;
 
   void improve(detail::AntPath& iteration_best) {
     if (local_search == nullptr || !iteration_best.valid()) return;
     local_search->improve(iteration_best);
     // A candidate for the global best: fewer turns at the same F (or a cheaper way of one turn).
     // Only then: it tries every short stretch against every one-turn way.
+    // A converged colony hands in the same path every iteration: straighten it once.
     if (config.prefer_fewer_turns && iteration_best.cost <= best_cost * (1.0 + 1e-12)) {
-      local_search->straighten(iteration_best);
+      if (iteration_best.cells == straightened_from) {
+        iteration_best.assign(straightened_to);
+      } else {
+        straightened_from = iteration_best.cells;
+        local_search->straighten(iteration_best);
+        straightened_to.assign(iteration_best);
+      }
     }
     best_cost = std::min(best_cost, iteration_best.cost);
   }
@@ -299,7 +308,7 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
   exact_bounds.cancel = bounds.cancel;
   Plan exact = plan_exact(problem, exact_bounds);
   const std::optional<double> optimum = exact.status == Status::ok ? exact.optimum_cost : std::nullopt;
-  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0};
+  IcacoPolicy policy{colony, config_, local_search.get(), tau0, 0, std::numeric_limits<double>::infinity(), {}, {}};
   const int iterations = std::min(config_.iterations, bounds.max_iterations);
   Plan plan = detail::run_colony(colony, bounds, seed, iterations, progress, t0, policy, optimum,
                                  optimum ? exact.optimum_turns : std::nullopt);

@@ -48,7 +48,85 @@ struct BruteForce {
   }
 };
 
+// The fewest turns among all simple paths of optimal F (within kCostTieTolerance), by
+// enumerating them: an independent check of plan_exact's fewest-turn search (its own F from the
+// cost model's segments, its own turn count, no Dijkstra).
+struct FewestTurnsBruteForce {
+  const World& w;
+  double limit;
+  std::vector<std::uint8_t> on_path;
+  int best = std::numeric_limits<int>::max();
+
+  FewestTurnsBruteForce(const World& world, double optimum)
+      : w(world),
+        limit(optimum * (1 + kCostTieTolerance)),
+        on_path(static_cast<std::size_t>(world.map.grid().cell_count()), 0) {}
+
+  void dfs(Cell c, int prev_dir, double cost, int turns) {
+    if (cost > limit || turns >= best) return;  // F and turns only grow along a path
+    if (c == w.goal) {
+      best = turns;
+      return;
+    }
+    const Grid& g = w.map.grid();
+    for (int d = 0; d < g.direction_count(); ++d) {
+      const auto n = w.map.step(c, d);
+      if (!n || on_path[static_cast<std::size_t>(g.index(*n))]) continue;
+      on_path[static_cast<std::size_t>(g.index(*n))] = 1;
+      dfs(*n, d, cost + w.model.segment(g.center(c), g.center(*n)).cost, turns + (prev_dir >= 0 && d != prev_dir ? 1 : 0));
+      on_path[static_cast<std::size_t>(g.index(*n))] = 0;
+    }
+  }
+
+  int solve() {
+    on_path[static_cast<std::size_t>(w.map.grid().index(w.start))] = 1;
+    dfs(w.start, -1, 0.0, 0);
+    return best;
+  }
+};
+
 }  // namespace
+
+TEST_CASE("plan_exact: among optimal paths the fewest turns, as exhaustive enumeration finds", "[exact]") {
+  struct Size {
+    Layout layout;
+    int rows;
+    int cols;
+    int threats;
+  };
+  // Few threats: open maps have many paths of equal F, and they differ in turns.
+  const Size sizes[] = {{Layout::hex, 5, 5, 0}, {Layout::hex, 5, 6, 1}, {Layout::hex, 6, 5, 0}, {Layout::hex, 4, 7, 1},
+                        {Layout::square8, 5, 5, 0}, {Layout::square8, 4, 6, 1}};
+  int compared = 0;
+  int tied = 0;  // maps where the plain Dijkstra's path has more turns than the fewest
+  for (const Size& s : sizes) {
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      auto w = random_world(s.layout, s.rows, s.cols, seed, 0.15, s.threats, 1000.0);
+      const Plan plan = plan_exact(w->problem());
+      INFO(to_string(s.layout) << " " << s.rows << "x" << s.cols << " seed " << seed);
+      if (plan.status == Status::no_path) continue;
+      REQUIRE(plan.status == Status::ok);
+      REQUIRE(validate_path(w->map, plan.cells, w->start, w->goal).ok());
+      const double optimum = BruteForce(*w).solve();
+      CHECK(plan.cost == Approx(optimum).epsilon(1e-12));
+      REQUIRE(plan.optimum_cost);
+      CHECK(*plan.optimum_cost == Approx(optimum).epsilon(1e-12));
+      const int fewest = FewestTurnsBruteForce(*w, optimum).solve();
+      REQUIRE(plan.optimum_turns);
+      CHECK(*plan.optimum_turns == fewest);
+      CHECK(count_turns(w->map.grid(), plan.cells) == fewest);
+      CHECK(path_metrics(w->map, w->model, plan.cells).turns == fewest);
+      CHECK(plan.optimum_cells == plan.cells);
+      const Plan plain = plan_exact(w->problem(), {}, ExactObjective::cost_only);
+      CHECK(plain.cost == Approx(optimum).epsilon(1e-12));
+      CHECK_FALSE(plain.optimum_turns);
+      if (count_turns(w->map.grid(), plain.cells) > fewest) ++tied;
+      ++compared;
+    }
+  }
+  CHECK(compared > 50);
+  CHECK(tied > 5);  // the check has teeth: the plain Dijkstra's tie-break often turns more
+}
 
 TEST_CASE("plan_exact equals brute-force enumeration of simple paths on small maps", "[exact]") {
   struct Size {

@@ -57,7 +57,7 @@ TEST_CASE("IcacoConfig presets and validation", "[icaco]") {
   CHECK(p.max_ants == 0);  // no limit
   CHECK(IcacoConfig::defaults().wall_distance);
   CHECK(IcacoConfig::defaults().local_search_span <= 10);
-  CHECK(IcacoConfig::defaults().max_ants == 200);
+  CHECK(IcacoConfig::defaults().max_ants == 50);
   CHECK_FALSE(p.validate());
   CHECK_FALSE(IcacoConfig::defaults().validate());
 
@@ -275,5 +275,54 @@ TEST_CASE("ICACO default preset finds the exact optimum on the library scenarios
     std::printf("%s: optimum %.4f, default preset %d/30, paper preset %d/30\n", name.c_str(), exact.cost, hits_default, hits_paper);
     INFO(name << ": default " << hits_default << "/30, paper " << hits_paper << "/30");
     CHECK(hits_default >= 29);
+  }
+}
+
+TEST_CASE("ICACO learns its way where its distance heuristic misleads it", "[icaco]") {
+  // A corridor map: a wall across the middle with two gaps. The short gap, on the start-goal
+  // line, lies in an expensive threat zone; the other gap is a longer, cheap way round. The ants'
+  // heuristic (eq. 9's d_jE around the walls, lengths only) points at the short gap; only the
+  // pheromone (F of the paths found) can teach them the other.
+  Map map(Grid(Layout::hex, 14, 22, 1000.0));
+  const int wall = 11;
+  for (int r = 0; r < 14; ++r) {
+    if (r == 7 || r == 1) continue;  // the gaps: row 7 (short, threatened) and row 1 (long, cheap)
+    map.set_obstacle({r, wall});
+  }
+  const Grid& g = map.grid();
+  std::vector<ThreatZone> zones{zone("radar", g.center({7, wall}), 3500.0, 6.0)};
+  World w(std::move(map), std::move(zones), CostWeights{}, Cell{7, 1}, Cell{7, 20});
+  const Plan exact = plan_exact(w.problem());
+  REQUIRE(exact.status == Status::ok);
+  // The heuristic misleads: the shortest way by length (threat ignored) is far from optimal in F.
+  CostModel lengths_only(std::vector<ThreatZone>{}, CostWeights{});
+  const EdgeCosts length_costs(w.map, lengths_only);
+  const Plan shortest = plan_exact({&w.map, &length_costs, w.start, w.goal});
+  REQUIRE(shortest.status == Status::ok);
+  const double shortest_f = path_metrics(w.map, w.model, shortest.cells).cost.cost;
+  REQUIRE(shortest_f > 1.3 * exact.cost);
+  // Through the short gap or round by the long one: the optimum goes round.
+  const auto through = [&](const std::vector<Cell>& cells, Cell c) { return std::find(cells.begin(), cells.end(), c) != cells.end(); };
+  REQUIRE(through(exact.cells, Cell{1, wall}));
+
+  int learned = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    IcacoConfig c;
+    c.local_search_depth = 0;  // the colony alone: no local search to carry it across
+    const Plan p = Icaco(c).plan(w.problem(), {}, seed);
+    check_plan_is_honest(w, p);
+    INFO("seed " << seed << " first " << p.convergence.front() << " last " << p.convergence.back() << " optimum " << exact.cost);
+    // The first iterations' best goes through the threat, as the heuristic says; the colony
+    // then learns the long way: its convergence curve falls, and it ends near the optimum.
+    CHECK(p.convergence.front() > 1.1 * exact.cost);
+    CHECK(p.convergence.back() < p.convergence.front());
+    CHECK(p.best_iteration > 1);
+    if (p.cost <= 1.02 * exact.cost && through(p.cells, Cell{1, wall})) ++learned;
+  }
+  CHECK(learned >= 4);
+  // The default preset (local search on) ends at the optimum.
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Plan p = Icaco().plan(w.problem(), {}, seed);
+    CHECK(std::abs(p.cost - exact.cost) <= kCostTieTolerance * exact.cost);
   }
 }

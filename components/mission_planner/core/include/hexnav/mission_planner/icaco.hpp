@@ -32,7 +32,7 @@ struct IcacoConfig {
   int walk_step_cap = 0;  // moves per walk, backtracks included; 0: 2 x free cells (never binds)
   // At most this many ants per iteration when `ants` is 0 (free cells / 6 grows with the map:
   // 11 000+ at 300x300, where walks are the whole run time). 0: no limit (the paper's rule).
-  int max_ants = 200;
+  int max_ants = 50;
 
   // Extensions beyond the paper, each a separate switch (all off in paper()).
   // Caps each walk at this many times the fewest moves from start to goal on an open grid
