@@ -44,6 +44,8 @@ Json run_json(const RunResult& r, const planner::Plan& optimum) {
     j["length_km"] = r.metrics.cost.length_km;
     j["threat_cost"] = r.metrics.cost.threat;
     j["turns"] = r.metrics.turns;
+    // The fewest turns of any optimal path (the exact planner's certificate), beside the run's.
+    j["fewest_turns_at_optimum"] = optimum.optimum_turns ? Json(*optimum.optimum_turns) : Json(nullptr);
     j["gap_to_optimum_pct"] = finite_or_null(gap_pct(r.metrics.cost.cost, optimum.cost));
   } else {
     j["cost"] = nullptr;
@@ -153,8 +155,9 @@ int run_plan(const PlanOptions& o) {
     j["scenario"] = sc.name;
     j["algorithm"] = std::string(to_string(spec.algo));
     if (spec.algo != Algo::exact) {
-      // CACO has only the paper's settings (Table 1), whatever --preset says.
-      j["preset"] = spec.algo == Algo::caco ? std::string("paper") : std::string(to_string(spec.preset));
+      // CACO has one preset, hexnav's own baseline ("caco": Table 1's parameters, eta 1/d_jE),
+      // whatever --preset says; its readings are named by "reading".
+      j["preset"] = spec.algo == Algo::caco ? std::string("caco") : std::string(to_string(spec.preset));
       if (!spec.reading.empty()) j["reading"] = spec.reading;
       j["max_iterations"] = effective_iterations(spec);
     }
@@ -166,6 +169,7 @@ int run_plan(const PlanOptions& o) {
                     {"length_km", opt.metrics.cost.length_km},
                     {"threat_cost", opt.metrics.cost.threat},
                     {"turns", opt.metrics.turns},
+                    {"fewest_turns", opt.plan.optimum_turns ? Json(*opt.plan.optimum_turns) : Json(nullptr)},
                     {"cells", cells_json(opt.plan.cells)},
                     {"key_nodes", cells_json(opt.key_nodes)}};
     Json s;

@@ -100,13 +100,16 @@ std::string describe_config(const PlannerSpec& spec, const planner::Problem& pro
     std::string s = "alpha " + num(c.alpha) + ", beta " + num(c.beta) + ", rho " + num(c.rho) + ", Q " + num(c.q) +
                     ", phi " + num(c.turn_cost) + ", psi " + num(c.turn_angle_cost_per_rad) + ", ants " +
                     std::to_string(ants) + (c.ants > 0 ? "" : capped ? " (max_ants)" : " (free/6)");
-    if (c.geodesic_heuristic) s += ", geodesic eta";
+    if (c.wall_distance) s += ", d_jE around walls";
     if (c.centre_line_sigma_per_distance > 0) s += ", wide sigma " + num(c.centre_line_sigma_per_distance) + " x distance";
     if (c.move_cost_exponent > 0) s += ", move cost^" + num(c.move_cost_exponent);
     if (c.mmas_bounds) s += ", MMAS bounds " + num(c.mmas_min_ratio);
     if (c.walk_cap_factor > 0) s += ", walk cap " + num(c.walk_cap_factor) + "x";
     if (c.restart_after_stagnant_iterations > 0) s += ", restart " + std::to_string(c.restart_after_stagnant_iterations);
-    if (c.local_search_depth > 0) s += ", local search " + std::to_string(c.local_search_depth);
+    if (c.local_search_depth > 0) {
+      s += ", local search " + std::to_string(c.local_search_depth) + " within " + std::to_string(c.local_search_span) + " moves";
+    }
+    if (c.prefer_fewer_turns) s += ", fewer turns at equal F";
     if (c.goal_distance_power != 3.0) s += ", d^" + num(c.goal_distance_power);
     if (c.turn_angle_in_degrees) s += ", theta in degrees";
     if (!c.backtrack) s += ", no backtracking";
@@ -118,7 +121,7 @@ std::string describe_config(const PlannerSpec& spec, const planner::Problem& pro
            ", ants " + std::to_string(c.ants) + (c.eta_to_goal ? ", eta 1/d_jE" : ", eta 1/d_ij") +
            (c.backtrack ? "" : ", no backtracking");
   }
-  return "Dijkstra";
+  return "Dijkstra, fewest turns among optimal paths";
 }
 
 planner::Plan run_planner(const PlannerSpec& spec, const planner::Problem& problem, std::uint64_t seed,

@@ -125,8 +125,8 @@ std::string plan_summary_text(const LoadedScenario& s, const PlannerSpec& spec,
   }
   out += "\nexact optimum: cost " + fixed(optimum.metrics.cost.cost, 3) + ", length " +
          fixed(optimum.metrics.cost.length_km, 3) + " km, threat " + fixed(optimum.metrics.cost.threat, 3) +
-         ", " + std::to_string(optimum.metrics.turns) + " turns, " + std::to_string(optimum.key_nodes.size()) +
-         " key nodes\n";
+         ", " + std::to_string(optimum.metrics.turns) + " turns (the fewest of any optimal path), " +
+         std::to_string(optimum.key_nodes.size()) + " key nodes\n";
   if (runs.size() == 1 && runs.front().has_path) {
     out += "gap to optimum: " + fixed(*summary.mean_gap_pct, 2) + " %" +
            (summary.optimum_hits == 1 ? " (optimum found)" : "") + "\n";
@@ -134,7 +134,8 @@ std::string plan_summary_text(const LoadedScenario& s, const PlannerSpec& spec,
     out += "summary: " + std::to_string(summary.with_path) + "/" + std::to_string(summary.runs) +
            " runs found a path; mean " + fixed(summary.mean, 3) + ", variance " + fixed(summary.variance, 3) +
            " (sample, n-1), optimum hits " + std::to_string(summary.optimum_hits) + "/" +
-           std::to_string(summary.runs) + ", mean turns " + fixed(summary.mean_turns, 2) + ", mean gap " +
+           std::to_string(summary.runs) + ", mean turns " + fixed(summary.mean_turns, 2) + " (fewest at the optimum " +
+           std::to_string(optimum.metrics.turns) + "), mean gap " +
            fixed(summary.mean_gap_pct, 2) + " %\n";
   }
   return out;

@@ -9,7 +9,7 @@
 //
 // --kind library:NAME: the library scenario NAME (HEXNAV_SOURCE_DIR/sim/scenarios), seed k as
 // "map" k. --stop-at-optimum: Bounds::stop_at_optimum.
-// key=value overrides any icaco_params() key of the default preset (e.g. geodesic_heuristic=0).
+// key=value overrides any icaco_params() key of the default preset (e.g. wall_distance=0).
 // --first-map F: maps F.. instead of 1.. (fresh seeds). --maps K: maps 1..K of the size, ICACO seed k on map k. --reps R: each run R times, median
 // time. --deadline-ms D: every run bounded by a deadline D ms after its start (anytime figures:
 // plan_anytime, as a replan runs). --no-retain: without retain_freed_memory() (glibc's default).

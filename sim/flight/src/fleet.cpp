@@ -101,7 +101,7 @@ Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& opt
     s->id = fv.id;
     s->launch_s = fv.launch_s;
     s->seed = planner::member_seed(options.seed, i);
-    s->rec.set_plan(pa.cells, pa.runtime_ms, pa.gap_pct);
+    s->rec.set_plan(pa.cells, pa.runtime_ms, pa.gap_pct, pa.flown, pa.flown_why, pa.optimum_turns);
     s->exec.set_fleet(fv.id, scenario.separation_m);
     s->exec.set_path(s->rec.key_node_points());
     const VehicleState init = s->rec.take_off_state();

@@ -63,6 +63,7 @@ ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& mode
     ev.pocket_exit = a.pocket_exit;
     ev.gap_pct = a.plan.gap_pct;
     ev.deadline_hit = a.plan.deadline_hit;
+    ev.flown = a.plan.flown;
     exec.set_path(ev.key_nodes_m);
   }
   return ev;
@@ -84,7 +85,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   const double inflation = options.popup_inflation_m >= 0 ? options.popup_inflation_m : ec.idwa.safety_radius_m;
 
   FlightRecorder rec(scenario, ec, options.popup_guard_m, options.hold_settle_s);
-  rec.set_plan(plan.cells, plan.runtime_ms, plan.gap_pct);
+  rec.set_plan(plan.cells, plan.runtime_ms, plan.gap_pct, plan.flown, plan.flown_why, plan.optimum_turns);
   Executive exec(map, ec);
   exec.set_path(rec.key_node_points());
   const VehicleState init = rec.take_off_state();
@@ -167,6 +168,8 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
   j["plan"] = {{"cost", r.plan_metrics.cost.cost}, {"length_km", r.plan_metrics.cost.length_km},
                {"turns", r.plan_metrics.turns}, {"runtime_ms", r.plan_ms},
                {"gap_pct", r.plan_gap_pct ? fin(*r.plan_gap_pct) : Json(nullptr)},
+               {"optimum_turns", r.plan_optimum_turns ? Json(*r.plan_optimum_turns) : Json(nullptr)},
+               {"flown", r.plan_flown}, {"flown_why", r.plan_flown_why},
                {"cells", cells(r.global_path)}, {"key_nodes", cells(r.key_nodes)}};
   Json pops = Json::array();
   for (const PopupEvent& p : r.popups) {
@@ -179,7 +182,8 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
   for (const ReplanEvent& e : r.replan_events) {
     reps.push_back({{"t_s", e.t_s}, {"reason", executive::to_string(e.reason)}, {"from", e.from ? Json{e.from->row, e.from->col} : Json(nullptr)},
                     {"ok", e.ok}, {"message", e.message}, {"cells", cells(e.cells)},
-                    {"gap_pct", e.gap_pct ? fin(*e.gap_pct) : Json(nullptr)}, {"deadline_hit", e.deadline_hit}});
+                    {"gap_pct", e.gap_pct ? fin(*e.gap_pct) : Json(nullptr)}, {"deadline_hit", e.deadline_hit},
+                    {"flown", e.flown}});
   }
   j["replan_events"] = reps;
   j["cycle_time_us"] = {{"cycles", r.cycle.cycles}, {"overruns", r.cycle.overruns}, {"p50", r.cycle.p50_us}, {"p99", r.cycle.p99_us}, {"max", r.cycle.max_us}, {"mean", r.cycle.mean_us}};

@@ -34,8 +34,12 @@ FlightRecorder::FlightRecorder(const Scenario& scenario, const executive::Execut
   r_.end_reason = "time limit";
 }
 
-void FlightRecorder::set_plan(std::vector<Cell> cells, double runtime_ms, std::optional<double> gap_pct) {
+void FlightRecorder::set_plan(std::vector<Cell> cells, double runtime_ms, std::optional<double> gap_pct, std::string flown,
+                              std::string flown_why, std::optional<int> optimum_turns) {
   r_.plan_gap_pct = gap_pct;
+  r_.plan_flown = std::move(flown);
+  r_.plan_flown_why = std::move(flown_why);
+  r_.plan_optimum_turns = optimum_turns;
   const Grid& grid = scenario_.map.grid();
   r_.key_nodes = hexnav::key_nodes(grid, cells);
   r_.plan_metrics = path_metrics(scenario_.map, scenario_.cost_model(), cells);

@@ -211,7 +211,7 @@ FleetOutcome FleetMission::startup() {
       out.error = who(*s) + ": " + p.message;
       return out;
     }
-    s->rec.set_plan(a.cells, a.runtime_ms, a.gap_pct);
+    s->rec.set_plan(a.cells, a.runtime_ms, a.gap_pct, a.flown, a.flown_why, a.optimum_turns);
     // Cells shared with earlier vehicles at similar times, as plan_fleet counts them.
     const auto mine = planner::timed_cells(grid, a.cells, s->launch_s, po.speed_mps);
     fr_.vehicles.emplace_back();

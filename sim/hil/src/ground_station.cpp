@@ -61,6 +61,9 @@ void GroundStation::take() {
     a.runtime_ms = g.runtime_ms;
     if (g.gap_pct >= 0.0) a.gap_pct = g.gap_pct;  // -1 (no certificate) and NaN: none
     a.deadline_hit = g.deadline_hit;
+    a.flown = g.flown;
+    a.flown_why = g.flown_why;
+    if (g.optimum_turns >= 0) a.optimum_turns = g.optimum_turns;
     a.cells.reserve(g.cells._length);
     for (uint32_t i = 0; i < g.cells._length; ++i) a.cells.push_back({g.cells._buffer[i].row, g.cells._buffer[i].col});
     newest_plan_ = std::max(newest_plan_, g.plan_id);
@@ -117,6 +120,7 @@ flight::ReplanEvent GroundStation::replan_event(std::uint32_t id, double t, cons
       ev.cells = a->cells;
       ev.gap_pct = a->gap_pct;
       ev.deadline_hit = a->deadline_hit;
+      ev.flown = a->flown;
     } else {
       ev.message = a->reason;
     }

@@ -102,7 +102,7 @@ SimOutcome Mission::startup() {
     out.error = p.message;
     return out;
   }
-  rec_.set_plan(a.cells, a.runtime_ms, a.gap_pct);
+  rec_.set_plan(a.cells, a.runtime_ms, a.gap_pct, a.flown, a.flown_why, a.optimum_turns);
   log("plan 1: " + std::to_string(a.cells.size()) + " cells, " + std::to_string(rec_.key_nodes().size()) + " key nodes, planned in " +
       std::to_string(static_cast<long>(a.runtime_ms)) + " ms; waiting for the executive");
   if (!wait_for(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), [&] { return executive_ready(); })) {

@@ -96,6 +96,8 @@ PathResult check_path(const hexnav_msg_GlobalPath& m, const PathContext& ctx) no
     return {PathAction::rejected, reject("gap_pct", "must be -1 (no certificate) or finite and >= 0", m.gap_pct)};
   if (!certificate_ok(m.optimum_cost))
     return {PathAction::rejected, reject("optimum_cost", "must be -1 (unknown) or finite and >= 0", m.optimum_cost)};
+  if (m.optimum_turns < -1)
+    return {PathAction::rejected, reject("optimum_turns", "must be -1 (unknown) or >= 0", static_cast<double>(m.optimum_turns))};
   const std::uint32_t n = m.key_nodes_m._length;
   if (n < 1 || static_cast<std::int64_t>(n) > ctx.max_key_nodes || m.key_nodes_m._buffer == nullptr)
     return {PathAction::rejected, reject("key_nodes_m", "must hold 1..max_key_nodes (4096) points", static_cast<double>(n))};

@@ -57,6 +57,7 @@ FleetPlan plan_fleet(const Map& map, const CostModel& model, std::span<const Fle
     // The member's own problem's optimum: a penalised round's certificate is against its
     // penalised costs, not the mission's, so the chosen path's gap is measured against this.
     const std::optional<double> optimum = best.gap_pct ? best.optimum_cost : std::nullopt;
+    const std::optional<int> optimum_turns = best.optimum_turns;
     bool penalised_best = false;
     double best_ms = best.runtime_ms;
     std::vector<int> best_shared;
@@ -101,6 +102,8 @@ FleetPlan plan_fleet(const Map& map, const CostModel& model, std::span<const Fle
     if (penalised_best) {
       best.gap_pct = certified_gap_pct(best_cost, optimum);
       best.optimum_cost = best.gap_pct ? optimum : std::nullopt;
+      best.optimum_turns = optimum_turns;
+      if (!best.flown_why.empty()) best.flown_why += "; a penalised fleet round (cells shared with earlier members cost more)";
     }
     best.runtime_ms = best_ms;
     if (!best.cells.empty()) timed.push_back(timed_cells(grid, best.cells, m.launch_s, options.speed_mps));

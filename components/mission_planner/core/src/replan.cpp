@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -32,6 +33,12 @@ PlanAnswer answer_of(const Plan& plan, bool anytime = false) {
                   : std::string(to_string(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
   a.runtime_ms = plan.runtime_ms;
   return a;
+}
+
+std::string fixed3(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
 }
 
 // Distance from p to the convex polygon of a cell (0 inside).
@@ -69,7 +76,12 @@ PlanFunction colony_planner(const std::atomic<bool>* cancel) {
     const Colony colony;
     Bounds bounds;
     bounds.cancel = cancel;
-    return answer_of(colony.plan({&map, &costs, start, goal}, bounds, seed));
+    PlanAnswer a = answer_of(colony.plan({&map, &costs, start, goal}, bounds, seed));
+    if (!a.cells.empty()) {
+      a.flown = "caco";
+      a.flown_why = "CACO's plan (no certificate)";
+    }
+    return a;
   };
 }
 
@@ -93,8 +105,8 @@ Plan plan_anytime(const Icaco& colony, const Problem& problem, const Bounds& bou
   return exact;
 }
 
-PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms) {
-  return [cancel, deadline_ms](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
+PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms, double max_gap_pct) {
+  return [cancel, deadline_ms, max_gap_pct](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
     const auto t0 = std::chrono::steady_clock::now();
     const EdgeCosts costs(map, model);
     const Problem problem{&map, &costs, start, goal};
@@ -107,7 +119,24 @@ PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms) 
                                             std::chrono::duration<double, std::milli>(deadline_ms));
     const Plan plan = plan_anytime(colony, problem, bounds, seed);  // without a deadline: the colony's plan
     PlanAnswer a = answer_of(plan, anytime);
-    if (plan.message == kExactFallbackMessage) a.message = plan.message;
+    a.optimum_turns = plan.optimum_turns;
+    if (plan.message == kExactFallbackMessage) {
+      a.message = plan.message;
+      a.flown = "exact";
+      a.flown_why = plan.message;
+    } else if (!a.cells.empty()) {
+      const std::string gap = a.gap_pct ? fixed3(*a.gap_pct) + " %" : std::string("unknown");
+      if (a.gap_pct && *a.gap_pct > max_gap_pct && !plan.optimum_cells.empty()) {
+        a.colony_gap_pct = a.gap_pct;
+        a.cells = plan.optimum_cells;
+        a.gap_pct = 0.0;
+        a.flown = "exact";
+        a.flown_why = "ICACO's gap " + gap + " > max_gap_pct " + fixed3(max_gap_pct) + " %: the exact fewest-turn path";
+      } else {
+        a.flown = "icaco";
+        a.flown_why = "ICACO's plan: gap " + gap + " <= max_gap_pct " + fixed3(max_gap_pct) + " %";
+      }
+    }
     a.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return a;
   };
@@ -119,7 +148,14 @@ PlanFunction icaco_planner(const IcacoConfig& config, const std::atomic<bool>* c
     const Icaco colony(config);
     Bounds bounds;
     bounds.cancel = cancel;
-    return answer_of(colony.plan({&map, &costs, start, goal}, bounds, seed));
+    const Plan plan = colony.plan({&map, &costs, start, goal}, bounds, seed);
+    PlanAnswer a = answer_of(plan);
+    a.optimum_turns = plan.optimum_turns;
+    if (!a.cells.empty()) {
+      a.flown = "icaco";
+      a.flown_why = "ICACO's plan with the given preset (no fallback)";
+    }
+    return a;
   };
 }
 
@@ -130,7 +166,14 @@ PlanFunction exact_planner(const std::atomic<bool>* cancel) {
     const EdgeCosts costs(map, model);
     Bounds bounds;
     bounds.cancel = cancel;
-    return answer_of(plan_exact({&map, &costs, start, goal}, bounds));
+    const Plan plan = plan_exact({&map, &costs, start, goal}, bounds);
+    PlanAnswer a = answer_of(plan);
+    a.optimum_turns = plan.optimum_turns;
+    if (!a.cells.empty()) {
+      a.flown = "exact";
+      a.flown_why = "the exact planner was asked for";
+    }
+    return a;
   };
 }
 

@@ -24,6 +24,9 @@ Answer finish(Answer a, const PlanAnswer& plan, const std::atomic<bool>* cancel)
     a.gap_pct = plan.gap_pct;
     a.optimum_cost = plan.optimum_cost;
     a.deadline_hit = plan.deadline_hit;
+    a.flown = plan.flown;
+    a.flown_why = plan.flown_why;
+    a.optimum_turns = plan.optimum_turns;
   }
   return a;
 }
@@ -95,7 +98,7 @@ Answer answer_mission(const Mission& mission, const std::atomic<bool>* cancel) {
     a.runtime_ms = c.plan.plans[mission.fleet_index].runtime_ms;
     return finish(std::move(a), plan, cancel);
   }
-  const PlanAnswer plan = planner_for(mission.algorithm, cancel)(s.map, s.cost_model(), s.start, s.goal, a.seed);
+  const PlanAnswer plan = planner_for(mission.algorithm, cancel, 0.0, mission.max_gap_pct)(s.map, s.cost_model(), s.start, s.goal, a.seed);
   a.runtime_ms = ms_since(t0);
   return finish(std::move(a), plan, cancel);
 }
@@ -117,7 +120,7 @@ Answer answer_replan(const Mission& mission, const Replan& replan, const std::at
     if (const std::optional<Cell> c = s.map.grid().cell_at(*replan.goal_m)) goal = *c;
   }
   const ReplanAnswer r = replan_around(s.map, s.cost_model(), replan.from_m, goal, replan.avoid, replan.inflation_m,
-                                       planner_for(mission.algorithm, cancel, mission.replan_deadline_ms), a.seed);
+                                       planner_for(mission.algorithm, cancel, mission.replan_deadline_ms, mission.max_gap_pct), a.seed);
   a.runtime_ms = ms_since(t0);
   a = finish(std::move(a), r.plan, cancel);
   if (a.status == AnswerStatus::ok) {

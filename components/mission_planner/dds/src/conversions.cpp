@@ -171,7 +171,11 @@ void to_global_path(const Answer& a, const Mission* mission, std::int64_t stamp_
   out.gap_pct = certified ? *a.gap_pct : -1.0;
   out.deadline_hit = a.status == AnswerStatus::ok && a.deadline_hit;
   out.cells._length = out.key_node_cells._length = out.key_nodes_m._length = 0;
-  if (a.status != AnswerStatus::ok || a.cells.empty()) return;
+  const bool ok = a.status == AnswerStatus::ok && !a.cells.empty();
+  hexnav::dds::set_bounded(out.flown, ok ? std::string_view{a.flown} : std::string_view{});
+  hexnav::dds::set_bounded(out.flown_why, ok ? std::string_view{a.flown_why} : std::string_view{});
+  out.optimum_turns = ok && a.optimum_turns ? *a.optimum_turns : -1;
+  if (!ok) return;
 
   assert(mission != nullptr && mission->mission_id == a.mission_id);
   const Map& map = mission->scenario.map;

@@ -11,9 +11,9 @@ std::string_view to_string(Algorithm a) {
   return "?";
 }
 
-PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel, double deadline_ms) {
+PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel, double deadline_ms, double max_gap_pct) {
   switch (a) {
-    case Algorithm::icaco: return icaco_planner(cancel, deadline_ms);
+    case Algorithm::icaco: return icaco_planner(cancel, deadline_ms, max_gap_pct);
     case Algorithm::caco: return caco_planner(cancel);
     case Algorithm::exact: return exact_planner(cancel);
   }

@@ -44,6 +44,7 @@ std::string answer_line(const Answer& a, const hexnav_msg_GlobalPath& p) {
          std::to_string(p.key_node_cells._length) + " key nodes";
     if (a.gap_pct) s += ", gap " + fixed(*a.gap_pct, 2) + " %";
     if (a.deadline_hit) s += " at the deadline";
+    if (!a.flown.empty()) s += ", flies " + a.flown + " (" + a.flown_why + ")";
   } else {
     s += " (" + a.reason + ")";
   }
@@ -107,6 +108,10 @@ const params::Table<PlannerServiceOptions>& planner_service_params() {
           "wall-clock budget of an ICACO replan (the best path by then, with its gap to the optimum) for missions whose "
           "request leaves replan_deadline_ms 0")
         .flag("--replan-deadline-ms");
+    t.add("max_gap_pct", "%", &O::max_gap_pct, Range::closed(0, 1e6), "ours",
+          "ICACO's plan flies when its certified gap to the exact optimum is at most this, else the exact fewest-turn path "
+          "(1: ICACO's misses are mostly 0.1-1.5 %, about what IDWA's flight changes F by anyway)")
+        .flag("--max-gap-pct");
     t.rule([](const O& o) -> std::optional<std::string> {
       if (!o.log) return "log: must be set";
       return std::nullopt;
@@ -238,6 +243,8 @@ void PlannerService::publish_status() {
   st.no_path = counters_.no_path;
   st.last_runtime_ms = last_runtime_ms_;
   hexnav::dds::set_bounded(st.last_error, counters_.last_error);
+  hexnav::dds::set_bounded(st.last_flown, counters_.last_flown);
+  hexnav::dds::set_bounded(st.last_flown_why, counters_.last_flown_why);
   const dds_return_t rc = status_writer_.write(st);
   if (rc < 0) options_.log(LogLevel::error, std::string("planner_status write failed: ") + dds_strretcode(rc));
   const dds_return_t rc2 = ros2_status_.write(st);
@@ -452,6 +459,7 @@ void PlannerService::worker_loop() {
       const std::uint64_t mission_id = s.mission_id;
       lk.unlock();
       Result<Mission> parsed = parse_guarded(**raw, options_.replan_deadline_ms);
+      if (parsed) parsed->max_gap_pct = options_.max_gap_pct;
       lk.lock();
       if (stopping_) return;
       if (freed()) continue;                               // the mission ended while parsing
@@ -540,6 +548,10 @@ void PlannerService::worker_loop() {
     if (a.status == AnswerStatus::no_path) {
       ++counters_.no_path;
       counters_.last_error = answer_who(a) + ": " + a.reason;
+    }
+    if (a.status == AnswerStatus::ok) {
+      counters_.last_flown = a.flown;
+      counters_.last_flown_why = a.flown_why;
     }
     settled_state_ = state_ = a.status == AnswerStatus::ok ? hexnav_msg_PLANNER_READY : hexnav_msg_PLANNER_FAILED;
     publish(a, mission.get());

@@ -27,6 +27,9 @@ struct PathAnswer {
   double runtime_ms = 0.0;
   std::optional<double> gap_pct;  // GlobalPath.gap_pct when >= 0 (certified); none for -1 (caco)
   bool deadline_hit = false;      // GlobalPath.deadline_hit
+  std::string flown;              // GlobalPath.flown, flown_why, optimum_turns (none for -1)
+  std::string flown_why;
+  std::optional<int> optimum_turns;
 };
 
 // Why a mission's initial plan cannot be flown (empty: it can): rejected by the planner (exit 2),

@@ -28,6 +28,15 @@ struct PlanAnswer {
   // The exact optimum F the gap is measured against (Plan::optimum_cost); set with gap_pct.
   std::optional<double> optimum_cost;
   bool deadline_hit = false;  // the deadline ended the run: cells are the best found by then
+  // Whose path cells are ("icaco", "exact", "caco"; empty without a path) and why that one flies
+  // (docs/mission-planner.md "What flies"): ICACO's plan within max_gap_pct, else the exact
+  // fewest-turn path.
+  std::string flown;
+  std::string flown_why;
+  // The fewest turns of any optimal path (Plan::optimum_turns), when known.
+  std::optional<int> optimum_turns;
+  // ICACO's own certified gap when its plan did not fly (the exact path's gap_pct is 0).
+  std::optional<double> colony_gap_pct;
 };
 using PlanFunction = std::function<PlanAnswer(const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed)>;
 // `cancel` (optional, must outlive the function) stops a run early: the mission planner service
@@ -39,7 +48,17 @@ using PlanFunction = std::function<PlanAnswer(const Map& map, const CostModel& m
 // (deadline_hit); when no ant has reached the goal by then, the exact (Dijkstra) path, gap 0,
 // saying so in the message. Every run stops as soon as its best path is certified optimal
 // (Bounds::stop_at_optimum: the same path, fewer iterations).
-PlanFunction icaco_planner(const std::atomic<bool>* cancel = nullptr, double deadline_ms = 0.0);
+//
+// What flies (docs/mission-planner.md "What flies"): ICACO's plan when its certified gap is at
+// most max_gap_pct, else the exact fewest-turn path (Plan::optimum_cells, computed beside the
+// colony), with PlanAnswer::flown and flown_why saying which and why.
+PlanFunction icaco_planner(const std::atomic<bool>* cancel = nullptr, double deadline_ms = 0.0,
+                           double max_gap_pct = 1.0);
+// The mission planner's max_gap_pct unless told otherwise: 1 %. ICACO's misses on unseen maps
+// are mostly 0.1-1.5 % above the optimum, and the flown trajectory's F differs from its cell
+// path's by about as much (IDWA cuts the corners), so below 1 % the colony's plan is as good
+// to fly; above it the exact path is measurably cheaper and costs nothing more to fly.
+inline constexpr double kDefaultMaxGapPct = 1.0;
 // The anytime run behind icaco_planner(cancel, deadline_ms), for callers that hold a Problem
 // (hexnav plan --deadline-ms): `colony` planned within `bounds`; when the deadline passed before
 // any ant reached the goal, the exact (Dijkstra) plan instead, with status deadline_exceeded,

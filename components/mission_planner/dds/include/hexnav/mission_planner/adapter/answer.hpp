@@ -44,6 +44,11 @@ struct Answer {
   std::optional<double> gap_pct;
   std::optional<double> optimum_cost;  // the exact optimum F the gap is measured against; set with gap_pct
   bool deadline_hit = false;
+  // Whose path flies ("icaco", "exact", "caco") and why (planner::PlanAnswer::flown, flown_why);
+  // the fewest turns of an optimal path when known (GlobalPath.optimum_turns).
+  std::string flown;
+  std::string flown_why;
+  std::optional<int> optimum_turns;
   // The run was stopped by the cancel flag: a superseded request or a shutdown. Not an answer:
   // the service publishes nothing for it.
   bool cancelled = false;

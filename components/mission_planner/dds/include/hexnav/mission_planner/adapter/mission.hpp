@@ -20,7 +20,10 @@ enum class Algorithm : std::uint8_t { icaco, caco, exact };
 std::string_view to_string(Algorithm a);
 // The core planner of an algorithm (replan.hpp), stopped early when *cancel becomes true.
 // deadline_ms > 0: ICACO runs anytime (icaco_planner's deadline_ms); the others ignore it.
-PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel = nullptr, double deadline_ms = 0.0);
+// max_gap_pct: ICACO's plan flies when its certified gap is at most this, else the exact
+// fewest-turn path (icaco_planner); the others ignore it.
+PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel = nullptr, double deadline_ms = 0.0,
+                         double max_gap_pct = kDefaultMaxGapPct);
 
 // A vehicle's current mission: the request's numbering and its validated scenario. Pop-ups in
 // the scenario are the simulator's and are never used here.
@@ -34,6 +37,9 @@ struct Mission {
   // the optimum); 0: none. From the request's replan_deadline_ms, or when that is 0 the service's
   // --replan-deadline-ms (mission_from_request). The initial plan has none.
   double replan_deadline_ms = kDefaultReplanDeadlineMs;
+  // ICACO's plan flies when its certified gap is at most this (%), else the exact fewest-turn
+  // path: the service's max_gap_pct (--max-gap-pct).
+  double max_gap_pct = kDefaultMaxGapPct;
   // A fleet mission (the request's scenario has `vehicles:`): every member in the scenario's
   // order, this vehicle's index among them and the options `hexnav fly` plans the fleet with
   // (speed v_max_mps of the uav: overrides, the fleet's separation). Plan 1 is member

@@ -51,6 +51,8 @@ struct PlannerServiceOptions {
   // replan_deadline_ms 0: an ICACO replan answers the best path found by then, with its gap to
   // the exact optimum. 0: no deadline.
   double replan_deadline_ms = kDefaultReplanDeadlineMs;
+  // Every accepted mission's Mission::max_gap_pct (what flies: ICACO's plan or the exact path).
+  double max_gap_pct = kDefaultMaxGapPct;
   bool quiet = false;            // drop info lines (requests, answers); errors are always logged
   // Also publish PlannerStatus under ROS 2's conventions: topic rt/hexnav/planner_status, keyless
   // type hexnav_msgs::msg::dds_::PlannerStatus_ (docs/dds.md#ros-2-names).
@@ -77,6 +79,8 @@ struct PlannerCounters {
   std::uint64_t freed = 0;     // slots freed (the vehicle's mission disposed or its writer gone)
   std::uint64_t slots = 0;     // vehicles with state now
   std::string last_error;
+  std::string last_flown;      // whose path the latest answer with a path flies, and why (GlobalPath.flown, flown_why)
+  std::string last_flown_why;
 };
 
 class PlannerService {
