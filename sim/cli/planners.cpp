@@ -101,6 +101,7 @@ std::string describe_config(const PlannerSpec& spec, const planner::Problem& pro
                     ", phi " + num(c.turn_cost) + ", psi " + num(c.turn_angle_cost_per_rad) + ", ants " +
                     std::to_string(ants) + (c.ants > 0 ? "" : capped ? " (max_ants)" : " (free/6)");
     if (c.wall_distance) s += ", d_jE around walls";
+    if (c.goal_pull_distance > 0) s += ", d^power grows beyond " + num(c.goal_pull_distance) + " spacings";
     if (c.centre_line_sigma_per_distance > 0) s += ", wide sigma " + num(c.centre_line_sigma_per_distance) + " x distance";
     if (c.move_cost_exponent > 0) s += ", move cost^" + num(c.move_cost_exponent);
     if (c.mmas_bounds) s += ", MMAS bounds " + num(c.mmas_min_ratio);

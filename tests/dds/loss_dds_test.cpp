@@ -35,7 +35,7 @@ start: [0, 0]
 goal: [11, 11]
 popups:
   - name: popup-1
-    center_m: [3000, 1250]  # on the plan (ICACO's geodesic default): a key node covered, one replan
+    center_m: [3000, 0]  # on key node (0, 6) of the plan (the default ICACO, fewest turns): covered, one replan
     radius_m: 350
     appear_s: 20
 )";

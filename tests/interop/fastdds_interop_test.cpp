@@ -151,6 +151,12 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
     CHECK(p.optimum_cost() > 0);
     CHECK(p.optimum_cost() <= p.cost() * (1 + 1e-9));
     CHECK_FALSE(p.deadline_hit());
+    // What flies (docs/mission-planner.md#what-flies): ICACO's plan or the exact path, and why;
+    // the fewest turns of an optimal path.
+    const std::string flown = p.flown().to_string();
+    CHECK((flown == "icaco" || flown == "exact"));
+    CHECK_FALSE(p.flown_why().to_string().empty());
+    CHECK(p.optimum_turns() >= 0);
   }
   CHECK(paths.front().plan_id() == 1);
   CHECK(paths.back().plan_id() == 2);

@@ -108,6 +108,8 @@ TEST_CASE("with --ros2-names the services publish state and status that ROS 2-st
   CHECK(p.back().missions() == 1);
   CHECK(p.back().mission_id() == e.mission_id());
   CHECK(p.back().state() == static_cast<std::int32_t>(hexnav::msg::PLANNER_READY));
+  CHECK(p.back().last_flown().to_string() == "icaco");  // terrain-20: ICACO's plan is at the optimum
+  CHECK_FALSE(p.back().last_flown_why().to_string().empty());
   std::printf("ros2 names (terrain-20, lockstep): rt/hexnav/vehicle_state %zu (hexnav/vehicle_state %zu), rt/hexnav/executive_status %zu, "
               "rt/hexnav/planner_status %zu\n",
               states.size(), keyed.size(), exec_status.count(), planner_status.count());

@@ -13,6 +13,8 @@ uint64 rejected  # requests rejected (bad fields)
 uint64 no_path  # sound requests with no path
 float64 last_runtime_ms  # ms, the latest plan's planner time
 string<=255 last_error  # the latest rejection or failure
+string<=15 last_flown  # GlobalPath.flown of the latest answer with a path ("icaco", "exact", "caco")
+string<=255 last_flown_why  # and its GlobalPath.flown_why
 
 # The enums' values (ROS 2 messages have no enums)
 int32 PLANNER_IDLE=0

@@ -46,6 +46,11 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
     const double off_line = detail::distance_to_segment(p, start, goal) / spacing / sigma;
     log_phi[static_cast<std::size_t>(j)] = -0.5 * off_line * off_line;  // the constant cancels
   }
+  double power = c.goal_distance_power;
+  if (c.goal_pull_distance > 0.0) {
+    const double sg = distance(start, goal) / spacing;
+    power *= std::max(1.0, sg / c.goal_pull_distance);
+  }
   std::vector<double> bend(static_cast<std::size_t>(classes));
   for (int k = 0; k < classes; ++k) {
     const double angle = g.turn_angle_rad(k) * (c.turn_angle_in_degrees ? 180.0 / std::numbers::pi : 1.0);
@@ -64,7 +69,7 @@ std::vector<double> icaco_weights(const detail::ColonyGraph& g, const IcacoConfi
         if (j >= 0 && j != g.goal && d_goal[static_cast<std::size_t>(j)] < std::numeric_limits<double>::infinity()) {
           // Eq. 9 (and eq. 10's phi_j), in log space.
           const double dj = d_goal[static_cast<std::size_t>(j)];
-          const double dp = c.goal_distance_power == 3.0 ? dj * dj * dj : std::pow(dj, c.goal_distance_power);
+          const double dp = power == 3.0 ? dj * dj * dj : std::pow(dj, power);
           lw = -c.beta * std::log(dp + bend[static_cast<std::size_t>(k)]) +
                log_phi[static_cast<std::size_t>(j)];
           if (c.move_cost_exponent > 0.0) {
@@ -159,6 +164,7 @@ IcacoConfig IcacoConfig::paper() {
   c.local_search_depth = 0;
   c.move_cost_exponent = 0.0;
   c.wall_distance = false;
+  c.goal_pull_distance = 0.0;
   c.prefer_fewer_turns = false;
   c.threads = 1;
   return c;
@@ -250,6 +256,8 @@ const params::Table<IcacoConfig>& icaco_params() {
           "ants x free cells below which one thread is used");
     t.add("goal_distance_power", "", &C::goal_distance_power, Range::closed(0, 6), "paper eq. 9 (3); a reading",
           "eta = 1 / (d_jE^this + cost(bend))");
+    t.add("goal_pull_distance", "spacings", &C::goal_pull_distance, Range::at_least(1).or_off(0, "fixed power"), "ours (paper: off)",
+          "the power of d_jE is goal_distance_power x max(1, start-goal distance / this): the same pull per step on any map size");
     t.add("turn_angle_in_degrees", "", &C::turn_angle_in_degrees, Range{}, "a reading (paper: no unit)",
           "eq. 9's theta in degrees (else radians)");
     t.add("backtrack", "", &C::backtrack, Range{}, "ours (paper: not described)",

@@ -53,6 +53,7 @@ TEST_CASE("IcacoConfig presets and validation", "[icaco]") {
   CHECK(p.centre_line_sigma_per_distance == 0.0);
   CHECK(p.threads == 1);
   CHECK_FALSE(p.wall_distance);
+  CHECK(p.goal_pull_distance == 0.0);
   CHECK_FALSE(p.prefer_fewer_turns);
   CHECK(p.max_ants == 0);  // no limit
   CHECK(IcacoConfig::defaults().wall_distance);

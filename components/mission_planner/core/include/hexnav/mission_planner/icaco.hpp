@@ -17,7 +17,7 @@ namespace hexnav::planner {
 
 // Parameters of ICACO (paper section 3, Table 2; docs/mission-planner.md). A default-
 // constructed config is the tuned preset (defaults()); paper() is Table 2 with every
-// extension off. Distances are in grid spacings ("cells"), as in the paper's heuristic.
+// extension off. No field feeds the colony a shortest path of F (docs/model.md). Distances are in grid spacings ("cells"), as in the paper's heuristic.
 struct IcacoConfig {
   // Table 2 parameters (values here are the tuned ones; see paper()).
   double alpha = 1.0;                    // pheromone exponent
@@ -83,6 +83,12 @@ struct IcacoConfig {
   // the literal reading, in every preset. The power of d_jE in eq. 9 (the paper's 3; 1 reads
   // it as a plain distance).
   double goal_distance_power = 3.0;
+  // Scale-free pull (ours, 0: off): the power of d_jE grows with the map as
+  // goal_distance_power x max(1, start-goal distance in spacings / this). eq. 9's d^-3beta pulls
+  // each step by ((d+1)/d)^(3 beta) ~ e^(21/d): strong at 20 cells, nearly nothing at 300, where
+  // the ants wander until the walk cap kills them (random-300: 12.3 % above the optimum without,
+  // at the optimum with 40). 0: the paper's fixed power.
+  double goal_pull_distance = 40.0;
   // The unit of theta in eq. 9's psi * theta: radians (false) or degrees (true).
   bool turn_angle_in_degrees = false;
   // A walk in a dead end (Fig. 3) steps back (true) or the ant dies there (false).
@@ -121,7 +127,14 @@ const params::Table<IcacoConfig>& icaco_params();
 // from start to goal (tabu, dead-end backtracking) choosing neighbours by
 // tau^alpha * eta^beta * phi_j with eta_j = 1 / (d_jE^3 + phi*turn + psi*theta) and phi_j the
 // N(0, sigma) density of j's distance to the start-goal line; pheromone on undirected edges
-// follows the adaptive update of eq. 11. Costs are F = sum of EdgeCosts.
+// follows the adaptive update of eq. 11. Costs are F = sum of EdgeCosts. The paper preset is
+// exactly that (d_jE Euclidean); the default preset measures d_jE around the walls (a
+// length-only search from the goal: it knows the obstacles, never the threats), weighs the move's
+// own F (move_cost_exponent), bounds the pheromone (MAX-MIN), restarts on stagnation, keeps the
+// fewer-turn best of equal F and improves iteration bests by a local search that reworks only
+// stretches of at most 10 moves. No preset is handed the answer: the exact planner runs beside
+// the colony only to certify the plan (Plan::optimum_cost, optimum_turns, optimum_cells) and to
+// stop a run that asks to stop at the optimum (docs/model.md, "The colony is never handed the answer").
 class Icaco {
  public:
   explicit Icaco(IcacoConfig config = IcacoConfig::defaults()) : config_(config) {}
