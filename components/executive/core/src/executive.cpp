@@ -41,6 +41,7 @@ const char* to_string(Reason reason) {
     case Reason::hold_commanded: return "hold_commanded";
     case Reason::new_goal: return "new_goal";
     case Reason::separation: return "separation";
+    case Reason::threats_unknown: return "threats_unknown";
   }
   return "?";
 }
@@ -436,7 +437,8 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
     pending_goal_ = false;
     request_replan(Reason::new_goal, in);
   }
-  if (!awaiting_path_ && !dead_end() && !hold_commanded_) {
+  if (in.threats_unknown) subpath_started_ = false;  // time on hold is not time without progress
+  if (!awaiting_path_ && !dead_end() && !hold_commanded_ && !in.threats_unknown) {
     // After a blind spell the timers restart: time without a state is not time without progress.
     if (!subpath_started_ || blind_) start_subpath(in.now_s, p);
     blind_ = false;
@@ -479,9 +481,9 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
   }
   out_.subpath = subpath_;
   out_.key_node = target_;
-  if (awaiting_path_ || dead_end() || hold_commanded_) {
+  if (awaiting_path_ || dead_end() || hold_commanded_ || in.threats_unknown) {
     mode_ = Mode::holding;
-    out_.reason = awaiting_path_ || dead_end() ? reason_ : Reason::hold_commanded;
+    out_.reason = awaiting_path_ || dead_end() ? reason_ : in.threats_unknown ? Reason::threats_unknown : Reason::hold_commanded;
     hold(in, true);
     return out_;
   }

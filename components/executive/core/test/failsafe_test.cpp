@@ -162,6 +162,30 @@ TEST_CASE("Ground-station HOLD holds in place until RESUME, ABORT ends the fligh
   CHECK(e.counters().commands_rejected == 1);
 }
 
+TEST_CASE("threats_unknown (a threat the caller's table could not keep) holds in place until it clears, with no replan", "[executive][failsafe][security]") {
+  World w;
+  Executive e(w.map, ExecutiveConfig{});
+  e.set_path(w.path);
+  CHECK(e.step(at(0.0, w.path[0])).mode == Mode::following);
+  ExecutiveInputs in = at(0.1, w.path[0]);
+  in.threats_unknown = true;
+  const ExecutiveOutput& h = e.step(in);
+  CHECK(h.mode == Mode::holding);
+  CHECK(h.reason == Reason::threats_unknown);
+  for (int i = 2; i < 1000; ++i) {
+    in = at(0.1 * i, w.path[0]);
+    in.threats_unknown = true;
+    REQUIRE_FALSE(e.step(in).replan_requested);
+  }
+  CHECK(e.last().reason == Reason::threats_unknown);
+  CHECK(e.step(at(100.1, w.path[0])).mode == Mode::following);
+  // A ground station's RESUME does not end it: only the table can.
+  in = at(100.2, w.path[0]);
+  in.threats_unknown = true;
+  CHECK(e.command(FlightCommandKind::resume) == nullptr);
+  CHECK(e.step(in).reason == Reason::threats_unknown);
+}
+
 TEST_CASE("NEW_GOAL asks for a path to the goal, bad goals are refused with a reason", "[executive][failsafe]") {
   World w;
   ExecutiveConfig cfg;

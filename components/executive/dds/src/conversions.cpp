@@ -116,7 +116,7 @@ std::span<const Vec2> key_nodes(const hexnav_msg_GlobalPath& m, std::span<Vec2> 
   return {out.data(), n};
 }
 
-ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept {
+ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info, const ThreatLimits& limits) noexcept {
   // A disposed instance is a threat gone: on a key-only notice or on the sample itself
   // (docs/dds.md#topics, "Disposal"). A sensor that dies does not make its threats go away:
   // with no writer left the executive keeps what it knows (and flies a sample that came with
@@ -131,19 +131,17 @@ ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_inf
   if (m.threat_id < 0) return bad(reject("threat_id", "must be >= 0", m.threat_id));
   if (!std::isfinite(m.center_m.x_m)) return bad(reject("center_m.x_m", "not finite", m.center_m.x_m));
   if (!std::isfinite(m.center_m.y_m)) return bad(reject("center_m.y_m", "not finite", m.center_m.y_m));
-  if (!std::isfinite(m.radius_m) || m.radius_m <= 0.0 || m.radius_m > 1e6)
-    return bad(reject("radius_m", "must be finite and in (0, 1e6] m", m.radius_m));
+  if (std::fabs(m.center_m.x_m) > limits.max_center_m) return bad(reject("center_m.x_m", "implausible: beyond --threat-max-center", m.center_m.x_m));
+  if (std::fabs(m.center_m.y_m) > limits.max_center_m) return bad(reject("center_m.y_m", "implausible: beyond --threat-max-center", m.center_m.y_m));
+  if (!std::isfinite(m.radius_m) || m.radius_m <= 0.0) return bad(reject("radius_m", "must be finite and > 0 m", m.radius_m));
+  if (m.radius_m > limits.max_radius_m) return bad(reject("radius_m", "implausible: above --threat-max-radius", m.radius_m));
   return {ThreatAction::report, {}};
 }
 
-FlightCommandResult check_flight_command(const hexnav_msg_FlightCommand& m, std::uint32_t vehicle_id, std::uint64_t last_seq) noexcept {
+FlightCommandResult check_flight_command(const hexnav_msg_FlightCommand& m, std::uint32_t vehicle_id, const CommandSeqRule& rule) noexcept {
   FlightCommandResult r;
   if (m.vehicle_id != vehicle_id) {
     r.verdict = Verdict::ignored;
-    return r;
-  }
-  if (m.seq == 0 || m.seq <= last_seq) {
-    r.why = reject("seq", "not above the last command taken (stale or duplicate)", static_cast<double>(m.seq));
     return r;
   }
   switch (wire_value(m.kind)) {
@@ -154,6 +152,22 @@ FlightCommandResult check_flight_command(const hexnav_msg_FlightCommand& m, std:
     default:
       r.why = reject("kind", "unknown kind (ABORT, HOLD, RESUME, NEW_GOAL)", wire_value(m.kind));
       return r;
+  }
+  const std::uint64_t base = std::max(rule.last_seq, rule.wall_us);
+  const std::uint64_t end = base > UINT64_MAX - rule.window ? UINT64_MAX : base + rule.window;
+  r.in_window = m.seq != 0 && m.seq > rule.last_seq && m.seq <= end;
+  if (r.kind == FlightCommandKind::abort) {
+    r.verdict = Verdict::accepted;  // whatever its seq: nothing locks out an authorised abort
+    return r;
+  }
+  if (m.seq == 0 || m.seq <= rule.last_seq) {
+    r.why = reject("seq", "not above the last command taken (stale or duplicate)", static_cast<double>(m.seq));
+    return r;
+  }
+  if (!r.in_window) {
+    r.why = reject("seq", "too far ahead of the last command taken and of the executive's clock (beyond --command-seq-window)",
+                   static_cast<double>(m.seq));
+    return r;
   }
   if (r.kind == FlightCommandKind::new_goal) {
     if (!std::isfinite(m.goal_m.x_m)) {

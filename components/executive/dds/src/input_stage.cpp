@@ -3,8 +3,17 @@
 #include <algorithm>
 #include <climits>
 #include <cstring>
+#include <ctime>
 
 namespace hexnav::executive::adapter {
+
+namespace {
+std::uint64_t realtime_us() noexcept {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000ULL + static_cast<std::uint64_t>(ts.tv_nsec) / 1000ULL;
+}
+}  // namespace
 
 InputStage::InputStage(std::uint32_t vehicle_id, bool stamp_by_arrival, std::uint32_t path_cells_capacity, MissionChannel& channel,
                        EventRing& events)
@@ -201,7 +210,7 @@ void InputStage::apply_path(const hexnav_msg_GlobalPath& m) noexcept {
 void InputStage::offer_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept {
   ++taken_.threats;
   if (info.valid_data) max_generation_ = std::max(max_generation_, m.generation);
-  const ThreatResult res = check_threat(m, info);
+  const ThreatResult res = check_threat(m, info, threat_limits_);
   if (res.action == ThreatAction::keep) return;
   if (res.action == ThreatAction::rejected) {
     ++counters_.rejected_threats;
@@ -223,6 +232,20 @@ void InputStage::offer_threat(const hexnav_msg_ThreatReport& m, const dds_sample
 
 void InputStage::end_threats() noexcept {
   batch_.drain([this](const ThreatChange& c) { apply_threat(c); });
+  // Those the full table refused, as soon as there is room (in the order they came).
+  if (pending_.size() > 0 && threats_.size() < ThreatTable::kCapacity) {
+    pending_.take_while([this](const ThreatChange& c) {
+      KnownThreat k;
+      const ThreatApplied a = threats_.apply(c, &k);
+      if (a == ThreatApplied::full) return false;
+      if (a == ThreatApplied::source_full) {
+        refuse_threat(c.source, c.id, "its source has --threat-per-source threats known already");
+        return true;
+      }
+      report_known(c, k);
+      return true;
+    });
+  }
 }
 
 void InputStage::refuse_threat(std::uint32_t source, std::int32_t id, const char* why) noexcept {
@@ -232,22 +255,35 @@ void InputStage::refuse_threat(std::uint32_t source, std::int32_t id, const char
   set_error(last_threat_error_, scratch_error_);
 }
 
+void InputStage::report_known(const ThreatChange& c, const KnownThreat& k) noexcept {
+  if (current_ != nullptr && !current_->exec->report_popup(k.core_id, c.center_m, c.radius_m)) {
+    refuse_threat(c.source, c.id, "the executive refused it");
+  }
+}
+
 void InputStage::apply_threat(const ThreatChange& c) noexcept {
   KnownThreat k;
+  // A pending threat's withdrawal removes it; its new report replaces it (added if there is room now).
+  if (pending_.remove(c.source, c.id) && c.withdraw) return;
   switch (threats_.apply(c, &k)) {
     case ThreatApplied::withdrawn:
       if (current_ != nullptr) current_->exec->withdraw_popup(k.core_id);
       return;
     case ThreatApplied::not_known:
       return;
+    case ThreatApplied::source_full:
+      return refuse_threat(c.source, c.id, "its source has --threat-per-source threats known already");
     case ThreatApplied::full:
-      return refuse_threat(c.source, c.id, "more than 64 threats known at once");
+      // Never dropped: kept until there is room, and the vehicle holds meanwhile.
+      if (!pending_.put(c)) return refuse_threat(c.source, c.id, "more than 128 threats at once: lost, the vehicle holds until restarted");
+      scratch_error_.clear();
+      scratch_error_.add("threat_report(source ").add_uint(c.source).add(", threat ").add_int(c.id).add(").threat_id: ");
+      scratch_error_.add("more than 64 threats known at once: kept pending, the vehicle holds until there is room");
+      set_error(last_threat_error_, scratch_error_);
+      return;
     case ThreatApplied::added:
     case ThreatApplied::moved:
-      if (current_ != nullptr && !current_->exec->report_popup(k.core_id, c.center_m, c.radius_m)) {
-        refuse_threat(c.source, c.id, "the executive refused it");
-      }
-      return;
+      return report_known(c, k);
   }
 }
 
@@ -363,9 +399,12 @@ std::span<const OtherVehicle> InputStage::others(double now_s) noexcept {
 void InputStage::offer_command(const hexnav_msg_FlightCommand& m, bool valid_data) noexcept {
   ++taken_.commands;
   if (!valid_data) return;
-  const FlightCommandResult res = check_flight_command(m, vehicle_id_, command_seq_);
+  CommandSeqRule rule;
+  rule.last_seq = command_seq_;
+  rule.wall_us = wall_us_ != 0 ? wall_us_ : realtime_us();
+  rule.window = command_seq_window_;
+  const FlightCommandResult res = check_flight_command(m, vehicle_id_, rule);
   if (res.verdict == Verdict::ignored) return;
-  command_seq_ = std::max(command_seq_, m.seq);
   ack_.seq = m.seq;
   ack_.reason.clear();
   const char* why = nullptr;
@@ -384,6 +423,9 @@ void InputStage::offer_command(const hexnav_msg_FlightCommand& m, bool valid_dat
     describe_rejection(scratch_error_, m, b);
   }
   ack_.accepted = res.verdict == Verdict::accepted && why == nullptr;
+  // Only a command taken moves the mark, and only from inside the window (an ABORT outside it
+  // is taken but moves nothing): no command, rejected or not, can make later ones stale.
+  if (ack_.accepted && res.in_window) command_seq_ = m.seq;
   LoopEvent e = event(LoopEvent::Kind::flight_command);
   e.a = m.seq;
   e.b = ack_.accepted ? 1 : 0;

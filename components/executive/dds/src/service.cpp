@@ -39,6 +39,8 @@ std::optional<std::string> ServiceOptions::validate() const {
   if (path_cells_capacity < 1 || path_cells_capacity > (1U << 24)) return bad("path_cells_capacity", "must be in 1..2^24");
   if (!std::isfinite(command_deadline_s) || command_deadline_s < 0.01 || command_deadline_s > 3600.0)
     return bad("command_deadline_s", "must be in [0.01, 3600] simulated s");
+  if (command_seq_window < 1) return bad("command_seq_window", "must be >= 1");
+  if (auto e = threat_limits.validate()) return "threat_limits." + *e;
   return std::nullopt;
 }
 
@@ -98,6 +100,8 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
   events_ = std::make_unique<EventRing>();
   supervisor_ = std::make_unique<Supervisor>(opts_.vehicle_id, *channel_, *events_, opts_.log ? service_logger() : nullptr);
   input_ = std::make_unique<InputStage>(opts_.vehicle_id, opts_.loop == LoopKind::realtime, opts_.path_cells_capacity, *channel_, *events_);
+  input_->set_command_seq_window(opts_.command_seq_window);
+  input_->set_threat_limits(opts_.threat_limits);
   outbox_ = std::make_unique<Outbox>();
   status_period_ns_ = std::max<std::int64_t>(1, to_ns(1.0 / opts_.status_hz));
 
@@ -321,6 +325,7 @@ void ExecutiveService::step_mission(std::uint64_t tick, double now_s, std::int64
   in.state = input_->state();
   in.state_stamp_s = input_->state_stamp_s();
   in.others = input_->others(now_s);  // the fleet's other vehicles (none for a lone one)
+  in.threats_unknown = input_->threats_unknown();  // a threat the full table could not take: hold
   const ExecutiveOutput& out = ex.step(in);
   const bool blind = !in.has_state || out.reason == Reason::state_stale || out.reason == Reason::state_invalid;
   CommandContext cc;

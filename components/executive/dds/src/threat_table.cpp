@@ -1,6 +1,7 @@
 #include "hexnav/executive/adapter/threat_table.hpp"
 
 #include <cassert>
+#include <cmath>
 
 namespace hexnav::executive::adapter {
 
@@ -16,6 +17,19 @@ const KnownThreat* ThreatTable::by_core_id(std::int32_t core_id) const noexcept 
     if (entries_[static_cast<std::size_t>(i)].core_id == core_id) return &entries_[static_cast<std::size_t>(i)];
   }
   return nullptr;
+}
+
+std::optional<std::string> ThreatLimits::validate() const {
+  if (per_source < 1 || per_source > kMaxThreats) return "per_source: must be in 1..64 (the table's size)";
+  if (!std::isfinite(max_radius_m) || max_radius_m <= 0.0 || max_radius_m > 1e6) return "max_radius_m: must be in (0, 1e6] m";
+  if (!std::isfinite(max_center_m) || max_center_m <= 0.0) return "max_center_m: must be finite and > 0 m";
+  return std::nullopt;
+}
+
+int ThreatTable::count_of(std::uint32_t source) const noexcept {
+  int n = 0;
+  for (int i = 0; i < count_; ++i) n += entries_[static_cast<std::size_t>(i)].source == source;
+  return n;
 }
 
 ThreatApplied ThreatTable::apply(const ThreatChange& c, KnownThreat* entry) noexcept {
@@ -34,6 +48,7 @@ ThreatApplied ThreatTable::apply(const ThreatChange& c, KnownThreat* entry) noex
   const bool known = slot >= 0;
   std::int32_t core_id = known ? entries_[static_cast<std::size_t>(slot)].core_id : c.id;
   if (!known) {
+    if (count_of(c.source) >= per_source_) return ThreatApplied::source_full;
     if (count_ >= kCapacity) return ThreatApplied::full;
     // At most kCapacity ids are in use, so a free one is found within kCapacity + 1 tries.
     if (core_id_used(core_id)) {
@@ -46,6 +61,32 @@ ThreatApplied ThreatTable::apply(const ThreatChange& c, KnownThreat* entry) noex
   k = {c.source, c.id, core_id, c.center_m, c.radius_m};
   if (entry != nullptr) *entry = k;
   return known ? ThreatApplied::moved : ThreatApplied::added;
+}
+
+bool PendingThreats::put(const ThreatChange& c) noexcept {
+  for (int i = 0; i < count_; ++i) {
+    ThreatChange& p = changes_[static_cast<std::size_t>(i)];
+    if (p.source == c.source && p.id == c.id) {
+      p = c;
+      return true;
+    }
+  }
+  if (count_ >= kCapacity) {
+    overflowed_ = true;
+    return false;
+  }
+  changes_[static_cast<std::size_t>(count_++)] = c;
+  return true;
+}
+
+bool PendingThreats::remove(std::uint32_t source, std::int32_t id) noexcept {
+  bool found = false;
+  take_while([&](const ThreatChange& p) {
+    const bool it = p.source == source && p.id == id;
+    found |= it;
+    return it;
+  });
+  return found;
 }
 
 void ThreatBatch::add(const ThreatChange& c) noexcept {

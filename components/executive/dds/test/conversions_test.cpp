@@ -293,8 +293,11 @@ TEST_CASE("threat reports: live ones reported, disposed ones withdrawn, orphaned
   t.center_m = {100, 200};
   t.radius_m = 500;
   CHECK(check_threat(t, alive_info()).action == ThreatAction::report);
-  t.radius_m = 1e6;
-  CHECK(check_threat(t, alive_info()).action == ThreatAction::report);
+  t.radius_m = 1e6;  // implausible by default (ThreatLimits::max_radius_m), taken with a limit that allows it
+  CHECK(check_threat(t, alive_info()).action == ThreatAction::rejected);
+  ThreatLimits wide;
+  wide.max_radius_m = 1e6;
+  CHECK(check_threat(t, alive_info(), wide).action == ThreatAction::report);
 
   dds_sample_info_t gone = alive_info();
   gone.instance_state = DDS_IST_NOT_ALIVE_DISPOSED;
@@ -320,7 +323,8 @@ TEST_CASE("threat reports: live ones reported, disposed ones withdrawn, orphaned
   };
   for (const Case& c : {Case{0, 0, kNaN, 1, "radius_m"}, Case{0, 0, 0.0, 1, "radius_m"}, Case{0, 0, -3, 1, "radius_m"},
                         Case{0, 0, 1e6 + 1, 1, "radius_m"}, Case{kInf, 0, 10, 1, "center_m.x_m"},
-                        Case{0, kNaN, 10, 1, "center_m.y_m"}, Case{0, 0, 10, -1, "threat_id"}}) {
+                        Case{0, kNaN, 10, 1, "center_m.y_m"}, Case{0, 0, 10, -1, "threat_id"},
+                        Case{2e6, 0, 10, 1, "center_m.x_m"}, Case{0, -2e6, 10, 1, "center_m.y_m"}, Case{0, 0, 10001, 1, "radius_m"}}) {
     INFO(c.field << " " << c.r);
     t.threat_id = c.id;
     t.center_m = {c.x, c.y};
@@ -342,7 +346,7 @@ TEST_CASE("threat reports: live ones reported, disposed ones withdrawn, orphaned
   t.radius_m = kNaN;
   ErrorText text;
   describe_rejection(text, t, check_threat(t, alive_info()).why);
-  CHECK(std::string(text.view()) == "threat_report(source 2, threat 4).radius_m: must be finite and in (0, 1e6] m (got nan)");
+  CHECK(std::string(text.view()) == "threat_report(source 2, threat 4).radius_m: must be finite and > 0 m (got nan)");
 }
 
 TEST_CASE("command, replan request and status are filled from the executive's output", "[executive][adapter]") {

@@ -301,13 +301,68 @@ TEST_CASE("input stage: threats in generation order, withdrawn on disposal, kept
   s.in.end_threats();
   CHECK(s.in.counters().rejected_threats == 2);
   CHECK_THAT(std::string(s.in.last_threat_error().view()), Catch::StartsWith("threat_report(source 0, threat 5).source_id: must be > 0"));
-  // 64 known at once; the 65th is refused.
-  for (int i = 0; i < kMaxThreats; ++i) s.threat(100 + i, {static_cast<double>(i) * 50.0, -5000.0}, 10.0, 10 + static_cast<std::uint64_t>(i));
+  // 64 known at once (16 sources of 4 besides source 1's); the 65th is kept pending, and the
+  // vehicle holds until there is room.
+  const auto source_of = [](int i) { return static_cast<std::uint32_t>(10 + i / 4); };
+  for (int i = 0; i < kMaxThreats - 1; ++i)
+    s.threat(100 + i, {static_cast<double>(i) * 50.0, -5000.0}, 10.0, 10 + static_cast<std::uint64_t>(i), DDS_IST_ALIVE, source_of(i));
   s.in.end_threats();
   CHECK(s.in.threats().size() == kMaxThreats);
-  CHECK(s.in.counters().rejected_threats == 3);
-  CHECK_THAT(std::string(s.in.last_error().view()), Catch::Contains("more than 64 threats known at once"));
-  CHECK(s.in.taken().threats == 6 + kMaxThreats);
+  CHECK_FALSE(s.in.threats_unknown());
+  s.threat(500, {0.0, -6000.0}, 10.0, 200, DDS_IST_ALIVE, 99);
+  s.in.end_threats();
+  CHECK(s.in.threats().size() == kMaxThreats);
+  CHECK(s.in.threats_unknown());
+  CHECK(s.in.counters().rejected_threats == 2);  // pending is not rejected
+  CHECK_THAT(std::string(s.in.last_error().view()), Catch::Contains("more than 64 threats known at once: kept pending, the vehicle holds"));
+  // One withdrawn: the pending one comes in, the hold ends.
+  s.threat(100, {}, 0.0, 0, DDS_IST_NOT_ALIVE_DISPOSED, source_of(0));
+  s.in.end_threats();
+  CHECK(s.in.threats().size() == kMaxThreats);
+  CHECK_FALSE(s.in.threats_unknown());
+  CHECK(s.in.threats().known().back().source == 99);
+  CHECK(s.in.taken().threats == 6 + kMaxThreats + 1);
+}
+
+TEST_CASE("input stage: decoys cannot starve the table: one source's flood is capped, implausible reports are rejected, the real pop-ups known",
+          "[executive][input][threats][security]") {
+  Stage s;
+  const Grid& g = s.world.scenario.map.grid();
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  // vehicle-2's key floods 64 one-metre decoys as source 2, then a disk of 1e6 m and one far away.
+  for (int i = 0; i < kMaxThreats; ++i) s.threat(i, {static_cast<double>(i) * 10.0, -9000.0}, 1.0, 1 + static_cast<std::uint64_t>(i), DDS_IST_ALIVE, 2);
+  s.threat(900, g.center({5, 5}), 1e6, 100, DDS_IST_ALIVE, 2);
+  s.threat(901, {5e7, 0.0}, 100.0, 101, DDS_IST_ALIVE, 2);
+  s.in.end_threats();
+  CHECK(s.in.threats().count_of(2) == ThreatLimits{}.per_source);
+  CHECK(s.in.counters().rejected_threats == static_cast<std::uint64_t>(kMaxThreats - ThreatLimits{}.per_source + 2));
+  CHECK_FALSE(s.in.threats_unknown());
+  // The simulator's pop-ups (source 1) all come in; the executive knows them.
+  for (int i = 0; i < 3; ++i) s.threat(i, g.center({9, 2 + 2 * i}), 300.0, 200 + static_cast<std::uint64_t>(i), DDS_IST_ALIVE, 1);
+  s.in.end_threats();
+  CHECK(s.in.threats().count_of(1) == 3);
+  int real = 0;
+  for (const auto& k : s.in.mission()->exec->known_popups()) real += k.radius_m == 300.0;
+  CHECK(real == 3);
+  // Each rejection says why, by field.
+  hexnav_msg_ThreatReport big{};
+  big.source_id = 2;
+  big.threat_id = 900;
+  big.radius_m = 1e6;
+  dds_sample_info_t info{};
+  info.valid_data = true;
+  info.instance_state = DDS_IST_ALIVE;
+  const ThreatResult r = check_threat(big, info, ThreatLimits{});
+  CHECK(r.action == ThreatAction::rejected);
+  CHECK(std::string(r.why.field) == "radius_m");
+  // A tighter limit from the options.
+  ThreatLimits tight;
+  tight.max_radius_m = 200.0;
+  s.in.set_threat_limits(tight);
+  s.threat(7, g.center({9, 9}), 300.0, 300, DDS_IST_ALIVE, 1);
+  s.in.end_threats();
+  CHECK_THAT(std::string(s.in.last_threat_error().view()), Catch::Contains("radius_m: implausible: above --threat-max-radius"));
 }
 
 TEST_CASE("input stage: two sources' threats of one id are two pop-ups, a disposal withdraws its source's only", "[executive][input][threats]") {
@@ -362,4 +417,76 @@ TEST_CASE("input stage: a rejected mission's reason becomes last_error, its coun
   CHECK(std::string(s.in.last_error().view()) == "mission_request(vehicle 1, mission 2).start: [40, 2] is off the grid");
   CHECK(s.in.counters().rejected_missions == 1);
   CHECK(s.channel.rejections.collect() != nullptr);  // given back to be freed
+}
+
+namespace {
+hexnav_msg_FlightCommand flight_command(std::uint64_t seq, hexnav_msg_FlightCommandKind kind, Vec2 goal = {}) {
+  hexnav_msg_FlightCommand c{};
+  c.vehicle_id = 1;
+  c.seq = seq;
+  c.kind = kind;
+  c.goal_m = {goal.x, goal.y};
+  return c;
+}
+}  // namespace
+
+TEST_CASE("input stage: no command locks out later ones: a rejected one or one too far ahead moves no mark, an ABORT is always taken",
+          "[executive][input][command][security]") {
+  Stage s;
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  s.path(1, 1, s.world.path);
+  constexpr std::uint64_t wall = 1'766'000'000'000'000ULL;  // hexnav command's numbering: microseconds of the clock
+  s.in.set_wall_us_for_test(wall);
+  const auto accepted = [&](std::uint64_t seq) {
+    INFO("seq " << seq << ": " << s.in.ack().reason.view());
+    REQUIRE(s.in.ack().seq == seq);
+    return s.in.ack().accepted;
+  };
+  // The attack: HOLD with the largest seq; a NaN goal with a huge seq inside no window either.
+  s.in.offer_command(flight_command(18446744073709551615ULL, hexnav_msg_FLIGHT_COMMAND_HOLD), true);
+  CHECK_FALSE(accepted(18446744073709551615ULL));
+  CHECK_THAT(std::string(s.in.ack().reason.view()), Catch::Contains(".seq: too far ahead"));
+  s.in.offer_command(flight_command(wall + 5, hexnav_msg_FLIGHT_COMMAND_NEW_GOAL, {kNaN, 0.0}), true);
+  CHECK_FALSE(accepted(wall + 5));
+  CHECK_THAT(std::string(s.in.ack().reason.view()), Catch::Contains("goal_m.x_m: not finite"));
+  s.in.offer_command(flight_command(wall + kDefaultCommandSeqWindow + 1, hexnav_msg_FLIGHT_COMMAND_NEW_GOAL, {kNaN, 0.0}), true);
+  CHECK_FALSE(accepted(wall + kDefaultCommandSeqWindow + 1));
+  // Neither moved the mark: a HOLD and a RESUME numbered by the clock are taken.
+  s.in.offer_command(flight_command(wall + 1, hexnav_msg_FLIGHT_COMMAND_HOLD), true);
+  CHECK(accepted(wall + 1));
+  s.in.offer_command(flight_command(wall + 2, hexnav_msg_FLIGHT_COMMAND_RESUME), true);
+  CHECK(accepted(wall + 2));
+  // The window's end follows the last seq taken; a stale HOLD stays stale.
+  s.in.offer_command(flight_command(wall + 2, hexnav_msg_FLIGHT_COMMAND_HOLD), true);
+  CHECK_FALSE(accepted(wall + 2));
+  CHECK_THAT(std::string(s.in.ack().reason.view()), Catch::Contains("not above the last command taken"));
+  // With a window of 10: seq 13 above 2 + 10 and above the clock + 10 is too far ahead.
+  s.in.set_command_seq_window(10);
+  s.in.set_wall_us_for_test(1);
+  s.in.offer_command(flight_command(wall + 13, hexnav_msg_FLIGHT_COMMAND_HOLD), true);
+  CHECK_FALSE(accepted(wall + 13));
+  s.in.offer_command(flight_command(wall + 12, hexnav_msg_FLIGHT_COMMAND_HOLD), true);
+  CHECK(accepted(wall + 12));
+  // An ABORT, stale or far ahead, is taken: the flight ends.
+  s.in.offer_command(flight_command(3, hexnav_msg_FLIGHT_COMMAND_ABORT), true);
+  CHECK(accepted(3));
+  CHECK(s.in.counters().commands_accepted == 4);
+  CHECK(s.in.counters().commands_rejected == 5);
+  REQUIRE(s.in.mission() != nullptr);
+  CHECK(s.in.mission()->exec->counters().commands_accepted == 4);
+}
+
+TEST_CASE("input stage: an ABORT with the largest seq is taken and moves no mark", "[executive][input][command][security]") {
+  Stage s;
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  s.path(1, 1, s.world.path);
+  s.in.set_wall_us_for_test(1000);
+  s.in.offer_command(flight_command(18446744073709551615ULL, hexnav_msg_FLIGHT_COMMAND_ABORT), true);
+  CHECK(s.in.ack().accepted);
+  // The flight has ended (the core's answer), but not because of a stale seq.
+  s.in.offer_command(flight_command(1001, hexnav_msg_FLIGHT_COMMAND_RESUME), true);
+  CHECK_FALSE(s.in.ack().accepted);
+  CHECK_THAT(std::string(s.in.ack().reason.view()), Catch::EndsWith("kind: the flight has ended"));
 }

@@ -4,6 +4,7 @@
 // Domains 120..123, one per case.
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -126,12 +127,46 @@ TEST_CASE("bad flight commands are rejected with the field and counted, the flig
   std::memcpy(&odd.kind, &nine, sizeof nine);
   f.peer.send_raw_flight_command(odd);
   rejected(7, "flight_command(vehicle 1, seq 7).kind: unknown kind (ABORT, HOLD, RESUME, NEW_GOAL) (got 9)");
-  f.peer.send_flight_command(3, hexnav_msg_FLIGHT_COMMAND_ABORT);  // stale: not above 7
+  // None of those moved the mark (seq 5-7 rejected): 4 is taken, then 3 is stale. (An ABORT
+  // would be taken whatever its seq.)
+  f.peer.send_flight_command(4, hexnav_msg_FLIGHT_COMMAND_HOLD);
+  CHECK(f.status_when([](const hexnav_msg_ExecutiveStatus& st) { return st.command_seq == 4; }).command_accepted);
+  f.peer.send_flight_command(3, hexnav_msg_FLIGHT_COMMAND_RESUME);
   const auto last = rejected(3, "flight_command(vehicle 1, seq 3).seq: not above the last command taken (stale or duplicate) (got 3)");
   CHECK(last.commands_rejected == 4);
-  CHECK(last.commands_accepted == 0);
+  CHECK(last.commands_accepted == 1);
   CHECK(std::string(last.last_error) == last.command_reason);
-  // Another vehicle's command is not ours: no answer, nothing counted.
-  // The flight went on: still following.
+  // The flight went on: holding, as the HOLD of seq 4 said.
+  CHECK(sim.step().mode == hexnav_msg_MODE_HOLDING);
+}
+
+TEST_CASE("no command locks out the ground station: HOLD with seq 2^64-1 and a NaN goal with a huge seq are rejected, "
+          "then RESUME and ABORT are taken",
+          "[executive][dds][failsafe][command][security]") {
+  Flying f(123);
+  LockstepSim sim(f.peer, 1, mission_config().limits, f.world.start_state());
+  f.peer.set_plan_id(1);
+  sim.step();
+  const std::uint64_t huge = 18446744073709551615ULL;
+  f.peer.send_flight_command(huge, hexnav_msg_FLIGHT_COMMAND_HOLD);
+  auto ack = f.status_when([&](const hexnav_msg_ExecutiveStatus& st) { return st.command_seq == huge; });
+  CHECK_FALSE(ack.command_accepted);
+  CHECK_THAT(std::string(ack.command_reason), Catch::Contains(".seq: too far ahead"));
+  const std::uint64_t big = huge - 1;
+  f.peer.send_flight_command(big, hexnav_msg_FLIGHT_COMMAND_NEW_GOAL, {std::numeric_limits<double>::quiet_NaN(), 0.0});
+  ack = f.status_when([&](const hexnav_msg_ExecutiveStatus& st) { return st.command_seq == big; });
+  CHECK_FALSE(ack.command_accepted);
+  // hexnav command's own numbering (the clock in microseconds) still works.
+  const auto now_us = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  f.peer.send_flight_command(now_us, hexnav_msg_FLIGHT_COMMAND_HOLD);
+  CHECK(f.status_when([&](const hexnav_msg_ExecutiveStatus& st) { return st.command_seq == now_us; }).command_accepted);
+  CHECK(sim.step().mode == hexnav_msg_MODE_HOLDING);
+  f.peer.send_flight_command(now_us + 1, hexnav_msg_FLIGHT_COMMAND_RESUME);
+  CHECK(f.status_when([&](const hexnav_msg_ExecutiveStatus& st) { return st.command_seq == now_us + 1; }).command_accepted);
   CHECK(sim.step().mode == hexnav_msg_MODE_FOLLOWING);
+  // An ABORT with a stale seq is taken all the same.
+  f.peer.send_flight_command(7, hexnav_msg_FLIGHT_COMMAND_ABORT);
+  CHECK(f.status_when([&](const hexnav_msg_ExecutiveStatus& st) { return st.command_seq == 7; }).command_accepted);
+  CHECK(sim.step().mode == hexnav_msg_MODE_ABORTED);
 }

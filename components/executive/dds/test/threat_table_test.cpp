@@ -55,6 +55,7 @@ TEST_CASE("threat table: reports add or move by id, withdrawals remove, the orde
 
 TEST_CASE("threat table: a new id beyond kMaxThreats is refused, a known one still moves", "[executive][threats]") {
   ThreatTable t;
+  t.set_per_source(kMaxThreats + 1);  // one source may fill it (16 by default: ThreatLimits; a source at its quota is source_full first)
   for (int i = 0; i < kMaxThreats; ++i) REQUIRE(t.apply(report(i, i * 10.0, 5.0)) == ThreatApplied::added);
   CHECK(t.size() == kMaxThreats);
   CHECK(t.apply(report(1000, 0.0, 5.0)) == ThreatApplied::full);
@@ -121,4 +122,44 @@ TEST_CASE("threat table: the same id from two sources is two threats, each withd
   CHECK(t.apply(c, &kc) == ThreatApplied::added);
   CHECK(kc.core_id != kFirstSpareCoreId);
   CHECK(t.by_core_id(kc.core_id)->source == 3);
+}
+
+TEST_CASE("threat table: one source's new ids beyond its quota are refused, another source's still come in", "[executive][threats][security]") {
+  ThreatTable t;
+  t.set_per_source(3);
+  ThreatChange c = report(0, 0.0, 5.0);
+  c.source = 2;
+  for (int i = 0; i < 3; ++i) {
+    c.id = i;
+    REQUIRE(t.apply(c) == ThreatApplied::added);
+  }
+  c.id = 3;
+  CHECK(t.apply(c) == ThreatApplied::source_full);
+  c.id = 1;
+  CHECK(t.apply(c) == ThreatApplied::moved);  // a known one still moves
+  ThreatChange real = report(0, 100.0, 50.0);
+  real.source = 1;
+  CHECK(t.apply(real) == ThreatApplied::added);
+  CHECK(t.count_of(2) == 3);
+  CHECK(t.count_of(1) == 1);
+}
+
+TEST_CASE("pending threats: put replaces by key, remove by key, overflow is sticky", "[executive][threats][security]") {
+  PendingThreats p;
+  CHECK_FALSE(p.unknown());
+  ThreatChange c = report(5, 0.0, 5.0);
+  REQUIRE(p.put(c));
+  c.radius_m = 9.0;
+  REQUIRE(p.put(c));
+  CHECK(p.size() == 1);
+  CHECK(p.unknown());
+  CHECK_FALSE(p.remove(1, 5));  // another source's id 5
+  CHECK(p.remove(0, 5));
+  CHECK_FALSE(p.unknown());
+  for (int i = 0; i < PendingThreats::kCapacity; ++i) REQUIRE(p.put(report(i, 0.0, 1.0)));
+  CHECK_FALSE(p.put(report(1000, 0.0, 1.0)));
+  p.take_while([](const ThreatChange&) { return true; });
+  CHECK(p.size() == 0);
+  CHECK(p.overflowed());
+  CHECK(p.unknown());
 }

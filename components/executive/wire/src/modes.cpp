@@ -41,6 +41,7 @@ hexnav_msg_HoldReason to_msg(Reason r) {
     case Reason::hold_commanded: return hexnav_msg_HOLD_COMMANDED;
     case Reason::new_goal: return hexnav_msg_HOLD_NEW_GOAL;
     case Reason::separation: return hexnav_msg_HOLD_SEPARATION;
+    case Reason::threats_unknown: return hexnav_msg_HOLD_THREATS_UNKNOWN;
   }
   return hexnav_msg_HOLD_NONE;
 }
@@ -60,6 +61,7 @@ std::optional<Reason> from_msg(hexnav_msg_HoldReason r) {
     case hexnav_msg_HOLD_COMMANDED: return Reason::hold_commanded;
     case hexnav_msg_HOLD_NEW_GOAL: return Reason::new_goal;
     case hexnav_msg_HOLD_SEPARATION: return Reason::separation;
+    case hexnav_msg_HOLD_THREATS_UNKNOWN: return Reason::threats_unknown;
   }
   return std::nullopt;
 }

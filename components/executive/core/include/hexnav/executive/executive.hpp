@@ -43,6 +43,7 @@ enum class Reason : std::uint8_t {
   hold_commanded,    // a ground station's HOLD (until its RESUME)
   new_goal,          // (replan) a ground station's NEW_GOAL
   separation,        // fleets: no safe way on keeps the separation from another vehicle (IDWA's fallback)
+  threats_unknown,   // a threat was reported that could not be kept (the threat table is full): hold until it can
 };
 const char* to_string(Reason reason);
 
@@ -94,6 +95,9 @@ struct ExecutiveInputs {
   VehicleState state;
   double state_stamp_s = 0.0;
   bool abort = false;
+  // A threat was reported that the caller could not keep (its table is full): the vehicle may
+  // be flying into a threat it does not know, so it holds (Reason::threats_unknown) until false.
+  bool threats_unknown = false;
   // Fleets: the other vehicles' latest states (not owned; valid during step()). Each is a disk of
   // the fleet's separation moving straight along its velocity, extrapolated from its stamp to
   // now_s (set_fleet). Empty for a lone vehicle. Non-finite states are ignored.

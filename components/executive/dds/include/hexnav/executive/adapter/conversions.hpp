@@ -112,8 +112,9 @@ struct ThreatResult {
 };
 
 // A threat sample (valid or a key-only notice) into what to do. A live report needs
-// source_id > 0, threat_id >= 0, a finite centre and a radius in (0, 1e6] m (the core's own rule).
-ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info) noexcept;
+// source_id > 0, threat_id >= 0, a finite centre with |x|, |y| <= limits.max_center_m and a
+// radius in (0, limits.max_radius_m] m (implausible otherwise: rejected).
+ThreatResult check_threat(const hexnav_msg_ThreatReport& m, const dds_sample_info_t& info, const ThreatLimits& limits = {}) noexcept;
 
 // ---- FlightCommand --------------------------------------------------------------------------
 
@@ -122,13 +123,30 @@ struct FlightCommandResult {
   BadField why;
   FlightCommandKind kind = FlightCommandKind::hold;
   Vec2 goal_m;
+  bool in_window = false;  // last_seq < seq <= the window's end: taking it moves the mark
 };
 
-// A ground station's command for `vehicle_id`, in this order: another vehicle -> ignored; seq 0
-// or not above `last_seq` -> rejected (stale or duplicate); an unknown kind -> rejected; a
-// NEW_GOAL with a non-finite goal -> rejected. Whether the goal is on the map, in a free cell,
-// and whether the flight takes commands at all is the core's (Executive::command).
-FlightCommandResult check_flight_command(const hexnav_msg_FlightCommand& m, std::uint32_t vehicle_id, std::uint64_t last_seq) noexcept;
+// The default of CommandSeqRule::window (hexnav-executive --command-seq-window): 7 days of
+// microseconds, far beyond any clock difference between a ground station and a vehicle.
+inline constexpr std::uint64_t kDefaultCommandSeqWindow = 7ULL * 86400ULL * 1000000ULL;
+
+// How far a command's seq may lead (docs/dds.md#commands): above the larger of the last seq
+// taken and the executive's wall clock in microseconds (hexnav command's default numbering) by
+// at most `window`. A seq beyond it would make every later command stale.
+struct CommandSeqRule {
+  std::uint64_t last_seq = 0;  // the highest seq taken (accepted) so far
+  std::uint64_t wall_us = 0;   // the executive's CLOCK_REALTIME, microseconds
+  std::uint64_t window = kDefaultCommandSeqWindow;
+};
+
+// A ground station's command for `vehicle_id`, in this order: another vehicle -> ignored; an
+// unknown kind -> rejected; an ABORT -> accepted whatever its seq (an authorised abort is always
+// taken; the mark does not move unless its seq is in the window); otherwise seq 0 or not above
+// rule.last_seq -> rejected (stale or duplicate), seq beyond max(last_seq, wall_us) + window ->
+// rejected (too far ahead); a NEW_GOAL with a non-finite goal -> rejected. Whether the goal is on
+// the map, in a free cell, and whether the flight takes commands at all is the core's
+// (Executive::command). `in_window` says whether an accepted command may move the mark.
+FlightCommandResult check_flight_command(const hexnav_msg_FlightCommand& m, std::uint32_t vehicle_id, const CommandSeqRule& rule) noexcept;
 
 // ---- what the executive writes ---------------------------------------------------------------
 

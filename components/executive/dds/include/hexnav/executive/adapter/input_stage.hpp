@@ -79,6 +79,15 @@ class InputStage {
   // A ground station's command: checked (check_flight_command), then given to the current
   // mission's Executive::command(); every command taken for this vehicle is answered in ack().
   void offer_command(const hexnav_msg_FlightCommand& m, bool valid_data) noexcept;
+  // How far a command's seq may lead (CommandSeqRule::window); the wall clock the rule reads
+  // (0: CLOCK_REALTIME; tests set one).
+  void set_command_seq_window(std::uint64_t window) noexcept { command_seq_window_ = window; }
+  void set_wall_us_for_test(std::uint64_t wall_us) noexcept { wall_us_ = wall_us; }
+  // What a threat report may claim and a source may hold (before the loop starts).
+  void set_threat_limits(const ThreatLimits& l) noexcept {
+    threat_limits_ = l;
+    threats_.set_per_source(l.per_source);
+  }
 
   // ---- what the tick uses ----
   Mission* mission() noexcept { return current_; }
@@ -101,6 +110,10 @@ class InputStage {
   int others_known() const noexcept { return other_count_; }
   std::uint32_t flown_plan_id() const noexcept { return flown_plan_id_; }
   const ThreatTable& threats() const noexcept { return threats_; }
+  // Threats reported that the full table could not take: while any, the vehicle holds
+  // (ExecutiveInputs::threats_unknown).
+  const PendingThreats& pending_threats() const noexcept { return pending_; }
+  bool threats_unknown() const noexcept { return pending_.unknown(); }
   SeenInputs seen() const noexcept;
   // Rejections, the missions' core counters (stale ticks, fallbacks) summed over the run.
   // sync_timeouts is the pacer's: 0 here.
@@ -115,6 +128,7 @@ class InputStage {
  private:
   void apply_path(const hexnav_msg_GlobalPath& m) noexcept;
   void apply_threat(const ThreatChange& c) noexcept;
+  void report_known(const ThreatChange& c, const KnownThreat& k) noexcept;
   void refuse_threat(std::uint32_t source, std::int32_t id, const char* why) noexcept;
   void set_error(ErrorText& kind_error, const ErrorText& text) noexcept;
   std::uint32_t outstanding_request() const noexcept;
@@ -163,9 +177,13 @@ class InputStage {
   // Threats.
   ThreatTable threats_;
   ThreatBatch batch_;
+  PendingThreats pending_;
+  ThreatLimits threat_limits_;
   std::uint64_t max_generation_ = 0;
   // Ground-station commands.
-  std::uint64_t command_seq_ = 0;  // the highest seq taken
+  std::uint64_t command_seq_ = 0;  // the highest seq taken (of an accepted command in the window)
+  std::uint64_t command_seq_window_ = kDefaultCommandSeqWindow;
+  std::uint64_t wall_us_ = 0;
   CommandAck ack_;
   std::uint64_t base_retries_ = 0, base_unanswered_ = 0;  // of the missions before the current one
   // Counters and errors.

@@ -25,6 +25,7 @@
 
 #include <dds/dds.h>
 
+#include "hexnav/executive/adapter/conversions.hpp"
 #include "hexnav/executive/adapter/lockfree.hpp"
 #include "hexnav/executive/adapter/loop_kind.hpp"
 #include "hexnav/executive/adapter/pacer.hpp"
@@ -60,6 +61,12 @@ struct ServiceOptions {
   // Also publish ExecutiveStatus under ROS 2's conventions: topic rt/hexnav/executive_status,
   // keyless type hexnav_msgs::msg::dds_::ExecutiveStatus_ (docs/dds.md#ros-2-names).
   bool ros2_names = false;
+  // How far a FlightCommand's seq may lead the last one taken and the executive's clock in
+  // microseconds (docs/dds.md#commands): one beyond is rejected, so no command can make every
+  // later one stale.
+  std::uint64_t command_seq_window = kDefaultCommandSeqWindow;
+  // What a ThreatReport may claim and one source may hold (docs/executive.md#threats).
+  ThreatLimits threat_limits;
   bool log = true;             // the supervisor logs (spdlog logger "hexnav-executive")
   // Called on the loop thread once, after its scheduling request and before its first tick:
   // per-thread set-up a deployment needs (CPU affinity, a thread name, per-thread accounting).

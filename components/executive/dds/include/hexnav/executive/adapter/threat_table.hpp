@@ -8,7 +8,9 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
 
 #include "hexnav/common/vec2.hpp"
 
@@ -25,6 +27,18 @@ inline constexpr int kMaxThreats = 64;
 // the ids the core sees are the wire's, as in hexnav fly), else the first free one from
 // kFirstSpareCoreId up.
 inline constexpr std::int32_t kFirstSpareCoreId = 1 << 30;
+
+// What a report may claim and a source may hold (docs/executive.md#threats; hexnav-executive
+// --threat-per-source, --threat-max-radius, --threat-max-center): a report beyond them is
+// implausible (rejected and counted), a source beyond its quota is refused its new ids, so one
+// source's reports cannot fill the table for every other.
+struct ThreatLimits {
+  int per_source = 16;             // live threats one source may have in the table
+  double max_radius_m = 10000.0;   // a larger radius is implausible (a 1e6 m disk ends any flight)
+  double max_center_m = 1000000.0; // |x| or |y| of the centre beyond this is implausible
+  // nullopt when usable, else "field: what is wrong".
+  std::optional<std::string> validate() const;
+};
 
 struct KnownThreat {
   std::uint32_t source = 0;
@@ -52,6 +66,7 @@ enum class ThreatApplied : std::uint8_t {
   withdrawn,  // a known id, now gone
   not_known,  // a withdrawal of an id not known: nothing changed
   full,       // a new id while kMaxThreats are known: refused
+  source_full,  // a new id of a source that has ThreatLimits::per_source known already: refused
 };
 
 class ThreatTable {
@@ -60,6 +75,10 @@ class ThreatTable {
 
   // Applies c; the entry it added, moved or withdrew (its core_id) is *entry when given.
   ThreatApplied apply(const ThreatChange& c, KnownThreat* entry = nullptr) noexcept;
+  void set_per_source(int n) noexcept { per_source_ = n; }
+  int per_source() const noexcept { return per_source_; }
+  // Known threats of `source`.
+  int count_of(std::uint32_t source) const noexcept;
   // The known threat with that core id, or nullptr.
   const KnownThreat* by_core_id(std::int32_t core_id) const noexcept;
   void clear() noexcept { count_ = 0; }
@@ -73,6 +92,40 @@ class ThreatTable {
   bool core_id_used(std::int32_t core_id) const noexcept;
   std::array<KnownThreat, kCapacity> entries_{};
   int count_ = 0;
+  int per_source_ = ThreatLimits{}.per_source;
+};
+
+// Threats the table could not take (it was full): kept here, in arrival order, until there is
+// room (each end_threats() moves them in) or their instance is withdrawn. While any is here, or
+// this overflowed too, the executive holds (Reason::threats_unknown): it never flies on while
+// a threat it was told of is not in its field.
+class PendingThreats {
+ public:
+  static constexpr int kCapacity = kMaxThreats;
+  // Adds or replaces (same source and id); false when full: overflowed() then stays true for
+  // the rest of the run (a threat was lost: the executive holds until restarted).
+  bool put(const ThreatChange& c) noexcept;
+  // Removes the pending report of (source, id); true when there was one.
+  bool remove(std::uint32_t source, std::int32_t id) noexcept;
+  // Calls f(const ThreatChange&) -> bool for each in order; those f returns true for are removed.
+  template <class F>
+  void take_while(F&& f) noexcept {
+    int kept = 0;
+    for (int i = 0; i < count_; ++i) {
+      const ThreatChange c = changes_[static_cast<std::size_t>(i)];
+      if (!f(c)) changes_[static_cast<std::size_t>(kept++)] = c;
+    }
+    count_ = kept;
+  }
+  int size() const noexcept { return count_; }
+  bool overflowed() const noexcept { return overflowed_; }
+  // Whether the executive must hold.
+  bool unknown() const noexcept { return count_ > 0 || overflowed_; }
+
+ private:
+  std::array<ThreatChange, kCapacity> changes_{};
+  int count_ = 0;
+  bool overflowed_ = false;
 };
 
 // The threat changes of one poll, applied in generation order whatever order the reader
