@@ -86,6 +86,6 @@ else
   # processes over DDS, in lockstep (the trajectory `hexnav fly` gives with the same seed),
   # secured with DDS Security and throw-away credentials (docs/security.md); HEXNAV_PLAIN=1: plain.
   secure=(--secure)
-  [[ ${HEXNAV_PLAIN:-0} == 1 ]] && secure=()
+  [[ ${HEXNAV_PLAIN:-0} == 1 ]] && secure=(--plain)
   build/release/bin/hexnav mission "$scenario" --out "$out" "${secure[@]}"
 fi

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs hexnav's services on this host from a build (docs/deploy.md):
 #   deploy/install-services.sh [--build DIR] [--root DIR] [--multihost IFACE PEER...]
-#                              [--security CRED_DIR [--vehicle-id N]] [--config-only] ROLE...
+#                              [--security CRED_DIR [--vehicle-id N] | --plain] [--config-only] ROLE...
 # ROLE: planner | executive | sim (any of them; a single-host system takes all three).
 # Copies the binaries to ROOT/usr/local/bin, the unit files to ROOT/etc/systemd/system, the
 # settings to ROOT/etc/hexnav (hexnav.env, cyclonedds.xml: the loopback config, or the multi-host
@@ -12,6 +12,9 @@
 # (planner: mission-planner, executive: executive-N, sim: sim-N; N from --vehicle-id, default 1)
 # go to /etc/hexnav/security/<role> (mode 0700, files 0600, owned by the hexnav user) and a
 # drop-in <unit>.d/security.conf sets HEXNAV_SECURITY_DIR for the unit (docs/security.md).
+# --plain: the drop-in sets HEXNAV_PLAIN=1 instead (no DDS Security). With neither the units are
+# installed but refuse to start (exit 2, not restarted) until credentials are installed: they
+# fail closed (docs/security.md#fail-closed).
 # --config-only: the Debian package (docs/deploy.md#the-debian-package) already installed the
 # binaries, units, settings and scenarios; write only this host's /etc/hexnav/cyclonedds.xml
 # (--multihost: replaces the package's loopback one), the credentials and drop-ins, then enable.
@@ -26,6 +29,7 @@ roles=()
 security=
 vehicle=1
 config_only=0
+plain=0
 while (($#)); do
   case $1 in
     --build) build=${2:?--build needs a directory}; shift 2 ;;
@@ -36,13 +40,15 @@ while (($#)); do
       ((${#peers[@]})) || { echo "install-services: --multihost needs at least one PEER address" >&2; exit 2; } ;;
     --security) security=${2:?--security needs the credentials directory}; shift 2 ;;
     --vehicle-id) vehicle=${2:?--vehicle-id needs a number}; shift 2 ;;
+    --plain) plain=1; shift ;;
     --config-only) config_only=1; shift ;;
     planner|executive|sim) roles+=("$1"); shift ;;
-    -h|--help) sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "install-services: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 ((${#roles[@]})) || { echo "install-services: name at least one ROLE: planner, executive, sim" >&2; exit 2; }
+[[ -n $security && $plain == 1 ]] && { echo "install-services: --security and --plain exclude each other" >&2; exit 2; }
 if [[ -z $root && $EUID -ne 0 ]]; then echo "install-services: needs root (or --root DIR to stage)" >&2; exit 1; fi
 
 declare -A exe=([planner]=hexnav-mission-planner [executive]=hexnav-executive [sim]=hexnav-sim)
@@ -103,6 +109,24 @@ if [[ -n $security ]]; then
       "$c" > "$root/etc/systemd/system/${unit[$r]}.d/security.conf"
     echo "install-services: $r: credentials of $c in /etc/hexnav/security/$c (0700), ${unit[$r]}.d/security.conf"
   done
+fi
+
+if ((plain)); then
+  for r in "${roles[@]}"; do
+    install -d "$root/etc/systemd/system/${unit[$r]}.d"
+    rm -f "$root/etc/systemd/system/${unit[$r]}.d/security.conf"
+    printf '# Plain, asked for explicitly (deploy/install-services.sh --plain; docs/security.md#fail-closed)\n[Service]\nEnvironment=HEXNAV_PLAIN=1\n' \
+      > "$root/etc/systemd/system/${unit[$r]}.d/plain.conf"
+    echo "install-services: $r: plain (no DDS Security), ${unit[$r]}.d/plain.conf"
+  done
+elif [[ -z $security ]]; then
+  for r in "${roles[@]}"; do
+    [[ -e $root/etc/systemd/system/${unit[$r]}.d/security.conf || -e $root/etc/systemd/system/${unit[$r]}.d/plain.conf ]] && continue
+    echo "install-services: $r: no credentials: ${unit[$r]} refuses to start until they are installed (--security CRED_DIR), or run it plain with --plain" >&2
+  done
+fi
+if [[ -n $security ]]; then
+  for r in "${roles[@]}"; do rm -f "$root/etc/systemd/system/${unit[$r]}.d/plain.conf"; done
 fi
 
 if [[ -z $root ]]; then

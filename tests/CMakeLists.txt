@@ -38,6 +38,16 @@ endif()
 add_test(NAME security_credentials
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/credentials_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(security_credentials PROPERTIES TIMEOUT 300 LABELS process)
+# The credential attacks (docs/security.md#what-these-tests-cover): forged permissions, the
+# one-CA layout and its migration, revocation that lasts, an expired CRL, modes. No DDS domain:
+# every refusal is the services' start-up check (`hexnav credentials`, hexnav-executive: exit 2 before a participant).
+add_test(NAME security_attacks
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/attacks_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(security_attacks PROPERTIES TIMEOUT 300 LABELS process)
+# Participant-index exhaustion by local strangers: what happens, exactly (DDS domain 197).
+add_test(NAME security_participant_index
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/participant_index_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 197)
+set_tests_properties(security_participant_index PROPERTIES TIMEOUT 300 LABELS "dds;process")
 
 # The Debian packages: cpack on this build, contents, unpacked into a staging root where the
 # binaries run, and examples/monitor built against the staged find_package(hexnav) watching a

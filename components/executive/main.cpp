@@ -4,6 +4,7 @@
 #include <exception>
 #include <fmt/format.h>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -53,12 +54,32 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority of the loop thread (0: do not ask)")
       ->capture_default_str()
       ->check(CLI::Range(0, 99));
-  app.add_option("--security", security, "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; neither: plain)");
+  bool plain = false;
+  app.add_option("--security", security,
+                 "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; "
+                 "neither: refused unless --plain)");
+  app.add_flag("--plain", plain, "run without DDS Security (as HEXNAV_PLAIN=1 does); without it and without credentials the service refuses to start");
   app.add_flag("--no-mlock", no_mlock, "do not lock memory (mlockall)");
   app.add_option("--status-hz", o.status_hz, "ExecutiveStatus rate, besides every change")->capture_default_str()->check(CLI::Range(0.1, 100.0));
   app.add_option("--exit-after", o.exit_after_s, "stop after this many wall seconds (0: until SIGINT/SIGTERM)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--command-seq-window", o.command_seq_window,
+                 "reject a FlightCommand whose seq leads both the last one taken and this host's clock in microseconds by more than this "
+                 "(no command can make later ones stale; an ABORT is taken whatever its seq)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()));
+  app.add_option("--threat-per-source", o.threat_limits.per_source,
+                 "live threats one source_id may have known at once; its new ids beyond are refused and counted")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  app.add_option("--threat-max-radius", o.threat_limits.max_radius_m, "a ThreatReport with a larger radius (m) is implausible: rejected and counted")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1e6));
+  app.add_option("--threat-max-center", o.threat_limits.max_center_m,
+                 "a ThreatReport whose centre has |x| or |y| above this (m) is implausible: rejected and counted")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1e9));
   app.add_option("--stats-json", o.stats_json, "write the run's loop timing and counters here on exit");
   hexnav::log::Options log_options;
   hexnav::log::add_cli_options(app, log_options);
@@ -88,7 +109,7 @@ int main(int argc, char** argv) {
 
   // Told to be secure and unable to: refuse to start, naming the file and the fault.
   std::string security_banner;
-  if (auto bad = hexnav::dds::setup_security(security, &security_banner)) {
+  if (auto bad = hexnav::dds::setup_security(security, plain, &security_banner, {"executive-" + std::to_string(o.vehicle_id)})) {
     log->error("{}", *bad);
     return kExitUsage;
   }
@@ -104,6 +125,10 @@ int main(int argc, char** argv) {
     dom = hexnav::dds::open_domain(o.domain);
     service.emplace(o);
   } catch (const std::exception& e) {
+    if (hexnav::dds::is_security_refusal(e)) {
+      log->error("{}", hexnav::dds::security_refusal(e));
+      return kExitUsage;
+    }
     log->error("DDS set-up failed: {}", e.what());
     return kExitDds;
   }

@@ -45,7 +45,11 @@ int main(int argc, char** argv) {
   app.add_option("--exit-after", exit_after_s, "Exit 0 after this many seconds (0: run until SIGINT or SIGTERM)")
       ->check(CLI::Range(0.0, 1e9))
       ->capture_default_str();
-  app.add_option("--security", security, "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; neither: plain)");
+  bool plain = false;
+  app.add_option("--security", security,
+                 "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; "
+                 "neither: refused unless --plain)");
+  app.add_flag("--plain", plain, "run without DDS Security (as HEXNAV_PLAIN=1 does); without it and without credentials the service refuses to start");
   app.add_flag("--ros2-names", options.ros2_names,
                "Also publish PlannerStatus for ROS 2: topic rt/hexnav/planner_status, keyless type hexnav_msgs::msg::dds_::PlannerStatus_ (ros2/hexnav_msgs; docs/dds.md#ros-2-names)");
   app.add_flag("--quiet", options.quiet, "Log only errors and failed plans, not every request and answer");
@@ -70,7 +74,7 @@ int main(int argc, char** argv) {
 
   // Told to be secure and unable to: refuse to start, naming the file and the fault.
   std::string security_banner;
-  if (auto bad = hexnav::dds::setup_security(security, &security_banner)) {
+  if (auto bad = hexnav::dds::setup_security(security, plain, &security_banner, {"mission-planner"})) {
     log->error("{}", *bad);
     return kExitUsage;
   }
@@ -87,6 +91,10 @@ int main(int argc, char** argv) {
               options.planner_id, options.status_period_s);
     service.emplace(options);
   } catch (const std::exception& e) {
+    if (hexnav::dds::is_security_refusal(e)) {
+      log->error("{}", hexnav::dds::security_refusal(e));
+      return kExitUsage;
+    }
     log->error("DDS set-up failed: {}", e.what());
     return kExitDds;
   }

@@ -5,26 +5,37 @@
 #   deploy/security/make-credentials.sh --out DIR --role ROLE --start YYYYMMDDHHMMSSZ --end YYYYMMDDHHMMSSZ
 #   deploy/security/make-credentials.sh --out DIR --revoke ROLE
 # DIR (default ./hexnav-credentials) gets:
-#   ca/            the CA's key and database: keep it off the vehicles (mode 0700)
+#   ca/            the identity CA's key and database: keep it off the vehicles (mode 0700)
+#   permissions-ca/ the permissions CA's key: signs governance and permissions, issues no
+#                  identity (mode 0700; keep it off the vehicles too)
 #   governance.xml the domain's rules (what is encrypted, what is signed, why)
+#   vehicles       the vehicle list of the last run (--vehicles when not given)
 #   ROLE/          one directory per role, mode 0700, to copy to the host that runs it:
 #                  identity_ca.pem permissions_ca.pem identity.pem identity_key.pem (0600)
 #                  governance.p7s permissions.xml permissions.p7s crl.pem
 # Roles: mission-planner, executive-N, vehicle-N (autopilot and sensors), sim-N (hexnav-sim in
 # HIL: vehicle N, its clock and the ground station in one participant), ground-station, observer
-# (read-only), ddsperf (benchmarks). One CA signs identities and permissions (identity CA =
-# permissions CA). Keys are EC P-256. Idempotent: an existing CA and identities are kept (an
-# identity is re-issued only when missing, expired or not from this CA); documents are signed
-# again only when their text changed. --role with --start/--end issues that role's identity with
-# the given validity (tests: an expired certificate). --revoke ROLE revokes its certificate and
-# writes the CRL every role directory then carries (docs/security.md#revoke-a-role). --roles
-# makes only the roles named (`hexnav mission --secure`'s throw-away credentials).
+# (read-only), ddsperf (benchmarks). Two CAs: the identity CA issues the identities (each with
+# extendedKeyUsage clientAuth, so none can sign an S/MIME document), the permissions CA signs
+# the governance and every permissions document itself and issues nothing (a role cannot sign
+# itself new permissions: docs/security.md#two-cas). Keys are EC P-256. Idempotent: existing CAs
+# and identities are kept (an identity is re-issued when missing, expired, not from this CA or
+# without clientAuth); documents are signed again only when their text changed or they are not
+# signed by the permissions CA itself; the CRL is renewed on every run (--crl-days, 30 by
+# default). A directory made before the permissions CA existed is migrated: the run says what
+# it re-issued. --role with --start/--end issues that role's identity with the given validity
+# (tests: an expired certificate). --revoke ROLE revokes its certificate and writes the CRL
+# into every role directory of DIR (docs/security.md#revoke-a-role). --roles makes only the
+# roles named (`hexnav mission --secure`'s throw-away credentials). --crl-end YYYYMMDDHHMMSSZ
+# writes a CRL whose nextUpdate is that date (tests: an expired CRL).
 set -euo pipefail
 umask 077
 
 out=hexnav-credentials
-vehicles="1"
+vehicles=
 days=365
+crl_days=30
+crl_end=
 ca_days=3650
 domains="0-230"
 quiet=0
@@ -45,6 +56,8 @@ while (($#)); do
     --end) end=${2:?--end needs a date}; shift 2 ;;
     --revoke) revoke=${2:?--revoke needs a role}; shift 2 ;;
     --roles) roles=${2:?--roles needs role names}; shift 2 ;;
+    --crl-days) crl_days=${2:?--crl-days needs a number}; shift 2 ;;
+    --crl-end) crl_end=${2:?--crl-end needs a date}; shift 2 ;;
     --quiet) quiet=1; shift ;;
     -h|--help) awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "make-credentials: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -53,6 +66,10 @@ done
 [[ $domains =~ ^([0-9]+)-([0-9]+)$ ]] || { echo "make-credentials: --domains wants MIN-MAX, got '$domains'" >&2; exit 2; }
 dmin=${BASH_REMATCH[1]}
 dmax=${BASH_REMATCH[2]}
+# The vehicle list: --vehicles, else the last run's (DIR/vehicles), else "1".
+if [[ -z $vehicles ]]; then
+  if [[ -s $out/vehicles ]]; then vehicles=$(cat "$out/vehicles"); else vehicles="1"; fi
+fi
 for v in $vehicles; do
   [[ $v =~ ^[0-9]+$ ]] || { echo "make-credentials: vehicle id '$v' is not a number" >&2; exit 2; }
 done
@@ -74,7 +91,14 @@ TOPICS=(
   "executive_status | executive                           | sim ground-station observer"
   "planner_status   | mission-planner                     | executive sim ground-station observer"
   "flight_command   | ground-station sim                  | executive"
+  # --ros2-names (docs/dds.md#ros-2-names): the same data under ROS 2's names, for hexnav's own
+  # readers with credentials (a ROS 2 node needs credentials of this CA too: docs/security.md)
+  "rt/hexnav/vehicle_state    | vehicle sim           | ground-station observer"
+  "rt/hexnav/executive_status | executive             | ground-station observer"
+  "rt/hexnav/planner_status   | mission-planner       | ground-station observer"
 )
+# A topic of the table without a '/' is hexnav/<topic>; with one it is named in full.
+full_name() { if [[ $1 == */* ]]; then echo "$1"; else echo "hexnav/$1"; fi; }
 # Data protection per topic (governance), with the reason (docs/security.md#governance).
 #   ENCRYPT: the mission, its plans, threats, replans, statuses and the ground station's commands:
 #            confidential and tamper-proof end to end, on top of RTPS protection.
@@ -85,20 +109,37 @@ declare -A PROTECT=(
   [mission_request]=ENCRYPT [global_path]=ENCRYPT [replan_request]=ENCRYPT
   [threat_report]=ENCRYPT [flight_command]=ENCRYPT [executive_status]=ENCRYPT [planner_status]=ENCRYPT
   [vehicle_state]=NONE [velocity_command]=NONE [sim_clock]=NONE
+  [rt/hexnav/vehicle_state]=NONE [rt/hexnav/executive_status]=ENCRYPT [rt/hexnav/planner_status]=ENCRYPT
 )
 RTPS_PROTECTION=${HEXNAV_RTPS_PROTECTION:-ENCRYPT}
+case $RTPS_PROTECTION in
+  ENCRYPT|SIGN) ;;
+  NONE) if [[ ${HEXNAV_ALLOW_RTPS_NONE:-} != 1 ]]; then
+          echo "make-credentials: HEXNAV_RTPS_PROTECTION=NONE would leave the 10 Hz streams (vehicle_state, velocity_command, sim_clock) in clear and unauthenticated; refused (benchmarks set HEXNAV_ALLOW_RTPS_NONE=1)" >&2
+          exit 2
+        fi ;;
+  *) echo "make-credentials: HEXNAV_RTPS_PROTECTION must be ENCRYPT, SIGN or NONE, got '$RTPS_PROTECTION'" >&2; exit 2 ;;
+esac
 STREAM_PROTECTION=${HEXNAV_STREAM_PROTECTION:-}
 ddsperf_topics="DDSPerf*"
 
 base_roles() {  # the generic role names: executive/vehicle/sim expand per vehicle
   echo "mission-planner ground-station observer ddsperf"
-  for v in $vehicles; do echo "executive-$v vehicle-$v sim-$v"; done
+  # The vehicle list: --vehicles, else the last run's (DIR/vehicles), else "1".
+if [[ -z $vehicles ]]; then
+  if [[ -s $out/vehicles ]]; then vehicles=$(cat "$out/vehicles"); else vehicles="1"; fi
+fi
+for v in $vehicles; do echo "executive-$v vehicle-$v sim-$v"; done
 }
 generic() { local r=$1; r=${r%-[0-9]*}; echo "$r"; }  # executive-3 -> executive
 
 mkdir -p "$out"
 chmod 0700 "$out"
+[[ -n $roles || -n $only_role ]] || { echo "$vehicles" > "$out/vehicles"; chmod 0644 "$out/vehicles"; }
 ca=$out/ca
+pca=$out/permissions-ca
+mkdir -p "$pca"
+chmod 0700 "$pca"
 mkdir -p "$ca"
 chmod 0700 "$ca"
 
@@ -116,7 +157,7 @@ certificate = \$dir/ca.pem
 private_key = \$dir/ca_key.pem
 default_md = sha256
 default_days = $days
-default_crl_days = $days
+default_crl_days = $crl_days
 policy = anything
 unique_subject = no
 copy_extensions = none
@@ -133,9 +174,14 @@ CN = hexnav
 basicConstraints = critical, CA:true
 keyUsage = critical, keyCertSign, cRLSign, digitalSignature
 subjectKeyIdentifier = hash
+[ v3_permissions_ca ]
+basicConstraints = critical, CA:true, pathlen:0
+keyUsage = critical, digitalSignature, keyCertSign, cRLSign
+subjectKeyIdentifier = hash
 [ v3_identity ]
 basicConstraints = critical, CA:false
 keyUsage = critical, digitalSignature, keyAgreement
+extendedKeyUsage = clientAuth
 EOF
 mkdir -p "$ca/issued"
 [[ -e $ca/index.txt ]] || : > "$ca/index.txt"
@@ -151,6 +197,16 @@ if ! ca_valid; then
   say "new CA $ca/ca.pem, valid until $(openssl x509 -in "$ca/ca.pem" -noout -enddate | cut -d= -f2)"
 fi
 
+# The permissions CA: its own key, self-signed; it signs documents and issues no certificate.
+pca_valid() { [[ -s $pca/permissions_ca.pem && -s $pca/permissions_ca_key.pem ]] && openssl x509 -in "$pca/permissions_ca.pem" -noout -checkend 86400 >/dev/null 2>&1; }
+if ! pca_valid; then
+  openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$pca/permissions_ca_key.pem" 2>/dev/null
+  chmod 0600 "$pca/permissions_ca_key.pem"
+  openssl req -new -x509 -config "$ca/openssl.cnf" -extensions v3_permissions_ca -key "$pca/permissions_ca_key.pem" \
+    -subj "/CN=hexnav permissions CA/O=hexnav" -days "$ca_days" -sha256 -out "$pca/permissions_ca.pem"
+  say "new permissions CA $pca/permissions_ca.pem (signs governance and permissions, issues no identity), valid until $(openssl x509 -in "$pca/permissions_ca.pem" -noout -enddate | cut -d= -f2)"
+fi
+
 subject_of() { echo "CN=$1,O=hexnav"; }
 
 # issue ROLE [START END]: the role's key (kept when present) and certificate
@@ -162,8 +218,15 @@ issue() {
     openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$dir/identity_key.pem" 2>/dev/null
   fi
   chmod 0600 "$dir/identity_key.pem"
+  local why="new"
+  if [[ -s $dir/identity.pem ]]; then
+    why="expired or due within a day, or not from this CA"
+    openssl x509 -in "$dir/identity.pem" -noout -ext extendedKeyUsage 2>/dev/null | grep -q "TLS Web Client Authentication" ||
+      why="no extendedKeyUsage clientAuth (made before the two-CA split)"
+  fi
   if [[ -z $s && -s $dir/identity.pem ]] &&
-     openssl verify -CAfile "$ca/ca.pem" "$dir/identity.pem" >/dev/null 2>&1 &&
+     openssl verify -CAfile "$ca/ca.pem" -purpose sslclient "$dir/identity.pem" >/dev/null 2>&1 &&
+     openssl x509 -in "$dir/identity.pem" -noout -ext extendedKeyUsage 2>/dev/null | grep -q "TLS Web Client Authentication" &&
      openssl x509 -in "$dir/identity.pem" -noout -checkend 86400 >/dev/null 2>&1 &&
      [[ $(openssl x509 -in "$dir/identity.pem" -noout -pubkey) == $(openssl pkey -in "$dir/identity_key.pem" -pubout) ]]; then
     return 0
@@ -176,20 +239,31 @@ issue() {
     -in "$dir/identity.csr" -out "$dir/identity.pem" 2>/dev/null
   rm -f "$dir/identity.csr"
   chmod 0644 "$dir/identity.pem"
+  [[ $why == new ]] || say "$role: re-issued its identity: $why"
   say "$role: identity $(subject_of "$role"), valid until $(openssl x509 -in "$dir/identity.pem" -noout -enddate | cut -d= -f2)"
 }
 
-# sign_if_changed XML P7S: S/MIME-signs XML with the CA when the signed copy is not of this text
+# signed_by_pca P7S: the document verifies against the permissions CA and its signer is that CA
+signed_by_pca() {
+  local p7s=$1
+  openssl smime -verify -text -in "$p7s" -CAfile "$pca/permissions_ca.pem" -signer "$p7s.signer" 2>/dev/null | tr -d '\r' > "$p7s.text" &&
+    cmp -s <(openssl x509 -in "$p7s.signer" -outform der) <(openssl x509 -in "$pca/permissions_ca.pem" -outform der)
+}
+
+# sign_if_changed XML P7S: S/MIME-signs XML with the permissions CA when the signed copy is not
+# of this text or not signed by the permissions CA itself
 sign_if_changed() {
   local xml=$1 p7s=$2
   # -text wraps the document in a text/plain MIME part with CRLF line ends: compare without them
-  if [[ -s $p7s ]] && openssl smime -verify -text -in "$p7s" -CAfile "$ca/ca.pem" 2>/dev/null | tr -d '\r' > "$p7s.text" &&
-     cmp -s "$p7s.text" "$xml"; then
-    rm -f "$p7s.text"
+  if [[ -s $p7s ]] && signed_by_pca "$p7s" && cmp -s "$p7s.text" "$xml"; then
+    rm -f "$p7s.text" "$p7s.signer"
     return 0
   fi
-  rm -f "$p7s.text"
-  openssl smime -sign -in "$xml" -text -out "$p7s" -signer "$ca/ca.pem" -inkey "$ca/ca_key.pem"
+  if [[ -s $p7s ]] && ! signed_by_pca "$p7s"; then
+    say "${p7s#"$out"/}: re-signed by the permissions CA (it was signed by another key)"
+  fi
+  rm -f "$p7s.text" "$p7s.signer"
+  openssl smime -sign -in "$xml" -text -out "$p7s" -signer "$pca/permissions_ca.pem" -inkey "$pca/permissions_ca_key.pem"
   chmod 0644 "$p7s"
 }
 
@@ -235,7 +309,7 @@ EOF
     t=$(echo "${row%%|*}" | xargs)
     p=${PROTECT[$t]:?"make-credentials: no protection kind for topic $t"}
     [[ -n $STREAM_PROTECTION && $p == NONE ]] && p=$STREAM_PROTECTION
-    topic_rule "hexnav/$t" "$p"
+    topic_rule "$(full_name "$t")" "$p"
   done
   topic_rule "$ddsperf_topics" "${STREAM_PROTECTION:-NONE}" "ddsperf's benchmark topics, protected as the streams are"
   cat <<EOF
@@ -255,10 +329,19 @@ if [[ -n $revoke ]]; then
   openssl ca -config "$ca/openssl.cnf" -revoke "$out/$revoke/identity.pem" 2>/dev/null || true
   say "$revoke: revoked"
 fi
-if [[ -n $revoke || ! -s $ca/crl.pem ]]; then
+# Renewed on every run: a CRL past its nextUpdate makes every service refuse to start.
+if [[ -n $crl_end ]]; then
+  # tests: a CRL that expired (lastUpdate a day before its nextUpdate)
+  [[ $crl_end =~ ^([0-9]{4})([0-9]{2})([0-9]{2})([0-9]{2})([0-9]{2})([0-9]{2})Z$ ]] ||
+    { echo "make-credentials: --crl-end wants YYYYMMDDHHMMSSZ, got '$crl_end'" >&2; exit 2; }
+  crl_end_s=$(date -u -d "${BASH_REMATCH[1]}-${BASH_REMATCH[2]}-${BASH_REMATCH[3]} ${BASH_REMATCH[4]}:${BASH_REMATCH[5]}:${BASH_REMATCH[6]}" +%s)
+  crl_start=$(date -u -d "@$((crl_end_s - 86400))" +%Y%m%d%H%M%SZ)
+  openssl ca -config "$ca/openssl.cnf" -gencrl -crl_lastupdate "$crl_start" -crl_nextupdate "$crl_end" -out "$ca/crl.pem" 2>/dev/null
+else
   openssl ca -config "$ca/openssl.cnf" -gencrl -out "$ca/crl.pem" 2>/dev/null
 fi
 chmod 0644 "$ca/crl.pem"
+say "CRL renewed, next update $(openssl crl -in "$ca/crl.pem" -noout -nextupdate | cut -d= -f2)"
 
 # ---- Identities and permissions -------------------------------------------------------
 # topics_of ROLE COLUMN (2 = writes, 3 = reads): the role's topics, one a line
@@ -270,7 +353,7 @@ topics_of() {
     local col=$w
     [[ $2 == 3 ]] && col=$r
     for x in $col; do
-      if [[ $x == "$g" || $x == "$1" ]]; then echo "hexnav/$(echo "$t" | xargs)"; break; fi
+      if [[ $x == "$g" || $x == "$1" ]]; then full_name "$(echo "$t" | xargs)"; break; fi
     done
   done
   if [[ $g == ddsperf ]]; then echo "$ddsperf_topics"; fi
@@ -318,7 +401,7 @@ EOF
 finish_role() {  # the role directory's documents
   local role=$1 dir=$out/$1
   cp "$ca/ca.pem" "$dir/identity_ca.pem.new"
-  cp "$ca/ca.pem" "$dir/permissions_ca.pem.new"
+  cp "$pca/permissions_ca.pem" "$dir/permissions_ca.pem.new"
   cp "$out/governance.p7s" "$dir/governance.p7s.new"
   cp "$ca/crl.pem" "$dir/crl.pem.new"
   for f in identity_ca.pem permissions_ca.pem governance.p7s crl.pem; do
@@ -340,5 +423,13 @@ fi
 for role in ${roles:-$(base_roles)}; do
   issue "$role"
   finish_role "$role"
+done
+# Every other role directory of DIR (a vehicle no longer listed, a role made with --roles or
+# --role) gets the new CRL and CA certificates too: a revocation reaches all of them.
+for d in "$out"/*/; do
+  r=$(basename "$d")
+  [[ $r == ca || $r == permissions-ca || ! -s $d/identity.pem ]] && continue
+  case " ${roles:-$(base_roles | tr '\n' ' ')} " in *" $r "*) continue ;; esac
+  finish_role "$r"
 done
 say "credentials in $out (CA valid until $(openssl x509 -in "$ca/ca.pem" -noout -enddate | cut -d= -f2); identities for $days days)"

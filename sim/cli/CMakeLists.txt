@@ -15,6 +15,7 @@ add_executable(hexnav
   table4.cpp
   params_command.cpp
   command_command.cpp
+  credentials_command.cpp
 )
 target_link_libraries(hexnav PRIVATE
   hexnav_mission_planner_core hexnav_mission_planner_dds hexnav_scengen hexnav_viz hexnav_flight hexnav_dds

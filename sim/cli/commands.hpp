@@ -20,5 +20,6 @@ Command add_fly_command(CLI::App& app);
 Command add_mission_command(CLI::App& app);
 Command add_params_command(CLI::App& app);
 Command add_command_command(CLI::App& app);
+Command add_credentials_command(CLI::App& app);
 
 }  // namespace hexnav::cli

@@ -42,8 +42,9 @@ struct MissionOptions {
   std::string algo = "icaco";
   double timeout_s = 0.0;
   bool keep_logs = false;
-  bool secure = false;     // --secure [DIR]
-  std::string secure_dir;  // empty with --secure: throw-away credentials for this run
+  bool secure = false;     // --secure [DIR], or neither --plain nor HEXNAV_PLAIN=1 (secured by default)
+  std::string secure_dir;  // empty when secure: throw-away credentials for this run
+  bool plain = false;      // --plain: without DDS Security
   int loss_permille = 0;   // --loss: injected packet loss, built-in loopback config only
   bool ros2_names = false; // --ros2-names to all three services
   double replan_deadline_ms = 0.0;  // MissionRequest.replan_deadline_ms (0: the planner's default)
@@ -101,10 +102,16 @@ fs::path bin_dir() {
   return ec ? fs::current_path() : self.parent_path();
 }
 
-// The roles of the three services in a credentials directory (deploy/security/make-credentials.sh).
-constexpr const char* kRoles[] = {"mission-planner", "executive-1", "sim-1"};
+// The roles of the services in a credentials directory (deploy/security/make-credentials.sh):
+// the planner, one executive per vehicle, the simulator as its first vehicle's sim role.
+std::vector<std::string> mission_roles(const std::vector<int>& vehicle_ids) {
+  std::vector<std::string> r{"mission-planner"};
+  for (int id : vehicle_ids) r.push_back("executive-" + std::to_string(id));
+  r.push_back("sim-" + std::to_string(vehicle_ids.front()));
+  return r;
+}
 
-// --secure without DIR: credentials made for this run only (one day), removed afterwards.
+// Secured without DIR: credentials made for this run only (one day), removed afterwards.
 struct ThrowAwayCredentials {
   fs::path dir;
   ~ThrowAwayCredentials() {
@@ -113,12 +120,14 @@ struct ThrowAwayCredentials {
   }
 };
 
-void make_credentials(const fs::path& bin, const fs::path& dir) {
+void make_credentials(const fs::path& bin, const fs::path& dir, const std::vector<std::string>& roles) {
   const fs::path script = bin / "hexnav-make-credentials";
   if (::access(script.c_str(), X_OK) != 0)
     throw UsageError("cannot find " + script.string() + " (deploy/security/make-credentials.sh, copied there by the build)");
+  std::string names;
+  for (const std::string& r : roles) names += (names.empty() ? "" : " ") + r;
   ChildProcess::Options po;
-  po.args = {"--out", dir.string(), "--days", "1", "--quiet", "--roles", std::string(kRoles[0]) + " " + kRoles[1] + " " + kRoles[2]};
+  po.args = {"--out", dir.string(), "--days", "1", "--quiet", "--roles", names};
   ChildProcess p(script, po);
   const auto st = p.wait_exit(std::chrono::milliseconds(120000));
   if (!st || *st != 0) throw UsageError("could not make throw-away credentials in " + dir.string() + " with " + script.string());
@@ -129,12 +138,6 @@ int run_mission(const MissionOptions& o) {
   const Result<Scenario> s = load_scenario(o.scenario);
   if (!s) {
     std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
-    return kExitBadInput;
-  }
-  if (s->is_fleet() && o.secure) {
-    // The credentials have one executive role (executive-1): a fleet needs one per vehicle.
-    std::fprintf(stderr, "%s:%d: a fleet scenario (vehicles:) is not flown with --secure yet (one executive role per vehicle is needed)\n",
-                 s->source.c_str(), s->vehicles.front().line);
     return kExitBadInput;
   }
   // One executive per vehicle: a fleet's ids, or vehicle 1.
@@ -158,17 +161,18 @@ int run_mission(const MissionOptions& o) {
   // it again and refuses to start on a fault, exit status 2).
   ThrowAwayCredentials throw_away;
   fs::path credentials;
+  const std::vector<std::string> roles = mission_roles(vehicle_ids);
   if (o.secure) {
     if (o.secure_dir.empty()) {
       std::string tmpl = (fs::temp_directory_path() / "hexnav-secure-XXXXXX").string();
       if (::mkdtemp(tmpl.data()) == nullptr) throw UsageError("cannot create a temporary directory for credentials");
       throw_away.dir = tmpl;
-      make_credentials(bin, throw_away.dir);
+      make_credentials(bin, throw_away.dir, roles);
       credentials = throw_away.dir;
     } else {
       credentials = o.secure_dir;
     }
-    for (const char* role : kRoles) {
+    for (const std::string& role : roles) {
       const dds::CredentialCheck c = dds::check_credentials(credentials / role);
       if (!c.credentials) {
         std::fprintf(stderr, "hexnav mission: --secure: %s\n", c.error.c_str());
@@ -176,8 +180,9 @@ int run_mission(const MissionOptions& o) {
       }
     }
   }
-  const auto security_args = [&](int i) {
-    return o.secure ? std::vector<std::string>{"--security", (credentials / kRoles[i]).string()} : std::vector<std::string>{};
+  // roles[i]: 0 the planner, 1.. the executives, last the simulator.
+  const auto security_args = [&](std::size_t i) {
+    return o.secure ? std::vector<std::string>{"--security", (credentials / roles[i]).string()} : std::vector<std::string>{"--plain"};
   };
 
   // Cyclone takes XML text in the variable as well as a file URI: without one, loopback only.
@@ -245,9 +250,8 @@ int run_mission(const MissionOptions& o) {
   if (o.ros2_names) {
     for (auto* v : {&planner_args, &exec_args, &sim_args}) v->push_back("--ros2-names");
   }
-  for (auto* v : {&planner_args, &exec_args, &sim_args}) {
-    const int i = v == &planner_args ? 0 : v == &exec_args ? 1 : 2;
-    const auto extra = security_args(i);
+  for (auto* v : {&planner_args, &sim_args}) {
+    const auto extra = security_args(v == &planner_args ? 0 : roles.size() - 1);
     v->insert(v->end(), extra.begin(), extra.end());
   }
 
@@ -259,6 +263,8 @@ int run_mission(const MissionOptions& o) {
   for (int id : vehicle_ids) {
     std::vector<std::string> args = exec_args;
     args.insert(args.end(), {"--vehicle-id", std::to_string(id)});
+    const auto extra = security_args(services.size());  // executive k is roles[k]
+    args.insert(args.end(), extra.begin(), extra.end());
     const std::string log_name = s->is_fleet() ? "executive-" + std::to_string(id) + ".log" : "executive.log";
     const std::string name = s->is_fleet() ? "hexnav-executive (vehicle " + std::to_string(id) + ")" : "hexnav-executive";
     services.push_back(std::make_unique<Child>(name, bin / names[1], args, logs / log_name));
@@ -354,20 +360,23 @@ Command add_mission_command(CLI::App& app) {
   sub->add_option("--timeout", o->timeout_s, "Stop the mission after this many wall seconds (default: none)")
       ->check(CLI::Range(1.0, 1e7));
   auto* secure = sub->add_option("--secure", o->secure_dir,
-                                  "Fly with DDS Security: the credentials directory of make-credentials.sh (its mission-planner, "
-                                  "executive-1 and sim-1 roles); without DIR, throw-away credentials for this run")
+                                  "Fly with DDS Security (the default): the credentials directory of make-credentials.sh (its "
+                                  "mission-planner, executive-N per vehicle and sim-N of the first vehicle); without DIR, "
+                                  "throw-away credentials for this run")
                       ->expected(0, 1);
+  sub->add_flag("--plain", o->plain, "Fly without DDS Security (as HEXNAV_PLAIN=1 does); without it the mission is secured")
+      ->excludes(secure);
   sub->add_option("--loss", o->loss_permille,
                   "Drop this many per mille of every DDS packet each service sends (Cyclone's Internal/Test/XmitLossiness), "
                   "on the built-in loopback config, CYCLONEDDS_URI or not: for tests and benchmarks (docs/dds.md)")
       ->check(CLI::Range(0, 500))
       ->capture_default_str();
   sub->add_flag("--ros2-names", o->ros2_names,
-                "The services also publish status and state for ROS 2 (rt/hexnav/..., hexnav_msgs; docs/dds.md#ros-2-names)")
-      ->excludes(secure);
+                "The services also publish status and state for ROS 2 (rt/hexnav/..., hexnav_msgs; docs/dds.md#ros-2-names)");
   sub->add_flag("--keep-logs", o->keep_logs, "Keep DIR/logs (the services' logs) after a clean run too");
   return {sub, [o, secure] {
-            o->secure = secure->count() > 0;
+            // Secured unless plain is asked for explicitly; --secure wins over HEXNAV_PLAIN=1.
+            o->secure = secure->count() > 0 || !dds::plain_requested(o->plain);
             return run_mission(*o);
           }};
 }

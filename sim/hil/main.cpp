@@ -22,11 +22,11 @@ int main(int argc, char** argv) {
   if (!parsed.options) return parsed.exit_code;
   // Told to be secure and unable to: refuse to start, naming the file and the fault (status 2).
   std::string banner;
-  if (auto bad = hexnav::dds::setup_security(parsed.options->security, &banner)) {
+  if (auto bad = hexnav::dds::setup_security(parsed.options->security, parsed.options->plain, &banner, {"sim-*"})) {
     std::fprintf(stderr, "hexnav-sim: %s\n", bad->c_str());
     return 2;
   }
-  // Plain is the default and says nothing (the first line on stderr stays the mission's own).
+  // Plain (asked for) says nothing (the first line on stderr stays the mission's own).
   if (!parsed.options->quiet && hexnav::dds::credentials_in_use()) std::fprintf(stderr, "hexnav-sim: %s\n", banner.c_str());
 
   // SIGINT/SIGTERM end the mission early: the record so far is still written (exit 1).
@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
   try {
     return hexnav::hil::run_simulator(*parsed.options, &g_stop);
   } catch (const std::exception& e) {
+    if (hexnav::dds::is_security_refusal(e)) {
+      std::fprintf(stderr, "hexnav-sim: %s\n", hexnav::dds::security_refusal(e).c_str());
+      return 2;
+    }
     std::fprintf(stderr, "hexnav-sim: internal error: %s\n", e.what());
     return 3;
   }

@@ -24,6 +24,9 @@ bin=$here/build/release/bin
 if [[ ${1:-} == --bin ]]; then bin=${2:?}; shift 2; fi
 what=${1:-all}
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$here/deploy/cyclonedds-loopback.xml}
+# Plain runs are asked for explicitly (hexnav mission and the services refuse to run plain
+# otherwise: docs/security.md#fail-closed); --secure / --security still run secured.
+export HEXNAV_PLAIN=1
 scenario=$here/sim/scenarios/terrain-30-popups.yaml
 work=$(mktemp -d /tmp/hexnav-bench-XXXXXX)
 pids=()

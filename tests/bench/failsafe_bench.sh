@@ -18,6 +18,9 @@ kills=${2:-3}
 outage=${3:-8}
 domain=${HEXNAV_BENCH_DOMAIN:-97}
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$here/deploy/cyclonedds-loopback.xml}
+# Plain runs are asked for explicitly (hexnav mission and the services refuse to run plain
+# otherwise: docs/security.md#fail-closed); --secure / --security still run secured.
+export HEXNAV_PLAIN=1
 work=$(mktemp -d /tmp/hexnav-bench-XXXXXX)
 pids=()
 cleanup() {

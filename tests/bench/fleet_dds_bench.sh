@@ -23,6 +23,9 @@ done
 scenarios=("$@")
 [[ ${#scenarios[@]} -gt 0 ]] || scenarios=(fleet-corridor-2 fleet-cross-4 fleet-terrain-30-8)
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$here/deploy/cyclonedds-loopback.xml}
+# Plain runs are asked for explicitly (hexnav mission and the services refuse to run plain
+# otherwise: docs/security.md#fail-closed); --secure / --security still run secured.
+export HEXNAV_PLAIN=1
 work=$(mktemp -d /tmp/hexnav-fleet-bench-XXXXXX)
 trap 'rm -rf "$work"' EXIT
 

@@ -26,6 +26,12 @@ while (($#)); do
 done
 loopback=$here/deploy/cyclonedds-loopback.xml
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$loopback}
+# Plain runs are asked for explicitly (hexnav mission and the services refuse to run plain
+# otherwise: docs/security.md#fail-closed); --secure / --security still run secured.
+export HEXNAV_PLAIN=1
+# --rtps NONE (a measured alternative): the credentials script and the services refuse that
+# governance unless told this is a benchmark.
+export HEXNAV_ALLOW_RTPS_NONE=1
 scenario=$here/sim/scenarios/terrain-30-popups.yaml
 work=$(mktemp -d /tmp/hexnav-secbench-XXXXXX)
 pids=()

@@ -67,7 +67,7 @@ echo "netns_mission: hosts ${addr[planner]} (planner) ${addr[executive]} (execut
 run_in() {  # run_in HOST LOG EXE ARGS...: the host's installed EXE, in its namespace, with its config
   local h=$1 log=$2 exe=$3; shift 3
   local sec=()
-  ((secure)) && sec=(--security "$work/$h/etc/hexnav/security/${cred_role[$h]}")
+  if ((secure)); then sec=(--security "$work/$h/etc/hexnav/security/${cred_role[$h]}"); else sec=(--plain); fi
   # exec: in a background job the service itself is then the job, so cleanup's kill reaches it
   # (and not only a subshell whose child would live on in the namespace).
   exec ip netns exec "$tag-$h" env CYCLONEDDS_URI="file://$work/$h/etc/hexnav/cyclonedds.xml" \

@@ -9,6 +9,7 @@ command -v script >/dev/null || { echo "progress_tty_test: no script(1) (util-li
 work=$(mktemp -d /tmp/hexnav-progress-XXXXXX)
 trap 'rm -rf "$work"' EXIT
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$src/deploy/cyclonedds-loopback.xml}
+export HEXNAV_PLAIN=1  # not a security test: plain, asked for (docs/security.md#fail-closed)
 scenario=$src/sim/scenarios/u-trap-20.yaml
 
 # On a terminal: stdout and stderr both go to the pty, script records them in the typescript.

@@ -21,6 +21,7 @@
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/qos.hpp"
 #include "hexnav/dds/security.hpp"
+#include "fleet_checks.hpp"
 #include "process.hpp"
 #include "services.hpp"
 
@@ -56,6 +57,13 @@ dds::Credentials role(const std::string& name) {
   INFO(c.error);
   REQUIRE(c.credentials.has_value());
   return *c.credentials;
+}
+
+// A copy of a role directory, owner-only as make-credentials.sh makes them (the services refuse
+// a directory open to others before anything else).
+void copy_role(const fs::path& from, const fs::path& to) {
+  fs::copy(from, to);
+  fs::permissions(to, fs::perms::owner_all, fs::perm_options::replace);
 }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
@@ -227,10 +235,12 @@ int run_vehicle(int domain, const dds::Credentials& cred) {
 
 }  // namespace
 
-TEST_CASE("a secured lockstep mission (hexnav mission --secure, throw-away credentials) flies hexnav fly's trajectory", "[dds][security]") {
+TEST_CASE("a secured lockstep mission (hexnav mission --secure, throw-away credentials, --ros2-names) flies hexnav fly's trajectory", "[dds][security]") {
   Services s(121);
   const std::string scen = scenario("terrain-20-popups");
-  Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "121", "--secure", "--keep-logs"},
+  // --secure wins over the suite's HEXNAV_PLAIN=1; --ros2-names' rt/hexnav/... writers are granted too.
+  Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "121", "--secure", "--keep-logs",
+                                  "--ros2-names"},
                   s.dir / "mission.log", dds_env());
   const auto st = mission.wait_exit(300s);
   INFO(s.logs() << read_text(s.dir / "mission" / "logs" / "executive.log"));
@@ -283,7 +293,7 @@ TEST_CASE("a service with bad credentials refuses to start with exit status 2 an
   // Another CA: a complete, self-consistent set from another make-credentials run.
   make_credentials(s.dir / "other.log", {"--out", (s.dir / "other").string(), "--quiet", "--roles", "executive-1"});
   fs::path other = s.dir / "mixed";
-  fs::copy(good, other);
+  copy_role(good, other);
   fs::copy_file(s.dir / "other" / "executive-1" / "identity.pem", other / "identity.pem", fs::copy_options::overwrite_existing);
   fs::copy_file(s.dir / "other" / "executive-1" / "identity_key.pem", other / "identity_key.pem", fs::copy_options::overwrite_existing);
   // An expired identity (valid one day in 2020), from its own CA.
@@ -291,7 +301,7 @@ TEST_CASE("a service with bad credentials refuses to start with exit status 2 an
                                            "20200101000000Z", "--end", "20200102000000Z"});
   // A tampered permissions file: one topic changed after signing.
   const fs::path tampered = s.dir / "tampered";
-  fs::copy(good, tampered);
+  copy_role(good, tampered);
   const std::string p7s = read_text(tampered / "permissions.p7s");
   REQUIRE(p7s.find("hexnav/sim_clock") != std::string::npos);
   std::ofstream(tampered / "permissions.p7s", std::ios::binary | std::ios::trunc) << replace_all(p7s, "hexnav/sim_clock", "hexnav/flight_cmds");
@@ -305,6 +315,9 @@ TEST_CASE("a service with bad credentials refuses to start with exit status 2 an
       {s.dir / "expired" / "executive-1", (s.dir / "expired" / "executive-1" / "identity.pem").string(), "the identity certificate expired on Jan  2"},
       {tampered, (tampered / "permissions.p7s").string(), "bad S/MIME signature"},
       {s.dir / "nowhere", (s.dir / "nowhere").string(), "missing"},
+      // Another role's credentials (valid ones): refused by name, not "internal error".
+      {credentials() / "observer", (credentials() / "observer" / "identity.pem").string(),
+       "the credentials are of role 'observer', this service runs as executive-1"},
   };
   for (const Case& c : cases) {
     INFO(c.dir);
@@ -316,6 +329,17 @@ TEST_CASE("a service with bad credentials refuses to start with exit status 2 an
     REQUIRE(st.has_value());
     CHECK(*st == 2);
     CHECK(log.find(c.file + ": " + c.fault) != std::string::npos);
+  }
+  // Fail closed: neither credentials nor --plain / HEXNAV_PLAIN=1 is a refusal, saying how to run.
+  {
+    std::map<std::string, std::string> env = dds_env();
+    env.erase("HEXNAV_PLAIN");
+    Process exec(bin("hexnav-executive"), {"--domain", "123", "--lockstep", "--rt-priority", "0", "--no-mlock"}, s.dir / "closed.log", env);
+    REQUIRE(exec.wait_exit(60s) == std::optional<int>(2));
+    CHECK(exec.log().find("no credentials and plain not asked for: give --security DIR or set HEXNAV_SECURITY_DIR") != std::string::npos);
+    Process sim(bin("hexnav-sim"), {scenario("terrain-20"), "--domain", "123", "--out", (s.dir / "m0").string()}, s.dir / "closed-sim.log", env);
+    REQUIRE(sim.wait_exit(60s) == std::optional<int>(2));
+    CHECK(sim.log().find("no credentials and plain not asked for") != std::string::npos);
   }
   // The environment variable says the same as the flag; the planner and the simulator refuse too.
   Process planner(bin("hexnav-mission-planner"), {"--domain", "123"}, s.dir / "planner.log",
@@ -332,4 +356,96 @@ TEST_CASE("a service with bad credentials refuses to start with exit status 2 an
                   s.dir / "mission.log", dds_env());
   REQUIRE(mission.wait_exit(60s) == std::optional<int>(2));
   CHECK(mission.log().find((s.dir / "other" / "mission-planner").string() + ": missing") != std::string::npos);
+}
+
+namespace {
+
+// The observer's directory with every topic added to its permissions, re-signed with the
+// observer's own identity key (issue: "any role can grant itself every permission"); with
+// `identity_as_ca` its permissions_ca.pem is the identity CA (the one-CA layout Cyclone 0.10.2
+// takes any signer of, upstream issue #1546).
+fs::path forge_observer(const fs::path& where, bool identity_as_ca) {
+  const fs::path d = where;
+  copy_role(credentials() / "observer", d);
+  std::string xml = read_text(d / "permissions.xml");
+  xml = replace_all(xml, "<subscribe><topics>", "<subscribe><topics><topic>*</topic>");
+  xml = replace_all(xml, "</allow_rule>", "<publish><topics><topic>*</topic></topics></publish></allow_rule>");
+  std::ofstream(d / "permissions.xml", std::ios::trunc) << xml;
+  const auto sign = [&](const std::string& in, const std::string& out) {
+    const std::string cmd = "openssl smime -sign -in '" + in + "' -text -out '" + out + "' -signer '" + (d / "identity.pem").string() +
+                            "' -inkey '" + (d / "identity_key.pem").string() + "'";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+  };
+  sign((d / "permissions.xml").string(), (d / "permissions.p7s").string());
+  if (identity_as_ca) {
+    // The identity CA as permissions CA, and the governance re-signed with the identity too, so
+    // that only the signer's purpose (clientAuth) can refuse them.
+    fs::copy_file(d / "identity_ca.pem", d / "permissions_ca.pem", fs::copy_options::overwrite_existing);
+    const std::string gov = read_text(credentials() / "governance.xml");
+    std::ofstream(d / "governance.xml", std::ios::trunc) << gov;
+    sign((d / "governance.xml").string(), (d / "governance.p7s").string());
+  }
+  return d;
+}
+
+// Cyclone's own check: a participant with `cred` (not checked by hexnav first). 0 when Cyclone
+// refused to create it, 1 when it was created (the reason on stderr).
+int cyclone_refuses(int domain, const dds::Credentials& cred) {
+  try {
+    dds::Participant p(domain, &cred);
+    std::fprintf(stderr, "forged: Cyclone created the participant\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "forged: refused by Cyclone: %s\n", e.what());
+    return 0;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("forged permissions: the observer's document with every topic, re-signed with its own key, is refused by hexnav's check and by Cyclone",
+          "[dds][security][forged]") {
+  Services s(124);
+  for (const bool identity_as_ca : {false, true}) {
+    INFO("permissions_ca.pem is the " << (identity_as_ca ? "identity CA" : "permissions CA"));
+    const fs::path forged = forge_observer(s.dir / (identity_as_ca ? "forged-ca" : "forged"), identity_as_ca);
+    // hexnav's check (the services' start-up): bad signature, exit 2 naming the file.
+    const dds::CredentialCheck c = dds::check_credentials(forged);
+    INFO(c.error);
+    CHECK_FALSE(c.credentials.has_value());
+    // Without the identity CA as permissions CA: the permissions do not chain; with it: the
+    // governance (checked first), signed the same way, is refused for its signer's purpose.
+    const std::string file = identity_as_ca ? "governance.p7s" : "permissions.p7s";
+    CHECK_THAT(c.error, Catch::StartsWith((forged / file).string() + ": bad S/MIME signature"));
+    CHECK_THAT(c.error, Catch::Contains(identity_as_ca ? "unsuitable certificate purpose" : "unable to get local issuer certificate"));
+    // Cyclone's own check of the same files, in a child (a refused participant may leave
+    // Cyclone's security plugins in a state this process should not share).
+    dds::Credentials raw = role("observer");
+    raw.dir = forged;
+    raw.permissions = forged / "permissions.p7s";
+    raw.permissions_ca = forged / "permissions_ca.pem";
+    const fs::path stop = s.dir / (identity_as_ca ? "stop-ca" : "stop");
+    Party cyclone(stop, [&] { return cyclone_refuses(s.domain, raw); });
+    CHECK(cyclone.finish() == 0);
+  }
+}
+
+TEST_CASE("a secured two-vehicle fleet (hexnav mission, secured by default) flies hexnav fly's fleet byte for byte", "[dds][security][fleet]") {
+  Services s(125);
+  const std::string scen = scenario("fleet-corridor-2");
+  // Not --plain, not HEXNAV_PLAIN: secured by default, throw-away credentials for both vehicles.
+  std::map<std::string, std::string> env = dds_env();
+  env.erase("HEXNAV_PLAIN");
+  Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "125", "--keep-logs"},
+                  s.dir / "mission.log", env);
+  const auto st = mission.wait_exit(300s);
+  INFO(fleet_logs(s, s.dir / "mission" / "logs", 2));
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);
+  CHECK(read_text(s.dir / "mission.log").find("secured with throw-away credentials") != std::string::npos);
+  for (int id : {1, 2}) {
+    const std::string log = read_text(s.dir / "mission" / "logs" / ("executive-" + std::to_string(id) + ".log"));
+    CHECK(log.find("secured: DDS Security as O=hexnav,CN=executive-" + std::to_string(id)) != std::string::npos);
+  }
+  check_same_fleet(s.dir / "mission", fly_fleet(s, scen));
 }

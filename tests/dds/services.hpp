@@ -33,9 +33,12 @@ inline fs::path source_dir() {
 inline fs::path bin(const std::string& name) { return fs::path(HEXNAV_BIN_DIR) / name; }
 inline std::string scenario(const std::string& name) { return (source_dir() / "sim" / "scenarios" / (name + ".yaml")).string(); }
 
-// Loopback only (docs/platform.md): the test process and every child.
+// Loopback only (docs/platform.md): the test process and every child. Plain, asked for
+// explicitly (HEXNAV_PLAIN=1: the services and hexnav mission refuse to run plain otherwise,
+// docs/security.md#fail-closed): the tests not about security do not pay for it. A service
+// given --security, or hexnav mission --secure, still runs secured.
 inline std::map<std::string, std::string> dds_env() {
-  return {{"CYCLONEDDS_URI", "file://" + (source_dir() / "deploy" / "cyclonedds-loopback.xml").string()}};
+  return {{"CYCLONEDDS_URI", "file://" + (source_dir() / "deploy" / "cyclonedds-loopback.xml").string()}, {"HEXNAV_PLAIN", "1"}};
 }
 
 struct Services {

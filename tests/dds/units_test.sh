@@ -3,6 +3,8 @@
 # environment of deploy/systemd/hexnav.env and the binaries of this build, starts and parses.
 # Planner and executive run for 3 s (--exit-after) and must exit 0; the simulator, with no
 # planner to answer it, must fail for that reason (exit 1), not for its command line (exit 2).
+# First, without credentials and without HEXNAV_PLAIN=1, the planner and the executive must
+# refuse to start (exit 2: fail closed).
 #
 #   tests/dds/units_test.sh BIN_DIR SOURCE_DIR DOMAIN
 set -euo pipefail
@@ -29,6 +31,29 @@ exec_start() {  # exec_start UNIT [INSTANCE]: its ExecStart, variables and paths
 grep -q '^HEXNAV_DOMAIN=' "$src/deploy/systemd/hexnav.env"
 grep -q '^HEXNAV_VEHICLE_ID=' "$src/deploy/systemd/hexnav.env"
 grep -q '^CYCLONEDDS_URI=' "$src/deploy/systemd/hexnav.env"
+
+# Fail closed (docs/security.md#fail-closed): a unit installed without credentials and without
+# HEXNAV_PLAIN=1 refuses to start, exit 2 (RestartPreventExitStatus=2: not restarted), saying so;
+# one whose drop-in names a missing directory names it.
+for unit in hexnav-mission-planner.service hexnav-executive.service; do  # the restarting ones (the simulator's unit does not restart)
+  grep -q '^RestartPreventExitStatus=2' "$src/deploy/systemd/$unit" || { echo "units_test: FAILED: $unit restarts a refusal"; exit 1; }
+done
+for unit in hexnav-mission-planner.service hexnav-executive.service; do
+  cmd=$(exec_start "$unit")
+  set +e
+  env -u HEXNAV_PLAIN -u HEXNAV_SECURITY_DIR $cmd --exit-after 3 >"$work/$unit.closed.log" 2>&1
+  status=$?
+  HEXNAV_SECURITY_DIR=$work/no-such-credentials $cmd --exit-after 3 >"$work/$unit.missing.log" 2>&1
+  status_missing=$?
+  set -e
+  if ((status != 2)) || ! grep -q "no credentials and plain not asked for" "$work/$unit.closed.log"; then
+    cat "$work/$unit.closed.log"; echo "units_test: FAILED: $unit without credentials exited $status, not 2 with the reason"; exit 1
+  fi
+  if ((status_missing != 2)) || ! grep -q "$work/no-such-credentials: missing" "$work/$unit.missing.log"; then
+    cat "$work/$unit.missing.log"; echo "units_test: FAILED: $unit with a missing HEXNAV_SECURITY_DIR exited $status_missing"; exit 1
+  fi
+done
+export HEXNAV_PLAIN=1  # what install-services.sh --plain's drop-in sets: plain, asked for
 
 for unit in hexnav-mission-planner.service hexnav-executive.service; do
   cmd=$(exec_start "$unit")

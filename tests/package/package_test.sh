@@ -115,6 +115,7 @@ set -e
 # The monitor watches a lockstep mission flown by the staged package's own binaries: it prints
 # the vehicle's mode, position and clearance from hexnav's topics.
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$src/deploy/cyclonedds-loopback.xml}
+export HEXNAV_PLAIN=1  # not a security test: plain, asked for (docs/security.md#fail-closed)
 "$work/monitor/hexnav-monitor" --domain "$domain" --timeout 60 >"$work/monitor.out" 2>"$work/monitor.err" &
 monitor=$!
 "$root/usr/bin/hexnav" mission "$root/usr/share/hexnav/scenarios/u-trap-20.yaml" --out "$work/mission" --domain "$domain" \

@@ -17,6 +17,7 @@ grep -q "new CA .*valid until" "$work/first.log" || fail "no CA expiry stated"
 
 [[ $(stat -c %a "$out") == 700 && $(stat -c %a "$out/ca") == 700 ]] || fail "credential directories not 0700"
 [[ $(stat -c %a "$out/ca/ca_key.pem") == 600 ]] || fail "CA key not 0600"
+[[ $(stat -c %a "$out/permissions-ca") == 700 && $(stat -c %a "$out/permissions-ca/permissions_ca_key.pem") == 600 ]] || fail "permissions CA not 0700/0600"
 for r in executive-1 observer ground-station; do
   [[ $(stat -c %a "$out/$r") == 700 ]] || fail "$r/ not 0700"
   [[ $(stat -c %a "$out/$r/identity_key.pem") == 600 ]] || fail "$r key not 0600"
@@ -36,9 +37,9 @@ perm ground-station publish | grep -q "hexnav/flight_command" || fail "ground-st
 perm observer subscribe | grep -qE "velocity_command|flight_command|mission_request|replan_request" && fail "the observer may read a command topic"
 perm observer subscribe | grep -q "hexnav/executive_status" || fail "the observer may not read executive_status"
 
-# Idempotent: a second run keeps every file as it is.
-before=$(cd "$out" && find . -type f ! -name '*.old' -print0 | sort -z | xargs -0 sha256sum)
+# Idempotent: a second run keeps every file as it is but the CRL, renewed on every run.
+before=$(cd "$out" && find . -type f ! -name '*.old' ! -name crl.pem ! -name 'crlnumber*' -print0 | sort -z | xargs -0 sha256sum)
 "$src/deploy/security/make-credentials.sh" --out "$out" --roles "executive-1 observer ground-station" --quiet
-after=$(cd "$out" && find . -type f ! -name '*.old' -print0 | sort -z | xargs -0 sha256sum)
+after=$(cd "$out" && find . -type f ! -name '*.old' ! -name crl.pem ! -name 'crlnumber*' -print0 | sort -z | xargs -0 sha256sum)
 [[ $before == "$after" ]] || fail "a second run changed: $(diff <(echo "$before") <(echo "$after") | head -5)"
 echo "credentials_test: OK: modes, expiry, signatures, the permissions table, idempotent"

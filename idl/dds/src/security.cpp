@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <iomanip>
@@ -39,12 +40,16 @@ struct Fault {
 };
 
 std::string openssl_error() {
-  const unsigned long e = ERR_get_error();
+  const char* data = nullptr;
+  int flags = 0;
+  const unsigned long e = ERR_get_error_all(nullptr, nullptr, nullptr, &data, &flags);
+  std::string detail = (flags & ERR_TXT_STRING) != 0 && data != nullptr ? std::string(data) : std::string();
   ERR_clear_error();
   if (e == 0) return "no detail from OpenSSL";
   char buf[256];
   ERR_error_string_n(e, buf, sizeof buf);
-  return buf;
+  // PKCS7_verify's reason ("Verify error: unsuitable certificate purpose") is in the error's data.
+  return detail.empty() ? std::string(buf) : std::string(buf) + ": " + detail;
 }
 
 std::string asn1_time(const ASN1_TIME* t) {
@@ -126,6 +131,15 @@ std::string verified_document(const fs::path& p, const Cert& ca, const fs::path&
   if (PKCS7_verify(p7.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1)
     throw Fault{p.string() + ": bad S/MIME signature: the " + std::string(what) + " was changed after signing or is not signed by the permissions CA " +
                 ca_path.string() + " (" + openssl_error() + ")"};
+  // Cyclone 0.10.2 takes any signer chaining to the permissions CA (an identity of the same CA
+  // could sign itself new permissions); hexnav takes only the permissions CA itself.
+  STACK_OF(X509)* signers = PKCS7_get0_signers(p7.get(), nullptr, 0);
+  const bool by_ca = signers != nullptr && sk_X509_num(signers) == 1 && X509_cmp(sk_X509_value(signers, 0), ca.get()) == 0;
+  std::string signer = signers != nullptr && sk_X509_num(signers) > 0 ? subject_of(sk_X509_value(signers, 0)) : std::string("nobody");
+  sk_X509_free(signers);
+  if (!by_ca)
+    throw Fault{p.string() + ": the " + std::string(what) + " is signed by " + signer + ", not by the permissions CA " + ca_path.string() +
+                " itself (only the permissions CA may sign it)"};
   char* data = nullptr;
   const long n = BIO_get_mem_data(out.get(), &data);
   return std::string(data, static_cast<size_t>(n));
@@ -149,10 +163,22 @@ long long iso_utc(const std::string& s) {
   return static_cast<long long>(timegm(&tm));
 }
 
+std::string mode_of(const struct stat& st) {
+  char mode[8];
+  std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+  return mode;
+}
+
 Credentials check(const fs::path& dir_in) {
   std::error_code ec;
   if (!fs::is_directory(dir_in, ec)) throw Fault{dir_in.string() + ": missing (not a directory of credentials)"};
   const fs::path dir = fs::absolute(dir_in);
+  {
+    // The key's directory: others must not be able to list it, nor swap a file in it.
+    struct stat dst {};
+    if (::stat(dir.c_str(), &dst) == 0 && (dst.st_mode & 0077) != 0)
+      throw Fault{dir.string() + ": the credentials directory is open to group or others (mode " + mode_of(dst) + "; chmod 700 it)"};
+  }
   Credentials c;
   c.dir = dir;
   c.identity_ca = dir / "identity_ca.pem";
@@ -169,6 +195,10 @@ Credentials check(const fs::path& dir_in) {
     Bio b = open_file(*c.crl);
     crl.reset(PEM_read_bio_X509_CRL(b.get(), nullptr, nullptr, nullptr));
     if (!crl) throw Fault{c.crl->string() + ": not a PEM certificate revocation list (" + openssl_error() + ")"};
+    const ASN1_TIME* next = X509_CRL_get0_nextUpdate(crl.get());
+    if (next != nullptr && X509_cmp_current_time(next) < 0)
+      throw Fault{c.crl->string() + ": the certificate revocation list expired on " + asn1_time(next) +
+                  " (renew it: run make-credentials.sh again and install the new crl.pem)"};
   }
   const Cert id = load_cert(c.identity);
   const Store store = store_of(ca, crl ? &crl : nullptr);
@@ -181,6 +211,8 @@ Credentials check(const fs::path& dir_in) {
       throw Fault{c.identity.string() + ": the identity certificate expired on " + asn1_time(X509_get0_notAfter(id.get()))};
     if (err == X509_V_ERR_CERT_NOT_YET_VALID)
       throw Fault{c.identity.string() + ": the identity certificate is not valid before " + asn1_time(X509_get0_notBefore(id.get()))};
+    if (err == X509_V_ERR_CRL_HAS_EXPIRED || err == X509_V_ERR_CRL_NOT_YET_VALID)
+      throw Fault{c.crl->string() + ": the certificate revocation list is not valid now (" + why + ")"};
     if (err == X509_V_ERR_CERT_REVOKED) throw Fault{c.identity.string() + ": the identity certificate is revoked (" + c.crl->string() + ")"};
     if (err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY || err == X509_V_ERR_CERT_SIGNATURE_FAILURE ||
         err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT)
@@ -192,11 +224,8 @@ Credentials check(const fs::path& dir_in) {
 
   struct stat st {};
   if (::stat(c.private_key.c_str(), &st) != 0) throw Fault{c.private_key.string() + ": missing"};
-  if ((st.st_mode & 0077) != 0) {
-    char mode[8];
-    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
-    throw Fault{c.private_key.string() + ": the private key is readable by others (mode " + mode + "; chmod 600 it)"};
-  }
+  if ((st.st_mode & 0077) != 0)
+    throw Fault{c.private_key.string() + ": the private key is readable by others (mode " + mode_of(st) + "; chmod 600 it)"};
   {
     Bio b = open_file(c.private_key);
     Key key(PEM_read_bio_PrivateKey(b.get(), nullptr, nullptr, nullptr));
@@ -211,6 +240,12 @@ Credentials check(const fs::path& dir_in) {
   const std::string governance = verified_document(c.governance, pca, c.permissions_ca, "governance");
   if (governance.find("<domain_access_rules>") == std::string::npos)
     throw Fault{c.governance.string() + ": signed, but not a governance document (no <domain_access_rules>)"};
+  if (governance.find("<rtps_protection_kind>NONE</rtps_protection_kind>") != std::string::npos) {
+    const char* allow = std::getenv(kAllowRtpsNoneEnv);
+    if (allow == nullptr || std::string(allow) != "1")
+      throw Fault{c.governance.string() + ": rtps_protection_kind NONE: the 10 Hz streams (vehicle_state, velocity_command, sim_clock) "
+                  "would travel in clear and unauthenticated; refused (make the credentials with HEXNAV_RTPS_PROTECTION ENCRYPT or SIGN)"};
+  }
   const std::string permissions = verified_document(c.permissions, pca, c.permissions_ca, "permissions");
   const std::string subject = element(permissions, "subject_name");
   if (subject.empty()) throw Fault{c.permissions.string() + ": signed, but not a permissions document (no <subject_name>)"};
@@ -249,20 +284,56 @@ std::string security_dir(const std::string& flag_value) {
   return env != nullptr ? std::string(env) : std::string();
 }
 
-std::optional<std::string> setup_security(const std::string& flag_value, std::string* banner) {
-  const std::string dir = security_dir(flag_value);
+bool plain_requested(bool plain_flag) {
+  if (plain_flag) return true;
+  const char* env = std::getenv(kPlainEnv);
+  return env != nullptr && std::string(env) == "1";
+}
+
+std::optional<std::string> setup_security(const std::string& flag_value, bool plain_flag, std::string* banner,
+                                          const std::vector<std::string>& roles) {
+  if (plain_flag && !flag_value.empty()) return "security: --plain and --security exclude each other";
+  // The flag, then --plain, then the environment: an explicit --plain runs plain even in a unit
+  // whose drop-in sets HEXNAV_SECURITY_DIR.
+  const std::string dir = plain_flag ? std::string() : security_dir(flag_value);
   if (dir.empty()) {
-    if (banner != nullptr) *banner = "plain: no DDS Security (no --security, $HEXNAV_SECURITY_DIR unset)";
+    if (!plain_requested(plain_flag))
+      return std::string("security: no credentials and plain not asked for: give --security DIR or set ") + kSecurityEnv +
+             " (a role directory of make-credentials.sh, docs/security.md), or run without DDS Security explicitly with --plain or " +
+             kPlainEnv + "=1";
+    if (banner != nullptr)
+      *banner = plain_flag ? "plain: no DDS Security (--plain)" : std::string("plain: no DDS Security (") + kPlainEnv + "=1)";
     use_credentials(std::nullopt);
     return std::nullopt;
   }
   CredentialCheck r = check_credentials(dir);
   if (!r.credentials) return "security: cannot load the credentials: " + r.error;
+  if (!roles.empty()) {
+    std::string cn;
+    for (const std::string& part : name_parts(r.credentials->subject))
+      if (part.rfind("CN=", 0) == 0) cn = part.substr(3);
+    const auto fits = [&](const std::string& x) { return x == cn || (!x.empty() && x.back() == '*' && cn.rfind(x.substr(0, x.size() - 1), 0) == 0); };
+    if (std::none_of(roles.begin(), roles.end(), fits)) {
+      std::string want;
+      for (const std::string& x : roles) want += (want.empty() ? "" : " or ") + x;
+      return "security: " + r.credentials->identity.string() + ": the credentials are of role '" + cn + "', this service runs as " + want;
+    }
+  }
   if (banner != nullptr)
     *banner = "secured: DDS Security as " + r.credentials->subject + " from " + r.credentials->dir.string() + " (identity valid until " +
               r.credentials->not_after + ")";
   use_credentials(std::move(r.credentials));
   return std::nullopt;
+}
+
+bool is_security_refusal(const std::exception& e) {
+  return std::string(e.what()).find("Not Allowed By Security") != std::string::npos;
+}
+
+std::string security_refusal(const std::exception& e) {
+  const std::optional<Credentials>& c = credentials_in_use();
+  return "security: refused by the permissions of " + (c ? c->subject + " (" + c->permissions.string() + ")" : std::string("this role")) +
+         ": " + e.what();
 }
 
 }  // namespace hexnav::dds

@@ -108,7 +108,10 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
   app.add_flag("--ros2-names", o.ros2_names,
                "Also publish VehicleState for ROS 2: topic rt/hexnav/vehicle_state, keyless type hexnav_msgs::msg::dds_::VehicleState_ (ros2/hexnav_msgs; docs/dds.md#ros-2-names)");
   app.add_option("--withhold-state", withhold, "Fault injection: no VehicleState in [FROM, TO) simulated seconds (FROM:TO)");
-  app.add_option("--security", o.security, "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; neither: plain)");
+  app.add_option("--security", o.security,
+                 "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; "
+                 "neither: refused unless --plain)");
+  app.add_flag("--plain", o.plain, "Run without DDS Security (as HEXNAV_PLAIN=1 does); without it and without credentials the simulator refuses to start");
   app.add_flag("--field-form", o.field_form, "Send the map as MissionRequest fields instead of the scenario's YAML text");
   app.add_flag("--quiet", o.quiet, "No progress lines on stderr (warnings and errors still)");
   app.add_flag("--progress", o.progress,

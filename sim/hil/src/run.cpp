@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "hexnav/dds/entity.hpp"
+#include "hexnav/dds/security.hpp"
 #include "hexnav/flight/fleet.hpp"
 #include "hexnav/flight/report.hpp"
 #include "hexnav/hil/fleet_mission.hpp"
@@ -23,6 +24,10 @@ int run_fleet(const SimOptions& o, const Scenario& s, const std::string& yaml, c
   try {
     out = run_fleet_mission(o, s, yaml, config, progress, stop);
   } catch (const dds::DdsError& e) {
+    if (dds::is_security_refusal(e)) {
+      logger->error("{}", dds::security_refusal(e));
+      return 2;
+    }
     logger->error("cannot set up DDS on domain {}: {}", o.domain, e.what());
     return 1;
   }
@@ -84,6 +89,10 @@ int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
   try {
     out = run_mission(o, *s, text.str(), *config, progress, stop);
   } catch (const dds::DdsError& e) {
+    if (dds::is_security_refusal(e)) {
+      logger->error("{}", dds::security_refusal(e));
+      return 2;
+    }
     logger->error("cannot set up DDS on domain {}: {}", o.domain, e.what());
     return 1;
   }

@@ -8,7 +8,9 @@
 
 #include <filesystem>
 #include <optional>
+#include <exception>
 #include <string>
+#include <vector>
 
 namespace hexnav::dds {
 
@@ -43,12 +45,30 @@ CredentialCheck check_credentials(const std::filesystem::path& dir);
 void use_credentials(std::optional<Credentials> c);
 const std::optional<Credentials>& credentials_in_use();
 
-// --security's value when given, else $HEXNAV_SECURITY_DIR, else empty (plain).
+// The environment variable that runs a service or `hexnav mission` plain, as --plain does
+// ("1"); anything else, or unset, and they refuse to run without credentials.
+inline constexpr const char* kPlainEnv = "HEXNAV_PLAIN";
+// The environment variable a benchmark sets ("1") to be allowed a governance with
+// rtps_protection_kind NONE (the 10 Hz streams then travel in clear).
+inline constexpr const char* kAllowRtpsNoneEnv = "HEXNAV_ALLOW_RTPS_NONE";
+
+// --security's value when given, else $HEXNAV_SECURITY_DIR, else empty.
 std::string security_dir(const std::string& flag_value);
+// Whether plain was asked for explicitly: the --plain flag, or HEXNAV_PLAIN=1.
+bool plain_requested(bool plain_flag);
 
 // For services' main: resolves the directory (flag, then environment), checks it and installs
-// it. Returns nothing when the process runs plain or secured as asked, else the message to print
-// before exiting with status 2. `banner` gets "plain (no --security)" or the role and expiry.
-std::optional<std::string> setup_security(const std::string& flag_value, std::string* banner);
+// it. Fails closed: with neither a directory nor plain asked for explicitly (--plain,
+// HEXNAV_PLAIN=1) it refuses. `roles`, when not empty, are the subjects' CNs this program may
+// run as (hexnav-executive --vehicle-id 2: "executive-2"; "sim-*": any sim-N); another role's
+// credentials are refused. Returns nothing when the process runs plain or secured as asked, else the message to
+// print before exiting with status 2. `banner` gets "plain ..." or the role and expiry.
+std::optional<std::string> setup_security(const std::string& flag_value, bool plain_flag, std::string* banner,
+                                          const std::vector<std::string>& roles = {});
+
+// Whether `e` (a DdsError of creating an entity) is DDS Security refusing it: the role's
+// permissions do not allow it. Services then exit 2 with security_refusal()'s reason.
+bool is_security_refusal(const std::exception& e);
+std::string security_refusal(const std::exception& e);
 
 }  // namespace hexnav::dds
