@@ -25,7 +25,9 @@ std::string scenario(const std::string& name) { return (source_dir() / "sim" / "
 std::pair<int, std::string> run_sim(const std::vector<std::string>& args, const hexnav::test::TempDir& dir) {
   static int runs = 0;
   const fs::path log = dir / ("sim-" + std::to_string(++runs) + ".log");
-  hexnav::test::Process p(sim_exe(), args, log, {{"CYCLONEDDS_URI", "file://" + (source_dir() / "deploy" / "cyclonedds-loopback.xml").string()}});
+  // Plain, asked for (the simulator refuses to run without credentials otherwise: docs/security.md#fail-closed).
+  hexnav::test::Process p(sim_exe(), args, log,
+                          {{"CYCLONEDDS_URI", "file://" + (source_dir() / "deploy" / "cyclonedds-loopback.xml").string()}, {"HEXNAV_PLAIN", "1"}});
   const auto st = p.wait_exit(std::chrono::seconds(30));
   REQUIRE(st.has_value());
   return {*st, p.log()};
