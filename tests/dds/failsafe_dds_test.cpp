@@ -141,7 +141,8 @@ TEST_CASE("hexnav command: HOLD, RESUME and a bad NEW_GOAL reach a flying execut
   const auto bad = command({"new-goal", "--goal", "-1e6", "0", "--seq", "2"}, "goal.log");
   CHECK(bad.first == 1);
   CHECK_THAT(bad.second, Catch::Contains("rejected: flight_command(vehicle 1, seq 2).goal_m: is off the map"));
-  const auto stale = command({"resume", "--seq", "2"}, "stale.log");
+  // The rejected seq 2 moved nothing: 1 is the mark, so seq 1 again is stale.
+  const auto stale = command({"resume", "--seq", "1"}, "stale.log");
   CHECK(stale.first == 1);
   CHECK_THAT(stale.second, Catch::Contains("stale or duplicate"));
   const auto resume = command({"resume", "--seq", "3"}, "resume.log");

@@ -674,7 +674,9 @@ TEST_CASE("a newer mission supersedes the one being planned", "[planner_dds][ser
 TEST_CASE("the hexnav-mission-planner executable serves a mission and exits cleanly", "[planner_dds][cli]") {
   const std::filesystem::path exe = HEXNAV_MISSION_PLANNER_PATH;
   test::TempDir dir;
-  const std::map<std::string, std::string> env{{"CYCLONEDDS_URI", "file://" + (source_dir() / "deploy/cyclonedds-loopback.xml").string()}};
+  // Plain, asked for (the planner refuses to run without credentials otherwise: docs/security.md#fail-closed).
+  const std::map<std::string, std::string> env{{"CYCLONEDDS_URI", "file://" + (source_dir() / "deploy/cyclonedds-loopback.xml").string()},
+                                               {"HEXNAV_PLAIN", "1"}};
 
   SECTION("bad command lines exit 2, --help 0") {
     for (const std::vector<std::string>& args :
