@@ -27,6 +27,11 @@ find_package(fmt REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+# GeographicLib (the map frame on WGS84, common/src/geodetic.cpp): Debian 12's libgeographiclib-dev
+# ships no CMake package config, only a find module under /usr/share/cmake/geographiclib and a
+# pkg-config file; the find module gives GeographicLib_LIBRARIES (the library's full path).
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
 if(HEXNAV_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(CTest)

@@ -123,5 +123,5 @@ set(CPACK_COMPONENT_DEV_DESCRIPTION "hexnav message types and C++ DDS layer (dev
  model it uses, as static libraries with a CMake package: find_package(hexnav) gives
  hexnav::msgs, hexnav::dds and hexnav::common.")
 # What hexnavConfig.cmake's find_dependency calls find, and what the static libraries link.
-set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "cyclonedds-dev (>= 0.10), libyaml-cpp-dev, libssl-dev, cmake (>= 3.25)")
+set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "cyclonedds-dev (>= 0.10), libyaml-cpp-dev, libgeographiclib-dev, libssl-dev, cmake (>= 3.25)")
 include(CPack)

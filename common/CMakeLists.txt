@@ -12,11 +12,14 @@ add_library(hexnav_common
   src/stop_signals.cpp
   src/child_process.cpp
   src/heap.cpp
+  src/geodetic.cpp
+  src/fence.cpp
 )
 target_include_directories(hexnav_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(hexnav_common PROPERTIES EXPORT_NAME common)
-target_link_libraries(hexnav_common PUBLIC hexnav_options Threads::Threads PRIVATE yaml-cpp)
+target_link_libraries(hexnav_common PUBLIC hexnav_options Threads::Threads PRIVATE yaml-cpp ${GeographicLib_LIBRARIES})
+target_include_directories(hexnav_common SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 
 hexnav_add_test(NAME common_tests
   SOURCES
@@ -31,6 +34,7 @@ hexnav_add_test(NAME common_tests
     test/stop_signals_test.cpp
     test/child_process_test.cpp
     test/heap_test.cpp
+    test/geodetic_test.cpp
   LIBS hexnav_common
   LABELS unit concurrency)
 

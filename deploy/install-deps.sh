@@ -12,6 +12,8 @@ packages=(
   libbenchmark-dev libspdlog-dev libfmt-dev
   cyclonedds-dev cyclonedds-tools libfcl-dev libccd-dev
   iproute2
+  # WGS84 <-> the map frame (scenario origins, QGroundControl plans, GeoJSON/KML exports).
+  libgeographiclib-dev
   # DDS Security (docs/security.md): the plugins ship in libddsc0debian (cyclonedds-dev pulls it
   # in); openssl makes the credentials, libssl-dev lets the services check them before starting.
   openssl libssl-dev

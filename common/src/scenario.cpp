@@ -12,6 +12,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <initializer_list>
 #include <limits>
@@ -224,6 +225,154 @@ double read_radius(const MappingFields& m) {
   return read_number(m.require("radius_m"), "a finite number > 0 (metres)", [](double v) { return v > 0.0; });
 }
 
+template <typename ReadItem>
+void read_list(const Field& f, std::string_view what, ReadItem read_item) {
+  if (!f.node.IsSequence()) fail(f.line, f.path + " must be a list of " + std::string(what) + ", got " + describe(f.node));
+  for (std::size_t i = 0; i < f.node.size(); ++i) {
+    const YAML::Node item = f.node[i];
+    read_item(Field{item, node_line(item, f.line), f.path + "[" + std::to_string(i) + "]"});
+  }
+}
+
+// The geodetic frame of the scenario being read, when it has an origin (set before any point
+// that may be given as {lat_deg, lon_deg} is read).
+struct GeoContext {
+  std::optional<GeoFrame> frame;
+  int origin_line = 0;
+};
+
+// {lat_deg: .., lon_deg: ..}: latitude in [-90, 90], longitude in [-180, 180].
+std::pair<double, double> read_lat_lon(const Field& f) {
+  const MappingFields m(f, {"lat_deg", "lon_deg"});
+  const Field lf = m.require("lat_deg");
+  const Field of = m.require("lon_deg");
+  const double lat = read_number(lf, "a finite number in -90..90 (degrees)", [](double v) { return v >= -90.0 && v <= 90.0; });
+  const double lon = read_number(of, "a finite number in -180..180 (degrees)", [](double v) { return v >= -180.0 && v <= 180.0; });
+  return {lat, lon};
+}
+
+// A map point written [x, y] (metres) or, with an origin, {lat_deg, lon_deg}.
+Vec2 read_map_point(const Field& f, const GeoContext& geo, bool* was_geo = nullptr) {
+  if (was_geo) *was_geo = f.node.IsMap();
+  if (!f.node.IsMap()) return read_point(f);
+  if (!geo.frame) {
+    fail(f.line, f.path + " must be [x, y], two finite numbers in metres, got a mapping (a {lat_deg, lon_deg} point "
+                          "needs the scenario's origin:, which it has none of)");
+  }
+  const auto [lat, lon] = read_lat_lon(f);
+  return geo.frame->to_map(lat, lon);
+}
+
+std::string metres_text(Vec2 p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "[%.1f, %.1f] m", p.x, p.y);
+  return buf;
+}
+
+// A {lat_deg, lon_deg} point must lie on the grid's area (a point far off it is most often a
+// wrong origin or a swapped latitude/longitude).
+void check_on_grid(const Field& f, Vec2 p, const Grid& grid) {
+  const Vec2 lo = grid.min_corner_m(), hi = grid.max_corner_m();
+  if (!(p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y)) {
+    char span[160];
+    std::snprintf(span, sizeof span, "x %.1f..%.1f m, y %.1f..%.1f m", lo.x, hi.x, lo.y, hi.y);
+    fail(f.line, f.path + " lies outside the grid: it is at " + metres_text(p) + " of the map frame, the grid spans " + span);
+  }
+}
+
+// A cell written [row, col] or, with an origin, as the {lat_deg, lon_deg} point in it.
+Cell read_cell_or_point(const Field& f, const Grid& grid, const GeoContext& geo) {
+  if (!f.node.IsMap()) return read_cell(f, grid);
+  if (!geo.frame) {
+    fail(f.line, f.path + " must be [row, col] with two integers, got a mapping (a {lat_deg, lon_deg} point "
+                          "needs the scenario's origin:, which it has none of)");
+  }
+  const Vec2 p = read_map_point(f, geo);
+  const std::optional<Cell> c = grid.cell_at(p);
+  if (!c) {
+    check_on_grid(f, p, grid);
+    fail(f.line, f.path + " lies outside the grid's cells (at " + metres_text(p) + " of the map frame)");
+  }
+  return *c;
+}
+
+// A threat or pop-up centre: [x, y] anywhere, or {lat_deg, lon_deg} on the grid.
+Vec2 read_center(const Field& f, const Grid& grid, const GeoContext& geo) {
+  bool was_geo = false;
+  const Vec2 p = read_map_point(f, geo, &was_geo);
+  if (was_geo) check_on_grid(f, p, grid);
+  return p;
+}
+
+GeoOrigin read_origin(const Field& f) {
+  const MappingFields m(f, {"lat_deg", "lon_deg", "alt_m", "at_m", "flight_alt_m"});
+  GeoOrigin o;
+  o.point.lat_deg = read_number(m.require("lat_deg"), "a finite number in -90..90 (degrees)",
+                                [](double v) { return v >= -90.0 && v <= 90.0; });
+  o.point.lon_deg = read_number(m.require("lon_deg"), "a finite number in -180..180 (degrees)",
+                                [](double v) { return v >= -180.0 && v <= 180.0; });
+  if (const auto af = m.get("alt_m")) {
+    o.point.alt_m = read_number(*af, "a finite number in -1000..100000 (metres above the WGS84 ellipsoid)",
+                                [](double v) { return v >= -1000.0 && v <= 100000.0; });
+  }
+  if (const auto pf = m.get("at_m")) o.at_m = read_point(*pf);
+  if (const auto hf = m.get("flight_alt_m")) {
+    o.flight_alt_m = read_number(*hf, "a finite number >= 0 (metres above the origin)", [](double v) { return v >= 0.0 && v <= 100000.0; });
+  }
+  return o;
+}
+
+// A closed ring of [x, y] or {lat_deg, lon_deg} points (docs/scenarios.md#geofences).
+std::vector<Vec2> read_ring(const Field& f, const GeoContext& geo) {
+  if (!f.node.IsSequence()) fail(f.line, f.path + " must be a closed ring: a list of points ([x, y] or {lat_deg, lon_deg}), got " + describe(f.node));
+  std::vector<Vec2> ring;
+  bool geo_points = false;
+  for (std::size_t i = 0; i < f.node.size(); ++i) {
+    const YAML::Node item = f.node[i];
+    bool was_geo = false;
+    ring.push_back(read_map_point({item, node_line(item, f.line), f.path + "[" + std::to_string(i) + "]"}, geo, &was_geo));
+    geo_points = geo_points || was_geo;
+  }
+  // lat/lon rings close on the same lat/lon: the converted points are then equal too.
+  if (auto problem = ring_problem(ring)) fail(f.line, f.path + ": " + *problem);
+  return ring;
+}
+
+void add_fence(Scenario& s, Fence fence, const Field& f) {
+  const std::vector<Cell> cells = blocked_cells(s.map.grid(), fence);
+  if (!fence.inclusion && cells.empty()) {
+    fail(f.line, f.path + " lies outside the grid: it blocks no cell");
+  }
+  for (Cell c : cells) s.map.set_obstacle(c);
+  s.fences.push_back(std::move(fence));
+}
+
+void read_fences(const MappingFields& top, Scenario& s, const GeoContext& geo) {
+  if (const auto af = top.get("flight_area", true)) {
+    Fence fence;
+    fence.inclusion = true;
+    fence.ring_m = read_ring(*af, geo);
+    add_fence(s, std::move(fence), *af);
+  }
+  if (const auto pf = top.get("obstacle_polygons", true)) {
+    read_list(*pf, "closed rings", [&](const Field& item) {
+      Fence fence;
+      fence.ring_m = read_ring(item, geo);
+      add_fence(s, std::move(fence), item);
+    });
+  }
+  if (const auto cf = top.get("obstacle_circles", true)) {
+    read_list(*cf, "circles ({center, radius_m})", [&](const Field& item) {
+      const MappingFields m(item, {"center", "radius_m"});
+      Fence fence;
+      fence.shape = Fence::Shape::circle;
+      fence.center_m = read_map_point(m.require("center"), geo);
+      fence.radius_m = read_radius(m);
+      add_fence(s, std::move(fence), item);
+    });
+  }
+}
+
 struct GridPart {
   Map map;
   std::optional<std::pair<Cell, int>> start_mark;  // 'S' in the picture, with its line
@@ -380,18 +529,10 @@ class NameRegistry {
   std::map<std::string, std::string> used_;
 };
 
-template <typename ReadItem>
-void read_list(const Field& f, std::string_view what, ReadItem read_item) {
-  if (!f.node.IsSequence()) fail(f.line, f.path + " must be a list of " + std::string(what) + ", got " + describe(f.node));
-  for (std::size_t i = 0; i < f.node.size(); ++i) {
-    const YAML::Node item = f.node[i];
-    read_item(Field{item, node_line(item, f.line), f.path + "[" + std::to_string(i) + "]"});
-  }
-}
-
 Scenario read_scenario(const YAML::Node& root, std::string_view text, std::string_view source_name) {
   const MappingFields top(Field{root, node_line(root, 1), ""},
-                          {"name", "grid", "start", "goal", "vehicles", "fleet", "cost", "threats", "popups", "uav"});
+                          {"name", "grid", "start", "goal", "vehicles", "fleet", "cost", "threats", "popups", "uav", "origin",
+                           "flight_area", "obstacle_polygons", "obstacle_circles"});
   const Field nf = top.require("name");
   const std::string name = read_string(nf, "a name of letters, digits, '_', '.' and '-'");
   if (!is_scenario_name(name)) {
@@ -404,6 +545,14 @@ Scenario read_scenario(const YAML::Node& root, std::string_view text, std::strin
   s.source = std::string(source_name);
   s.map = std::move(grid_part.map);
   const Grid& grid = s.map.grid();
+
+  GeoContext geo;
+  if (const auto of = top.get("origin", true)) {
+    s.origin = read_origin(*of);
+    geo.frame.emplace(*s.origin);
+    geo.origin_line = of->line;
+  }
+  read_fences(top, s, geo);
 
   const auto check_mark = [](const std::optional<std::pair<Cell, int>>& mark, char ch, const Field& f, Cell c) {
     if (mark && mark->first != c) {
@@ -427,8 +576,8 @@ Scenario read_scenario(const YAML::Node& root, std::string_view text, std::strin
     if (const auto ff = top.get("fleet", true)) fail(ff->line, "fleet is only allowed with vehicles: (a fleet scenario)");
     const Field sf = top.require("start");
     const Field gf = top.require("goal");
-    s.start = read_cell(sf, grid);
-    s.goal = read_cell(gf, grid);
+    s.start = read_cell_or_point(sf, grid, geo);
+    s.goal = read_cell_or_point(gf, grid, geo);
     check_mark(grid_part.start_mark, 'S', sf, s.start);
     check_mark(grid_part.goal_mark, 'G', gf, s.goal);
     check_pair(sf, gf, s.start, s.goal, "");
@@ -459,8 +608,8 @@ Scenario read_scenario(const YAML::Node& root, std::string_view text, std::strin
       }
       const Field sf = m.require("start");
       const Field gf = m.require("goal");
-      v.start = read_cell(sf, grid);
-      v.goal = read_cell(gf, grid);
+      v.start = read_cell_or_point(sf, grid, geo);
+      v.goal = read_cell_or_point(gf, grid, geo);
       check_pair(sf, gf, v.start, v.goal, "vehicle " + std::to_string(v.id) + ": ");
       for (const FleetVehicle& o : s.vehicles) {
         if (o.start == v.start) {
@@ -491,7 +640,7 @@ Scenario read_scenario(const YAML::Node& root, std::string_view text, std::strin
       const MappingFields m(item, {"name", "center_m", "radius_m", "cost_per_km"});
       ThreatZone z;
       z.name = names.add(m.require("name"));
-      z.center_m = read_point(m.require("center_m"));
+      z.center_m = read_center(m.require("center_m"), grid, geo);
       z.radius_m = read_radius(m);
       z.cost_per_km = read_distribution(m.require("cost_per_km"));
       s.threats.push_back(std::move(z));
@@ -502,7 +651,7 @@ Scenario read_scenario(const YAML::Node& root, std::string_view text, std::strin
       const MappingFields m(item, {"name", "center_m", "radius_m", "appear_s"});
       Popup p;
       p.name = names.add(m.require("name"));
-      p.center_m = read_point(m.require("center_m"));
+      p.center_m = read_center(m.require("center_m"), grid, geo);
       p.radius_m = read_radius(m);
       p.appear_s = read_number(m.require("appear_s"), "a finite number >= 0 (seconds after take-off)",
                                [](double v) { return v >= 0.0; });
@@ -547,6 +696,23 @@ std::string name_text(const std::string& name) {
 }
 
 std::string point_text(Vec2 p) { return "[" + number_text(p.x) + ", " + number_text(p.y) + "]"; }
+
+// A fence point: {lat_deg, lon_deg} with 10 decimals (0.01 mm) when there is an origin.
+std::string fence_point_text(Vec2 p, const std::optional<GeoFrame>& frame) {
+  if (!frame) return point_text(p);
+  const GeoPoint g = frame->to_geo(p);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "{lat_deg: %.10f, lon_deg: %.10f}", g.lat_deg, g.lon_deg);
+  return buf;
+}
+
+std::string ring_text(const std::vector<Vec2>& ring, const std::optional<GeoFrame>& frame) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    out += (i ? ",\n      " : "") + fence_point_text(i + 1 == ring.size() ? ring.front() : ring[i], frame);
+  }
+  return out + "]";
+}
 
 // Counts YAML documents (and where the second starts) without building nodes.
 class DocumentCounter final : public YAML::EventHandler {
@@ -627,6 +793,7 @@ std::string to_yaml(const Scenario& s) {
   out += "  cols: " + std::to_string(grid.cols()) + "\n";
   out += "  spacing_m: " + number_text(grid.spacing_m()) + "\n";
   out += "  map: |\n";
+  // (the picture below includes the cells the fences block)
   for (int row = grid.rows() - 1; row >= 0; --row) {
     out += "    ";
     for (int col = 0; col < grid.cols(); ++col) {
@@ -635,6 +802,32 @@ std::string to_yaml(const Scenario& s) {
       out += marks && c == s.start ? 'S' : marks && c == s.goal ? 'G' : s.map.is_free(c) ? '.' : '#';
     }
     out += '\n';
+  }
+  std::optional<GeoFrame> frame;
+  if (s.origin) {
+    frame.emplace(*s.origin);
+    const GeoOrigin& o = *s.origin;
+    out += "origin: {lat_deg: " + number_text(o.point.lat_deg) + ", lon_deg: " + number_text(o.point.lon_deg) +
+           ", alt_m: " + number_text(o.point.alt_m) + ", at_m: " + point_text(o.at_m) +
+           ", flight_alt_m: " + number_text(o.flight_alt_m) + "}\n";
+  }
+  const auto fences_of = [&s](bool inclusion, Fence::Shape shape) {
+    std::vector<const Fence*> found;
+    for (const Fence& f : s.fences) {
+      if (f.inclusion == inclusion && f.shape == shape) found.push_back(&f);
+    }
+    return found;
+  };
+  for (const Fence* f : fences_of(true, Fence::Shape::polygon)) out += "flight_area: " + ring_text(f->ring_m, frame) + "\n";
+  if (const auto polys = fences_of(false, Fence::Shape::polygon); !polys.empty()) {
+    out += "obstacle_polygons:\n";
+    for (const Fence* f : polys) out += "  - " + ring_text(f->ring_m, frame) + "\n";
+  }
+  if (const auto circles = fences_of(false, Fence::Shape::circle); !circles.empty()) {
+    out += "obstacle_circles:\n";
+    for (const Fence* f : circles) {
+      out += "  - {center: " + fence_point_text(f->center_m, frame) + ", radius_m: " + number_text(f->radius_m) + "}\n";
+    }
   }
   if (!s.is_fleet()) {
     out += "start: " + to_string(s.start) + "\n";

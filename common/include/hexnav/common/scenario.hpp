@@ -1,11 +1,14 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "hexnav/common/cost.hpp"
+#include "hexnav/common/fence.hpp"
+#include "hexnav/common/geodetic.hpp"
 #include "hexnav/common/map.hpp"
 #include "hexnav/common/result.hpp"
 #include "hexnav/common/threat.hpp"
@@ -47,6 +50,11 @@ struct Scenario {
   // vehicles[0]'s (so single-vehicle tools see the first vehicle).
   std::vector<FleetVehicle> vehicles;
   double separation_m = kDefaultSeparationM;  // fleet.separation_m: least distance between two vehicles
+  // `origin:` (docs/scenarios.md#geodetic-origin): the map frame on the Earth, or none.
+  std::optional<GeoOrigin> origin;
+  // `flight_area:`, `obstacle_polygons:`, `obstacle_circles:` in map metres, in that order; the
+  // cells they block are obstacles of `map` already.
+  std::vector<Fence> fences;
 
   CostModel cost_model() const { return CostModel(threats, weights); }
   bool is_fleet() const { return !vehicles.empty(); }
