@@ -98,9 +98,59 @@ void set_scenario_fields(hexnav_msg_MissionRequest& r, const Scenario& s) {
   assign(r.uav, uav);
   set_string(r.source, s.name);
   set_string(r.scenario_yaml, "");
+  set_origin(r, s);
 }
 
+void set_origin(hexnav_msg_MissionRequest& r, const Scenario& s) {
+  r.has_origin = s.origin.has_value();
+  const GeoOrigin o = s.origin.value_or(GeoOrigin{});
+  r.origin = {o.point.lat_deg, o.point.lon_deg, o.point.alt_m};
+  r.origin_at_m = {o.at_m.x, o.at_m.y};
+}
+
+namespace {
+
+// The typed origin of a request, checked; nullopt when has_origin is false.
+Result<std::optional<GeoOrigin>> origin_from_request(const hexnav_msg_MissionRequest& r, const std::string& who) {
+  if (!r.has_origin) return std::optional<GeoOrigin>{};
+  const auto num = [](double v) { return std::to_string(v); };
+  if (!(std::isfinite(r.origin.lat_deg) && r.origin.lat_deg >= -90.0 && r.origin.lat_deg <= 90.0))
+    return Error{who + ".origin.lat_deg", "must be in -90..90, got " + num(r.origin.lat_deg)};
+  if (!(std::isfinite(r.origin.lon_deg) && r.origin.lon_deg >= -180.0 && r.origin.lon_deg <= 180.0))
+    return Error{who + ".origin.lon_deg", "must be in -180..180, got " + num(r.origin.lon_deg)};
+  if (!(std::isfinite(r.origin.alt_m) && r.origin.alt_m >= -1000.0 && r.origin.alt_m <= 100000.0))
+    return Error{who + ".origin.alt_m", "must be in -1000..100000, got " + num(r.origin.alt_m)};
+  if (!std::isfinite(r.origin_at_m.x_m) || !std::isfinite(r.origin_at_m.y_m)) return Error{who + ".origin_at_m", "must be finite"};
+  GeoOrigin o;
+  o.point = {r.origin.lat_deg, r.origin.lon_deg, r.origin.alt_m};
+  o.at_m = {r.origin_at_m.x_m, r.origin_at_m.y_m};
+  return std::optional<GeoOrigin>{o};
+}
+
+// The request's typed origin applied to its scenario: the YAML form's own origin: must agree.
+Result<Scenario> with_origin(Result<Scenario> s, const hexnav_msg_MissionRequest& r, const std::string& who) {
+  if (!s) return s;
+  const auto origin = origin_from_request(r, who);
+  if (!origin) return origin.error();
+  if (!*origin) return s;
+  if (s->origin && !(s->origin->point == (*origin)->point && s->origin->at_m == (*origin)->at_m))
+    return Error{who + ".origin", "differs from the scenario's own origin: (" + std::to_string(s->origin->point.lat_deg) + ", " +
+                                      std::to_string(s->origin->point.lon_deg) + ")"};
+  if (!s->origin) s->origin = *origin;
+  return s;
+}
+
+Result<Scenario> scenario_of_request(const hexnav_msg_MissionRequest& r);
+
+}  // namespace
+
 Result<Scenario> scenario_from_request(const hexnav_msg_MissionRequest& r) {
+  return with_origin(scenario_of_request(r), r, describe(r));
+}
+
+namespace {
+
+Result<Scenario> scenario_of_request(const hexnav_msg_MissionRequest& r) {
   const std::string who = describe(r);
   if (r.mission_id == 0) return Error{who, "mission_id must be > 0"};
   const std::string source = r.source && *r.source ? r.source : who;
@@ -182,5 +232,7 @@ Result<Scenario> scenario_from_request(const hexnav_msg_MissionRequest& r) {
   }
   return s;
 }
+
+}  // namespace
 
 }  // namespace hexnav::dds

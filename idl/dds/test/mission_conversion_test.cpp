@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
 
 #include "hexnav/common/files.hpp"
@@ -122,4 +123,52 @@ vehicles:
   s = scenario_from_request(*r);
   REQUIRE_FALSE(s);
   CHECK_THAT(s.error().to_string(), Catch::Matchers::Contains("2 is not one of the fleet scenario's vehicles"));
+}
+
+TEST_CASE("the origin travels typed in both forms; a bad or disagreeing one is rejected by field", "[dds][mission][geo]") {
+  Scenario want = parsed();
+  GeoOrigin o;
+  o.point = {47.3977, 8.5456, 488.0};
+  o.at_m = {100.0, -50.0};
+  want.origin = o;
+  Sample<hexnav_msg_MissionRequest> r;
+  r->vehicle_id = 1;
+  r->mission_id = 9;
+  set_scenario_fields(*r, want);
+  CHECK(r->has_origin);
+  auto got = scenario_from_request(*r);
+  REQUIRE(got);
+  REQUIRE(got->origin);
+  CHECK(*got->origin == o);
+
+  // The YAML form with no origin: of its own takes the typed one.
+  Sample<hexnav_msg_MissionRequest> y;
+  y->mission_id = 4;
+  set_scenario_yaml(*y, kYaml, "tiny.yaml");
+  set_origin(*y, want);
+  got = scenario_from_request(*y);
+  REQUIRE(got);
+  REQUIRE(got->origin);
+  CHECK(got->origin->point == o.point);
+  // ... but one whose own origin: differs is rejected.
+  const std::string with_own = std::string(kYaml) + "origin: {lat_deg: 10, lon_deg: 20}\n";
+  set_scenario_yaml(*y, with_own, "own.yaml");
+  got = scenario_from_request(*y);
+  REQUIRE_FALSE(got);
+  CHECK(got.error().to_string().find("mission_request(vehicle 0, mission 4).origin: differs from the scenario's own origin:") == 0);
+
+  r->origin.lat_deg = std::nan("");
+  got = scenario_from_request(*r);
+  REQUIRE_FALSE(got);
+  CHECK(got.error().to_string().find("mission_request(vehicle 1, mission 9).origin.lat_deg: must be in -90..90") == 0);
+  r->origin.lat_deg = 47.0;
+  r->origin.lon_deg = 181.0;
+  got = scenario_from_request(*r);
+  REQUIRE_FALSE(got);
+  CHECK(got.error().where == "mission_request(vehicle 1, mission 9).origin.lon_deg");
+  // has_origin false: the numbers are not looked at.
+  r->has_origin = false;
+  got = scenario_from_request(*r);
+  REQUIRE(got);
+  CHECK_FALSE(got->origin);
 }

@@ -48,6 +48,7 @@ void GroundStation::send_mission(const Scenario& scenario, const std::string& ya
     set_scenario_fields(*r, scenario);
   } else {
     set_scenario_yaml(*r, yaml, scenario.source);
+    set_origin(*r, scenario);
   }
   check(missions_.write(*r), "write MissionRequest");
 }

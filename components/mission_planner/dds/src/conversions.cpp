@@ -171,6 +171,10 @@ void to_global_path(const Answer& a, const Mission* mission, std::int64_t stamp_
   out.gap_pct = certified ? *a.gap_pct : -1.0;
   out.deadline_hit = a.status == AnswerStatus::ok && a.deadline_hit;
   out.cells._length = out.key_node_cells._length = out.key_nodes_m._length = 0;
+  const std::optional<GeoOrigin> origin = mission ? mission->scenario.origin : std::nullopt;
+  out.has_origin = origin.has_value();
+  out.origin = origin ? hexnav_msg_GeoPoint{origin->point.lat_deg, origin->point.lon_deg, origin->point.alt_m} : hexnav_msg_GeoPoint{};
+  out.origin_at_m = origin ? hexnav_msg_Point2{origin->at_m.x, origin->at_m.y} : hexnav_msg_Point2{};
   if (a.status != AnswerStatus::ok || a.cells.empty()) return;
 
   assert(mission != nullptr && mission->mission_id == a.mission_id);

@@ -269,6 +269,27 @@ TEST_CASE("an answer becomes a GlobalPath with key nodes and metrics on the miss
   CHECK(p->cost == 0.0);
 }
 
+TEST_CASE("a GlobalPath carries its mission's geodetic origin, typed, and none without one", "[planner_dds][conversions][geo]") {
+  Mission m = small_mission(3, hexnav_msg_ALGO_EXACT);
+  const Answer a = answer_mission(m);
+  REQUIRE(a.status == AnswerStatus::ok);
+  Sample<hexnav_msg_GlobalPath> p;
+  to_global_path(a, &m, 1, *p);
+  CHECK_FALSE(p->has_origin);
+  GeoOrigin o;
+  o.point = {47.3977, 8.5456, 488.0};
+  o.at_m = {-250.0, 125.0};
+  m.scenario.origin = o;
+  to_global_path(a, &m, 2, *p);
+  REQUIRE(p->has_origin);
+  CHECK(p->origin.lat_deg == 47.3977);
+  CHECK(p->origin.lon_deg == 8.5456);
+  CHECK(p->origin.alt_m == 488.0);
+  CHECK(p->origin_at_m.x_m == -250.0);
+  CHECK(p->origin_at_m.y_m == 125.0);
+  CHECK(p->key_nodes_m._length > 0);
+}
+
 TEST_CASE("a pocket exit's point off the graph is flown between key nodes 0 and 1", "[planner_dds][conversions]") {
   const Mission m = small_mission(3, hexnav_msg_ALGO_EXACT);
   Answer a = answer_mission(m);
