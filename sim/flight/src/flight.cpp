@@ -7,6 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <fmt/format.h>
+
+#include "hexnav/common/geodetic.hpp"
 #include "hexnav/common/threat_field.hpp"
 #include "hexnav/flight/recorder.hpp"
 #include "hexnav/rt/percentiles.hpp"
@@ -127,14 +130,20 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   return rec.finish({exec.last().mode, exec.replans(), exec.idwa().counters(), exec.counters(), vehicle.clamped_commands(), wall0});
 }
 
-std::string trajectory_csv(const FlightResult& r) {
+std::string trajectory_csv(const FlightResult& r, const std::optional<GeoOrigin>& origin) {
   std::ostringstream o;
   o.precision(10);
-  o << "t_s,x_m,y_m,heading_rad,v_mps,omega_radps,subpath,mode,clearance_m\n";
+  o << "t_s,x_m,y_m,heading_rad,v_mps,omega_radps,subpath,mode,clearance_m" << (origin ? ",lat_deg,lon_deg" : "") << '\n';
+  const std::optional<GeoFrame> frame = origin ? std::optional<GeoFrame>(GeoFrame(*origin)) : std::nullopt;
   for (const Sample& s : r.samples) {
     o << s.t_s << ',' << s.state.position_m.x << ',' << s.state.position_m.y << ',' << s.state.heading_rad << ','
       << s.state.v_mps << ',' << s.state.omega_radps << ',' << s.subpath << ',' << executive::to_string(s.mode) << ','
-      << s.clearance_m << '\n';
+      << s.clearance_m;
+    if (frame) {
+      const GeoPoint g = frame->to_geo(s.state.position_m);
+      o << ',' << fmt::format("{:.9f},{:.9f}", g.lat_deg, g.lon_deg);  // 1e-9 deg: 0.1 mm
+    }
+    o << '\n';
   }
   return o.str();
 }
@@ -188,6 +197,24 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
                {"queries", r.idwa.queries}, {"escapes", r.idwa.escapes}};
   j["vehicle_clamps"] = r.vehicle_clamps;
   j["wall_ms"] = r.wall_ms;
+  if (scenario.origin) {
+    // Latitude/longitude beside x/y (docs/cli.md#geodetic-outputs).
+    const GeoFrame frame(*scenario.origin);
+    const auto place = [&](Vec2 p) {
+      const GeoPoint g = frame.to_geo(p);
+      return Json{{"x_m", p.x}, {"y_m", p.y}, {"lat_deg", g.lat_deg}, {"lon_deg", g.lon_deg}};
+    };
+    const Grid& grid = scenario.map.grid();
+    Json keys = Json::array();
+    for (Cell c : r.key_nodes) keys.push_back(place(grid.center(c)));
+    const GeoOrigin& o = *scenario.origin;
+    j["geo"] = {{"origin", {{"lat_deg", o.point.lat_deg}, {"lon_deg", o.point.lon_deg}, {"alt_m", o.point.alt_m},
+                            {"at_m", {o.at_m.x, o.at_m.y}}, {"flight_alt_m", o.flight_alt_m}}},
+                {"start", place(grid.center(scenario.start))},
+                {"goal", place(grid.center(scenario.goal))},
+                {"key_nodes", keys},
+                {"end", r.samples.empty() ? Json(nullptr) : place(r.samples.back().state.position_m)}};
+  }
   if (!extra_json.empty()) {
     const Json extra = Json::parse(extra_json);
     for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = *it;

@@ -160,7 +160,7 @@ Result<bool> write_flight_outputs(const std::filesystem::path& dir, const Scenar
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir.string(), "cannot create the directory: " + ec.message()};
   const std::pair<const char*, std::string> files[] = {
-      {"trajectory.csv", trajectory_csv(r)},
+      {"trajectory.csv", trajectory_csv(r, scenario.origin)},
       {"summary.json", summary_json(scenario, r, seed, summary_extra_json)},
       {"flight.svg", flight_svg(scenario, r)},
       {"speed.svg", speed_svg(scenario, r)},

@@ -162,7 +162,8 @@ ReplanEvent answer_replan(executive::Executive& exec, const Map& map, const Cost
 
 // The stable files of docs/cli.md: trajectory.csv and summary.json. extra_json, when given, is a
 // JSON object whose members are appended to the summary's (the simulator's "dds" section).
-std::string trajectory_csv(const FlightResult& r);
+// With an origin (docs/scenarios.md#geodetic-origin) two columns follow: lat_deg, lon_deg of x_m, y_m.
+std::string trajectory_csv(const FlightResult& r, const std::optional<GeoOrigin>& origin = std::nullopt);
 std::string summary_json(const Scenario& scenario, const FlightResult& r, std::uint64_t seed,
                          std::string_view extra_json = {});
 
