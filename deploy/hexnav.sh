@@ -61,6 +61,8 @@ if [[ $what == test ]]; then
   }
   t_all=$SECONDS
   stage "ci build" build ci
+  # tests/geo: the GeoJSON validator from npm that geo_plan_round_trip uses (pinned by its lockfile).
+  stage "npm geo" npm ci --prefix "$here/tests/geo" --no-audit --no-fund
   stage "ci tests" run_tests ci
   stage "asan build" build asan tests_unit
   stage "asan tests" run_tests asan

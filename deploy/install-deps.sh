@@ -26,6 +26,12 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen
 )
 
+# node and npm for the tests' validators from npm (tests/geo). A machine that has npm already
+# (from Debian or another source) keeps its own.
+if ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then

@@ -61,3 +61,9 @@ hexnav_add_test(NAME params_docs_tests
   LIBS hexnav_executive_core hexnav_mission_planner_core hexnav_mission_planner_dds
   LABELS unit)
 target_include_directories(params_docs_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/cli)
+
+# A QGroundControl plan imported, flown and exported; the GeoJSON checked by a validator from npm
+# (tests/geo: package.json and its lockfile; deploy/hexnav.sh test runs `npm ci` there).
+add_test(NAME geo_plan_round_trip
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/geo/run.sh $<TARGET_FILE_DIR:hexnav> ${CMAKE_SOURCE_DIR})
+set_tests_properties(geo_plan_round_trip PROPERTIES TIMEOUT 120 LABELS process SKIP_RETURN_CODE 77)

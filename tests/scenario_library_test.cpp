@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -78,5 +79,37 @@ TEST_CASE("every library scenario renders as SVG through hexnav plan", "[library
     // A 300 x 300 map stays a file a browser opens without trouble.
     CHECK(text.size() < 4'000'000);
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a library scenario with a QGroundControl plan beside it is that plan imported, byte for byte", "[library][geo]") {
+  const auto dir = std::filesystem::temp_directory_path() / ("hexnav-library-plan-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  int plans = 0;
+  for (const auto& e : std::filesystem::directory_iterator(hexnav::test::source_dir() / "sim" / "scenarios")) {
+    if (e.path().extension() != ".plan") continue;
+    ++plans;
+    const auto yaml_file = std::filesystem::path(e.path()).replace_extension(".yaml");
+    INFO(yaml_file.string());
+    const std::string yaml = hexnav::test::read_text(yaml_file);
+    // The first line names the command that made it: "... by hexnav import plan --spacing S --layout L (...)".
+    const auto at = yaml.find("--spacing ");
+    REQUIRE(at != std::string::npos);
+    std::istringstream words(yaml.substr(at, yaml.find('\n') - at));
+    std::string flag, spacing, layout_flag, layout;
+    words >> flag >> spacing >> layout_flag >> layout;
+    REQUIRE(layout_flag == "--layout");
+    const auto out = dir / yaml_file.filename();
+    const auto r = hexnav::test::run_hexnav({"import", "plan", e.path().string(), "--spacing", spacing, "--layout", layout, "--out",
+                                             out.string(), "--name", yaml_file.stem().string()});
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(hexnav::test::read_text(out) == yaml);
+    const auto s = hexnav::load_scenario(yaml_file);
+    REQUIRE(s.ok());
+    CHECK(s->origin.has_value());
+    CHECK_FALSE(s->fences.empty());
+  }
+  CHECK(plans >= 1);
   std::filesystem::remove_all(dir);
 }

@@ -1,4 +1,4 @@
-# The `hexnav` command-line tool: plan, fly, mission, experiment, generate, params, command. `hexnav mission` starts
+# The `hexnav` command-line tool: plan, fly, mission, experiment, generate, params, command, import, export. `hexnav mission` starts
 # hexnav-mission-planner, hexnav-executive and hexnav-sim from its own directory (build them too).
 add_executable(hexnav
   main.cpp
@@ -15,9 +15,10 @@ add_executable(hexnav
   table4.cpp
   params_command.cpp
   command_command.cpp
+  geo_commands.cpp
 )
 target_link_libraries(hexnav PRIVATE
-  hexnav_mission_planner_core hexnav_mission_planner_dds hexnav_scengen hexnav_viz hexnav_flight hexnav_dds
+  hexnav_mission_planner_core hexnav_mission_planner_dds hexnav_scengen hexnav_geoio hexnav_viz hexnav_flight hexnav_dds
   nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt hexnav_options)
 # Where `hexnav experiment` finds the scenario library when not run from the repository root.
 target_compile_definitions(hexnav PRIVATE HEXNAV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim/scenarios")

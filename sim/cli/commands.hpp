@@ -20,5 +20,7 @@ Command add_fly_command(CLI::App& app);
 Command add_mission_command(CLI::App& app);
 Command add_params_command(CLI::App& app);
 Command add_command_command(CLI::App& app);
+Command add_import_command(CLI::App& app);
+Command add_export_command(CLI::App& app);
 
 }  // namespace hexnav::cli

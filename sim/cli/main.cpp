@@ -18,7 +18,9 @@ int main(int argc, char** argv) {
                                                     hexnav::cli::add_fly_command(app),
                                                     hexnav::cli::add_mission_command(app),
                                                     hexnav::cli::add_params_command(app),
-                                                    hexnav::cli::add_command_command(app)};
+                                                    hexnav::cli::add_command_command(app),
+                                                    hexnav::cli::add_import_command(app),
+                                                    hexnav::cli::add_export_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

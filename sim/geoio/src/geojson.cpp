@@ -109,9 +109,10 @@ std::string to_geojson(const Scenario& s, const MissionGeometry& m) {
   const GeoOrigin& o = *s.origin;
   Json doc = {{"type", "FeatureCollection"},
               {"name", s.name},
-              {"properties", {{"origin", {{"lat_deg", o.point.lat_deg}, {"lon_deg", o.point.lon_deg}, {"alt_m", o.point.alt_m}}}}},
+              {"hexnav_origin", {{"lat_deg", o.point.lat_deg}, {"lon_deg", o.point.lon_deg}, {"alt_m", o.point.alt_m}}},
               {"features", features}};
-  // RFC 7946 has no top-level "properties" member, but allows foreign members; readers ignore it.
+  // "name" and "hexnav_origin" are foreign members (RFC 7946 6.1): readers ignore them. A
+  // FeatureCollection may not have "properties" (7.1).
   return doc.dump(1) + "\n";
 }
 

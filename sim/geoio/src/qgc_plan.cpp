@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <optional>
 
 #include <fmt/format.h>
@@ -311,6 +312,20 @@ PlanImport import_plan(const Json& doc, const PlanImportOptions& o) {
     for (Cell c : blocked) sc.map.set_obstacle(c);
     sc.fences.push_back(std::move(f));
   }
+  // The executive's distances sized to the grid (docs/scenarios.md#qgroundcontrol-plans): its
+  // defaults suit kilometre cells; a plan's area is often a few hundred metres a cell.
+  double speed = 50.0;  // the executive's default v_max_mps
+  if (const auto cs = mission.find("cruiseSpeed"); cs && cs->j.is_number()) {
+    const double v = cs->number("a speed in m/s");
+    if (v <= 0.0 || v > 200.0) fail(cs->path, fmt::format("must be in (0, 200] m/s, got {}", v));
+    speed = v;
+    sc.uav.push_back({"v_max_mps", v, 0});
+  }
+  const double omega_degps = std::clamp(6.0 * speed / s * 180.0 / std::numbers::pi, 20.0, 180.0);
+  sc.uav.push_back({"omega_max_degps", std::round(omega_degps), 0});
+  sc.uav.push_back({"safety_radius_m", std::min(100.0, 0.25 * s), 0});
+  sc.uav.push_back({"clearance_cap_m", std::min(300.0, 0.75 * s), 0});
+  sc.uav.push_back({"acceptance_radius_m", std::min(200.0, 0.5 * s), 0});
   for (RawThreat& t : threats) {
     t.zone.center_m = t.zone.center_m + origin.at_m;
     sc.threats.push_back(std::move(t.zone));

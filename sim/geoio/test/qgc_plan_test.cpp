@@ -97,6 +97,19 @@ TEST_CASE("a QGroundControl plan becomes a scenario: home the origin and start, 
   CHECK_FALSE(s.map.is_free(*g.cell_at(frame.to_map(47.3985, 8.5470))));
   CHECK_FALSE(s.map.is_free({0, 0}));
   CHECK(s.map.is_free(*g.cell_at(frame.to_map(47.4030, 8.5450))));
+  // The executive's distances sized to 50 m cells, its speed the plan's cruise speed.
+  const auto uav = [&](const char* key) {
+    for (const UavOverride& u : s.uav) {
+      if (u.key == key) return u.value;
+    }
+    FAIL(key);
+    return 0.0;
+  };
+  CHECK(uav("v_max_mps") == 15.0);
+  CHECK(uav("omega_max_degps") == 103.0);  // 6 v / spacing = 1.8 rad/s
+  CHECK(uav("safety_radius_m") == 12.5);
+  CHECK(uav("clearance_cap_m") == 37.5);
+  CHECK(uav("acceptance_radius_m") == 25.0);
   // Everything else is named.
   const std::string unused = unused_text(r->unused);
   CHECK(unused ==
