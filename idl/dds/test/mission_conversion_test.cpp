@@ -125,7 +125,7 @@ vehicles:
   CHECK_THAT(s.error().to_string(), Catch::Matchers::Contains("2 is not one of the fleet scenario's vehicles"));
 }
 
-TEST_CASE("the origin travels typed in both forms; a bad or disagreeing one is rejected by field", "[dds][mission][geo]") {
+TEST_CASE("the origin travels typed in both forms, a bad or disagreeing one is rejected by field", "[dds][mission][geo]") {
   Scenario want = parsed();
   GeoOrigin o;
   o.point = {47.3977, 8.5456, 488.0};

@@ -206,7 +206,7 @@ TEST_CASE("scenario -> .plan -> scenario keeps origin, start, goal, fences and t
   CHECK(again->unused.empty());
 }
 
-TEST_CASE("GeoJSON is [longitude, latitude], rings closed and counter-clockwise; KML likewise lon,lat", "[geoio]") {
+TEST_CASE("GeoJSON positions are longitude then latitude, rings closed and counter-clockwise, KML likewise lon,lat", "[geoio]") {
   const auto r = import_json(sample_plan());
   REQUIRE(r);
   const Scenario& s = r->scenario;
