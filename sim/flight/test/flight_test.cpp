@@ -4,12 +4,15 @@
 #include "hexnav/flight/recorder.hpp"
 
 #include <catch2/catch.hpp>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "flight_checks.hpp"
+#include "hexnav/common/geodetic.hpp"
 #include "hexnav/flight/report.hpp"
 
 using namespace hexnav;
@@ -61,6 +64,39 @@ TEST_CASE("A flight on u-trap-20 reaches the goal, its record respects every veh
   hexnav::test::check_flight_limits(*r, o.exec.idwa.control_period_s);
   // The flown cost is F of the trajectory: close to the planned F (corners are cut).
   CHECK(r->cost.cost == Approx(r->plan_metrics.cost.cost).epsilon(0.1));
+}
+
+TEST_CASE("with an origin, trajectory.csv and summary.json give latitude/longitude beside x/y", "[flight][geo]") {
+  Scenario s = load("terrain-20");
+  const Result<FlightResult> r = fly(s, options_for(s), exact_planner());
+  REQUIRE(r.ok());
+  const std::string plain = trajectory_csv(*r, s.origin);
+  CHECK(plain == trajectory_csv(*r));  // no origin: nothing changes
+  CHECK_FALSE(nlohmann::json::parse(summary_json(s, *r, 1)).contains("geo"));
+  GeoOrigin o;
+  o.point = {47.3977, 8.5456, 488.0};
+  s.origin = o;
+  const GeoFrame frame(o);
+  const std::string csv = trajectory_csv(*r, s.origin);
+  std::istringstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  CHECK(header == "t_s,x_m,y_m,heading_rad,v_mps,omega_radps,subpath,mode,clearance_m,lat_deg,lon_deg");
+  std::string row;
+  std::getline(in, row);
+  std::vector<std::string> cols;
+  for (std::stringstream rs(row); std::getline(rs, row, ',');) cols.push_back(row);
+  REQUIRE(cols.size() == 11);
+  const Vec2 back = frame.to_map(std::stod(cols[9]), std::stod(cols[10]));
+  CHECK(back.x == Approx(std::stod(cols[1])).margin(1e-3));  // 9 decimals: 0.1 mm
+  CHECK(back.y == Approx(std::stod(cols[2])).margin(1e-3));
+  const auto j = nlohmann::json::parse(summary_json(s, *r, 1));
+  REQUIRE(j.contains("geo"));
+  CHECK(j["geo"]["origin"]["lat_deg"] == 47.3977);
+  const GeoPoint goal = frame.to_geo(s.map.grid().center(s.goal));
+  CHECK(j["geo"]["goal"]["lat_deg"].get<double>() == Approx(goal.lat_deg).margin(1e-12));
+  CHECK(j["geo"]["goal"]["lon_deg"].get<double>() == Approx(goal.lon_deg).margin(1e-12));
+  CHECK(j["geo"]["key_nodes"].size() == r->key_nodes.size());
 }
 
 TEST_CASE("trajectory.csv and summary.json have the documented layout", "[flight]") {
