@@ -56,7 +56,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml DESTINATION $
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-multihost.xml
   DESTINATION ${CMAKE_INSTALL_DATADIR}/hexnav COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sim/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hexnav/scenarios
-  COMPONENT runtime FILES_MATCHING PATTERN "*.yaml" PATTERN "*.md")
+  COMPONENT runtime FILES_MATCHING PATTERN "*.yaml" PATTERN "*.plan" PATTERN "*.md")
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs COMPONENT runtime)
 
