@@ -67,14 +67,16 @@ TEST_CASE("A flight on u-trap-20 reaches the goal, its record respects every veh
 }
 
 TEST_CASE("with an origin, trajectory.csv and summary.json give latitude/longitude beside x/y", "[flight][geo]") {
-  Scenario s = load("terrain-20");
+  // The library's area on the Earth (a 4 min flight, under a second here), flown without its origin first.
+  Scenario s = load("geo-duebendorf");
+  REQUIRE(s.origin);
+  const GeoOrigin o = *s.origin;
+  s.origin.reset();
   const Result<FlightResult> r = fly(s, options_for(s), exact_planner());
   REQUIRE(r.ok());
   const std::string plain = trajectory_csv(*r, s.origin);
   CHECK(plain == trajectory_csv(*r));  // no origin: nothing changes
   CHECK_FALSE(nlohmann::json::parse(summary_json(s, *r, 1)).contains("geo"));
-  GeoOrigin o;
-  o.point = {47.3977, 8.5456, 488.0};
   s.origin = o;
   const GeoFrame frame(o);
   const std::string csv = trajectory_csv(*r, s.origin);
@@ -92,7 +94,7 @@ TEST_CASE("with an origin, trajectory.csv and summary.json give latitude/longitu
   CHECK(back.y == Approx(std::stod(cols[2])).margin(1e-3));
   const auto j = nlohmann::json::parse(summary_json(s, *r, 1));
   REQUIRE(j.contains("geo"));
-  CHECK(j["geo"]["origin"]["lat_deg"] == 47.3977);
+  CHECK(j["geo"]["origin"]["lat_deg"] == 47.3915);
   const GeoPoint goal = frame.to_geo(s.map.grid().center(s.goal));
   CHECK(j["geo"]["goal"]["lat_deg"].get<double>() == Approx(goal.lat_deg).margin(1e-12));
   CHECK(j["geo"]["goal"]["lon_deg"].get<double>() == Approx(goal.lon_deg).margin(1e-12));
