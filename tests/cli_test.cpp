@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -527,4 +528,44 @@ TEST_CASE("hexnav experiment table4 writes the table, the pictures and the flown
   REQUIRE(plain.ok());
   CHECK(uav_value(*plain, "braking_limit") == 0.0);
   CHECK_FALSE(uav_value(*s, "heading_to_goal").has_value());
+}
+
+TEST_CASE("hexnav import plan: one warning line, a bad plan exits 2 naming the JSON path; export needs an origin", "[cli][geo]") {
+  TempDir dir;
+  const auto plan = hexnav::test::source_dir() / "sim" / "scenarios" / "geo-duebendorf.plan";
+  const auto out = dir / "area.yaml";
+  auto r = run_hexnav({"import", "plan", plan.string(), "--spacing", "100", "--out", out.string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK(r.err.rfind("hexnav import plan: warning: not used: mission.items[0] takeoff (command 22), ", 0) == 0);
+  const auto s = hexnav::load_scenario(out);
+  REQUIRE(s.ok());
+  CHECK(s->name == "area");
+  CHECK(s->origin.has_value());
+
+  // A waypoint whose params lost their latitude: exit 2, the path named, no file.
+  std::string text = hexnav::test::read_text(plan);
+  text = replace_once(text, "\"params\": [0, 0, 0, null, 47.40600, 8.66500, 80]", "\"params\": [0, 0, 0, null, null, 8.66500, 80]");
+  const auto bad = dir / "bad.plan";
+  std::ofstream(bad) << text;
+  const auto bad_out = dir / "bad.yaml";
+  r = run_hexnav({"import", "plan", bad.string(), "--spacing", "100", "--out", bad_out.string()});
+  CHECK(r.status == 2);
+  CHECK(r.err == bad.string() + ": mission.items[3].params[4]: must be the waypoint's latitude in degrees, got null\n");
+  CHECK_FALSE(std::filesystem::exists(bad_out));
+  r = run_hexnav({"import", "plan", plan.string(), "--out", bad_out.string()});
+  CHECK(r.status == 2);  // --spacing is required
+
+  // export: the plan of a scenario with an origin; a scenario without one is refused.
+  const auto exp = dir / "export";
+  r = run_hexnav({"export", out.string(), "--out", exp.string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  for (const char* f : {"plan.plan", "mission.geojson", "mission.kml"}) CHECK(std::filesystem::exists(exp / f));
+  const auto plain = dir / "plain.yaml";
+  std::ofstream(plain) << kBase;
+  r = run_hexnav({"export", plain.string(), "--out", (dir / "x").string()});
+  CHECK(r.status == 2);
+  CHECK(r.err.find("the scenario has no origin:") != std::string::npos);
 }
