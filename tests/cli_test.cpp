@@ -530,7 +530,7 @@ TEST_CASE("hexnav experiment table4 writes the table, the pictures and the flown
   CHECK_FALSE(uav_value(*s, "heading_to_goal").has_value());
 }
 
-TEST_CASE("hexnav import plan: one warning line, a bad plan exits 2 naming the JSON path; export needs an origin", "[cli][geo]") {
+TEST_CASE("hexnav import plan: one warning line, a bad plan exits 2 naming the JSON path, export needs an origin", "[cli][geo]") {
   TempDir dir;
   const auto plan = hexnav::test::source_dir() / "sim" / "scenarios" / "geo-duebendorf.plan";
   const auto out = dir / "area.yaml";
