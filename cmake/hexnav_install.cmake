@@ -56,7 +56,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml DESTINATION $
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-multihost.xml
   DESTINATION ${CMAKE_INSTALL_DATADIR}/hexnav COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sim/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hexnav/scenarios
-  COMPONENT runtime FILES_MATCHING PATTERN "*.yaml" PATTERN "*.md")
+  COMPONENT runtime FILES_MATCHING PATTERN "*.yaml" PATTERN "*.plan" PATTERN "*.md")
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs COMPONENT runtime)
 
@@ -123,5 +123,5 @@ set(CPACK_COMPONENT_DEV_DESCRIPTION "hexnav message types and C++ DDS layer (dev
  model it uses, as static libraries with a CMake package: find_package(hexnav) gives
  hexnav::msgs, hexnav::dds and hexnav::common.")
 # What hexnavConfig.cmake's find_dependency calls find, and what the static libraries link.
-set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "cyclonedds-dev (>= 0.10), libyaml-cpp-dev, libssl-dev, cmake (>= 3.25)")
+set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "cyclonedds-dev (>= 0.10), libyaml-cpp-dev, libgeographiclib-dev, libssl-dev, cmake (>= 3.25)")
 include(CPack)

@@ -12,6 +12,8 @@ packages=(
   libbenchmark-dev libspdlog-dev libfmt-dev
   cyclonedds-dev cyclonedds-tools libfcl-dev libccd-dev
   iproute2
+  # WGS84 <-> the map frame (scenario origins, QGroundControl plans, GeoJSON/KML exports).
+  libgeographiclib-dev
   # DDS Security (docs/security.md): the plugins ship in libddsc0debian (cyclonedds-dev pulls it
   # in); openssl makes the credentials, libssl-dev lets the services check them before starting.
   openssl libssl-dev
@@ -23,6 +25,12 @@ packages=(
   # fastddsgen is Java: where no JRE is installed it pulls openjdk-17-jre-headless (~44 MB download).
   libfastrtps-dev libfastcdr-dev fastddsgen
 )
+
+# node and npm for the tests' validators from npm (tests/geo). A machine that has npm already
+# (from Debian or another source) keeps its own.
+if ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
