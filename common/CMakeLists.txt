@@ -59,3 +59,5 @@ endif()
 # hexnav_rt (periodic loops, histograms, percentiles, RT privileges) and hexnav_log (spdlog).
 add_subdirectory(rt)
 add_subdirectory(log)
+# hexnav_mcap: the MCAP writer of the recordings (docs/recording.md).
+add_subdirectory(mcap)

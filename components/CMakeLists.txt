@@ -1,2 +1,3 @@
 add_subdirectory(mission_planner)
 add_subdirectory(executive)
+add_subdirectory(bridge)

@@ -60,6 +60,8 @@ if [[ $what == test ]]; then
     passed=$((passed + n))
   }
   t_all=$SECONDS
+  # tests/web's test-only npm packages, exactly as its package-lock.json pins them.
+  stage "npm ci" npm ci --prefix tests/web --no-audit --no-fund
   stage "ci build" build ci
   stage "ci tests" run_tests ci
   stage "asan build" build asan tests_unit

@@ -22,7 +22,13 @@ packages=(
   # eProsima Fast DDS 2.9 and fastddsgen, which makes its C++ types from idl/ at build time.
   # fastddsgen is Java: where no JRE is installed it pulls openjdk-17-jre-headless (~44 MB download).
   libfastrtps-dev libfastcdr-dev fastddsgen
+  # hexnav-bridge (docs/bridge.md): Boost.Beast (header-only, in libboost-dev) serves the Foxglove
+  # WebSocket protocol and the page; tests/web drives the page in Debian's headless Chromium and
+  # runs its checks on Node (npm installs tests/web's pinned test-only packages).
+  libboost-dev chromium nodejs
 )
+# npm: Debian's own package, unless a Node.js that bundles npm (NodeSource's) is installed.
+command -v npm >/dev/null || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

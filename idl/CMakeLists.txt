@@ -97,3 +97,28 @@ if(HEXNAV_BUILD_TESTS)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros2_types_test.cmake)
   set_tests_properties(ros2_msgs_match_idl ros2_msgs_check_catches_drift PROPERTIES LABELS unit)
 endif()
+
+# hexnav_idl_schemas: the IDL text of each topic's type as one self-contained schema (MCAP
+# recordings and Foxglove channels: `omgidl`), generated from the files above. Plain strings, no
+# DDS: the MCAP side of hexnav links it without Cyclone.
+set(HEXNAV_SCHEMA_TOPICS
+  "hexnav/mission_request|mission_request.idl|MissionRequest"
+  "hexnav/global_path|global_path.idl|GlobalPath"
+  "hexnav/replan_request|replan_request.idl|ReplanRequest"
+  "hexnav/threat_report|threat_report.idl|ThreatReport"
+  "hexnav/vehicle_state|vehicle_state.idl|VehicleState"
+  "hexnav/velocity_command|velocity_command.idl|VelocityCommand"
+  "hexnav/sim_clock|sim_clock.idl|SimClock"
+  "hexnav/executive_status|executive_status.idl|ExecutiveStatus"
+  "hexnav/planner_status|planner_status.idl|PlannerStatus"
+  "hexnav/flight_command|flight_command.idl|FlightCommand")
+string(REPLACE ";" "," _schema_topics_arg "${HEXNAV_SCHEMA_TOPICS}")
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/idl_schemas.cpp
+  COMMAND ${CMAKE_COMMAND} -DIDL_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/idl_schemas.cpp
+          "-DTOPICS=${_schema_topics_arg}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/idl_schemas.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/idl_schemas.cmake ${HEXNAV_IDL_FILES}
+  COMMENT "idl: omgidl schema texts of the topics"
+  VERBATIM)
+add_library(hexnav_idl_schemas STATIC ${CMAKE_CURRENT_BINARY_DIR}/idl_schemas.cpp)
+target_include_directories(hexnav_idl_schemas PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/schemas/include>)
+target_link_libraries(hexnav_idl_schemas PUBLIC hexnav_options)

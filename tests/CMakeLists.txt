@@ -50,6 +50,8 @@ set_tests_properties(package_deb PROPERTIES TIMEOUT 300 LABELS "dds;process")
 add_subdirectory(dds)
 # Fast DDS (another vendor) reading and writing a mission, and the ROS 2 names.
 add_subdirectory(interop)
+# Recordings and the bridge checked by the MCAP and Foxglove projects' own code (Node, Chromium).
+add_subdirectory(web)
 
 # The repository stands on its own: no file points at notes outside it (docs/platform.md etc.).
 add_test(NAME self_contained

@@ -1,5 +1,7 @@
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <memory>
 #include <string>
 
@@ -8,6 +10,7 @@
 #include "hexnav/flight/fleet.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/flight/report.hpp"
+#include "fly_record.hpp"
 #include "support.hpp"
 
 namespace hexnav::cli {
@@ -21,6 +24,7 @@ struct FlyOptions {
   std::string planner = "icaco";
   double max_time_s = 0.0;
   double popup_guard_m = 0.0;
+  std::string record;  // --record FILE.mcap (docs/recording.md)
 };
 
 int run_fly(const FlyOptions& o) {
@@ -30,6 +34,7 @@ int run_fly(const FlyOptions& o) {
     return kExitBadInput;
   }
   const Scenario& sc = *s;
+  if (!o.record.empty() && sc.is_fleet()) throw UsageError("--record: a fleet scenario (vehicles:) is not recorded by hexnav fly yet");
   const auto exec = executive::ExecutiveConfig::from_overrides(sc.uav, sc.source);
   if (!exec) {
     std::fprintf(stderr, "%s\n", exec.error().to_string().c_str());
@@ -75,6 +80,18 @@ int run_fly(const FlyOptions& o) {
     return kExitBadInput;
   }
   std::fputs(flight::outputs_text(out).c_str(), stdout);
+  if (!o.record.empty()) {
+    // The scenario file's text, as hexnav-sim's ground station sends it (it was just loaded).
+    std::ifstream in(o.scenario, std::ios::binary);
+    std::ostringstream yaml;
+    yaml << in.rdbuf();
+    const auto n = record_flight(o.record, sc, yaml.str(), *r, o.seed, o.planner == "exact");
+    if (!n) {
+      std::fprintf(stderr, "%s\n", n.error().to_string().c_str());
+      return kExitBadInput;
+    }
+    std::fprintf(stdout, "  recorded    %s (%llu messages)\n", o.record.c_str(), static_cast<unsigned long long>(*n));
+  }
   return r->reached && r->violations == 0 ? kExitOk : kExitNoPath;
 }
 
@@ -96,6 +113,8 @@ Command add_fly_command(CLI::App& app) {
                   "Defer a pop-up while the vehicle is within its radius plus this many metres (default 0: off, "
                   "every pop-up appears at its appear_s; docs/flight.md#pop-ups)")
       ->check(CLI::Range(0.0, 1e6));
+  sub->add_option("--record", o->record,
+                  "Also write the flight as hexnav's DDS topics into FILE.mcap (Foxglove replays it; docs/recording.md)");
   return {sub, [o] { return run_fly(*o); }};
 }
 

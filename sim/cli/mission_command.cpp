@@ -20,6 +20,7 @@
 #include "hexnav/common/child_process.hpp"
 #include "hexnav/common/param_cli.hpp"
 #include "hexnav/common/scenario.hpp"
+#include "hexnav/bridge/recorder.hpp"
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/security.hpp"
 #include "hexnav/executive/executive.hpp"
@@ -47,6 +48,7 @@ struct MissionOptions {
   int loss_permille = 0;   // --loss: injected packet loss, built-in loopback config only
   bool ros2_names = false; // --ros2-names to all three services
   double replan_deadline_ms = 0.0;  // MissionRequest.replan_deadline_ms (0: the planner's default)
+  std::string record;      // --record FILE.mcap: every topic, recorded (docs/recording.md)
 };
 
 std::atomic<int> g_signal{0};
@@ -113,12 +115,16 @@ struct ThrowAwayCredentials {
   }
 };
 
-void make_credentials(const fs::path& bin, const fs::path& dir) {
+// The role `hexnav mission --record` records with when secured: it may only read.
+constexpr const char* kRecorderRole = "observer";
+
+void make_credentials(const fs::path& bin, const fs::path& dir, bool with_recorder) {
   const fs::path script = bin / "hexnav-make-credentials";
   if (::access(script.c_str(), X_OK) != 0)
     throw UsageError("cannot find " + script.string() + " (deploy/security/make-credentials.sh, copied there by the build)");
   ChildProcess::Options po;
-  po.args = {"--out", dir.string(), "--days", "1", "--quiet", "--roles", std::string(kRoles[0]) + " " + kRoles[1] + " " + kRoles[2]};
+  po.args = {"--out", dir.string(), "--days", "1", "--quiet", "--roles",
+             std::string(kRoles[0]) + " " + kRoles[1] + " " + kRoles[2] + (with_recorder ? std::string(" ") + kRecorderRole : "")};
   ChildProcess p(script, po);
   const auto st = p.wait_exit(std::chrono::milliseconds(120000));
   if (!st || *st != 0) throw UsageError("could not make throw-away credentials in " + dir.string() + " with " + script.string());
@@ -163,7 +169,7 @@ int run_mission(const MissionOptions& o) {
       std::string tmpl = (fs::temp_directory_path() / "hexnav-secure-XXXXXX").string();
       if (::mkdtemp(tmpl.data()) == nullptr) throw UsageError("cannot create a temporary directory for credentials");
       throw_away.dir = tmpl;
-      make_credentials(bin, throw_away.dir);
+      make_credentials(bin, throw_away.dir, !o.record.empty());
       credentials = throw_away.dir;
     } else {
       credentials = o.secure_dir;
@@ -251,6 +257,27 @@ int run_mission(const MissionOptions& o) {
     v->insert(v->end(), extra.begin(), extra.end());
   }
 
+  // --record: a read-only participant of this process records every topic from before the
+  // services start (secured: the observer role) until the simulator's last clock.
+  std::unique_ptr<bridge::MissionRecorder> recorder;
+  if (!o.record.empty()) {
+    std::optional<dds::Credentials> observer;
+    if (o.secure) {
+      dds::CredentialCheck c = dds::check_credentials(credentials / kRecorderRole);
+      if (!c.credentials) {
+        std::fprintf(stderr, "hexnav mission: --record with --secure: %s\n", c.error.c_str());
+        return kExitBadInput;
+      }
+      observer = std::move(c.credentials);
+    }
+    auto r = bridge::MissionRecorder::start(o.domain, o.record, observer ? &*observer : nullptr);
+    if (!r) {
+      std::fprintf(stderr, "%s\n", r.error().to_string().c_str());
+      return kExitBadInput;
+    }
+    recorder = std::move(*r);
+  }
+
   std::vector<std::unique_ptr<Child>> services;
   std::vector<std::string> log_names{"planner.log"};
   services.push_back(std::make_unique<Child>("hexnav-mission-planner", bin / names[0], planner_args, logs / "planner.log"));
@@ -310,6 +337,15 @@ int run_mission(const MissionOptions& o) {
     }
   }
   const int sim_status = sim.status().value_or(1);
+  if (recorder) {
+    const auto r = recorder->finish(why_stopped.empty() ? 5.0 : 0.5);
+    if (!r) {
+      std::fprintf(stderr, "hexnav mission: --record: %s\n", r.error().to_string().c_str());
+    } else {
+      std::fprintf(stderr, "hexnav mission: recorded %llu messages into %s%s\n", static_cast<unsigned long long>(recorder->messages()),
+                   o.record.c_str(), recorder->skipped().empty() ? "" : " (topics this role may not read were left out)");
+    }
+  }
 
   bool clean = true;
   for (auto& c : services) {
@@ -365,6 +401,8 @@ Command add_mission_command(CLI::App& app) {
   sub->add_flag("--ros2-names", o->ros2_names,
                 "The services also publish status and state for ROS 2 (rt/hexnav/..., hexnav_msgs; docs/dds.md#ros-2-names)")
       ->excludes(secure);
+  sub->add_option("--record", o->record,
+                  "Record every hexnav topic into FILE.mcap (raw CDR, omgidl schemas; Foxglove replays it; docs/recording.md)");
   sub->add_flag("--keep-logs", o->keep_logs, "Keep DIR/logs (the services' logs) after a clean run too");
   return {sub, [o, secure] {
             o->secure = secure->count() > 0;

@@ -1,0 +1,13 @@
+# Code nobody at hexnav wrote checks hexnav's recordings, bridge and page (docs/recording.md#tests,
+# docs/bridge.md#tests): Node's test runner with @mcap/core, @foxglove/omgidl-*, @foxglove/ws-protocol,
+# @foxglove/schemas, ajv, and headless Chromium through playwright-core (tests/web/package-lock.json;
+# `npm ci --prefix tests/web`, which deploy/hexnav.sh test runs). Each on its own DDS domain.
+# Without node_modules a test skips (77) and says why.
+foreach(t hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
+  if(NOT TARGET ${t})
+    return()
+  endif()
+endforeach()
+add_test(NAME web_mcap_recording
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh mcap ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 150)
+set_tests_properties(web_mcap_recording PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "web;dds;process")
