@@ -84,7 +84,7 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
       continue;
     }
     dds::Qos rq = d.qos();
-    rq.keep_last(kDepth);
+    rq.keep_all();
     e.reader = dds_create_reader(p.handle(), e.topic, rq.get(), nullptr);
     if (e.reader < 0) {
       skipped_.push_back(std::string(d.name) + ": " + dds_strretcode(e.reader));

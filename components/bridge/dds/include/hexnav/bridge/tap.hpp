@@ -6,8 +6,9 @@
 // `hexnav mission --record` / `hexnav-bridge --record` are built on it. It writes nothing.
 //
 // Readers use each topic's hexnav QoS (so they match its writers; durable topics hand a late
-// joiner their current state) with a deeper history (kDepth per instance), so a tap that takes a
-// little late loses nothing of a stream. A reader DDS Security does not allow (a role without read
+// joiner their current state) with a keep-all history, so a tap that falls behind (a lockstep
+// flight runs 50-100x real time) loses nothing: the samples wait in the reader, the writers are
+// not held back (their own keep-last history decides what they keep). A reader DDS Security does not allow (a role without read
 // permission for the topic) is skipped and named in skipped(); the others run.
 #include <dds/dds.h>
 
@@ -33,7 +34,6 @@ struct TapSample {
 
 class TopicTap {
  public:
-  static constexpr int kDepth = 256;
   // Readers on `topics` (names of hexnav topics; empty: all of them) in participant p.
   TopicTap(const dds::Participant& p, const std::vector<std::string>& topics = {});
   ~TopicTap();

@@ -1,0 +1,225 @@
+#include "hexnav/bridge/bridge_service.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <stdexcept>
+
+#include "hexnav/bridge/scene.hpp"
+#include "hexnav/dds/mission.hpp"
+#include "hexnav/dds/topics.hpp"
+#include "hexnav/msgs/idl_schemas.hpp"
+
+namespace hexnav::bridge {
+
+namespace {
+
+template <class T>
+bool is(const TapSample& s) {
+  return s.topic == dds::TopicTraits<T>::name;
+}
+template <class T>
+const T& as(const TapSample& s) {
+  return *static_cast<const T*>(s.sample);
+}
+
+// Loose JSON schemas of hexnav's own (the objects' top-level fields); the well-known schemas'
+// full definitions are Foxglove's, which tests/web validates every message against.
+std::string json_schema(const char* title, std::initializer_list<const char*> fields) {
+  nlohmann::json props = nlohmann::json::object();
+  for (const char* f : fields) props[f] = nlohmann::json::object();
+  return nlohmann::json{{"title", title}, {"type", "object"}, {"properties", props}}.dump();
+}
+
+const char* mode_name(int m) {
+  static const char* kNames[] = {"idle", "following", "avoiding", "holding", "arrived", "aborted"};
+  return m >= 0 && m < 6 ? kNames[m] : "unknown";
+}
+
+// The instance a durable sample latches under: its key fields.
+std::string instance_key(const TapSample& s) {
+  if (is<hexnav_msg_ThreatReport>(s)) {
+    const auto& t = as<hexnav_msg_ThreatReport>(s);
+    return std::to_string(t.source_id) + "/" + std::to_string(t.threat_id);
+  }
+  // Every other keyed hexnav type has vehicle_id first (uint32 at offset 0 of the C struct).
+  return std::to_string(*static_cast<const std::uint32_t*>(s.sample));
+}
+
+bool durable(std::string_view topic) {
+  return topic == "hexnav/mission_request" || topic == "hexnav/global_path" || topic == "hexnav/replan_request" ||
+         topic == "hexnav/threat_report" || topic == "hexnav/executive_status" || topic == "hexnav/planner_status";
+}
+
+}  // namespace
+
+BridgeService::BridgeService(const BridgeOptions& o) : o_(o) {
+  if (!o_.record.empty()) {
+    auto r = mcap::TopicRecording::open(o_.record);
+    if (!r) throw std::runtime_error(r.error().to_string());
+    recording_.emplace(std::move(*r));
+  }
+  participant_ = std::make_unique<dds::Participant>(static_cast<dds_domainid_t>(o_.domain));
+  tap_ = std::make_unique<TopicTap>(*participant_);
+  std::vector<ChannelInfo> channels;
+  std::uint32_t id = 1;
+  const auto add = [&](std::string topic, std::string enc, std::string name, std::string schema, std::string schema_enc) {
+    channels.push_back({id, std::move(topic), std::move(enc), std::move(name), std::move(schema), std::move(schema_enc)});
+    return id++;
+  };
+  const std::string scene = json_schema("foxglove.SceneUpdate", {"deletions", "entities"});
+  ch_map_ = add("/hexnav/scene/map", "json", "foxglove.SceneUpdate", scene, "jsonschema");
+  ch_threats_ = add("/hexnav/scene/threats", "json", "foxglove.SceneUpdate", scene, "jsonschema");
+  ch_paths_ = add("/hexnav/scene/paths", "json", "foxglove.SceneUpdate", scene, "jsonschema");
+  ch_trails_ = add("/hexnav/scene/trails", "json", "foxglove.SceneUpdate", scene, "jsonschema");
+  ch_tf_ = add("/tf", "json", "foxglove.FrameTransform",
+               json_schema("foxglove.FrameTransform", {"timestamp", "parent_frame_id", "child_frame_id", "translation", "rotation"}),
+               "jsonschema");
+  ch_flight_ = add("/hexnav/flight", "json", "hexnav.FlightStatus",
+                   json_schema("hexnav.FlightStatus", {"vehicle_id", "t_s", "mode", "plan_id", "subpath", "key_nodes", "progress",
+                                                      "clearance_m", "x_m", "y_m", "finished"}),
+                   "jsonschema");
+  for (const std::string& t : tap_->readers()) {
+    const msgs::IdlSchema* s = msgs::idl_schema(t);
+    if (s == nullptr) continue;
+    raw_channel_[t] = add(t, "cdr", std::string(s->type_name), std::string(s->idl), "omgidl");
+  }
+  hub_ = std::make_unique<Hub>(std::move(channels));
+  if (!o_.scenario.empty()) {
+    const Result<Scenario> sc = load_scenario(o_.scenario);
+    if (!sc) throw std::runtime_error(sc.error().to_string());
+    set_map(*sc, 0);
+    map_from_ = o_.scenario;
+  }
+  thread_ = std::thread([this] { run(); });
+}
+
+BridgeService::~BridgeService() { (void)stop(); }
+
+std::optional<std::string> BridgeService::stop() {
+  if (!stop_.exchange(true)) {
+    tap_->wake();
+    if (thread_.joinable()) thread_.join();
+    if (recording_) {
+      if (auto r = recording_->close(); !r) record_error_ = r.error().to_string();
+    }
+  }
+  return record_error_;
+}
+
+BridgeCounters BridgeService::counters() const {
+  std::lock_guard<std::mutex> l(counters_m_);
+  return counters_;
+}
+
+void BridgeService::run() {
+  while (!stop_.load()) tap_->poll(DDS_MSECS(200), [this](const TapSample& s) { on_sample(s); });
+}
+
+void BridgeService::set_map(const Scenario& sc, std::int64_t t_ns) {
+  static const std::string kKey;
+  hub_->publish(ch_map_, static_cast<std::uint64_t>(t_ns), map_scene(sc, t_ns), &kKey);
+}
+
+void BridgeService::publish_flight(std::uint32_t vehicle) {
+  const VehicleView& v = vehicles_[vehicle];
+  const double progress = v.key_nodes > 1 ? std::min(1.0, static_cast<double>(v.subpath) / (v.key_nodes - 1)) : 0.0;
+  const std::string key = std::to_string(vehicle);
+  hub_->publish(ch_flight_, static_cast<std::uint64_t>(v.t_ns),
+                nlohmann::json{{"vehicle_id", vehicle},
+                               {"t_s", static_cast<double>(v.t_ns) / 1e9},
+                               {"mode", mode_name(v.mode)},
+                               {"plan_id", v.plan_id},
+                               {"subpath", v.subpath},
+                               {"key_nodes", v.key_nodes},
+                               {"progress", v.mode == 4 ? 1.0 : progress},
+                               {"clearance_m", v.clearance_m},
+                               {"x_m", v.pos.x},
+                               {"y_m", v.pos.y},
+                               {"finished", v.sim_state == 2}}
+                    .dump(),
+                &key);
+}
+
+void BridgeService::on_sample(const TapSample& s) {
+  const std::uint64_t t = clock_.log_time(s);
+  {
+    std::lock_guard<std::mutex> l(counters_m_);
+    ++counters_.samples;
+  }
+  if (s.valid && recording_ && recording_->write(s.topic, t, publish_time(s, t), s.cdr)) {
+    std::lock_guard<std::mutex> l(counters_m_);
+    ++counters_.recorded;
+  }
+  const auto tns = static_cast<std::int64_t>(t);
+  // Raw CDR, the durable topics latched per instance (a disposal forgets it).
+  if (const auto it = raw_channel_.find(std::string(s.topic)); it != raw_channel_.end()) {
+    const std::string key = instance_key(s);
+    if (s.valid) {
+      hub_->publish(it->second, t, std::string(s.cdr), durable(s.topic) ? &key : nullptr);
+    } else if (s.disposed && durable(s.topic)) {
+      hub_->unlatch(it->second, key);
+    }
+  }
+  if (is<hexnav_msg_ThreatReport>(s)) {
+    const auto& r = as<hexnav_msg_ThreatReport>(s);
+    const std::string key = std::to_string(r.source_id) + "/" + std::to_string(r.threat_id);
+    if (s.valid) {
+      hub_->publish(ch_threats_, t, popup_scene(r.source_id, r.threat_id, r.name, {r.center_m.x_m, r.center_m.y_m}, r.radius_m, tns), &key);
+    } else if (s.disposed) {
+      hub_->publish(ch_threats_, t, popup_deletion(r.source_id, r.threat_id, tns), nullptr, &key);
+    }
+    return;
+  }
+  if (!s.valid) return;
+  if (is<hexnav_msg_MissionRequest>(s)) {
+    const auto& m = as<hexnav_msg_MissionRequest>(s);
+    const Result<Scenario> sc = dds::scenario_from_request(m);
+    if (!sc) {
+      std::lock_guard<std::mutex> l(counters_m_);
+      ++counters_.bad_missions;
+      return;
+    }
+    set_map(*sc, tns);
+    map_from_ = "mission_request";
+  } else if (is<hexnav_msg_GlobalPath>(s)) {
+    const auto& g = as<hexnav_msg_GlobalPath>(s);
+    if (g.status != hexnav_msg_PLAN_OK) return;
+    std::vector<Vec2> pts;
+    for (std::uint32_t i = 0; i < g.key_nodes_m._length; ++i) pts.push_back({g.key_nodes_m._buffer[i].x_m, g.key_nodes_m._buffer[i].y_m});
+    const std::string key = std::to_string(g.vehicle_id);
+    hub_->publish(ch_paths_, t, path_scene(g.vehicle_id, g.plan_id, pts, tns), &key);
+    VehicleView& v = vehicles_[g.vehicle_id];
+    if (g.plan_id >= v.plan_id) v.key_nodes = static_cast<int>(pts.size());
+  } else if (is<hexnav_msg_VehicleState>(s)) {
+    const auto& st = as<hexnav_msg_VehicleState>(s);
+    VehicleView& v = vehicles_[st.vehicle_id];
+    v.pos = {st.x_m, st.y_m};
+    v.t_ns = st.stamp_ns;
+    const std::string key = std::to_string(st.vehicle_id);
+    hub_->publish(ch_tf_, t, frame_transform(st.vehicle_id, v.pos, st.heading_rad, st.stamp_ns), &key);
+    v.trail.push_back(v.pos);
+    if (v.trail.size() > o_.trail_points) v.trail.pop_front();
+    if (v.states++ % o_.trail_every == 0) {
+      const std::vector<Vec2> pts(v.trail.begin(), v.trail.end());
+      hub_->publish(ch_trails_, t, trail_scene(st.vehicle_id, pts, st.stamp_ns), &key);
+      publish_flight(st.vehicle_id);
+    }
+  } else if (is<hexnav_msg_ExecutiveStatus>(s)) {
+    const auto& e = as<hexnav_msg_ExecutiveStatus>(s);
+    VehicleView& v = vehicles_[e.vehicle_id];
+    v.mode = static_cast<int>(e.mode);
+    v.plan_id = e.plan_id;
+    v.subpath = e.subpath;
+    v.clearance_m = e.clearance_m;
+    publish_flight(e.vehicle_id);
+  } else if (is<hexnav_msg_SimClock>(s)) {
+    const auto& c = as<hexnav_msg_SimClock>(s);
+    hub_->publish_time(t);
+    VehicleView& v = vehicles_[c.vehicle_id];
+    const int before = v.sim_state;
+    v.sim_state = static_cast<int>(c.state);
+    if (v.sim_state != before) publish_flight(c.vehicle_id);
+  }
+}
+
+}  // namespace hexnav::bridge

@@ -1,0 +1,104 @@
+// hexnav-bridge: the flight seen from outside (docs/bridge.md). A read-only DDS participant (the
+// observer role when secured) serving the Foxglove WebSocket protocol and hexnav's live page on
+// one port; optionally recording every topic into an MCAP file. Exit status: 0 after
+// SIGINT/SIGTERM or --exit-after, 1 when DDS or the port cannot be set up, 2 for a bad command line.
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <optional>
+#include <string>
+
+#include "hexnav/bridge/bridge_service.hpp"
+#include "hexnav/common/cli11.hpp"
+#include "hexnav/common/stop_signals.hpp"
+#include "hexnav/dds/config.hpp"
+#include "hexnav/dds/security.hpp"
+#include "hexnav/log/log.hpp"
+#include "server/server.hpp"
+
+namespace hexnav::bridge {
+std::string_view page_html();  // web/index.html, embedded at build time
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{"hexnav-bridge: the flight live in Foxglove and in a browser, and recorded as MCAP (docs/bridge.md)."};
+  hexnav::bridge::BridgeOptions bo;
+  hexnav::bridge::ServerOptions so;
+  std::string security;
+  double exit_after_s = 0.0, status_period_s = 10.0;
+  app.add_option("--domain", bo.domain, "DDS domain id of the flight system")->check(CLI::Range(0, 230))->capture_default_str();
+  app.add_option("--port", so.port, "TCP port of the WebSocket and the page (0: any free one, logged)")->capture_default_str();
+  app.add_option("--bind", so.bind, "Address to listen on (loopback by default; 0.0.0.0 for every interface)")->capture_default_str();
+  app.add_option("--record", bo.record, "Record every hexnav topic it reads into FILE.mcap (docs/recording.md)");
+  app.add_option("--scenario", bo.scenario,
+                 "Scenario file for the map when MissionRequest may not be read (the observer role of a secured system)");
+  app.add_option("--queue", so.queue_frames, "Frames queued per client before its oldest are dropped")
+      ->check(CLI::Range(16, 1000000))
+      ->capture_default_str();
+  app.add_option("--status-period", status_period_s, "Seconds between status log lines (clients, frames, drops); 0: none")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
+  app.add_option("--exit-after", exit_after_s, "Exit 0 after this many seconds (0: run until SIGINT or SIGTERM)")
+      ->check(CLI::Range(0.0, 1e9))
+      ->capture_default_str();
+  app.add_option("--security", security,
+                 "DDS Security: the observer role's credentials directory (deploy/security/make-credentials.sh; default "
+                 "$HEXNAV_SECURITY_DIR; neither: plain)");
+  hexnav::log::Options log_options;
+  hexnav::log::add_cli_options(app, log_options);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  hexnav::log::setup(log_options);
+  const auto log = hexnav::log::logger("hexnav-bridge");
+  std::string security_banner;
+  if (auto bad = hexnav::dds::setup_security(security, &security_banner)) {
+    log->error("{}", *bad);
+    return 2;
+  }
+  log->info("{}", security_banner);
+  const hexnav::StopSignals stop_signals;
+  std::optional<hexnav::dds::Domain> dds_domain;
+  std::optional<hexnav::bridge::BridgeService> service;
+  std::optional<hexnav::bridge::Server> server;
+  try {
+    dds_domain = hexnav::dds::open_domain(bo.domain);
+    service.emplace(bo);
+    for (const auto& s : service->skipped()) log->warn("not read (not permitted?): {}", s);
+    server.emplace(service->hub(), so, std::string(hexnav::bridge::page_html()));
+  } catch (const std::exception& e) {
+    log->error("set-up failed: {}", e.what());
+    return 1;
+  }
+  log->info("domain {} ({}); ws://{}:{} ({}), page http://{}:{}/; {} channels{}", bo.domain, hexnav::dds::config_description(),
+            so.bind, server->port(), hexnav::bridge::kSubprotocol, so.bind, server->port(), service->hub().channels().size(),
+            bo.record.empty() ? "" : ", recording into " + bo.record);
+  const auto status = [&] {
+    const auto c = service->counters();
+    auto& hub = service->hub();
+    log->info("status: {} clients, {} DDS samples ({} recorded), {} messages published, {} frames dropped for slow clients",
+              hub.clients(), c.samples, c.recorded, hub.published(), hub.dropped_total());
+  };
+  double waited = 0.0;
+  int sig = 0;
+  for (;;) {
+    double step = status_period_s > 0 ? status_period_s : 3600.0;
+    if (exit_after_s > 0) step = std::min(step, exit_after_s - waited);
+    sig = stop_signals.wait(step);
+    waited += step;
+    if (sig != 0 || (exit_after_s > 0 && waited >= exit_after_s - 1e-9)) break;
+    if (status_period_s > 0) status();
+  }
+  log->info("{}, stopping", sig != 0 ? hexnav::StopSignals::name(sig) : "--exit-after reached");
+  hexnav::StopSignals::exit_watchdog(10.0, "hexnav-bridge", 0);
+  server->stop();
+  const auto err = service->stop();
+  status();
+  if (err) {
+    log->error("--record: {}", *err);
+    return 1;
+  }
+  return 0;
+}

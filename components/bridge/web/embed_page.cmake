@@ -1,0 +1,18 @@
+# Writes OUT: a C++ function returning the text of IN (the bridge's page).
+file(READ ${IN} text)
+if(text MATCHES "\\)hexnavpage\"")
+  message(FATAL_ERROR "${IN}: holds the raw string delimiter )hexnavpage\"")
+endif()
+file(WRITE ${OUT}.tmp "// Generated from components/bridge/web/index.html: do not edit.\n#include <string_view>\nnamespace hexnav::bridge {\n")
+# A raw string literal has a length limit on some compilers: pieces of 8000 bytes.
+string(LENGTH "${text}" n)
+file(APPEND ${OUT}.tmp "static const char kPage[] =\n")
+set(i 0)
+while(i LESS n)
+  string(SUBSTRING "${text}" ${i} 8000 piece)
+  file(APPEND ${OUT}.tmp "R\"hexnavpage(${piece})hexnavpage\"\n")
+  math(EXPR i "${i} + 8000")
+endwhile()
+file(APPEND ${OUT}.tmp ";\nstd::string_view page_html() { return {kPage, sizeof kPage - 1}; }\n}  // namespace hexnav::bridge\n")
+file(COPY_FILE ${OUT}.tmp ${OUT} ONLY_IF_DIFFERENT)
+file(REMOVE ${OUT}.tmp)
