@@ -3,7 +3,7 @@
 # @foxglove/schemas, ajv, and headless Chromium through playwright-core (tests/web/package-lock.json;
 # `npm ci --prefix tests/web`, which deploy/hexnav.sh test runs). Each on its own DDS domain.
 # Without node_modules a test skips (77) and says why.
-foreach(t hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
+foreach(t hexnav hexnav-mission-planner hexnav-executive hexnav-sim hexnav-bridge)
   if(NOT TARGET ${t})
     return()
   endif()
@@ -11,3 +11,6 @@ endforeach()
 add_test(NAME web_mcap_recording
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh mcap ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 150)
 set_tests_properties(web_mcap_recording PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "web;dds;process")
+add_test(NAME web_bridge_foxglove
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh bridge ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 151)
+set_tests_properties(web_bridge_foxglove PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "web;dds;process")

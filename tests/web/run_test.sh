@@ -25,6 +25,11 @@ case $mode in
     HEXNAV_MISSION_MCAP=$work/mission.mcap HEXNAV_MISSION_TRAJECTORY=$work/mission/trajectory.csv \
       node --test "$web/mcap.test.js"
     ;;
+  bridge)
+    "$bin/hexnav" fly "$scenario" --out "$work/fly" > "$work/fly.txt"
+    HEXNAV_BIN=$bin HEXNAV_SCENARIO=$scenario HEXNAV_DOMAIN=$domain HEXNAV_WORK=$work \
+    HEXNAV_FLY_TRAJECTORY=$work/fly/trajectory.csv node --test "$web/bridge.test.js"
+    ;;
   *)
     echo "run_test.sh: unknown mode $mode" >&2
     exit 2
