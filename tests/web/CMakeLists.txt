@@ -14,3 +14,8 @@ set_tests_properties(web_mcap_recording PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3
 add_test(NAME web_bridge_foxglove
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh bridge ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 151)
 set_tests_properties(web_bridge_foxglove PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "web;dds;process")
+# The page in headless Chromium; the screenshots land in the build tree (web-page.png, web-page-end.png).
+add_test(NAME web_bridge_page
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh page ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 152)
+set_tests_properties(web_bridge_page PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "web;dds;process"
+  ENVIRONMENT "HEXNAV_SCREENSHOT=${CMAKE_BINARY_DIR}/web-page.png")

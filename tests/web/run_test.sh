@@ -30,6 +30,11 @@ case $mode in
     HEXNAV_BIN=$bin HEXNAV_SCENARIO=$scenario HEXNAV_DOMAIN=$domain HEXNAV_WORK=$work \
     HEXNAV_FLY_TRAJECTORY=$work/fly/trajectory.csv node --test "$web/bridge.test.js"
     ;;
+  page)
+    [[ -x ${HEXNAV_CHROMIUM:-/usr/bin/chromium} ]] || { echo "tests/web: no Chromium at ${HEXNAV_CHROMIUM:-/usr/bin/chromium}" >&2; exit 77; }
+    HEXNAV_BIN=$bin HEXNAV_SCENARIO=$scenario HEXNAV_DOMAIN=$domain HEXNAV_WORK=$work \
+    HEXNAV_SCREENSHOT=${HEXNAV_SCREENSHOT:-$bin/../web-page.png} node --test "$web/page.test.js"
+    ;;
   *)
     echo "run_test.sh: unknown mode $mode" >&2
     exit 2
