@@ -18,7 +18,7 @@ set(HEXNAV_INSTALL_CONFDIR /etc/hexnav CACHE PATH "Where the services' settings 
 set(HEXNAV_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hexnav)
 
 # What `deploy/hexnav.sh run` builds and the runtime package ships: no tests, no benchmarks.
-set(HEXNAV_PROGRAMS hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
+set(HEXNAV_PROGRAMS hexnav hexnav-mission-planner hexnav-executive hexnav-sim hexnav-bridge)
 add_custom_target(hexnav_programs)
 add_dependencies(hexnav_programs ${HEXNAV_PROGRAMS})
 
@@ -32,7 +32,7 @@ install(PROGRAMS ${PROJECT_SOURCE_DIR}/deploy/security/make-credentials.sh DESTI
 # scenarios in /etc/hexnav/scenarios); the installed copies name this install's: the binaries in
 # PREFIX/bin and the library in PREFIX/share/hexnav/scenarios. Rewritten at install time, when the
 # prefix is known (cmake --install --prefix, or cpack's /usr).
-set(_units hexnav-mission-planner.service hexnav-executive.service hexnav-sim@.service)
+set(_units hexnav-mission-planner.service hexnav-executive.service hexnav-sim@.service hexnav-bridge.service)
 install(CODE "
   set(_bindir \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
   set(_scen \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/hexnav/scenarios\")

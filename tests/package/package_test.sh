@@ -33,7 +33,7 @@ dpkg-deb -c "$rt" | awk '{print $6}' | sed 's#^\./#/#' >"$work/rt.list"
 dpkg-deb -c "$dev" | awk '{print $6}' | sed 's#^\./#/#' >"$work/dev.list"
 want_rt=(
   /usr/bin/hexnav /usr/bin/hexnav-mission-planner /usr/bin/hexnav-executive /usr/bin/hexnav-sim
-  /usr/bin/hexnav-make-credentials
+  /usr/bin/hexnav-bridge /usr/bin/hexnav-make-credentials /usr/lib/systemd/system/hexnav-bridge.service
   /usr/lib/systemd/system/hexnav-mission-planner.service /usr/lib/systemd/system/hexnav-executive.service
   /usr/lib/systemd/system/hexnav-sim@.service
   /etc/hexnav/hexnav.env /etc/hexnav/cyclonedds.xml
@@ -78,7 +78,7 @@ out=$work/plan
 "$root/usr/bin/hexnav" plan "$root/usr/share/hexnav/scenarios/u-trap-20.yaml" --json "$out.json" >"$work/plan.log" 2>&1 ||
   { cat "$work/plan.log"; fail "staged hexnav plan"; }
 grep -q '"cost"' "$out.json" || { head -c 400 "$out.json"; fail "staged hexnav plan wrote no cost to $out.json"; }
-for b in hexnav hexnav-mission-planner hexnav-executive hexnav-sim hexnav-make-credentials; do
+for b in hexnav hexnav-mission-planner hexnav-executive hexnav-sim hexnav-bridge hexnav-make-credentials; do
   "$root/usr/bin/$b" --help >"$work/$b.help" 2>&1 || { cat "$work/$b.help"; fail "staged $b --help"; }
   [[ -s $work/$b.help ]] || fail "staged $b --help printed nothing"
 done
