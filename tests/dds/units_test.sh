@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The service units' command lines are real: each ExecStart of deploy/systemd/, with the
 # environment of deploy/systemd/hexnav.env and the binaries of this build, starts and parses.
-# Planner and executive run for 3 s (--exit-after) and must exit 0; the simulator, with no
+# Planner, executive and bridge run for 3 s (--exit-after) and must exit 0; the simulator, with no
 # planner to answer it, must fail for that reason (exit 1), not for its command line (exit 2).
 #
 #   tests/dds/units_test.sh BIN_DIR SOURCE_DIR DOMAIN
@@ -30,8 +30,9 @@ grep -q '^HEXNAV_DOMAIN=' "$src/deploy/systemd/hexnav.env"
 grep -q '^HEXNAV_VEHICLE_ID=' "$src/deploy/systemd/hexnav.env"
 grep -q '^CYCLONEDDS_URI=' "$src/deploy/systemd/hexnav.env"
 
-for unit in hexnav-mission-planner.service hexnav-executive.service; do
+for unit in hexnav-mission-planner.service hexnav-executive.service hexnav-bridge.service; do
   cmd=$(exec_start "$unit")
+  cmd=${cmd//--port 8765/--port 0}  # the bridge: any free port, so no other listener can collide
   echo "units_test: $unit: $cmd --exit-after 3"
   # The executive's unit asks for SCHED_FIFO; whether it gets it depends on the machine, and it
   # runs either way (saying so).
