@@ -22,3 +22,8 @@ target_include_directories(hexnav_bench_fleet PRIVATE ${PROJECT_SOURCE_DIR}/test
 # components/mission_planner/bench, because it links the scenario generator (sim/scengen).
 add_executable(hexnav_bench_planner_scale planner_scale.cpp)
 target_link_libraries(hexnav_bench_planner_scale PRIVATE hexnav_mission_planner_core hexnav_scengen hexnav_options)
+
+# `hexnav_bench_bridge_feed VEHICLES HZ SECONDS DOMAIN`: the source of tests/bench/bridge_bench.sh
+# (VehicleState stamped with the wall clock, for hexnav-bridge's latency; docs/bridge.md#benchmarks).
+add_executable(hexnav_bench_bridge_feed bridge_feed.cpp)
+target_link_libraries(hexnav_bench_bridge_feed PRIVATE hexnav_dds hexnav_options)
