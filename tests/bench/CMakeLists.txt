@@ -25,5 +25,8 @@ target_link_libraries(hexnav_bench_planner_scale PRIVATE hexnav_mission_planner_
 
 # `hexnav_bench_bridge_feed VEHICLES HZ SECONDS DOMAIN`: the source of tests/bench/bridge_bench.sh
 # (VehicleState stamped with the wall clock, for hexnav-bridge's latency; docs/bridge.md#benchmarks).
-add_executable(hexnav_bench_bridge_feed bridge_feed.cpp)
-target_link_libraries(hexnav_bench_bridge_feed PRIVATE hexnav_dds hexnav_options)
+# tests/web defines it first when the tests are built (its secured test runs it too).
+if(NOT TARGET hexnav_bench_bridge_feed)
+  add_executable(hexnav_bench_bridge_feed bridge_feed.cpp)
+  target_link_libraries(hexnav_bench_bridge_feed PRIVATE hexnav_dds hexnav_options)
+endif()

@@ -2,7 +2,8 @@
 // (docs/bridge.md#benchmarks). Writes VehicleState for VEHICLES vehicles at HZ on absolute
 // deadlines for SECONDS, each sample's stamp_ns the CLOCK_REALTIME time of its write, so a client
 // of hexnav-bridge computes DDS sample -> WebSocket frame latency from the FrameTransform's
-// timestamp. The vehicles fly circles. Prints how many it wrote.
+// timestamp. The vehicles fly circles. Prints how many it wrote. Secured with $HEXNAV_SECURITY_DIR
+// when set (tests/web's secured test runs it as the observer, whose writer must be refused: exit 1).
 #include <time.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/security.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 5) {
@@ -26,10 +28,24 @@ int main(int argc, char** argv) {
     return 2;
   }
   using namespace hexnav::dds;
+  std::string banner;
+  if (auto bad = setup_security("", &banner)) {
+    std::fprintf(stderr, "hexnav_bench_bridge_feed: %s\n", bad->c_str());
+    return 2;
+  }
   const auto dom = open_domain(domain);
-  Participant p(domain);
-  Topic<hexnav_msg_VehicleState> topic(p, profile::vehicle_state());
-  Writer<hexnav_msg_VehicleState> w(p, topic, profile::vehicle_state());
+  std::optional<Participant> p;
+  std::optional<Topic<hexnav_msg_VehicleState>> topic;
+  std::optional<Writer<hexnav_msg_VehicleState>> writer;
+  try {
+    p.emplace(domain);
+    topic.emplace(*p, profile::vehicle_state());
+    writer.emplace(*p, *topic, profile::vehicle_state());
+  } catch (const DdsError& e) {
+    std::fprintf(stderr, "hexnav_bench_bridge_feed: cannot write VehicleState (%s): %s\n", banner.c_str(), e.what());
+    return 1;
+  }
+  auto& w = *writer;
   w.wait_for_readers(1, DDS_SECS(10));
   const long period_ns = static_cast<long>(1e9 / hz);
   timespec next{};

@@ -19,3 +19,10 @@ add_test(NAME web_bridge_page
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh page ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 152)
 set_tests_properties(web_bridge_page PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "web;dds;process"
   ENVIRONMENT "HEXNAV_SCREENSHOT=${CMAKE_BINARY_DIR}/web-page.png")
+# Secured: hexnav-bridge as the observer role beside a secured mission (credentials made for the test).
+# hexnav_bench_bridge_feed (tests/bench/bridge_feed.cpp) is the writer the observer must be refused.
+add_executable(hexnav_bench_bridge_feed ${CMAKE_SOURCE_DIR}/tests/bench/bridge_feed.cpp)
+target_link_libraries(hexnav_bench_bridge_feed PRIVATE hexnav_dds hexnav_options)
+add_test(NAME web_bridge_secured
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh secured ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 153)
+set_tests_properties(web_bridge_secured PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "web;dds;process")

@@ -3,6 +3,7 @@
 #   run_test.sh mcap   BIN_DIR SOURCE_DIR DOMAIN   hexnav fly/mission --record, read by @mcap/core + omgidl
 #   run_test.sh bridge BIN_DIR SOURCE_DIR DOMAIN   hexnav-bridge during a lockstep mission (ws-protocol client)
 #   run_test.sh page   BIN_DIR SOURCE_DIR DOMAIN   the bridge's page in headless Chromium
+#   run_test.sh secured BIN_DIR SOURCE_DIR DOMAIN  the observer-role bridge beside a secured mission
 # The npm packages come from tests/web/package-lock.json (`npm ci` there; deploy/hexnav.sh test does
 # it); without them the test is skipped (77) saying so.
 set -euo pipefail
@@ -29,6 +30,12 @@ case $mode in
     "$bin/hexnav" fly "$scenario" --out "$work/fly" > "$work/fly.txt"
     HEXNAV_BIN=$bin HEXNAV_SCENARIO=$scenario HEXNAV_DOMAIN=$domain HEXNAV_WORK=$work \
     HEXNAV_FLY_TRAJECTORY=$work/fly/trajectory.csv node --test "$web/bridge.test.js"
+    ;;
+  secured)
+    "$bin/hexnav" fly "$scenario" --out "$work/fly" > "$work/fly.txt"
+    "$bin/hexnav-make-credentials" --out "$work/cred" --days 1 --quiet --roles "mission-planner executive-1 sim-1 observer"
+    HEXNAV_BIN=$bin HEXNAV_SCENARIO=$scenario HEXNAV_DOMAIN=$domain HEXNAV_WORK=$work HEXNAV_CREDENTIALS=$work/cred \
+      node --test "$web/bridge_secured.test.js"
     ;;
   page)
     [[ -x ${HEXNAV_CHROMIUM:-/usr/bin/chromium} ]] || { echo "tests/web: no Chromium at ${HEXNAV_CHROMIUM:-/usr/bin/chromium}" >&2; exit 77; }
