@@ -38,6 +38,7 @@ endif()
 #   long         takes minutes in an optimised build (the random-mission tier)
 #   alloc        replaces malloc/operator new to count allocations: cannot run under a sanitizer,
 #                whose runtime owns the allocator (the sanitizer presets exclude it)
+#   web          tests/web (Node + the MCAP / Foxglove packages, headless Chromium; add_test scripts)
 function(hexnav_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT HEXNAV_BUILD_TESTS)
