@@ -78,8 +78,10 @@ int main(int argc, char** argv) {
   const auto status = [&] {
     const auto c = service->counters();
     auto& hub = service->hub();
-    log->info("status: {} clients, {} DDS samples ({} recorded), {} messages published, {} frames dropped for slow clients",
-              hub.clients(), c.samples, c.recorded, hub.published(), hub.dropped_total());
+    log->info("status: {} clients, {} DDS samples ({} recorded), {} messages published, {} frames dropped for slow clients, "
+              "{} samples rejected{}",
+              hub.clients(), c.samples, c.recorded, hub.published(), hub.dropped_total(), c.rejected,
+              c.last_error.empty() ? "" : " (last: " + c.last_error + ")");
   };
   double waited = 0.0;
   int sig = 0;

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "hexnav/bridge/scene.hpp"
@@ -140,6 +141,12 @@ void BridgeService::publish_flight(std::uint32_t vehicle) {
                 &key);
 }
 
+void BridgeService::reject(std::string why) {
+  std::lock_guard<std::mutex> l(counters_m_);
+  ++counters_.rejected;
+  counters_.last_error = std::move(why);
+}
+
 void BridgeService::on_sample(const TapSample& s) {
   const std::uint64_t t = clock_.log_time(s);
   {
@@ -163,6 +170,11 @@ void BridgeService::on_sample(const TapSample& s) {
   if (is<hexnav_msg_ThreatReport>(s)) {
     const auto& r = as<hexnav_msg_ThreatReport>(s);
     const std::string key = std::to_string(r.source_id) + "/" + std::to_string(r.threat_id);
+    if (s.valid && !(std::isfinite(r.center_m.x_m) && std::isfinite(r.center_m.y_m) && std::isfinite(r.radius_m) && r.radius_m > 0)) {
+      reject("threat_report(source " + std::to_string(r.source_id) + ", threat " + std::to_string(r.threat_id) +
+             "): center_m and radius_m must be finite and radius_m > 0");
+      return;
+    }
     if (s.valid) {
       hub_->publish(ch_threats_, t, popup_scene(r.source_id, r.threat_id, r.name, {r.center_m.x_m, r.center_m.y_m}, r.radius_m, tns), &key);
     } else if (s.disposed) {
@@ -175,8 +187,7 @@ void BridgeService::on_sample(const TapSample& s) {
     const auto& m = as<hexnav_msg_MissionRequest>(s);
     const Result<Scenario> sc = dds::scenario_from_request(m);
     if (!sc) {
-      std::lock_guard<std::mutex> l(counters_m_);
-      ++counters_.bad_missions;
+      reject(sc.error().to_string());
       return;
     }
     set_map(*sc, tns);
@@ -185,13 +196,26 @@ void BridgeService::on_sample(const TapSample& s) {
     const auto& g = as<hexnav_msg_GlobalPath>(s);
     if (g.status != hexnav_msg_PLAN_OK) return;
     std::vector<Vec2> pts;
-    for (std::uint32_t i = 0; i < g.key_nodes_m._length; ++i) pts.push_back({g.key_nodes_m._buffer[i].x_m, g.key_nodes_m._buffer[i].y_m});
+    for (std::uint32_t i = 0; i < g.key_nodes_m._length; ++i) {
+      const auto& k = g.key_nodes_m._buffer[i];
+      if (!std::isfinite(k.x_m) || !std::isfinite(k.y_m)) {
+        reject("global_path(vehicle " + std::to_string(g.vehicle_id) + ", plan " + std::to_string(g.plan_id) + ").key_nodes_m[" +
+               std::to_string(i) + "]: not finite");
+        return;
+      }
+      pts.push_back({k.x_m, k.y_m});
+    }
     const std::string key = std::to_string(g.vehicle_id);
     hub_->publish(ch_paths_, t, path_scene(g.vehicle_id, g.plan_id, pts, tns), &key);
     VehicleView& v = vehicles_[g.vehicle_id];
     if (g.plan_id >= v.plan_id) v.key_nodes = static_cast<int>(pts.size());
   } else if (is<hexnav_msg_VehicleState>(s)) {
     const auto& st = as<hexnav_msg_VehicleState>(s);
+    if (!std::isfinite(st.x_m) || !std::isfinite(st.y_m) || !std::isfinite(st.heading_rad)) {
+      reject("vehicle_state(vehicle " + std::to_string(st.vehicle_id) + ", seq " + std::to_string(st.seq) +
+             "): x_m, y_m and heading_rad must be finite");
+      return;
+    }
     VehicleView& v = vehicles_[st.vehicle_id];
     v.pos = {st.x_m, st.y_m};
     v.t_ns = st.stamp_ns;

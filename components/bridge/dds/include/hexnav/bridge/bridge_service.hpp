@@ -33,7 +33,11 @@ struct BridgeOptions {
 };
 
 struct BridgeCounters {
-  std::uint64_t samples = 0, recorded = 0, bad_missions = 0;
+  std::uint64_t samples = 0, recorded = 0;
+  // Samples not drawn (NaN or inf positions, a non-positive radius, a MissionRequest that does
+  // not validate); their raw CDR is still forwarded and recorded as it came.
+  std::uint64_t rejected = 0;
+  std::string last_error;  // the latest rejection: topic, key and field
 };
 
 class BridgeService {
@@ -76,6 +80,7 @@ class BridgeService {
   };
   std::map<std::uint32_t, VehicleView> vehicles_;
   void publish_flight(std::uint32_t vehicle);
+  void reject(std::string why);
   std::thread thread_;
   std::atomic<bool> stop_{false};
   mutable std::mutex counters_m_;

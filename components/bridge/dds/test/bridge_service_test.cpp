@@ -1,0 +1,118 @@
+// BridgeService over DDS in one process: what it draws from samples written here (docs/bridge.md).
+#include "hexnav/bridge/bridge_service.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "hexnav/dds/config.hpp"
+#include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/mission.hpp"
+
+using namespace hexnav;
+
+namespace {
+
+// Every case its own domain id, on loopback.
+constexpr int kDomainBase = 156;
+
+template <class F>
+bool eventually(F&& f, std::chrono::seconds limit = std::chrono::seconds(20)) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (!f()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+std::vector<nlohmann::json> payloads(bridge::Client& c) {
+  std::vector<nlohmann::json> out;
+  for (const auto& f : c.take())
+    if ((*f)[0] == '\x01') out.push_back(nlohmann::json::parse(f->substr(13)));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the bridge rejects a VehicleState with NaN, naming it, and draws the next good one", "[bridge][dds]") {
+  dds::Domain domain(kDomainBase, dds::loopback_config_xml());
+  bridge::BridgeOptions o;
+  o.domain = kDomainBase;
+  bridge::BridgeService svc(o);
+  auto& hub = svc.hub();
+  auto client = hub.connect(1000, nullptr);
+  REQUIRE_FALSE(hub.subscribe(client, 1, *hub.channel_id("/tf")));
+
+  dds::Participant p(domain.id());
+  dds::Topic<hexnav_msg_VehicleState> t(p, dds::profile::vehicle_state());
+  dds::Writer<hexnav_msg_VehicleState> w(p, t, dds::profile::vehicle_state());
+  REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
+  hexnav_msg_VehicleState s{};
+  s.vehicle_id = 3;
+  s.seq = 1;
+  s.x_m = std::numeric_limits<double>::quiet_NaN();
+  REQUIRE(w.write(s) == DDS_RETCODE_OK);
+  s.seq = 2;
+  s.x_m = 5.0;
+  s.y_m = 6.0;
+  s.stamp_ns = 100000000;
+  REQUIRE(w.write(s) == DDS_RETCODE_OK);
+  REQUIRE(eventually([&] { return svc.counters().samples >= 2; }));
+  const auto c = svc.counters();
+  CHECK(c.rejected == 1);
+  CHECK(c.last_error == "vehicle_state(vehicle 3, seq 1): x_m, y_m and heading_rad must be finite");
+  const auto tf = payloads(*client);
+  REQUIRE(tf.size() == 1);
+  CHECK(tf[0]["child_frame_id"] == "vehicle_3");
+  CHECK(tf[0]["translation"]["x"] == 5.0);
+  CHECK(tf[0]["timestamp"]["nsec"] == 100000000);
+  svc.stop();
+}
+
+TEST_CASE("a disposed pop-up is deleted from the scene and no longer latched for a late subscriber", "[bridge][dds]") {
+  dds::Domain domain(kDomainBase + 1, dds::loopback_config_xml());
+  bridge::BridgeOptions o;
+  o.domain = kDomainBase + 1;
+  bridge::BridgeService svc(o);
+  auto& hub = svc.hub();
+  const auto channel = *hub.channel_id("/hexnav/scene/threats");
+  auto early = hub.connect(1000, nullptr);
+  REQUIRE_FALSE(hub.subscribe(early, 1, channel));
+
+  dds::Participant p(domain.id());
+  dds::Topic<hexnav_msg_ThreatReport> t(p, dds::profile::threat_report());
+  dds::Writer<hexnav_msg_ThreatReport> w(p, t, dds::profile::threat_report());
+  REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
+  hexnav_msg_ThreatReport r{};
+  r.source_id = 2;
+  r.threat_id = 7;
+  dds::set_bounded(r.name, "p7");
+  r.center_m = {100.0, 200.0};
+  r.radius_m = 50.0;
+  r.generation = 1;
+  REQUIRE(w.write(r) == DDS_RETCODE_OK);
+  REQUIRE(eventually([&] { return svc.counters().samples >= 1; }));
+  // Latched while it is active.
+  auto mid = hub.connect(1000, nullptr);
+  REQUIRE_FALSE(hub.subscribe(mid, 1, channel));
+  const auto latched = payloads(*mid);
+  REQUIRE(latched.size() == 1);
+  CHECK(latched[0]["entities"][0]["id"] == "popup/2/7");
+
+  REQUIRE(w.dispose(r) == DDS_RETCODE_OK);
+  REQUIRE(eventually([&] { return svc.counters().samples >= 2; }));
+  const auto seen = payloads(*early);
+  REQUIRE(seen.size() == 2);
+  CHECK(seen[0]["entities"][0]["id"] == "popup/2/7");
+  CHECK(seen[1]["deletions"][0]["id"] == "popup/2/7");
+  CHECK(seen[1]["entities"].empty());
+  auto late = hub.connect(1000, nullptr);
+  REQUIRE_FALSE(hub.subscribe(late, 1, channel));
+  CHECK(late->take().empty());
+  svc.stop();
+}
