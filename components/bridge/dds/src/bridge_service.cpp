@@ -148,11 +148,14 @@ void BridgeService::reject(std::string why) {
 }
 
 void BridgeService::on_sample(const TapSample& s) {
+  handle(s);
+  // Counted once handled: a reader of counters() that sees the sample counted sees its messages.
+  std::lock_guard<std::mutex> l(counters_m_);
+  ++counters_.samples;
+}
+
+void BridgeService::handle(const TapSample& s) {
   const std::uint64_t t = clock_.log_time(s);
-  {
-    std::lock_guard<std::mutex> l(counters_m_);
-    ++counters_.samples;
-  }
   if (s.valid && recording_ && recording_->write(s.topic, t, publish_time(s, t), s.cdr)) {
     std::lock_guard<std::mutex> l(counters_m_);
     ++counters_.recorded;

@@ -33,7 +33,8 @@ struct BridgeOptions {
 };
 
 struct BridgeCounters {
-  std::uint64_t samples = 0, recorded = 0;
+  std::uint64_t samples = 0;  // handled: their messages are published once this counts them
+  std::uint64_t recorded = 0;
   // Samples not drawn (NaN or inf positions, a non-positive radius, a MissionRequest that does
   // not validate); their raw CDR is still forwarded and recorded as it came.
   std::uint64_t rejected = 0;
@@ -55,6 +56,7 @@ class BridgeService {
  private:
   void run();
   void on_sample(const TapSample& s);
+  void handle(const TapSample& s);
   void set_map(const Scenario& sc, std::int64_t t_ns);
 
   BridgeOptions o_;
