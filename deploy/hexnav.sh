@@ -60,9 +60,11 @@ if [[ $what == test ]]; then
     passed=$((passed + n))
   }
   t_all=$SECONDS
-  stage "ci build" build ci
+  # tests/web's test-only npm packages, exactly as its package-lock.json pins them.
+  stage "npm ci" npm ci --prefix tests/web --no-audit --no-fund
   # tests/geo: the GeoJSON validator from npm that geo_plan_round_trip uses (pinned by its lockfile).
-  stage "npm geo" npm ci --prefix "$here/tests/geo" --no-audit --no-fund
+  stage "npm geo" npm ci --prefix tests/geo --no-audit --no-fund
+  stage "ci build" build ci
   stage "ci tests" run_tests ci
   stage "asan build" build asan tests_unit
   stage "asan tests" run_tests asan

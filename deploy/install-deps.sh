@@ -24,13 +24,14 @@ packages=(
   # eProsima Fast DDS 2.9 and fastddsgen, which makes its C++ types from idl/ at build time.
   # fastddsgen is Java: where no JRE is installed it pulls openjdk-17-jre-headless (~44 MB download).
   libfastrtps-dev libfastcdr-dev fastddsgen
+  # hexnav-bridge (docs/bridge.md): Boost.Beast (header-only, in libboost-dev) serves the Foxglove
+  # WebSocket protocol and the page; tests/web drives the page in Debian's headless Chromium and
+  # runs its checks on Node (npm installs tests/web's pinned test-only packages).
+  libboost-dev chromium nodejs
 )
+# npm (tests/web, tests/geo: test-only packages pinned by lockfiles): Debian's own package, unless a Node.js that bundles npm (NodeSource's) is installed.
+command -v npm >/dev/null || packages+=(npm)
 
-# node and npm for the tests' validators from npm (tests/geo). A machine that has npm already
-# (from Debian or another source) keeps its own.
-if ! command -v npm >/dev/null; then
-  packages+=(nodejs npm)
-fi
 
 missing=()
 for p in "${packages[@]}"; do
