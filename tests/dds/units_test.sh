@@ -35,7 +35,7 @@ grep -q '^CYCLONEDDS_URI=' "$src/deploy/systemd/hexnav.env"
 # Fail closed (docs/security.md#fail-closed): a unit installed without credentials and without
 # HEXNAV_PLAIN=1 refuses to start, exit 2 (RestartPreventExitStatus=2: not restarted), saying so;
 # one whose drop-in names a missing directory names it.
-for unit in hexnav-mission-planner.service hexnav-executive.service; do  # the restarting ones (the simulator's unit does not restart)
+for unit in hexnav-mission-planner.service hexnav-executive.service hexnav-bridge.service; do  # the restarting ones (the simulator's unit does not restart)
   grep -q '^RestartPreventExitStatus=2' "$src/deploy/systemd/$unit" || { echo "units_test: FAILED: $unit restarts a refusal"; exit 1; }
 done
 for unit in hexnav-mission-planner.service hexnav-executive.service; do
