@@ -14,7 +14,7 @@ set(HEXNAV_IDL_FILES
   exec_mode.idl velocity_command.idl
   cycle_stats.idl hold_reason.idl loop_mode.idl executive_status.idl
   planner_state.idl planner_status.idl
-  clock_mode.idl sim_state.idl sim_clock.idl
+  clock_mode.idl sim_state.idl sky_vehicle.idl sim_clock.idl
   flight_command_kind.idl flight_command.idl)
 list(TRANSFORM HEXNAV_IDL_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # tests/interop runs fastddsgen on them.

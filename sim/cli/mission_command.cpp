@@ -181,15 +181,19 @@ int run_mission(const MissionOptions& o) {
   };
 
   // Cyclone takes XML text in the variable as well as a file URI: without one, loopback only.
-  // Injected loss goes only into hexnav's own loopback config, never into a config of the user's
-  // (which may face a real network): --loss replaces CYCLONEDDS_URI for the three services.
+  // Injected loss: into the built-in loopback config, or after the user's config as a fragment
+  // of its own (Cyclone reads a comma-separated list, the later over the earlier), so the user's
+  // config is flown with loss as it stands; it drops only what the three services send.
   const char* uri = std::getenv("CYCLONEDDS_URI");
   const bool uri_set = uri != nullptr && *uri != '\0';
   if (o.loss_permille > 0) {
-    if (uri_set)
-      std::fprintf(stderr, "hexnav mission: --loss %d: flying on the built-in loopback config with loss, not CYCLONEDDS_URI (%s)\n",
-                   o.loss_permille, uri);
-    ::setenv("CYCLONEDDS_URI", dds::loopback_config_xml(32, o.loss_permille).c_str(), 1);
+    if (uri_set) {
+      std::fprintf(stderr, "hexnav mission: --loss %d: CYCLONEDDS_URI (%s) with Internal/Test/XmitLossiness %d added\n", o.loss_permille, uri,
+                   o.loss_permille);
+      ::setenv("CYCLONEDDS_URI", (std::string(uri) + "," + dds::loss_fragment_xml(o.loss_permille)).c_str(), 1);
+    } else {
+      ::setenv("CYCLONEDDS_URI", dds::loopback_config_xml(32, o.loss_permille).c_str(), 1);
+    }
   } else if (!uri_set) {
     ::setenv("CYCLONEDDS_URI", dds::loopback_config_xml().c_str(), 1);
   }
@@ -359,7 +363,8 @@ Command add_mission_command(CLI::App& app) {
                       ->expected(0, 1);
   sub->add_option("--loss", o->loss_permille,
                   "Drop this many per mille of every DDS packet each service sends (Cyclone's Internal/Test/XmitLossiness), "
-                  "on the built-in loopback config, CYCLONEDDS_URI or not: for tests and benchmarks (docs/dds.md)")
+                  "added to CYCLONEDDS_URI's config when it is set, else to the built-in loopback config: for tests and benchmarks "
+                  "(docs/dds.md)")
       ->check(CLI::Range(0, 500))
       ->capture_default_str();
   sub->add_flag("--ros2-names", o->ros2_names,

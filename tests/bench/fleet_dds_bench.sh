@@ -2,7 +2,10 @@
 # Fleet lockstep wall time over DDS against hexnav fly (docs/hil-sim.md#benchmarks-fleets).
 # Prints numbers; asserts nothing.
 #
-#   tests/bench/fleet_dds_bench.sh [--bin DIR] [--runs N] [SCENARIO ...]
+#   tests/bench/fleet_dds_bench.sh [--bin DIR] [--runs N] [--config builtin|plain] [SCENARIO ...]
+#
+# --config: deploy/cyclonedds-loopback.xml (builtin, the default) or tests/dds/cyclonedds-plain.xml
+# (plain: a user's loopback config with Cyclone's own timing).
 #
 # For each fleet scenario (default: fleet-corridor-2, fleet-cross-4, fleet-terrain-30-8), N runs
 # (default 3) alternating `hexnav fly` and `hexnav mission` (lockstep: one planner, one executive
@@ -17,12 +20,20 @@ while [[ $# -gt 0 ]]; do
   case $1 in
     --bin) bin=${2:?}; shift 2 ;;
     --runs) runs=${2:?}; shift 2 ;;
+    --config)
+      case ${2:?} in
+        builtin) export CYCLONEDDS_URI=file://$here/deploy/cyclonedds-loopback.xml ;;
+        plain) export CYCLONEDDS_URI=file://$here/tests/dds/cyclonedds-plain.xml ;;
+        *) echo "fleet_dds_bench.sh: --config builtin|plain" >&2; exit 2 ;;
+      esac
+      shift 2 ;;
     *) break ;;
   esac
 done
 scenarios=("$@")
 [[ ${#scenarios[@]} -gt 0 ]] || scenarios=(fleet-corridor-2 fleet-cross-4 fleet-terrain-30-8)
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$here/deploy/cyclonedds-loopback.xml}
+echo "(Cyclone config: $CYCLONEDDS_URI)"
 work=$(mktemp -d /tmp/hexnav-fleet-bench-XXXXXX)
 trap 'rm -rf "$work"' EXIT
 

@@ -55,3 +55,15 @@ set_tests_properties(dds_service_units PROPERTIES TIMEOUT 120 LABELS "dds;proces
 add_test(NAME dds_mission_progress_tty
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/progress_tty_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CMAKE_SOURCE_DIR} 71)
 set_tests_properties(dds_mission_progress_tty PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 LABELS "dds;process")
+
+# The lockstep (one vehicle: terrain-30-popups; a fleet: fleet-cross-4), real-time and loss (10 %,
+# lockstep and real time) cases again on a user's plain config (tests/dds/cyclonedds-plain.xml:
+# Cyclone's own timing, as deploy/cyclonedds-multihost.xml): the cases tagged [plain], on domains
+# of their own (210..229; tests/dds/services.hpp).
+foreach(t dds_mission_tests dds_fleet_tests)
+  add_test(NAME ${t}_plain COMMAND ${t} "[plain]")
+  set_tests_properties(${t}_plain PROPERTIES
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+    ENVIRONMENT "HEXNAV_SOURCE_DIR=${CMAKE_SOURCE_DIR};HEXNAV_TEST_DDS_CONFIG=tests/dds/cyclonedds-plain.xml"
+    TIMEOUT 600 LABELS "dds;process")
+endforeach()

@@ -68,29 +68,32 @@ void check_lockstep_under_loss(int domain, int permille) {
   INFO(s.logs());
   CHECK(st == 0);
   CHECK_THAT(read_text(s.dir / "mission.log"), Catch::Contains("packets dropped"));
+  // On a config of the user's, the loss goes into it (not into the built-in config instead).
+  if (other_config()) CHECK_THAT(read_text(s.dir / "mission.log"), Catch::Contains("with Internal/Test/XmitLossiness"));
   const json m = summary(s.dir / "mission");
   CHECK(m.at("replans").get<int>() >= 1);
   const json& d = m.at("dds");
-  // Every tick's command came: repaired by the reliable protocol, not flown on a timeout.
+  // Every tick's command came: by lockstep's hand-over (the tick sent again while its answer is
+  // overdue), not flown on a timeout.
   CHECK(d.at("step_timeouts") == 0);
   CHECK(d.at("commands") == d.at("ticks"));
-  // The loss was real: the simulator's stream writers sent samples again on NACKs.
-  CHECK(d.at("rexmit_bytes").at("vehicle_state").get<long long>() + d.at("rexmit_bytes").at("sim_clock").get<long long>() > 0);
+  // The loss was real: ticks were sent again.
+  CHECK(d.at("resends").get<long>() > 0);
   check_same_flight(s.dir / "mission", s.fly(scen));
 }
 
 }  // namespace
 
-TEST_CASE("a lockstep mission under 10 % packet loss gives hexnav fly's trajectory byte for byte", "[dds][mission][loss]") {
-  check_lockstep_under_loss(131, 100);
+TEST_CASE("a lockstep mission under 10 % packet loss gives hexnav fly's trajectory byte for byte", "[dds][mission][loss][plain]") {
+  check_lockstep_under_loss(test_domain(131, 211), 100);
 }
 
 TEST_CASE("a lockstep mission under 20 % packet loss gives hexnav fly's trajectory byte for byte", "[dds][mission][loss]") {
   check_lockstep_under_loss(132, 200);
 }
 
-TEST_CASE("a real-time flight under 10 % packet loss reaches its goal with no violation", "[dds][mission][loss][realtime]") {
-  Services s(133);
+TEST_CASE("a real-time flight under 10 % packet loss reaches its goal with no violation", "[dds][mission][loss][realtime][plain]") {
+  Services s(test_domain(133, 213));
   const std::string scen = write_short(s.dir.path());
   const int st = fly_mission(s, scen, 100, {"--realtime", "--speed", "10"});
   CHECK(st == 0);  // reached with 0 violations
@@ -99,5 +102,9 @@ TEST_CASE("a real-time flight under 10 % packet loss reaches its goal with no vi
   CHECK(m.at("violations") == 0);
   const json& d = m.at("dds");
   CHECK(d.at("mode") == "realtime");
-  CHECK(d.at("rexmit_bytes").at("vehicle_state").get<long long>() + d.at("rexmit_bytes").at("sim_clock").get<long long>() > 0);
+  // The built-in config repairs a lost state within its 0.5 ms heartbeat, before the next one is
+  // written: retransmits. Cyclone's default timing (the plain config) heartbeats after 100 ms,
+  // when the keep-last-1 writer has long replaced the lost sample: the next state is the repair.
+  if (!other_config())
+    CHECK(d.at("rexmit_bytes").at("vehicle_state").get<long long>() + d.at("rexmit_bytes").at("sim_clock").get<long long>() > 0);
 }

@@ -27,10 +27,10 @@ using nlohmann::json;
 using namespace hexnav::test;
 
 
-TEST_CASE("hexnav mission flies the default scenario over DDS with the trajectory hexnav fly flies", "[dds][mission]") {
-  Services s(61);
+TEST_CASE("hexnav mission flies the default scenario over DDS with the trajectory hexnav fly flies", "[dds][mission][plain]") {
+  Services s(test_domain(61, 210));
   const std::string scen = scenario("terrain-30-popups");
-  Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "61"},
+  Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", std::to_string(s.domain)},
                   s.dir / "mission.log", dds_env());
   const auto st = mission.wait_exit(300s);
   INFO(s.logs() << read_text(s.dir / "mission" / "logs" / "executive.log"));

@@ -33,10 +33,22 @@ inline fs::path source_dir() {
 inline fs::path bin(const std::string& name) { return fs::path(HEXNAV_BIN_DIR) / name; }
 inline std::string scenario(const std::string& name) { return (source_dir() / "sim" / "scenarios" / (name + ".yaml")).string(); }
 
-// Loopback only (docs/platform.md): the test process and every child.
-inline std::map<std::string, std::string> dds_env() {
-  return {{"CYCLONEDDS_URI", "file://" + (source_dir() / "deploy" / "cyclonedds-loopback.xml").string()}};
+// The Cyclone config of the test process and every child: deploy/cyclonedds-loopback.xml, or
+// the file HEXNAV_TEST_DDS_CONFIG names (relative to the source tree): the suite's "plain" runs
+// (CTest *_plain) fly tests/dds/cyclonedds-plain.xml, a user's config with Cyclone's own timing.
+// Loopback only either way (docs/platform.md).
+inline const char* kTestConfigEnv = "HEXNAV_TEST_DDS_CONFIG";
+inline bool other_config() {
+  const char* c = std::getenv(kTestConfigEnv);
+  return c != nullptr && *c != '\0';
 }
+inline std::map<std::string, std::string> dds_env() {
+  const fs::path cfg = other_config() ? source_dir() / std::getenv(kTestConfigEnv) : source_dir() / "deploy" / "cyclonedds-loopback.xml";
+  return {{"CYCLONEDDS_URI", "file://" + cfg.string()}};
+}
+// A case's DDS domain: `builtin` on the default config, `other` when HEXNAV_TEST_DDS_CONFIG is
+// set (the plain runs go beside the default ones under ctest -j: their own domains, 210..229).
+inline int test_domain(int builtin, int other) { return other_config() ? other : builtin; }
 
 struct Services {
   explicit Services(int domain_id) : domain(domain_id) { ::setenv("CYCLONEDDS_URI", dds_env().begin()->second.c_str(), 1); }

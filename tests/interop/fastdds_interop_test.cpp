@@ -176,8 +176,10 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
   const auto commands = r.command.samples();
   REQUIRE(states.size() > 100);
   for (std::size_t i = 1; i < states.size(); ++i) {
-    REQUIRE(states[i].seq() > states[i - 1].seq());
-    REQUIRE(states[i].stamp_ns() > states[i - 1].stamp_ns());
+    // Never back; a state sent again (lockstep's hand-over) is the same sample, seq and stamp.
+    REQUIRE(states[i].seq() >= states[i - 1].seq());
+    REQUIRE(states[i].stamp_ns() >= states[i - 1].stamp_ns());
+    if (states[i].seq() == states[i - 1].seq()) REQUIRE(states[i].stamp_ns() == states[i - 1].stamp_ns());
   }
   for (const auto& v : states) {
     REQUIRE(v.vehicle_id() == 1);
@@ -186,14 +188,16 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
     REQUIRE(v.v_mps() >= 0);
   }
   REQUIRE(clocks.size() > 100);
-  for (std::size_t i = 1; i < clocks.size(); ++i) REQUIRE(clocks[i].tick() > clocks[i - 1].tick());
+  // Never back; the same tick twice when the simulator sent an overdue tick again (lockstep's hand-over).
+  for (std::size_t i = 1; i < clocks.size(); ++i) REQUIRE(clocks[i].tick() >= clocks[i - 1].tick());
   for (const auto& c : clocks) {
     REQUIRE(c.period_ns() == 100'000'000);
     REQUIRE(c.stamp_ns() == static_cast<std::int64_t>(c.tick()) * c.period_ns());
     REQUIRE(c.mission_id() == mission_id);
   }
   REQUIRE(commands.size() > 100);
-  for (std::size_t i = 1; i < commands.size(); ++i) REQUIRE(commands[i].tick() > commands[i - 1].tick());
+  // Never back; an answer sent again for the simulator's repeat carries its tick again.
+  for (std::size_t i = 1; i < commands.size(); ++i) REQUIRE(commands[i].tick() >= commands[i - 1].tick());
   for (const auto& c : commands) {
     REQUIRE(as_int(c.mode()) >= as_int(m::MODE_IDLE));
     REQUIRE(as_int(c.mode()) <= as_int(m::MODE_ABORTED));

@@ -27,6 +27,13 @@ std::string loopback_config_xml(int max_participants, int loss_permille) {
          "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>" + timing + "</Domain></CycloneDDS>";
 }
 
+std::string loss_fragment_xml(int loss_permille) {
+  if (loss_permille < 0 || loss_permille > 1000)
+    throw std::invalid_argument("packet loss " + std::to_string(loss_permille) + " per mille is outside [0, 1000]");
+  return "<CycloneDDS><Domain Id=\"any\"><Internal><Test><XmitLossiness>" + std::to_string(loss_permille) +
+         "</XmitLossiness></Test></Internal></Domain></CycloneDDS>";
+}
+
 namespace {
 bool uri_set() {
   const char* uri = std::getenv("CYCLONEDDS_URI");

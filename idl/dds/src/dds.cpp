@@ -192,6 +192,10 @@ Qos planner_status() {
   return Qos().reliable().transient_local().keep_last(1).liveliness_automatic(kPlannerLease).autodispose(false);
 }
 Qos sim_clock() { return Qos().reliable().volatile_durability().keep_last(1); }
+Qos lockstep_reader(Qos stream) {
+  stream.best_effort();
+  return stream;
+}
 // Commands are events, not state: volatile (a restarted executive does not replay an old ABORT),
 // a few deep so that HOLD then RESUME written at once both arrive.
 Qos flight_command() { return Qos().reliable().volatile_durability().keep_last(8); }

@@ -34,6 +34,7 @@ ClockRun run_lockstep(ClockedFlight& f, const ClockOptions& o, const Log& log, c
   latency.reserve(static_cast<std::size_t>(std::min<long>(o.steps, 2'000'000)));
   Command cmd;  // before the first command: at rest, idle
   int in_a_row = 0;
+  ResendPace pace(o);
   for (long k = 0; k < o.steps; ++k) {
     if (is_set(stop)) {
       run.interrupted = true;
@@ -45,7 +46,9 @@ ClockRun run_lockstep(ClockedFlight& f, const ClockOptions& o, const Log& log, c
     // hold) before this thread is scheduled again after dds_write returns.
     const auto t0 = Clock::now();
     f.publish_tick(k, t);
-    const bool got = wait_for(f, stop, t0 + seconds(o.step_timeout_s), [&] { return f.tick_command().has_value(); });
+    const auto has_command = [&] { return f.tick_command().has_value(); };
+    const bool got = wait_resending([&](Clock::time_point until) { return wait_for(f, stop, until, has_command); }, stop, pace, t0,
+                                    t0 + seconds(o.step_timeout_s), run.resends, [&] { f.resend_tick(); });
     if (got) {
       latency.push_back(us_since(t0));
       in_a_row = 0;

@@ -140,6 +140,9 @@ class FleetMission {
   void sense(double t);
   void publish_states(long k, double dt);
   void publish_clocks(long k, double dt);
+  // Lockstep: the tick again (its answers are overdue): every airborne vehicle's state (another
+  // executive may lack it) and the clocks not yet answered.
+  void resend_tick();
   // The vehicle has left the sky.
   void land(Slot& s, double end_t) {
     s.airborne = false;
@@ -170,11 +173,15 @@ class FleetMission {
   std::vector<flight::ClosestApproach> pairs_;
   std::vector<bool> met_;
   double mission_end_ = 0.0;
+  double flown_until_ = 0.0;  // the end of the last period any vehicle flew (mission time)
   long ticks_ = 0;
   std::vector<double> latency_;
   std::vector<double> jitter_, work_;
   long overruns_ = 0;
   long plan_waits_ = 0;
+  long resends_ = 0;
+  ResendPace pace_{ClockOptions{}};
+  std::vector<hexnav_msg_SkyVehicle> sky_;  // scratch: one vehicle's others in the sky
   double plan_wait_ms_ = 0.0;
   long failsafe_events_ = 0, failsafe_ticks_ = 0;
   std::vector<double> failsafe_engage_ms_, failsafe_brake_s_;
@@ -257,11 +264,32 @@ void FleetMission::publish_states(long k, double dt) {
 
 void FleetMission::publish_clocks(long k, double dt) {
   take();  // the latest plan_id seen goes into each clock
+  const bool lockstep = o_.mode == ClockMode::lockstep;
   for (auto& s : slots_) {
     if (!s->airborne) continue;
     const long local = s->local(k);
-    s->vehicle.expect_tick(o_.mode == ClockMode::lockstep ? local : -1);
-    s->clock.running(local, static_cast<double>(local) * dt, {s->state_seq, sensors_.generation(), s->ground.newest_plan()});
+    s->vehicle.expect_tick(lockstep ? local : -1);
+    // Lockstep: the others in the sky and their states of this tick, which the executive waits
+    // for and flies among (docs/dds.md#lockstep; hexnav fly's fleet: the airborne vehicles).
+    sky_.clear();
+    for (auto& other : slots_) {
+      if (lockstep && other.get() != s.get() && other->airborne) {
+        hexnav_msg_SkyVehicle v{};
+        v.vehicle_id = other->opts.vehicle_id;
+        v.state_seq = other->state_seq;
+        sky_.push_back(v);
+      }
+    }
+    s->clock.running(local, static_cast<double>(local) * dt, {s->state_seq, sensors_.generation(), s->ground.newest_plan(), &sky_});
+  }
+}
+
+void FleetMission::resend_tick() {
+  for (auto& s : slots_) {
+    if (s->airborne) s->vehicle.resend_state();
+  }
+  for (auto& s : slots_) {
+    if (s->airborne && !s->vehicle.tick_command()) s->clock.resend();
   }
 }
 
@@ -293,6 +321,7 @@ void FleetMission::fly(Slot& s, long local, double t, double dt, bool failsafe) 
 }
 
 void FleetMission::truth(double t, double dt) {
+  flown_until_ = std::max(flown_until_, t + dt);
   // Every pair that flew this period, at the closest approach of their segments (hexnav fly's rule).
   const std::size_t n = slots_.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -327,20 +356,17 @@ void FleetMission::run_lockstep(long end_tick, double dt) {
     }
     if (!any) break;
     sense(t);
-    publish_states(k, dt);
-    // Every executive has every airborne vehicle's state of this tick (its others) before any
-    // clock of the tick: DDS orders samples per writer only, and each vehicle has its own.
-    for (auto& s : slots_) {
-      if (s->airborne && !s->vehicle.wait_for_state_acks(static_cast<dds_duration_t>(o_.step_timeout_s * 1e9)))
-        log(who(*s) + ", tick " + std::to_string(k) + ": not every executive acknowledged the state within the step timeout");
-    }
     const auto t0 = Clock::now();
+    publish_states(k, dt);
+    // Each clock names the others in the sky with the state seq written for each: an executive
+    // steps once it has them (DDS orders samples per writer only, and each vehicle has its own).
     publish_clocks(k, dt);
     ++ticks_;
     const auto all_in = [&] {
       return std::all_of(slots_.begin(), slots_.end(), [](const auto& s) { return !s->airborne || s->vehicle.tick_command().has_value(); });
     };
-    const bool got_all = wait_until(t0 + seconds(o_.step_timeout_s), all_in);
+    const bool got_all = wait_resending([&](Clock::time_point until) { return wait_until(until, all_in); }, stop_, pace_, t0,
+                                        t0 + seconds(o_.step_timeout_s), resends_, [&] { resend_tick(); });
     if (got_all) latency_.push_back(us_since(t0));
     if (!got_all && stopped()) {
       interrupted_ = true;
@@ -514,6 +540,9 @@ FleetOutcome FleetMission::run() {
   for (auto& s : slots_) {
     if (!early_end.empty() && s->airborne) s->rec.end(early_end);
   }
+  // A flight that ended early (interrupted, a service not answering) lasted as long as the
+  // vehicles still in the sky flew, not until the last landing.
+  if (!early_end.empty()) mission_end_ = std::max(mission_end_, flown_until_);
   // The end: the threats are gone with the mission, every vehicle has landed, the clocks say so.
   sensors_.dispose_all();
   for (auto& s : slots_) {
@@ -533,6 +562,7 @@ FleetOutcome FleetMission::run() {
   d.ticks = ticks_;
   d.latency_us = percentiles(std::move(latency_));
   d.plan_waits = plan_waits_;
+  d.resends = resends_;
   d.plan_wait_ms = plan_wait_ms_;
   d.threat_reports = sensors_.reports();
   d.jitter_us = percentiles(std::move(jitter_));
@@ -549,6 +579,7 @@ FleetOutcome FleetMission::run() {
     const ExecutiveReport& e = s.ground.executive();
     d.commands += s.commands;
     d.ignored_commands += s.vehicle.ignored_commands();
+    d.duplicate_commands += s.vehicle.duplicate_commands();
     d.step_timeouts += s.step_timeouts;
     d.rexmit_bytes_state += std::max(0LL, s.vehicle.state_rexmit_bytes());
     d.rexmit_bytes_clock += std::max(0LL, s.clock.rexmit_bytes());

@@ -50,6 +50,11 @@ void Mission::publish_tick(long k, double t) {
   if (progress_.due()) show_progress(t);
 }
 
+void Mission::resend_tick() {
+  vehicle_.resend_state();
+  clock_.resend();
+}
+
 void Mission::show_progress(double t) {
   const double left = remaining_along(rec_.key_node_points(), vehicle_.state().position_m);
   const double wall = std::chrono::duration<double>(Clock::now() - flying_since_).count();
@@ -141,6 +146,8 @@ DdsStats Mission::stats(const ClockRun& run) const {
   d.ignored_commands = vehicle_.ignored_commands();
   d.latency_us = run.latency_us;
   d.step_timeouts = run.step_timeouts;
+  d.resends = run.resends;
+  d.duplicate_commands = vehicle_.duplicate_commands();
   d.plan_waits = run.plan_waits;
   d.plan_wait_ms = run.plan_wait_ms;
   d.withheld_states = vehicle_.withheld_states();

@@ -26,6 +26,8 @@ std::string dds_json(const DdsStats& d) {
   j["ignored_commands"] = d.ignored_commands;
   j["latency_us"] = to_json(d.latency_us);
   j["step_timeouts"] = d.step_timeouts;
+  j["resends"] = d.resends;
+  j["duplicate_commands"] = d.duplicate_commands;
   j["plan_waits"] = {{"count", d.plan_waits}, {"total_ms", d.plan_wait_ms}};
   j["withheld_states"] = d.withheld_states;
   j["threat_reports"] = d.threat_reports;
@@ -54,6 +56,7 @@ std::string dds_text(const DdsStats& d) {
   if (d.mode == ClockMode::lockstep) {
     s += fmt::format("state -> command p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us; {} step timeouts; {} plan waits ({:.0f} ms)",
                      d.latency_us.p50, d.latency_us.p99, d.latency_us.max, d.step_timeouts, d.plan_waits, d.plan_wait_ms);
+    if (d.resends > 0) s += fmt::format("; {} ticks sent again", d.resends);
   } else {
     s += fmt::format("loop jitter p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us, {} overruns", d.jitter_us.p50, d.jitter_us.p99,
                      d.jitter_us.max, d.overruns);

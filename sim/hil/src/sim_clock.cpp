@@ -35,7 +35,21 @@ void SimClockWriter::write(long k, double t, hexnav_msg_SimState state, const Ti
   c.state_seq = news.state_seq;
   c.threat_generation = news.threat_generation;
   c.plan_id = news.plan_id;
+  if (news.sky != nullptr) {
+    sky_ = *news.sky;
+  } else {
+    sky_.clear();
+  }
+  c.sky._buffer = sky_.data();
+  c.sky._length = c.sky._maximum = static_cast<std::uint32_t>(sky_.size());
+  c.sky._release = false;
   clocks_.write(c);
+  last_ = c;
+}
+
+void SimClockWriter::resend() {
+  clocks_.write(last_);
+  ++resends_;
 }
 
 void SimClockWriter::wait_for_acks(dds_duration_t timeout) const { dds_wait_for_acks(clocks_.handle(), timeout); }

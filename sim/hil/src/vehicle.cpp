@@ -31,10 +31,11 @@ std::optional<Command> command_of(const hexnav_msg_VelocityCommand& m) {
 Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& limits)
     : o_(o),
       // Real time: the deadline the executive's writer offers must not exceed this (RxO).
+      // Lockstep: best effort (the hand-over sends a lost tick again, docs/dds.md#lockstep).
       commands_(t.participant, t.command,
-                profile::velocity_command(o.mode == ClockMode::realtime && o.deadline_qos
-                                              ? profile::command_deadline(o.command_deadline_s, o.speed)
-                                              : DDS_INFINITY)),
+                o.mode == ClockMode::realtime
+                    ? profile::velocity_command(o.deadline_qos ? profile::command_deadline(o.command_deadline_s, o.speed) : DDS_INFINITY)
+                    : profile::lockstep_reader(profile::velocity_command())),
       states_(t.participant, t.state, profile::vehicle_state()),
       model_(limits) {
   if (o.ros2_names) ros2_states_.enable(t.participant, profile::vehicle_state());
@@ -67,7 +68,14 @@ void Vehicle::take() {
     }
     if (o_.mode == ClockMode::lockstep) {
       if (awaiting_tick_ >= 0 && c->tick == static_cast<std::uint64_t>(awaiting_tick_)) {
-        tick_command_ = c;
+        if (tick_command_) {
+          ++duplicates_;  // this tick's answer sent again: the first one stands
+        } else {
+          tick_command_ = c;
+          kept_seq_ = c->seq;
+        }
+      } else if (kept_seq_ != 0 && c->seq == kept_seq_) {
+        ++duplicates_;  // the last tick's answer sent again: never this tick's
       } else if (awaiting_tick_ >= 0) {
         ++ignored_;  // a late answer to a tick that timed out
       }
@@ -84,6 +92,7 @@ void Vehicle::land() {
 }
 
 std::uint64_t Vehicle::publish_state(double t) {
+  state_written_ = false;
   if (o_.withholds(t)) {
     ++withheld_;
     return 0;
@@ -100,7 +109,13 @@ std::uint64_t Vehicle::publish_state(double t) {
   m.omega_radps = s.omega_radps;
   states_.write(m);
   ros2_states_.write(m);
+  last_state_ = m;
+  state_written_ = true;
   return m.seq;
+}
+
+void Vehicle::resend_state() {
+  if (state_written_) states_.write(last_state_);
 }
 
 }  // namespace hexnav::hil

@@ -3,6 +3,7 @@
 // executive and the planner: things "arrive" on take(), counted in takes, never in wall time.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <functional>
 #include <map>
@@ -36,6 +37,8 @@ class ScriptedFlight final : public ClockedFlight {
     c.cycle_us = 10.0 + static_cast<double>(k);
     return c;
   };
+  // Lockstep: tick k's first writes are lost: its command comes only after lost[k] resends.
+  std::map<long, int> lost;
   // Replan request id -> takes after which its answer (and the request) have come.
   std::map<std::uint32_t, int> answer_after;
   std::map<std::uint32_t, int> request_after;
@@ -54,7 +57,9 @@ class ScriptedFlight final : public ClockedFlight {
 
   void take() override {
     ++takes;
-    if (awaited_ >= 0 && !tick_cmd_ && skip.count(awaited_) == 0 && answered_tick_ != awaited_) {
+    const auto l = lost.find(awaited_);
+    const bool still_lost = l != lost.end() && resends_of(awaited_) < l->second;
+    if (awaited_ >= 0 && !tick_cmd_ && skip.count(awaited_) == 0 && answered_tick_ != awaited_ && !still_lost) {
       tick_cmd_ = command(awaited_);
       answered_tick_ = awaited_;
     }
@@ -73,6 +78,9 @@ class ScriptedFlight final : public ClockedFlight {
     published_t.push_back(t);
     if (on_publish) on_publish(k);
   }
+  void resend_tick() override { resent.push_back(published.back()); }
+  int resends_of(long k) const { return static_cast<int>(std::count(resent.begin(), resent.end(), k)); }
+  std::vector<long> resent;  // the tick sent again, each time
   bool answered(std::uint32_t id) const override {
     const auto a = answer_after.find(id);
     return a != answer_after.end() && takes >= a->second;
@@ -320,4 +328,33 @@ TEST_CASE("real-time clock: stop ends it as interrupted", "[hil][clock]") {
   CHECK(run.interrupted);
   CHECK(f.published.size() == 3);
   CHECK(f.flown.size() == 2);
+}
+
+TEST_CASE("lockstep clock: an overdue answer makes the clock send the same tick again until it comes, never a new one", "[hil][clock]") {
+  ScriptedFlight f;
+  f.lost = {{1, 1}, {3, 4}};  // tick 1 answered after one resend, tick 3 after four
+  ClockOptions o = lockstep_options(5);
+  o.step_timeout_s = 5.0;  // the resends, not the timeout, bring the answers
+  const ClockRun run = run_lockstep(f, o, {}, nullptr);
+  CHECK(f.published == std::vector<long>{0, 1, 2, 3, 4});  // each tick written once as new
+  CHECK(f.resent == std::vector<long>{1, 3, 3, 3, 3});       // and again only while unanswered
+  CHECK(run.resends == 5);
+  CHECK(run.step_timeouts == 0);
+  REQUIRE(f.flown.size() == 5);
+  for (std::size_t k = 0; k < 5; ++k) CHECK(f.flown[k].c.tick == k);  // every period its own tick's command
+}
+
+TEST_CASE("lockstep clock: an answer that never comes is sent again at growing gaps, then times out", "[hil][clock]") {
+  ScriptedFlight f;
+  f.skip = {0, 1, 2};
+  ClockOptions o = lockstep_options(5);
+  o.step_timeout_s = 0.2;
+  o.resend_first_s = 0.001;
+  o.resend_max_s = 0.02;  // a longer cap than the default, to see the doubling
+  const ClockRun run = run_lockstep(f, o, {}, nullptr);
+  CHECK(run.early_end == "executive not responding");
+  CHECK(run.step_timeouts == 3);
+  // Gaps of 1, 2, 4, 8, 16, then 20 ms (never shorter): at most 15 resends in 200 ms per tick.
+  CHECK(run.resends >= 3);
+  CHECK(run.resends <= 3 * 15);
 }

@@ -56,11 +56,24 @@ void Player::take_threats_and_states() {
     generation_ = std::max(generation_, t.generation);
     if (exec_) exec_->report_popup(t.threat_id, {t.center_m.x_m, t.center_m.y_m}, t.radius_m);
   });
+  // The simulator's hand-over sends an overdue tick again (state and clock, the same samples):
+  // a repeat is no news; a repeat of the tick answered last is answered again, as the executive
+  // service does (docs/dds.md#lockstep).
   states_.take_each([&](const hexnav_msg_VehicleState& s, const dds_sample_info_t& info) {
-    if (info.valid_data) states.push_back(s);
+    if (!info.valid_data) return;
+    if (!states.empty() && s.seq == states.back().seq) {
+      ++repeated_states;
+      return;
+    }
+    states.push_back(s);
   });
   clocks_.take_each([&](const hexnav_msg_SimClock& c, const dds_sample_info_t& info) {
     if (!info.valid_data) return;
+    if (!clocks.empty() && c.tick == clocks.back().tick && c.state == clocks.back().state) {
+      ++repeated_clocks;
+      if (last_command_ && last_command_->tick == c.tick) commands_.write(*last_command_);
+      return;
+    }
     clocks.push_back(c);
     pending_.push_back(c);
   });
@@ -180,6 +193,7 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
   if (k == cfg_.delay_tick) held_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - hold_start).count();
   if (cfg_.skip_ticks.count(k) == 0) {
     commands_.write(m);
+    last_command_ = m;
     answered.push_back(k);
   }
   if (replan) {

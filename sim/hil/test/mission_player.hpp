@@ -78,6 +78,8 @@ class Player {
   std::vector<hexnav_msg_SimClock> clocks;
   std::vector<hexnav_msg_VehicleState> states;
   std::vector<long> answered;
+  int repeated_clocks = 0;  // ticks the simulator sent again (not new ticks)
+  int repeated_states = 0;
   int threat_reports = 0;
   int threat_disposals = 0;
   bool clock_ran_ahead = false;  // a tick came while the previous one's command was held back
@@ -139,6 +141,7 @@ class Player {
   std::uint64_t generation_ = 0;
   std::uint64_t command_seq_ = 0;
   std::vector<hexnav_msg_SimClock> pending_;
+  std::optional<hexnav_msg_VelocityCommand> last_command_;  // the last answer written
 };
 
 }  // namespace hexnav::hil::test

@@ -48,6 +48,14 @@ void InputStage::set_error(ErrorText& kind_error, const ErrorText& text) noexcep
   last_error_ = text;
 }
 
+namespace {
+// Field for field (the struct has padding): the same sample.
+bool same_state(const hexnav_msg_VehicleState& a, const hexnav_msg_VehicleState& b) noexcept {
+  return a.vehicle_id == b.vehicle_id && a.stamp_ns == b.stamp_ns && a.seq == b.seq && a.x_m == b.x_m && a.y_m == b.y_m &&
+         a.heading_rad == b.heading_rad && a.v_mps == b.v_mps && a.omega_radps == b.omega_radps;
+}
+}  // namespace
+
 SeenInputs InputStage::seen() const noexcept {
   SeenInputs s;
   s.state_seq = seen_state_seq_;
@@ -55,6 +63,11 @@ SeenInputs InputStage::seen() const noexcept {
   s.has_mission = current_ != nullptr;
   s.mission_id = current_ != nullptr ? current_->mission_id : 0;
   s.plan_id = seen_plan_id_;
+  for (int i = 0; i < other_count_ && i < kMaxSky; ++i) {
+    const OtherSlot& o = other_slots_[static_cast<std::size_t>(i)];
+    s.others[static_cast<std::size_t>(i)] = {o.id, o.seq};
+    s.others_count = i + 1;
+  }
   return s;
 }
 
@@ -258,6 +271,11 @@ void InputStage::offer_state(const hexnav_msg_VehicleState& m, const dds_sample_
   if (m.vehicle_id != vehicle_id_) return offer_other(m, info);
   if (!info.valid_data) return;
   seen_state_seq_ = std::max(seen_state_seq_, m.seq);
+  // The accepted state again, unchanged (lockstep's hand-over sends a tick again): no news.
+  if (has_state_ && m.seq == state_seq_ && same_state(m, accepted_msg_)) {
+    ++taken_.repeats;
+    return;
+  }
   VehicleState s;
   StateResult res = to_core(m, vehicle_id_, state_seq_, limits_, s);
   if (res.verdict == Verdict::rejected && std::strcmp(res.why.field, "seq") == 0 && restart_.stale(m.seq)) {
@@ -279,6 +297,7 @@ void InputStage::offer_state(const hexnav_msg_VehicleState& m, const dds_sample_
   state_ = s;
   has_state_ = true;
   state_seq_ = m.seq;
+  accepted_msg_ = m;
   // Real time: stamped by arrival on the executive's clock (hosts' clocks are not
   // synchronised). Lockstep: the simulator's mission time, on the tick grid.
   state_stamp_s_ = by_arrival_ ? now_s_ : mission_time_s(m.stamp_ns, period_ns_, period_s_);
@@ -349,6 +368,11 @@ std::span<const OtherVehicle> InputStage::others(double now_s) noexcept {
       o.fresh = false;
     }
     if (now_s - o.v.stamp_s > state_timeout_s_) continue;
+    if (sky_set_) {
+      bool listed = false;
+      for (int j = 0; j < sky_count_; ++j) listed = listed || sky_[static_cast<std::size_t>(j)].vehicle_id == o.id;
+      if (!listed) continue;
+    }
     // In vehicle id order (insertion; at most 31), whatever order DDS delivered them in: the
     // order hexnav fly gives them in for a fleet whose ids ascend in the scenario.
     std::size_t j = n++;

@@ -80,6 +80,9 @@ ClockTick to_clock_tick(const hexnav_msg_SimClock& m) noexcept {
   c.state_seq = m.state_seq;
   c.threat_generation = m.threat_generation;
   c.plan_id = m.plan_id;
+  const std::uint32_t n = std::min<std::uint32_t>(m.sky._length, static_cast<std::uint32_t>(kMaxSky));
+  for (std::uint32_t i = 0; i < n && m.sky._buffer != nullptr; ++i) c.sky[i] = {m.sky._buffer[i].vehicle_id, m.sky._buffer[i].state_seq};
+  c.sky_count = m.sky._buffer != nullptr ? static_cast<int>(n) : 0;
   return c;
 }
 
@@ -91,8 +94,9 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
       realtime_(options.speed) {
   if (auto bad = opts_.validate()) throw std::invalid_argument("executive service options: " + *bad);
   const bool offer_deadline = opts_.deadline_qos && opts_.loop == LoopKind::realtime;
-  dds_ = std::make_unique<Endpoints>(opts_.domain, offer_deadline ? dds::profile::command_deadline(opts_.command_deadline_s, opts_.speed)
-                                                                  : DDS_INFINITY);
+  dds_ = std::make_unique<Endpoints>(opts_.domain,
+                                     offer_deadline ? dds::profile::command_deadline(opts_.command_deadline_s, opts_.speed) : DDS_INFINITY,
+                                     opts_.loop == LoopKind::lockstep, opts_.vehicle_id);
   if (opts_.ros2_names) dds_->ros2_status.enable(dds_->participant, dds::profile::executive_status());
   channel_ = std::make_unique<MissionChannel>();
   events_ = std::make_unique<EventRing>();
@@ -102,7 +106,9 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
   status_period_ns_ = std::max<std::int64_t>(1, to_ns(1.0 / opts_.status_hz));
 
   dds_->loop_ws.attach(dds_->clock_unread, kTokenClock);
-  dds_->loop_ws.attach(dds_->state.data_condition(), kTokenInput);
+  // Lockstep takes states at the ticks only (the sync polls for them): a fleet's every state
+  // waking the loop between ticks would be N wake-ups a tick for nothing.
+  if (opts_.loop != LoopKind::lockstep) dds_->loop_ws.attach(dds_->state.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->path.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->threat.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->flight_command.data_condition(), kTokenInput);
@@ -216,6 +222,12 @@ void ExecutiveService::run_lockstep() noexcept {
       const std::int64_t period_ns = input_->period_ns();
       const double clock_t_s = mission_time_s(c.stamp_ns, period_ns, input_->period_s());
       const LockstepPacer::Decision d = lockstep_.on_clock(c, period_ns);
+      if (d.repeat) {
+        // The simulator asks again: the answer was lost or is late. The same sample again
+        // (same seq and tick: the simulator keeps the first it gets).
+        if (answered_tick_ && dds_->command.write(dds_->command_sample) == DDS_RETCODE_OK) ++resent_commands_;
+        continue;
+      }
       LoopEvent e;
       e.tick = c.tick;
       if (d.finished) {
@@ -244,7 +256,10 @@ void ExecutiveService::run_lockstep() noexcept {
         events_->emit(t);
       }
       const std::int64_t t0 = monotonic_ns();
+      input_->set_sky(c);
+      const std::uint64_t commands_before = commands_;
       tick(c.tick, mission_time_s(c.stamp_ns, input_->period_ns(), input_->period_s()), c.stamp_ns);
+      answered_tick_ = commands_ > commands_before;
       // No deadline in lockstep; a tick that took longer than a control period of wall time
       // would not have kept up in real time.
       if (monotonic_ns() - t0 > input_->period_ns()) stats_.record_overrun(0);
@@ -427,6 +442,7 @@ void ExecutiveService::publish_telemetry() noexcept {
   const Mission* m = input_->mission();
   t.ticks = ticks_;
   t.commands = commands_;
+  t.resent_commands = resent_commands_;
   t.statuses = outbox_->statuses_posted();
   t.mission_id = m != nullptr ? m->mission_id : 0;
   t.plan_id = input_->flown_plan_id();

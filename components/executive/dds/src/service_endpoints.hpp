@@ -12,8 +12,12 @@
 namespace hexnav::executive::adapter {
 
 struct ExecutiveService::Endpoints {
-  Endpoints(dds_domainid_t domain, dds_duration_t command_deadline)
-      : participant(domain),
+  // lockstep: the state and clock readers are best effort (dds::profile::lockstep_reader): the
+  // simulator's hand-over sends a tick again until it is answered, never waiting on Cyclone's
+  // repair (docs/dds.md#lockstep).
+  Endpoints(dds_domainid_t domain, dds_duration_t command_deadline, bool lockstep, std::uint32_t vehicle_id)
+      : own_vehicle(vehicle_id),
+        participant(domain),
         mission_topic(participant, dds::profile::mission_request()),
         mission(participant, mission_topic, dds::profile::mission_request()),
         path_topic(participant, dds::profile::global_path()),
@@ -21,9 +25,10 @@ struct ExecutiveService::Endpoints {
         threat_topic(participant, dds::profile::threat_report()),
         threat(participant, threat_topic, dds::profile::threat_report()),
         state_topic(participant, dds::profile::vehicle_state()),
-        state(participant, state_topic, dds::profile::vehicle_state()),
+        state(participant, state_topic, lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state()),
         clock_topic(participant, dds::profile::sim_clock()),
-        clock(participant, clock_topic, dds::profile::sim_clock()),
+        clock(participant, own_clocks_only(clock_topic, &own_vehicle),
+              lockstep ? dds::profile::lockstep_reader(dds::profile::sim_clock()) : dds::profile::sim_clock()),
         planner_topic(participant, dds::profile::planner_status()),
         planner(participant, planner_topic, dds::profile::planner_status()),
         command_topic(participant, dds::profile::velocity_command()),
@@ -41,8 +46,21 @@ struct ExecutiveService::Endpoints {
         clock_unread(dds::check(dds_create_readcondition(clock.handle(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE |
                                                                                DDS_ANY_INSTANCE_STATE),
                                 "sim_clock")),
-        inputs{path, threat, state, &flight_command} {}
+        inputs{path, threat, state, &flight_command} {
+    dds::reserve(clock_sample->sky, kMaxSky);  // read into without allocating
+  }
 
+  // SimClock of this vehicle only: a fleet's other clocks never reach the reader's history, so
+  // they never wake the loop (a topic filter, set before the reader is created).
+  static bool own_clock(const void* sample, void* id) {
+    return static_cast<const hexnav_msg_SimClock*>(sample)->vehicle_id == *static_cast<const std::uint32_t*>(id);
+  }
+  static const dds::Topic<hexnav_msg_SimClock>& own_clocks_only(const dds::Topic<hexnav_msg_SimClock>& t, std::uint32_t* id) {
+    dds::check(dds_set_topic_filter_and_arg(t.handle(), &own_clock, id), "sim_clock filter");
+    return t;
+  }
+
+  std::uint32_t own_vehicle;
   dds::Participant participant;
   dds::Topic<hexnav_msg_MissionRequest> mission_topic;
   dds::Reader<hexnav_msg_MissionRequest> mission;

@@ -363,3 +363,49 @@ TEST_CASE("input stage: a rejected mission's reason becomes last_error, its coun
   CHECK(s.in.counters().rejected_missions == 1);
   CHECK(s.channel.rejections.collect() != nullptr);  // given back to be freed
 }
+
+TEST_CASE("input stage: the accepted state sent again is no news, the same seq with other fields is still rejected", "[executive][input]") {
+  Stage s;
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  const hexnav_msg_VehicleState st = s.state(4, 400'000'000);
+  s.in.offer_state(st, true);
+  REQUIRE(s.in.state_seq() == 4);
+  s.in.offer_state(st, true);  // lockstep's hand-over: the tick's state again
+  s.in.offer_state(st, true);
+  CHECK(s.in.counters().rejected_states == 0);
+  CHECK(s.in.taken().repeats == 2);
+  hexnav_msg_VehicleState changed = st;
+  changed.x_m += 1.0;  // seq 4 again, other content: not a repeat
+  s.in.offer_state(changed, true);
+  CHECK(s.in.counters().rejected_states == 1);
+  CHECK(s.in.state().position_m.x == st.x_m);
+}
+
+TEST_CASE("input stage: in lockstep the others are exactly the vehicles the clock names", "[executive][input][fleet]") {
+  Stage s;
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  s.in.set_time(20, 2.0);
+  for (std::uint32_t id : {2U, 3U, 4U}) {
+    hexnav_msg_VehicleState m = s.state(1, 2'000'000'000);
+    m.vehicle_id = id;
+    m.x_m = 100.0 * id;
+    s.in.offer_state(m, true);
+  }
+  REQUIRE(s.in.others(2.0).size() == 3);  // no clock yet: every vehicle heard of
+  ClockTick c;
+  c.sky[0] = {4, 1};
+  c.sky[1] = {2, 1};
+  c.sky_count = 2;  // vehicle 3 has landed: its disposal may never come to a best-effort reader
+  s.in.set_sky(c);
+  const auto o = s.in.others(2.0);
+  REQUIRE(o.size() == 2);
+  CHECK(o[0].id == 2);
+  CHECK(o[1].id == 4);
+  c.sky_count = 0;  // alone in the sky
+  s.in.set_sky(c);
+  CHECK(s.in.others(2.0).empty());
+  const SeenInputs seen = s.in.seen();
+  CHECK(seen.others_count == 3);  // what was taken, for the sync: all three
+}

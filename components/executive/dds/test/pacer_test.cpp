@@ -125,6 +125,44 @@ TEST_CASE("lockstep sync rule: the announced state seq, threat generation and pl
   CHECK(synced(c, seen));
 }
 
+TEST_CASE("lockstep pacer: the tick stepped last again is a repeat to answer once more, an older one nothing", "[executive][pacer]") {
+  LockstepPacer p;
+  const ClockTick t4 = running(1, 4);
+  REQUIRE(p.on_clock(t4, 100 * kMs).step);
+  CHECK_FALSE(p.on_clock(t4, 100 * kMs).repeat);  // not stepped yet: not a repeat
+  p.stepped(t4);
+  LockstepPacer::Decision d = p.on_clock(t4, 100 * kMs);
+  CHECK(d.repeat);
+  CHECK_FALSE(d.step);
+  d = p.on_clock(running(1, 3), 100 * kMs);  // an old tick sent again late
+  CHECK_FALSE(d.step);
+  CHECK_FALSE(d.repeat);
+  d = p.on_clock(running(1, 5), 100 * kMs);
+  CHECK(d.step);
+  CHECK_FALSE(d.repeat);
+  CHECK(p.on_clock(running(2, 3), 100 * kMs).step);  // another mission's lower tick is new
+}
+
+TEST_CASE("lockstep sync rule: a fleet's clock waits for every other vehicle's state it names", "[executive][pacer]") {
+  ClockTick c = running(1, 3);
+  c.sky[0] = {2, 10};
+  c.sky[1] = {5, 7};
+  c.sky[2] = {9, 0};  // no state written for it this tick: nothing to wait for
+  c.sky_count = 3;
+  SeenInputs seen;
+  seen.others[0] = {5, 7};
+  seen.others_count = 1;
+  CHECK_FALSE(synced(c, seen));
+  FixedText<160> why;
+  describe_missing(c, seen, why);
+  CHECK(std::string(why.view()) == "vehicle 2 state seq 10 (seen 0) ");
+  seen.others[1] = {2, 9};
+  seen.others_count = 2;
+  CHECK_FALSE(synced(c, seen));
+  seen.others[1] = {2, 10};
+  CHECK(synced(c, seen));
+}
+
 namespace {
 
 // A sync source on a fake clock: inputs appear after `polls_until_seen` polls; wait() advances

@@ -20,6 +20,13 @@ std::string reliability_timing_xml();
 // benchmarks only; `hexnav mission --loss`). Throws std::invalid_argument outside [0, 1000].
 std::string loopback_config_xml(int max_participants = 32, int loss_permille = 0);
 
+// Cyclone's Internal/Test/XmitLossiness alone, as a configuration fragment to follow a user's
+// CYCLONEDDS_URI after a comma (Cyclone reads the list in order, a later source's settings over
+// an earlier one's): every participant of the domain drops that many per mille of the packets it
+// sends, whatever else the user's config says (`hexnav mission --loss`). Throws
+// std::invalid_argument outside [0, 1000].
+std::string loss_fragment_xml(int loss_permille);
+
 // Opens the DDS domain a service runs in. With CYCLONEDDS_URI set, Cyclone reads it and this
 // returns nothing (participants on `id` use that config). Without it, the domain is created
 // in-process from loopback_config_xml(): hexnav never falls back to Cyclone's default of

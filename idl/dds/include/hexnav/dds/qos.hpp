@@ -49,6 +49,12 @@ Qos velocity_command(dds_duration_t deadline = DDS_INFINITY);
 Qos executive_status();  // the executive's writer offers kExecutiveLease
 Qos planner_status();
 Qos sim_clock();
+// A lockstep reader of a stream (vehicle_state, sim_clock, velocity_command): the topic's QoS,
+// best effort. It matches the topic's reliable writers (RxO), receives what arrives at once, in
+// order, and is never held back behind a lost sample waiting for Cyclone's repair: lockstep's
+// own hand-over, keyed by tick, sends a tick's samples again until it is answered
+// (docs/dds.md#lockstep).
+Qos lockstep_reader(Qos stream);
 Qos flight_command();
 // The lease a planner offers on planner_status: readers see it die within this (AUTOMATIC).
 inline constexpr dds_duration_t kPlannerLease = DDS_SECS(2);

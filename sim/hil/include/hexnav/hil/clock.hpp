@@ -7,7 +7,11 @@
 //
 //   lockstep   tick k: publish it, wait for its command (step timeout: fly the previous one
 //              again, three in a row end the mission), wait for the answer to every new replan
-//              request (simulated time stands still), then fly the period.
+//              request (simulated time stands still), then fly the period. The hand-over is the
+//              application's, keyed by tick: while the command is overdue the tick is sent again
+//              (resend_tick: the same samples), 0.5 ms after the write (or 3 times the recent
+//              answer latency, a fleet's), then at doubling gaps up to 2 ms; it never waits on
+//              DDS's repair timing (docs/dds.md#lockstep).
 //   real time  its own absolute deadlines, dt / speed apart (hexnav_rt's PeriodicDeadline, catch
 //              up: the simulated world keeps pace with the wall): at release k >= 1 fly the
 //              period k - 1 with the newest command, then publish tick k; waits for nothing.
@@ -51,6 +55,8 @@ class ClockedFlight {
   virtual const std::optional<Command>& newest_command() const = 0;
   // Tick k at mission time t: the pop-ups due, the vehicle's state, the SimClock.
   virtual void publish_tick(long k, double t) = 0;
+  // Lockstep: the tick last published, again, unchanged (its answer is overdue).
+  virtual void resend_tick() = 0;
   // The planner's answer to replan request `id`, and the request itself, have come.
   virtual bool answered(std::uint32_t id) const = 0;
   virtual bool request_seen(std::uint32_t id) const = 0;
@@ -89,7 +95,53 @@ struct ClockOptions {
   double step_timeout_s = 5.0;   // wall: lockstep wait per tick; real time: longest without a new command
   double plan_timeout_s = 120.0; // wall: lockstep wait for a replan answer
   double command_deadline_s = 0.3; // real time, simulated: no new command this long engages the fail-safe
+  double resend_first_s = 0.0005;  // wall: lockstep, an unanswered tick is sent again at least this long after it was
+  double resend_max_s = 0.002;     // wall: ... and again at gaps doubling up to this
 };
+
+// Lockstep: when an unanswered tick is first sent again: 3 times the recent latency of the
+// answers that came without a resend (an exponential average), at least resend_first_s and at
+// most 50 ms; then at doubling gaps up to resend_max_s or the first gap if that is longer. A
+// fleet's tick (N executives on a few cores) is slower than a lone vehicle's: sending it again
+// before its answers could be in would only add work.
+class ResendPace {
+ public:
+  explicit ResendPace(const ClockOptions& o) : first_(o.resend_first_s), most_(o.resend_max_s) {}
+  double first_s() const { return std::clamp(3.0 * avg_s_, first_, 0.05); }
+  double max_s() const { return std::max(most_, first_s()); }
+  // An answer came latency_s after its tick's first write, with no resend.
+  void answered(double latency_s) { avg_s_ = avg_s_ == 0.0 ? latency_s : 0.9 * avg_s_ + 0.1 * latency_s; }
+
+ private:
+  double first_, most_;
+  double avg_s_ = 0.0;
+};
+
+// Lockstep's hand-over: wait_until(tp) waits for the answer until tp (true: it came); while it
+// has not, the tick is sent again (resend()), pace.first_s() after t0 (its first write), then at
+// doubling gaps up to pace.max_s(), until `deadline`. True when the answer came. Counts resends.
+template <class WaitUntil, class Resend>
+bool wait_resending(WaitUntil wait_until, const std::atomic<bool>* stop, ResendPace& pace, std::chrono::steady_clock::time_point t0,
+                    std::chrono::steady_clock::time_point deadline, long& resends, Resend resend) {
+  using std::chrono::duration_cast;
+  using Dur = std::chrono::steady_clock::duration;
+  Dur gap = duration_cast<Dur>(std::chrono::duration<double>(pace.first_s()));
+  const Dur most = duration_cast<Dur>(std::chrono::duration<double>(pace.max_s()));
+  auto next = t0 + gap;
+  bool again = false;
+  for (;;) {
+    if (wait_until(std::min(next, deadline))) {
+      if (!again) pace.answered(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      return true;
+    }
+    if ((stop != nullptr && stop->load()) || std::chrono::steady_clock::now() >= deadline) return false;
+    resend();
+    ++resends;
+    again = true;
+    gap = std::min(gap * 2, most);
+    next = std::chrono::steady_clock::now() + gap;
+  }
+}
 
 // What a clock loop did (summary.json "dds" and the record's counters).
 struct ClockRun {
@@ -97,6 +149,7 @@ struct ClockRun {
   long fallbacks = 0;                 // of them flagged fallback
   Percentiles latency_us;             // lockstep: tick written -> its command taken
   long step_timeouts = 0;
+  long resends = 0;                   // lockstep: ticks sent again while their answer was overdue
   long plan_waits = 0;
   double plan_wait_ms = 0.0;
   Percentiles jitter_us;              // real time: |wake-up - deadline|

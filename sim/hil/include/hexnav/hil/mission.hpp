@@ -44,6 +44,7 @@ class Mission final : private ClockedFlight {
   const std::optional<Command>& tick_command() const override { return vehicle_.tick_command(); }
   const std::optional<Command>& newest_command() const override { return vehicle_.newest_command(); }
   void publish_tick(long k, double t) override;
+  void resend_tick() override;
   bool answered(std::uint32_t id) const override { return ground_.answered(id); }
   bool request_seen(std::uint32_t id) const override { return ground_.request(id) != nullptr; }
   void record_replan(std::uint32_t id, double t) override { rec_.replan(ground_.replan_event(id, t, scenario_.map)); }

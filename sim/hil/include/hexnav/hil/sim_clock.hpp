@@ -5,6 +5,7 @@
 // this only says it on the wire. Called from the mission's one thread only.
 
 #include <cstdint>
+#include <vector>
 
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/hil/options.hpp"
@@ -17,6 +18,8 @@ struct TickNews {
   std::uint64_t state_seq = 0;          // the VehicleState of this tick (0: withheld)
   std::uint64_t threat_generation = 0;  // the newest ThreatReport written
   std::uint32_t plan_id = 0;            // the newest GlobalPath of this mission seen
+  // A lockstep fleet: the other vehicles in the sky and their states of this tick (none: alone).
+  const std::vector<hexnav_msg_SkyVehicle>* sky = nullptr;
 };
 
 class SimClockWriter {
@@ -31,6 +34,9 @@ class SimClockWriter {
   void running(long k, double t, const TickNews& news);
   // SIM_FINISHED, tick = ticks(), t = ticks() x period.
   void finished(const TickNews& news);
+  // Lockstep: the last sample again, unchanged (the tick's hand-over: its answer is overdue).
+  void resend();
+  long resends() const { return resends_; }
   long ticks() const { return ticks_; }
   void wait_for_acks(dds_duration_t timeout) const;
   // Bytes the clock writer sent again on readers' NACKs (Cyclone's statistic; -1: unknown).
@@ -43,6 +49,9 @@ class SimClockWriter {
   double period_s_;
   dds::Writer<hexnav_msg_SimClock> clocks_;
   long ticks_ = 0;
+  long resends_ = 0;
+  std::vector<hexnav_msg_SkyVehicle> sky_;  // what the last sample's sky points at
+  hexnav_msg_SimClock last_{};
 };
 
 }  // namespace hexnav::hil

@@ -33,6 +33,8 @@ struct DdsStats {
   long ignored_commands = 0;      // of another tick (late after a timeout) or another mission
   Percentiles latency_us;         // lockstep: wall time from writing tick k to receiving its command
   long step_timeouts = 0;         // lockstep: ticks whose command did not come in time
+  long resends = 0;               // lockstep: ticks sent again while their command was overdue
+  long duplicate_commands = 0;    // lockstep: an answer the executive sent again (not flown twice)
   long plan_waits = 0;            // lockstep: replan answers waited for
   double plan_wait_ms = 0.0;      // lockstep: wall time spent waiting for them
   long withheld_states = 0;       // ticks without a VehicleState (--withhold-state)

@@ -7,6 +7,10 @@
 // Which commands count depends on the clock: in lockstep only the command of the tick awaited
 // (expect_tick) is kept, one of another tick is a late answer and is counted as ignored; in real
 // time the newest is kept. A command with an out-of-range mode or reason is ignored and counted.
+// Lockstep's hand-over (docs/dds.md#lockstep): the command reader is best effort, the state of a
+// tick can be written again (resend_state, the same sample) and the executive answers a clock it
+// has answered again with the same command: such a repeat of the last command kept is counted as
+// a duplicate, never taken for a newer tick.
 
 #include <cstdint>
 #include <optional>
@@ -46,14 +50,13 @@ class Vehicle {
   // Writes the VehicleState at mission time t (seq 1, 2, ...) and returns its seq; inside the
   // --withhold-state window writes nothing, counts it and returns 0.
   std::uint64_t publish_state(double t);
+  // Lockstep: the state of this tick again, the very sample (nothing when it was withheld).
+  void resend_state();
 
   void take_off(const VehicleState& initial) { model_.reset(initial); }
   // A fleet's vehicle that has left the sky (arrived, aborted, its time up): its state instance
   // disposed, so the other vehicles' executives no longer keep their separation from it.
   void land();
-  // Waits up to timeout for every matched reader to acknowledge the states written (a fleet's
-  // lockstep tick: the other executives have this vehicle's state before any clock of the tick).
-  bool wait_for_state_acks(dds_duration_t timeout) const { return dds_wait_for_acks(states_.handle(), timeout) == DDS_RETCODE_OK; }
   const VehicleState& state() const { return model_.state(); }
   // Flies the rates for dt (clamped into the dynamic window by the model).
   void fly(const VelocityCommand& rates, double dt) { model_.step(rates, dt); }
@@ -66,6 +69,8 @@ class Vehicle {
   long clamped_commands() const { return model_.clamped_commands(); }
 
   long ignored_commands() const { return ignored_; }
+  // Lockstep: repeats of the last command kept (the executive's answer sent again).
+  long duplicate_commands() const { return duplicates_; }
   // VelocityCommands taken, of any vehicle (kept, ignored or dropped): what has come in.
   unsigned long long commands_taken() const { return commands_.counts().valid; }
   long withheld_states() const { return withheld_; }
@@ -80,9 +85,13 @@ class Vehicle {
   VehicleModel model_;
   long awaiting_tick_ = -1;
   std::optional<Command> tick_command_;
+  std::uint64_t kept_seq_ = 0;  // lockstep: seq of the last tick's command kept
+  hexnav_msg_VehicleState last_state_{};
+  bool state_written_ = false;   // this tick's state was written (not withheld)
   std::optional<Command> newest_;
   std::uint64_t state_seq_ = 0;
   long ignored_ = 0;
+  long duplicates_ = 0;
   long withheld_ = 0;
 };
 

@@ -47,6 +47,13 @@ class InputStage {
   InputStage(const InputStage&) = delete;
   InputStage& operator=(const InputStage&) = delete;
 
+  // Lockstep: the other vehicles in the sky for the tick about to be stepped, as its SimClock
+  // names them; others() gives exactly those from now on (never called in real time).
+  void set_sky(const ClockTick& c) noexcept {
+    sky_ = c.sky;
+    sky_count_ = c.sky_count;
+    sky_set_ = true;
+  }
   // The clock of the tick in progress (stamps states by arrival and the events).
   void set_time(std::uint64_t tick, double now_s) noexcept {
     tick_ = tick;
@@ -95,7 +102,9 @@ class InputStage {
   // id order: each one's newest accepted state, stamped in real time by arrival, in lockstep with
   // the time of the first step it is used in (the simulator has written it for that tick); those
   // not heard of for longer than the mission's state_timeout_s left out (a vehicle gone quiet is
-  // not extrapolated for ever). Valid until the next poll().
+  // not extrapolated for ever). In lockstep (set_sky) only the vehicles the clock names: the
+  // simulator says who is in the sky (a landing's disposal may be lost to a best-effort
+  // reader). Valid until the next poll().
   std::span<const OtherVehicle> others(double now_s) noexcept;
   // Vehicles known (alive instances heard of, fresh or not); at most kMaxOthers.
   int others_known() const noexcept { return other_count_; }
@@ -138,6 +147,7 @@ class InputStage {
   double state_stamp_s_ = 0.0;
   std::uint64_t state_seq_ = 0;       // seq of the accepted state
   std::uint64_t seen_state_seq_ = 0;  // highest seq taken this mission (accepted or not)
+  hexnav_msg_VehicleState accepted_msg_{};  // the accepted state as it came (a repeat of it is no news)
   SeqRestartDetector restart_;
   // The other vehicles: the newest accepted state of each, by vehicle id (fixed storage, a fleet
   // has at most 32 vehicles); a state of a vehicle beyond kMaxOthers is refused and counted.
@@ -152,6 +162,9 @@ class InputStage {
   std::array<OtherSlot, kMaxOthers> other_slots_{};
   int other_count_ = 0;
   std::array<OtherVehicle, kMaxOthers> others_out_{};
+  std::array<VehicleSeq, kMaxSky> sky_{};
+  int sky_count_ = 0;
+  bool sky_set_ = false;
   double state_timeout_s_ = 0.35;
   // Paths: taken into path_in_; one of another mission (or before any) is parked.
   dds::Sample<hexnav_msg_GlobalPath> path_in_;

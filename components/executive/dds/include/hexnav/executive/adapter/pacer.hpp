@@ -10,8 +10,10 @@
 //              ticks back to back). The executive's clock is speed * (wake - start).
 //   lockstep   LockstepPacer: one tick per new SimClock tick of a running mission, after a
 //              bounded wait until the inputs SimClock announces (state seq, threat generation,
-//              plan id) have been taken.
+//              plan id, a fleet's other vehicles' state seqs) have been taken. The same tick
+//              again is the simulator's hand-over asking for the answer once more (repeat).
 
+#include <array>
 #include <cstdint>
 
 #include "hexnav/executive/adapter/fixed_text.hpp"
@@ -63,6 +65,15 @@ class RealtimePacer {
 
 // ---- lockstep -----------------------------------------------------------------------------------
 
+// A vehicle and a state seq of it (SimClock.sky; what the input stage has seen of the others).
+struct VehicleSeq {
+  std::uint32_t vehicle_id = 0;
+  std::uint64_t seq = 0;
+};
+// At most this many other vehicles: SimClock.sky's bound (idl/sim_clock.idl), above the
+// executive's own (kMaxMovingDisks, 31).
+inline constexpr int kMaxSky = 32;
+
 // A SimClock sample, as the pacer reads it.
 struct ClockTick {
   enum class State : std::uint8_t { running, finished, other };
@@ -75,6 +86,9 @@ struct ClockTick {
   std::uint64_t state_seq = 0;          // the state written for this tick (0: withheld)
   std::uint64_t threat_generation = 0;  // the newest threat report written
   std::uint32_t plan_id = 0;            // the newest plan the simulator saw (0: none)
+  // A lockstep fleet: the other vehicles in the sky and the state seq written for each.
+  std::array<VehicleSeq, kMaxSky> sky{};
+  int sky_count = 0;
 };
 
 // What the input stage has taken in the current mission ("taken" counts rejected samples too).
@@ -84,6 +98,9 @@ struct SeenInputs {
   bool has_mission = false;
   std::uint64_t mission_id = 0;         // the current mission
   std::uint32_t plan_id = 0;            // highest GlobalPath.plan_id for it
+  // The other vehicles heard of: each one's highest state seq taken.
+  std::array<VehicleSeq, kMaxSky> others{};
+  int others_count = 0;
 };
 
 // The sync rule: everything `c` announces has been taken.
@@ -115,10 +132,11 @@ class LockstepPacer {
     bool step = false;             // run a tick for it
     bool finished = false;         // the simulator finished this mission (first notice)
     bool period_mismatch = false;  // SimClock.period_ns is not the mission's (first notice per mission)
+    bool repeat = false;           // the tick stepped last, again: the simulator asks for its answer once more
   };
   // A SimClock sample of this vehicle. control_period_ns: the current mission's.
   Decision on_clock(const ClockTick& c, std::int64_t control_period_ns) noexcept;
-  // The tick for `c` ran: the same (mission, tick) again is not a new tick.
+  // The tick for `c` ran: the same (mission, tick) again is not a new tick (a repeat).
   void stepped(const ClockTick& c) noexcept;
 
   enum class Sync : std::uint8_t { synced, timed_out, stopped };

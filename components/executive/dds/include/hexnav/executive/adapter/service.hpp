@@ -162,6 +162,8 @@ class ExecutiveService {
   std::uint64_t write_errors_ = 0;
   std::uint64_t ticks_ = 0;
   std::uint64_t sync_timeouts_ = 0;
+  bool answered_tick_ = false;          // lockstep: a command was written for the tick stepped last
+  std::uint64_t resent_commands_ = 0;   // lockstep: it written again for the simulator's repeat
   double now_s_ = 0.0;
   std::int64_t next_status_ns_ = 0;
   std::int64_t status_period_ns_ = 500'000'000;

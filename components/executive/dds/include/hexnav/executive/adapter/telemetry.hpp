@@ -40,12 +40,14 @@ struct InputCounts {
   std::uint64_t paths = 0;
   std::uint64_t threats = 0;
   std::uint64_t commands = 0;  // FlightCommands
+  std::uint64_t repeats = 0;   // this vehicle's accepted state again, unchanged (lockstep's hand-over)
 };
 
 // A snapshot the loop publishes after every tick.
 struct Telemetry {
   std::uint64_t ticks = 0;         // tick bodies run
   std::uint64_t commands = 0;      // VelocityCommands written
+  std::uint64_t resent_commands = 0;  // lockstep: a tick's command written again (the simulator asked again)
   std::uint64_t statuses = 0;      // ExecutiveStatus handed to the publisher
   std::uint64_t mission_id = 0;
   std::uint32_t plan_id = 0;
