@@ -75,7 +75,7 @@ TEST_CASE("command_of carries every field of a VelocityCommand and refuses an un
   CHECK_FALSE(command_of(m));
 }
 
-TEST_CASE("lockstep vehicle: keeps the awaited tick's command, counts a late one and a bad mode, drops other vehicles'", "[hil][vehicle][dds]") {
+TEST_CASE("lockstep vehicle: keeps the awaited tick's first command, counts a late one, a repeat and a bad mode, drops other vehicles'", "[hil][vehicle][dds]") {
   Sides sides(140);
   const SimOptions o = options(ClockMode::lockstep);
   Vehicle vehicle(sides.sim, o, VehicleLimits{});
@@ -114,9 +114,19 @@ TEST_CASE("lockstep vehicle: keeps the awaited tick's command, counts a late one
   CHECK(vehicle.tick_command()->rates.v_mps == 4.0);
   CHECK(vehicle.ignored_commands() == 2);
   CHECK_FALSE(vehicle.newest_command());
+  // The same answer again (the executive answering a tick sent again): the first one stands.
+  send(wire_command(1, 4, 3, 4.0));
+  CHECK(vehicle.tick_command()->seq == 4);
+  CHECK(vehicle.duplicate_commands() == 1);
+  CHECK(vehicle.ignored_commands() == 2);
   // Awaiting the next tick forgets the last one's command.
   vehicle.expect_tick(4);
   CHECK_FALSE(vehicle.tick_command());
+  // The last tick's answer sent again while tick 4 is awaited: a duplicate, never tick 4's.
+  send(wire_command(1, 4, 3, 4.0));
+  CHECK_FALSE(vehicle.tick_command());
+  CHECK(vehicle.duplicate_commands() == 2);
+  CHECK(vehicle.ignored_commands() == 2);
   // Awaiting none: a command then is dropped, not counted.
   vehicle.expect_tick(-1);
   send(wire_command(1, 5, 4, 5.0));
