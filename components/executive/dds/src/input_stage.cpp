@@ -352,9 +352,10 @@ void InputStage::offer_other(const hexnav_msg_VehicleState& m, const dds_sample_
   o.v.id = static_cast<std::int32_t>(m.vehicle_id);
   o.v.state = s;
   // Real time: by arrival on this executive's clock. Lockstep: the simulator writes every
-  // vehicle's state of tick k, and waits for the executives' readers to have them, before any
-  // clock of tick k (docs/hil-sim.md#fleets), so a state taken since the last step is of the tick
-  // about to be stepped: it is stamped with that tick's time when it is used (others()).
+  // vehicle's state of tick k before any clock of tick k, and the clock names the seq of each
+  // (SimClock.sky), which the sync waits for (docs/hil-sim.md#fleets), so a state taken since the
+  // last step is of the tick about to be stepped: it is stamped with that tick's time when it is
+  // used (others()).
   o.v.stamp_s = now_s_;
   o.fresh = !by_arrival_;
 }
