@@ -4,6 +4,8 @@
 // writer per topic (docs/dds.md#topics), the waitsets the loop and the supervisor block on,
 // and the samples the loop takes and writes in place.
 
+#include <atomic>
+
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/ros2.hpp"
 #include "hexnav/executive/adapter/input_stage.hpp"
@@ -16,8 +18,7 @@ struct ExecutiveService::Endpoints {
   // simulator's hand-over sends a tick again until it is answered, never waiting on Cyclone's
   // repair (docs/dds.md#lockstep).
   Endpoints(dds_domainid_t domain, dds_duration_t command_deadline, bool lockstep, std::uint32_t vehicle_id)
-      : own_vehicle(vehicle_id),
-        participant(domain),
+      : participant(domain),
         mission_topic(participant, dds::profile::mission_request()),
         mission(participant, mission_topic, dds::profile::mission_request()),
         path_topic(participant, dds::profile::global_path()),
@@ -27,7 +28,7 @@ struct ExecutiveService::Endpoints {
         state_topic(participant, dds::profile::vehicle_state()),
         state(participant, state_topic, lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state()),
         clock_topic(participant, dds::profile::sim_clock()),
-        clock(participant, own_clocks_only(clock_topic, &own_vehicle),
+        clock(participant, own_clocks_only(clock_topic, &own_vehicle, vehicle_id),
               lockstep ? dds::profile::lockstep_reader(dds::profile::sim_clock()) : dds::profile::sim_clock()),
         planner_topic(participant, dds::profile::planner_status()),
         planner(participant, planner_topic, dds::profile::planner_status()),
@@ -51,16 +52,20 @@ struct ExecutiveService::Endpoints {
   }
 
   // SimClock of this vehicle only: a fleet's other clocks never reach the reader's history, so
-  // they never wake the loop (a topic filter, set before the reader is created).
+  // they never wake the loop (a topic filter, set before the reader is created). The filter runs
+  // on Cyclone's receive thread: the id is an atomic, stored (release) before the filter is set.
   static bool own_clock(const void* sample, void* id) {
-    return static_cast<const hexnav_msg_SimClock*>(sample)->vehicle_id == *static_cast<const std::uint32_t*>(id);
+    return static_cast<const hexnav_msg_SimClock*>(sample)->vehicle_id ==
+           static_cast<const std::atomic<std::uint32_t>*>(id)->load(std::memory_order_acquire);
   }
-  static const dds::Topic<hexnav_msg_SimClock>& own_clocks_only(const dds::Topic<hexnav_msg_SimClock>& t, std::uint32_t* id) {
+  static const dds::Topic<hexnav_msg_SimClock>& own_clocks_only(const dds::Topic<hexnav_msg_SimClock>& t, std::atomic<std::uint32_t>* id,
+                                                               std::uint32_t vehicle_id) {
+    id->store(vehicle_id, std::memory_order_release);
     dds::check(dds_set_topic_filter_and_arg(t.handle(), &own_clock, id), "sim_clock filter");
     return t;
   }
 
-  std::uint32_t own_vehicle;
+  std::atomic<std::uint32_t> own_vehicle{0};
   dds::Participant participant;
   dds::Topic<hexnav_msg_MissionRequest> mission_topic;
   dds::Reader<hexnav_msg_MissionRequest> mission;
