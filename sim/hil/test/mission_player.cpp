@@ -24,6 +24,11 @@ void write_path(Writer<hexnav_msg_GlobalPath>& w, const Grid& g, std::uint64_t m
   m->gap_pct = answer != nullptr && answer->gap_pct ? *answer->gap_pct : -1.0;
   m->optimum_cost = answer != nullptr && answer->optimum_cost ? *answer->optimum_cost : -1.0;
   m->deadline_hit = answer != nullptr && answer->deadline_hit;
+  // What flies, as the planner service fills it (docs/mission-planner.md#what-flies).
+  const bool ok = status == hexnav_msg_PLAN_OK && !cells.empty() && answer != nullptr;
+  set_bounded(m->flown, ok ? answer->flown : std::string());
+  set_bounded(m->flown_why, ok ? answer->flown_why : std::string());
+  m->optimum_turns = ok && answer->optimum_turns ? *answer->optimum_turns : -1;
   m->vehicle_id = 1;
   m->mission_id = mission;
   m->plan_id = plan_id;

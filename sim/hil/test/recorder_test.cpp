@@ -45,6 +45,9 @@ FlightResult reference_fly(const Scenario& scenario, const FlightOptions& option
   r.plan_metrics = path_metrics(map, model, plan.cells);
   r.plan_ms = plan.runtime_ms;
   r.plan_gap_pct = plan.gap_pct;
+  r.plan_flown = plan.flown;
+  r.plan_flown_why = plan.flown_why;
+  r.plan_optimum_turns = plan.optimum_turns;
   executive::ExecutiveConfig ec = options.exec;
   ec.popup_capacity = std::max(ec.popup_capacity, static_cast<int>(scenario.popups.size()));
   const double dt = ec.idwa.control_period_s;

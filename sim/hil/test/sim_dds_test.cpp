@@ -157,8 +157,8 @@ TEST_CASE("lockstep: one command per tick, and the flight is hexnav fly's, repla
 
 TEST_CASE("lockstep: the clock waits for a held-back command and for the planner's answer", "[hil][dds]") {
   Scenario s = load("terrain-20");
-  // On key node 1 of the exact plan ([1, 0]) at t = 1 s, 1 km from the vehicle: a replan at once.
-  s.popups = {{"on-key-1", s.map.grid().center({1, 0}), 300.0, 1.0}};
+  // On key node 1 of the exact (fewest-turn) plan ([7, 3]) at t = 1 s: a replan at once.
+  s.popups = {{"on-key-1", s.map.grid().center({7, 3}), 300.0, 1.0}};
   SimOptions o = options(41);
   o.max_time_s = 20.0;
   PlayerConfig cfg;
