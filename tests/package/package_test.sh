@@ -91,6 +91,12 @@ done
 grep -q '^ExecStart=/usr/bin/hexnav-sim /usr/share/hexnav/scenarios/%i.yaml ' "$root/usr/lib/systemd/system/hexnav-sim@.service" ||
   fail "hexnav-sim@.service does not fly the packaged scenario library"
 grep -q 'file:///etc/hexnav/cyclonedds.xml' "$root/etc/hexnav/hexnav.env" || fail "hexnav.env does not name /etc/hexnav/cyclonedds.xml"
+# Fail closed (docs/security.md#fail-closed): the packaged env does not run plain, and a refusal
+# (exit 2: no credentials) is not restarted.
+grep -q '^HEXNAV_PLAIN=' "$root/etc/hexnav/hexnav.env" && fail "the packaged hexnav.env runs the services plain"
+for u in hexnav-mission-planner.service hexnav-executive.service; do
+  grep -q '^RestartPreventExitStatus=2' "$root/usr/lib/systemd/system/$u" || fail "$u restarts a refused start"
+done
 
 # install-services.sh --config-only on top of the package: a multi-host cyclonedds.xml replaces
 # the package's loopback one; no binary or unit of the build tree is copied.
