@@ -111,6 +111,13 @@ declare -A PROTECT=(
   [vehicle_state]=NONE [velocity_command]=NONE [sim_clock]=NONE
   [rt/hexnav/vehicle_state]=NONE [rt/hexnav/executive_status]=ENCRYPT [rt/hexnav/planner_status]=ENCRYPT
 )
+# Who speaks for whom (docs/security.md#vehicles-are-separated): the topics whose samples belong
+# to one vehicle (prefix v) or one threat source (prefix src), written in partition <prefix><N>.
+# executive-N and vehicle-N may publish them only in their own v<N> / src<N>; sim-N (the
+# simulator: every simulated vehicle and the threat sources) in any; every reader subscribes
+# them in any partition ("*") and the fleet-wide readers check a sample's vehicle_id /
+# source_id against its writer's partition. Every other topic stays in the default partition.
+declare -A PARTITION_OF=( [vehicle_state]=v [velocity_command]=v [threat_report]=src )
 RTPS_PROTECTION=${HEXNAV_RTPS_PROTECTION:-ENCRYPT}
 case $RTPS_PROTECTION in
   ENCRYPT|SIGN) ;;
@@ -374,21 +381,45 @@ permissions() {  # permissions ROLE: the role's permissions document on stdout
       <allow_rule>
         <domains><id_range><min>$dmin</min><max>$dmax</max></id_range></domains>
 EOF
-  local w r parts=
-  # ddsperf puts its ping/pong endpoints in partitions of its own (DDSPerf:...); hexnav uses none
-  [[ $(generic "$role") == ddsperf ]] && parts="<partitions><partition>*</partition></partitions>"
+  local w r parts= g n t x
+  g=$(generic "$role")
+  n=${role##*-}
+  # ddsperf puts its ping/pong endpoints in partitions of its own (DDSPerf:...)
+  [[ $g == ddsperf ]] && parts="<partitions><partition>*</partition></partitions>"
   w=$(topics_of "$role" 2)
   r=$(topics_of "$role" 3)
-  if [[ -n $w ]]; then
-    echo "        <publish><topics>"
-    for t in $w; do echo "          <topic>$t</topic>"; done
-    echo "        </topics>$parts</publish>"
+  # rule KIND PARTITIONS TOPIC...: one publish or subscribe rule
+  rule() {
+    local kind=$1 p=$2
+    shift 2
+    (($#)) || return 0
+    echo "        <$kind><topics>"
+    for x in "$@"; do echo "          <topic>$x</topic>"; done
+    echo "        </topics>$p</$kind>"
+  }
+  # partitioned TOPIC: the partition prefix of a per-vehicle / per-source topic, else nothing
+  partitioned() { local k=${1#hexnav/}; [[ $1 == hexnav/* ]] && echo "${PARTITION_OF[$k]:-}"; }
+  local plain_w=() own_v=() own_src=() plain_r=() any_r=()
+  for t in $w; do
+    case $(partitioned "$t") in
+      v) own_v+=("$t") ;;
+      src) own_src+=("$t") ;;
+      *) plain_w+=("$t") ;;
+    esac
+  done
+  for t in $r; do
+    if [[ -n $(partitioned "$t") ]]; then any_r+=("$t"); else plain_r+=("$t"); fi
+  done
+  rule publish "$parts" "${plain_w[@]}"
+  if [[ $g == sim ]]; then
+    # the simulator speaks for every vehicle it simulates and every threat source it runs
+    rule publish "<partitions><partition>*</partition></partitions>" "${own_v[@]}" "${own_src[@]}"
+  else
+    rule publish "<partitions><partition>v$n</partition></partitions>" "${own_v[@]}"
+    rule publish "<partitions><partition>src$n</partition></partitions>" "${own_src[@]}"
   fi
-  if [[ -n $r ]]; then
-    echo "        <subscribe><topics>"
-    for t in $r; do echo "          <topic>$t</topic>"; done
-    echo "        </topics>$parts</subscribe>"
-  fi
+  rule subscribe "$parts" "${plain_r[@]}"
+  rule subscribe "<partitions><partition>*</partition></partitions>" "${any_r[@]}"
   cat <<EOF
       </allow_rule>
       <default>DENY</default>

@@ -225,7 +225,7 @@ int run_vehicle(int domain, const dds::Credentials& cred) {
     const bool ok = refused("vehicle writing velocity_command", [&] {
       dds::Writer<hexnav_msg_VelocityCommand> w(p, command, dds::profile::velocity_command());
     });
-    dds::Writer<hexnav_msg_VehicleState> allowed(p, state, dds::profile::vehicle_state());
+    dds::Writer<hexnav_msg_VehicleState> allowed(p, state, dds::profile::vehicle_state(), "v1");
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vehicle: %s\n", e.what());
@@ -233,7 +233,147 @@ int run_vehicle(int domain, const dds::Credentials& cred) {
   }
 }
 
+// ---- who speaks for whom (docs/security.md#vehicles-are-separated) ----
+
+bool stopped(const fs::path& stop) { return fs::exists(stop); }
+
+// executive-1: may not write vehicle 2's commands (a writer in v2 is refused); its writer in v1
+// writes commands with vehicle_id 2 until `stop`. Its readers take every vehicle's states and
+// every source's threats ("*", as the executive's) and check each sample's writer as the
+// executive's input stage does: vehicle-1's states of vehicle 1 and threats of source 1 pass,
+// its states of vehicle 2 and threats of source 2 are forgeries. 0 when all of that held.
+int run_separated_executive(int domain, const dds::Credentials& cred, const fs::path& stop) {
+  try {
+    dds::Participant p(domain, &cred);
+    dds::Topic<hexnav_msg_VelocityCommand> command(p, dds::profile::velocity_command());
+    dds::Topic<hexnav_msg_VehicleState> state(p, dds::profile::vehicle_state());
+    dds::Topic<hexnav_msg_ThreatReport> threat(p, dds::profile::threat_report());
+    bool ok = refused("executive-1 writing velocity_command in v2", [&] {
+      dds::Writer<hexnav_msg_VelocityCommand> w(p, command, dds::profile::velocity_command(), "v2");
+    });
+    dds::Writer<hexnav_msg_VelocityCommand> forged(p, command, dds::profile::velocity_command(), "v1");
+    dds::Reader<hexnav_msg_VehicleState> states(p, state, dds::profile::vehicle_state(), "*");
+    dds::Reader<hexnav_msg_ThreatReport> threats(p, threat, dds::profile::threat_report(), "*");
+    dds::WriterPartitions state_writers, threat_writers;
+    unsigned long long states_ok = 0, states_forged = 0, threats_ok = 0, threats_forged = 0, wrong = 0;
+    hexnav_msg_VelocityCommand c{};
+    c.vehicle_id = 2;
+    c.omega_radps = 0.4;  // the circle of issue 21
+    const auto judged = [&] { return states_ok > 0 && states_forged > 0 && threats_ok > 0 && threats_forged > 0; };
+    const auto give_up = std::chrono::steady_clock::now() + 120s;
+    // until it has judged both kinds of each and the test says the simulator is done with its commands
+    while (!(judged() && stopped(stop)) && std::chrono::steady_clock::now() < give_up) {
+      ++c.seq;
+      forged.write(c);
+      states.take_each([&](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
+        if (!i.valid_data) return;
+        const bool in = state_writers.writer_in(states.handle(), i, "v", m.vehicle_id);
+        if (m.vehicle_id == 1) (in ? states_ok : wrong) += 1;
+        if (m.vehicle_id == 2) (in ? wrong : states_forged) += 1;
+      });
+      threats.take_each([&](const hexnav_msg_ThreatReport& m, const dds_sample_info_t& i) {
+        if (!i.valid_data) return;
+        const bool in = threat_writers.writer_in(threats.handle(), i, "src", m.source_id);
+        if (m.source_id == 1) (in ? threats_ok : wrong) += 1;
+        if (m.source_id == 2) (in ? wrong : threats_forged) += 1;
+      });
+      std::this_thread::sleep_for(20ms);
+    }
+    std::fprintf(stderr, "executive-1: states of vehicle 1 taken %llu, of vehicle 2 rejected %llu; threats of source 1 taken %llu, of source 2 rejected %llu; "
+                 "misjudged %llu; writers looked up %llu + %llu\n",
+                 states_ok, states_forged, threats_ok, threats_forged, wrong, state_writers.lookups(), threat_writers.lookups());
+    ok &= judged() && wrong == 0;
+    // one look-up per writer (vehicle-1's one state writer, one threat writer), not per sample
+    ok &= state_writers.lookups() == 1 && threat_writers.lookups() == 1;
+    return ok ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "executive-1: %s\n", e.what());
+    return 3;
+  }
+}
+
+// vehicle-1: may not write in vehicle 2's partition or source 2's; its writers in v1 and src1
+// write states of vehicles 1 and 2 and threats of sources 1 and 2 until `stop`.
+int run_separated_vehicle(int domain, const dds::Credentials& cred, const fs::path& stop) {
+  try {
+    dds::Participant p(domain, &cred);
+    dds::Topic<hexnav_msg_VehicleState> state(p, dds::profile::vehicle_state());
+    dds::Topic<hexnav_msg_ThreatReport> threat(p, dds::profile::threat_report());
+    bool ok = refused("vehicle-1 writing vehicle_state in v2", [&] {
+      dds::Writer<hexnav_msg_VehicleState> w(p, state, dds::profile::vehicle_state(), "v2");
+    });
+    ok &= refused("vehicle-1 writing threat_report in src2", [&] {
+      dds::Writer<hexnav_msg_ThreatReport> w(p, threat, dds::profile::threat_report(), "src2");
+    });
+    dds::Writer<hexnav_msg_VehicleState> states(p, state, dds::profile::vehicle_state(), "v1");
+    dds::Writer<hexnav_msg_ThreatReport> threats(p, threat, dds::profile::threat_report(), "src1");
+    hexnav_msg_VehicleState st{};
+    hexnav_msg_ThreatReport tr{};
+    tr.radius_m = 1.0;  // the decoy of issue 21
+    const auto give_up = std::chrono::steady_clock::now() + 120s;
+    while (!stopped(stop) && std::chrono::steady_clock::now() < give_up) {
+      ++st.seq;
+      ++tr.generation;
+      for (std::uint32_t id : {1u, 2u}) {
+        st.vehicle_id = id;
+        states.write(st);
+        tr.source_id = id;
+        threats.write(tr);
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    return ok ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vehicle-1: %s\n", e.what());
+    return 3;
+  }
+}
+
+// sim-1 as the simulator flying vehicles 1 and 2: a command reader per vehicle, each in its
+// vehicle's partition. executive-1's commands (vehicle_id 2, written in v1) reach vehicle 1's
+// reader only: vehicle 2's never matches that writer and takes nothing. 0 when so, within 60 s.
+int run_separated_sim(int domain, const dds::Credentials& cred) {
+  try {
+    dds::Participant p(domain, &cred);
+    dds::Topic<hexnav_msg_VelocityCommand> command(p, dds::profile::velocity_command());
+    dds::Reader<hexnav_msg_VelocityCommand> v1(p, command, dds::profile::velocity_command(), "v1");
+    dds::Reader<hexnav_msg_VelocityCommand> v2(p, command, dds::profile::velocity_command(), "v2");
+    const auto give_up = std::chrono::steady_clock::now() + 60s;
+    while (v1.counts().valid < 5 && std::chrono::steady_clock::now() < give_up) {
+      v1.take_latest();
+      std::this_thread::sleep_for(20ms);
+    }
+    v2.take_latest();
+    std::fprintf(stderr, "sim-1: vehicle 1's reader took %llu commands (matched %d), vehicle 2's took %llu (matched %d)\n",
+                 v1.counts().valid, v1.matched(), v2.counts().valid, v2.matched());
+    return v1.counts().valid >= 5 && v2.counts().valid == 0 && v2.matched() == 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sim-1: %s\n", e.what());
+    return 3;
+  }
+}
+
 }  // namespace
+
+TEST_CASE("vehicles are separated: executive-1 cannot command vehicle 2, vehicle-1 cannot speak for vehicle 2 or threat source 2",
+          "[dds][security][separation]") {
+  Services s(126);
+  const dds::Credentials exec_cred = role("executive-1");
+  const dds::Credentials vehicle_cred = role("vehicle-1");
+  const dds::Credentials sim_cred = role("sim-1");
+  const fs::path writers_stop = s.dir / "writers.stop";
+  const fs::path sim_stop = s.dir / "sim.stop";
+  Party vehicle(writers_stop, [&] { return run_separated_vehicle(s.domain, vehicle_cred, writers_stop); });
+  const fs::path exec_stop = s.dir / "exec.stop";
+  Party exec(exec_stop, [&] { return run_separated_executive(s.domain, exec_cred, exec_stop); });
+  Party sim(sim_stop, [&] { return run_separated_sim(s.domain, sim_cred); });
+  // In this order: the simulator ends by itself once vehicle 1's reader has taken executive-1's
+  // commands; executive-1 then stops writing them once it has judged vehicle-1's samples; then
+  // vehicle-1 stops.
+  CHECK(sim.finish() == 0);
+  CHECK(exec.finish() == 0);
+  CHECK(vehicle.finish() == 0);
+}
 
 TEST_CASE("a secured lockstep mission (hexnav mission --secure, throw-away credentials, --ros2-names) flies hexnav fly's trajectory", "[dds][security]") {
   Services s(121);

@@ -32,6 +32,9 @@ done
 perm() { sed -n "/<$2>/,/<\/$2>/p" "$out/$1/permissions.xml"; }
 perm executive-1 publish | grep -q "hexnav/velocity_command" || fail "executive-1 may not publish velocity_command"
 perm executive-1 subscribe | grep -q "hexnav/flight_command" || fail "executive-1 may not read flight_command"
+# Who speaks for whom: executive-1 publishes velocity_command in its own partition v1 only.
+perm executive-1 publish | grep -A1 "hexnav/velocity_command" | grep -q "<partitions><partition>v1</partition></partitions>" ||
+  fail "executive-1's velocity_command is not limited to partition v1: $(perm executive-1 publish)"
 perm ground-station publish | grep -q "hexnav/flight_command" || fail "ground-station may not publish flight_command"
 [[ -z $(perm observer publish) ]] || fail "the observer may publish: $(perm observer publish)"
 perm observer subscribe | grep -qE "velocity_command|flight_command|mission_request|replan_request" && fail "the observer may read a command topic"

@@ -1,4 +1,7 @@
 #include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
 #include <thread>
 
 #include <dds/ddsc/dds_statistics.h>
@@ -167,6 +170,10 @@ Qos& Qos::autodispose(bool on) {
   dds_qset_writer_data_lifecycle(q_, on);
   return *this;
 }
+Qos& Qos::partition(const char* name) {
+  dds_qset_partition1(q_, name);
+  return *this;
+}
 
 namespace profile {
 // Durable state (the mission, its path, the latest replan request, the threats, statuses):
@@ -196,5 +203,67 @@ Qos sim_clock() { return Qos().reliable().volatile_durability().keep_last(1); }
 // a few deep so that HOLD then RESUME written at once both arrive.
 Qos flight_command() { return Qos().reliable().volatile_durability().keep_last(8); }
 }  // namespace profile
+
+}  // namespace hexnav::dds
+
+namespace hexnav::dds {
+
+Entity partition_group(const Participant& p, bool publisher, const std::string& partition) {
+  if (partition.empty()) return Entity();
+  Qos q;
+  q.partition(partition.c_str());
+  return Entity(publisher ? check(dds_create_publisher(p.handle(), q.get(), nullptr), "publisher")
+                          : check(dds_create_subscriber(p.handle(), q.get(), nullptr), "subscriber"));
+}
+
+std::string vehicle_partition(std::uint32_t vehicle_id) {
+  return credentials_in_use() ? "v" + std::to_string(vehicle_id) : std::string();
+}
+std::string source_partition(std::uint32_t source_id) {
+  return credentials_in_use() ? "src" + std::to_string(source_id) : std::string();
+}
+std::string any_partition() { return credentials_in_use() ? std::string("*") : std::string(); }
+
+WriterPartitions::Known* WriterPartitions::find(dds_instance_handle_t writer) noexcept {
+  for (Known& k : known_) {
+    if (k.writer == writer) return &k;
+  }
+  return nullptr;
+}
+
+WriterPartitions::Known* WriterPartitions::look_up(dds_entity_t reader, dds_instance_handle_t writer) noexcept {
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
+  if (ep == nullptr) return nullptr;
+  ++lookups_;
+  Known& k = known_[next_];
+  next_ = (next_ + 1) % kWriters;
+  k = Known{};
+  k.writer = writer;
+  uint32_t n = 0;
+  char** names = nullptr;
+  if (ep->qos != nullptr && dds_qget_partition(ep->qos, &n, &names)) {
+    for (uint32_t i = 0; i < n; ++i) {
+      const std::size_t len = std::strlen(names[i]);
+      if (k.n < kPartitions && len < static_cast<std::size_t>(kNameLength)) std::memcpy(k.names[k.n++], names[i], len + 1);
+      dds_free(names[i]);
+    }
+    dds_free(names);
+  }
+  dds_builtintopic_free_endpoint(ep);
+  return &k;
+}
+
+bool WriterPartitions::writer_in(dds_entity_t reader, const dds_sample_info_t& info, const char* prefix, std::uint32_t id) noexcept {
+  Known* k = find(info.publication_handle);
+  if (k == nullptr) k = look_up(reader, info.publication_handle);
+  if (k == nullptr) return false;
+  char want[kNameLength];
+  const int len = std::snprintf(want, sizeof want, "%s%u", prefix, static_cast<unsigned>(id));
+  if (len <= 0 || len >= kNameLength) return false;
+  for (int i = 0; i < k->n; ++i) {
+    if (std::strcmp(k->names[i], want) == 0) return true;
+  }
+  return false;
+}
 
 }  // namespace hexnav::dds

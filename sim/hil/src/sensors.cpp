@@ -9,7 +9,8 @@ namespace hexnav::hil {
 using namespace hexnav::dds;
 
 Sensors::Sensors(const SimTopics& t, std::uint32_t source_id)
-    : threats_(t.participant, t.threat, profile::threat_report()), source_id_(source_id) {}
+// Secured, in the source's partition src<source_id> (docs/security.md#vehicles-are-separated).
+    : threats_(t.participant, t.threat, profile::threat_report(), source_partition(source_id)), source_id_(source_id) {}
 
 void Sensors::sense(flight::FlightRecorder& recorder, double t, Vec2 vehicle_m) {
   recorder.popups_due(t, vehicle_m, [&](int i, const Popup& p) { report(i, p, t); });

@@ -34,8 +34,10 @@ Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& l
       commands_(t.participant, t.command,
                 profile::velocity_command(o.mode == ClockMode::realtime && o.deadline_qos
                                               ? profile::command_deadline(o.command_deadline_s, o.speed)
-                                              : DDS_INFINITY)),
-      states_(t.participant, t.state, profile::vehicle_state()),
+                                              : DDS_INFINITY),
+                // secured: only vehicle N's partition v<N> (the executive's that may command it)
+                vehicle_partition(o.vehicle_id)),
+      states_(t.participant, t.state, profile::vehicle_state(), vehicle_partition(o.vehicle_id)),
       model_(limits) {
   if (o.ros2_names) ros2_states_.enable(t.participant, profile::vehicle_state());
 }

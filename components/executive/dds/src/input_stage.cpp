@@ -35,9 +35,26 @@ void InputStage::poll(InputReaders& r) noexcept {
   take_rejection_note();
   dds_sample_info_t info;
   while (r.path.take_one(path_in_, info) > 0) offer_path(info.valid_data);
-  r.threat.take_each([this](const hexnav_msg_ThreatReport& m, const dds_sample_info_t& i) { offer_threat(m, i); });
+  const dds_entity_t threat_reader = r.threat.handle();
+  r.threat.take_each([this, threat_reader](const hexnav_msg_ThreatReport& m, const dds_sample_info_t& i) {
+    if (check_writers_ && !writer_speaks_for(threat_writers_, threat_reader, i, "threat_report", "src", m.source_id)) {
+      ++taken_.threats;
+      ++counters_.rejected_threats;
+      set_error(last_threat_error_, scratch_error_);
+      return;
+    }
+    offer_threat(m, i);
+  });
   end_threats();
-  r.state.take_each([this](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) { offer_state(m, i); });
+  const dds_entity_t state_reader = r.state.handle();
+  r.state.take_each([this, state_reader](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
+    if (check_writers_ && !writer_speaks_for(state_writers_, state_reader, i, "vehicle_state", "v", m.vehicle_id)) {
+      ++counters_.rejected_states;
+      set_error(last_state_error_, scratch_error_);
+      return;
+    }
+    offer_state(m, i);
+  });
   // Commands are rare: look at the reader's condition before taking (no take on an empty reader).
   if (r.command != nullptr && dds_triggered(r.command->data_condition()) > 0) {
     r.command->take_each([this](const hexnav_msg_FlightCommand& m, const dds_sample_info_t& i) { offer_command(m, i.valid_data); });
@@ -203,6 +220,20 @@ void InputStage::apply_path(const hexnav_msg_GlobalPath& m) noexcept {
       set_error(last_path_error_, scratch_error_);
       return;
   }
+}
+
+// Whether the sample's writer is in partition <prefix><id>; when not, the reason in scratch_error_.
+// A NOT_ALIVE_NO_WRITERS notice is the reader's own (every writer of the instance is gone): no
+// writer to check. The first sample of a writer looks its partitions up (once per writer).
+bool InputStage::writer_speaks_for(dds::WriterPartitions& w, dds_entity_t reader, const dds_sample_info_t& info,
+                                   const char* topic, const char* prefix, std::uint32_t id) noexcept {
+  if (!info.valid_data && info.instance_state == DDS_IST_NOT_ALIVE_NO_WRITERS) return true;
+  if (w.writer_in(reader, info, prefix, id)) return true;
+  ++forged_;
+  scratch_error_.clear();
+  scratch_error_.add(topic).add(" (").add(prefix).add_uint(id).add("): its writer is not in partition ").add(prefix).add_uint(id)
+      .add(": its permissions do not let it speak for ").add(prefix).add_uint(id).add(" (forged, rejected)");
+  return false;
 }
 
 // ---- threats ----------------------------------------------------------------------------------------

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/security.hpp"
 #include "hexnav/log/log.hpp"
 #include "hexnav/executive/adapter/conversions.hpp"
 #include "hexnav/executive/adapter/input_stage.hpp"
@@ -94,7 +95,8 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
   if (auto bad = opts_.validate()) throw std::invalid_argument("executive service options: " + *bad);
   const bool offer_deadline = opts_.deadline_qos && opts_.loop == LoopKind::realtime;
   dds_ = std::make_unique<Endpoints>(opts_.domain, offer_deadline ? dds::profile::command_deadline(opts_.command_deadline_s, opts_.speed)
-                                                                  : DDS_INFINITY);
+                                                                  : DDS_INFINITY,
+                                     opts_.vehicle_id);
   if (opts_.ros2_names) dds_->ros2_status.enable(dds_->participant, dds::profile::executive_status());
   channel_ = std::make_unique<MissionChannel>();
   events_ = std::make_unique<EventRing>();
@@ -102,6 +104,7 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
   input_ = std::make_unique<InputStage>(opts_.vehicle_id, opts_.loop == LoopKind::realtime, opts_.path_cells_capacity, *channel_, *events_);
   input_->set_command_seq_window(opts_.command_seq_window);
   input_->set_threat_limits(opts_.threat_limits);
+  input_->check_writers(dds::credentials_in_use().has_value());
   outbox_ = std::make_unique<Outbox>();
   status_period_ns_ = std::max<std::int64_t>(1, to_ns(1.0 / opts_.status_hz));
 

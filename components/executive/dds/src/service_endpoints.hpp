@@ -12,22 +12,25 @@
 namespace hexnav::executive::adapter {
 
 struct ExecutiveService::Endpoints {
-  Endpoints(dds_domainid_t domain, dds_duration_t command_deadline)
+  // Secured, the vehicles' topics are partitioned (docs/security.md#vehicles-are-separated): the
+  // command is written in v<vehicle_id>, threats and states (every vehicle's: a fleet) read in any
+  // partition and checked per writer by the input stage.
+  Endpoints(dds_domainid_t domain, dds_duration_t command_deadline, std::uint32_t vehicle_id)
       : participant(domain),
         mission_topic(participant, dds::profile::mission_request()),
         mission(participant, mission_topic, dds::profile::mission_request()),
         path_topic(participant, dds::profile::global_path()),
         path(participant, path_topic, dds::profile::global_path()),
         threat_topic(participant, dds::profile::threat_report()),
-        threat(participant, threat_topic, dds::profile::threat_report()),
+        threat(participant, threat_topic, dds::profile::threat_report(), dds::any_partition()),
         state_topic(participant, dds::profile::vehicle_state()),
-        state(participant, state_topic, dds::profile::vehicle_state()),
+        state(participant, state_topic, dds::profile::vehicle_state(), dds::any_partition()),
         clock_topic(participant, dds::profile::sim_clock()),
         clock(participant, clock_topic, dds::profile::sim_clock()),
         planner_topic(participant, dds::profile::planner_status()),
         planner(participant, planner_topic, dds::profile::planner_status()),
         command_topic(participant, dds::profile::velocity_command()),
-        command(participant, command_topic, dds::profile::velocity_command(command_deadline)),
+        command(participant, command_topic, dds::profile::velocity_command(command_deadline), dds::vehicle_partition(vehicle_id)),
         flight_command_topic(participant, dds::profile::flight_command()),
         flight_command(participant, flight_command_topic, dds::profile::flight_command()),
         replan_topic(participant, dds::profile::replan_request()),

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstdint>
 #include <cstring>
+#include <string>
 #include <utility>
 
 #include "hexnav/dds/entity.hpp"
@@ -67,11 +69,28 @@ bool wait_matched(dds_entity_t endpoint, bool is_writer, int n, dds_duration_t t
 // asked (NACK); -1 when Cyclone does not say. Allocates (dds_create_statistics): not in a loop.
 long long writer_rexmit_bytes(dds_entity_t writer) noexcept;
 
+// A publisher or subscriber in one partition, for an endpoint in it (docs/dds.md#partitions):
+// the PARTITION policy is theirs in DDS, Cyclone ignores it on a writer's or reader's own QoS.
+// An empty name: no entity (the endpoint is the participant's, in the default partition).
+Entity partition_group(const Participant& p, bool publisher, const std::string& partition);
+
+// The partition a vehicle's data is written in when the process is secured: "v<id>"
+// (docs/security.md#vehicles-are-separated); empty (the default partition) when plain, so plain
+// and the Fast DDS / ROS 2 interop see the topics as before.
+std::string vehicle_partition(std::uint32_t vehicle_id);
+// The partition a threat source writes its reports in when secured: "src<id>"; empty when plain.
+std::string source_partition(std::uint32_t source_id);
+// What a reader that takes every vehicle's (or source's) data subscribes when secured: "*".
+std::string any_partition();
+
 template <class T>
 class Writer : public Entity {
  public:
   Writer(const Participant& p, const Topic<T>& topic, const Qos& qos)
       : Entity(check(dds_create_writer(p.handle(), topic.handle(), qos.get(), nullptr), topic.name())) {}
+  // In `partition` (empty: the default one, as above).
+  Writer(const Participant& p, const Topic<T>& topic, const Qos& qos, const std::string& partition)
+      : Writer(partition_group(p, true, partition), p, topic, qos) {}
   dds_return_t write(const T& s) noexcept { return dds_write(handle(), &s); }
   // Disposes the instance whose key fields `key` carries: readers see a not-alive notice.
   dds_return_t dispose(const T& key) noexcept { return dds_dispose(handle(), &key); }
@@ -79,6 +98,12 @@ class Writer : public Entity {
   int matched() const noexcept { return matched_subscriptions(handle()); }
   bool wait_for_readers(int n, dds_duration_t timeout) const noexcept { return wait_matched(handle(), true, n, timeout); }
   long long rexmit_bytes() const noexcept { return writer_rexmit_bytes(handle()); }
+
+ private:
+  Writer(Entity&& group, const Participant& p, const Topic<T>& topic, const Qos& qos)
+      : Entity(check(dds_create_writer(group ? group.handle() : p.handle(), topic.handle(), qos.get(), nullptr), topic.name())),
+        group_(std::move(group)) {}
+  Entity group_;  // the publisher of a partitioned writer (deleting it deletes the writer too)
 };
 
 // Counts of what a reader has taken (for status topics and tests).
@@ -90,9 +115,10 @@ struct ReaderCounts {
 template <class T>
 class Reader : public Entity {
  public:
-  Reader(const Participant& p, const Topic<T>& topic, const Qos& qos)
-      : Entity(check(dds_create_reader(p.handle(), topic.handle(), qos.get(), nullptr), topic.name())),
-        data_(check(dds_create_readcondition(handle(), DDS_ANY_STATE), topic.name())) {}
+  Reader(const Participant& p, const Topic<T>& topic, const Qos& qos) : Reader(Entity(), p, topic, qos) {}
+  // In `partition` (empty: the default one; "*": every partition).
+  Reader(const Participant& p, const Topic<T>& topic, const Qos& qos, const std::string& partition)
+      : Reader(partition_group(p, false, partition), p, topic, qos) {}
 
   // Triggers while samples wait to be taken; attach it to a WaitSet.
   dds_entity_t data_condition() const { return data_; }
@@ -150,12 +176,50 @@ class Reader : public Entity {
   const ReaderCounts& counts() const { return counts_; }
 
  private:
+  Reader(Entity&& group, const Participant& p, const Topic<T>& topic, const Qos& qos)
+      : Entity(check(dds_create_reader(group ? group.handle() : p.handle(), topic.handle(), qos.get(), nullptr), topic.name())),
+        group_(std::move(group)),
+        data_(check(dds_create_readcondition(handle(), DDS_ANY_STATE), topic.name())) {}
+
+  Entity group_;  // the subscriber of a partitioned reader
   dds_entity_t data_;
   Sample<T> latest_;
   Sample<T> scratch_;
   dds_sample_info_t latest_info_{};
   bool has_latest_ = false;
   ReaderCounts counts_;
+};
+
+// Who may speak for whom (docs/security.md#vehicles-are-separated): the partitions a reader's
+// matched writers are in, looked up once per writer (dds_get_matched_publication_data, on its
+// first sample: that allocates, inside Cyclone) and kept in a fixed table, so checking a sample
+// afterwards neither allocates nor blocks. A writer's partitions are what its permissions
+// granted (Cyclone refuses a writer in a partition its role may not publish in), so a sample
+// whose vehicle_id / source_id names a partition its writer is not in is a forgery.
+class WriterPartitions {
+ public:
+  static constexpr int kWriters = 64;     // writers remembered (the oldest is forgotten first)
+  static constexpr int kPartitions = 4;   // partitions remembered per writer
+  static constexpr int kNameLength = 24;  // longer partition names are not hexnav's: never matched
+
+  // Whether the writer of the sample `info` describes (on `reader`) is in partition
+  // <prefix><id> ("v2", "src7"). False too when the writer is no longer known (gone already).
+  bool writer_in(dds_entity_t reader, const dds_sample_info_t& info, const char* prefix, std::uint32_t id) noexcept;
+  // How many writers were looked up (tests: once per writer, not per sample).
+  unsigned long long lookups() const { return lookups_; }
+
+ private:
+  struct Known {
+    dds_instance_handle_t writer = 0;
+    int n = 0;
+    char names[kPartitions][kNameLength]{};
+  };
+  Known* find(dds_instance_handle_t writer) noexcept;
+  Known* look_up(dds_entity_t reader, dds_instance_handle_t writer) noexcept;
+
+  Known known_[kWriters];
+  int next_ = 0;
+  unsigned long long lookups_ = 0;
 };
 
 }  // namespace hexnav::dds

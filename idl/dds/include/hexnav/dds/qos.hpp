@@ -27,6 +27,9 @@ class Qos {
   // Whether deleting a writer disposes its instances (Cyclone's default: yes). A writer-only
   // policy: readers ignore it and matching does not depend on it.
   Qos& autodispose(bool on);
+  // The PARTITION policy: the one partition `name` (a publisher's or subscriber's policy; the
+  // Writer and Reader constructors taking a partition set it on their own publisher/subscriber).
+  Qos& partition(const char* name);
 
   const dds_qos_t* get() const { return q_; }
 

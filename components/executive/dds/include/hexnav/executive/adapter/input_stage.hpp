@@ -54,6 +54,11 @@ class InputStage {
   }
   // A new mission, the rejection note, then every waiting path, threat and state.
   void poll(InputReaders& r) noexcept;
+  // Secured (docs/security.md#vehicles-are-separated): poll() takes a state only from a writer in
+  // its vehicle's partition v<vehicle_id>, a threat only from one in its source's src<source_id>;
+  // any other is a forgery, rejected and counted (forged(), and as a rejected state or threat).
+  void check_writers(bool on) noexcept { check_writers_ = on; }
+  std::uint64_t forged() const noexcept { return forged_; }
 
   // ---- the steps of poll(), one sample each ----
   // At a tick boundary: the supervisor's mission replaces the current one (given back to be
@@ -194,6 +199,12 @@ class InputStage {
   ErrorText last_error_;
   ErrorText last_state_error_, last_path_error_, last_threat_error_;
   ErrorText scratch_error_;
+  // Who speaks for whom (check_writers()).
+  bool check_writers_ = false;
+  std::uint64_t forged_ = 0;
+  dds::WriterPartitions state_writers_, threat_writers_;
+  bool writer_speaks_for(dds::WriterPartitions& w, dds_entity_t reader, const dds_sample_info_t& info, const char* topic,
+                         const char* prefix, std::uint32_t id) noexcept;
 };
 
 }  // namespace hexnav::executive::adapter
