@@ -117,7 +117,7 @@ declare -A PROTECT=(
 # simulator: every simulated vehicle and the threat sources) in any; every reader subscribes
 # them in any partition ("*") and the fleet-wide readers check a sample's vehicle_id /
 # source_id against its writer's partition. Every other topic stays in the default partition.
-declare -A PARTITION_OF=( [vehicle_state]=v [velocity_command]=v [threat_report]=src )
+declare -A PARTITION_OF=( [vehicle_state]=v [velocity_command]=v [replan_request]=v [threat_report]=src )
 RTPS_PROTECTION=${HEXNAV_RTPS_PROTECTION:-ENCRYPT}
 case $RTPS_PROTECTION in
   ENCRYPT|SIGN) ;;

@@ -252,6 +252,20 @@ int run_separated_executive(int domain, const dds::Credentials& cred, const fs::
       dds::Writer<hexnav_msg_VelocityCommand> w(p, command, dds::profile::velocity_command(), "v2");
     });
     dds::Writer<hexnav_msg_VelocityCommand> forged(p, command, dds::profile::velocity_command(), "v1");
+    dds::Topic<hexnav_msg_ReplanRequest> replan(p, dds::profile::replan_request());
+    ok &= refused("executive-1 writing replan_request in v2", [&] {
+      dds::Writer<hexnav_msg_ReplanRequest> w(p, replan, dds::profile::replan_request(), "v2");
+    });
+    // A replan request for vehicle 2 from executive-1's writer in v1 (durable: the planner takes
+    // it when it comes, and must reject it).
+    dds::Writer<hexnav_msg_ReplanRequest> forged_replan(p, replan, dds::profile::replan_request(), "v1");
+    {
+      hexnav_msg_ReplanRequest rq{};
+      rq.vehicle_id = 2;
+      rq.mission_id = 1;
+      rq.request_id = 77;
+      forged_replan.write(rq);
+    }
     dds::Reader<hexnav_msg_VehicleState> states(p, state, dds::profile::vehicle_state(), "*");
     dds::Reader<hexnav_msg_ThreatReport> threats(p, threat, dds::profile::threat_report(), "*");
     dds::WriterPartitions state_writers, threat_writers;
@@ -367,6 +381,20 @@ TEST_CASE("vehicles are separated: executive-1 cannot command vehicle 2, vehicle
   const fs::path exec_stop = s.dir / "exec.stop";
   Party exec(exec_stop, [&] { return run_separated_executive(s.domain, exec_cred, exec_stop); });
   Party sim(sim_stop, [&] { return run_separated_sim(s.domain, sim_cred); });
+  // The mission planner, secured as its role: executive-1's replan request for vehicle 2 is
+  // rejected, naming why (its log), within 60 s.
+  std::map<std::string, std::string> env = dds_env();
+  env.erase("HEXNAV_PLAIN");
+  Process planner(bin("hexnav-mission-planner"), {"--domain", "126", "--security", (credentials() / "mission-planner").string()},
+                  s.dir / "planner.log", env);
+  const std::string forged_replan = "replan_request(vehicle 2, request 77): its writer is not in partition v2";
+  const auto planner_give_up = std::chrono::steady_clock::now() + 60s;
+  while (read_text(s.dir / "planner.log").find(forged_replan) == std::string::npos &&
+         std::chrono::steady_clock::now() < planner_give_up) {
+    std::this_thread::sleep_for(50ms);
+  }
+  INFO(read_text(s.dir / "planner.log"));
+  CHECK(read_text(s.dir / "planner.log").find(forged_replan) != std::string::npos);
   // In this order: the simulator ends by itself once vehicle 1's reader has taken executive-1's
   // commands; executive-1 then stops writing them once it has judged vehicle-1's samples; then
   // vehicle-1 stops.

@@ -27,7 +27,7 @@ GroundStation::GroundStation(const SimTopics& t, const SimOptions& o)
     : o_(o),
       missions_(t.participant, t.mission, profile::mission_request()),
       paths_(t.participant, t.path, profile::global_path()),
-      requests_(t.participant, t.request, profile::replan_request()),
+      requests_(t.participant, t.request, profile::replan_request(), vehicle_partition(o.vehicle_id)),  // secured: its vehicle's executive only
       status_(t.participant, t.status, profile::executive_status()) {}
 
 void GroundStation::attach(WaitSet& ws) const {

@@ -34,7 +34,7 @@ struct ExecutiveService::Endpoints {
         flight_command_topic(participant, dds::profile::flight_command()),
         flight_command(participant, flight_command_topic, dds::profile::flight_command()),
         replan_topic(participant, dds::profile::replan_request()),
-        replan(participant, replan_topic, dds::profile::replan_request()),
+        replan(participant, replan_topic, dds::profile::replan_request(), dds::vehicle_partition(vehicle_id)),
         status_topic(participant, dds::profile::executive_status()),
         status(participant, status_topic, dds::profile::executive_status()),
         stop_guard(participant),

@@ -14,6 +14,7 @@
 #include "hexnav/common/param_table.hpp"
 #include "hexnav/log/log.hpp"
 #include "hexnav/dds/mission.hpp"
+#include "hexnav/dds/security.hpp"
 #include "hexnav/mission_planner/adapter/conversions.hpp"
 
 namespace hexnav::planner::adapter {
@@ -146,7 +147,7 @@ PlannerService::PlannerService(PlannerServiceOptions options)
       path_topic_(participant_, profile::global_path()),
       status_topic_(participant_, profile::planner_status()),
       mission_reader_(participant_, mission_topic_, profile::mission_request()),
-      replan_reader_(participant_, replan_topic_, profile::replan_request()),
+      replan_reader_(participant_, replan_topic_, profile::replan_request(), hexnav::dds::any_partition()),
       path_writer_(participant_, path_topic_, profile::global_path()),
       status_writer_(participant_, status_topic_, profile::planner_status()),
       stop_guard_(participant_),
@@ -382,6 +383,7 @@ void PlannerService::dds_loop() {
       std::chrono::duration<double>(options_.status_period_s));
   auto next_status = std::chrono::steady_clock::now() + period;
   dds_attach_t tokens[3];
+  const bool secured = hexnav::dds::credentials_in_use().has_value();
   for (;;) {
     const auto now = std::chrono::steady_clock::now();
     const auto wait = next_status > now ? next_status - now : std::chrono::steady_clock::duration::zero();
@@ -416,6 +418,13 @@ void PlannerService::dds_loop() {
       if (!info.valid_data) return;
       took = true;
       std::lock_guard lk(mutex_);
+      // Secured, only vehicle N's executive (a writer in partition v<N>) may ask for vehicle N.
+      if (secured && !replan_writers_.writer_in(replan_reader_.handle(), info, "v", r.vehicle_id)) {
+        reject("replan_request(vehicle " + std::to_string(r.vehicle_id) + ", request " + std::to_string(r.request_id) +
+               "): its writer is not in partition v" + std::to_string(r.vehicle_id) +
+               ": its permissions do not let it speak for that vehicle (forged)");
+        return;
+      }
       on_replan(r);
     });
 

@@ -146,6 +146,7 @@ class PlannerService {
   Running running_;
   std::atomic<bool> cancel_{false};  // polled by the planner of the running job
   PlannerCounters counters_;
+  hexnav::dds::WriterPartitions replan_writers_;  // secured: whom each replan writer speaks for
   hexnav_msg_PlannerState state_ = hexnav_msg_PLANNER_IDLE;
   hexnav_msg_PlannerState settled_state_ = hexnav_msg_PLANNER_IDLE;  // after the latest answer
   std::uint32_t status_vehicle_ = 0;
