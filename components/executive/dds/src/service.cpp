@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "hexnav/dds/endpoint.hpp"
+#include "hexnav/dds/security.hpp"
 #include "hexnav/log/log.hpp"
 #include "hexnav/executive/adapter/conversions.hpp"
 #include "hexnav/executive/adapter/input_stage.hpp"
@@ -106,6 +107,7 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
   input_ = std::make_unique<InputStage>(opts_.vehicle_id, opts_.loop == LoopKind::realtime, opts_.path_cells_capacity, *channel_, *events_);
   input_->set_command_seq_window(opts_.command_seq_window);
   input_->set_threat_limits(opts_.threat_limits);
+  input_->check_writers(dds::credentials_in_use().has_value());
   outbox_ = std::make_unique<Outbox>();
   status_period_ns_ = std::max<std::int64_t>(1, to_ns(1.0 / opts_.status_hz));
 

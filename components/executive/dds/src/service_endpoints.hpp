@@ -17,6 +17,9 @@ struct ExecutiveService::Endpoints {
   // lockstep: the state and clock readers are best effort (dds::profile::lockstep_reader): the
   // simulator's hand-over sends a tick again until it is answered, never waiting on Cyclone's
   // repair (docs/dds.md#lockstep).
+  // Secured, the vehicles' topics are partitioned (docs/security.md#vehicles-are-separated): the
+  // command is written in v<vehicle_id>, threats and states (every vehicle's: a fleet) read in any
+  // partition and checked per writer by the input stage.
   Endpoints(dds_domainid_t domain, dds_duration_t command_deadline, bool lockstep, std::uint32_t vehicle_id)
       : participant(domain),
         mission_topic(participant, dds::profile::mission_request()),
@@ -24,20 +27,21 @@ struct ExecutiveService::Endpoints {
         path_topic(participant, dds::profile::global_path()),
         path(participant, path_topic, dds::profile::global_path()),
         threat_topic(participant, dds::profile::threat_report()),
-        threat(participant, threat_topic, dds::profile::threat_report()),
+        threat(participant, threat_topic, dds::profile::threat_report(), dds::any_partition()),
         state_topic(participant, dds::profile::vehicle_state()),
-        state(participant, state_topic, lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state()),
+        state(participant, state_topic, lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state(),
+              dds::any_partition()),
         clock_topic(participant, dds::profile::sim_clock()),
         clock(participant, own_clocks_only(clock_topic, &own_vehicle, vehicle_id),
               lockstep ? dds::profile::lockstep_reader(dds::profile::sim_clock()) : dds::profile::sim_clock()),
         planner_topic(participant, dds::profile::planner_status()),
         planner(participant, planner_topic, dds::profile::planner_status()),
         command_topic(participant, dds::profile::velocity_command()),
-        command(participant, command_topic, dds::profile::velocity_command(command_deadline)),
+        command(participant, command_topic, dds::profile::velocity_command(command_deadline), dds::vehicle_partition(vehicle_id)),
         flight_command_topic(participant, dds::profile::flight_command()),
         flight_command(participant, flight_command_topic, dds::profile::flight_command()),
         replan_topic(participant, dds::profile::replan_request()),
-        replan(participant, replan_topic, dds::profile::replan_request()),
+        replan(participant, replan_topic, dds::profile::replan_request(), dds::vehicle_partition(vehicle_id)),
         status_topic(participant, dds::profile::executive_status()),
         status(participant, status_topic, dds::profile::executive_status()),
         stop_guard(participant),
