@@ -74,7 +74,14 @@ TEST_CASE("the executive SIGKILLed at random ticks of a real-time flight and res
     REQUIRE(reached);
     exec->signal(SIGKILL);
     REQUIRE(exec->wait_exit(10s).has_value());
-    killed_s.push_back(0.1 * static_cast<double>(tick_now()));
+    const long killed_tick = tick_now();
+    killed_s.push_back(0.1 * static_cast<double>(killed_tick));
+    // The simulator must fly 1 s (10 periods, three times the 0.3 s command deadline) without
+    // commands before the executive comes back: a restart faster than that, or a simulator starved
+    // by a loaded machine and catching up after it, would hide the fail-safe this test is about.
+    const bool flown_without = eventually([&] { return tick_now() >= killed_tick + 10; }, 60s);
+    INFO(s.logs());
+    REQUIRE(flown_without);
     exec = s.executive(rt, "executive" + std::to_string(i + 2) + ".log");
   }
   const auto st = sim->wait_exit(180s);
