@@ -19,6 +19,8 @@ while (($#)); do
   esac
 done
 export CYCLONEDDS_URI="file://$here/deploy/cyclonedds-loopback.xml"
+# Plain, asked for explicitly (the services fail closed: docs/security.md#fail-closed).
+export HEXNAV_PLAIN=1
 work=$(mktemp -d /tmp/hexnav-bridge-bench-XXXXXX)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"; }

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   }
   using namespace hexnav::dds;
   std::string banner;
-  if (auto bad = setup_security("", /*plain_flag=*/true, &banner)) {
+  if (auto bad = setup_security("", /*plain_flag=*/false, &banner)) {
     std::fprintf(stderr, "hexnav_bench_bridge_feed: %s\n", bad->c_str());
     return 2;
   }

@@ -56,10 +56,11 @@ dds_entity_t create_participant(dds_domainid_t domain, const Credentials* c) {
 }  // namespace
 
 Participant::Participant(dds_domainid_t domain)
-    : Entity(create_participant(domain, credentials_in_use() ? &*credentials_in_use() : nullptr)) {}
+    : Entity(create_participant(domain, credentials_in_use() ? &*credentials_in_use() : nullptr)),
+      secured_(credentials_in_use().has_value()) {}
 
 Participant::Participant(dds_domainid_t domain, const Credentials* credentials)
-    : Entity(create_participant(domain, credentials)) {}
+    : Entity(create_participant(domain, credentials)), secured_(credentials != nullptr) {}
 
 GuardCondition::GuardCondition(const Participant& p)
     : Entity(check(dds_create_guardcondition(p.handle()), "dds_create_guardcondition")) {}

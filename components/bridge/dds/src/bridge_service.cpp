@@ -155,6 +155,7 @@ void BridgeService::on_sample(const TapSample& s) {
 }
 
 void BridgeService::handle(const TapSample& s) {
+  if (repeats_.repeat(s)) return;
   const std::uint64_t t = clock_.log_time(s);
   if (s.valid && recording_ && recording_->write(s.topic, t, publish_time(s, t), s.cdr)) {
     std::lock_guard<std::mutex> l(counters_m_);

@@ -20,6 +20,18 @@ std::uint64_t MissionClock::log_time(const TapSample& s) {
   return static_cast<std::uint64_t>(now_ns_);
 }
 
+bool StateRepeats::repeat(const TapSample& s) {
+  if (!s.valid || s.topic != dds::TopicTraits<hexnav_msg_VehicleState>::name) return false;
+  const auto* v = static_cast<const hexnav_msg_VehicleState*>(s.sample);
+  const auto [it, first] = last_seq_.try_emplace(v->vehicle_id, v->seq);
+  if (!first && it->second == v->seq) {
+    ++count_;
+    return true;
+  }
+  it->second = v->seq;
+  return false;
+}
+
 std::uint64_t publish_time(const TapSample& s, std::uint64_t log_time_ns) {
   return s.source_time_ns > 0 ? static_cast<std::uint64_t>(s.source_time_ns) : log_time_ns;
 }
@@ -44,7 +56,7 @@ Result<std::unique_ptr<MissionRecorder>> MissionRecorder::start(dds_domainid_t d
 void MissionRecorder::run() {
   while (!stop_.load()) {
     tap_->poll(DDS_MSECS(200), [&](const TapSample& s) {
-      if (!s.valid) return;
+      if (!s.valid || repeats_.repeat(s)) return;
       const std::uint64_t t = clock_.log_time(s);
       if (recording_->write(s.topic, t, publish_time(s, t), s.cdr)) messages_.fetch_add(1);
       if (s.topic == dds::TopicTraits<hexnav_msg_SimClock>::name &&

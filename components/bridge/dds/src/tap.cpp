@@ -52,6 +52,10 @@ struct TopicTap::Impl {
     const ddsi_sertype* type = nullptr;  // the reader's, from its first valid sample
   };
   dds_entity_t waitset = 0, guard = 0;
+  // Secured, the vehicles' and threat sources' topics are written in partitions v<N> / src<N>
+  // (docs/security.md#vehicles-are-separated): their readers go in a subscriber of every
+  // partition ("*"); plain, none is made and every reader is the participant's.
+  dds::Entity any_partition;
   std::vector<Endpoint> eps;
   std::string buf;
   ~Impl() {
@@ -72,6 +76,7 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
   impl_->guard = dds_create_guardcondition(p.handle());
   if (impl_->waitset < 0 || impl_->guard < 0) throw dds::DdsError("topic tap: cannot create a waitset", impl_->waitset < 0 ? impl_->waitset : impl_->guard);
   dds_waitset_attach(impl_->waitset, impl_->guard, 0);
+  if (p.secured()) impl_->any_partition = dds::partition_group(p, false, "*");
   for (const TopicDef& d : all_topics()) {
     bool wanted = topics.empty();
     for (const auto& t : topics) wanted = wanted || t == d.name;
@@ -85,7 +90,11 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
     }
     dds::Qos rq = d.qos();
     rq.keep_all();
-    e.reader = dds_create_reader(p.handle(), e.topic, rq.get(), nullptr);
+    const std::string_view n = d.name;
+    const bool partitioned = n == "hexnav/vehicle_state" || n == "hexnav/velocity_command" || n == "hexnav/threat_report" ||
+                             n == "hexnav/replan_request";
+    e.reader = dds_create_reader(partitioned && impl_->any_partition.handle() > 0 ? impl_->any_partition.handle() : p.handle(),
+                                 e.topic, rq.get(), nullptr);
     if (e.reader < 0) {
       skipped_.push_back(std::string(d.name) + ": " + dds_strretcode(e.reader));
       dds_delete(e.topic);

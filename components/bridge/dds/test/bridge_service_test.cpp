@@ -116,3 +116,21 @@ TEST_CASE("a disposed pop-up is deleted from the scene and no longer latched for
   CHECK(late->take().empty());
   svc.stop();
 }
+
+TEST_CASE("a VehicleState sent again by lockstep's hand-over (same vehicle, same seq) is one state", "[bridge][dds]") {
+  hexnav::bridge::StateRepeats r;
+  hexnav_msg_VehicleState v{};
+  const auto sample = [&](std::uint32_t id, std::uint64_t seq) {
+    v.vehicle_id = id;
+    v.seq = seq;
+    return hexnav::bridge::TapSample{hexnav::dds::TopicTraits<hexnav_msg_VehicleState>::name, {}, &v, true, false, 0};
+  };
+  CHECK_FALSE(r.repeat(sample(1, 1)));
+  CHECK(r.repeat(sample(1, 1)));   // the tick's state again
+  CHECK_FALSE(r.repeat(sample(2, 1)));  // another vehicle's first
+  CHECK_FALSE(r.repeat(sample(1, 2)));
+  CHECK(r.repeat(sample(1, 2)));
+  CHECK(r.count() == 2);
+  hexnav_msg_SimClock c{};
+  CHECK_FALSE(r.repeat({hexnav::dds::TopicTraits<hexnav_msg_SimClock>::name, {}, &c, true, false, 0}));  // only states
+}

@@ -73,6 +73,12 @@ class Participant : public Entity {
   explicit Participant(dds_domainid_t domain = DDS_DOMAIN_DEFAULT);
   // Secured with `credentials` (nullptr: plain), whatever the process uses (tests, intruders).
   Participant(dds_domainid_t domain, const Credentials* credentials);
+  // Whether it authenticates (DDS Security): its vehicles' topics are then partitioned
+  // (docs/security.md#vehicles-are-separated).
+  bool secured() const noexcept { return secured_; }
+
+ private:
+  bool secured_ = false;
 };
 
 // A guard condition: wakes a waitset from another thread or a signal handler (shutdown).

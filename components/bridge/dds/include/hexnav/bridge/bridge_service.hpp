@@ -65,6 +65,7 @@ class BridgeService {
   std::unique_ptr<Hub> hub_;
   std::optional<mcap::TopicRecording> recording_;
   MissionClock clock_;
+  StateRepeats repeats_;  // lockstep resends: one state drawn and recorded once
   std::map<std::string, std::uint32_t> raw_channel_;
   std::uint32_t ch_map_ = 0, ch_threats_ = 0, ch_paths_ = 0, ch_trails_ = 0, ch_tf_ = 0, ch_flight_ = 0;
   std::optional<std::string> map_from_;  // what the map came from

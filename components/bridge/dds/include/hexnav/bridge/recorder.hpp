@@ -12,6 +12,8 @@
 #include <thread>
 
 #include "hexnav/bridge/tap.hpp"
+#include <map>
+
 #include "hexnav/common/result.hpp"
 #include "hexnav/dds/entity.hpp"
 #include "hexnav/mcap/topic_recording.hpp"
@@ -27,6 +29,19 @@ class MissionClock {
 
  private:
   std::int64_t now_ns_ = 0;
+};
+
+// Lockstep's hand-over writes a tick's VehicleState again until the tick is answered
+// (docs/dds.md#lockstep): the same sample, same vehicle and seq. It is one state, recorded and
+// drawn once: repeat() is true for a VehicleState whose seq is its vehicle's last one.
+class StateRepeats {
+ public:
+  bool repeat(const TapSample& s);
+  std::uint64_t count() const { return count_; }
+
+ private:
+  std::map<std::uint32_t, std::uint64_t> last_seq_;  // by vehicle_id
+  std::uint64_t count_ = 0;
 };
 
 // The writer's source timestamp when DDS gave one, else the log time.
@@ -53,6 +68,7 @@ class MissionRecorder {
   std::unique_ptr<TopicTap> tap_;
   std::optional<mcap::TopicRecording> recording_;
   MissionClock clock_;
+  StateRepeats repeats_;  // lockstep resends: one state recorded once
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> finished_seen_{false};
