@@ -4,7 +4,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
-import { connectClient, run, startBridge, stopProcess, waitFor } from "./lib/bridge.js";
+import { connectClient, json, run, startBridge, stopProcess, waitFor } from "./lib/bridge.js";
 import { readDecoded, readTrajectory } from "./lib/mcap.js";
 
 const E = (k) => {
@@ -34,9 +34,18 @@ test("secured: the observer bridge reads what the role may, is refused the rest,
       "--secure", cred, "--record", `${work}/secured.mcap`, "--timeout", "300"], process.env);
     assert.match(out, /reached the goal/);
     assert.equal(readFileSync(`${work}/mission/trajectory.csv`, "utf8"), readFileSync(`${work}/fly/trajectory.csv`, "utf8"));
-    const rows = readTrajectory(`${work}/mission/trajectory.csv`).length;
-    await waitFor("every pose", () => (c.messages["/tf"]?.length ?? 0) >= rows, 60000);
-    assert.equal(c.messages["hexnav/vehicle_state"].length, rows);
+    const trajectory = readTrajectory(`${work}/mission/trajectory.csv`);
+    const rows = trajectory.length;
+    const poseT = (m) => { const p = json(m); return p.timestamp.sec + p.timestamp.nsec / 1e9; };
+    await waitFor("the last pose", () => (c.messages["/tf"] ?? []).some((m) => poseT(m) === trajectory.at(-1).t_s), 60000);
+    // The bridge was up before the mission, but its secured handshake with the simulator (a new
+    // participant) may end after the first states were written (volatile samples, under load):
+    // a missed beginning of at most a tenth is allowed; from the first pose on, every state, in order.
+    const times = c.messages["/tf"].map(poseT);
+    const first = trajectory.findIndex((r) => r.t_s === times[0]);
+    assert.ok(first >= 0 && first <= rows / 10, `first pose at ${times[0]} s, row ${first} of ${rows}`);
+    assert.deepEqual(times, trajectory.slice(first).map((r) => r.t_s));
+    assert.equal(c.messages["hexnav/vehicle_state"].length, rows - first);
     // hexnav mission --secure --record records as the observer too: what it may read, nothing else.
     const { byTopic } = await readDecoded(`${work}/secured.mcap`);
     assert.equal(byTopic["hexnav/vehicle_state"].length, rows);
