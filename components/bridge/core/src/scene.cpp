@@ -137,4 +137,15 @@ std::string frame_transform(std::uint32_t vehicle, Vec2 position_m, double headi
       .dump();
 }
 
+std::string location_fix(std::uint32_t vehicle, const GeoPoint& p, std::int64_t t_ns) {
+  return json{{"timestamp", stamp(t_ns)},
+              {"frame_id", "vehicle_" + std::to_string(vehicle)},
+              {"latitude", p.lat_deg},
+              {"longitude", p.lon_deg},
+              {"altitude", p.alt_m},
+              {"position_covariance", json::array({0, 0, 0, 0, 0, 0, 0, 0, 0})},
+              {"position_covariance_type", 0}}  // UNKNOWN
+      .dump();
+}
+
 }  // namespace hexnav::bridge

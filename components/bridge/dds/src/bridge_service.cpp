@@ -75,6 +75,10 @@ BridgeService::BridgeService(const BridgeOptions& o) : o_(o) {
   ch_tf_ = add("/tf", "json", "foxglove.FrameTransform",
                json_schema("foxglove.FrameTransform", {"timestamp", "parent_frame_id", "child_frame_id", "translation", "rotation"}),
                "jsonschema");
+  ch_location_ = add("/hexnav/location", "json", "foxglove.LocationFix",
+                     json_schema("foxglove.LocationFix", {"timestamp", "frame_id", "latitude", "longitude", "altitude",
+                                                          "position_covariance", "position_covariance_type"}),
+                     "jsonschema");
   ch_flight_ = add("/hexnav/flight", "json", "hexnav.FlightStatus",
                    json_schema("hexnav.FlightStatus", {"vehicle_id", "t_s", "mode", "plan_id", "subpath", "key_nodes", "progress",
                                                       "clearance_m", "x_m", "y_m", "finished"}),
@@ -119,6 +123,11 @@ void BridgeService::run() {
 void BridgeService::set_map(const Scenario& sc, std::int64_t t_ns) {
   static const std::string kKey;
   hub_->publish(ch_map_, static_cast<std::uint64_t>(t_ns), map_scene(sc, t_ns), &kKey);
+  if (sc.origin) {
+    geo_.emplace(*sc.origin);
+  } else {
+    geo_.reset();
+  }
 }
 
 void BridgeService::publish_flight(std::uint32_t vehicle) {
@@ -225,6 +234,11 @@ void BridgeService::handle(const TapSample& s) {
     v.t_ns = st.stamp_ns;
     const std::string key = std::to_string(st.vehicle_id);
     hub_->publish(ch_tf_, t, frame_transform(st.vehicle_id, v.pos, st.heading_rad, st.stamp_ns), &key);
+    if (geo_) {  // placed on the Earth by the mission's origin, at its flight altitude
+      GeoPoint g = geo_->to_geo(v.pos);
+      g.alt_m = geo_->origin().point.alt_m + geo_->origin().flight_alt_m;
+      hub_->publish(ch_location_, t, location_fix(st.vehicle_id, g, st.stamp_ns), &key);
+    }
     v.trail.push_back(v.pos);
     if (v.trail.size() > o_.trail_points) v.trail.pop_front();
     if (v.states++ % o_.trail_every == 0) {

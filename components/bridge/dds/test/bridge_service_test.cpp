@@ -4,7 +4,11 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -133,4 +137,44 @@ TEST_CASE("a VehicleState sent again by lockstep's hand-over (same vehicle, same
   CHECK(r.count() == 2);
   hexnav_msg_SimClock c{};
   CHECK_FALSE(r.repeat({hexnav::dds::TopicTraits<hexnav_msg_SimClock>::name, {}, &c, true, false, 0}));  // only states
+}
+
+TEST_CASE("a mission with a geodetic origin: each pose is also a foxglove.LocationFix on the Earth", "[bridge][dds][geo]") {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("hexnav-bridge-geo-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path scen = dir / "geo.yaml";
+  std::ofstream(scen) << "name: geo-5\ngrid: {rows: 5, cols: 5, spacing_m: 1000}\nstart: [0, 0]\ngoal: [4, 4]\n"
+                         "origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488.0}\n";
+  dds::Domain domain(kDomainBase + 3, dds::loopback_config_xml());
+  bridge::BridgeOptions o;
+  o.domain = kDomainBase + 3;
+  o.scenario = scen.string();
+  bridge::BridgeService svc(o);
+  auto& hub = svc.hub();
+  auto client = hub.connect(1000, nullptr);
+  REQUIRE_FALSE(hub.subscribe(client, 1, *hub.channel_id("/hexnav/location")));
+
+  dds::Participant p(domain.id());
+  dds::Topic<hexnav_msg_VehicleState> t(p, dds::profile::vehicle_state());
+  dds::Writer<hexnav_msg_VehicleState> w(p, t, dds::profile::vehicle_state());
+  REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
+  hexnav_msg_VehicleState s{};
+  s.vehicle_id = 2;
+  s.seq = 1;
+  s.x_m = 1500.0;
+  s.y_m = 800.0;
+  s.stamp_ns = 200000000;
+  REQUIRE(w.write(s) == DDS_RETCODE_OK);
+  REQUIRE(eventually([&] { return svc.counters().samples >= 1; }));
+  const auto fixes = payloads(*client);
+  REQUIRE(fixes.size() == 1);
+  const GeoPoint want = GeoFrame(GeoOrigin{{47.3977, 8.5456, 488.0}, {0.0, 0.0}}).to_geo({1500.0, 800.0});
+  CHECK(fixes[0]["frame_id"] == "vehicle_2");
+  CHECK(fixes[0]["latitude"].get<double>() == Approx(want.lat_deg).epsilon(1e-12));
+  CHECK(fixes[0]["longitude"].get<double>() == Approx(want.lon_deg).epsilon(1e-12));
+  CHECK(fixes[0]["latitude"].get<double>() > 47.3977);  // 800 m north of the origin
+  CHECK(fixes[0]["altitude"].get<double>() == Approx(488.0 + GeoOrigin::kDefaultFlightAltM));
+  CHECK(fixes[0]["timestamp"]["nsec"] == 200000000);
+  svc.stop();
+  std::filesystem::remove_all(dir);
 }

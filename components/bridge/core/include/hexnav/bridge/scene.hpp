@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "hexnav/common/geodetic.hpp"
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/common/vec2.hpp"
 
@@ -36,5 +37,8 @@ std::string popup_deletion(std::uint32_t source, std::int32_t threat, std::int64
 std::string trail_scene(std::uint32_t vehicle, std::span<const Vec2> points_m, std::int64_t t_ns);
 // Vehicle `vehicle`'s pose: map -> vehicle_<id>, heading as a rotation about z.
 std::string frame_transform(std::uint32_t vehicle, Vec2 position_m, double heading_rad, std::int64_t t_ns);
+// foxglove.LocationFix of a vehicle on the Earth (a mission with a geodetic origin): frame
+// "vehicle_<id>", covariance unknown.
+std::string location_fix(std::uint32_t vehicle, const GeoPoint& p, std::int64_t t_ns);
 
 }  // namespace hexnav::bridge

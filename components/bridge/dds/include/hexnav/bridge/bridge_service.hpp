@@ -67,7 +67,8 @@ class BridgeService {
   MissionClock clock_;
   StateRepeats repeats_;  // lockstep resends: one state drawn and recorded once
   std::map<std::string, std::uint32_t> raw_channel_;
-  std::uint32_t ch_map_ = 0, ch_threats_ = 0, ch_paths_ = 0, ch_trails_ = 0, ch_tf_ = 0, ch_flight_ = 0;
+  std::uint32_t ch_map_ = 0, ch_threats_ = 0, ch_paths_ = 0, ch_trails_ = 0, ch_tf_ = 0, ch_flight_ = 0, ch_location_ = 0;
+  std::optional<GeoFrame> geo_;  // the map on the Earth, when the mission has an origin
   std::optional<std::string> map_from_;  // what the map came from
   struct VehicleView {
     std::deque<Vec2> trail;
