@@ -32,6 +32,18 @@ PlanAnswer answer_of(const Plan& plan, bool anytime = false) {
                   ? ""
                   : std::string(to_string(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
   a.runtime_ms = plan.runtime_ms;
+  a.optimum_turns = plan.optimum_turns;
+  return a;
+}
+
+// A planner's answer that names whose path it is and why (docs/mission-planner.md#what-flies),
+// when it has one.
+PlanAnswer flown_answer(const Plan& plan, const char* flown, std::string why) {
+  PlanAnswer a = answer_of(plan);
+  if (!a.cells.empty()) {
+    a.flown = flown;
+    a.flown_why = std::move(why);
+  }
   return a;
 }
 
@@ -68,22 +80,6 @@ double distance_to_segment(Vec2 a, Vec2 b, Vec2 p) {
 
 }  // namespace
 
-// The two colonies differ only in their type (and its default config).
-template <class Colony>
-PlanFunction colony_planner(const std::atomic<bool>* cancel) {
-  return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
-    const EdgeCosts costs(map, model);
-    const Colony colony;
-    Bounds bounds;
-    bounds.cancel = cancel;
-    PlanAnswer a = answer_of(colony.plan({&map, &costs, start, goal}, bounds, seed));
-    if (!a.cells.empty()) {
-      a.flown = "caco";
-      a.flown_why = "CACO's plan (no certificate)";
-    }
-    return a;
-  };
-}
 
 Plan plan_anytime(const Icaco& colony, const Problem& problem, const Bounds& bounds, std::uint64_t seed,
                   const ProgressFn& progress) {
@@ -119,7 +115,6 @@ PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms, 
                                             std::chrono::duration<double, std::milli>(deadline_ms));
     const Plan plan = plan_anytime(colony, problem, bounds, seed);  // without a deadline: the colony's plan
     PlanAnswer a = answer_of(plan, anytime);
-    a.optimum_turns = plan.optimum_turns;
     if (plan.message == kExactFallbackMessage) {
       a.message = plan.message;
       a.flown = "exact";
@@ -145,35 +140,28 @@ PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms, 
 PlanFunction icaco_planner(const IcacoConfig& config, const std::atomic<bool>* cancel) {
   return [config, cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
     const EdgeCosts costs(map, model);
-    const Icaco colony(config);
     Bounds bounds;
     bounds.cancel = cancel;
-    const Plan plan = colony.plan({&map, &costs, start, goal}, bounds, seed);
-    PlanAnswer a = answer_of(plan);
-    a.optimum_turns = plan.optimum_turns;
-    if (!a.cells.empty()) {
-      a.flown = "icaco";
-      a.flown_why = "ICACO's plan with the given preset (no fallback)";
-    }
-    return a;
+    return flown_answer(Icaco(config).plan({&map, &costs, start, goal}, bounds, seed), "icaco",
+                        "ICACO's plan with the given preset (no fallback)");
   };
 }
 
-PlanFunction caco_planner(const std::atomic<bool>* cancel) { return colony_planner<Caco>(cancel); }
+PlanFunction caco_planner(const std::atomic<bool>* cancel) {
+  return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
+    const EdgeCosts costs(map, model);
+    Bounds bounds;
+    bounds.cancel = cancel;
+    return flown_answer(Caco().plan({&map, &costs, start, goal}, bounds, seed), "caco", "CACO's plan (no certificate)");
+  };
+}
 
 PlanFunction exact_planner(const std::atomic<bool>* cancel) {
   return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t) {
     const EdgeCosts costs(map, model);
     Bounds bounds;
     bounds.cancel = cancel;
-    const Plan plan = plan_exact({&map, &costs, start, goal}, bounds);
-    PlanAnswer a = answer_of(plan);
-    a.optimum_turns = plan.optimum_turns;
-    if (!a.cells.empty()) {
-      a.flown = "exact";
-      a.flown_why = "the exact planner was asked for";
-    }
-    return a;
+    return flown_answer(plan_exact({&map, &costs, start, goal}, bounds), "exact", "the exact planner was asked for");
   };
 }
 
