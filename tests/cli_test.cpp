@@ -466,6 +466,26 @@ TEST_CASE("hexnav experiment readings writes Table 3 per reading and the verdict
   CHECK(md.find("| ICACO makes fewer turns than CACO (Table 3) |") != std::string::npos);
 }
 
+TEST_CASE("hexnav experiment paper-terms runs 20 qualifying maps per size and writes the distribution", "[cli][readings]") {
+  TempDir dir;
+  const auto r = run_hexnav({"experiment", "paper-terms", "--runs", "1", "--jobs", "2", "--out", (dir / "exp").string()});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string md = hexnav::test::read_text(dir / "exp" / "paper-terms.md");
+  for (const char* h : {"## 20 x 20", "## 30 x 30", "## Distribution"}) {
+    INFO(h);
+    CHECK(md.find(h) != std::string::npos);
+  }
+  // 20 maps per size, each named by its generator seed, each a row of its size's table.
+  std::size_t rows = 0;
+  for (std::size_t at = md.find("| `paper-terms-"); at != std::string::npos; at = md.find("| `paper-terms-", at + 1)) ++rows;
+  CHECK(rows == 40);
+  CHECK(md.find("| 30 x 30 | paper |") != std::string::npos);
+  CHECK(md.find("| 20 x 20 | default (tuned) |") != std::string::npos);
+  CHECK(std::filesystem::exists(dir / "exp" / "paper-terms-20.svg"));
+  CHECK(std::filesystem::exists(dir / "exp" / "paper-terms-30.svg"));
+}
+
 TEST_CASE("hexnav experiment sweeps writes the phi, psi, sigma, ants and 50 x 50 tables", "[cli][readings]") {
   TempDir dir;
   const auto r = run_hexnav({"experiment", "sweeps", "--runs", "1", "--jobs", "1", "--out", (dir / "exp").string()});

@@ -46,7 +46,7 @@ TEST_CASE("the generated tables list every parameter of the components' tables",
     CHECK_THAT(md, Catch::Contains("| `" + p.name + "` |"));
   }
   CHECK(hexnav::executive::executive_params().params().size() == 31);
-  CHECK(hexnav::planner::icaco_params().params().size() == 28);
+  CHECK(hexnav::planner::icaco_params().params().size() == 29);
   CHECK(hexnav::planner::caco_params().params().size() == 11);
   const std::string cli = hexnav::planner::adapter::planner_service_params().markdown_cli();
   CHECK_THAT(cli, Catch::Contains("| `--status-period` | s | 1 | [0.01, 3600] |"));

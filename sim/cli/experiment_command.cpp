@@ -188,7 +188,7 @@ int run_experiment(const ExperimentOptions& o) {
   ctx.set_out(out);
   const std::vector<std::pair<std::string, std::string (*)(Context&)>> all{
       {"grid", experiment_grid}, {"params", experiment_params}, {"table3", experiment_table3},
-      {"convergence", experiment_convergence}, {"table4", experiment_table4}, {"readings", experiment_readings}, {"sweeps", experiment_sweeps}};
+      {"convergence", experiment_convergence}, {"table4", experiment_table4}, {"readings", experiment_readings}, {"paper-terms", experiment_paper_terms}, {"sweeps", experiment_sweeps}};
   try {
     for (const auto& [name, fn] : all) {
       if (o.name != "all" && o.name != name) continue;
@@ -212,9 +212,9 @@ int run_experiment(const ExperimentOptions& o) {
 Command add_experiment_command(CLI::App& app) {
   auto o = std::make_shared<ExperimentOptions>();
   CLI::App* sub = app.add_subcommand("experiment", "Reproduce the paper's experiments (docs/experiments.md)");
-  sub->add_option("NAME", o->name, "grid | params | table3 | convergence | table4 | readings | sweeps | all")
+  sub->add_option("NAME", o->name, "grid | params | table3 | convergence | table4 | readings | paper-terms | sweeps | all")
       ->required()
-      ->check(CLI::IsMember({"grid", "params", "table3", "convergence", "table4", "readings", "sweeps", "all"}));
+      ->check(CLI::IsMember({"grid", "params", "table3", "convergence", "table4", "readings", "paper-terms", "sweeps", "all"}));
   sub->add_option("--out", o->out, "Output directory for NAME.md and the SVG pictures")->capture_default_str();
   sub->add_option("--runs", o->runs, "Runs per setting")->check(CLI::Range(1, 100000))->capture_default_str();
   sub->add_option("--seed", o->seed, "Seed of the first run")->capture_default_str();

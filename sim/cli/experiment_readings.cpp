@@ -3,12 +3,15 @@
 // in the paper's world (threat cores blocked) and on generated maps built in the paper's terms,
 // then a verdict per claim of the paper naming the readings under which it holds.
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <set>
 
 #include "experiments.hpp"
 #include "hexnav/mission_planner/caco.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
 #include "hexnav/scengen/generator.hpp"
+#include "hexnav/viz/chart_svg.hpp"
 
 namespace hexnav::cli::experiments {
 
@@ -39,35 +42,41 @@ double max_off_line_cells(const Scenario& s, const std::vector<Cell>& cells) {
 // A map in the paper's terms: a generated rows x rows hex map (obstacle density 0.2, three
 // threat zones), its threat cores blocked (paper_world), whose exact optimum stays within
 // 10 % of the start-goal distance of the centre line (eq. 10's differential search assumes
-// it). The first generator seed from 1 that qualifies; the same every run.
+// it), but at least a cell off it (a straight free corridor tests nothing). nullopt when the
+// generator seed gives no such map.
+std::optional<Scenario> paper_terms_candidate(int rows, std::uint64_t seed) {
+  scengen::GeneratorParams p;
+  p.name = "paper-terms-" + std::to_string(rows);
+  p.seed = seed;
+  p.rows = rows;
+  p.cols = rows;
+  p.obstacle_density = 0.2;
+  p.threat_count = 3;
+  p.threat_radius_min_cells = 2.0;
+  p.threat_radius_max_cells = 4.0;
+  auto g = scengen::generate(p);
+  if (!g) return std::nullopt;
+  int open = 0;
+  auto w = paper_world(*g, 0.5, &open);
+  if (!w || open > 0) return std::nullopt;  // every core blocked, as in the paper
+  const LoadedScenario ls(*w);
+  const planner::Plan opt = planner::plan_exact(ls.problem(), {});
+  if (opt.cells.empty()) return std::nullopt;
+  const Grid& grid = w->map.grid();
+  const double sg = distance(grid.center(w->start), grid.center(w->goal)) / grid.spacing_m();
+  const double off = max_off_line_cells(*w, opt.cells);
+  if (off > 0.1 * sg || off < 1.0) return std::nullopt;
+  Scenario s = std::move(w).value();
+  s.name = "paper-terms-" + std::to_string(rows) + " (generator seed " + std::to_string(seed) + ")";
+  return s;
+}
+
+constexpr std::uint64_t kPaperTermsSeeds = 4000;
+
+// The readings study's one map per size: the first generator seed from 1 that qualifies.
 Scenario paper_terms_map(int rows) {
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
-    scengen::GeneratorParams p;
-    p.name = "paper-terms-" + std::to_string(rows);
-    p.seed = seed;
-    p.rows = rows;
-    p.cols = rows;
-    p.obstacle_density = 0.2;
-    p.threat_count = 3;
-    p.threat_radius_min_cells = 2.0;
-    p.threat_radius_max_cells = 4.0;
-    auto g = scengen::generate(p);
-    if (!g) continue;
-    int open = 0;
-    auto w = paper_world(*g, 0.5, &open);
-    if (!w || open > 0) continue;  // every core blocked, as in the paper
-    const LoadedScenario ls(*w);
-    const planner::Plan opt = planner::plan_exact(ls.problem(), {});
-    if (opt.cells.empty()) continue;
-    const Grid& grid = w->map.grid();
-    const double sg = distance(grid.center(w->start), grid.center(w->goal)) / grid.spacing_m();
-    const double off = max_off_line_cells(*w, opt.cells);
-    // Near the line, but not on it: a straight free corridor tests nothing.
-    if (off <= 0.1 * sg && off >= 1.0) {
-      Scenario s = std::move(w).value();
-      s.name = "paper-terms-" + std::to_string(rows) + " (generator seed " + std::to_string(seed) + ")";
-      return s;
-    }
+    if (auto s = paper_terms_candidate(rows, seed)) return std::move(*s);
   }
   throw InputError("readings: no generator seed in 1..400 gives a " + std::to_string(rows) + " x " +
                    std::to_string(rows) + " map whose optimum stays near the centre line");
@@ -334,6 +343,123 @@ std::string experiment_readings(Context& ctx) {
         "not worse), and a lower mean on at least one. \"default (tuned)\" is hexnav's preset, not a reading of the "
         "paper, and is listed for scale.\n\n";
   md += markdown_table({"claim", "maps", "against", "holds under"}, verdict);
+  return md;
+}
+
+// ---- paper terms: the distribution over many maps ------------------------------------------
+
+std::string experiment_paper_terms(Context& ctx) {
+  const auto& o = ctx.options();
+  constexpr int kMaps = 20;
+  const std::vector<int> scales{20, 30};
+  struct Reading {
+    std::string label;
+    PlannerSpec spec;
+  };
+  const std::vector<Reading> readings{{"paper", reading_spec(Algo::icaco, "paper")},
+                                      {"paper-degrees", reading_spec(Algo::icaco, "paper-degrees")},
+                                      {"default (tuned)", icaco_spec(Preset::defaults)},
+                                      {"caco", reading_spec(Algo::caco, "caco")}};
+  std::string md = "# Paper terms: ICACO's hit counts over " + std::to_string(kMaps) + " maps per size\n\n";
+  md += "The first " + std::to_string(kMaps) +
+        " generator seeds (from 1) per size whose map qualifies as *in the paper's terms* (hex, density 0.2, three "
+        "threats with their cores blocked, the exact optimum within 10 % of the start-goal distance of the centre "
+        "line and at least one cell off it; the readings study uses the first one), " +
+        settings_line(ctx) + " " + command_line(ctx, "paper-terms") +
+        " The paper's Table 3 reports ICACO 30/30 hits at 20 x 20 and 26/30 at 30 x 30, with 4 and 6 turns.\n";
+  std::vector<std::vector<std::string>> summary;
+  for (const int n : scales) {
+    std::vector<std::string> names;
+    for (std::uint64_t seed = 1; seed <= kPaperTermsSeeds && static_cast<int>(names.size()) < kMaps; ++seed) {
+      const std::string name = "paper-terms-" + std::to_string(n) + "-seed-" + std::to_string(seed);
+      if (!ctx.has_scenario(name)) {
+        auto s = paper_terms_candidate(n, seed);
+        if (!s) continue;
+        ctx.put_scenario(name, std::move(*s));
+      }
+      names.push_back(name);
+    }
+    if (static_cast<int>(names.size()) < kMaps) {
+      throw InputError("paper-terms: only " + std::to_string(names.size()) + " of generator seeds 1.." +
+                       std::to_string(kPaperTermsSeeds) + " qualify at " + std::to_string(n) + " x " + std::to_string(n));
+    }
+    const int need = n == 20 ? o.runs : (26 * o.runs + 29) / 30;  // the paper's count, scaled to --runs
+    std::vector<std::vector<std::string>> table;
+    std::map<std::string, std::vector<double>> hits_of;   // per reading, one entry per map
+    std::map<std::string, std::vector<double>> gap_of;    // mean gap %, per map
+    std::map<std::string, std::vector<double>> turns_of;  // mean turns / fewest turns, per map
+    std::map<std::string, int> paper_count;                // maps reaching the paper's hit count
+    std::vector<double> fewest;
+    for (const std::string& name : names) {
+      const RunResult& opt = ctx.optimum(name);
+      const double f_opt = opt.metrics.cost.cost;
+      fewest.push_back(opt.metrics.turns);
+      std::vector<std::string> row{"`" + ctx.scenario(name).scenario().name + "`", fixed(f_opt, 2),
+                                   std::to_string(opt.metrics.turns)};
+      for (const Reading& r : readings) {
+        const Summary sum = summarize(ctx.runs(name, r.spec, "paper-terms: " + name + " " + r.label), f_opt);
+        hits_of[r.label].push_back(sum.optimum_hits);
+        gap_of[r.label].push_back(sum.mean_gap_pct.value_or(kInf));
+        turns_of[r.label].push_back(sum.mean_turns.value_or(kInf) / std::max(1, opt.metrics.turns));
+        if (sum.optimum_hits >= need) ++paper_count[r.label];
+        row.push_back(std::to_string(sum.optimum_hits) + " / " + fixed(sum.mean_turns, 1));
+      }
+      table.push_back(std::move(row));
+    }
+    std::vector<std::string> header{"map", "optimum F", "fewest turns"};
+    for (const Reading& r : readings) header.push_back(r.label + ": hits / turns");
+    md += "\n## " + std::to_string(n) + " x " + std::to_string(n) + "\n\n";
+    md += markdown_table(header, table);
+    // The distribution: hits per map sorted, as a picture.
+    std::vector<viz::Series> series;
+    for (const Reading& r : readings) {
+      viz::Series sr;
+      sr.label = r.label;
+      std::vector<double> h = hits_of[r.label];
+      std::sort(h.begin(), h.end());
+      for (std::size_t k = 0; k < h.size(); ++k) {
+        sr.x.push_back(static_cast<double>(k + 1));
+        sr.y.push_back(h[k]);
+      }
+      series.push_back(std::move(sr));
+    }
+    viz::ChartOptions co;
+    co.title = "Optimum hits per map, " + std::to_string(n) + " x " + std::to_string(n) + ", maps sorted by hits";
+    co.x_label = "map (sorted)";
+    co.y_label = "hits of " + std::to_string(o.runs);
+    co.y_min = 0;
+    co.y_max = o.runs;
+    const std::string svg = "paper-terms-" + std::to_string(n) + ".svg";
+    ctx.write(svg, viz::render_line_chart_svg(series, co));
+    md += "\n![hits per map](" + svg + ")\n";
+    const auto quartiles = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      const auto at = [&](double q) { return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))]; };
+      return fixed(at(0), 0) + " / " + fixed(at(0.25), 0) + " / " + fixed(at(0.5), 0) + " / " + fixed(at(0.75), 0) +
+             " / " + fixed(at(1), 0);
+    };
+    const auto mean = [](const std::vector<double>& v) {
+      double t = 0;
+      for (double x : v) t += x;
+      return v.empty() ? 0.0 : t / static_cast<double>(v.size());
+    };
+    for (const Reading& r : readings) {
+      summary.push_back({std::to_string(n) + " x " + std::to_string(n), r.label, quartiles(hits_of[r.label]),
+                         std::to_string(paper_count[r.label]) + "/" + std::to_string(names.size()),
+                         fixed(mean(gap_of[r.label]), 2), fixed(mean(turns_of[r.label]), 2)});
+    }
+    summary.push_back({std::to_string(n) + " x " + std::to_string(n), "exact (fewest turns)", "-", "-", "0",
+                       "1 (mean " + fixed(mean(fewest), 2) + " turns)"});
+  }
+  md += "\n## Distribution\n\n";
+  md += "*Hits*: min / first quartile / median / third quartile / max over the maps of the runs at the exact "
+        "optimum (1e-9 relative). *Maps at the paper's count*: maps with at least " + std::to_string(o.runs) +
+        " (20 x 20) or " + std::to_string((26 * o.runs + 29) / 30) +
+        " (30 x 30) hits. *Gap*: mean over maps of the mean gap to the optimum. *Turns*: mean over maps of the mean "
+        "turns over the fewest turns of an optimal path.\n\n";
+  md += markdown_table({"size", "reading", "hits (min / q1 / median / q3 / max)", "maps at the paper's count", "gap %",
+                        "turns / fewest"},
+                       summary);
   return md;
 }
 

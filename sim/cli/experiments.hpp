@@ -190,6 +190,8 @@ std::string experiment_grid(Context& ctx);
 std::string experiment_params(Context& ctx);
 // The readings study (Table 3 per reading, Fig. 6's ranges, the verdicts): experiment_readings.cpp.
 std::string experiment_readings(Context& ctx);
+// The readings' paper-terms claim over 20 qualifying maps per size: experiment_readings.cpp.
+std::string experiment_paper_terms(Context& ctx);
 // Sweeps of phi, psi, sigma and the ant count, and 50 x 50 with 355 ants: experiment_readings.cpp.
 std::string experiment_sweeps(Context& ctx);
 

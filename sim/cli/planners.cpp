@@ -107,6 +107,9 @@ std::string describe_config(const PlannerSpec& spec, const planner::Problem& pro
     if (c.mmas_bounds) s += ", MMAS bounds " + num(c.mmas_min_ratio);
     if (c.walk_cap_factor > 0) s += ", walk cap " + num(c.walk_cap_factor) + "x";
     if (c.restart_after_stagnant_iterations > 0) s += ", restart " + std::to_string(c.restart_after_stagnant_iterations);
+    if (c.stop_after_stagnant_iterations > 0) {
+      s += ", ends " + std::to_string(c.stop_after_stagnant_iterations) + " iterations after its last new best";
+    }
     if (c.local_search_depth > 0) {
       s += ", local search " + std::to_string(c.local_search_depth) + " within " + std::to_string(c.local_search_span) + " moves";
     }
@@ -131,7 +134,6 @@ planner::Plan run_planner(const PlannerSpec& spec, const planner::Problem& probl
   if (spec.deadline_ms > 0.0) {
     bounds = planner::within(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double, std::milli>(spec.deadline_ms)));
-    bounds.stop_at_optimum = true;
   }
   switch (spec.algo) {
     case Algo::icaco: {

@@ -8,7 +8,7 @@
 //                              [key=value ...]
 //
 // --kind library:NAME: the library scenario NAME (HEXNAV_SOURCE_DIR/sim/scenarios), seed k as
-// "map" k. --stop-at-optimum: Bounds::stop_at_optimum.
+// "map" k.
 // key=value overrides any icaco_params() key of the default preset (e.g. wall_distance=0).
 // --first-map F: maps F.. instead of 1.. (fresh seeds). --maps K: maps 1..K of the size, ICACO seed k on map k. --reps R: each run R times, median
 // time. --deadline-ms D: every run bounded by a deadline D ms after its start (anytime figures:
@@ -116,7 +116,6 @@ int main(int argc, char** argv) {
   int reps = 1;
   double deadline_ms = 0.0;
   std::string kind = "scengen";
-  bool stop_at_optimum = false;
   bool retain = true;
   IcacoConfig config = IcacoConfig::defaults();
   const auto& table = icaco_params();
@@ -137,8 +136,6 @@ int main(int argc, char** argv) {
       first_map = std::stoi(value());
     } else if (a == "--reps") {
       reps = std::stoi(value());
-    } else if (a == "--stop-at-optimum") {
-      stop_at_optimum = true;
     } else if (a == "--no-retain") {
       retain = false;
     } else if (a == "--kind") {
@@ -191,7 +188,6 @@ int main(int argc, char** argv) {
     for (int r = 0; r < reps; ++r) {
       Bounds b;
       b.max_iterations = config.iterations;
-      b.stop_at_optimum = stop_at_optimum;
       const auto t0 = std::chrono::steady_clock::now();
       if (deadline_ms > 0) b.deadline = t0 + std::chrono::microseconds(static_cast<long long>(deadline_ms * 1000));
       const std::clock_t c0 = std::clock();

@@ -109,25 +109,21 @@ void icaco(benchmark::State& state, IcacoConfig config, Bounds bounds = {}) {
 }
 
 // A deadline relative to the start of each run: icaco_run adds it to the run's start.
-Bounds relative_deadline(double ms, bool stop_at_optimum) {
+Bounds relative_deadline(double ms) {
   Bounds b;
   b.deadline = std::chrono::steady_clock::time_point{} +
                std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double, std::milli>(ms));
-  b.stop_at_optimum = stop_at_optimum;
-  return b;
-}
-
-Bounds certified() {
-  Bounds b;
-  b.stop_at_optimum = true;
   return b;
 }
 
 void BM_IcacoPaper(benchmark::State& state) { icaco(state, IcacoConfig::paper()); }
 void BM_IcacoDefault(benchmark::State& state) { icaco(state, IcacoConfig::defaults()); }
-// The default preset stopping at the certified optimum (Bounds::stop_at_optimum: the same path),
-// as the planner service and hexnav fly run it.
-void BM_IcacoDefaultCertified(benchmark::State& state) { icaco(state, IcacoConfig::defaults(), certified()); }
+// The default preset running every iteration (no convergence stop): what the stop saves.
+void BM_IcacoDefaultEvery(benchmark::State& state) {
+  IcacoConfig c = IcacoConfig::defaults();
+  c.stop_after_stagnant_iterations = 0;
+  icaco(state, c);
+}
 // The default preset before issue 13 (Euclidean eta, every ant of free/6, the local search
 // unbounded in span, no turn preference): the "before" row of the geodesic default.
 IcacoConfig euclidean() {
@@ -136,11 +132,12 @@ IcacoConfig euclidean() {
   c.prefer_fewer_turns = false;
   c.local_search_span = 10;  // the rule's bound (it had none)
   c.max_ants = 0;
+  c.stop_after_stagnant_iterations = 0;  // it ran every iteration
   return c;
 }
 void BM_IcacoEuclidean(benchmark::State& state) { icaco(state, euclidean()); }
-// An anytime replan: 50 ms from the start of the run, stopping at the certified optimum.
-void BM_IcacoReplan50ms(benchmark::State& state) { icaco(state, IcacoConfig::defaults(), relative_deadline(50.0, true)); }
+// An anytime replan: 50 ms from the start of the run (or the colony's convergence, if sooner).
+void BM_IcacoReplan50ms(benchmark::State& state) { icaco(state, IcacoConfig::defaults(), relative_deadline(50.0)); }
 // random-300 (90 000 cells): the default preset's 100 iterations, and the pre-issue-13 default
 // for 10 (its 100 take minutes). Skipped when the library is not reachable.
 void BM_Icaco300(benchmark::State& state) {
@@ -235,7 +232,7 @@ void sizes_threads(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_IcacoPaper)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_IcacoDefault)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_IcacoDefaultCertified)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IcacoDefaultEvery)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_IcacoEuclidean)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_IcacoReplan50ms)->Args({100, 2})->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Icaco300)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);

@@ -785,8 +785,9 @@ Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int it
     plan.iterations = it;
     plan.convergence.push_back(best.cost);
     if (progress) progress(Progress{it, iterations, best.cost});
-    if (bounds.stop_at_optimum && optimum && best.valid() && at_optimum(best.cost, *optimum) &&
-        (!colony.prefer_fewer_turns() || !optimum_turns || path_turns(best) <= *optimum_turns)) {
+    if (colony.settings().stop_after_stagnant > 0 && best.valid() &&
+        it - plan.best_iteration >= colony.settings().stop_after_stagnant) {
+      plan.converged = true;
       break;
     }
   }

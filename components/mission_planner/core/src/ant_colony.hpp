@@ -137,6 +137,9 @@ struct ColonySettings {
   // Of two paths of equal F (1e-12 relative) the one with fewer turns is the better
   // (IcacoConfig::prefer_fewer_turns); else the lower ant index.
   bool prefer_fewer_turns = false;
+  // The run ends once this many iterations in a row have not improved the global best (the
+  // colony has converged; IcacoConfig::stop_after_stagnant_iterations). 0: every iteration runs.
+  int stop_after_stagnant = 0;
 };
 class LocalSearch;
 
@@ -170,6 +173,7 @@ class Colony {
   void set_walk_step_cap(int cap) { settings_.walk_step_cap = cap; }
   int threads() const { return pool_.size(); }
   bool prefer_fewer_turns() const { return settings_.prefer_fewer_turns; }
+  const ColonySettings& settings() const { return settings_; }
 
   // Pheromone. tau_alpha (tau^alpha per edge) is kept in step, so walks only look it up.
   void set_all(double tau);
@@ -273,10 +277,9 @@ class LocalSearch {
 //   void improve(AntPath& iteration_best)         (may do nothing)
 //   void update(int iteration, int iterations, const AntPath& iteration_best,
 //               const AntPath& global_best, bool global_improved)
-// optimum: the exact optimum F when known (Plan::optimum_cost, and the end of the run when
-// bounds.stop_at_optimum), else nullopt. optimum_turns: the fewest turns of an optimal path;
-// with prefer_fewer_turns a run that stops at the optimum stops only when its best also has
-// that many turns (a later best could still have fewer).
+// optimum: the exact optimum F when known (Plan::optimum_cost: it certifies the plan and
+// never ends or steers the run), else nullopt. optimum_turns: the fewest turns of an optimal
+// path, likewise only reported.
 // The global best changes to an iteration best that is cheaper, or, with
 // prefer_fewer_turns, as cheap (1e-12 relative) with fewer turns.
 Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int iterations,

@@ -161,6 +161,7 @@ IcacoConfig IcacoConfig::paper() {
   c.centre_line_sigma_per_distance = 0.0;
   c.mmas_bounds = false;
   c.restart_after_stagnant_iterations = 0;
+  c.stop_after_stagnant_iterations = 0;
   c.local_search_depth = 0;
   c.move_cost_exponent = 0.0;
   c.wall_distance = false;
@@ -241,6 +242,8 @@ const params::Table<IcacoConfig>& icaco_params() {
     t.add("mmas_min_ratio", "", &C::mmas_min_ratio, Range::open(0, 1), "ours", "tau in [this x tau_max, tau_max]");
     t.add("restart_after_stagnant_iterations", "", &C::restart_after_stagnant_iterations, Range::at_least(0), "ours (0: off)",
           "reset the pheromone to tau_max after this many iterations without a new best");
+    t.add("stop_after_stagnant_iterations", "", &C::stop_after_stagnant_iterations, Range::at_least(1).or_off(0, "every iteration"),
+          "ours (paper: off)", "the run ends once the best has not improved for this many iterations in a row (converged)");
     t.add("local_search_depth", "", &C::local_search_depth, Range::closed(0, 6), "ours (0: off)",
           "detours of up to this many moves improve each iteration's best");
     t.add("local_search_line_window", "", &C::local_search_line_window, Range::at_least(2), "ours",
@@ -292,6 +295,7 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
   settings.alpha = config_.alpha;
   settings.backtrack = config_.backtrack;
   settings.prefer_fewer_turns = config_.prefer_fewer_turns;
+  settings.stop_after_stagnant = config_.stop_after_stagnant_iterations;
   // The walls distance (lengths only: the obstacles, never the threats), once per plan.
   const std::vector<double> walls = config_.wall_distance ? detail::length_to_goal(graph) : std::vector<double>{};
   detail::Colony colony(graph, settings, icaco_weights(graph, config_, sigma, config_.wall_distance ? &walls : nullptr));
@@ -309,8 +313,8 @@ Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t see
   }
   // The exact search beside the colony, never inside it: its optimum F, fewest turns and path
   // only certify the plan (Plan::optimum_cost, optimum_turns) and are the flight's fallback
-  // (docs/mission-planner.md "What flies"); the colony never reads them. It also ends a run
-  // that asks to stop at the optimum (Bounds::stop_at_optimum). It answers to the cancel flag,
+  // (docs/mission-planner.md "What flies"); the colony never reads them, and they never end
+  // its run (it ends on its own convergence, stop_after_stagnant_iterations). It answers to the cancel flag,
   // not the deadline: a deadline cut-short plan still gets its certificate.
   Bounds exact_bounds;
   exact_bounds.cancel = bounds.cancel;

@@ -109,7 +109,6 @@ PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms, 
     const Icaco colony;
     Bounds bounds;
     bounds.cancel = cancel;
-    bounds.stop_at_optimum = true;
     const bool anytime = deadline_ms > 0.0;
     if (anytime) bounds.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                             std::chrono::duration<double, std::milli>(deadline_ms));

@@ -52,37 +52,41 @@ TEST_CASE("ICACO reports the exact optimum and a certified gap", "[icaco][anytim
   }
 }
 
-TEST_CASE("Stopping at the certified optimum returns the full run's path", "[icaco][anytime]") {
+TEST_CASE("The convergence stop ends a run on its own best alone, never on the optimum", "[icaco][anytime]") {
+  // The default preset ends once its best has stood for stop_after_stagnant_iterations. The run
+  // up to there is the full run's (the same seed walks the same ants), so the stop only cuts
+  // iterations off; and it never looks at the certified optimum: a run whose best is already
+  // optimal goes on for the whole stagnant stretch.
   auto w = u_trap_world(20);
   const Plan exact = plan_exact(w->problem());
-  int stopped_early = 0;
+  IcacoConfig every = IcacoConfig::defaults();
+  every.stop_after_stagnant_iterations = 0;
+  int stopped = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    const Plan full = Icaco().plan(w->problem(), {}, seed);
-    Bounds b;
-    b.stop_at_optimum = true;
-    const Plan early = Icaco().plan(w->problem(), b, seed);
+    const Plan full = Icaco(every).plan(w->problem(), {}, seed);
+    const Plan early = Icaco().plan(w->problem(), {}, seed);
     check_plan_is_honest(*w, early);
-    // A new best must be cheaper, or as cheap with fewer turns, so nothing after the optimum
-    // at the fewest turns changes the answer.
-    CHECK(early.cells == full.cells);
-    CHECK(early.cost == full.cost);
-    CHECK(early.iterations <= full.iterations);
-    REQUIRE(early.optimum_turns);
-    CHECK(*early.optimum_turns == *exact.optimum_turns);
-    if (at_optimum(early.cost, exact.cost) && count_turns(w->map.grid(), early.cells) <= *exact.optimum_turns) {
-      CHECK(early.iterations == early.best_iteration);  // stopped in the iteration that found it
-      CHECK(early.gap_pct() <= 1e-7);
-      stopped_early += early.iterations < full.iterations ? 1 : 0;
-    } else {
-      CHECK(early.iterations == full.iterations);
+    INFO("seed " << seed << " early " << early.iterations << " best " << early.best_iteration);
+    REQUIRE(early.iterations <= full.iterations);
+    for (int it = 0; it < early.iterations; ++it) {
+      CHECK(early.convergence[static_cast<std::size_t>(it)] == full.convergence[static_cast<std::size_t>(it)]);
     }
+    CHECK_FALSE(full.converged);
+    CHECK(full.iterations == every.iterations);
+    if (early.converged) {
+      ++stopped;
+      CHECK(early.iterations == early.best_iteration + IcacoConfig::defaults().stop_after_stagnant_iterations);
+      // Not the iteration that reached the optimum: the colony does not know it is there.
+      CHECK(early.iterations > early.best_iteration);
+    }
+    CHECK(early.cost >= exact.cost * (1 - 1e-12));
   }
-  CHECK(stopped_early >= 1);
+  CHECK(stopped >= 1);
 }
 
 TEST_CASE("ICACO with a deadline returns a valid path with its gap, or the exact one", "[icaco][anytime]") {
   // 60 x 60: far more work than any deadline below allows on any machine, unless the colony
-  // certifies the optimum first (then the answer is the optimum, gap 0).
+  // converges first (then the answer is its converged plan, with its certified gap).
   auto w = blob_world(Layout::hex, 60, 60, 4, 20, 8);
   const Plan exact = plan_exact(w->problem());
   REQUIRE(exact.status == Status::ok);

@@ -58,7 +58,9 @@ TEST_CASE("IcacoConfig presets and validation", "[icaco]") {
   CHECK(p.max_ants == 0);  // no limit
   CHECK(IcacoConfig::defaults().wall_distance);
   CHECK(IcacoConfig::defaults().local_search_span <= 10);
-  CHECK(IcacoConfig::defaults().max_ants == 50);
+  CHECK(IcacoConfig::defaults().max_ants == 30);
+  CHECK(p.stop_after_stagnant_iterations == 0);  // the paper runs every iteration
+  CHECK(IcacoConfig::defaults().stop_after_stagnant_iterations == 30);
   CHECK_FALSE(p.validate());
   CHECK_FALSE(IcacoConfig::defaults().validate());
 
@@ -101,7 +103,19 @@ TEST_CASE("ICACO returns valid paths whose cost is F through the cell centres", 
       INFO("seed " << seed << " mmas " << config.mmas_bounds);
       check_plan_is_honest(*w, plan);
       CHECK(plan.cost >= plan_exact(w->problem()).cost * (1 - 1e-12));
-      CHECK(plan.walks == static_cast<std::int64_t>(plan.iterations) * std::max(1, w->map.free_count() / 6));
+      const int ants = std::max(1, w->map.free_count() / 6);
+      CHECK(plan.walks == static_cast<std::int64_t>(plan.iterations) * (config.max_ants > 0 ? std::min(ants, config.max_ants) : ants));
+      // The paper runs every iteration; the default ends once its best has stood for
+      // stop_after_stagnant_iterations (converged), never before.
+      if (config.stop_after_stagnant_iterations == 0) {
+        CHECK(plan.iterations == config.iterations);
+        CHECK_FALSE(plan.converged);
+      } else if (plan.converged) {
+        CHECK(plan.iterations - plan.best_iteration == config.stop_after_stagnant_iterations);
+        CHECK(plan.iterations < config.iterations);
+      } else {
+        CHECK(plan.iterations == config.iterations);
+      }
     }
     CHECK(planned >= 3);  // the worlds skipped as unreachable must not leave nothing checked
   }
@@ -310,6 +324,10 @@ TEST_CASE("ICACO learns its way where its distance heuristic misleads it", "[ica
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     IcacoConfig c;
     c.local_search_depth = 0;  // the colony alone: no local search to carry it across
+    // Every iteration: learning the long way round takes the colony alone up to ~60 iterations,
+    // more than the default's convergence stop allows a stagnant stretch (with the local search
+    // on, the default preset below finds it long before).
+    c.stop_after_stagnant_iterations = 0;
     const Plan p = Icaco(c).plan(w.problem(), {}, seed);
     check_plan_is_honest(w, p);
     INFO("seed " << seed << " first " << p.convergence.front() << " last " << p.convergence.back() << " optimum " << exact.cost);

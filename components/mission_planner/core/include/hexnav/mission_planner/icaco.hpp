@@ -32,7 +32,7 @@ struct IcacoConfig {
   int walk_step_cap = 0;  // moves per walk, backtracks included; 0: 2 x free cells (never binds)
   // At most this many ants per iteration when `ants` is 0 (free cells / 6 grows with the map:
   // 11 000+ at 300x300, where walks are the whole run time). 0: no limit (the paper's rule).
-  int max_ants = 50;
+  int max_ants = 30;
 
   // Extensions beyond the paper, each a separate switch (all off in paper()).
   // Caps each walk at this many times the fewest moves from start to goal on an open grid
@@ -55,6 +55,11 @@ struct IcacoConfig {
   // Reset the pheromone to tau_max after this many iterations without a new global best.
   // 0: off.
   int restart_after_stagnant_iterations = 25;
+  // End the run once the global best has not improved for this many iterations in a row (the
+  // colony's own convergence test: it reads nothing but its own best). 0: off (every iteration
+  // runs, as in the paper). 30: a converged colony on the library and unseen maps finds nothing
+  // new after that (docs/mission-planner.md "Tuning"); it is the default's main saving.
+  int stop_after_stagnant_iterations = 30;
   // Improve each iteration's best path with detours of up to this many moves (LocalSearch).
   // 0: off.
   int local_search_depth = 3;

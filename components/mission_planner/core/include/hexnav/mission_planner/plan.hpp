@@ -30,11 +30,6 @@ struct Bounds {
   int max_iterations = 100;  // ant colonies: iterations to run at most; exact: unused
   std::optional<std::chrono::steady_clock::time_point> deadline;  // stop when passed
   const std::atomic<bool>* cancel = nullptr;                       // stop when set
-  // Stop as soon as the best path is certified optimal (its F within 1e-9 relative of the
-  // exact optimum, which ICACO computes up front): later iterations cannot change the answer
-  // (a new best must be strictly cheaper), only Plan::iterations and the convergence curve.
-  // Off by default so that experiments see every iteration; replans turn it on.
-  bool stop_at_optimum = false;
 };
 
 // A deadline `budget` from now (the anytime replan's bound: docs/mission-planner.md#anytime-replans).
@@ -63,13 +58,16 @@ struct Plan {
   double cost = std::numeric_limits<double>::infinity();
   int best_iteration = 0;  // 1-based iteration that found `cells` (0 for the exact planner)
   int iterations = 0;      // iterations run
+  // The colony stopped before its last iteration because its best had not improved for
+  // IcacoConfig::stop_after_stagnant_iterations iterations (converged), not by the bounds.
+  bool converged = false;
   std::vector<double> convergence;     // best-so-far cost after each iteration (+inf before any)
   std::vector<double> iteration_best;  // best cost of each iteration's ants (+inf: none arrived)
   std::int64_t walks = 0;              // ant walks started
   std::int64_t failed_walks = 0;       // walks that backtracked to the start or hit the step cap
   double runtime_ms = 0.0;
   // The exact optimum F of the problem when the planner knows it (plan_exact; ICACO computes it
-  // by a Dijkstra from the goal before the ants start), so any path it returns, complete or cut
+  // by the exact search beside the colony, which the ants never read), so any path it returns, complete or cut
   // short by the deadline, carries a certified gap. nullopt: unknown (CACO).
   std::optional<double> optimum_cost;
   // The fewest turns of any path of F optimum_cost (within kCostTieTolerance, exact.hpp), when

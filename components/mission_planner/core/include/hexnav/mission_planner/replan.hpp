@@ -46,8 +46,9 @@ using PlanFunction = std::function<PlanAnswer(const Map& map, const CostModel& m
 // deadline_ms > 0 makes it anytime (docs/mission-planner.md#anytime-replans): the run stops
 // at deadline_ms after the call and answers the best path found so far with its certified gap
 // (deadline_hit); when no ant has reached the goal by then, the exact (Dijkstra) path, gap 0,
-// saying so in the message. Every run stops as soon as its best path is certified optimal
-// (Bounds::stop_at_optimum: the same path, fewer iterations).
+// saying so in the message. A run ends when its colony converges (IcacoConfig::
+// stop_after_stagnant_iterations), the deadline passes or the iterations run out; never on
+// the certified optimum.
 //
 // What flies (docs/mission-planner.md "What flies"): ICACO's plan when its certified gap is at
 // most max_gap_pct, else the exact fewest-turn path (Plan::optimum_cells, computed beside the
