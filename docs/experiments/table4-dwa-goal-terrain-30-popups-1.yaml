@@ -75,8 +75,8 @@ threats:
     cost_per_km: {dist: normal, params: [2.2, 0.3]}
 popups:
   - name: popup-1
-    center_m: [20575, 16349]
+    center_m: [19629, 14735]
     radius_m: 494
-    appear_s: 694
+    appear_s: 693.6
 uav:
   heading_to_goal: 1

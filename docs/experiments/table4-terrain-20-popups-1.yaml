@@ -55,4 +55,4 @@ popups:
   - name: popup-1
     center_m: [2842, 7213]
     radius_m: 361
-    appear_s: 147.5
+    appear_s: 148

@@ -55,7 +55,7 @@ popups:
   - name: popup-1
     center_m: [2842, 7213]
     radius_m: 361
-    appear_s: 147.5
+    appear_s: 148
   - name: popup-2
     center_m: [8828, 15315]
     radius_m: 494
