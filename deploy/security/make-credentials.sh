@@ -117,7 +117,7 @@ declare -A PROTECT=(
 # simulator: every simulated vehicle and the threat sources) in any; every reader subscribes
 # them in any partition ("*") and the fleet-wide readers check a sample's vehicle_id /
 # source_id against its writer's partition. Every other topic stays in the default partition.
-declare -A PARTITION_OF=( [vehicle_state]=v [velocity_command]=v [replan_request]=v [threat_report]=src )
+declare -A PARTITION_OF=( [vehicle_state]=v [velocity_command]=v [replan_request]=v [executive_status]=v [threat_report]=src )
 RTPS_PROTECTION=${HEXNAV_RTPS_PROTECTION:-ENCRYPT}
 case $RTPS_PROTECTION in
   ENCRYPT|SIGN) ;;
@@ -429,6 +429,14 @@ EOF
 EOF
 }
 
+# status_partitioned FILE: "yes" when a rule of the permissions document FILE names
+# hexnav/executive_status with a partition (this layout), "no" when only without one (before it)
+status_partitioned() {
+  awk '/<(publish|subscribe)>/ { rule = "" } { rule = rule $0 }
+       /<\/(publish|subscribe)>/ { if (rule ~ /<topic>hexnav\/executive_status</) { seen = 1; if (rule ~ /<partition>/) part = 1 } }
+       END { print (seen && !part) ? "no" : "yes" }' "$1"
+}
+
 finish_role() {  # the role directory's documents
   local role=$1 dir=$out/$1
   cp "$ca/ca.pem" "$dir/identity_ca.pem.new"
@@ -440,7 +448,20 @@ finish_role() {  # the role directory's documents
     chmod 0644 "$dir/$f"
   done
   permissions "$role" > "$dir/permissions.xml.new"
-  if cmp -s "$dir/permissions.xml.new" "$dir/permissions.xml"; then rm "$dir/permissions.xml.new"; else mv "$dir/permissions.xml.new" "$dir/permissions.xml"; fi
+  if cmp -s "$dir/permissions.xml.new" "$dir/permissions.xml"; then
+    rm "$dir/permissions.xml.new"
+  else
+    # an existing document of an older table (a topic added, or partitioned: executive_status in
+    # v<N>) is re-issued and re-signed below; say so (a new role's is not news)
+    if [[ -s $dir/permissions.xml ]]; then
+      local why="its permissions changed"
+      if [[ $(status_partitioned "$dir/permissions.xml") == no && $(status_partitioned "$dir/permissions.xml.new") == yes ]]; then
+        why="executive_status is per vehicle now (partition v<N>, or any for its readers)"
+      fi
+      say "$role/permissions.xml: re-issued and re-signed by the permissions CA: $why"
+    fi
+    mv "$dir/permissions.xml.new" "$dir/permissions.xml"
+  fi
   chmod 0644 "$dir/permissions.xml"
   sign_if_changed "$dir/permissions.xml" "$dir/permissions.p7s"
 }

@@ -63,7 +63,13 @@ int run_command(const CommandOptions& o) {
   dds::Topic<hexnav_msg_FlightCommand> ct(p, dds::profile::flight_command());
   dds::Writer<hexnav_msg_FlightCommand> writer(p, ct, dds::profile::flight_command());
   dds::Topic<hexnav_msg_ExecutiveStatus> st(p, dds::profile::executive_status());
-  dds::Reader<hexnav_msg_ExecutiveStatus> status(p, st, dds::profile::executive_status());
+  // Secured, executive_status is per vehicle (docs/security.md#vehicles-are-separated): read in the
+  // vehicle's partition, and an answer is taken only from a writer in it (another executive's
+  // key cannot answer for this vehicle).
+  dds::WriterPartitions status_writers;
+  dds::Reader<hexnav_msg_ExecutiveStatus> status(p, st, dds::profile::executive_status(), dds::vehicle_partition(o.vehicle_id),
+                                                 status_writers);
+  unsigned long long forged = 0;
   dds::WaitSet ws(p);
   ws.attach(status.data_condition(), 1);
 
@@ -81,7 +87,14 @@ int run_command(const CommandOptions& o) {
   bool have_status = false;
   const auto take_status = [&](auto&& on) {
     status.take_each([&](const hexnav_msg_ExecutiveStatus& s, const dds_sample_info_t& info) {
-      if (info.valid_data && s.vehicle_id == o.vehicle_id) on(s);
+      if (!info.valid_data || s.vehicle_id != o.vehicle_id) return;
+      if (p.secured() && !status_writers.writer_in(info, dds::WriterPartitions::Prefix::vehicle, s.vehicle_id)) {
+        if (forged++ == 0)
+          std::fprintf(stderr, "hexnav command: an executive_status of vehicle %u from a writer not in partition v%u ignored "
+                       "(its permissions do not let it speak for vehicle %u)\n", o.vehicle_id, o.vehicle_id, o.vehicle_id);
+        return;
+      }
+      on(s);
     });
   };
   const auto baseline_end = Clock::now() + std::chrono::seconds(1);

@@ -87,6 +87,9 @@ for r in observer executive-1; do
   openssl x509 -req -in "$work/$r.csr" -CA "$legacy/ca/ca.pem" -CAkey "$legacy/ca/ca_key.pem" -set_serial "0x$(openssl rand -hex 8)" \
     -days 30 -extfile "$work/noeku.cnf" -out "$d/identity.pem" 2>/dev/null
   cp "$legacy/ca/ca.pem" "$d/permissions_ca.pem"
+  # and executive_status as it was then: not per vehicle (in the rule of the default partition,
+  # beside its ROS 2 mirror), as both roles' documents had it
+  sed -i '/<topic>hexnav\/executive_status<\/topic>/d; s#^\( *\)<topic>rt/hexnav/executive_status</topic>#&\n\1<topic>hexnav/executive_status</topic>#' "$d/permissions.xml"
   openssl smime -sign -in "$d/permissions.xml" -text -out "$d/permissions.p7s" -signer "$legacy/ca/ca.pem" -inkey "$legacy/ca/ca_key.pem"
   openssl smime -sign -in "$legacy/governance.xml" -text -out "$d/governance.p7s" -signer "$legacy/ca/ca.pem" -inkey "$legacy/ca/ca_key.pem"
 done
@@ -100,9 +103,23 @@ refused "$work/forged-legacy" "permissions.p7s: the permissions is signed by O=h
 # The migration says what it did.
 "$mk" --out "$legacy" > "$work/migrate.log"
 for line in "new permissions CA" "observer: re-issued its identity: no extendedKeyUsage clientAuth" \
-            "observer/permissions.p7s: re-signed by the permissions CA" "make-credentials: governance.p7s: re-signed by the permissions CA"; do
+            "observer/permissions.p7s: re-signed by the permissions CA" "make-credentials: governance.p7s: re-signed by the permissions CA" \
+            "executive-1/permissions.xml: re-issued and re-signed by the permissions CA: executive_status is per vehicle now" \
+            "observer/permissions.xml: re-issued and re-signed by the permissions CA: executive_status is per vehicle now"; do
   grep -q "$line" "$work/migrate.log" || fail "the migration did not say '$line': $(cat "$work/migrate.log")"
 done
+# executive_status per vehicle after the migration: executive-1 publishes it in v1 only, the
+# observer reads it in every partition (a rule with the topic names its partition)
+rule_of() {  # rule_of FILE KIND: the KIND rules naming hexnav/executive_status, one a line
+  awk -v k="$2" '$0 ~ "<" k ">" { r = "" } { r = r $0 } $0 ~ "</" k ">" { if (r ~ /<topic>hexnav\/executive_status</) print r }' "$1"
+}
+[[ $(rule_of "$legacy/executive-1/permissions.xml" publish) == *"<partition>v1</partition>"* ]] ||
+  fail "the migrated executive-1 may publish executive_status outside v1: $(rule_of "$legacy/executive-1/permissions.xml" publish)"
+[[ $(rule_of "$legacy/observer/permissions.xml" subscribe) == *"<partition>*</partition>"* ]] ||
+  fail "the migrated observer does not read executive_status in every partition: $(rule_of "$legacy/observer/permissions.xml" subscribe)"
+[[ $(rule_of "$out/executive-2/permissions.xml" publish) == *"<partition>v2</partition>"* ]] ||
+  fail "executive-2 may publish executive_status outside v2"
+check "$legacy/executive-1" >/dev/null || fail "the migrated executive-1 is refused: $(cat "$work/check.log")"
 check "$legacy/observer" >/dev/null || fail "the migrated observer is refused: $(cat "$work/check.log")"
 cp -a "$legacy/observer" "$work/forged-migrated"
 forge "$work/forged-migrated"

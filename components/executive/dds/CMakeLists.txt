@@ -38,4 +38,5 @@ hexnav_add_test(NAME executive_dds_alloc_tests
   SOURCES test/alloc_test.cpp
   LIBS hexnav_executive_dds
   LABELS alloc dds)
+target_compile_definitions(executive_dds_alloc_tests PRIVATE HEXNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # make-credentials.sh (secured runs)
 set_target_properties(executive_dds_alloc_tests PROPERTIES ENABLE_EXPORTS ON)  # -rdynamic: named frames in allocation traces

@@ -229,46 +229,116 @@ std::string source_partition(std::uint32_t source_id) {
 }
 std::string any_partition() { return credentials_in_use() ? std::string("*") : std::string(); }
 
-WriterPartitions::Known* WriterPartitions::find(dds_instance_handle_t writer) noexcept {
-  for (Known& k : known_) {
-    if (k.writer == writer) return &k;
+std::uint64_t WriterPartitions::encode(const char* name) noexcept {
+  std::uint64_t prefix = 0;
+  const char* digits = nullptr;
+  if (name[0] == 'v') {
+    prefix = static_cast<std::uint64_t>(Prefix::vehicle);
+    digits = name + 1;
+  } else if (std::strncmp(name, "src", 3) == 0) {
+    prefix = static_cast<std::uint64_t>(Prefix::source);
+    digits = name + 3;
+  } else {
+    return 0;
   }
-  return nullptr;
+  // Decimal, no sign, no leading zero (v01 is not v1), at most 2^32 - 1.
+  if (digits[0] < '0' || digits[0] > '9' || (digits[0] == '0' && digits[1] != '\0')) return 0;
+  std::uint64_t id = 0;
+  for (const char* c = digits; *c != '\0'; ++c) {
+    if (*c < '0' || *c > '9') return 0;
+    id = id * 10 + static_cast<std::uint64_t>(*c - '0');
+    if (id > 0xffffffffULL) return 0;
+  }
+  return (prefix << 32) | id;
 }
 
-WriterPartitions::Known* WriterPartitions::look_up(dds_entity_t reader, dds_instance_handle_t writer) noexcept {
+WriterPartitions::Verdict WriterPartitions::check(const dds_sample_info_t& info, Prefix prefix, std::uint32_t id) const noexcept {
+  const dds_instance_handle_t writer = info.publication_handle;
+  if (writer == 0) return Verdict::unknown;
+  const std::uint64_t want = (static_cast<std::uint64_t>(prefix) << 32) | id;
+  for (const Slot& s : slots_) {
+    // A sequence lock: a slot being rewritten (odd version, or changed while read) is not this
+    // writer's any more (instance handles are never reused), so a torn read is only retried once.
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      const std::uint32_t v1 = s.version.load(std::memory_order_acquire);
+      if ((v1 & 1U) != 0) break;
+      if (s.writer.load(std::memory_order_relaxed) != writer) break;
+      bool in = false;
+      for (const auto& part : s.parts) in = in || part.load(std::memory_order_relaxed) == want;
+      std::atomic_thread_fence(std::memory_order_acquire);
+      if (s.version.load(std::memory_order_relaxed) == v1) return in ? Verdict::in : Verdict::not_in;
+    }
+  }
+  return Verdict::unknown;
+}
+
+bool WriterPartitions::resolve(dds_entity_t reader, dds_instance_handle_t writer) noexcept {
   dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
-  if (ep == nullptr) return nullptr;
-  ++lookups_;
-  Known& k = known_[next_];
-  next_ = (next_ + 1) % kWriters;
-  k = Known{};
-  k.writer = writer;
-  uint32_t n = 0;
+  if (ep == nullptr) {
+    failures_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  std::uint64_t parts[kPartitions] = {};
+  int n = 0;
+  uint32_t count = 0;
   char** names = nullptr;
-  if (ep->qos != nullptr && dds_qget_partition(ep->qos, &n, &names)) {
-    for (uint32_t i = 0; i < n; ++i) {
-      const std::size_t len = std::strlen(names[i]);
-      if (k.n < kPartitions && len < static_cast<std::size_t>(kNameLength)) std::memcpy(k.names[k.n++], names[i], len + 1);
+  if (ep->qos != nullptr && dds_qget_partition(ep->qos, &count, &names)) {
+    for (uint32_t i = 0; i < count; ++i) {
+      const std::uint64_t code = encode(names[i]);
+      if (code != 0 && n < kPartitions) parts[n++] = code;
       dds_free(names[i]);
     }
     dds_free(names);
   }
   dds_builtintopic_free_endpoint(ep);
-  return &k;
+  std::lock_guard lk(mutex_);
+  // Its own slot when known already (matched again), else the oldest gone (or never used) one.
+  Slot* slot = nullptr;
+  for (Slot& s : slots_) {
+    if (s.writer.load(std::memory_order_relaxed) == writer) slot = &s;
+  }
+  if (slot == nullptr) {
+    for (Slot& s : slots_) {
+      if (s.gone && (slot == nullptr || s.used < slot->used)) slot = &s;
+    }
+  }
+  if (slot == nullptr) {
+    failures_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  const std::uint32_t v = slot->version.load(std::memory_order_relaxed);
+  slot->version.store(v + 1, std::memory_order_relaxed);
+  std::atomic_thread_fence(std::memory_order_release);
+  slot->writer.store(writer, std::memory_order_relaxed);
+  for (int i = 0; i < kPartitions; ++i) slot->parts[i].store(parts[i], std::memory_order_relaxed);
+  slot->version.store(v + 2, std::memory_order_release);
+  slot->gone = false;
+  slot->used = ++fills_;
+  lookups_.fetch_add(1, std::memory_order_relaxed);
+  return true;
 }
 
-bool WriterPartitions::writer_in(dds_entity_t reader, const dds_sample_info_t& info, const char* prefix, std::uint32_t id) noexcept {
-  Known* k = find(info.publication_handle);
-  if (k == nullptr) k = look_up(reader, info.publication_handle);
-  if (k == nullptr) return false;
-  char want[kNameLength];
-  const int len = std::snprintf(want, sizeof want, "%s%u", prefix, static_cast<unsigned>(id));
-  if (len <= 0 || len >= kNameLength) return false;
-  for (int i = 0; i < k->n; ++i) {
-    if (std::strcmp(k->names[i], want) == 0) return true;
+void WriterPartitions::forget(dds_instance_handle_t writer) noexcept {
+  std::lock_guard lk(mutex_);
+  for (Slot& s : slots_) {
+    if (s.writer.load(std::memory_order_relaxed) == writer) s.gone = true;
   }
-  return false;
+}
+
+void WriterPartitions::on_matched(dds_entity_t reader, const dds_subscription_matched_status_t status, void* arg) {
+  auto* self = static_cast<WriterPartitions*>(arg);
+  // reset_on_invoke: the change is this one event's (+1 a writer matched, -1 one left)
+  if (status.current_count_change > 0) {
+    self->resolve(reader, status.last_publication_handle);
+  } else if (status.current_count_change < 0) {
+    self->forget(status.last_publication_handle);
+  }
+}
+
+dds_listener_t* WriterPartitions::make_listener() noexcept {
+  dds_listener_t* l = dds_create_listener(this);
+  if (l != nullptr) dds_lset_subscription_matched_arg(l, &WriterPartitions::on_matched, this, true);
+  return l;
 }
 
 }  // namespace hexnav::dds

@@ -224,3 +224,73 @@ TEST_CASE("a writer says how many bytes it sent again, 0 when nothing was lost, 
   CHECK(writer_rexmit_bytes(r.handle()) == -1);  // a reader has no such statistic
   CHECK(writer_rexmit_bytes(0) == -1);
 }
+
+TEST_CASE("WriterPartitions: partition names as the table keeps them", "[dds][security]") {
+  CHECK(WriterPartitions::encode("v2") == ((1ULL << 32) | 2));
+  CHECK(WriterPartitions::encode("src7") == ((2ULL << 32) | 7));
+  CHECK(WriterPartitions::encode("v4294967295") == ((1ULL << 32) | 4294967295ULL));
+  for (const char* not_hexnav : {"", "v", "src", "*", "v*", "v01", "v-1", "v4294967296", "vx", "w2", "DDSPerf:1"}) {
+    INFO(not_hexnav);
+    CHECK(WriterPartitions::encode(not_hexnav) == 0);
+  }
+}
+
+// docs/security.md#vehicles-are-separated: the reader's listener resolves each writer as it
+// matches, before its first sample can be taken; check() reads the table only. A writer the
+// table does not know is `unknown` (its samples are rejected by the callers), never looked up.
+TEST_CASE("WriterPartitions: writers resolved as they match, checked per sample without a look-up, unknown writers unknown",
+          "[dds][security]") {
+  Domain domain(kDomainBase + 7, loopback_config_xml());
+  Participant p(domain.id());
+  Topic<hexnav_msg_VehicleState> topic(p, profile::vehicle_state());
+  WriterPartitions writers;
+  // (keep-all: both writers write each vehicle's instance, and every sample is judged)
+  Reader<hexnav_msg_VehicleState> r(p, topic, Qos(profile::vehicle_state()).keep_all(), "*", writers);
+  Reader<hexnav_msg_VehicleState> unchecked(p, topic, Qos(profile::vehicle_state()).keep_all(), "*");  // no table: its writers never resolved
+  Writer<hexnav_msg_VehicleState> v3(p, topic, profile::vehicle_state(), "v3");
+  Writer<hexnav_msg_VehicleState> src3(p, topic, profile::vehicle_state(), "src3");
+  REQUIRE(v3.wait_for_readers(2, DDS_SECS(5)));
+  REQUIRE(src3.wait_for_readers(2, DDS_SECS(5)));
+  // Both resolved at the match, before anything was written.
+  CHECK(writers.lookups() == 2);
+  CHECK(writers.failures() == 0);
+  hexnav_msg_VehicleState s{};
+  for (std::uint32_t id : {3u, 4u}) {
+    s.vehicle_id = id;
+    ++s.seq;
+    REQUIRE(v3.write(s) == DDS_RETCODE_OK);
+    REQUIRE(src3.write(s) == DDS_RETCODE_OK);
+  }
+  int in = 0, not_in = 0, unknown = 0;
+  r.take_each([&](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
+    REQUIRE(i.valid_data);
+    switch (writers.check(i, WriterPartitions::Prefix::vehicle, m.vehicle_id)) {
+      case WriterPartitions::Verdict::in: ++in; CHECK(m.vehicle_id == 3); break;
+      case WriterPartitions::Verdict::not_in: ++not_in; break;
+      case WriterPartitions::Verdict::unknown: ++unknown; break;
+    }
+    // src3's writer is in source 3's partition (whatever the sample's vehicle_id), v3's is not
+    CHECK(writers.writer_in(i, WriterPartitions::Prefix::source, 3) != writers.writer_in(i, WriterPartitions::Prefix::vehicle, 3));
+  });
+  CHECK(in == 1);      // v3's sample of vehicle 3
+  CHECK(not_in == 3);  // v3's of vehicle 4, src3's of vehicles 3 and 4
+  CHECK(unknown == 0);
+  CHECK(writers.lookups() == 2);  // per writer, not per sample
+  // The same samples on a reader whose writers were never resolved into a table: unknown.
+  WriterPartitions never;
+  int unknown_unchecked = 0;
+  unchecked.take_each([&](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
+    unknown_unchecked += never.check(i, WriterPartitions::Prefix::vehicle, m.vehicle_id) == WriterPartitions::Verdict::unknown;
+  });
+  CHECK(unknown_unchecked == 4);
+  CHECK(never.lookups() == 0);
+  WriterPartitions empty;
+  dds_sample_info_t info{};
+  info.publication_handle = 12345;
+  CHECK(empty.check(info, WriterPartitions::Prefix::vehicle, 3) == WriterPartitions::Verdict::unknown);
+  info.publication_handle = 0;
+  CHECK(empty.check(info, WriterPartitions::Prefix::vehicle, 3) == WriterPartitions::Verdict::unknown);
+  // A look-up of a writer the reader does not match fails (counted), and nothing is known of it.
+  CHECK_FALSE(empty.resolve(r.handle(), 12345));
+  CHECK(empty.failures() == 1);
+}

@@ -590,6 +590,7 @@ FleetOutcome FleetMission::run() {
     d.exec_rejected_threats += e.rejected_threats;
     d.exec_rejected_paths += e.rejected_paths;
     d.exec_realtime_sched = d.exec_realtime_sched || e.realtime_sched;
+    d.forged_statuses += e.forged;
 
     flight::FlightEnd end;
     end.end_mode = s.end_mode;

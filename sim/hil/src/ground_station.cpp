@@ -25,10 +25,12 @@ hexnav_msg_PlanAlgorithm to_msg(Algorithm a) {
 
 GroundStation::GroundStation(const SimTopics& t, const SimOptions& o)
     : o_(o),
+      secured_(t.participant.secured()),
       missions_(t.participant, t.mission, profile::mission_request()),
       paths_(t.participant, t.path, profile::global_path()),
       requests_(t.participant, t.request, profile::replan_request(), vehicle_partition(o.vehicle_id)),  // secured: its vehicle's executive only
-      status_(t.participant, t.status, profile::executive_status()) {}
+      // secured: its vehicle's partition, and each status's writer checked (executive_status is per vehicle)
+      status_(t.participant, t.status, profile::executive_status(), vehicle_partition(o.vehicle_id), status_writers_) {}
 
 void GroundStation::attach(WaitSet& ws) const {
   ws.attach(paths_.data_condition(), 1);
@@ -79,6 +81,10 @@ void GroundStation::take() {
   });
   status_.take_each([&](const hexnav_msg_ExecutiveStatus& s, const dds_sample_info_t& info) {
     if (!info.valid_data || s.vehicle_id != o_.vehicle_id) return;
+    if (secured_ && !status_writers_.writer_in(info, WriterPartitions::Prefix::vehicle, s.vehicle_id)) {
+      ++exec_.forged;
+      return;
+    }
     exec_.seen = true;
     exec_.mission_id = s.mission_id;
     exec_.plan_id = s.plan_id;

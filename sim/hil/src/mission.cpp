@@ -169,6 +169,7 @@ DdsStats Mission::stats(const ClockRun& run) const {
   d.exec_rejected_threats = e.rejected_threats;
   d.exec_rejected_paths = e.rejected_paths;
   d.exec_realtime_sched = e.realtime_sched;
+  d.forged_statuses = e.forged;
   return d;
 }
 

@@ -31,6 +31,7 @@ std::string dds_json(const DdsStats& d) {
   j["plan_waits"] = {{"count", d.plan_waits}, {"total_ms", d.plan_wait_ms}};
   j["withheld_states"] = d.withheld_states;
   j["threat_reports"] = d.threat_reports;
+  j["forged_statuses"] = d.forged_statuses;
   j["rexmit_bytes"] = {{"vehicle_state", d.rexmit_bytes_state}, {"sim_clock", d.rexmit_bytes_clock}};
   j["loop"] = {{"jitter_us", to_json(d.jitter_us)}, {"work_us", to_json(d.work_us)}, {"overruns", d.overruns}};
   j["failsafe"] = {{"events", d.failsafe_events},

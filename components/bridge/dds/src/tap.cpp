@@ -17,6 +17,10 @@ struct TopicDef {
   const char* name;
   const dds_topic_descriptor_t* desc;
   dds::Qos (*qos)();
+  // Per vehicle / per source when secured (docs/security.md#vehicles-are-separated): the partition
+  // prefix its writers must be in, and the sample's vehicle_id / source_id (null: not partitioned).
+  std::uint32_t (*speaks_for)(const void* sample) = nullptr;
+  dds::WriterPartitions::Prefix prefix = dds::WriterPartitions::Prefix::vehicle;
 };
 
 dds::Qos velocity_command_qos() { return dds::profile::velocity_command(); }
@@ -25,17 +29,29 @@ template <class T>
 TopicDef def(dds::Qos (*q)()) {
   return {dds::TopicTraits<T>::name, dds::TopicTraits<T>::descriptor(), q};
 }
+template <class T>
+TopicDef per_vehicle(dds::Qos (*q)()) {
+  TopicDef d = def<T>(q);
+  d.speaks_for = [](const void* s) { return static_cast<const T*>(s)->vehicle_id; };
+  return d;
+}
+TopicDef per_source() {
+  TopicDef d = def<hexnav_msg_ThreatReport>(&dds::profile::threat_report);
+  d.speaks_for = [](const void* s) { return static_cast<const hexnav_msg_ThreatReport*>(s)->source_id; };
+  d.prefix = dds::WriterPartitions::Prefix::source;
+  return d;
+}
 
 const std::vector<TopicDef>& all_topics() {
   static const std::vector<TopicDef> v = {
       def<hexnav_msg_MissionRequest>(&dds::profile::mission_request),
       def<hexnav_msg_GlobalPath>(&dds::profile::global_path),
-      def<hexnav_msg_ReplanRequest>(&dds::profile::replan_request),
-      def<hexnav_msg_ThreatReport>(&dds::profile::threat_report),
-      def<hexnav_msg_VehicleState>(&dds::profile::vehicle_state),
-      def<hexnav_msg_VelocityCommand>(&velocity_command_qos),
+      per_vehicle<hexnav_msg_ReplanRequest>(&dds::profile::replan_request),
+      per_source(),
+      per_vehicle<hexnav_msg_VehicleState>(&dds::profile::vehicle_state),
+      per_vehicle<hexnav_msg_VelocityCommand>(&velocity_command_qos),
       def<hexnav_msg_SimClock>(&dds::profile::sim_clock),
-      def<hexnav_msg_ExecutiveStatus>(&dds::profile::executive_status),
+      per_vehicle<hexnav_msg_ExecutiveStatus>(&dds::profile::executive_status),
       def<hexnav_msg_PlannerStatus>(&dds::profile::planner_status),
       def<hexnav_msg_FlightCommand>(&dds::profile::flight_command),
   };
@@ -50,6 +66,7 @@ struct TopicTap::Impl {
     dds_entity_t topic = 0, reader = 0, cond = 0;
     void* sample = nullptr;  // decoded into, reused
     const ddsi_sertype* type = nullptr;  // the reader's, from its first valid sample
+    std::unique_ptr<dds::WriterPartitions> writers;  // secured, per-vehicle topics: whom each writer speaks for
   };
   dds_entity_t waitset = 0, guard = 0;
   // Secured, the vehicles' and threat sources' topics are written in partitions v<N> / src<N>
@@ -58,6 +75,8 @@ struct TopicTap::Impl {
   dds::Entity any_partition;
   std::vector<Endpoint> eps;
   std::string buf;
+  bool secured = false;
+  unsigned long long forged = 0;
   ~Impl() {
     for (Endpoint& e : eps) {
       if (e.sample != nullptr) {
@@ -76,6 +95,7 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
   impl_->guard = dds_create_guardcondition(p.handle());
   if (impl_->waitset < 0 || impl_->guard < 0) throw dds::DdsError("topic tap: cannot create a waitset", impl_->waitset < 0 ? impl_->waitset : impl_->guard);
   dds_waitset_attach(impl_->waitset, impl_->guard, 0);
+  impl_->secured = p.secured();
   if (p.secured()) impl_->any_partition = dds::partition_group(p, false, "*");
   for (const TopicDef& d : all_topics()) {
     bool wanted = topics.empty();
@@ -90,11 +110,16 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
     }
     dds::Qos rq = d.qos();
     rq.keep_all();
-    const std::string_view n = d.name;
-    const bool partitioned = n == "hexnav/vehicle_state" || n == "hexnav/velocity_command" || n == "hexnav/threat_report" ||
-                             n == "hexnav/replan_request";
+    const bool partitioned = d.speaks_for != nullptr;
+    // Secured, a per-vehicle topic's writers are resolved as they match (the table's listener).
+    dds_listener_t* l = nullptr;
+    if (partitioned && impl_->secured) {
+      e.writers = std::make_unique<dds::WriterPartitions>();
+      l = e.writers->make_listener();
+    }
     e.reader = dds_create_reader(partitioned && impl_->any_partition.handle() > 0 ? impl_->any_partition.handle() : p.handle(),
-                                 e.topic, rq.get(), nullptr);
+                                 e.topic, rq.get(), l);
+    if (l != nullptr) dds_delete_listener(l);
     if (e.reader < 0) {
       skipped_.push_back(std::string(d.name) + ": " + dds_strretcode(e.reader));
       dds_delete(e.topic);
@@ -105,11 +130,13 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
     e.sample = dds_alloc(d.desc->m_size);
     std::memset(e.sample, 0, d.desc->m_size);
     readers_.emplace_back(d.name);
-    impl_->eps.push_back(e);
+    impl_->eps.push_back(std::move(e));
   }
 }
 
 TopicTap::~TopicTap() = default;
+
+unsigned long long TopicTap::forged() const { return impl_->forged; }
 
 void TopicTap::wake() { dds_set_guardcondition(impl_->guard, true); }
 
@@ -138,6 +165,14 @@ int TopicTap::poll(dds_duration_t timeout, const std::function<void(const TapSam
           decoded = ddsi_serdata_to_sample(sd[i], e.sample, nullptr, nullptr);
         } else if (e.type != nullptr) {
           decoded = ddsi_serdata_untyped_to_sample(e.type, sd[i], e.sample, nullptr, nullptr);
+        }
+        // Secured: a sample whose vehicle_id / source_id names a partition its writer is not in
+        // is a forgery (another role's key speaking for that vehicle): dropped and counted. A
+        // writer-gone notice is the reader's own.
+        if (decoded && e.writers != nullptr && !(!info[i].valid_data && info[i].instance_state == DDS_IST_NOT_ALIVE_NO_WRITERS) &&
+            !e.writers->writer_in(info[i], e.def->prefix, e.def->speaks_for(e.sample))) {
+          ++impl_->forged;
+          decoded = false;
         }
         if (decoded) {
           const TapSample s{e.def->name, impl_->buf, e.sample, info[i].valid_data,

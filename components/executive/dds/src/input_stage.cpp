@@ -35,9 +35,9 @@ void InputStage::poll(InputReaders& r) noexcept {
   take_rejection_note();
   dds_sample_info_t info;
   while (r.path.take_one(path_in_, info) > 0) offer_path(info.valid_data);
-  const dds_entity_t threat_reader = r.threat.handle();
-  r.threat.take_each([this, threat_reader](const hexnav_msg_ThreatReport& m, const dds_sample_info_t& i) {
-    if (check_writers_ && !writer_speaks_for(threat_writers_, threat_reader, i, "threat_report", "src", m.source_id)) {
+  const dds::WriterPartitions* threat_writers = check_writers_ ? r.threat_writers : nullptr;
+  r.threat.take_each([this, threat_writers](const hexnav_msg_ThreatReport& m, const dds_sample_info_t& i) {
+    if (threat_writers != nullptr && !writer_speaks_for(*threat_writers, i, "threat_report", dds::WriterPartitions::Prefix::source, m.source_id)) {
       ++taken_.threats;
       ++counters_.rejected_threats;
       set_error(last_threat_error_, scratch_error_);
@@ -46,9 +46,9 @@ void InputStage::poll(InputReaders& r) noexcept {
     offer_threat(m, i);
   });
   end_threats();
-  const dds_entity_t state_reader = r.state.handle();
-  r.state.take_each([this, state_reader](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
-    if (check_writers_ && !writer_speaks_for(state_writers_, state_reader, i, "vehicle_state", "v", m.vehicle_id)) {
+  const dds::WriterPartitions* state_writers = check_writers_ ? r.state_writers : nullptr;
+  r.state.take_each([this, state_writers](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
+    if (state_writers != nullptr && !writer_speaks_for(*state_writers, i, "vehicle_state", dds::WriterPartitions::Prefix::vehicle, m.vehicle_id)) {
       ++counters_.rejected_states;
       set_error(last_state_error_, scratch_error_);
       return;
@@ -237,15 +237,23 @@ void InputStage::apply_path(const hexnav_msg_GlobalPath& m) noexcept {
 
 // Whether the sample's writer is in partition <prefix><id>; when not, the reason in scratch_error_.
 // A NOT_ALIVE_NO_WRITERS notice is the reader's own (every writer of the instance is gone): no
-// writer to check. The first sample of a writer looks its partitions up (once per writer).
-bool InputStage::writer_speaks_for(dds::WriterPartitions& w, dds_entity_t reader, const dds_sample_info_t& info,
-                                   const char* topic, const char* prefix, std::uint32_t id) noexcept {
+// writer to check. The table is read only (filled as writers match, off the loop).
+bool InputStage::writer_speaks_for(const dds::WriterPartitions& w, const dds_sample_info_t& info, const char* topic,
+                                   dds::WriterPartitions::Prefix prefix, std::uint32_t id) noexcept {
   if (!info.valid_data && info.instance_state == DDS_IST_NOT_ALIVE_NO_WRITERS) return true;
-  if (w.writer_in(reader, info, prefix, id)) return true;
-  ++forged_;
+  const dds::WriterPartitions::Verdict v = w.check(info, prefix, id);
+  if (v == dds::WriterPartitions::Verdict::in) return true;
+  const char* p = prefix == dds::WriterPartitions::Prefix::vehicle ? "v" : "src";
   scratch_error_.clear();
-  scratch_error_.add(topic).add(" (").add(prefix).add_uint(id).add("): its writer is not in partition ").add(prefix).add_uint(id)
-      .add(": its permissions do not let it speak for ").add(prefix).add_uint(id).add(" (forged, rejected)");
+  if (v == dds::WriterPartitions::Verdict::unknown) {
+    ++unresolved_;
+    scratch_error_.add(topic).add(" (").add(p).add_uint(id).add("): its writer is not resolved (its partitions not known: look-up failed or ")
+        .add("more than 64 writers); rejected");
+    return false;
+  }
+  ++forged_;
+  scratch_error_.add(topic).add(" (").add(p).add_uint(id).add("): its writer is not in partition ").add(p).add_uint(id)
+      .add(": its permissions do not let it speak for ").add(p).add_uint(id).add(" (forged, rejected)");
   return false;
 }
 

@@ -27,10 +27,10 @@ struct ExecutiveService::Endpoints {
         path_topic(participant, dds::profile::global_path()),
         path(participant, path_topic, dds::profile::global_path()),
         threat_topic(participant, dds::profile::threat_report()),
-        threat(participant, threat_topic, dds::profile::threat_report(), dds::any_partition()),
+        threat(participant, threat_topic, dds::profile::threat_report(), dds::any_partition(), threat_writers),
         state_topic(participant, dds::profile::vehicle_state()),
         state(participant, state_topic, lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state(),
-              dds::any_partition()),
+              dds::any_partition(), state_writers),
         clock_topic(participant, dds::profile::sim_clock()),
         clock(participant, own_clocks_only(clock_topic, &own_vehicle, vehicle_id),
               lockstep ? dds::profile::lockstep_reader(dds::profile::sim_clock()) : dds::profile::sim_clock()),
@@ -43,7 +43,8 @@ struct ExecutiveService::Endpoints {
         replan_topic(participant, dds::profile::replan_request()),
         replan(participant, replan_topic, dds::profile::replan_request(), dds::vehicle_partition(vehicle_id)),
         status_topic(participant, dds::profile::executive_status()),
-        status(participant, status_topic, dds::profile::executive_status()),
+        // secured: in its vehicle's partition v<N>, as its permissions allow (readers check it)
+        status(participant, status_topic, dds::profile::executive_status(), dds::vehicle_partition(vehicle_id)),
         stop_guard(participant),
         loop_ws(participant),
         sync_ws(participant),
@@ -51,7 +52,7 @@ struct ExecutiveService::Endpoints {
         clock_unread(dds::check(dds_create_readcondition(clock.handle(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE |
                                                                                DDS_ANY_INSTANCE_STATE),
                                 "sim_clock")),
-        inputs{path, threat, state, &flight_command} {
+        inputs{path, threat, state, &flight_command, &state_writers, &threat_writers} {
     dds::reserve(clock_sample->sky, kMaxSky);  // read into without allocating
   }
 
@@ -71,6 +72,9 @@ struct ExecutiveService::Endpoints {
 
   std::atomic<std::uint32_t> own_vehicle{0};
   dds::Participant participant;
+  // Whom the state and threat readers' writers speak for, filled by the readers' listeners as
+  // writers match (Cyclone's threads), read by the loop (before the readers: outlives them).
+  dds::WriterPartitions state_writers, threat_writers;
   dds::Topic<hexnav_msg_MissionRequest> mission_topic;
   dds::Reader<hexnav_msg_MissionRequest> mission;
   dds::Topic<hexnav_msg_GlobalPath> path_topic;

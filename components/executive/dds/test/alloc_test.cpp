@@ -7,16 +7,87 @@
 // not count.
 #include <catch2/catch.hpp>
 
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <thread>
 
+#include <unistd.h>
+
 #include "alloc_counter.hpp"
+#include "hexnav/dds/security.hpp"
 #include "peer.hpp"
 
 using namespace hexnav;
 using namespace hexnav::executive;
 using namespace hexnav::executive::test;
 using hexnav::test::ThreadWatch;
+
+namespace {
+
+// Secured runs (docs/security.md): credentials of a throw-away CA, made once by the repository's
+// make-credentials.sh. Cyclone 0.10 takes the access control of a process's first secured
+// participant on a domain for every later one (a second identity in the same process is held to
+// the first one's permissions), so the service and the peer share one identity here: executive-1
+// with a test-only permissions document granting every topic in the default partition and in
+// every partition, signed by the permissions CA. The service's own checks (the writers'
+// partitions of every state and threat, its writers in v1) run as in a secured flight.
+struct TestCredentials {
+  std::filesystem::path dir;
+  hexnav::dds::Credentials executive;
+};
+const TestCredentials& test_credentials() {
+  static const TestCredentials c = [] {
+    TestCredentials t;
+    t.dir = std::filesystem::temp_directory_path() / ("hexnav-alloc-cred-" + std::to_string(::getpid()));
+    const std::string log = " >>'" + t.dir.string() + ".log' 2>&1";
+    const std::string cmd = std::string("bash '") + HEXNAV_SOURCE_DIR + "/deploy/security/make-credentials.sh' --quiet --out '" +
+                            t.dir.string() + "' --days 1 --roles 'executive-1'" + log;
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    const std::filesystem::path role = t.dir / "executive-1";
+    std::string xml;
+    {
+      std::ifstream in(role / "permissions.xml");
+      xml.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const auto from = xml.find("</domains>");
+    const auto to = xml.find("</allow_rule>");
+    REQUIRE(from != std::string::npos);
+    REQUIRE(to != std::string::npos);
+    const char* rules =
+        "</domains>\n"
+        "        <publish><topics><topic>*</topic></topics></publish>\n"
+        "        <publish><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></publish>\n"
+        "        <subscribe><topics><topic>*</topic></topics></subscribe>\n"
+        "        <subscribe><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></subscribe>\n      ";
+    xml = xml.substr(0, from) + rules + xml.substr(to);
+    std::ofstream(role / "permissions.xml") << xml;
+    const std::string pca = (t.dir / "permissions-ca").string();
+    const std::string sign = "openssl smime -sign -in '" + (role / "permissions.xml").string() + "' -text -out '" +
+                             (role / "permissions.p7s").string() + "' -signer '" + pca + "/permissions_ca.pem' -inkey '" + pca +
+                             "/permissions_ca_key.pem'" + log;
+    REQUIRE(std::system(sign.c_str()) == 0);
+    hexnav::dds::CredentialCheck ck = hexnav::dds::check_credentials(role);
+    INFO(ck.error);
+    REQUIRE(ck.credentials.has_value());
+    t.executive = *ck.credentials;
+    return t;
+  }();
+  static const struct Remove {
+    std::filesystem::path dir;
+    ~Remove() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+      std::filesystem::remove(dir.string() + ".log", ec);
+    }
+  } remove{c.dir};
+  return c;
+}
+
+}  // namespace
 
 TEST_CASE("after warm-up the loop thread allocates nothing while states, threats and paths arrive", "[executive][dds][alloc]") {
   // (states: its own and two other vehicles' of a fleet; threats: from two sources, one id in both)
@@ -44,15 +115,31 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
   }
   // Real time with the command writer's DDS deadline QoS (the default) and without it
   // (--no-deadline-qos); lockstep offers none either way.
+  // Secured (DDS Security as executive-1, the peer as sim-1 and the mission planner): the
+  // samples decrypted and checked against their writers' partitions (the tables filled by the
+  // readers' listeners, off the loop), the command encrypted (RTPS protection) on the loop.
   struct Run {
     LoopKind loop;
     bool deadline_qos;
     dds_domainid_t id;
+    bool secured = false;
   };
-  for (const Run run : {Run{LoopKind::realtime, true, 35}, Run{LoopKind::realtime, false, 37}, Run{LoopKind::lockstep, true, 36}}) {
+  for (const Run run : {Run{LoopKind::realtime, true, 35}, Run{LoopKind::realtime, false, 37}, Run{LoopKind::lockstep, true, 36},
+                        Run{LoopKind::realtime, true, 38, true}, Run{LoopKind::lockstep, true, 39, true}}) {
     const LoopKind loop = run.loop;
     const dds_domainid_t id = run.id;
-    INFO(to_string(loop) << (loop == LoopKind::realtime ? (run.deadline_qos ? ", command deadline QoS" : ", no deadline QoS") : ""));
+    INFO(to_string(loop) << (loop == LoopKind::realtime ? (run.deadline_qos ? ", command deadline QoS" : ", no deadline QoS") : "")
+                         << (run.secured ? ", secured" : ""));
+    PeerCredentials peer_cred;
+    if (run.secured) {
+      const TestCredentials& c = test_credentials();
+      dds::use_credentials(c.executive);  // the service's participant
+      peer_cred.sim = &c.executive;
+      peer_cred.planner = &c.executive;
+    }
+    struct Plain {
+      ~Plain() { dds::use_credentials(std::nullopt); }
+    } plain_after;
     dds::Domain domain(id, dds::loopback_config_xml());
     ThreadWatch watch;
     watch.attribute_to_library_of(reinterpret_cast<const void*>(&dds_write));
@@ -70,7 +157,7 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
     o.on_loop_thread = [&watch] { hexnav::test::watch_this_thread(watch); };
     ExecutiveService service(o);
     service.start();
-    Peer peer(id);
+    Peer peer(id, 1, run.secured ? &peer_cred : nullptr);
     peer.wait_for_executive();
     OpenWorld w;
     const Grid& g = w.scenario.map.grid();
@@ -173,6 +260,11 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
     // or take: an allocation per tick (or the 2 per write of a large sample) fails this.
     CHECK(watch.outside_library() == 0);
     CHECK(watch.in_library.load() * 4 <= measured);
+    std::fprintf(stderr, "alloc %s%s%s: %llu operator new, %llu malloc on the loop thread over %llu ticks, %llu of them called from Cyclone\n",
+                 to_string(loop), loop == LoopKind::realtime ? (run.deadline_qos ? " (deadline QoS)" : " (no deadline QoS)") : "",
+                 run.secured ? ", secured" : "", static_cast<unsigned long long>(watch.news.load()),
+                 static_cast<unsigned long long>(watch.mallocs.load()), static_cast<unsigned long long>(measured),
+                 static_cast<unsigned long long>(watch.in_library.load()));
     if (watch.total() != 0) watch.print_traces();
     service.stop();
     service.join();

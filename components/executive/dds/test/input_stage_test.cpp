@@ -536,3 +536,28 @@ TEST_CASE("input stage: in lockstep the others are exactly the vehicles the cloc
   const SeenInputs seen = s.in.seen();
   CHECK(seen.others_count == 3);  // what was taken, for the sync: all three
 }
+
+// docs/security.md#vehicles-are-separated: the loop never looks a writer up. A sample of a writer
+// its reader's table does not know (the listener's look-up failed, or more than 64 writers at
+// once) is rejected, counted apart from forgeries (unresolved()); a writer-gone notice is
+// the reader's own and passes.
+TEST_CASE("input stage: a sample of a writer not resolved is rejected, never looked up on the loop", "[executive][input][security]") {
+  Stage s;
+  s.in.check_writers(true);
+  dds::WriterPartitions never_resolved;
+  dds_sample_info_t info{};
+  info.valid_data = true;
+  info.instance_state = DDS_IST_ALIVE;
+  info.publication_handle = 4242;
+  CHECK_FALSE(s.in.writer_speaks_for(never_resolved, info, "vehicle_state", dds::WriterPartitions::Prefix::vehicle, 1));
+  CHECK(s.in.unresolved() == 1);
+  CHECK(s.in.forged() == 0);
+  CHECK(never_resolved.lookups() == 0);
+  CHECK_FALSE(s.in.writer_speaks_for(never_resolved, info, "threat_report", dds::WriterPartitions::Prefix::source, 7));
+  CHECK(s.in.unresolved() == 2);
+  dds_sample_info_t gone{};
+  gone.valid_data = false;
+  gone.instance_state = DDS_IST_NOT_ALIVE_NO_WRITERS;
+  CHECK(s.in.writer_speaks_for(never_resolved, gone, "vehicle_state", dds::WriterPartitions::Prefix::vehicle, 1));
+  CHECK(s.in.unresolved() == 2);
+}

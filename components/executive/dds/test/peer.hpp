@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -78,27 +80,38 @@ bool eventually(Pred pred, std::chrono::milliseconds timeout = std::chrono::mill
   return pred();
 }
 
+// Secured peers (docs/security.md): the simulator's role and the mission planner's (the paths).
+struct PeerCredentials {
+  const dds::Credentials* sim = nullptr;
+  const dds::Credentials* planner = nullptr;
+};
+
 class Peer {
  public:
-  explicit Peer(dds_domainid_t domain, std::uint32_t vehicle_id = 1)
+  // cred: secured as the simulator (sim-N) and the planner (its own participant, for the
+  // paths), every vehicle's and source's samples written in their partitions v<N> / src<N> and
+  // the executive's read in every partition, as the secured services do; null: plain.
+  explicit Peer(dds_domainid_t domain, std::uint32_t vehicle_id = 1, const PeerCredentials* cred = nullptr)
       : vehicle_id_(vehicle_id),
-        p_(domain),
+        secured_(cred != nullptr),
+        p_(make_participant(domain, cred != nullptr ? cred->sim : nullptr, cred != nullptr)),
+        planner_p_(cred != nullptr ? std::make_unique<dds::Participant>(domain, cred->planner) : nullptr),
         mission_t_(p_, dds::profile::mission_request()),
         mission_w_(p_, mission_t_, dds::profile::mission_request()),
-        path_t_(p_, dds::profile::global_path()),
-        path_w_(p_, path_t_, dds::profile::global_path()),
+        path_t_(planner_p_ ? *planner_p_ : p_, dds::profile::global_path()),
+        path_w_(planner_p_ ? *planner_p_ : p_, path_t_, dds::profile::global_path()),
         threat_t_(p_, dds::profile::threat_report()),
-        threat_w_(p_, threat_t_, dds::profile::threat_report()),
+        threat_w_(p_, threat_t_, dds::profile::threat_report(), partition("src", 1)),
         state_t_(p_, dds::profile::vehicle_state()),
-        state_w_(p_, state_t_, dds::profile::vehicle_state()),
+        state_w_(p_, state_t_, dds::profile::vehicle_state(), partition("v", vehicle_id)),
         clock_t_(p_, dds::profile::sim_clock()),
         clock_w_(p_, clock_t_, dds::profile::sim_clock()),
         command_t_(p_, dds::profile::velocity_command()),
-        command_r_(p_, command_t_, dds::profile::velocity_command()),
+        command_r_(p_, command_t_, dds::profile::velocity_command(), any()),
         replan_t_(p_, dds::profile::replan_request()),
-        replan_r_(p_, replan_t_, dds::profile::replan_request()),
+        replan_r_(p_, replan_t_, dds::profile::replan_request(), any()),
         status_t_(p_, dds::profile::executive_status()),
-        status_r_(p_, status_t_, dds::profile::executive_status()),
+        status_r_(p_, status_t_, dds::profile::executive_status(), any()),
         command_ws_(p_),
         status_ws_(p_),
         replan_ws_(p_) {
@@ -183,15 +196,15 @@ class Peer {
     t.center_m = {center.x, center.y};
     t.radius_m = radius_m;
     t.generation = ++generation_;
-    REQUIRE(threat_w_.write(t) == DDS_RETCODE_OK);
+    REQUIRE(threat_writer(source).write(t) == DDS_RETCODE_OK);
   }
   // As written, generation included (0: not a report the simulator announces in SimClock).
-  void send_raw_threat(const hexnav_msg_ThreatReport& t) { REQUIRE(threat_w_.write(t) == DDS_RETCODE_OK); }
+  void send_raw_threat(const hexnav_msg_ThreatReport& t) { REQUIRE(threat_writer(t.source_id).write(t) == DDS_RETCODE_OK); }
   void dispose_threat(std::int32_t id, std::uint32_t source = 1) {
     hexnav_msg_ThreatReport t{};
     t.source_id = source;
     t.threat_id = id;
-    REQUIRE(threat_w_.dispose(t) == DDS_RETCODE_OK);
+    REQUIRE(threat_writer(source).dispose(t) == DDS_RETCODE_OK);
   }
 
   // Writes a state (seq and stamp as given), as the simulator does before a tick.
@@ -207,7 +220,7 @@ class Peer {
     m.omega_radps = s.omega_radps;
     send_raw_state(m);
   }
-  void send_raw_state(const hexnav_msg_VehicleState& m) { REQUIRE(state_w_.write(m) == DDS_RETCODE_OK); }
+  void send_raw_state(const hexnav_msg_VehicleState& m) { REQUIRE(state_writer(m.vehicle_id).write(m) == DDS_RETCODE_OK); }
   // Another vehicle's state (a fleet's: the same topic, another instance).
   void send_other_state(std::uint32_t vehicle_id, std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) {
     hexnav_msg_VehicleState m{};
@@ -322,6 +335,26 @@ class Peer {
   dds::Participant& participant() { return p_; }
 
  private:
+  static dds::Participant make_participant(dds_domainid_t domain, const dds::Credentials* c, bool secured) {
+    if (secured) return dds::Participant(domain, c);
+    return dds::Participant(domain);
+  }
+  std::string partition(const char* prefix, std::uint32_t id) const { return secured_ ? prefix + std::to_string(id) : std::string(); }
+  std::string any() const { return secured_ ? std::string("*") : std::string(); }
+  // Plain, one writer for every vehicle and source; secured, one per partition (made on first use).
+  dds::Writer<hexnav_msg_VehicleState>& state_writer(std::uint32_t vehicle_id) {
+    if (!secured_ || vehicle_id == vehicle_id_) return state_w_;
+    auto& w = other_state_w_[vehicle_id];
+    if (!w) w = std::make_unique<dds::Writer<hexnav_msg_VehicleState>>(p_, state_t_, dds::profile::vehicle_state(), partition("v", vehicle_id));
+    return *w;
+  }
+  dds::Writer<hexnav_msg_ThreatReport>& threat_writer(std::uint32_t source) {
+    if (!secured_ || source == 1) return threat_w_;
+    auto& w = other_threat_w_[source];
+    if (!w) w = std::make_unique<dds::Writer<hexnav_msg_ThreatReport>>(p_, threat_t_, dds::profile::threat_report(), partition("src", source));
+    return *w;
+  }
+
   // Runs `done` (which takes from a reader) until it returns true, waiting on the reader's data
   // condition in between; false when the deadline passes first.
   template <class Done>
@@ -336,7 +369,9 @@ class Peer {
   }
 
   std::uint32_t vehicle_id_;
+  bool secured_;
   dds::Participant p_;
+  std::unique_ptr<dds::Participant> planner_p_;  // secured: the mission planner's role, for the paths
   dds::Topic<hexnav_msg_MissionRequest> mission_t_;
   dds::Writer<hexnav_msg_MissionRequest> mission_w_;
   dds::Topic<hexnav_msg_GlobalPath> path_t_;
@@ -353,6 +388,8 @@ class Peer {
   dds::Reader<hexnav_msg_ReplanRequest> replan_r_;
   dds::Topic<hexnav_msg_ExecutiveStatus> status_t_;
   dds::Reader<hexnav_msg_ExecutiveStatus> status_r_;
+  std::map<std::uint32_t, std::unique_ptr<dds::Writer<hexnav_msg_VehicleState>>> other_state_w_;
+  std::map<std::uint32_t, std::unique_ptr<dds::Writer<hexnav_msg_ThreatReport>>> other_threat_w_;
   std::optional<dds::Topic<hexnav_msg_FlightCommand>> flight_t_;
   std::optional<dds::Writer<hexnav_msg_FlightCommand>> flight_w_;
   dds::WaitSet command_ws_;

@@ -152,7 +152,7 @@ PlannerService::PlannerService(PlannerServiceOptions options)
       path_topic_(participant_, profile::global_path()),
       status_topic_(participant_, profile::planner_status()),
       mission_reader_(participant_, mission_topic_, profile::mission_request()),
-      replan_reader_(participant_, replan_topic_, profile::replan_request(), hexnav::dds::any_partition()),
+      replan_reader_(participant_, replan_topic_, profile::replan_request(), hexnav::dds::any_partition(), replan_writers_),
       path_writer_(participant_, path_topic_, profile::global_path()),
       status_writer_(participant_, status_topic_, profile::planner_status()),
       stop_guard_(participant_),
@@ -426,10 +426,13 @@ void PlannerService::dds_loop() {
       took = true;
       std::lock_guard lk(mutex_);
       // Secured, only vehicle N's executive (a writer in partition v<N>) may ask for vehicle N.
-      if (secured && !replan_writers_.writer_in(replan_reader_.handle(), info, "v", r.vehicle_id)) {
+      if (secured && !replan_writers_.writer_in(info, hexnav::dds::WriterPartitions::Prefix::vehicle, r.vehicle_id)) {
+        const bool unknown = replan_writers_.check(info, hexnav::dds::WriterPartitions::Prefix::vehicle, r.vehicle_id) ==
+                             hexnav::dds::WriterPartitions::Verdict::unknown;
         reject("replan_request(vehicle " + std::to_string(r.vehicle_id) + ", request " + std::to_string(r.request_id) +
-               "): its writer is not in partition v" + std::to_string(r.vehicle_id) +
-               ": its permissions do not let it speak for that vehicle (forged)");
+               (unknown ? std::string("): its writer is not resolved (its partitions not known); rejected")
+                        : "): its writer is not in partition v" + std::to_string(r.vehicle_id) +
+                              ": its permissions do not let it speak for that vehicle (forged)"));
         return;
       }
       on_replan(r);

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <mutex>
 #include <string>
 #include <utility>
 
@@ -106,6 +108,76 @@ class Writer : public Entity {
   Entity group_;  // the publisher of a partitioned writer (deleting it deletes the writer too)
 };
 
+// Who may speak for whom (docs/security.md#vehicles-are-separated): the partitions of a reader's
+// matched writers, in a fixed table. A writer's partitions are what its permissions granted
+// (Cyclone refuses a writer in a partition its role may not publish in, and a remote one is not
+// matched), so a sample whose vehicle_id / source_id names a partition its writer is not in is a
+// forgery.
+//
+// The table is filled off the reader's loop: a reader made with this table (Reader's
+// constructor taking a WriterPartitions) has a SUBSCRIPTION_MATCHED listener, which Cyclone calls
+// on its own thread when a writer matches, before that writer's first sample can reach the
+// reader (ddsi's reader_add_connection calls it before proxy_writer_add_connection); it looks the
+// writer up there (dds_get_matched_publication_data: that allocates, inside Cyclone) and
+// publishes the writer's hexnav partitions (v<N>, src<N>) in a slot of the table. check() on the
+// loop reads the table only: lock-free (a sequence count per slot), bounded (kWriters slots), no
+// allocation, no Cyclone call. A writer the table does not know (its look-up failed, or more than
+// kWriters writers matched at once) is `unknown`: the callers reject its samples (counted), they
+// never look it up on the loop.
+class WriterPartitions {
+ public:
+  static constexpr int kWriters = 64;     // writers known at once (a gone writer's slot is reused first)
+  static constexpr int kPartitions = 4;   // hexnav partitions remembered per writer (others are ignored)
+  enum class Prefix : std::uint32_t { vehicle = 1, source = 2 };  // "v<N>", "src<N>"
+  enum class Verdict { in, not_in, unknown };
+
+  WriterPartitions() = default;
+  WriterPartitions(const WriterPartitions&) = delete;
+  WriterPartitions& operator=(const WriterPartitions&) = delete;
+
+  // Whether the writer of the sample `info` describes is in partition <prefix><id>. Any thread;
+  // the loop's: lock-free, no allocation.
+  Verdict check(const dds_sample_info_t& info, Prefix prefix, std::uint32_t id) const noexcept;
+  bool writer_in(const dds_sample_info_t& info, Prefix prefix, std::uint32_t id) const noexcept {
+    return check(info, prefix, id) == Verdict::in;
+  }
+
+  // Off the loop (the listener; tests): looks `writer`, matched by `reader`, up into the table.
+  // False when Cyclone does not know it (any more) or every slot holds a live writer.
+  bool resolve(dds_entity_t reader, dds_instance_handle_t writer) noexcept;
+  // The writer left (unmatched): its slot is reused first. Its samples still waiting are judged
+  // by its entry until the slot is reused.
+  void forget(dds_instance_handle_t writer) noexcept;
+  // A listener (dds_create_listener: allocates) whose SUBSCRIPTION_MATCHED callback resolves and
+  // forgets writers in this table; for dds_create_reader, then dds_delete_listener. The table
+  // must outlive the reader.
+  dds_listener_t* make_listener() noexcept;
+
+  // Writers looked up (once per writer, never per sample), and look-ups that failed or found no
+  // free slot (their samples are `unknown`).
+  unsigned long long lookups() const noexcept { return lookups_.load(std::memory_order_relaxed); }
+  unsigned long long failures() const noexcept { return failures_.load(std::memory_order_relaxed); }
+
+  // A partition name as the table keeps it: (prefix << 32) | id, 0 when not a hexnav one.
+  static std::uint64_t encode(const char* name) noexcept;
+
+ private:
+  struct Slot {
+    std::atomic<std::uint32_t> version{0};  // odd while the slot is being rewritten
+    std::atomic<dds_instance_handle_t> writer{0};
+    std::atomic<std::uint64_t> parts[kPartitions]{};
+    bool gone = true;          // written under mutex_ only
+    std::uint64_t used = 0;    // order of filling (the oldest gone slot is reused first), under mutex_
+  };
+  static void on_matched(dds_entity_t reader, const dds_subscription_matched_status_t status, void* arg);
+
+  Slot slots_[kWriters];
+  std::mutex mutex_;  // resolve()/forget() against each other (never taken by check())
+  std::uint64_t fills_ = 0;
+  std::atomic<unsigned long long> lookups_{0}, failures_{0};
+};
+
+
 // Counts of what a reader has taken (for status topics and tests).
 struct ReaderCounts {
   unsigned long long valid = 0;      // samples with data
@@ -115,10 +187,14 @@ struct ReaderCounts {
 template <class T>
 class Reader : public Entity {
  public:
-  Reader(const Participant& p, const Topic<T>& topic, const Qos& qos) : Reader(Entity(), p, topic, qos) {}
+  Reader(const Participant& p, const Topic<T>& topic, const Qos& qos) : Reader(Entity(), p, topic, qos, nullptr) {}
   // In `partition` (empty: the default one; "*": every partition).
   Reader(const Participant& p, const Topic<T>& topic, const Qos& qos, const std::string& partition)
-      : Reader(partition_group(p, false, partition), p, topic, qos) {}
+      : Reader(partition_group(p, false, partition), p, topic, qos, nullptr) {}
+  // In `partition`, its writers resolved into `writers` as they match (WriterPartitions: the
+  // table must outlive the reader).
+  Reader(const Participant& p, const Topic<T>& topic, const Qos& qos, const std::string& partition, WriterPartitions& writers)
+      : Reader(partition_group(p, false, partition), p, topic, qos, &writers) {}
 
   // Triggers while samples wait to be taken; attach it to a WaitSet.
   dds_entity_t data_condition() const { return data_; }
@@ -176,10 +252,17 @@ class Reader : public Entity {
   const ReaderCounts& counts() const { return counts_; }
 
  private:
-  Reader(Entity&& group, const Participant& p, const Topic<T>& topic, const Qos& qos)
-      : Entity(check(dds_create_reader(group ? group.handle() : p.handle(), topic.handle(), qos.get(), nullptr), topic.name())),
+  Reader(Entity&& group, const Participant& p, const Topic<T>& topic, const Qos& qos, WriterPartitions* writers)
+      : Entity(create(group ? group.handle() : p.handle(), topic, qos, writers)),
         group_(std::move(group)),
         data_(check(dds_create_readcondition(handle(), DDS_ANY_STATE), topic.name())) {}
+
+  static dds_entity_t create(dds_entity_t parent, const Topic<T>& topic, const Qos& qos, WriterPartitions* writers) {
+    dds_listener_t* l = writers != nullptr ? writers->make_listener() : nullptr;
+    const dds_entity_t r = dds_create_reader(parent, topic.handle(), qos.get(), l);
+    if (l != nullptr) dds_delete_listener(l);
+    return check(r, topic.name());
+  }
 
   Entity group_;  // the subscriber of a partitioned reader
   dds_entity_t data_;
@@ -188,38 +271,6 @@ class Reader : public Entity {
   dds_sample_info_t latest_info_{};
   bool has_latest_ = false;
   ReaderCounts counts_;
-};
-
-// Who may speak for whom (docs/security.md#vehicles-are-separated): the partitions a reader's
-// matched writers are in, looked up once per writer (dds_get_matched_publication_data, on its
-// first sample: that allocates, inside Cyclone) and kept in a fixed table, so checking a sample
-// afterwards neither allocates nor blocks. A writer's partitions are what its permissions
-// granted (Cyclone refuses a writer in a partition its role may not publish in), so a sample
-// whose vehicle_id / source_id names a partition its writer is not in is a forgery.
-class WriterPartitions {
- public:
-  static constexpr int kWriters = 64;     // writers remembered (the oldest is forgotten first)
-  static constexpr int kPartitions = 4;   // partitions remembered per writer
-  static constexpr int kNameLength = 24;  // longer partition names are not hexnav's: never matched
-
-  // Whether the writer of the sample `info` describes (on `reader`) is in partition
-  // <prefix><id> ("v2", "src7"). False too when the writer is no longer known (gone already).
-  bool writer_in(dds_entity_t reader, const dds_sample_info_t& info, const char* prefix, std::uint32_t id) noexcept;
-  // How many writers were looked up (tests: once per writer, not per sample).
-  unsigned long long lookups() const { return lookups_; }
-
- private:
-  struct Known {
-    dds_instance_handle_t writer = 0;
-    int n = 0;
-    char names[kPartitions][kNameLength]{};
-  };
-  Known* find(dds_instance_handle_t writer) noexcept;
-  Known* look_up(dds_entity_t reader, dds_instance_handle_t writer) noexcept;
-
-  Known known_[kWriters];
-  int next_ = 0;
-  unsigned long long lookups_ = 0;
 };
 
 }  // namespace hexnav::dds

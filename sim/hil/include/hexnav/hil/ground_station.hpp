@@ -61,6 +61,9 @@ struct ExecutiveReport {
   std::uint64_t rejected_threats = 0;
   std::uint64_t rejected_paths = 0;
   bool realtime_sched = false;
+  // Secured: statuses keyed this vehicle whose writer is not in its partition v<N> (forged:
+  // another executive's key), or not resolved; rejected, never taken as this vehicle's.
+  std::uint64_t forged = 0;
 };
 
 class GroundStation {
@@ -97,9 +100,11 @@ class GroundStation {
 
  private:
   const SimOptions& o_;
+  bool secured_;
   dds::Writer<hexnav_msg_MissionRequest> missions_;
   dds::Reader<hexnav_msg_GlobalPath> paths_;
   dds::Reader<hexnav_msg_ReplanRequest> requests_;
+  dds::WriterPartitions status_writers_;  // secured: whom each status writer speaks for (outlives status_)
   dds::Reader<hexnav_msg_ExecutiveStatus> status_;
 
   std::map<std::uint32_t, PathAnswer> answers_;       // by plan_id

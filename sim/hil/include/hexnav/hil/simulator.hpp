@@ -60,6 +60,9 @@ struct DdsStats {
   std::uint64_t exec_rejected_threats = 0;
   std::uint64_t exec_rejected_paths = 0;
   bool exec_realtime_sched = false;
+  // Secured: executive statuses of this mission's vehicles whose writer was not in the
+  // vehicle's partition (another executive's key speaking for it): rejected by the ground station.
+  std::uint64_t forged_statuses = 0;
 };
 
 // How a run ended.

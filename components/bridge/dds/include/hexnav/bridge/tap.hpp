@@ -48,6 +48,10 @@ class TopicTap {
 
   const std::vector<std::string>& readers() const { return readers_; }  // the topics it reads
   const std::vector<std::string>& skipped() const { return skipped_; }  // "topic: why"
+  // Secured: samples of a per-vehicle (or per-source) topic whose writer is not in the partition
+  // their vehicle_id / source_id names (docs/security.md#vehicles-are-separated): dropped, never
+  // given to poll()'s f. Read on the polling thread.
+  unsigned long long forged() const;
 
  private:
   struct Impl;

@@ -33,6 +33,10 @@ struct InputReaders {
   dds::Reader<hexnav_msg_ThreatReport>& threat;
   dds::Reader<hexnav_msg_VehicleState>& state;
   dds::Reader<hexnav_msg_FlightCommand>* command = nullptr;  // ground-station commands (none: not read)
+  // Secured: the tables the state and threat readers resolve their writers into as they match
+  // (dds::WriterPartitions, off the loop); poll() only reads them. None: not checked.
+  const dds::WriterPartitions* state_writers = nullptr;
+  const dds::WriterPartitions* threat_writers = nullptr;
 };
 
 class InputStage {
@@ -62,10 +66,18 @@ class InputStage {
   // A new mission, the rejection note, then every waiting path, threat and state.
   void poll(InputReaders& r) noexcept;
   // Secured (docs/security.md#vehicles-are-separated): poll() takes a state only from a writer in
-  // its vehicle's partition v<vehicle_id>, a threat only from one in its source's src<source_id>;
-  // any other is a forgery, rejected and counted (forged(), and as a rejected state or threat).
+  // its vehicle's partition v<vehicle_id>, a threat only from one in its source's src<source_id>
+  // (the readers' WriterPartitions, filled as writers match, off the loop); any other is a
+  // forgery, rejected and counted (forged(), and as a rejected state or threat). A sample of a
+  // writer the table does not know (its look-up failed, or more than 64 writers at once) is
+  // rejected too, counted in unresolved() and as a rejected state or threat: never looked up here.
   void check_writers(bool on) noexcept { check_writers_ = on; }
   std::uint64_t forged() const noexcept { return forged_; }
+  std::uint64_t unresolved() const noexcept { return unresolved_; }
+  // The same check for one sample (poll() uses it; tests drive it with a table of their own):
+  // true when the writer may speak for <prefix><id>, else the reason in last_error's kind.
+  bool writer_speaks_for(const dds::WriterPartitions& w, const dds_sample_info_t& info, const char* topic,
+                         dds::WriterPartitions::Prefix prefix, std::uint32_t id) noexcept;
 
   // ---- the steps of poll(), one sample each ----
   // At a tick boundary: the supervisor's mission replaces the current one (given back to be
@@ -215,9 +227,7 @@ class InputStage {
   // Who speaks for whom (check_writers()).
   bool check_writers_ = false;
   std::uint64_t forged_ = 0;
-  dds::WriterPartitions state_writers_, threat_writers_;
-  bool writer_speaks_for(dds::WriterPartitions& w, dds_entity_t reader, const dds_sample_info_t& info, const char* topic,
-                         const char* prefix, std::uint32_t id) noexcept;
+  std::uint64_t unresolved_ = 0;
 };
 
 }  // namespace hexnav::executive::adapter

@@ -129,6 +129,9 @@ class PlannerService {
 
   PlannerServiceOptions options_;
   hexnav::dds::Participant participant_;
+  // Secured: whom each replan writer speaks for, filled by replan_reader_'s listener as writers
+  // match (declared before the reader: outlives it).
+  hexnav::dds::WriterPartitions replan_writers_;
   hexnav::dds::Topic<hexnav_msg_MissionRequest> mission_topic_;
   hexnav::dds::Topic<hexnav_msg_ReplanRequest> replan_topic_;
   hexnav::dds::Topic<hexnav_msg_GlobalPath> path_topic_;
@@ -150,7 +153,6 @@ class PlannerService {
   Running running_;
   std::atomic<bool> cancel_{false};  // polled by the planner of the running job
   PlannerCounters counters_;
-  hexnav::dds::WriterPartitions replan_writers_;  // secured: whom each replan writer speaks for
   hexnav_msg_PlannerState state_ = hexnav_msg_PLANNER_IDLE;
   hexnav_msg_PlannerState settled_state_ = hexnav_msg_PLANNER_IDLE;  // after the latest answer
   std::uint32_t status_vehicle_ = 0;
