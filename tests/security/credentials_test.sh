@@ -32,9 +32,19 @@ done
 perm() { sed -n "/<$2>/,/<\/$2>/p" "$out/$1/permissions.xml"; }
 perm executive-1 publish | grep -q "hexnav/velocity_command" || fail "executive-1 may not publish velocity_command"
 perm executive-1 subscribe | grep -q "hexnav/flight_command" || fail "executive-1 may not read flight_command"
-# Who speaks for whom: executive-1 publishes velocity_command in its own partition v1 only.
-perm executive-1 publish | grep -A1 "hexnav/velocity_command" | grep -q "<partitions><partition>v1</partition></partitions>" ||
-  fail "executive-1's velocity_command is not limited to partition v1: $(perm executive-1 publish)"
+# Who speaks for whom: executive-1 publishes velocity_command and executive_status in its own
+# partition v1 only (the rule naming each topic names v1); the observer reads the status in any.
+rule_of() {  # rule_of ROLE KIND TOPIC: the role's KIND rules naming TOPIC, one a line
+  awk -v k="$2" -v t="<topic>$3</topic>" '$0 ~ "<" k ">" { r = "" } { r = r $0 } $0 ~ "</" k ">" { if (index(r, t)) print r }' \
+    "$out/$1/permissions.xml"
+}
+for t in hexnav/velocity_command hexnav/executive_status; do
+  [[ $(rule_of executive-1 publish "$t") == *"<partitions><partition>v1</partition></partitions>"* &&
+     $(rule_of executive-1 publish "$t" | wc -l) == 1 ]] ||
+    fail "executive-1's $t is not limited to partition v1: $(rule_of executive-1 publish "$t")"
+done
+[[ $(rule_of observer subscribe hexnav/executive_status) == *"<partition>*</partition>"* ]] ||
+  fail "the observer does not read executive_status in every partition: $(rule_of observer subscribe hexnav/executive_status)"
 perm ground-station publish | grep -q "hexnav/flight_command" || fail "ground-station may not publish flight_command"
 [[ -z $(perm observer publish) ]] || fail "the observer may publish: $(perm observer publish)"
 perm observer subscribe | grep -qE "velocity_command|flight_command|mission_request|replan_request" && fail "the observer may read a command topic"

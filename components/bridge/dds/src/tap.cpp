@@ -66,7 +66,7 @@ struct TopicTap::Impl {
     dds_entity_t topic = 0, reader = 0, cond = 0;
     void* sample = nullptr;  // decoded into, reused
     const ddsi_sertype* type = nullptr;  // the reader's, from its first valid sample
-    std::unique_ptr<dds::WriterPartitions> writers;  // secured, per-vehicle topics: whom each writer speaks for
+    std::unique_ptr<dds::WriterPartitions> writers{};  // secured, per-vehicle topics: whom each writer speaks for
   };
   dds_entity_t waitset = 0, guard = 0;
   // Secured, the vehicles' and threat sources' topics are written in partitions v<N> / src<N>
