@@ -45,7 +45,7 @@ const fs::path& credentials() {
   static TempDir dir;
   static const bool made = [] {
     make_credentials(dir / "make.log",
-                     {"--out", (dir / "cred").string(), "--quiet", "--roles", "mission-planner executive-1 executive-2 sim-1 observer vehicle-1"});
+                     {"--out", (dir / "cred").string(), "--quiet", "--roles", "mission-planner executive-1 executive-2 sim-1 observer vehicle-1 ground-station"});
     return true;
   }();
   (void)made;
@@ -496,6 +496,30 @@ int run_status_watch(int domain, const dds::Credentials& cred, const fs::path& s
   }
 }
 
+// executive-1's key answering for vehicle 2: a durable status keyed vehicle 2, written in v1,
+// that says command `seq` was accepted; rewritten every 20 ms until `stop`.
+int run_status_forger(int domain, const dds::Credentials& cred, std::uint64_t seq, const fs::path& stop) {
+  try {
+    dds::Participant p(domain, &cred);
+    dds::Topic<hexnav_msg_ExecutiveStatus> status(p, dds::profile::executive_status());
+    dds::Writer<hexnav_msg_ExecutiveStatus> forged(p, status, dds::profile::executive_status(), "v1");
+    hexnav_msg_ExecutiveStatus es{};
+    es.vehicle_id = 2;
+    es.command_seq = seq;
+    es.command_accepted = true;
+    const auto give_up = std::chrono::steady_clock::now() + 120s;
+    while (!stopped(stop) && std::chrono::steady_clock::now() < give_up) {
+      ++es.commands_accepted;
+      forged.write(es);
+      std::this_thread::sleep_for(20ms);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "status forger: %s\n", e.what());
+    return 3;
+  }
+}
+
 }  // namespace
 
 TEST_CASE("vehicles are separated: executive-1 cannot command vehicle 2, vehicle-1 cannot speak for vehicle 2 or threat source 2",
@@ -781,4 +805,30 @@ TEST_CASE("a secured two-vehicle fleet (hexnav mission, secured by default) flie
     CHECK(log.find("secured: DDS Security as O=hexnav,CN=executive-" + std::to_string(id)) != std::string::npos);
   }
   check_same_fleet(s.dir / "mission", fly_fleet(s, scen));
+}
+
+TEST_CASE("hexnav command, secured as the ground station, takes vehicle 2's answer from executive-2 only: executive-1's forged "
+          "acceptance keyed vehicle 2 is not an answer",
+          "[dds][security][separation]") {
+  Services s(128);
+  const std::uint64_t seq = 4242;
+  const dds::Credentials exec1_cred = role("executive-1");
+  const fs::path forger_stop = s.dir / "forger.stop";
+  Party forger(forger_stop, [&] { return run_status_forger(s.domain, exec1_cred, seq, forger_stop); });
+  std::map<std::string, std::string> env = dds_env();
+  env.erase("HEXNAV_PLAIN");
+  // vehicle 2's executive, secured, flying no mission: it rejects the command ("no mission")
+  Process exec(bin("hexnav-executive"), {"--domain", "128", "--vehicle-id", "2", "--security", (credentials() / "executive-2").string()},
+               s.dir / "executive-2.log", env);
+  Process command(bin("hexnav"), {"command", "hold", "--vehicle", "2", "--seq", std::to_string(seq), "--domain", "128", "--timeout", "60",
+                                  "--security", (credentials() / "ground-station").string()},
+                  s.dir / "command.log", env);
+  const auto st = command.wait_exit(120s);
+  const std::string out = read_text(s.dir / "command.log");
+  INFO(out << read_text(s.dir / "executive-2.log"));
+  REQUIRE(st.has_value());
+  CHECK(*st == 1);  // rejected by executive-2, not "accepted" as the forgery says
+  CHECK(out.find("vehicle 2: hold (seq 4242) rejected") != std::string::npos);
+  CHECK(out.find("accepted") == std::string::npos);
+  CHECK(forger.finish() == 0);
 }
