@@ -32,6 +32,7 @@ hexnav_add_test(NAME executive_dds_tests
     test/service_failsafe_test.cpp
   LIBS hexnav_executive_dds nlohmann_json::nlohmann_json
   LABELS unit concurrency dds)
+target_compile_definitions(executive_dds_tests PRIVATE HEXNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # make-credentials.sh (secured cases)
 
 # Counts heap allocations (replaces operator new and malloc for the whole executable, hence its own).
 hexnav_add_test(NAME executive_dds_alloc_tests

@@ -47,12 +47,26 @@ void InputStage::poll(InputReaders& r) noexcept {
   });
   end_threats();
   const dds::WriterPartitions* state_writers = check_writers_ ? r.state_writers : nullptr;
-  r.state.take_each([this, state_writers](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
+  if (r.own_state != nullptr) {
+    const dds::WriterPartitions* own_writers = check_writers_ ? r.own_state_writers : nullptr;
+    r.own_state->take_each([this, own_writers](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
+      if (own_writers != nullptr && !writer_speaks_for(*own_writers, i, "vehicle_state", dds::WriterPartitions::Prefix::vehicle, m.vehicle_id)) {
+        ++counters_.rejected_states;
+        set_error(last_state_error_, scratch_error_);
+        return;
+      }
+      offer_state(m, i);
+    });
+  }
+  const bool own_apart = r.own_state != nullptr;
+  r.state.take_each([this, state_writers, own_apart](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
     if (state_writers != nullptr && !writer_speaks_for(*state_writers, i, "vehicle_state", dds::WriterPartitions::Prefix::vehicle, m.vehicle_id)) {
       ++counters_.rejected_states;
       set_error(last_state_error_, scratch_error_);
       return;
     }
+    // This vehicle's own states come from own_state (the same samples, taken there).
+    if (own_apart && m.vehicle_id == vehicle_id_) return;
     offer_state(m, i);
   });
   // Commands are rare: look at the reader's condition before taking (no take on an empty reader).

@@ -115,11 +115,13 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
   // Lockstep takes states at the ticks only (the sync polls for them): a fleet's every state
   // waking the loop between ticks would be N wake-ups a tick for nothing.
   if (opts_.loop != LoopKind::lockstep) dds_->loop_ws.attach(dds_->state.data_condition(), kTokenInput);
+  if (opts_.loop != LoopKind::lockstep && dds_->own_state) dds_->loop_ws.attach(dds_->own_state->data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->path.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->threat.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->flight_command.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->stop_guard.handle(), kTokenStop);
   dds_->sync_ws.attach(dds_->state.data_condition(), kTokenInput);
+  if (dds_->own_state) dds_->sync_ws.attach(dds_->own_state->data_condition(), kTokenInput);
   dds_->sync_ws.attach(dds_->path.data_condition(), kTokenInput);
   dds_->sync_ws.attach(dds_->threat.data_condition(), kTokenInput);
   dds_->sync_ws.attach(dds_->stop_guard.handle(), kTokenStop);

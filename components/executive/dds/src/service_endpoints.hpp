@@ -5,6 +5,7 @@
 // and the samples the loop takes and writes in place.
 
 #include <atomic>
+#include <optional>
 
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/ros2.hpp"
@@ -54,6 +55,18 @@ struct ExecutiveService::Endpoints {
                                 "sim_clock")),
         inputs{path, threat, state, &flight_command, &state_writers, &threat_writers} {
     dds::reserve(clock_sample->sky, kMaxSky);  // read into without allocating
+    // Secured: this vehicle's own states are read in its partition v<N> only, by a reader of
+    // their own: a writer in another partition never matches it, so a forged state keyed this
+    // vehicle (another vehicle's key, its writer in its own partition) cannot displace a real
+    // one in this reader's keep-last history before the loop takes it. `state` ("*") still
+    // takes the fleet's others, and counts such forgeries of this vehicle.
+    if (dds::credentials_in_use()) {
+      own_state.emplace(participant, state_topic,
+                        lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state(),
+                        dds::vehicle_partition(vehicle_id), own_state_writers);
+      inputs.own_state = &*own_state;
+      inputs.own_state_writers = &own_state_writers;
+    }
   }
 
   // SimClock of this vehicle only: a fleet's other clocks never reach the reader's history, so
@@ -74,7 +87,7 @@ struct ExecutiveService::Endpoints {
   dds::Participant participant;
   // Whom the state and threat readers' writers speak for, filled by the readers' listeners as
   // writers match (Cyclone's threads), read by the loop (before the readers: outlives them).
-  dds::WriterPartitions state_writers, threat_writers;
+  dds::WriterPartitions state_writers, threat_writers, own_state_writers;
   dds::Topic<hexnav_msg_MissionRequest> mission_topic;
   dds::Reader<hexnav_msg_MissionRequest> mission;
   dds::Topic<hexnav_msg_GlobalPath> path_topic;
@@ -83,6 +96,7 @@ struct ExecutiveService::Endpoints {
   dds::Reader<hexnav_msg_ThreatReport> threat;
   dds::Topic<hexnav_msg_VehicleState> state_topic;
   dds::Reader<hexnav_msg_VehicleState> state;
+  std::optional<dds::Reader<hexnav_msg_VehicleState>> own_state;  // secured: this vehicle's, in v<N>
   dds::Topic<hexnav_msg_SimClock> clock_topic;
   dds::Reader<hexnav_msg_SimClock> clock;
   dds::Topic<hexnav_msg_PlannerStatus> planner_topic;

@@ -26,68 +26,6 @@ using namespace hexnav::executive;
 using namespace hexnav::executive::test;
 using hexnav::test::ThreadWatch;
 
-namespace {
-
-// Secured runs (docs/security.md): credentials of a throw-away CA, made once by the repository's
-// make-credentials.sh. Cyclone 0.10 takes the access control of a process's first secured
-// participant on a domain for every later one (a second identity in the same process is held to
-// the first one's permissions), so the service and the peer share one identity here: executive-1
-// with a test-only permissions document granting every topic in the default partition and in
-// every partition, signed by the permissions CA. The service's own checks (the writers'
-// partitions of every state and threat, its writers in v1) run as in a secured flight.
-struct TestCredentials {
-  std::filesystem::path dir;
-  hexnav::dds::Credentials executive;
-};
-const TestCredentials& test_credentials() {
-  static const TestCredentials c = [] {
-    TestCredentials t;
-    t.dir = std::filesystem::temp_directory_path() / ("hexnav-alloc-cred-" + std::to_string(::getpid()));
-    const std::string log = " >>'" + t.dir.string() + ".log' 2>&1";
-    const std::string cmd = std::string("bash '") + HEXNAV_SOURCE_DIR + "/deploy/security/make-credentials.sh' --quiet --out '" +
-                            t.dir.string() + "' --days 1 --roles 'executive-1'" + log;
-    REQUIRE(std::system(cmd.c_str()) == 0);
-    const std::filesystem::path role = t.dir / "executive-1";
-    std::string xml;
-    {
-      std::ifstream in(role / "permissions.xml");
-      xml.assign(std::istreambuf_iterator<char>(in), {});
-    }
-    const auto from = xml.find("</domains>");
-    const auto to = xml.find("</allow_rule>");
-    REQUIRE(from != std::string::npos);
-    REQUIRE(to != std::string::npos);
-    const char* rules =
-        "</domains>\n"
-        "        <publish><topics><topic>*</topic></topics></publish>\n"
-        "        <publish><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></publish>\n"
-        "        <subscribe><topics><topic>*</topic></topics></subscribe>\n"
-        "        <subscribe><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></subscribe>\n      ";
-    xml = xml.substr(0, from) + rules + xml.substr(to);
-    std::ofstream(role / "permissions.xml") << xml;
-    const std::string pca = (t.dir / "permissions-ca").string();
-    const std::string sign = "openssl smime -sign -in '" + (role / "permissions.xml").string() + "' -text -out '" +
-                             (role / "permissions.p7s").string() + "' -signer '" + pca + "/permissions_ca.pem' -inkey '" + pca +
-                             "/permissions_ca_key.pem'" + log;
-    REQUIRE(std::system(sign.c_str()) == 0);
-    hexnav::dds::CredentialCheck ck = hexnav::dds::check_credentials(role);
-    INFO(ck.error);
-    REQUIRE(ck.credentials.has_value());
-    t.executive = *ck.credentials;
-    return t;
-  }();
-  static const struct Remove {
-    std::filesystem::path dir;
-    ~Remove() {
-      std::error_code ec;
-      std::filesystem::remove_all(dir, ec);
-      std::filesystem::remove(dir.string() + ".log", ec);
-    }
-  } remove{c.dir};
-  return c;
-}
-
-}  // namespace
 
 TEST_CASE("after warm-up the loop thread allocates nothing while states, threats and paths arrive", "[executive][dds][alloc]") {
   // (states: its own and two other vehicles' of a fleet; threats: from two sources, one id in both)

@@ -9,6 +9,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <memory>
@@ -23,6 +26,7 @@
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/mission.hpp"
+#include "hexnav/dds/security.hpp"
 #include "hexnav/executive/adapter/service.hpp"
 #include "hexnav/executive/adapter/threat_table.hpp"
 
@@ -341,6 +345,14 @@ class Peer {
   }
   std::string partition(const char* prefix, std::uint32_t id) const { return secured_ ? prefix + std::to_string(id) : std::string(); }
   std::string any() const { return secured_ ? std::string("*") : std::string(); }
+ public:
+  // A state as written, by the writer of vehicle `partition_of`'s partition (secured: v<N>):
+  // another vehicle's key speaking for this one.
+  void send_state_from(std::uint32_t partition_of, const hexnav_msg_VehicleState& m) {
+    REQUIRE(state_writer(partition_of).write(m) == DDS_RETCODE_OK);
+  }
+
+ private:
   // Plain, one writer for every vehicle and source; secured, one per partition (made on first use).
   dds::Writer<hexnav_msg_VehicleState>& state_writer(std::uint32_t vehicle_id) {
     if (!secured_ || vehicle_id == vehicle_id_) return state_w_;
@@ -401,6 +413,68 @@ class Peer {
   std::optional<hexnav_msg_ExecutiveStatus> last_status_;
   std::vector<hexnav_msg_Disk> avoid_;
 };
+
+#ifdef HEXNAV_SOURCE_DIR
+// Secured runs (docs/security.md): credentials of a throw-away CA, made once by the repository's
+// make-credentials.sh. Cyclone 0.10 takes the access control of a process's first secured
+// participant on a domain for every later one (a second identity in the same process is held to
+// the first one's permissions), so the service and the peer share one identity here: executive-1
+// with a test-only permissions document granting every topic in the default partition and in
+// every partition, signed by the permissions CA. The service's own checks (the writers'
+// partitions of every state and threat, its writers in v1) run as in a secured flight.
+struct TestCredentials {
+  std::filesystem::path dir;
+  hexnav::dds::Credentials executive;
+};
+inline const TestCredentials& test_credentials() {
+  static const TestCredentials c = [] {
+    TestCredentials t;
+    t.dir = std::filesystem::temp_directory_path() / ("hexnav-alloc-cred-" + std::to_string(::getpid()));
+    const std::string log = " >>'" + t.dir.string() + ".log' 2>&1";
+    const std::string cmd = std::string("bash '") + HEXNAV_SOURCE_DIR + "/deploy/security/make-credentials.sh' --quiet --out '" +
+                            t.dir.string() + "' --days 1 --roles 'executive-1'" + log;
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    const std::filesystem::path role = t.dir / "executive-1";
+    std::string xml;
+    {
+      std::ifstream in(role / "permissions.xml");
+      for (std::string line; std::getline(in, line);) xml += line + "\n";
+    }
+    const auto from = xml.find("</domains>");
+    const auto to = xml.find("</allow_rule>");
+    REQUIRE(from != std::string::npos);
+    REQUIRE(to != std::string::npos);
+    const char* rules =
+        "</domains>\n"
+        "        <publish><topics><topic>*</topic></topics></publish>\n"
+        "        <publish><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></publish>\n"
+        "        <subscribe><topics><topic>*</topic></topics></subscribe>\n"
+        "        <subscribe><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></subscribe>\n      ";
+    xml = xml.substr(0, from) + rules + xml.substr(to);
+    std::ofstream(role / "permissions.xml") << xml;
+    const std::string pca = (t.dir / "permissions-ca").string();
+    const std::string sign = "openssl smime -sign -in '" + (role / "permissions.xml").string() + "' -text -out '" +
+                             (role / "permissions.p7s").string() + "' -signer '" + pca + "/permissions_ca.pem' -inkey '" + pca +
+                             "/permissions_ca_key.pem'" + log;
+    REQUIRE(std::system(sign.c_str()) == 0);
+    hexnav::dds::CredentialCheck ck = hexnav::dds::check_credentials(role);
+    INFO(ck.error);
+    REQUIRE(ck.credentials.has_value());
+    t.executive = *ck.credentials;
+    return t;
+  }();
+  static const struct Remove {
+    std::filesystem::path dir;
+    ~Remove() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+      std::filesystem::remove(dir.string() + ".log", ec);
+    }
+  } remove{c.dir};
+  return c;
+}
+
+#endif  // HEXNAV_SOURCE_DIR
 
 // What the service gives every mission: pop-up room for a full ReplanRequest.
 inline ExecutiveConfig mission_config() {

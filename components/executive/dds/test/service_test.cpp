@@ -394,3 +394,56 @@ TEST_CASE("a new mission replaces the current one at a tick boundary and the old
   CHECK(st.rejected_paths == 0);
   CHECK(st.rejected_missions == 0);
 }
+
+// docs/security.md#vehicles-are-separated: secured, this vehicle's states are read in its own
+// partition v1 by a reader of their own, so another vehicle's key writing a state keyed vehicle 1
+// (its writer in v2) between the real state and the tick never displaces the real one from the
+// keep-last history: every tick is answered on the real state, the forgeries are rejected and
+// counted by the fleet's reader ("*"), and no tick waits for a lost state.
+TEST_CASE("secured: a forged state of this vehicle written after the real one never displaces it", "[executive][dds][security]") {
+  const TestCredentials& c = test_credentials();
+  dds::use_credentials(c.executive);
+  struct Plain {
+    ~Plain() { dds::use_credentials(std::nullopt); }
+  } plain_after;
+  const dds_domainid_t id = 58;
+  dds::Domain domain(id, dds::loopback_config_xml());
+  ExecutiveService service(test_options(id, LoopKind::lockstep));
+  service.start();
+  PeerCredentials pc;
+  pc.sim = &c.executive;
+  pc.planner = &c.executive;
+  Peer peer(id, 1, &pc);
+  peer.wait_for_executive();
+  OpenWorld w;
+  peer.send_mission(1, w.scenario);
+  peer.send_path(1, 1, w.path);
+  REQUIRE(peer.wait_status([](const hexnav_msg_ExecutiveStatus& s) { return s.mission_id == 1 && s.plan_id == 1; }));
+  VehicleModel vehicle(mission_config().limits, w.start_state());
+  std::uint64_t seq = 0;
+  constexpr std::uint64_t kTicks = 30;
+  for (std::uint64_t tick = 0; tick < kTicks; ++tick) {
+    const std::int64_t stamp = static_cast<std::int64_t>(tick) * kPeriodNs;
+    peer.send_state(++seq, stamp, vehicle.state());
+    hexnav_msg_VehicleState forged{};
+    forged.vehicle_id = 1;
+    forged.seq = seq + 1'000'000;  // issue 21: the real ones would be stale after it
+    forged.stamp_ns = stamp;
+    forged.x_m = vehicle.state().position_m.x + 500.0;
+    forged.y_m = vehicle.state().position_m.y;
+    peer.send_state_from(2, forged);
+    peer.send_clock(tick, 1, seq);
+    const auto cmd = peer.wait_command(tick);
+    REQUIRE(cmd.has_value());
+    CHECK(cmd->state_seq == seq);  // answered on the real state
+    vehicle.step({cmd->v_mps, cmd->omega_radps}, 0.1);
+  }
+  const auto st = peer.wait_status([&](const hexnav_msg_ExecutiveStatus& s) { return s.rejected_states >= kTicks; });
+  REQUIRE(st.has_value());
+  CHECK(st->rejected_states == kTicks);
+  CHECK(st->sync_timeouts == 0);
+  CHECK(st->stale_ticks == 0);
+  CHECK(std::string(st->last_error).find("vehicle_state (v1): its writer is not in partition v1") != std::string::npos);
+  service.stop();
+  service.join();
+}

@@ -37,6 +37,10 @@ struct InputReaders {
   // (dds::WriterPartitions, off the loop); poll() only reads them. None: not checked.
   const dds::WriterPartitions* state_writers = nullptr;
   const dds::WriterPartitions* threat_writers = nullptr;
+  // Secured: this vehicle's states from a reader in its own partition v<N> (none: `state` has
+  // them); `state` then gives the other vehicles' only, and this vehicle's forged ones counted.
+  dds::Reader<hexnav_msg_VehicleState>* own_state = nullptr;
+  const dds::WriterPartitions* own_state_writers = nullptr;
 };
 
 class InputStage {
