@@ -32,10 +32,12 @@ hexnav_add_test(NAME executive_dds_tests
     test/service_failsafe_test.cpp
   LIBS hexnav_executive_dds nlohmann_json::nlohmann_json
   LABELS unit concurrency dds)
+target_compile_definitions(executive_dds_tests PRIVATE HEXNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # make-credentials.sh (secured cases)
 
 # Counts heap allocations (replaces operator new and malloc for the whole executable, hence its own).
 hexnav_add_test(NAME executive_dds_alloc_tests
   SOURCES test/alloc_test.cpp
   LIBS hexnav_executive_dds
   LABELS alloc dds)
+target_compile_definitions(executive_dds_alloc_tests PRIVATE HEXNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # make-credentials.sh (secured runs)
 set_target_properties(executive_dds_alloc_tests PROPERTIES ENABLE_EXPORTS ON)  # -rdynamic: named frames in allocation traces

@@ -5,6 +5,7 @@
 // and the samples the loop takes and writes in place.
 
 #include <atomic>
+#include <optional>
 
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/ros2.hpp"
@@ -27,10 +28,10 @@ struct ExecutiveService::Endpoints {
         path_topic(participant, dds::profile::global_path()),
         path(participant, path_topic, dds::profile::global_path()),
         threat_topic(participant, dds::profile::threat_report()),
-        threat(participant, threat_topic, dds::profile::threat_report(), dds::any_partition()),
+        threat(participant, threat_topic, dds::profile::threat_report(), dds::any_partition(), threat_writers),
         state_topic(participant, dds::profile::vehicle_state()),
         state(participant, state_topic, lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state(),
-              dds::any_partition()),
+              dds::any_partition(), state_writers),
         clock_topic(participant, dds::profile::sim_clock()),
         clock(participant, own_clocks_only(clock_topic, &own_vehicle, vehicle_id),
               lockstep ? dds::profile::lockstep_reader(dds::profile::sim_clock()) : dds::profile::sim_clock()),
@@ -43,7 +44,8 @@ struct ExecutiveService::Endpoints {
         replan_topic(participant, dds::profile::replan_request()),
         replan(participant, replan_topic, dds::profile::replan_request(), dds::vehicle_partition(vehicle_id)),
         status_topic(participant, dds::profile::executive_status()),
-        status(participant, status_topic, dds::profile::executive_status()),
+        // secured: in its vehicle's partition v<N>, as its permissions allow (readers check it)
+        status(participant, status_topic, dds::profile::executive_status(), dds::vehicle_partition(vehicle_id)),
         stop_guard(participant),
         loop_ws(participant),
         sync_ws(participant),
@@ -51,8 +53,20 @@ struct ExecutiveService::Endpoints {
         clock_unread(dds::check(dds_create_readcondition(clock.handle(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE |
                                                                                DDS_ANY_INSTANCE_STATE),
                                 "sim_clock")),
-        inputs{path, threat, state, &flight_command} {
+        inputs{path, threat, state, &flight_command, &state_writers, &threat_writers} {
     dds::reserve(clock_sample->sky, kMaxSky);  // read into without allocating
+    // Secured: this vehicle's own states are read in its partition v<N> only, by a reader of
+    // their own: a writer in another partition never matches it, so a forged state keyed this
+    // vehicle (another vehicle's key, its writer in its own partition) cannot displace a real
+    // one in this reader's keep-last history before the loop takes it. `state` ("*") still
+    // takes the fleet's others, and counts such forgeries of this vehicle.
+    if (dds::credentials_in_use()) {
+      own_state.emplace(participant, state_topic,
+                        lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state(),
+                        dds::vehicle_partition(vehicle_id), own_state_writers);
+      inputs.own_state = &*own_state;
+      inputs.own_state_writers = &own_state_writers;
+    }
   }
 
   // SimClock of this vehicle only: a fleet's other clocks never reach the reader's history, so
@@ -71,6 +85,9 @@ struct ExecutiveService::Endpoints {
 
   std::atomic<std::uint32_t> own_vehicle{0};
   dds::Participant participant;
+  // Whom the state and threat readers' writers speak for, filled by the readers' listeners as
+  // writers match (Cyclone's threads), read by the loop (before the readers: outlives them).
+  dds::WriterPartitions state_writers, threat_writers, own_state_writers;
   dds::Topic<hexnav_msg_MissionRequest> mission_topic;
   dds::Reader<hexnav_msg_MissionRequest> mission;
   dds::Topic<hexnav_msg_GlobalPath> path_topic;
@@ -79,6 +96,7 @@ struct ExecutiveService::Endpoints {
   dds::Reader<hexnav_msg_ThreatReport> threat;
   dds::Topic<hexnav_msg_VehicleState> state_topic;
   dds::Reader<hexnav_msg_VehicleState> state;
+  std::optional<dds::Reader<hexnav_msg_VehicleState>> own_state;  // secured: this vehicle's, in v<N>
   dds::Topic<hexnav_msg_SimClock> clock_topic;
   dds::Reader<hexnav_msg_SimClock> clock;
   dds::Topic<hexnav_msg_PlannerStatus> planner_topic;

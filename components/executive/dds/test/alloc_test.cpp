@@ -7,16 +7,25 @@
 // not count.
 #include <catch2/catch.hpp>
 
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <thread>
 
+#include <unistd.h>
+
 #include "alloc_counter.hpp"
+#include "hexnav/dds/security.hpp"
 #include "peer.hpp"
 
 using namespace hexnav;
 using namespace hexnav::executive;
 using namespace hexnav::executive::test;
 using hexnav::test::ThreadWatch;
+
 
 TEST_CASE("after warm-up the loop thread allocates nothing while states, threats and paths arrive", "[executive][dds][alloc]") {
   // (states: its own and two other vehicles' of a fleet; threats: from two sources, one id in both)
@@ -44,15 +53,31 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
   }
   // Real time with the command writer's DDS deadline QoS (the default) and without it
   // (--no-deadline-qos); lockstep offers none either way.
+  // Secured (DDS Security as executive-1, the peer as sim-1 and the mission planner): the
+  // samples decrypted and checked against their writers' partitions (the tables filled by the
+  // readers' listeners, off the loop), the command encrypted (RTPS protection) on the loop.
   struct Run {
     LoopKind loop;
     bool deadline_qos;
     dds_domainid_t id;
+    bool secured = false;
   };
-  for (const Run run : {Run{LoopKind::realtime, true, 35}, Run{LoopKind::realtime, false, 37}, Run{LoopKind::lockstep, true, 36}}) {
+  for (const Run run : {Run{LoopKind::realtime, true, 35}, Run{LoopKind::realtime, false, 37}, Run{LoopKind::lockstep, true, 36},
+                        Run{LoopKind::realtime, true, 38, true}, Run{LoopKind::lockstep, true, 39, true}}) {
     const LoopKind loop = run.loop;
     const dds_domainid_t id = run.id;
-    INFO(to_string(loop) << (loop == LoopKind::realtime ? (run.deadline_qos ? ", command deadline QoS" : ", no deadline QoS") : ""));
+    INFO(to_string(loop) << (loop == LoopKind::realtime ? (run.deadline_qos ? ", command deadline QoS" : ", no deadline QoS") : "")
+                         << (run.secured ? ", secured" : ""));
+    PeerCredentials peer_cred;
+    if (run.secured) {
+      const TestCredentials& c = test_credentials();
+      dds::use_credentials(c.executive);  // the service's participant
+      peer_cred.sim = &c.executive;
+      peer_cred.planner = &c.executive;
+    }
+    struct Plain {
+      ~Plain() { dds::use_credentials(std::nullopt); }
+    } plain_after;
     dds::Domain domain(id, dds::loopback_config_xml());
     ThreadWatch watch;
     watch.attribute_to_library_of(reinterpret_cast<const void*>(&dds_write));
@@ -70,7 +95,7 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
     o.on_loop_thread = [&watch] { hexnav::test::watch_this_thread(watch); };
     ExecutiveService service(o);
     service.start();
-    Peer peer(id);
+    Peer peer(id, 1, run.secured ? &peer_cred : nullptr);
     peer.wait_for_executive();
     OpenWorld w;
     const Grid& g = w.scenario.map.grid();
@@ -173,6 +198,11 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
     // or take: an allocation per tick (or the 2 per write of a large sample) fails this.
     CHECK(watch.outside_library() == 0);
     CHECK(watch.in_library.load() * 4 <= measured);
+    std::fprintf(stderr, "alloc %s%s%s: %llu operator new, %llu malloc on the loop thread over %llu ticks, %llu of them called from Cyclone\n",
+                 to_string(loop), loop == LoopKind::realtime ? (run.deadline_qos ? " (deadline QoS)" : " (no deadline QoS)") : "",
+                 run.secured ? ", secured" : "", static_cast<unsigned long long>(watch.news.load()),
+                 static_cast<unsigned long long>(watch.mallocs.load()), static_cast<unsigned long long>(measured),
+                 static_cast<unsigned long long>(watch.in_library.load()));
     if (watch.total() != 0) watch.print_traces();
     service.stop();
     service.join();

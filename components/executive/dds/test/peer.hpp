@@ -9,7 +9,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -21,6 +26,7 @@
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/mission.hpp"
+#include "hexnav/dds/security.hpp"
 #include "hexnav/executive/adapter/service.hpp"
 #include "hexnav/executive/adapter/threat_table.hpp"
 
@@ -78,27 +84,38 @@ bool eventually(Pred pred, std::chrono::milliseconds timeout = std::chrono::mill
   return pred();
 }
 
+// Secured peers (docs/security.md): the simulator's role and the mission planner's (the paths).
+struct PeerCredentials {
+  const dds::Credentials* sim = nullptr;
+  const dds::Credentials* planner = nullptr;
+};
+
 class Peer {
  public:
-  explicit Peer(dds_domainid_t domain, std::uint32_t vehicle_id = 1)
+  // cred: secured as the simulator (sim-N) and the planner (its own participant, for the
+  // paths), every vehicle's and source's samples written in their partitions v<N> / src<N> and
+  // the executive's read in every partition, as the secured services do; null: plain.
+  explicit Peer(dds_domainid_t domain, std::uint32_t vehicle_id = 1, const PeerCredentials* cred = nullptr)
       : vehicle_id_(vehicle_id),
-        p_(domain),
+        secured_(cred != nullptr),
+        p_(make_participant(domain, cred != nullptr ? cred->sim : nullptr, cred != nullptr)),
+        planner_p_(cred != nullptr ? std::make_unique<dds::Participant>(domain, cred->planner) : nullptr),
         mission_t_(p_, dds::profile::mission_request()),
         mission_w_(p_, mission_t_, dds::profile::mission_request()),
-        path_t_(p_, dds::profile::global_path()),
-        path_w_(p_, path_t_, dds::profile::global_path()),
+        path_t_(planner_p_ ? *planner_p_ : p_, dds::profile::global_path()),
+        path_w_(planner_p_ ? *planner_p_ : p_, path_t_, dds::profile::global_path()),
         threat_t_(p_, dds::profile::threat_report()),
-        threat_w_(p_, threat_t_, dds::profile::threat_report()),
+        threat_w_(p_, threat_t_, dds::profile::threat_report(), partition("src", 1)),
         state_t_(p_, dds::profile::vehicle_state()),
-        state_w_(p_, state_t_, dds::profile::vehicle_state()),
+        state_w_(p_, state_t_, dds::profile::vehicle_state(), partition("v", vehicle_id)),
         clock_t_(p_, dds::profile::sim_clock()),
         clock_w_(p_, clock_t_, dds::profile::sim_clock()),
         command_t_(p_, dds::profile::velocity_command()),
-        command_r_(p_, command_t_, dds::profile::velocity_command()),
+        command_r_(p_, command_t_, dds::profile::velocity_command(), any()),
         replan_t_(p_, dds::profile::replan_request()),
-        replan_r_(p_, replan_t_, dds::profile::replan_request()),
+        replan_r_(p_, replan_t_, dds::profile::replan_request(), any()),
         status_t_(p_, dds::profile::executive_status()),
-        status_r_(p_, status_t_, dds::profile::executive_status()),
+        status_r_(p_, status_t_, dds::profile::executive_status(), any()),
         command_ws_(p_),
         status_ws_(p_),
         replan_ws_(p_) {
@@ -183,15 +200,15 @@ class Peer {
     t.center_m = {center.x, center.y};
     t.radius_m = radius_m;
     t.generation = ++generation_;
-    REQUIRE(threat_w_.write(t) == DDS_RETCODE_OK);
+    REQUIRE(threat_writer(source).write(t) == DDS_RETCODE_OK);
   }
   // As written, generation included (0: not a report the simulator announces in SimClock).
-  void send_raw_threat(const hexnav_msg_ThreatReport& t) { REQUIRE(threat_w_.write(t) == DDS_RETCODE_OK); }
+  void send_raw_threat(const hexnav_msg_ThreatReport& t) { REQUIRE(threat_writer(t.source_id).write(t) == DDS_RETCODE_OK); }
   void dispose_threat(std::int32_t id, std::uint32_t source = 1) {
     hexnav_msg_ThreatReport t{};
     t.source_id = source;
     t.threat_id = id;
-    REQUIRE(threat_w_.dispose(t) == DDS_RETCODE_OK);
+    REQUIRE(threat_writer(source).dispose(t) == DDS_RETCODE_OK);
   }
 
   // Writes a state (seq and stamp as given), as the simulator does before a tick.
@@ -207,7 +224,7 @@ class Peer {
     m.omega_radps = s.omega_radps;
     send_raw_state(m);
   }
-  void send_raw_state(const hexnav_msg_VehicleState& m) { REQUIRE(state_w_.write(m) == DDS_RETCODE_OK); }
+  void send_raw_state(const hexnav_msg_VehicleState& m) { REQUIRE(state_writer(m.vehicle_id).write(m) == DDS_RETCODE_OK); }
   // Another vehicle's state (a fleet's: the same topic, another instance).
   void send_other_state(std::uint32_t vehicle_id, std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) {
     hexnav_msg_VehicleState m{};
@@ -322,6 +339,34 @@ class Peer {
   dds::Participant& participant() { return p_; }
 
  private:
+  static dds::Participant make_participant(dds_domainid_t domain, const dds::Credentials* c, bool secured) {
+    if (secured) return dds::Participant(domain, c);
+    return dds::Participant(domain);
+  }
+  std::string partition(const char* prefix, std::uint32_t id) const { return secured_ ? prefix + std::to_string(id) : std::string(); }
+  std::string any() const { return secured_ ? std::string("*") : std::string(); }
+ public:
+  // A state as written, by the writer of vehicle `partition_of`'s partition (secured: v<N>):
+  // another vehicle's key speaking for this one.
+  void send_state_from(std::uint32_t partition_of, const hexnav_msg_VehicleState& m) {
+    REQUIRE(state_writer(partition_of).write(m) == DDS_RETCODE_OK);
+  }
+
+ private:
+  // Plain, one writer for every vehicle and source; secured, one per partition (made on first use).
+  dds::Writer<hexnav_msg_VehicleState>& state_writer(std::uint32_t vehicle_id) {
+    if (!secured_ || vehicle_id == vehicle_id_) return state_w_;
+    auto& w = other_state_w_[vehicle_id];
+    if (!w) w = std::make_unique<dds::Writer<hexnav_msg_VehicleState>>(p_, state_t_, dds::profile::vehicle_state(), partition("v", vehicle_id));
+    return *w;
+  }
+  dds::Writer<hexnav_msg_ThreatReport>& threat_writer(std::uint32_t source) {
+    if (!secured_ || source == 1) return threat_w_;
+    auto& w = other_threat_w_[source];
+    if (!w) w = std::make_unique<dds::Writer<hexnav_msg_ThreatReport>>(p_, threat_t_, dds::profile::threat_report(), partition("src", source));
+    return *w;
+  }
+
   // Runs `done` (which takes from a reader) until it returns true, waiting on the reader's data
   // condition in between; false when the deadline passes first.
   template <class Done>
@@ -336,7 +381,9 @@ class Peer {
   }
 
   std::uint32_t vehicle_id_;
+  bool secured_;
   dds::Participant p_;
+  std::unique_ptr<dds::Participant> planner_p_;  // secured: the mission planner's role, for the paths
   dds::Topic<hexnav_msg_MissionRequest> mission_t_;
   dds::Writer<hexnav_msg_MissionRequest> mission_w_;
   dds::Topic<hexnav_msg_GlobalPath> path_t_;
@@ -353,6 +400,8 @@ class Peer {
   dds::Reader<hexnav_msg_ReplanRequest> replan_r_;
   dds::Topic<hexnav_msg_ExecutiveStatus> status_t_;
   dds::Reader<hexnav_msg_ExecutiveStatus> status_r_;
+  std::map<std::uint32_t, std::unique_ptr<dds::Writer<hexnav_msg_VehicleState>>> other_state_w_;
+  std::map<std::uint32_t, std::unique_ptr<dds::Writer<hexnav_msg_ThreatReport>>> other_threat_w_;
   std::optional<dds::Topic<hexnav_msg_FlightCommand>> flight_t_;
   std::optional<dds::Writer<hexnav_msg_FlightCommand>> flight_w_;
   dds::WaitSet command_ws_;
@@ -364,6 +413,68 @@ class Peer {
   std::optional<hexnav_msg_ExecutiveStatus> last_status_;
   std::vector<hexnav_msg_Disk> avoid_;
 };
+
+#ifdef HEXNAV_SOURCE_DIR
+// Secured runs (docs/security.md): credentials of a throw-away CA, made once by the repository's
+// make-credentials.sh. Cyclone 0.10 takes the access control of a process's first secured
+// participant on a domain for every later one (a second identity in the same process is held to
+// the first one's permissions), so the service and the peer share one identity here: executive-1
+// with a test-only permissions document granting every topic in the default partition and in
+// every partition, signed by the permissions CA. The service's own checks (the writers'
+// partitions of every state and threat, its writers in v1) run as in a secured flight.
+struct TestCredentials {
+  std::filesystem::path dir;
+  hexnav::dds::Credentials executive;
+};
+inline const TestCredentials& test_credentials() {
+  static const TestCredentials c = [] {
+    TestCredentials t;
+    t.dir = std::filesystem::temp_directory_path() / ("hexnav-alloc-cred-" + std::to_string(::getpid()));
+    const std::string log = " >>'" + t.dir.string() + ".log' 2>&1";
+    const std::string cmd = std::string("bash '") + HEXNAV_SOURCE_DIR + "/deploy/security/make-credentials.sh' --quiet --out '" +
+                            t.dir.string() + "' --days 1 --roles 'executive-1'" + log;
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    const std::filesystem::path role = t.dir / "executive-1";
+    std::string xml;
+    {
+      std::ifstream in(role / "permissions.xml");
+      for (std::string line; std::getline(in, line);) xml += line + "\n";
+    }
+    const auto from = xml.find("</domains>");
+    const auto to = xml.find("</allow_rule>");
+    REQUIRE(from != std::string::npos);
+    REQUIRE(to != std::string::npos);
+    const char* rules =
+        "</domains>\n"
+        "        <publish><topics><topic>*</topic></topics></publish>\n"
+        "        <publish><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></publish>\n"
+        "        <subscribe><topics><topic>*</topic></topics></subscribe>\n"
+        "        <subscribe><topics><topic>*</topic></topics><partitions><partition>*</partition></partitions></subscribe>\n      ";
+    xml = xml.substr(0, from) + rules + xml.substr(to);
+    std::ofstream(role / "permissions.xml") << xml;
+    const std::string pca = (t.dir / "permissions-ca").string();
+    const std::string sign = "openssl smime -sign -in '" + (role / "permissions.xml").string() + "' -text -out '" +
+                             (role / "permissions.p7s").string() + "' -signer '" + pca + "/permissions_ca.pem' -inkey '" + pca +
+                             "/permissions_ca_key.pem'" + log;
+    REQUIRE(std::system(sign.c_str()) == 0);
+    hexnav::dds::CredentialCheck ck = hexnav::dds::check_credentials(role);
+    INFO(ck.error);
+    REQUIRE(ck.credentials.has_value());
+    t.executive = *ck.credentials;
+    return t;
+  }();
+  static const struct Remove {
+    std::filesystem::path dir;
+    ~Remove() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+      std::filesystem::remove(dir.string() + ".log", ec);
+    }
+  } remove{c.dir};
+  return c;
+}
+
+#endif  // HEXNAV_SOURCE_DIR
 
 // What the service gives every mission: pop-up room for a full ReplanRequest.
 inline ExecutiveConfig mission_config() {
