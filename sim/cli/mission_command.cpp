@@ -336,7 +336,7 @@ int run_mission(const MissionOptions& o) {
       }
     }
     if (!why_stopped.empty()) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   if (!why_stopped.empty()) {
     std::fprintf(stderr, "hexnav mission: %s; stopping hexnav-sim\n", why_stopped.c_str());
@@ -359,8 +359,12 @@ int run_mission(const MissionOptions& o) {
   }
 
   bool clean = true;
+  // SIGTERM to every service at once, then each waited for: they stop side by side, not one
+  // after another (a process's DDS teardown takes tens of ms).
+  for (auto& c : services) c->signal(SIGTERM);
   for (auto& c : services) {
-    const auto st = c->stop();
+    auto st = c->wait_exit(std::chrono::seconds(5));
+    if (!st) st = c->stop();
     if (!st || *st != 0) {
       clean = false;
       std::fprintf(stderr, "hexnav mission: %s exited with status %s (see %s)\n", c->name().c_str(),

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <dds/ddsc/dds_statistics.h>
 
@@ -171,6 +172,12 @@ Qos& Qos::autodispose(bool on) {
   dds_qset_writer_data_lifecycle(q_, on);
   return *this;
 }
+Qos& Qos::partitions(const std::vector<std::string>& names) {
+  std::vector<const char*> p;
+  for (const std::string& n : names) p.push_back(n.c_str());
+  dds_qset_partition(q_, static_cast<uint32_t>(p.size()), p.data());
+  return *this;
+}
 Qos& Qos::partition(const char* name) {
   dds_qset_partition1(q_, name);
   return *this;
@@ -228,6 +235,21 @@ std::string source_partition(std::uint32_t source_id) {
   return credentials_in_use() ? "src" + std::to_string(source_id) : std::string();
 }
 std::string any_partition() { return credentials_in_use() ? std::string("*") : std::string(); }
+std::string fleet_clock_partition(std::uint32_t vehicle_id) {
+  return credentials_in_use() ? std::string() : "v" + std::to_string(vehicle_id);
+}
+std::vector<std::string> clock_reader_partitions(std::uint32_t vehicle_id) {
+  if (credentials_in_use()) return {};
+  return {std::string(), "v" + std::to_string(vehicle_id)};
+}
+
+Entity partition_group(const Participant& p, bool publisher, const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return Entity();
+  Qos q;
+  q.partitions(partitions);
+  return Entity(publisher ? check(dds_create_publisher(p.handle(), q.get(), nullptr), "publisher")
+                          : check(dds_create_subscriber(p.handle(), q.get(), nullptr), "subscriber"));
+}
 
 WriterPartitions::Known* WriterPartitions::find(dds_instance_handle_t writer) noexcept {
   for (Known& k : known_) {

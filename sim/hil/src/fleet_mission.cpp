@@ -41,7 +41,8 @@ struct Slot {
         rec(scenario, c, o.popup_guard_m, flight::FlightOptions{}.hold_settle_s),
         ground(t, opts),
         vehicle(t, opts, c.limits),
-        clock(t, opts, rec.period_s()) {}
+        // Each clock in its vehicle's partition (plain): only its own executive receives it.
+        clock(t, opts, rec.period_s(), fleet_clock_partition(opts.vehicle_id)) {}
   SimOptions opts;
   Scenario scenario;
   flight::FlightRecorder rec;
@@ -130,7 +131,9 @@ class FleetMission {
   }
   int executives() const { return static_cast<int>(slots_.size()); }
   bool ready(const Slot& s) const {
-    return s.ground.executive_has_plan() && s.vehicle.connected(executives()) && s.clock.readers() >= executives();
+    // Plain, a vehicle's clock reaches its own executive only (dds::fleet_clock_partition).
+    const int clock_readers = fleet_clock_partition(s.opts.vehicle_id).empty() ? executives() : 1;
+    return s.ground.executive_has_plan() && s.vehicle.connected(executives()) && s.clock.readers() >= clock_readers;
   }
   std::string who(const Slot& s) const { return "vehicle " + std::to_string(s.id); }
 

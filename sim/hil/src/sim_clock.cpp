@@ -10,8 +10,8 @@ namespace {
 std::int64_t to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 }  // namespace
 
-SimClockWriter::SimClockWriter(const SimTopics& t, const SimOptions& o, double period_s)
-    : o_(o), period_s_(period_s), clocks_(t.participant, t.clock, profile::sim_clock()) {}
+SimClockWriter::SimClockWriter(const SimTopics& t, const SimOptions& o, double period_s, const std::string& partition)
+    : o_(o), period_s_(period_s), clocks_(t.participant, t.clock, profile::sim_clock(), partition) {}
 
 void SimClockWriter::running(long k, double t, const TickNews& news) {
   write(k, t, hexnav_msg_SIM_RUNNING, news);

@@ -76,7 +76,9 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
   impl_->guard = dds_create_guardcondition(p.handle());
   if (impl_->waitset < 0 || impl_->guard < 0) throw dds::DdsError("topic tap: cannot create a waitset", impl_->waitset < 0 ? impl_->waitset : impl_->guard);
   dds_waitset_attach(impl_->waitset, impl_->guard, 0);
-  if (p.secured()) impl_->any_partition = dds::partition_group(p, false, "*");
+  // Plain, a fleet's clocks are in their vehicles' partitions (dds::fleet_clock_partition): the
+  // clock's reader is in every partition, the default one included.
+  impl_->any_partition = dds::partition_group(p, false, "*");
   for (const TopicDef& d : all_topics()) {
     bool wanted = topics.empty();
     for (const auto& t : topics) wanted = wanted || t == d.name;
@@ -92,7 +94,7 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
     rq.keep_all();
     const std::string_view n = d.name;
     const bool partitioned = n == "hexnav/vehicle_state" || n == "hexnav/velocity_command" || n == "hexnav/threat_report" ||
-                             n == "hexnav/replan_request";
+                             n == "hexnav/replan_request" || (!p.secured() && n == "hexnav/sim_clock");
     e.reader = dds_create_reader(partitioned && impl_->any_partition.handle() > 0 ? impl_->any_partition.handle() : p.handle(),
                                  e.topic, rq.get(), nullptr);
     if (e.reader < 0) {

@@ -119,6 +119,7 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
   dds_->loop_ws.attach(dds_->threat.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->flight_command.data_condition(), kTokenInput);
   dds_->loop_ws.attach(dds_->stop_guard.handle(), kTokenStop);
+  dds_->loop_ws.attach(dds_->mission_posted.handle(), kTokenInput);
   dds_->sync_ws.attach(dds_->state.data_condition(), kTokenInput);
   dds_->sync_ws.attach(dds_->path.data_condition(), kTokenInput);
   dds_->sync_ws.attach(dds_->threat.data_condition(), kTokenInput);
@@ -219,6 +220,7 @@ void ExecutiveService::run_lockstep() noexcept {
     const std::int64_t until_status = next_status_ns_ - monotonic_ns();
     dds_->loop_ws.wait(std::clamp<std::int64_t>(until_status, DDS_MSECS(1), DDS_MSECS(100)), tokens, 8);
     if (stopping()) break;
+    if (dds_->mission_posted.triggered()) dds_->mission_posted.clear();  // taken by the poll below
     poll_inputs();
     dds_sample_info_t info;
     while (!stopping() && dds_->read_clock(info) > 0) {
@@ -299,7 +301,11 @@ int ExecutiveService::publish_outbox() {
 
 void ExecutiveService::run_supervisor_thread() {
   const auto once = [this] {
-    dds_->mission.take_each([this](const hexnav_msg_MissionRequest& m, const dds_sample_info_t& info) { supervisor_->offer(m, info.valid_data); });
+    bool posted = false;
+    dds_->mission.take_each([this, &posted](const hexnav_msg_MissionRequest& m, const dds_sample_info_t& info) {
+      posted = supervisor_->offer(m, info.valid_data) || posted;
+    });
+    if (posted) dds_->mission_posted.trigger();
     supervisor_->collect();
     supervisor_->log(telemetry_.load(), monotonic_ns());
   };

@@ -32,8 +32,11 @@ struct ExecutiveService::Endpoints {
         state(participant, state_topic, lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state(),
               dds::any_partition()),
         clock_topic(participant, dds::profile::sim_clock()),
+        // A fleet's clocks are each in their vehicle's partition when plain (dds::fleet_clock_partition):
+        // this reader takes the default partition's (a lone vehicle's) and its own vehicle's.
         clock(participant, own_clocks_only(clock_topic, &own_vehicle, vehicle_id),
-              lockstep ? dds::profile::lockstep_reader(dds::profile::sim_clock()) : dds::profile::sim_clock()),
+              lockstep ? dds::profile::lockstep_reader(dds::profile::sim_clock()) : dds::profile::sim_clock(),
+              dds::clock_reader_partitions(vehicle_id)),
         planner_topic(participant, dds::profile::planner_status()),
         planner(participant, planner_topic, dds::profile::planner_status()),
         command_topic(participant, dds::profile::velocity_command()),
@@ -45,6 +48,7 @@ struct ExecutiveService::Endpoints {
         status_topic(participant, dds::profile::executive_status()),
         status(participant, status_topic, dds::profile::executive_status()),
         stop_guard(participant),
+        mission_posted(participant),
         loop_ws(participant),
         sync_ws(participant),
         supervisor_ws(participant),
@@ -94,6 +98,10 @@ struct ExecutiveService::Endpoints {
   // --ros2-names: the status again on rt/hexnav/executive_status (docs/dds.md#ros-2-names).
   dds::Ros2Mirror<hexnav_msg_ExecutiveStatus> ros2_status;
   dds::GuardCondition stop_guard;
+  // The supervisor posted a mission: the lockstep loop swaps it in at once (its status then says
+  // it flies the plan, which the simulator waits for before its first tick), not at its next
+  // wake-up (up to 100 ms later when the path came first).
+  dds::GuardCondition mission_posted;
   dds::WaitSet loop_ws;        // lockstep: clock, inputs, stop
   dds::WaitSet sync_ws;        // lockstep sync: inputs, stop
   dds::WaitSet supervisor_ws;  // missions, stop

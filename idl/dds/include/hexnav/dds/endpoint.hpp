@@ -4,6 +4,7 @@
 #include <cstring>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "hexnav/dds/entity.hpp"
 #include "hexnav/dds/qos.hpp"
@@ -73,6 +74,8 @@ long long writer_rexmit_bytes(dds_entity_t writer) noexcept;
 // the PARTITION policy is theirs in DDS, Cyclone ignores it on a writer's or reader's own QoS.
 // An empty name: no entity (the endpoint is the participant's, in the default partition).
 Entity partition_group(const Participant& p, bool publisher, const std::string& partition);
+// In every one of `partitions` ("" is the default partition; none: no entity, as above).
+Entity partition_group(const Participant& p, bool publisher, const std::vector<std::string>& partitions);
 
 // The partition a vehicle's data is written in when the process is secured: "v<id>"
 // (docs/security.md#vehicles-are-separated); empty (the default partition) when plain, so plain
@@ -82,6 +85,14 @@ std::string vehicle_partition(std::uint32_t vehicle_id);
 std::string source_partition(std::uint32_t source_id);
 // What a reader that takes every vehicle's (or source's) data subscribes when secured: "*".
 std::string any_partition();
+// A fleet's SimClock (lockstep and real time): plain, vehicle N's clock is written in partition
+// "v<N>" only and its executive reads the default partition and "v<N>" (clock_reader_partitions),
+// so each clock reaches its own vehicle's executive alone, not every executive of the fleet
+// (docs/dds.md#lockstep: a fleet's tick is as many packets fewer); observers read it in "*". A
+// lone vehicle's clock stays in the default partition. Secured: "" and {""}, as before (the
+// permissions grant the clock in the default partition).
+std::string fleet_clock_partition(std::uint32_t vehicle_id);
+std::vector<std::string> clock_reader_partitions(std::uint32_t vehicle_id);
 
 template <class T>
 class Writer : public Entity {
@@ -119,9 +130,14 @@ class Reader : public Entity {
   // In `partition` (empty: the default one; "*": every partition).
   Reader(const Participant& p, const Topic<T>& topic, const Qos& qos, const std::string& partition)
       : Reader(partition_group(p, false, partition), p, topic, qos) {}
+  // In every one of `partitions`.
+  Reader(const Participant& p, const Topic<T>& topic, const Qos& qos, const std::vector<std::string>& partitions)
+      : Reader(partition_group(p, false, partitions), p, topic, qos) {}
 
   // Triggers while samples wait to be taken; attach it to a WaitSet.
   dds_entity_t data_condition() const { return data_; }
+  // Whether a sample (or a not-alive notice) waits to be taken.
+  bool waiting() const noexcept { return dds_triggered(data_) > 0; }
 
   // Takes one sample into `into`, reusing its buffers. 1: taken (check info.valid_data),
   // 0: nothing waiting, < 0: a Cyclone error.
@@ -138,6 +154,9 @@ class Reader : public Entity {
   dds_return_t take_each(F&& f) noexcept {
     dds_return_t total = 0;
     dds_sample_info_t info;
+    // An empty reader is the common case (a loop takes every reader it has on every wake-up):
+    // its condition says so for less than a take does.
+    if (!waiting()) return 0;
     for (;;) {
       const dds_return_t n = take_one(scratch_, info);
       if (n < 0) return n;
@@ -152,6 +171,7 @@ class Reader : public Entity {
   dds_return_t take_latest() noexcept {
     dds_return_t valid = 0;
     dds_sample_info_t info;
+    if (!waiting()) return 0;
     for (;;) {
       const dds_return_t n = take_one(scratch_, info);
       if (n < 0) return n;

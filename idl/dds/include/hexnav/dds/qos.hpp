@@ -2,6 +2,9 @@
 
 #include <dds/dds.h>
 
+#include <string>
+#include <vector>
+
 namespace hexnav::dds {
 
 // Owns a dds_qos_t. Setters chain: Qos().reliable().transient_local().keep_last(1).
@@ -30,6 +33,8 @@ class Qos {
   // The PARTITION policy: the one partition `name` (a publisher's or subscriber's policy; the
   // Writer and Reader constructors taking a partition set it on their own publisher/subscriber).
   Qos& partition(const char* name);
+  // ... every one of `names` ("" is the default partition).
+  Qos& partitions(const std::vector<std::string>& names);
 
   const dds_qos_t* get() const { return q_; }
 

@@ -25,7 +25,8 @@ struct TickNews {
 class SimClockWriter {
  public:
   // Uses the options' vehicle_id, mission_id, mode and speed; period_s: the control period.
-  SimClockWriter(const SimTopics& topics, const SimOptions& options, double period_s);
+  // partition: the writer's (empty: the default one; a fleet's: dds::fleet_clock_partition).
+  SimClockWriter(const SimTopics& topics, const SimOptions& options, double period_s, const std::string& partition = {});
 
   // DDS has matched the writer with a reader (a tick written before would be lost).
   bool connected() const { return clocks_.matched() >= 1; }
