@@ -51,7 +51,8 @@ TEST_CASE("an interrupted lockstep fleet mission reports the simulated time its 
   // The clocks, read here: the interrupt comes once the fleet has flown 20 s of mission time.
   hexnav::dds::Participant p(79);
   hexnav::dds::Topic<hexnav_msg_SimClock> topic(p, hexnav::dds::profile::sim_clock());
-  hexnav::dds::Reader<hexnav_msg_SimClock> clocks(p, topic, hexnav::dds::profile::sim_clock());
+  // In every partition: a fleet's clocks are each in their vehicle's (dds::fleet_clock_partition).
+  hexnav::dds::Reader<hexnav_msg_SimClock> clocks(p, topic, hexnav::dds::profile::sim_clock(), "*");
   Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "79"},
                   s.dir / "mission.log", dds_env());
   std::uint64_t tick = 0;

@@ -45,7 +45,8 @@ TEST_CASE("a vehicle's executive killed mid-flight and restarted: the others kee
   auto dom = hexnav::dds::open_domain(s.domain);
   hexnav::dds::Participant p(s.domain);
   hexnav::dds::Topic<hexnav_msg_SimClock> ct(p, hexnav::dds::profile::sim_clock());
-  hexnav::dds::Reader<hexnav_msg_SimClock> clock(p, ct, hexnav::dds::profile::sim_clock());
+  // In every partition: a fleet's clocks are each in their vehicle's (dds::fleet_clock_partition).
+  hexnav::dds::Reader<hexnav_msg_SimClock> clock(p, ct, hexnav::dds::profile::sim_clock(), "*");
   // Kill vehicle 2's executive well into the flight, some 45 s before the two would meet in the
   // corridor (they pass at about 154 s): vehicle 2 is then in the corridor, vehicle 1 on its way in.
   const bool flying = eventually(

@@ -118,15 +118,16 @@ class FleetMission {
       s->vehicle.take();
     }
   }
+  // slice: the longest wait between two looks (a matched count changing wakes no waitset).
   template <class Done>
-  bool wait_until(Clock::time_point deadline, Done done) {
+  bool wait_until(Clock::time_point deadline, Done done, Clock::duration slice = kStopSlice) {
     for (;;) {
       take();
       if (done()) return true;
       if (stopped()) return false;
       const auto now = Clock::now();
       if (now >= deadline) return false;
-      ws_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::min<Clock::duration>(deadline - now, kStopSlice)).count());
+      ws_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::min<Clock::duration>(deadline - now, slice)).count());
     }
   }
   int executives() const { return static_cast<int>(slots_.size()); }
@@ -230,7 +231,8 @@ FleetOutcome FleetMission::startup() {
   }
   log("plans in; waiting for " + std::to_string(slots_.size()) + " executives");
   const auto all_ready = [&] { return std::all_of(slots_.begin(), slots_.end(), [&](const auto& s) { return ready(*s); }); };
-  if (!wait_until(Clock::now() + seconds(o_.start_timeout_s), all_ready)) {
+  // Readiness includes matched readers, which wake no waitset: looked at every millisecond.
+  if (!wait_until(Clock::now() + seconds(o_.start_timeout_s), all_ready, std::chrono::milliseconds(1))) {
     std::string missing;
     for (auto& s : slots_) {
       if (!ready(*s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s->id);

@@ -110,7 +110,8 @@ SimOutcome Mission::startup() {
   rec_.set_plan(a.cells, a.runtime_ms, a.gap_pct, a.flown, a.flown_why, a.optimum_turns);
   log("plan 1: " + std::to_string(a.cells.size()) + " cells, " + std::to_string(rec_.key_nodes().size()) + " key nodes, planned in " +
       std::to_string(static_cast<long>(a.runtime_ms)) + " ms; waiting for the executive");
-  if (!wait_for(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), [&] { return executive_ready(); })) {
+  // Readiness includes matched readers, which wake no waitset: looked at every millisecond.
+  if (!wait_for(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), [&] { return executive_ready(); }, std::chrono::milliseconds(1))) {
     out.error = stopped() ? "interrupted while waiting for the executive"
                           : "no executive ready for mission " + std::to_string(o_.mission_id) + " within " +
                                 std::to_string(static_cast<long>(o_.start_timeout_s)) +

@@ -75,16 +75,17 @@ class ClockedFlight {
 // Takes until done() holds, the deadline passes or `stop` is set, waiting for data at most
 // kStopSlice at a time (so a stop is seen within it); true when done() held.
 inline constexpr std::chrono::milliseconds kStopSlice{50};
+// slice: at most this long between two looks (done() on a matched count, which wakes nothing).
 template <class Done>
-bool wait_for(ClockedFlight& f, const std::atomic<bool>* stop, std::chrono::steady_clock::time_point deadline, Done done) {
+bool wait_for(ClockedFlight& f, const std::atomic<bool>* stop, std::chrono::steady_clock::time_point deadline, Done done,
+              std::chrono::steady_clock::duration slice = kStopSlice) {
   for (;;) {
     f.take();
     if (done()) return true;
     if (stop != nullptr && stop->load()) return false;
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) return false;
-    f.wait_data(std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::min<std::chrono::steady_clock::duration>(deadline - now, kStopSlice)));
+    f.wait_data(std::chrono::duration_cast<std::chrono::nanoseconds>(std::min<std::chrono::steady_clock::duration>(deadline - now, slice)));
   }
 }
 
