@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -223,4 +224,50 @@ TEST_CASE("a writer says how many bytes it sent again, 0 when nothing was lost, 
   CHECK(w.rexmit_bytes() == 0);
   CHECK(writer_rexmit_bytes(r.handle()) == -1);  // a reader has no such statistic
   CHECK(writer_rexmit_bytes(0) == -1);
+}
+
+TEST_CASE("a fleet's clock reaches its own vehicle's reader only; the default partition's reaches every one", "[dds]") {
+  Domain domain(kDomainBase + 7, loopback_config_xml());
+  Participant p(domain.id());
+  Topic<hexnav_msg_SimClock> topic(p, profile::sim_clock());
+  // Plain: vehicle N's clock in v<N> only, its reader in the default partition and v<N>.
+  REQUIRE(fleet_clock_partition(1) == "v1");
+  REQUIRE(clock_reader_partitions(1) == std::vector<std::string>{"", "v1"});
+  Writer<hexnav_msg_SimClock> lone(p, topic, profile::sim_clock());  // a lone vehicle's simulator
+  Writer<hexnav_msg_SimClock> w1(p, topic, profile::sim_clock(), fleet_clock_partition(1));
+  Writer<hexnav_msg_SimClock> w2(p, topic, profile::sim_clock(), fleet_clock_partition(2));
+  Reader<hexnav_msg_SimClock> r1(p, topic, profile::sim_clock(), clock_reader_partitions(1));
+  // A witness in every partition (as the bridge and the tests read): it takes all three.
+  Reader<hexnav_msg_SimClock> all(p, topic, Qos(profile::sim_clock()).keep_all(), "*");
+  REQUIRE(all.wait_for_writers(3, DDS_SECS(5)));
+  REQUIRE(r1.wait_for_writers(2, DDS_SECS(5)));
+  CHECK(w2.matched() == 1);  // the witness only
+  hexnav_msg_SimClock c{};
+  c.vehicle_id = 7;
+  c.tick = 70;
+  REQUIRE(lone.write(c) == DDS_RETCODE_OK);
+  c.vehicle_id = 1;
+  c.tick = 10;
+  REQUIRE(w1.write(c) == DDS_RETCODE_OK);
+  c.vehicle_id = 2;
+  c.tick = 20;
+  REQUIRE(w2.write(c) == DDS_RETCODE_OK);
+  // In one process Cyclone delivers to every reader before write() returns; the witness shows it.
+  WaitSet ws(p);
+  ws.attach(all.data_condition(), 1);
+  std::vector<std::uint64_t> witnessed;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (witnessed.size() < 3 && std::chrono::steady_clock::now() < deadline) {
+    ws.wait(DDS_MSECS(100));
+    all.take_each([&](const hexnav_msg_SimClock& x, const dds_sample_info_t& info) {
+      if (info.valid_data) witnessed.push_back(x.tick);
+    });
+  }
+  REQUIRE(witnessed == std::vector<std::uint64_t>{70, 10, 20});
+  std::vector<std::uint64_t> mine;
+  r1.take_each([&](const hexnav_msg_SimClock& x, const dds_sample_info_t& info) {
+    if (info.valid_data) mine.push_back(x.tick);
+  });
+  std::sort(mine.begin(), mine.end());
+  CHECK(mine == std::vector<std::uint64_t>{10, 70});
 }
