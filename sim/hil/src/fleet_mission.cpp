@@ -41,7 +41,8 @@ struct Slot {
         rec(scenario, c, o.popup_guard_m, flight::FlightOptions{}.hold_settle_s),
         ground(t, opts),
         vehicle(t, opts, c.limits),
-        clock(t, opts, rec.period_s()) {}
+        // Each clock in its vehicle's partition (plain): only its own executive receives it.
+        clock(t, opts, rec.period_s(), fleet_clock_partition(opts.vehicle_id)) {}
   SimOptions opts;
   Scenario scenario;
   flight::FlightRecorder rec;
@@ -117,20 +118,23 @@ class FleetMission {
       s->vehicle.take();
     }
   }
+  // slice: the longest wait between two looks (a matched count changing wakes no waitset).
   template <class Done>
-  bool wait_until(Clock::time_point deadline, Done done) {
+  bool wait_until(Clock::time_point deadline, Done done, Clock::duration slice = kStopSlice) {
     for (;;) {
       take();
       if (done()) return true;
       if (stopped()) return false;
       const auto now = Clock::now();
       if (now >= deadline) return false;
-      ws_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::min<Clock::duration>(deadline - now, kStopSlice)).count());
+      ws_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::min<Clock::duration>(deadline - now, slice)).count());
     }
   }
   int executives() const { return static_cast<int>(slots_.size()); }
   bool ready(const Slot& s) const {
-    return s.ground.executive_has_plan() && s.vehicle.connected(executives()) && s.clock.readers() >= executives();
+    // Plain, a vehicle's clock reaches its own executive only (dds::fleet_clock_partition).
+    const int clock_readers = fleet_clock_partition(s.opts.vehicle_id).empty() ? executives() : 1;
+    return s.ground.executive_has_plan() && s.vehicle.connected(executives()) && s.clock.readers() >= clock_readers;
   }
   std::string who(const Slot& s) const { return "vehicle " + std::to_string(s.id); }
 
@@ -227,7 +231,8 @@ FleetOutcome FleetMission::startup() {
   }
   log("plans in; waiting for " + std::to_string(slots_.size()) + " executives");
   const auto all_ready = [&] { return std::all_of(slots_.begin(), slots_.end(), [&](const auto& s) { return ready(*s); }); };
-  if (!wait_until(Clock::now() + seconds(o_.start_timeout_s), all_ready)) {
+  // Readiness includes matched readers, which wake no waitset: looked at every millisecond.
+  if (!wait_until(Clock::now() + seconds(o_.start_timeout_s), all_ready, std::chrono::milliseconds(1))) {
     std::string missing;
     for (auto& s : slots_) {
       if (!ready(*s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s->id);

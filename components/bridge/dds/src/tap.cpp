@@ -96,7 +96,9 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
   if (impl_->waitset < 0 || impl_->guard < 0) throw dds::DdsError("topic tap: cannot create a waitset", impl_->waitset < 0 ? impl_->waitset : impl_->guard);
   dds_waitset_attach(impl_->waitset, impl_->guard, 0);
   impl_->secured = p.secured();
-  if (p.secured()) impl_->any_partition = dds::partition_group(p, false, "*");
+  // Secured, the per-vehicle topics are in their vehicles' partitions; plain, a fleet's clocks are
+  // (dds::fleet_clock_partition): those readers are in every partition, the default one included.
+  impl_->any_partition = dds::partition_group(p, false, "*");
   for (const TopicDef& d : all_topics()) {
     bool wanted = topics.empty();
     for (const auto& t : topics) wanted = wanted || t == d.name;
@@ -110,10 +112,11 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
     }
     dds::Qos rq = d.qos();
     rq.keep_all();
-    const bool partitioned = d.speaks_for != nullptr;
+    const bool per_vehicle = d.speaks_for != nullptr;
+    const bool partitioned = per_vehicle || (!impl_->secured && std::string_view(d.name) == "hexnav/sim_clock");
     // Secured, a per-vehicle topic's writers are resolved as they match (the table's listener).
     dds_listener_t* l = nullptr;
-    if (partitioned && impl_->secured) {
+    if (per_vehicle && impl_->secured) {
       e.writers = std::make_unique<dds::WriterPartitions>();
       l = e.writers->make_listener();
     }
