@@ -294,6 +294,7 @@ TEST_CASE("WriterPartitions: writers resolved as they match, checked per sample 
   // A look-up of a writer the reader does not match fails (counted), and nothing is known of it.
   CHECK_FALSE(empty.resolve(r.handle(), 12345));
   CHECK(empty.failures() == 1);
+}
 
 TEST_CASE("a fleet's clock reaches its own vehicle's reader only; the default partition's reaches every one", "[dds]") {
   Domain domain(kDomainBase + 7, loopback_config_xml());
