@@ -748,6 +748,7 @@ Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int it
                 std::optional<double> optimum, std::optional<int> optimum_turns) {
   Plan plan;
   plan.optimum_cost = optimum;
+  plan.optimum_turns = optimum_turns;
   const ColonyGraph& graph = colony.graph();
   AntPath best;
   AntPath iteration_best;
