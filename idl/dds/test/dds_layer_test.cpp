@@ -296,7 +296,7 @@ TEST_CASE("WriterPartitions: writers resolved as they match, checked per sample 
   CHECK(empty.failures() == 1);
 }
 
-TEST_CASE("a fleet's clock reaches its own vehicle's reader only; the default partition's reaches every one", "[dds]") {
+TEST_CASE("a fleet's clock reaches its own vehicle's reader only, the default partition's reaches every one", "[dds]") {
   Domain domain(kDomainBase + 7, loopback_config_xml());
   Participant p(domain.id());
   Topic<hexnav_msg_SimClock> topic(p, profile::sim_clock());
