@@ -349,12 +349,14 @@ void WriterPartitions::forget(dds_instance_handle_t writer) noexcept {
 
 void WriterPartitions::on_matched(dds_entity_t reader, const dds_subscription_matched_status_t status, void* arg) {
   auto* self = static_cast<WriterPartitions*>(arg);
+  (void)self->listener_calls_.load(std::memory_order_acquire);  // the table's construction happened before
   // reset_on_invoke: the change is this one event's (+1 a writer matched, -1 one left)
   if (status.current_count_change > 0) {
     self->resolve(reader, status.last_publication_handle);
   } else if (status.current_count_change < 0) {
     self->forget(status.last_publication_handle);
   }
+  self->listener_calls_.fetch_add(1, std::memory_order_acq_rel);  // before the table's destruction
 }
 
 dds_listener_t* WriterPartitions::make_listener() noexcept {

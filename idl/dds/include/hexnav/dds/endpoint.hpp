@@ -142,7 +142,14 @@ class WriterPartitions {
   enum class Prefix : std::uint32_t { vehicle = 1, source = 2 };  // "v<N>", "src<N>"
   enum class Verdict { in, not_in, unknown };
 
-  WriterPartitions() = default;
+  // The table (its mutex and slots) is handed to Cyclone's threads, whose listener calls run
+  // on them, and back, through Cyclone's internals (dds_create_reader, and dds_delete waiting
+  // for a listener call in progress), which ThreadSanitizer cannot see (libddsc is not
+  // instrumented). So the ordering is also stated in hexnav's own atomics: the constructor
+  // releases, every listener call acquires on entry and releases on exit, the destructor (after
+  // the reader's deletion) acquires.
+  WriterPartitions() noexcept { listener_calls_.store(0, std::memory_order_release); }
+  ~WriterPartitions() { (void)listener_calls_.load(std::memory_order_acquire); }
   WriterPartitions(const WriterPartitions&) = delete;
   WriterPartitions& operator=(const WriterPartitions&) = delete;
 
@@ -184,6 +191,7 @@ class WriterPartitions {
 
   Slot slots_[kWriters];
   std::mutex mutex_;  // resolve()/forget() against each other (never taken by check())
+  std::atomic<std::uint64_t> listener_calls_{0};  // the hand-over to and from Cyclone's threads (see the constructor)
   std::uint64_t fills_ = 0;
   std::atomic<unsigned long long> lookups_{0}, failures_{0};
 };
