@@ -75,7 +75,14 @@ test("hexnav-bridge: channels, Foxglove schemas, path = GlobalPath, pop-ups appe
       assert.deepEqual(drawn.lines[0].points.map((q) => [q.x, q.y]), p.key_nodes_m.map((k) => [k.x_m, k.y_m]));
     }
 
-    // Pop-ups: each appears as an entity and is deleted (the simulator disposes them at the end).
+    // Pop-ups: each appears as an entity and is deleted (the simulator disposes them at the end:
+    // the deletions may reach the client after the end status, so wait for them).
+    const threatIds = (kind) => new Set((watcher.messages["/hexnav/scene/threats"] ?? []).map(json)
+      .flatMap((u) => kind === "appeared" ? u.entities.map((e) => e.id) : u.deletions.map((d) => d.id)));
+    await waitFor("every pop-up deleted", () => {
+      const a = threatIds("appeared"), d = threatIds("deleted");
+      return a.size > 0 && [...a].every((id) => d.has(id));
+    }, 60000);
     const updates = watcher.messages["/hexnav/scene/threats"].map(json);
     const appeared = updates.flatMap((u) => u.entities.map((e) => e.id)), deleted = updates.flatMap((u) => u.deletions.map((d) => d.id));
     const popups = (readFileSync(E("HEXNAV_SCENARIO"), "utf8").match(/appear_s/g) ?? []).length;

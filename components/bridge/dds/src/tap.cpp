@@ -113,7 +113,8 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
     dds::Qos rq = d.qos();
     rq.keep_all();
     const bool per_vehicle = d.speaks_for != nullptr;
-    const bool partitioned = per_vehicle || (!impl_->secured && std::string_view(d.name) == "hexnav/sim_clock");
+    // Plain, every topic but a fleet's clocks is in the default partition (read there, as before).
+    const bool partitioned = impl_->secured ? per_vehicle : std::string_view(d.name) == "hexnav/sim_clock";
     // Secured, a per-vehicle topic's writers are resolved as they match (the table's listener).
     dds_listener_t* l = nullptr;
     if (per_vehicle && impl_->secured) {
