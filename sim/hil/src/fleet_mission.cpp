@@ -554,7 +554,7 @@ FleetOutcome FleetMission::run() {
     if (s->airborne) s->vehicle.land();
     s->clock.finished({0, sensors_.generation(), s->ground.newest_plan()});
   }
-  sensors_.wait_for_acks(DDS_SECS(1));
+  sensors_.wait_for_acks(DDS_SECS(5));
   for (auto& s : slots_) s->clock.wait_for_acks(DDS_SECS(1));
   take();
 

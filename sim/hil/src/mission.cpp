@@ -131,7 +131,7 @@ void Mission::finish_dds() {
   sensors_.dispose_all();
   clock_.finished({0, sensors_.generation(), ground_.newest_plan()});
   // Let reliable readers have them before the writers go with the process.
-  sensors_.wait_for_acks(DDS_SECS(1));
+  sensors_.wait_for_acks(DDS_SECS(5));
   clock_.wait_for_acks(DDS_SECS(1));
 }
 
