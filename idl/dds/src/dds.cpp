@@ -275,6 +275,9 @@ std::uint64_t WriterPartitions::encode(const char* name) noexcept {
 }
 
 WriterPartitions::Verdict WriterPartitions::check(const dds_sample_info_t& info, Prefix prefix, std::uint32_t id) const noexcept {
+  // A NOT_ALIVE_NO_WRITERS notice is the reader's own (every writer of the instance is gone): no
+  // writer speaks in it, so there is nothing to check.
+  if (!info.valid_data && info.instance_state == DDS_IST_NOT_ALIVE_NO_WRITERS) return Verdict::in;
   const dds_instance_handle_t writer = info.publication_handle;
   if (writer == 0) return Verdict::unknown;
   const std::uint64_t want = (static_cast<std::uint64_t>(prefix) << 32) | id;

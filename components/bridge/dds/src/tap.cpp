@@ -173,7 +173,7 @@ int TopicTap::poll(dds_duration_t timeout, const std::function<void(const TapSam
         // Secured: a sample whose vehicle_id / source_id names a partition its writer is not in
         // is a forgery (another role's key speaking for that vehicle): dropped and counted. A
         // writer-gone notice is the reader's own.
-        if (decoded && e.writers != nullptr && !(!info[i].valid_data && info[i].instance_state == DDS_IST_NOT_ALIVE_NO_WRITERS) &&
+        if (decoded && e.writers != nullptr &&
             !e.writers->writer_in(info[i], e.def->prefix, e.def->speaks_for(e.sample))) {
           ++impl_->forged;
           decoded = false;

@@ -46,29 +46,22 @@ void InputStage::poll(InputReaders& r) noexcept {
     offer_threat(m, i);
   });
   end_threats();
-  const dds::WriterPartitions* state_writers = check_writers_ ? r.state_writers : nullptr;
-  if (r.own_state != nullptr) {
-    const dds::WriterPartitions* own_writers = check_writers_ ? r.own_state_writers : nullptr;
-    r.own_state->take_each([this, own_writers](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
-      if (own_writers != nullptr && !writer_speaks_for(*own_writers, i, "vehicle_state", dds::WriterPartitions::Prefix::vehicle, m.vehicle_id)) {
+  // Secured, this vehicle's own states have a reader of their own (own_state): the fleet's
+  // reader then skips them (the same samples, taken there).
+  const bool own_apart = r.own_state != nullptr;
+  const auto take_states = [this](auto& reader, const dds::WriterPartitions* writers, bool skip_own) {
+    reader.take_each([this, writers, skip_own](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
+      if (writers != nullptr && !writer_speaks_for(*writers, i, "vehicle_state", dds::WriterPartitions::Prefix::vehicle, m.vehicle_id)) {
         ++counters_.rejected_states;
         set_error(last_state_error_, scratch_error_);
         return;
       }
+      if (skip_own && m.vehicle_id == vehicle_id_) return;
       offer_state(m, i);
     });
-  }
-  const bool own_apart = r.own_state != nullptr;
-  r.state.take_each([this, state_writers, own_apart](const hexnav_msg_VehicleState& m, const dds_sample_info_t& i) {
-    if (state_writers != nullptr && !writer_speaks_for(*state_writers, i, "vehicle_state", dds::WriterPartitions::Prefix::vehicle, m.vehicle_id)) {
-      ++counters_.rejected_states;
-      set_error(last_state_error_, scratch_error_);
-      return;
-    }
-    // This vehicle's own states come from own_state (the same samples, taken there).
-    if (own_apart && m.vehicle_id == vehicle_id_) return;
-    offer_state(m, i);
-  });
+  };
+  if (own_apart) take_states(*r.own_state, check_writers_ ? r.own_state_writers : nullptr, false);
+  take_states(r.state, check_writers_ ? r.state_writers : nullptr, own_apart);
   // Commands are rare: look at the reader's condition before taking (no take on an empty reader).
   if (r.command != nullptr && dds_triggered(r.command->data_condition()) > 0) {
     r.command->take_each([this](const hexnav_msg_FlightCommand& m, const dds_sample_info_t& i) { offer_command(m, i.valid_data); });
@@ -250,11 +243,10 @@ void InputStage::apply_path(const hexnav_msg_GlobalPath& m) noexcept {
 }
 
 // Whether the sample's writer is in partition <prefix><id>; when not, the reason in scratch_error_.
-// A NOT_ALIVE_NO_WRITERS notice is the reader's own (every writer of the instance is gone): no
-// writer to check. The table is read only (filled as writers match, off the loop).
+// The table is read only (filled as writers match, off the loop; a writer-gone notice passes,
+// WriterPartitions::check).
 bool InputStage::writer_speaks_for(const dds::WriterPartitions& w, const dds_sample_info_t& info, const char* topic,
                                    dds::WriterPartitions::Prefix prefix, std::uint32_t id) noexcept {
-  if (!info.valid_data && info.instance_state == DDS_IST_NOT_ALIVE_NO_WRITERS) return true;
   const dds::WriterPartitions::Verdict v = w.check(info, prefix, id);
   if (v == dds::WriterPartitions::Verdict::in) return true;
   const char* p = prefix == dds::WriterPartitions::Prefix::vehicle ? "v" : "src";

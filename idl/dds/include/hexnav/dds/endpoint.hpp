@@ -153,8 +153,9 @@ class WriterPartitions {
   WriterPartitions(const WriterPartitions&) = delete;
   WriterPartitions& operator=(const WriterPartitions&) = delete;
 
-  // Whether the writer of the sample `info` describes is in partition <prefix><id>. Any thread;
-  // the loop's: lock-free, no allocation.
+  // Whether the writer of the sample `info` describes is in partition <prefix><id> (`in` for a
+  // NOT_ALIVE_NO_WRITERS notice: the reader's own, no writer to check). Any thread; the loop's:
+  // lock-free, no allocation.
   Verdict check(const dds_sample_info_t& info, Prefix prefix, std::uint32_t id) const noexcept;
   bool writer_in(const dds_sample_info_t& info, Prefix prefix, std::uint32_t id) const noexcept {
     return check(info, prefix, id) == Verdict::in;
