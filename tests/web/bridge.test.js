@@ -82,7 +82,7 @@ test("hexnav-bridge: channels, Foxglove schemas, path = GlobalPath, pop-ups appe
     await waitFor("every pop-up deleted", () => {
       const a = threatIds("appeared"), d = threatIds("deleted");
       return a.size > 0 && [...a].every((id) => d.has(id));
-    }, 60000);
+    }, 60000, () => `appeared ${[...threatIds("appeared")]}, deleted ${[...threatIds("deleted")]}; bridge log:\n${bridge.log()}`);
     const updates = watcher.messages["/hexnav/scene/threats"].map(json);
     const appeared = updates.flatMap((u) => u.entities.map((e) => e.id)), deleted = updates.flatMap((u) => u.deletions.map((d) => d.id));
     const popups = (readFileSync(E("HEXNAV_SCENARIO"), "utf8").match(/appear_s/g) ?? []).length;

@@ -66,10 +66,11 @@ export function connectClient(port, topics = null) {
   return c;
 }
 
-export async function waitFor(what, pred, timeoutMs) {
+// detail (optional): what to say beside the timeout (the state seen, a log).
+export async function waitFor(what, pred, timeoutMs, detail = null) {
   const until = Date.now() + timeoutMs;
   while (!pred()) {
-    if (Date.now() > until) throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}`);
+    if (Date.now() > until) throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}${detail ? `: ${detail()}` : ""}`);
     await new Promise((r) => setTimeout(r, 20));
   }
 }

@@ -171,14 +171,13 @@ void BridgeService::handle(const TapSample& s) {
     ++counters_.recorded;
   }
   const auto tns = static_cast<std::int64_t>(t);
-  // Raw CDR, the durable topics latched per instance (a disposal forgets it).
+  // Raw CDR, the durable topics latched per instance (a disposal forgets it). A valid sample may
+  // come with its instance already disposed (the disposal arrived before it was taken: the reader
+  // then adds no notice of its own): the sample, then the disposal.
   if (const auto it = raw_channel_.find(std::string(s.topic)); it != raw_channel_.end()) {
     const std::string key = instance_key(s);
-    if (s.valid) {
-      hub_->publish(it->second, t, std::string(s.cdr), durable(s.topic) ? &key : nullptr);
-    } else if (s.disposed && durable(s.topic)) {
-      hub_->unlatch(it->second, key);
-    }
+    if (s.valid) hub_->publish(it->second, t, std::string(s.cdr), durable(s.topic) && !s.disposed ? &key : nullptr);
+    if (s.disposed && durable(s.topic)) hub_->unlatch(it->second, key);
   }
   if (is<hexnav_msg_ThreatReport>(s)) {
     const auto& r = as<hexnav_msg_ThreatReport>(s);
@@ -188,11 +187,12 @@ void BridgeService::handle(const TapSample& s) {
              "): center_m and radius_m must be finite and radius_m > 0");
       return;
     }
+    // Valid and already disposed (see above): the pop-up appears and goes.
     if (s.valid) {
-      hub_->publish(ch_threats_, t, popup_scene(r.source_id, r.threat_id, r.name, {r.center_m.x_m, r.center_m.y_m}, r.radius_m, tns), &key);
-    } else if (s.disposed) {
-      hub_->publish(ch_threats_, t, popup_deletion(r.source_id, r.threat_id, tns), nullptr, &key);
+      hub_->publish(ch_threats_, t, popup_scene(r.source_id, r.threat_id, r.name, {r.center_m.x_m, r.center_m.y_m}, r.radius_m, tns),
+                    s.disposed ? nullptr : &key);
     }
+    if (s.disposed) hub_->publish(ch_threats_, t, popup_deletion(r.source_id, r.threat_id, tns), nullptr, &key);
     return;
   }
   if (!s.valid) return;

@@ -1,5 +1,6 @@
 // BridgeService over DDS in one process: what it draws from samples written here (docs/bridge.md).
 #include "hexnav/bridge/bridge_service.hpp"
+#include "hexnav/bridge/tap.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -115,6 +116,56 @@ TEST_CASE("a disposed pop-up is deleted from the scene and no longer latched for
   CHECK(seen[0]["entities"][0]["id"] == "popup/2/7");
   CHECK(seen[1]["deletions"][0]["id"] == "popup/2/7");
   CHECK(seen[1]["entities"].empty());
+  auto late = hub.connect(1000, nullptr);
+  REQUIRE_FALSE(hub.subscribe(late, 1, channel));
+  CHECK(late->take().empty());
+  svc.stop();
+}
+
+TEST_CASE("a pop-up disposed before the tap took it comes as one valid sample of a disposed instance", "[bridge][dds]") {
+  // Cyclone adds no not-alive notice for a disposal while the instance's latest sample is unread:
+  // that sample's own info says disposed. A bridge behind a fast lockstep flight sees exactly this.
+  dds::Domain domain(kDomainBase + 4, dds::loopback_config_xml());
+  dds::Participant p(domain.id());
+  bridge::TopicTap tap(p, {"hexnav/threat_report"});
+  dds::Topic<hexnav_msg_ThreatReport> t(p, dds::profile::threat_report());
+  dds::Writer<hexnav_msg_ThreatReport> w(p, t, dds::profile::threat_report());
+  REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
+  hexnav_msg_ThreatReport r{};
+  r.source_id = 1;
+  r.threat_id = 3;
+  r.center_m = {10.0, 20.0};
+  r.radius_m = 5.0;
+  REQUIRE(w.write(r) == DDS_RETCODE_OK);
+  REQUIRE(w.dispose(r) == DDS_RETCODE_OK);
+  REQUIRE(dds_wait_for_acks(w.handle(), DDS_SECS(10)) == DDS_RETCODE_OK);
+  std::vector<std::pair<bool, bool>> got;  // valid, disposed
+  tap.poll(0, [&](const bridge::TapSample& s) { got.emplace_back(s.valid, s.disposed); });
+  REQUIRE(got.size() == 1);
+  CHECK(got[0].first);
+  CHECK(got[0].second);
+}
+
+TEST_CASE("a valid pop-up sample of an already disposed instance is drawn and deleted, and not latched", "[bridge][dds]") {
+  dds::Domain domain(kDomainBase + 5, dds::loopback_config_xml());
+  bridge::BridgeOptions o;
+  o.domain = kDomainBase + 5;
+  bridge::BridgeService svc(o);
+  auto& hub = svc.hub();
+  const auto channel = *hub.channel_id("/hexnav/scene/threats");
+  auto early = hub.connect(1000, nullptr);
+  REQUIRE_FALSE(hub.subscribe(early, 1, channel));
+  hexnav_msg_ThreatReport r{};
+  r.source_id = 2;
+  r.threat_id = 9;
+  dds::set_bounded(r.name, "p9");
+  r.center_m = {100.0, 200.0};
+  r.radius_m = 50.0;
+  svc.offer({dds::TopicTraits<hexnav_msg_ThreatReport>::name, {}, &r, true, true, 0});
+  const auto seen = payloads(*early);
+  REQUIRE(seen.size() == 2);
+  CHECK(seen[0]["entities"][0]["id"] == "popup/2/9");
+  CHECK(seen[1]["deletions"][0]["id"] == "popup/2/9");
   auto late = hub.connect(1000, nullptr);
   REQUIRE_FALSE(hub.subscribe(late, 1, channel));
   CHECK(late->take().empty());

@@ -52,6 +52,10 @@ class BridgeService {
   BridgeCounters counters() const;
   // Stops the DDS thread and closes the recording (its error, if any).
   std::optional<std::string> stop();
+  // Handles one sample as the DDS thread does with what its tap takes. For tests of what a sample
+  // DDS seldom delivers does (a valid sample of an already disposed instance); call it only while
+  // no sample is flowing on the domain (the DDS thread then calls nothing).
+  void offer(const TapSample& s) { on_sample(s); }
 
  private:
   void run();
