@@ -45,7 +45,7 @@ TEST_CASE("the generated tables list every parameter of the components' tables",
   for (const auto& p : hexnav::executive::executive_params().params()) {
     CHECK_THAT(md, Catch::Contains("| `" + p.name + "` |"));
   }
-  CHECK(hexnav::executive::executive_params().params().size() == 31);
+  CHECK(hexnav::executive::executive_params().params().size() == 33);
   CHECK(hexnav::planner::icaco_params().params().size() == 29);
   CHECK(hexnav::planner::caco_params().params().size() == 11);
   const std::string cli = hexnav::planner::adapter::planner_service_params().markdown_cli();

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -58,6 +59,10 @@ inline void check_same_fleet(const fs::path& mission, const fs::path& fly) {
     REQUIRE_FALSE(a.empty());
     CHECK(a.size() == b.size());
     CHECK(a == b);
+    // The standoffs it gave way in: the executive's own count offline, its commands' over DDS.
+    const auto same = std::find_if(m.at("vehicles").begin(), m.at("vehicles").end(), [&](const json& x) { return x.at("id") == v.at("id"); });
+    REQUIRE(same != m.at("vehicles").end());
+    CHECK(same->at("give_ways") == v.at("give_ways"));
   }
   for (const char* k : {"reached", "min_separation_m", "separation_violations", "violations", "mission_time_s"}) {
     INFO(k);

@@ -15,9 +15,8 @@ TEST_CASE("a real-time fleet mission over DDS reaches every goal with no separat
   Services s(76);
   const std::string scen = scenario("fleet-corridor-2");
   Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "76", "--realtime",
-                                  // 10x, not 20x: at 20x one run in about six ended with both vehicles
-                                  // holding on replan_limit in the corridor (the wall-clock timing of
-                                  // their separation holds and replans; an open finding, docs/hil-sim.md)
+                                  // 10x: the vehicles meet in the corridor, where a standoff is
+                                  // resolved by giving way (docs/executive.md#giving-way)
                                   "--speed", "10", "--keep-logs"},
                   s.dir / "mission.log", dds_env());
   const auto st = mission.wait_exit(300s);

@@ -214,6 +214,7 @@ Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& opt
     v.id = s->id;
     v.launch_s = s->launch_s;
     v.seed = s->seed;
+    v.give_ways = s->exec.counters().give_ways;
     v.flight = s->rec.finish({s->exec.last().mode, s->exec.replans(), s->exec.idwa().counters(), s->exec.counters(),
                               s->vehicle.clamped_commands(), wall0});
     fr.vehicles.push_back(std::move(v));
@@ -249,6 +250,7 @@ std::string fleet_summary_json(const Scenario& scenario, const FleetResult& r, s
     e["id"] = v.id;
     e["launch_s"] = v.launch_s;
     e["shared_cells"] = v.shared_cells;
+    e["give_ways"] = v.give_ways;
     for (auto it = one.begin(); it != one.end(); ++it) e[it.key()] = *it;
     vs.push_back(std::move(e));
   }

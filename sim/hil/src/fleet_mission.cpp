@@ -65,6 +65,14 @@ struct Slot {
   std::uint32_t recorded = 0;     // real time: replan events recorded
   std::map<std::uint32_t, double> requested_at;
   long commands = 0, fallbacks = 0, step_timeouts = 0, in_a_row = 0;
+  // Standoffs it gave way in: its commands' turns into reason give_way (docs/executive.md#giving-way).
+  std::uint64_t give_ways = 0;
+  bool giving_way = false;
+  void count_give_way() {
+    const bool now = cmd.reason == executive::Reason::give_way;
+    give_ways += now && !giving_way ? 1 : 0;
+    giving_way = now;
+  }
   // Real time: the command-loss fail-safe of this vehicle.
   std::uint64_t flown_seq = 0;
   Clock::time_point last_new_command{};
@@ -387,6 +395,7 @@ void FleetMission::run_lockstep(long end_tick, double dt) {
         s.in_a_row = 0;
         ++s.commands;
         s.fallbacks += s.cmd.fallback ? 1 : 0;
+        s.count_give_way();
         s.rec.cycle(s.cmd.cycle_us);
       } else {
         ++s.step_timeouts;
@@ -462,6 +471,7 @@ void FleetMission::run_realtime(long end_tick, double dt) {
           s.flown_seq = s.cmd.seq;
           ++s.commands;
           s.fallbacks += s.cmd.fallback ? 1 : 0;
+          s.count_give_way();
           s.rec.cycle(s.cmd.cycle_us);
           s.last_new_command = Clock::now();
           for (std::uint32_t id = s.replans + 1; id <= s.cmd.replan_request_id; ++id) s.requested_at[id] = tau;
@@ -612,6 +622,7 @@ FleetOutcome FleetMission::run() {
     v.id = s.id;
     v.launch_s = s.launch_s;
     v.seed = s.seed;
+    v.give_ways = s.give_ways;
     v.flight = s.rec.finish(end);
   }
   for (std::size_t i = 0; i < n * n; ++i) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 
 #include "hexnav/common/param_table.hpp"
 
@@ -42,6 +43,7 @@ const char* to_string(Reason reason) {
     case Reason::new_goal: return "new_goal";
     case Reason::separation: return "separation";
     case Reason::threats_unknown: return "threats_unknown";
+    case Reason::give_way: return "give_way";
   }
   return "?";
 }
@@ -100,6 +102,10 @@ const params::Table<ExecutiveConfig>& executive_params() {
           "no answer to a replan request for this long (mission time): ask again");
     t.add("replan_retries", "", &C::replan_retries, Range::closed(0, 100), "ours",
           "unanswered requests asked again before holding `replan_unanswered`");
+    t.add("give_way_after_s", "s", &C::give_way_after_s, Range::above(0), "ours",
+          "fleets: no approach for this long with another vehicle ahead within 2 separations is a standoff; the higher id gives way");
+    t.add("give_way_timeout_s", "s", &C::give_way_timeout_s, Range::above(0), "ours",
+          "fleets: the longest a vehicle gives way before it flies on");
     t.add("max_key_nodes", "", &C::max_key_nodes, Range::closed(2, 1 << 24), "ours", "capacity of the path buffer").internal();
     t.add("popup_capacity", "", &C::popup_capacity, Range::closed(1, 4096), "ours",
           "pop-ups known at once (`hexnav fly` raises it to the scenario's pop-up count, the DDS service to 64)")
@@ -275,9 +281,78 @@ void Executive::load_others(const ExecutiveInputs& in) {
     if (!finite(st.position_m) || !std::isfinite(st.heading_rad) || !std::isfinite(st.v_mps) || !std::isfinite(o.stamp_s)) continue;
     const Vec2 vel = Vec2{std::cos(st.heading_rad), std::sin(st.heading_rad)} * st.v_mps;
     const double age = std::max(0.0, in.now_s - o.stamp_s);
+    disk_ids_[static_cast<std::size_t>(n)] = o.id;
     disks_[static_cast<std::size_t>(n++)] = {st.position_m + vel * age, vel, separation_m_};
   }
+  disk_count_ = n;
   idwa_.set_moving_disks({disks_.data(), static_cast<std::size_t>(n)});
+}
+
+int Executive::nearest_ahead(Vec2 p, Vec2 goal, double range_m) const {
+  int best = -1;
+  double best_d = range_m;
+  for (int k = 0; k < disk_count_; ++k) {
+    const Vec2 q = disks_[static_cast<std::size_t>(k)].position_m;
+    const double d = distance(p, q);
+    if (d < best_d && (q - p).dot(goal - p) > 0.0) {
+      best = k;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+bool Executive::give_way(const ExecutiveInputs& in, Vec2 goal) {
+  const Vec2 p = in.state.position_m;
+  const double range = kGiveWayRangeSeparations * separation_m_;
+  if (!giving_way_) {
+    // A standoff: no approach for give_way_after_s, and a vehicle ahead close by. The one of
+    // the lower id has right of way (a total order: in any standoff one vehicle never gives way).
+    if (in.now_s - best_time_ <= config_.give_way_after_s) return false;
+    int to = -1;
+    double to_d = range;
+    for (int k = 0; k < disk_count_; ++k) {
+      const Vec2 q = disks_[static_cast<std::size_t>(k)].position_m;
+      const double d = distance(p, q);
+      if (disk_ids_[static_cast<std::size_t>(k)] < vehicle_id_ && d < to_d && (q - p).dot(goal - p) > 0.0) {
+        to = k;
+        to_d = d;
+      }
+    }
+    if (to < 0) return false;
+    giving_way_ = true;
+    give_way_to_ = disk_ids_[static_cast<std::size_t>(to)];
+    give_way_since_ = in.now_s;
+    have_hold_point_ = false;
+    ++counters_.give_ways;
+  }
+  int j = -1;
+  for (int k = 0; k < disk_count_; ++k)
+    if (disk_ids_[static_cast<std::size_t>(k)] == give_way_to_) j = k;
+  const Vec2 q = j >= 0 ? disks_[static_cast<std::size_t>(j)].position_m : p;
+  if (j < 0 || (q - p).dot(goal - p) <= 0.0 || in.now_s - give_way_since_ > config_.give_way_timeout_s) {
+    // It has passed (or gone, or the wait is over): on again, the sub-path's timers from now.
+    giving_way_ = false;
+    start_subpath(in.now_s, p);
+    return false;
+  }
+  const Vec2 away = p - q;
+  const double d = away.norm();
+  if (d < range && d > 1e-9) {
+    // Back off to the right (keep right): facing it, its right rear, the way away from it
+    // turned 45 degrees counter-clockwise.
+    const Vec2 u = away * (1.0 / d);
+    const double c = std::numbers::sqrt2 / 2.0;
+    const Vec2 back = p + Vec2{c * (u.x - u.y), c * (u.x + u.y)} * range;
+    have_hold_point_ = false;
+    fly_to(in.state, back, back, std::numeric_limits<double>::infinity());
+    out_.mode = Mode::holding;
+  } else {
+    hold(in, true);  // far enough: wait where it is for the other to pass
+  }
+  reason_ = Reason::none;
+  out_.reason = Reason::give_way;
+  return true;
 }
 
 void Executive::stop_command(double dt_s) {
@@ -475,7 +550,7 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
       stall_since_ = in.now_s;
     }
     const bool stalled = in.now_s - stall_since_ > config_.stall_timeout_s;
-    if (!awaiting_path_ && !dead_end() && (in.now_s - best_time_ > config_.block_timeout_s || stalled)) {
+    if (!awaiting_path_ && !dead_end() && !giving_way_ && (in.now_s - best_time_ > config_.block_timeout_s || stalled)) {
       request_replan(Reason::subpath_blocked, in);
     }
   }
@@ -488,6 +563,8 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
     return out_;
   }
 
+  // Fleets: a standoff with a vehicle of right of way is resolved by giving way to it.
+  if ((disk_count_ > 0 || giving_way_) && give_way(in, path_[target_])) return out_;
   have_hold_point_ = false;
   reason_ = Reason::none;
   out_.reason = Reason::none;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "hexnav/common/vehicle.hpp"
@@ -178,4 +179,123 @@ TEST_CASE("Two executives flying head-on keep the separation and both arrive", "
   CHECK(min_sep >= 150.0);
   CHECK(va.clamped_commands() == 0);
   CHECK(vb.clamped_commands() == 0);
+}
+
+namespace {
+
+// fleet-corridor-2's map: two bays joined by a corridor one cell wide and six long.
+Map corridor_map() {
+  Grid g(Layout::hex, 5, 16, 1000.0);
+  Map m(g);
+  const char* rows[] = {".....######.....", ".....######.....", "................", ".....######.....", ".....######....."};
+  for (int r = 0; r < 5; ++r)
+    for (int c = 0; c < 16; ++c)
+      if (rows[r][c] == '#') m.set_obstacle({r, c}, true);
+  return m;
+}
+
+struct Duel {
+  bool a_arrived = false, b_arrived = false;
+  double min_sep_m = 1e18;
+  double t_s = 0.0;
+  std::uint64_t a_give_ways = 0, b_give_ways = 0;
+  int a_replans = 0, b_replans = 0;
+};
+
+// Vehicles 1 and 2 head-on through the corridor, closed loop, as the DDS services fly it in real
+// time: each sees the other's state one period old with probability p_stale (stamped then, so
+// extrapolated), and flies its previous command for a period with probability p_late (the new
+// one came after the vehicle's step). A replan is answered with the rest of the path from where
+// the vehicle is (the planner does not see vehicles).
+Duel corridor_duel(const ExecutiveConfig& cfg, unsigned seed, double p_stale, double p_late) {
+  const Map map = corridor_map();
+  const Grid& g = map.grid();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Executive a(map, cfg), b(map, cfg);
+  a.set_fleet(1, 150.0);
+  b.set_fleet(2, 150.0);
+  std::vector<Vec2> pa{g.center({0, 1}), g.center({2, 2}), g.center({2, 13}), g.center({4, 14})};
+  std::vector<Vec2> pb{g.center({0, 14}), g.center({2, 13}), g.center({2, 2}), g.center({4, 1})};
+  REQUIRE(a.set_path(pa));
+  REQUIRE(b.set_path(pb));
+  const auto bearing = [](Vec2 from, Vec2 to) { return std::atan2(to.y - from.y, to.x - from.x); };
+  VehicleModel va(cfg.limits, {pa[0], bearing(pa[0], pa[1]), 0.0, 0.0});
+  VehicleModel vb(cfg.limits, {pb[0], bearing(pb[0], pb[1]), 0.0, 0.0});
+  VehicleState a_was = va.state(), b_was = vb.state();
+  VelocityCommand ca{}, cb{};
+  const auto answer = [](Executive& e, const ExecutiveOutput& o, std::vector<Vec2>& path, Vec2 here) {
+    if (!o.replan_requested) return;
+    std::vector<Vec2> rest{here};
+    for (std::size_t i = static_cast<std::size_t>(o.key_node); i < path.size(); ++i) rest.push_back(path[i]);
+    path = rest;
+    REQUIRE(e.set_path(path));
+  };
+  Duel d;
+  bool a_done = false, b_done = false;
+  for (int k = 0; k < 8000 && !(a_done && b_done); ++k) {
+    const double t = 0.1 * k;
+    const bool sa = u01(rng) < p_stale, sb = u01(rng) < p_stale;
+    const std::vector<OtherVehicle> sky_a{{2, sb ? b_was : vb.state(), sb ? t - 0.1 : t}};
+    const std::vector<OtherVehicle> sky_b{{1, sa ? a_was : va.state(), sa ? t - 0.1 : t}};
+    ExecutiveInputs in;
+    in.has_state = true;
+    in.now_s = t;
+    in.state_stamp_s = t;
+    in.others = b_done ? std::span<const OtherVehicle>{} : std::span<const OtherVehicle>(sky_a);
+    in.state = va.state();
+    const ExecutiveOutput oa = a.step(in);
+    in.others = a_done ? std::span<const OtherVehicle>{} : std::span<const OtherVehicle>(sky_b);
+    in.state = vb.state();
+    const ExecutiveOutput ob = b.step(in);
+    answer(a, oa, pa, va.state().position_m);
+    answer(b, ob, pb, vb.state().position_m);
+    d.a_arrived = oa.mode == Mode::arrived;
+    d.b_arrived = ob.mode == Mode::arrived;
+    a_done = d.a_arrived || oa.reason == Reason::replan_limit;
+    b_done = d.b_arrived || ob.reason == Reason::replan_limit;
+    a_was = va.state();
+    b_was = vb.state();
+    if (!(u01(rng) < p_late)) ca = oa.command;
+    if (!(u01(rng) < p_late)) cb = ob.command;
+    if (!a_done) va.step(ca, 0.1);
+    if (!b_done) vb.step(cb, 0.1);
+    if (!a_done && !b_done) d.min_sep_m = std::min(d.min_sep_m, distance(va.state().position_m, vb.state().position_m));
+    d.t_s = t;
+  }
+  d.a_give_ways = a.counters().give_ways;
+  d.b_give_ways = b.counters().give_ways;
+  d.a_replans = a.replans();
+  d.b_replans = b.replans();
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("A standoff in the corridor under real-time timing: vehicle 2 gives way to vehicle 1, both arrive, no replan", "[executive][fleet]") {
+  // Without giving way (the rule off) these seeds end in a standoff: both vehicles face to face
+  // just beyond the separation, replanning around each other until replan_limit.
+  ExecutiveConfig off;
+  off.give_way_after_s = 1e9;
+  int stuck = 0;
+  for (unsigned seed : {7u, 20u, 30u}) {
+    const Duel d = corridor_duel(off, seed, 0.3, 0.3);
+    stuck += !(d.a_arrived && d.b_arrived);
+  }
+  CHECK(stuck >= 2);
+  // With it (the default), every seed: both arrive, the separation kept, vehicle 2 gave way and
+  // vehicle 1 (the lower id: right of way) never did, and no standoff cost a replan.
+  const ExecutiveConfig on;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const Duel d = corridor_duel(on, seed, 0.3, 0.3);
+    INFO("seed " << seed << ": t " << d.t_s << " s, min separation " << d.min_sep_m << " m, give ways " << d.a_give_ways << "/"
+                 << d.b_give_ways << ", replans " << d.a_replans << "/" << d.b_replans);
+    CHECK(d.a_arrived);
+    CHECK(d.b_arrived);
+    CHECK(d.min_sep_m >= 150.0);
+    CHECK(d.a_give_ways == 0);
+    CHECK(d.b_give_ways >= 1);
+    CHECK(d.a_replans == 0);
+    CHECK(d.b_replans == 0);
+  }
 }

@@ -42,6 +42,7 @@ hexnav_msg_HoldReason to_msg(Reason r) {
     case Reason::new_goal: return hexnav_msg_HOLD_NEW_GOAL;
     case Reason::separation: return hexnav_msg_HOLD_SEPARATION;
     case Reason::threats_unknown: return hexnav_msg_HOLD_THREATS_UNKNOWN;
+    case Reason::give_way: return hexnav_msg_HOLD_GIVE_WAY;
   }
   return hexnav_msg_HOLD_NONE;
 }
@@ -62,6 +63,7 @@ std::optional<Reason> from_msg(hexnav_msg_HoldReason r) {
     case hexnav_msg_HOLD_NEW_GOAL: return Reason::new_goal;
     case hexnav_msg_HOLD_SEPARATION: return Reason::separation;
     case hexnav_msg_HOLD_THREATS_UNKNOWN: return Reason::threats_unknown;
+    case hexnav_msg_HOLD_GIVE_WAY: return Reason::give_way;
   }
   return std::nullopt;
 }

@@ -23,6 +23,7 @@ struct FleetVehicleResult {
   double launch_s = 0.0;
   std::uint64_t seed = 0;  // its plans' seed (planner::member_seed)
   int shared_cells = 0;    // cells of its plan shared with earlier vehicles at similar times
+  std::uint64_t give_ways = 0;  // standoffs it gave way in (docs/executive.md#giving-way)
   FlightResult flight;     // times from its launch (t = 0 at take-off)
 };
 

@@ -44,8 +44,13 @@ enum class Reason : std::uint8_t {
   new_goal,          // (replan) a ground station's NEW_GOAL
   separation,        // fleets: no safe way on keeps the separation from another vehicle (IDWA's fallback)
   threats_unknown,   // a threat was reported that could not be kept (the threat table is full): hold until it can
+  give_way,          // fleets: a standoff with a vehicle of right of way (a lower id): this one backs away until it has passed
 };
 const char* to_string(Reason reason);
+
+// Fleets: how near (in separations) another vehicle ahead makes a standoff, and how far a
+// vehicle giving way backs off from it.
+inline constexpr double kGiveWayRangeSeparations = 2.0;
 
 // Executive parameters. One struct, one validate() (docs/architecture.md, Conventions); units in
 // names. The rules, ranges and docs rows live in executive_params() (below).
@@ -66,6 +71,12 @@ struct ExecutiveConfig {
   // request id), at most replan_retries times; then the executive holds, replan_unanswered.
   double replan_timeout_s = 20.0;
   int replan_retries = 2;
+  // Fleets, a standoff (docs/executive.md#giving-way): no approach to the key node for
+  // give_way_after_s with another vehicle ahead within kGiveWayRangeSeparations separations. The
+  // vehicle of the higher id gives way (backs off to its right rear, then waits) until the other is no
+  // longer ahead, or for at most give_way_timeout_s; its sub-path timers then start again.
+  double give_way_after_s = 3.0;
+  double give_way_timeout_s = 60.0;
   int max_key_nodes = 4096;            // capacity of the path buffer
   int popup_capacity = 32;             // pop-ups known at once
 
@@ -142,6 +153,7 @@ struct ExecutiveCounters {
   std::uint64_t replans_unanswered = 0; // holds with Reason::replan_unanswered
   std::uint64_t commands_accepted = 0;  // ground-station commands
   std::uint64_t commands_rejected = 0;
+  std::uint64_t give_ways = 0;          // standoffs this vehicle gave way in (Reason::give_way)
 };
 
 // Which key node an executive that starts during a mission flies to first: with the vehicle
@@ -232,6 +244,10 @@ class Executive {
   void stop_command(double dt_s);
   // The others of in.others as IDWA's moving disks (fixed storage, no allocation).
   void load_others(const ExecutiveInputs& in);
+  // Fleets: the nearest other vehicle within range_m of p that is ahead (toward goal), or -1 (an index of disks_).
+  int nearest_ahead(Vec2 p, Vec2 goal, double range_m) const;
+  // Fleets: starts, keeps or ends giving way; true while giving way (the command is made).
+  bool give_way(const ExecutiveInputs& in, Vec2 goal);
 
   ExecutiveConfig config_;
   Map map_;  // NEW_GOAL's check
@@ -271,6 +287,11 @@ class Executive {
   std::int32_t vehicle_id_ = 0;
   double separation_m_ = kDefaultSeparationM;
   std::array<MovingDisk, kMaxMovingDisks> disks_{};
+  std::array<std::int32_t, kMaxMovingDisks> disk_ids_{};
+  int disk_count_ = 0;
+  bool giving_way_ = false;
+  std::int32_t give_way_to_ = 0;
+  double give_way_since_ = 0.0;
 };
 
 }  // namespace hexnav::executive
