@@ -94,6 +94,36 @@ TEST_CASE("Every scenario of the library is flown to the goal with no violation"
   }
 }
 
+TEST_CASE("The true vehicle apart from the believed one: equal limits fly the same, and turning 20 % slower or braking 40 % worse than IDWA assumes the flight stays safe and what it could not fly is counted", "[flight][truth]") {
+  const Scenario base = load("terrain-20-popups");
+  const FlightOptions o = options_for(base);
+  const Result<FlightResult> believed = fly(base, o, icaco_planner());
+  REQUIRE(believed.ok());
+  CHECK(believed->vehicle_clamps == 0);  // the believed vehicle flies every command as given
+  // A true_vehicle: that says what the executive believes: the same flight, sample for sample.
+  Scenario same = base;
+  same.true_vehicle = {{"omega_max_degps", 20.0, 1}, {"decel_mps2", 10.0, 2}};
+  const Result<FlightResult> r0 = fly(same, o, icaco_planner());
+  REQUIRE(r0.ok());
+  REQUIRE(r0->samples.size() == believed->samples.size());
+  for (std::size_t i = 0; i < r0->samples.size(); ++i) {
+    CHECK(r0->samples[i].state.position_m == believed->samples[i].state.position_m);
+    CHECK(r0->samples[i].state.heading_rad == believed->samples[i].state.heading_rad);
+  }
+  for (const auto& [key, value] : {std::pair{"omega_max_degps", 16.0}, std::pair{"decel_mps2", 6.0}}) {
+    Scenario s = base;
+    s.true_vehicle = {{key, value, 1}};
+    const Result<FlightResult> r = fly(s, o, icaco_planner());
+    INFO(key << " " << value);
+    REQUIRE(r.ok());
+    CHECK(r->reached);
+    CHECK(r->violations == 0);
+    CHECK(r->vehicle_clamps > 0);  // commands beyond the true vehicle, flown as far as it can: counted
+    CHECK(r->samples.back().state.position_m != believed->samples.back().state.position_m);
+    CHECK_THAT(summary_json(s, *r, 1), Catch::Matchers::Contains("\"true_vehicle\""));
+  }
+}
+
 TEST_CASE("random-300 is flown to the goal with no violation", "[flight][library][long]") {
   const Scenario s = load("random-300");
   const FlightOptions o = options_for(s);

@@ -3,6 +3,8 @@
 // would be in several places.
 #include "hexnav/common/scenario.hpp"
 
+#include "hexnav/common/param_table.hpp"
+
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -531,8 +533,8 @@ class NameRegistry {
 
 Scenario read_scenario(const YAML::Node& root, std::string_view text, std::string_view source_name) {
   const MappingFields top(Field{root, node_line(root, 1), ""},
-                          {"name", "grid", "start", "goal", "vehicles", "fleet", "cost", "threats", "popups", "uav", "origin",
-                           "flight_area", "obstacle_polygons", "obstacle_circles"});
+                          {"name", "grid", "start", "goal", "vehicles", "fleet", "cost", "threats", "popups", "uav", "true_vehicle",
+                           "origin", "flight_area", "obstacle_polygons", "obstacle_circles"});
   const Field nf = top.require("name");
   const std::string name = read_string(nf, "a name of letters, digits, '_', '.' and '-'");
   if (!is_scenario_name(name)) {
@@ -658,20 +660,26 @@ Scenario read_scenario(const YAML::Node& root, std::string_view text, std::strin
       s.popups.push_back(std::move(p));
     });
   }
-  if (const auto uf = top.get("uav", true)) {
-    // Only the shape is checked here; the executive owns the parameter names and ranges.
-    if (!uf->node.IsMap()) fail(uf->line, "uav must be a mapping of parameter name to number, got " + describe(uf->node));
+  // Only the shape is checked here: the executive owns uav:'s names and ranges, the simulators
+  // true_vehicle:'s (true_vehicle_limits()).
+  const auto overrides = [&](const char* section, std::vector<UavOverride>& into) {
+    const auto uf = top.get(section, true);
+    if (!uf) return;
+    const std::string sec = section;
+    if (!uf->node.IsMap()) fail(uf->line, sec + " must be a mapping of parameter name to number, got " + describe(uf->node));
     for (const auto& kv : uf->node) {
       const int key_line = node_line(kv.first, uf->line);
-      if (!kv.first.IsScalar() || kv.first.Scalar().empty()) fail(key_line, "uav keys must be parameter names, got " + describe(kv.first));
+      if (!kv.first.IsScalar() || kv.first.Scalar().empty()) fail(key_line, sec + " keys must be parameter names, got " + describe(kv.first));
       const std::string key = kv.first.Scalar();
-      for (const auto& o : s.uav) {
-        if (o.key == key) fail(key_line, "duplicate key '" + key + "' in uav (first given on line " + std::to_string(o.line) + ")");
+      for (const auto& o : into) {
+        if (o.key == key) fail(key_line, "duplicate key '" + key + "' in " + sec + " (first given on line " + std::to_string(o.line) + ")");
       }
-      const Field vf{kv.second, node_line(kv.second, key_line), "uav." + key};
-      s.uav.push_back({key, read_number(vf, "a finite number", [](double) { return true; }), key_line});
+      const Field vf{kv.second, node_line(kv.second, key_line), sec + "." + key};
+      into.push_back({key, read_number(vf, "a finite number", [](double) { return true; }), key_line});
     }
-  }
+  };
+  overrides("uav", s.uav);
+  overrides("true_vehicle", s.true_vehicle);
   return s;
 }
 
@@ -870,7 +878,15 @@ std::string to_yaml(const Scenario& s) {
     out += "uav:\n";
     for (const UavOverride& o : s.uav) out += "  " + name_text(o.key) + ": " + number_text(o.value) + "\n";
   }
+  if (!s.true_vehicle.empty()) {
+    out += "true_vehicle:\n";
+    for (const UavOverride& o : s.true_vehicle) out += "  " + name_text(o.key) + ": " + number_text(o.value) + "\n";
+  }
   return out;
+}
+
+Result<VehicleLimits> true_vehicle_limits(const Scenario& s, const VehicleLimits& believed) {
+  return vehicle_limits_params().apply(s.true_vehicle, s.source, believed, "true_vehicle");
 }
 
 }  // namespace hexnav

@@ -496,6 +496,38 @@ TEST_CASE("uav overrides", "[scenario]") {
   check_error(kBase + "uav:\n  [a]: 1\n", 9, "uav keys must be parameter names");
 }
 
+TEST_CASE("true_vehicle: the simulated vehicle's limits over the believed ones, each error at its line", "[scenario]") {
+  check_error(kBase + "true_vehicle: 3\n", 8, "true_vehicle must be a mapping of parameter name to number");
+  check_error(kBase + "true_vehicle:\n  omega_max_degps: x\n", 9, "true_vehicle.omega_max_degps must be a finite number, got x");
+  const Scenario s = parse_ok(kBase + "true_vehicle:\n  omega_max_degps: 16\n  decel_mps2: 6\n");
+  REQUIRE(s.true_vehicle.size() == 2);
+  const VehicleLimits believed;
+  const auto truth = true_vehicle_limits(s, believed);
+  REQUIRE(truth.ok());
+  CHECK(truth->omega_max_radps == Approx(deg_to_rad(16.0)));
+  CHECK(truth->decel_mps2 == 6.0);
+  CHECK(truth->v_max_mps == believed.v_max_mps);  // the rest is the believed vehicle's
+  // None given: the believed vehicle itself.
+  const auto same = true_vehicle_limits(parse_ok(kBase), believed);
+  REQUIRE(same.ok());
+  CHECK(same->omega_max_radps == believed.omega_max_radps);
+  // Names, ranges and rules are the vehicle limits' (uav:'s keys), blamed on their line.
+  const auto bad = [&](const std::string& tv, int line, const std::string& fragment) {
+    const auto r = true_vehicle_limits(parse_ok(kBase + tv), believed);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().where == "t.yaml:" + std::to_string(line));
+    CHECK_THAT(r.error().what, Catch::Matchers::Contains(fragment));
+  };
+  bad("true_vehicle:\n  max_speed: 3\n", 9, "unknown true_vehicle parameter 'max_speed'");
+  bad("true_vehicle:\n  omega_max_degps: -1\n", 9, "true_vehicle.omega_max_degps");
+  bad("true_vehicle:\n  v_min_mps: 60\n", 9, "true_vehicle.v_min_mps");
+  // Written back out (a MissionRequest carries the text) and read again: the same.
+  const Scenario back = parse_ok(to_yaml(s));
+  REQUIRE(back.true_vehicle.size() == 2);
+  CHECK(back.true_vehicle[0].key == "omega_max_degps");
+  CHECK(back.true_vehicle[1].value == 6.0);
+}
+
 // Robustness: whatever bytes a file holds, parsing returns a scenario or an Error of the form
 // "<source>:LINE: what" with a line inside the file, and never crashes or throws. The inputs are
 // seeded mutations (byte flips, deletions, duplications, truncations) of a library scenario.

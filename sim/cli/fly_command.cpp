@@ -40,6 +40,10 @@ int run_fly(const FlyOptions& o) {
     std::fprintf(stderr, "%s\n", exec.error().to_string().c_str());
     return kExitBadInput;
   }
+  if (const auto truth = true_vehicle_limits(sc, exec->limits); !truth) {
+    std::fprintf(stderr, "%s\n", truth.error().to_string().c_str());
+    return kExitBadInput;
+  }
   const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / ("fly-" + sc.name) : std::filesystem::path(o.out);
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out)) {
     throw UsageError("--out " + out.string() + " exists and is not a directory");

@@ -152,6 +152,9 @@ int run_mission(const MissionOptions& o) {
   if (const auto exec = executive::ExecutiveConfig::from_overrides(s->uav, s->source); !exec) {
     std::fprintf(stderr, "%s\n", exec.error().to_string().c_str());
     return kExitBadInput;
+  } else if (const auto truth = true_vehicle_limits(*s, exec->limits); !truth) {
+    std::fprintf(stderr, "%s\n", truth.error().to_string().c_str());
+    return kExitBadInput;
   }
   const fs::path out = o.out.empty() ? fs::path("out") / ("mission-" + s->name) : fs::path(o.out);
   if (fs::exists(out) && !fs::is_directory(out)) throw UsageError("--out " + out.string() + " exists and is not a directory");

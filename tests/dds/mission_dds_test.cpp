@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -38,6 +39,30 @@ TEST_CASE("hexnav mission flies the default scenario over DDS with the trajector
   CHECK(*st == 0);
   check_same_flight(s.dir / "mission", s.fly(scen));
   for (const char* f : {"flight.svg", "speed.svg", "turn_rate.svg"}) CHECK(fs::exists(s.dir / "mission" / f));
+}
+
+TEST_CASE("a true vehicle turning 20 % slower than the executive believes: hexnav mission flies hexnav fly's flight, the clamps counted alike",
+          "[dds][mission][truth]") {
+  Services s(209);
+  // terrain-20-popups with true_vehicle: (docs/scenarios.md#the-true-vehicle): the simulator's
+  // vehicle turns at 16 deg/s, the executive (uav:, the defaults) believes 20.
+  const fs::path scen = s.dir / "truth.yaml";
+  {
+    std::ofstream f(scen);
+    f << read_text(scenario("terrain-20-popups")) << "true_vehicle:\n  omega_max_degps: 16\n";
+  }
+  Process mission(bin("hexnav"), {"mission", scen.string(), "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "209"},
+                  s.dir / "mission.log", dds_env());
+  const auto st = mission.wait_exit(300s);
+  INFO(s.logs() << read_text(s.dir / "mission.log"));
+  REQUIRE(st.has_value());
+  CHECK(*st == 0);
+  const fs::path fly = s.fly(scen.string());
+  check_same_flight(s.dir / "mission", fly);
+  const json m = summary(s.dir / "mission");
+  CHECK(m.at("vehicle_clamps").get<long>() > 0);
+  CHECK(m.at("vehicle_clamps") == summary(fly).at("vehicle_clamps"));
+  CHECK(m.at("true_vehicle").at("omega_max_degps") == 16.0);
 }
 
 TEST_CASE("a lockstep mission with a replan over DDS gives hexnav fly's trajectory", "[dds][mission]") {

@@ -25,11 +25,11 @@ using executive::OtherVehicle;
 
 // One vehicle of the loop. The recorder keeps a reference to `scenario`: slots never move.
 struct Slot {
-  Slot(const Scenario& fleet, std::size_t i, const executive::ExecutiveConfig& ec, const FlightOptions& o)
+  Slot(const Scenario& fleet, std::size_t i, const executive::ExecutiveConfig& ec, const FlightOptions& o, const VehicleLimits& truth)
       : scenario(vehicle_scenario(fleet, i)),
         rec(scenario, ec, o.popup_guard_m, o.hold_settle_s),
         exec(scenario.map, ec),
-        vehicle(ec.limits) {}
+        vehicle(truth) {}
   Scenario scenario;
   FlightRecorder rec;
   Executive exec;
@@ -89,6 +89,9 @@ Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& opt
   po.separation_m = scenario.separation_m;
   const planner::FleetPlan plan = planner::plan_fleet(map, model, members, po, planner, options.seed);
 
+  // The simulated vehicles: the executives' limits unless the scenario's true_vehicle: differs.
+  const Result<VehicleLimits> truth = true_vehicle_limits(scenario, ec.limits);
+  if (!truth) return truth.error();
   std::vector<std::unique_ptr<Slot>> slots;
   long end_tick = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -97,7 +100,7 @@ Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& opt
     if (pa.cells.empty()) {
       return Error{scenario.source, "vehicle " + std::to_string(fv.id) + ": the global planner found no path: " + pa.message};
     }
-    auto s = std::make_unique<Slot>(scenario, i, ec, options);
+    auto s = std::make_unique<Slot>(scenario, i, ec, options, *truth);
     s->id = fv.id;
     s->launch_s = fv.launch_s;
     s->seed = planner::member_seed(options.seed, i);

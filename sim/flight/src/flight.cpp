@@ -92,7 +92,10 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   Executive exec(map, ec);
   exec.set_path(rec.key_node_points());
   const VehicleState init = rec.take_off_state();
-  VehicleModel vehicle(ec.limits, init);
+  // The simulated vehicle: the executive's limits unless the scenario's true_vehicle: differs.
+  const Result<VehicleLimits> truth = true_vehicle_limits(scenario, ec.limits);
+  if (!truth) return truth.error();
+  VehicleModel vehicle(*truth, init);
   const long steps = rec.max_ticks(options.max_time_s);
   rec.start(init, steps);
 
@@ -200,6 +203,13 @@ std::string summary_json(const Scenario& scenario, const FlightResult& r, std::u
                {"rejected_safety", r.idwa.rejected_safety}, {"rejected_braking", r.idwa.rejected_braking},
                {"queries", r.idwa.queries}, {"escapes", r.idwa.escapes}};
   j["vehicle_clamps"] = r.vehicle_clamps;
+  // The simulated vehicle differs from the believed one: what differs, and the commands it could
+  // not fly as given (vehicle_clamps: limited to what the true vehicle can do).
+  if (!scenario.true_vehicle.empty()) {
+    Json tv = Json::object();
+    for (const UavOverride& o : scenario.true_vehicle) tv[o.key] = o.value;
+    j["true_vehicle"] = tv;
+  }
   j["wall_ms"] = r.wall_ms;
   if (scenario.origin) {
     // Latitude/longitude beside x/y (docs/cli.md#geodetic-outputs).

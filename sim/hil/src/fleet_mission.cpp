@@ -40,7 +40,7 @@ struct Slot {
         scenario(std::move(s)),
         rec(scenario, c, o.popup_guard_m, flight::FlightOptions{}.hold_settle_s),
         ground(t, opts),
-        vehicle(t, opts, c.limits),
+        vehicle(t, opts, true_limits_or_believed(scenario, c.limits)),
         // Each clock in its vehicle's partition (plain): only its own executive receives it.
         clock(t, opts, rec.period_s(), fleet_clock_partition(opts.vehicle_id)) {}
   SimOptions opts;

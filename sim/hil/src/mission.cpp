@@ -26,7 +26,7 @@ Mission::Mission(const SimOptions& o, const Scenario& s, const std::string& yaml
       topics_(o.domain),
       rec_(s, c, o.popup_guard_m, flight::FlightOptions{}.hold_settle_s),
       ground_(topics_, o),
-      vehicle_(topics_, o, c.limits),
+      vehicle_(topics_, o, true_limits_or_believed(s, c.limits)),
       sensors_(topics_, o.source_id),
       clock_(topics_, o, rec_.period_s()),
       ws_(topics_.participant),

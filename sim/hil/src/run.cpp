@@ -67,6 +67,10 @@ int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
     std::fprintf(stderr, "%s\n", config.error().to_string().c_str());
     return 2;
   }
+  if (const auto truth = true_vehicle_limits(*s, config->limits); !truth) {
+    std::fprintf(stderr, "%s\n", truth.error().to_string().c_str());
+    return 2;
+  }
   if (std::filesystem::exists(options.out) && !std::filesystem::is_directory(options.out)) {
     std::fprintf(stderr, "hexnav-sim: --out %s exists and is not a directory\n", options.out.string().c_str());
     return 2;

@@ -28,6 +28,11 @@ std::optional<Command> command_of(const hexnav_msg_VelocityCommand& m) {
   return c;
 }
 
+VehicleLimits true_limits_or_believed(const Scenario& s, const VehicleLimits& believed) {
+  const Result<VehicleLimits> truth = true_vehicle_limits(s, believed);
+  return truth ? *truth : believed;
+}
+
 Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& limits)
     : o_(o),
       // Real time: the deadline the executive's writer offers must not exceed this (RxO).

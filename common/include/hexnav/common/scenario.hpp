@@ -12,6 +12,7 @@
 #include "hexnav/common/map.hpp"
 #include "hexnav/common/result.hpp"
 #include "hexnav/common/threat.hpp"
+#include "hexnav/common/vehicle.hpp"
 
 namespace hexnav {
 
@@ -45,6 +46,10 @@ struct Scenario {
   std::vector<ThreatZone> threats;
   std::vector<Popup> popups;
   std::vector<UavOverride> uav;
+  // `true_vehicle:` (docs/scenarios.md#the-true-vehicle): the simulated vehicle's limits where
+  // they differ from what the executive believes (uav:'s, true_vehicle_limits()). Only the
+  // simulators read it; empty: the true vehicle is the believed one.
+  std::vector<UavOverride> true_vehicle;
   std::string source;  // the file it was read from, or "<string>"
   // A fleet (`vehicles:`): empty for a one-vehicle scenario. When given, start and goal above are
   // vehicles[0]'s (so single-vehicle tools see the first vehicle).
@@ -59,6 +64,11 @@ struct Scenario {
   CostModel cost_model() const { return CostModel(threats, weights); }
   bool is_fleet() const { return !vehicles.empty(); }
 };
+
+// The simulated vehicle's limits: the executive's `believed` ones with the scenario's
+// `true_vehicle:` applied. An unknown key, a value out of range or limits that break a rule is an
+// Error at its FILE:LINE (keys as in uav:, e.g. omega_max_degps).
+Result<VehicleLimits> true_vehicle_limits(const Scenario& s, const VehicleLimits& believed);
 
 // The scenario as vehicle i of its fleet sees it alone: start and goal that vehicle's, no fleet.
 // For a one-vehicle scenario (i = 0) the scenario itself.

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "hexnav/common/scenario.hpp"
 #include "hexnav/common/vehicle.hpp"
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/ros2.hpp"
@@ -27,9 +28,14 @@ namespace hexnav::hil {
 // The command a VelocityCommand carries; nullopt when its mode or reason is not one we know.
 std::optional<Command> command_of(const hexnav_msg_VelocityCommand& m);
 
+// The simulated vehicle's limits (common true_vehicle_limits()), or `believed` when the scenario's
+// true_vehicle: is bad (hexnav-sim refuses such a scenario, FILE:LINE, before anything starts).
+VehicleLimits true_limits_or_believed(const Scenario& s, const VehicleLimits& believed);
+
 class Vehicle {
  public:
-  // Uses the options' vehicle_id, mode and withhold window; limits: the scenario's uav: limits.
+  // Uses the options' vehicle_id, mode and withhold window; limits: the true vehicle's (the
+  // scenario's uav: limits with its true_vehicle: applied).
   Vehicle(const SimTopics& topics, const SimOptions& options, const VehicleLimits& limits);
 
   void attach(dds::WaitSet& ws) const;
