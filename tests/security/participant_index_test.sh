@@ -26,14 +26,29 @@ max=$(sed -n 's:.*<MaxAutoParticipantIndex>\([0-9]*\)</MaxAutoParticipantIndex>.
 
 start() { "$bin/hexnav-executive" --domain "$domain" --lockstep --rt-priority 0 --no-mlock --exit-after 0.5 > "$work/exec.log" 2>&1; }
 
-# The strangers: one participant per process (indices are per process and domain).
-for ((i = 0; i < max; ++i)); do
-  ddsperf -i "$domain" -D 120 sub > "$work/stranger-$i.log" 2>&1 & pids+=($!)
-done
-# Until every index is taken (an observable: the executive cannot create its participant).
+# The strangers: one participant per process (indices are per process and domain). slot[i] is
+# stranger i's process; pids every process started (for the clean-up).
+slot=()
+stranger() {
+  ddsperf -i "$domain" -D 120 sub > "$work/stranger-$1.log" 2>&1 &
+  slot[$1]=$!
+  pids+=($!)
+}
+for ((i = 0; i < max; ++i)); do stranger "$i"; done
+# Until every index is taken (an observable: the executive cannot create its participant). A
+# stranger still starting when the executive held an index found none and exited (a loaded
+# machine starts 32 processes slowly): it is started again, so the strangers end up with all of them.
 deadline=$((SECONDS + 60))
 st=0
+respawned=0
 while :; do
+  for ((i = 0; i < max; ++i)); do
+    if ! kill -0 "${slot[$i]}" 2>/dev/null; then
+      wait "${slot[$i]}" 2>/dev/null || true
+      stranger "$i"
+      respawned=$((respawned + 1))
+    fi
+  done
   st=0
   start || st=$?
   ((st != 0)) && break
@@ -42,10 +57,10 @@ while :; do
 done
 [[ $st == 1 ]] || fail "exit status $st, not 1 (DDS set-up failed): $(cat "$work/exec.log")"
 grep -q "DDS set-up failed" "$work/exec.log" || fail "no 'DDS set-up failed' in: $(cat "$work/exec.log")"
-echo "participant_index_test: with $max strangers: $(grep -o 'DDS set-up failed.*' "$work/exec.log" | head -n1)"
+echo "participant_index_test: with $max strangers ($respawned started again): $(grep -o 'DDS set-up failed.*' "$work/exec.log" | head -n1)"
 # One stranger leaves: its index is free again and the service starts.
-kill "${pids[0]}"
-wait "${pids[0]}" 2>/dev/null || true
+kill "${slot[0]}"
+wait "${slot[0]}" 2>/dev/null || true
 deadline=$((SECONDS + 60))
 until start; do
   ((SECONDS < deadline)) || fail "the executive does not start after a stranger left: $(cat "$work/exec.log")"
