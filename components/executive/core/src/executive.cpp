@@ -288,13 +288,13 @@ void Executive::load_others(const ExecutiveInputs& in) {
   idwa_.set_moving_disks({disks_.data(), static_cast<std::size_t>(n)});
 }
 
-int Executive::nearest_ahead(Vec2 p, Vec2 goal, double range_m) const {
+int Executive::nearest_ahead(Vec2 p, Vec2 goal, double range_m, std::int32_t below_id) const {
   int best = -1;
   double best_d = range_m;
   for (int k = 0; k < disk_count_; ++k) {
     const Vec2 q = disks_[static_cast<std::size_t>(k)].position_m;
     const double d = distance(p, q);
-    if (d < best_d && (q - p).dot(goal - p) > 0.0) {
+    if (disk_ids_[static_cast<std::size_t>(k)] < below_id && d < best_d && (q - p).dot(goal - p) > 0.0) {
       best = k;
       best_d = d;
     }
@@ -309,16 +309,7 @@ bool Executive::give_way(const ExecutiveInputs& in, Vec2 goal) {
     // A standoff: no approach for give_way_after_s, and a vehicle ahead close by. The one of
     // the lower id has right of way (a total order: in any standoff one vehicle never gives way).
     if (in.now_s - best_time_ <= config_.give_way_after_s) return false;
-    int to = -1;
-    double to_d = range;
-    for (int k = 0; k < disk_count_; ++k) {
-      const Vec2 q = disks_[static_cast<std::size_t>(k)].position_m;
-      const double d = distance(p, q);
-      if (disk_ids_[static_cast<std::size_t>(k)] < vehicle_id_ && d < to_d && (q - p).dot(goal - p) > 0.0) {
-        to = k;
-        to_d = d;
-      }
-    }
+    const int to = nearest_ahead(p, goal, range, vehicle_id_);
     if (to < 0) return false;
     giving_way_ = true;
     give_way_to_ = disk_ids_[static_cast<std::size_t>(to)];

@@ -244,8 +244,9 @@ class Executive {
   void stop_command(double dt_s);
   // The others of in.others as IDWA's moving disks (fixed storage, no allocation).
   void load_others(const ExecutiveInputs& in);
-  // Fleets: the nearest other vehicle within range_m of p that is ahead (toward goal), or -1 (an index of disks_).
-  int nearest_ahead(Vec2 p, Vec2 goal, double range_m) const;
+  // Fleets: the nearest other vehicle with an id below below_id, within range_m of p and ahead
+  // (toward goal), or -1 (an index of disks_).
+  int nearest_ahead(Vec2 p, Vec2 goal, double range_m, std::int32_t below_id) const;
   // Fleets: starts, keeps or ends giving way; true while giving way (the command is made).
   bool give_way(const ExecutiveInputs& in, Vec2 goal);
 
