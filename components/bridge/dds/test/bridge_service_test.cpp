@@ -42,6 +42,39 @@ std::vector<nlohmann::json> payloads(bridge::Client& c) {
   return out;
 }
 
+// A bridge on its own domain with a client subscribed to its pop-ups' channel from the start.
+struct ThreatScene {
+  explicit ThreatScene(int domain_id) : domain(domain_id, dds::loopback_config_xml()), svc(options(domain_id)) {
+    REQUIRE_FALSE(svc.hub().subscribe(early, 1, channel));
+  }
+  static bridge::BridgeOptions options(int domain_id) {
+    bridge::BridgeOptions o;
+    o.domain = domain_id;
+    return o;
+  }
+  // A client subscribing now: what it is handed is what the bridge latched.
+  std::shared_ptr<bridge::Client> late() {
+    auto c = svc.hub().connect(1000, nullptr);
+    REQUIRE_FALSE(svc.hub().subscribe(c, 1, channel));
+    return c;
+  }
+  dds::Domain domain;
+  bridge::BridgeService svc;
+  const std::uint32_t channel = *svc.hub().channel_id("/hexnav/scene/threats");
+  std::shared_ptr<bridge::Client> early = svc.hub().connect(1000, nullptr);
+};
+
+hexnav_msg_ThreatReport popup(std::uint32_t source, std::int32_t threat, const char* name) {
+  hexnav_msg_ThreatReport r{};
+  r.source_id = source;
+  r.threat_id = threat;
+  dds::set_bounded(r.name, name);
+  r.center_m = {100.0, 200.0};
+  r.radius_m = 50.0;
+  r.generation = 1;
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("the bridge rejects a VehicleState with NaN, naming it, and draws the next good one", "[bridge][dds]") {
@@ -80,46 +113,28 @@ TEST_CASE("the bridge rejects a VehicleState with NaN, naming it, and draws the 
 }
 
 TEST_CASE("a disposed pop-up is deleted from the scene and no longer latched for a late subscriber", "[bridge][dds]") {
-  dds::Domain domain(kDomainBase + 1, dds::loopback_config_xml());
-  bridge::BridgeOptions o;
-  o.domain = kDomainBase + 1;
-  bridge::BridgeService svc(o);
-  auto& hub = svc.hub();
-  const auto channel = *hub.channel_id("/hexnav/scene/threats");
-  auto early = hub.connect(1000, nullptr);
-  REQUIRE_FALSE(hub.subscribe(early, 1, channel));
-
-  dds::Participant p(domain.id());
+  ThreatScene scene(kDomainBase + 1);
+  dds::Participant p(scene.domain.id());
   dds::Topic<hexnav_msg_ThreatReport> t(p, dds::profile::threat_report());
   dds::Writer<hexnav_msg_ThreatReport> w(p, t, dds::profile::threat_report());
   REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
-  hexnav_msg_ThreatReport r{};
-  r.source_id = 2;
-  r.threat_id = 7;
-  dds::set_bounded(r.name, "p7");
-  r.center_m = {100.0, 200.0};
-  r.radius_m = 50.0;
-  r.generation = 1;
+  const hexnav_msg_ThreatReport r = popup(2, 7, "p7");
   REQUIRE(w.write(r) == DDS_RETCODE_OK);
-  REQUIRE(eventually([&] { return svc.counters().samples >= 1; }));
+  REQUIRE(eventually([&] { return scene.svc.counters().samples >= 1; }));
   // Latched while it is active.
-  auto mid = hub.connect(1000, nullptr);
-  REQUIRE_FALSE(hub.subscribe(mid, 1, channel));
-  const auto latched = payloads(*mid);
+  const auto latched = payloads(*scene.late());
   REQUIRE(latched.size() == 1);
   CHECK(latched[0]["entities"][0]["id"] == "popup/2/7");
 
   REQUIRE(w.dispose(r) == DDS_RETCODE_OK);
-  REQUIRE(eventually([&] { return svc.counters().samples >= 2; }));
-  const auto seen = payloads(*early);
+  REQUIRE(eventually([&] { return scene.svc.counters().samples >= 2; }));
+  const auto seen = payloads(*scene.early);
   REQUIRE(seen.size() == 2);
   CHECK(seen[0]["entities"][0]["id"] == "popup/2/7");
   CHECK(seen[1]["deletions"][0]["id"] == "popup/2/7");
   CHECK(seen[1]["entities"].empty());
-  auto late = hub.connect(1000, nullptr);
-  REQUIRE_FALSE(hub.subscribe(late, 1, channel));
-  CHECK(late->take().empty());
-  svc.stop();
+  CHECK(scene.late()->take().empty());
+  scene.svc.stop();
 }
 
 TEST_CASE("a pop-up disposed before the tap took it comes as one valid sample of a disposed instance", "[bridge][dds]") {
@@ -131,11 +146,7 @@ TEST_CASE("a pop-up disposed before the tap took it comes as one valid sample of
   dds::Topic<hexnav_msg_ThreatReport> t(p, dds::profile::threat_report());
   dds::Writer<hexnav_msg_ThreatReport> w(p, t, dds::profile::threat_report());
   REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
-  hexnav_msg_ThreatReport r{};
-  r.source_id = 1;
-  r.threat_id = 3;
-  r.center_m = {10.0, 20.0};
-  r.radius_m = 5.0;
+  const hexnav_msg_ThreatReport r = popup(1, 3, "p3");
   REQUIRE(w.write(r) == DDS_RETCODE_OK);
   REQUIRE(w.dispose(r) == DDS_RETCODE_OK);
   REQUIRE(dds_wait_for_acks(w.handle(), DDS_SECS(10)) == DDS_RETCODE_OK);
@@ -147,29 +158,15 @@ TEST_CASE("a pop-up disposed before the tap took it comes as one valid sample of
 }
 
 TEST_CASE("a valid pop-up sample of an already disposed instance is drawn and deleted, and not latched", "[bridge][dds]") {
-  dds::Domain domain(kDomainBase + 5, dds::loopback_config_xml());
-  bridge::BridgeOptions o;
-  o.domain = kDomainBase + 5;
-  bridge::BridgeService svc(o);
-  auto& hub = svc.hub();
-  const auto channel = *hub.channel_id("/hexnav/scene/threats");
-  auto early = hub.connect(1000, nullptr);
-  REQUIRE_FALSE(hub.subscribe(early, 1, channel));
-  hexnav_msg_ThreatReport r{};
-  r.source_id = 2;
-  r.threat_id = 9;
-  dds::set_bounded(r.name, "p9");
-  r.center_m = {100.0, 200.0};
-  r.radius_m = 50.0;
-  svc.offer({dds::TopicTraits<hexnav_msg_ThreatReport>::name, {}, &r, true, true, 0});
-  const auto seen = payloads(*early);
+  ThreatScene scene(kDomainBase + 5);
+  const hexnav_msg_ThreatReport r = popup(2, 9, "p9");
+  scene.svc.offer({dds::TopicTraits<hexnav_msg_ThreatReport>::name, {}, &r, true, true, 0});
+  const auto seen = payloads(*scene.early);
   REQUIRE(seen.size() == 2);
   CHECK(seen[0]["entities"][0]["id"] == "popup/2/9");
   CHECK(seen[1]["deletions"][0]["id"] == "popup/2/9");
-  auto late = hub.connect(1000, nullptr);
-  REQUIRE_FALSE(hub.subscribe(late, 1, channel));
-  CHECK(late->take().empty());
-  svc.stop();
+  CHECK(scene.late()->take().empty());
+  scene.svc.stop();
 }
 
 TEST_CASE("a VehicleState sent again by lockstep's hand-over (same vehicle, same seq) is one state", "[bridge][dds]") {
