@@ -1,6 +1,6 @@
 # hexnav_flight: the offline closed loop (`hexnav fly`): vehicle model, pop-ups, the executive
 # and the planner in one process, in simulated time. No DDS.
-add_library(hexnav_flight src/flight.cpp src/recorder.cpp src/report.cpp src/campaign.cpp src/fleet.cpp)
+add_library(hexnav_flight src/flight.cpp src/recorder.cpp src/report.cpp src/campaign.cpp src/fleet.cpp src/loop.cpp)
 target_include_directories(hexnav_flight PUBLIC include)
 target_link_libraries(hexnav_flight
   PUBLIC hexnav_executive_core hexnav_mission_planner_core hexnav_common hexnav_options

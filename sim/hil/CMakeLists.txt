@@ -26,7 +26,7 @@ endif()
 
 hexnav_add_test(NAME hil_tests
   SOURCES test/recorder_test.cpp test/sim_args_test.cpp test/sim_dds_test.cpp
-    test/mission_player.cpp test/clock_test.cpp test/vehicle_test.cpp test/ground_station_test.cpp test/sensors_test.cpp
+    test/mission_player.cpp test/clock_test.cpp test/fleet_clock_test.cpp test/vehicle_test.cpp test/ground_station_test.cpp test/sensors_test.cpp
   LIBS hexnav_hil hexnav_executive_wire nlohmann_json::nlohmann_json
   LABELS concurrency dds process)
 if(TARGET hil_tests)

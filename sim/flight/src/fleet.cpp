@@ -10,45 +10,13 @@
 
 #include "hexnav/common/files.hpp"
 #include "hexnav/common/path.hpp"
+#include "hexnav/flight/loop.hpp"
 #include "hexnav/flight/recorder.hpp"
 #include "hexnav/flight/report.hpp"
 #include "hexnav/viz/map_svg.hpp"
 
 namespace hexnav::flight {
 
-namespace {
-
-using executive::Executive;
-using executive::ExecutiveInputs;
-using executive::ExecutiveOutput;
-using executive::OtherVehicle;
-
-// One vehicle of the loop. The recorder keeps a reference to `scenario`: slots never move.
-struct Slot {
-  Slot(const Scenario& fleet, std::size_t i, const executive::ExecutiveConfig& ec, const FlightOptions& o, const VehicleLimits& truth)
-      : scenario(vehicle_scenario(fleet, i)),
-        rec(scenario, ec, o.popup_guard_m, o.hold_settle_s),
-        exec(scenario.map, ec),
-        vehicle(truth) {}
-  Scenario scenario;
-  FlightRecorder rec;
-  Executive exec;
-  VehicleModel vehicle;
-  int id = 0;
-  double launch_s = 0.0;
-  std::uint64_t seed = 0;
-  long launch_tick = 0;
-  long max_ticks = 0;
-  bool launched = false;
-  bool airborne = false;
-  bool moved = false;  // flew the period of this tick
-  int dropped = 0;
-  ExecutiveOutput out;
-  double cycle_us = 0.0;
-  Vec2 before;
-};
-
-}  // namespace
 
 bool FleetResult::all_reached() const {
   return std::all_of(vehicles.begin(), vehicles.end(), [](const FleetVehicleResult& v) { return v.flight.reached; });
@@ -61,176 +29,50 @@ int FleetResult::violations() const {
 }
 
 double FleetTruth::closest_approach(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1, double* u_out) {
-  // The relative position r(u) = (a0 - b0) + u ((a1 - a0) - (b1 - b0)), u in [0, 1].
-  const Vec2 r0 = a0 - b0;
-  const Vec2 dr = (a1 - a0) - (b1 - b0);
-  const double dd = dr.dot(dr);
-  const double u = dd > 1e-18 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
-  if (u_out != nullptr) *u_out = u;
-  return (r0 + dr * u).norm();
+  return flight::closest_approach(a0, a1, b0, b1, u_out);
 }
 
 Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& options, const Planner& planner) {
   if (auto bad = options.exec.validate()) return Error{scenario.source, "uav." + *bad};
   const auto wall0 = std::chrono::steady_clock::now();
-  const Map& map = scenario.map;
-  const CostModel model = scenario.cost_model();
-  const std::size_t n = scenario.vehicles.size();
-
-  executive::ExecutiveConfig ec = options.exec;
-  ec.popup_capacity = std::max(ec.popup_capacity, static_cast<int>(scenario.popups.size()));
-  const double dt = ec.idwa.control_period_s;
-  const double inflation = options.popup_inflation_m >= 0 ? options.popup_inflation_m : ec.idwa.safety_radius_m;
-
   std::vector<planner::FleetMember> members;
   for (const FleetVehicle& v : scenario.vehicles) members.push_back({v.start, v.goal, v.launch_s});
   planner::FleetPlanOptions po;
-  po.speed_mps = ec.limits.v_max_mps;
+  po.speed_mps = options.exec.limits.v_max_mps;
   po.separation_m = scenario.separation_m;
-  const planner::FleetPlan plan = planner::plan_fleet(map, model, members, po, planner, options.seed);
-
-  // The simulated vehicles: the executives' limits unless the scenario's true_vehicle: differs.
-  const Result<VehicleLimits> truth = true_vehicle_limits(scenario, ec.limits);
-  if (!truth) return truth.error();
-  std::vector<std::unique_ptr<Slot>> slots;
-  long end_tick = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const FleetVehicle& fv = scenario.vehicles[i];
-    const planner::PlanAnswer& pa = plan.plans[i];
-    if (pa.cells.empty()) {
-      return Error{scenario.source, "vehicle " + std::to_string(fv.id) + ": the global planner found no path: " + pa.message};
+  const planner::FleetPlan plan = planner::plan_fleet(scenario.map, scenario.cost_model(), members, po, planner, options.seed);
+  for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
+    if (plan.plans[i].cells.empty()) {
+      return Error{scenario.source,
+                   "vehicle " + std::to_string(scenario.vehicles[i].id) + ": the global planner found no path: " + plan.plans[i].message};
     }
-    auto s = std::make_unique<Slot>(scenario, i, ec, options, *truth);
-    s->id = fv.id;
-    s->launch_s = fv.launch_s;
-    s->seed = planner::member_seed(options.seed, i);
-    s->rec.set_plan(pa.cells, pa.runtime_ms, pa.gap_pct, pa.flown, pa.flown_why, pa.optimum_turns);
-    s->exec.set_fleet(fv.id, scenario.separation_m);
-    s->exec.set_path(s->rec.key_node_points());
-    const VehicleState init = s->rec.take_off_state();
-    s->vehicle.reset(init);
-    s->max_ticks = s->rec.max_ticks(options.max_time_s);
-    s->launch_tick = static_cast<long>(std::ceil(fv.launch_s / dt - 1e-9));
-    s->rec.start(init, s->max_ticks);
-    end_tick = std::max(end_tick, s->launch_tick + s->max_ticks);
-    slots.push_back(std::move(s));
   }
+  InProcessFlight f = fly_in_process(scenario, options, planner, plan.plans, true);
+  if (f.error) return *f.error;
 
   FleetResult fr;
-  fr.separation_m = scenario.separation_m;
-  std::vector<ClosestApproach> pairs;  // i < j, index i * n + j
-  pairs.resize(n * n);
-  std::vector<bool> met(n * n, false);
-  std::vector<OtherVehicle> others;
-  others.reserve(n);
-  double mission_end = 0.0;
-
-  for (long k = 0; k < end_tick; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    bool any = false;
-    for (auto& s : slots) {
-      if (!s->launched && k >= s->launch_tick) s->launched = s->airborne = true;
-      s->moved = false;
-      any = any || s->airborne || !s->launched;
-    }
-    if (!any) break;
-    // The sky as every executive sees it this tick: the airborne vehicles' states.
-    others.clear();
-    for (auto& s : slots) {
-      if (s->airborne) others.push_back({s->id, s->vehicle.state(), 0.0});
-    }
-
-    for (auto& s : slots) {
-      if (!s->airborne) continue;
-      const long local = k - s->launch_tick;
-      const double tau = static_cast<double>(local) * dt;
-      Executive& exec = s->exec;
-      s->rec.popups_due(t, s->vehicle.state().position_m, [&](int i, const Popup& p) {
-        exec.report_popup(static_cast<std::int32_t>(i), p.center_m, p.radius_m);
-      });
-      for (const FlightOptions::Hold& h : options.holds) {
-        if (h.vehicle_id != s->id) continue;
-        if (t + 1e-9 >= h.from_s && t + 1e-9 - dt < h.from_s) exec.command(executive::FlightCommandKind::hold);
-        if (t + 1e-9 >= h.to_s && t + 1e-9 - dt < h.to_s) exec.command(executive::FlightCommandKind::resume);
-      }
-      for (OtherVehicle& o : others) o.stamp_s = tau;
-      ExecutiveInputs in;
-      in.now_s = tau;
-      in.has_state = true;
-      in.state = s->vehicle.state();
-      in.state_stamp_s = tau;
-      in.others = others;
-      const auto c0 = std::chrono::steady_clock::now();
-      s->out = exec.step(in);
-      s->cycle_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count();
-      s->rec.cycle(s->cycle_us);
-      const ExecutiveOutput& out = s->out;
-      if (out.replan_requested && s->dropped < options.drop_replan_requests) {
-        ++s->dropped;
-      } else if (out.replan_requested) {
-        const auto seed = s->seed + static_cast<std::uint64_t>(exec.replan_request().id);
-        s->rec.replan(answer_replan(exec, map, model, s->scenario.goal, inflation, planner, seed, tau));
-      }
-      if (s->rec.decided(tau, out.mode, out.subpath)) {
-        s->airborne = false;  // arrived or aborted: it has left the sky
-        mission_end = std::max(mission_end, t);
-      }
-    }
-
-    for (auto& s : slots) {
-      if (!s->airborne) continue;
-      const long local = k - s->launch_tick;
-      const double tau = static_cast<double>(local) * dt;
-      s->before = s->vehicle.state().position_m;
-      s->vehicle.step(s->out.command, dt);
-      s->moved = true;
-      const ExecutiveOutput& out = s->out;
-      if (s->rec.flown(tau, s->before, s->vehicle.state(), {out.subpath, out.mode, out.reason, out.idwa.fallback, s->cycle_us}) ||
-          local + 1 >= s->max_ticks) {
-        s->airborne = false;
-        mission_end = std::max(mission_end, t + dt);
-      }
-    }
-
-    // Truth: every pair that flew this period, at the closest approach of their segments.
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!slots[i]->moved) continue;
-      for (std::size_t j = i + 1; j < n; ++j) {
-        if (!slots[j]->moved) continue;
-        const Vec2 a0 = slots[i]->before, a1 = slots[i]->vehicle.state().position_m;
-        const Vec2 b0 = slots[j]->before, b1 = slots[j]->vehicle.state().position_m;
-        double u = 0.0;
-        const double d = FleetTruth::closest_approach(a0, a1, b0, b1, &u);
-        fr.min_separation_m = std::min(fr.min_separation_m, d);
-        if (d < scenario.separation_m) ++fr.separation_violations;
-        ClosestApproach& c = pairs[i * n + j];
-        met[i * n + j] = true;
-        if (d < c.distance_m) {
-          c = {slots[i]->id, slots[j]->id, t + u * dt, d, a0 + (a1 - a0) * u, b0 + (b1 - b0) * u};
-        }
-      }
-    }
-  }
-
-  for (auto& s : slots) {
+  for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
+    const LoopVehicle& lv = *f.loop->vehicles()[i];
     FleetVehicleResult v;
-    v.id = s->id;
-    v.launch_s = s->launch_s;
-    v.seed = s->seed;
-    v.give_ways = s->exec.counters().give_ways;
-    v.flight = s->rec.finish({s->exec.last().mode, s->exec.replans(), s->exec.idwa().counters(), s->exec.counters(),
-                              s->vehicle.clamped_commands(), wall0});
+    v.id = lv.id;
+    v.launch_s = lv.launch_s;
+    v.seed = lv.seed;
+    v.give_ways = f.give_ways(i);
+    v.shared_cells = plan.shared[i];
+    v.flight = f.finish(i, wall0);
     fr.vehicles.push_back(std::move(v));
   }
-  for (std::size_t i = 0; i < n; ++i) fr.vehicles[i].shared_cells = plan.shared[i];
-  for (std::size_t i = 0; i < n * n; ++i) {
-    if (met[i]) fr.closest.push_back(pairs[i]);
-  }
-  std::sort(fr.closest.begin(), fr.closest.end(),
-            [](const ClosestApproach& x, const ClosestApproach& y) { return x.distance_m < y.distance_m; });
-  fr.mission_time_s = mission_end;
+  fill_truth(fr, *f.loop);
   fr.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
   return fr;
+}
+
+void fill_truth(FleetResult& fr, const FlightLoop& loop) {
+  fr.separation_m = loop.separation_m();
+  fr.min_separation_m = loop.min_separation_m();
+  fr.separation_violations = loop.separation_violations();
+  fr.closest = loop.closest();
+  fr.mission_time_s = loop.mission_time_s();
 }
 
 std::string fleet_summary_json(const Scenario& scenario, const FleetResult& r, std::uint64_t seed, std::string_view extra_json) {

@@ -11,7 +11,9 @@
 
 #include "hexnav/common/geodetic.hpp"
 #include "hexnav/common/threat_field.hpp"
+#include "hexnav/flight/loop.hpp"
 #include "hexnav/flight/recorder.hpp"
+#include "hexnav/mission_planner/fleet.hpp"
 #include "hexnav/rt/percentiles.hpp"
 
 namespace hexnav::flight {
@@ -21,6 +23,10 @@ namespace {
 using executive::Executive;
 using executive::ExecutiveInputs;
 }  // namespace
+
+InProcessFlight::InProcessFlight() = default;
+InProcessFlight::~InProcessFlight() = default;
+InProcessFlight::InProcessFlight(InProcessFlight&&) noexcept = default;
 
 CycleStats cycle_stats(std::vector<double> us, double period_s) {
   CycleStats c;
@@ -72,66 +78,149 @@ ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& mode
   return ev;
 }
 
+// A vehicle flown in-process: its model and its executive beside the loop's LoopVehicle.
+struct InProcessVehicle {
+  InProcessVehicle(const Map& map, const executive::ExecutiveConfig& ec, const VehicleLimits& truth) : model(truth), exec(map, ec) {}
+  VehicleModel model;
+  Executive exec;
+  int dropped = 0;  // replan requests left unanswered (FlightOptions::drop_replan_requests)
+};
+
+FlightResult InProcessFlight::finish(std::size_t i, std::chrono::steady_clock::time_point wall_start) {
+  LoopVehicle& v = *loop->vehicles()[i];
+  const Executive& exec = execs[i]->exec;
+  return v.rec.finish({exec.last().mode, exec.replans(), exec.idwa().counters(), exec.counters(), v.model.clamped_commands(), wall_start});
+}
+
+std::uint64_t InProcessFlight::give_ways(std::size_t i) const { return execs[i]->exec.counters().give_ways; }
+
+namespace {
+
+// The loop's source for `hexnav fly`: every executive stepped in-process, the planner answering
+// every replan at once (simulated time stands still). A fleet's executive sees the airborne
+// vehicles' states of the same tick; the ground station's holds (FlightOptions::holds) reach it
+// at their ticks.
+class InProcessSource final : public CommandSource {
+ public:
+  InProcessSource(FlightLoop& loop, std::vector<std::unique_ptr<InProcessVehicle>>& execs, const Scenario& scenario,
+                  const FlightOptions& o, const Planner& planner, double inflation_m, bool fleet)
+      : loop_(loop), execs_(execs), map_(scenario.map), model_(scenario.cost_model()), o_(o), planner_(planner),
+        inflation_m_(inflation_m), fleet_(fleet) {
+    others_.reserve(execs.size());
+  }
+
+  void publish(long, double t) override {
+    // Pop-ups appear at their time (with popup_guard_m, not while the vehicle is that close).
+    for (auto& v : loop_.vehicles()) {
+      if (!v->airborne) continue;
+      Executive& exec = execs_[v->index]->exec;
+      v->rec.popups_due(t, v->model.state().position_m, [&](int i, const Popup& p) {
+        exec.report_popup(static_cast<std::int32_t>(i), p.center_m, p.radius_m);
+      });
+    }
+  }
+
+  bool commands(long k, double t) override {
+    const double dt = loop_.dt();
+    // The sky as every executive of a fleet sees it this tick: the airborne vehicles' states.
+    others_.clear();
+    if (fleet_) {
+      for (auto& v : loop_.vehicles()) {
+        if (v->airborne) others_.push_back({v->id, v->model.state(), 0.0});
+      }
+    }
+    for (auto& v : loop_.vehicles()) {
+      if (!v->airborne) continue;
+      InProcessVehicle& iv = *execs_[v->index];
+      Executive& exec = iv.exec;
+      const double tau = v->tau(k);
+      for (const FlightOptions::Hold& h : o_.holds) {
+        if (h.vehicle_id != v->id) continue;
+        if (t + 1e-9 >= h.from_s && t + 1e-9 - dt < h.from_s) exec.command(executive::FlightCommandKind::hold);
+        if (t + 1e-9 >= h.to_s && t + 1e-9 - dt < h.to_s) exec.command(executive::FlightCommandKind::resume);
+      }
+      for (executive::OtherVehicle& ov : others_) ov.stamp_s = tau;
+      ExecutiveInputs in;
+      in.now_s = tau;
+      in.has_state = true;
+      in.state = v->model.state();
+      in.state_stamp_s = tau;
+      in.others = others_;
+      const auto c0 = std::chrono::steady_clock::now();
+      const executive::ExecutiveOutput& out = exec.step(in);
+      Command c;
+      c.cycle_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count();
+      c.rates = out.command;
+      c.mode = out.mode;
+      c.reason = out.reason;
+      c.subpath = out.subpath;
+      c.fallback = out.idwa.fallback;
+      v->take(c);
+      if (out.replan_requested && iv.dropped < o_.drop_replan_requests) {
+        ++iv.dropped;  // lost: no answer
+      } else if (out.replan_requested) {
+        // The mission planner's role, instantly in simulated time: a new path from the cell the
+        // vehicle is in, the known pop-ups closed.
+        const auto seed = v->seed + static_cast<std::uint64_t>(exec.replan_request().id);
+        v->rec.replan(answer_replan(exec, map_, model_, v->scenario.goal, inflation_m_, planner_, seed, tau));
+      }
+    }
+    return true;
+  }
+
+ private:
+  FlightLoop& loop_;
+  std::vector<std::unique_ptr<InProcessVehicle>>& execs_;
+  const Map& map_;
+  const CostModel model_;
+  const FlightOptions& o_;
+  const Planner& planner_;
+  double inflation_m_;
+  bool fleet_;
+  std::vector<executive::OtherVehicle> others_;
+};
+
+}  // namespace
+
 Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner) {
   if (auto bad = options.exec.validate()) return Error{scenario.source, "uav." + *bad};
   const auto wall0 = std::chrono::steady_clock::now();
-  const Map& map = scenario.map;
-  const CostModel model = scenario.cost_model();
-
-  const PlanAnswer plan = planner(map, model, scenario.start, scenario.goal, options.seed);
+  const PlanAnswer plan = planner(scenario.map, scenario.cost_model(), scenario.start, scenario.goal, options.seed);
   if (plan.cells.empty()) return Error{scenario.source, "the global planner found no path: " + plan.message};
+  InProcessFlight f = fly_in_process(scenario, options, planner, {plan}, false);
+  if (f.error) return *f.error;
+  return f.finish(0, wall0);
+}
 
+InProcessFlight fly_in_process(const Scenario& scenario, const FlightOptions& options, const Planner& planner,
+                               const std::vector<PlanAnswer>& plans, bool fleet) {
+  InProcessFlight f;
   executive::ExecutiveConfig ec = options.exec;
   // The executive must be able to hold every pop-up the scenario can show it.
   ec.popup_capacity = std::max(ec.popup_capacity, static_cast<int>(scenario.popups.size()));
-  const double dt = ec.idwa.control_period_s;
   const double inflation = options.popup_inflation_m >= 0 ? options.popup_inflation_m : ec.idwa.safety_radius_m;
-
-  FlightRecorder rec(scenario, ec, options.popup_guard_m, options.hold_settle_s);
-  rec.set_plan(plan.cells, plan.runtime_ms, plan.gap_pct, plan.flown, plan.flown_why, plan.optimum_turns);
-  Executive exec(map, ec);
-  exec.set_path(rec.key_node_points());
-  const VehicleState init = rec.take_off_state();
-  // The simulated vehicle: the executive's limits unless the scenario's true_vehicle: differs.
+  // The simulated vehicles: the executives' limits unless the scenario's true_vehicle: differs.
   const Result<VehicleLimits> truth = true_vehicle_limits(scenario, ec.limits);
-  if (!truth) return truth.error();
-  VehicleModel vehicle(*truth, init);
-  const long steps = rec.max_ticks(options.max_time_s);
-  rec.start(init, steps);
-
-  int dropped = 0;
-  for (long k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    // Pop-ups appear at their time (with popup_guard_m, not while the vehicle is that close).
-    rec.popups_due(t, vehicle.state().position_m, [&](int i, const Popup& p) {
-      exec.report_popup(static_cast<std::int32_t>(i), p.center_m, p.radius_m);
-    });
-
-    ExecutiveInputs in;
-    in.now_s = t;
-    in.has_state = true;
-    in.state = vehicle.state();
-    in.state_stamp_s = t;
-    const auto c0 = std::chrono::steady_clock::now();
-    const executive::ExecutiveOutput& out = exec.step(in);
-    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count();
-    rec.cycle(us);
-
-    if (out.replan_requested && dropped < options.drop_replan_requests) {
-      ++dropped;  // lost: no answer
-    } else if (out.replan_requested) {
-      // The mission planner's role, instantly in simulated time: a new path from the cell the
-      // vehicle is in, the known pop-ups closed.
-      const auto seed = options.seed + static_cast<std::uint64_t>(exec.replan_request().id);
-      rec.replan(answer_replan(exec, map, model, scenario.goal, inflation, planner, seed, t));
-    }
-
-    if (rec.decided(t, out.mode, out.subpath)) break;
-    const Vec2 before = vehicle.state().position_m;
-    vehicle.step(out.command, dt);
-    if (rec.flown(t, before, vehicle.state(), {out.subpath, out.mode, out.reason, out.idwa.fallback, us})) break;
+  if (!truth) {
+    f.error = truth.error();
+    return f;
   }
-  return rec.finish({exec.last().mode, exec.replans(), exec.idwa().counters(), exec.counters(), vehicle.clamped_commands(), wall0});
+  f.loop = std::make_unique<FlightLoop>(fleet ? scenario.separation_m : 0.0);
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    const PlanAnswer& pa = plans[i];
+    f.execs.push_back(std::make_unique<InProcessVehicle>(scenario.map, ec, *truth));
+    InProcessVehicle& iv = *f.execs.back();
+    LoopVehicle& v = f.loop->add(std::make_unique<LoopVehicle>(scenario, fleet ? std::optional<std::size_t>(i) : std::nullopt, ec,
+                                                                options.popup_guard_m, options.hold_settle_s, iv.model));
+    v.seed = fleet ? planner::member_seed(options.seed, i) : options.seed;
+    v.rec.set_plan(pa.cells, pa.runtime_ms, pa.gap_pct, pa.flown, pa.flown_why, pa.optimum_turns);
+    if (fleet) iv.exec.set_fleet(v.id, scenario.separation_m);
+    iv.exec.set_path(v.rec.key_node_points());
+  }
+  f.loop->launch(options.max_time_s);
+  InProcessSource source(*f.loop, f.execs, scenario, options, planner, inflation, fleet);
+  f.loop->run(source);
+  return f;
 }
 
 std::string trajectory_csv(const FlightResult& r, const std::optional<GeoOrigin>& origin) {

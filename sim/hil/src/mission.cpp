@@ -1,6 +1,8 @@
 #include "hexnav/hil/mission.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 
 #include "hexnav/common/path.hpp"
 #include "hexnav/dds/config.hpp"
@@ -24,11 +26,14 @@ Mission::Mission(const SimOptions& o, const Scenario& s, const std::string& yaml
       stop_(stop),
       domain_(o.open_domain ? open_domain(o.domain) : std::nullopt),
       topics_(o.domain),
-      rec_(s, c, o.popup_guard_m, flight::FlightOptions{}.hold_settle_s),
       ground_(topics_, o),
       vehicle_(topics_, o, true_limits_or_believed(s, c.limits)),
+      loop_(0.0, [this](const std::string& line) { this->log(line); }),
+      rec_(loop_.add(std::make_unique<flight::LoopVehicle>(s, std::nullopt, c, o.popup_guard_m, flight::FlightOptions{}.hold_settle_s,
+                                                           vehicle_.model()))
+               .rec),
       sensors_(topics_, o.source_id),
-      clock_(topics_, o, rec_.period_s()),
+      clock_(topics_, o, c.idwa.control_period_s),
       ws_(topics_.participant),
       progress_(o.progress) {
   ground_.attach(ws_);
@@ -59,33 +64,6 @@ void Mission::show_progress(double t) {
   const double left = remaining_along(rec_.key_node_points(), vehicle_.state().position_m);
   const double wall = std::chrono::duration<double>(Clock::now() - flying_since_).count();
   progress_.update(progress_text(t, left, route_m_, wall));
-}
-
-bool Mission::fly(double t, const Command& c, bool failsafe) {
-  if (!failsafe) {
-    failsafe_ = false;
-    if (rec_.decided(t, c.mode, c.subpath)) return true;
-    const Vec2 before = vehicle_.state().position_m;
-    vehicle_.fly(c.rates, rec_.period_s());
-    const flight::StepRecord step{c.subpath, c.mode, c.reason, c.fallback, c.cycle_us};
-    return rec_.flown(t, before, vehicle_.state(), step);
-  }
-  // The autopilot's own hold: full braking within the limits, recorded as holding.
-  if (!failsafe_) {
-    failsafe_ = true;
-    held_ = false;
-    failsafe_since_s_ = t;
-    log("t " + std::to_string(t) + " s: no command within the deadline (" + std::to_string(o_.command_deadline_s) +
-        " s): the vehicle brakes to a hold");
-  }
-  const Vec2 before = vehicle_.state().position_m;
-  vehicle_.fly(vehicle_.failsafe_rates(rec_.period_s()), rec_.period_s());
-  if (!held_ && vehicle_.state().v_mps <= vehicle_.limits().v_min_mps + 1e-6) {
-    held_ = true;
-    brake_s_.push_back(t + rec_.period_s() - failsafe_since_s_);
-  }
-  const flight::StepRecord step{c.subpath, executive::Mode::holding, executive::Reason::none, false, 0.0};
-  return rec_.flown(t, before, vehicle_.state(), step);
 }
 
 SimOutcome Mission::startup() {
@@ -161,7 +139,7 @@ DdsStats Mission::stats(const ClockRun& run) const {
   d.failsafe_events = run.failsafe_events;
   d.failsafe_ticks = run.failsafe_ticks;
   d.failsafe_engage_ms = run.failsafe_engage_ms;
-  d.failsafe_brake_s = brake_s_;
+  d.failsafe_brake_s = run.failsafe_brake_s;
   const ExecutiveReport& e = ground_.executive();
   d.have_status = e.have_status;
   d.exec_sync_timeouts = e.sync_timeouts;
@@ -182,19 +160,19 @@ SimOutcome Mission::run() {
     out.dds = stats({});
     return out;
   }
-  const VehicleState init = rec_.take_off_state();
-  vehicle_.take_off(init);
-  const long steps = rec_.max_ticks(o_.max_time_s);
-  rec_.start(init, steps);
+  flight::LoopVehicle& v = *loop_.vehicles().front();
+  v.seed = o_.seed;
+  const VehicleState init = loop_.launch(o_.max_time_s).front();
   route_m_ = remaining_along(rec_.key_node_points(), init.position_m);
   flying_since_ = Clock::now();
-  const ClockOptions co{rec_.period_s(), steps, o_.speed, o_.step_timeout_s, o_.plan_timeout_s, o_.command_deadline_s};
-  // The clock loops' lines go through log(), which clears the progress line first.
+  ClockOptions co{o_.speed, o_.step_timeout_s, o_.plan_timeout_s, o_.command_deadline_s};
+  co.lost_after_s = std::min(o_.step_timeout_s, 3.0 * o_.command_deadline_s);
+  // The clocks' lines go through log(), which clears the progress line first.
   const Log clock_log = [this](const std::string& line) { log(line); };
-  const ClockRun run = o_.mode == ClockMode::lockstep ? run_lockstep(*this, co, clock_log, stop_) : run_realtime(*this, co, stop_);
+  const ClockRun run = o_.mode == ClockMode::lockstep ? run_lockstep(loop_, *this, co, clock_log, stop_) : run_realtime(loop_, *this, co, stop_);
   progress_.clear();
-  const std::string early_end = run.interrupted ? "interrupted" : run.early_end;
-  if (!early_end.empty()) rec_.end(early_end);
+  const std::string early_end = loop_.early_end();
+  loop_.close();
   finish_dds();
   take();
 

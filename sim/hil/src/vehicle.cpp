@@ -48,11 +48,6 @@ Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& l
   if (o.ros2_names) ros2_states_.enable(t.participant, profile::vehicle_state());
 }
 
-VelocityCommand Vehicle::failsafe_rates(double dt) const {
-  const DynamicWindow w = dynamic_window(model_.limits(), model_.state(), dt);
-  return {w.v_lo, std::clamp(0.0, w.omega_lo, w.omega_hi)};
-}
-
 bool Vehicle::deadline_missed() {
   dds_requested_deadline_missed_status_t st{};
   return dds_get_requested_deadline_missed_status(commands_.handle(), &st) == DDS_RETCODE_OK && st.total_count_change > 0;

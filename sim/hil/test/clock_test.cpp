@@ -1,6 +1,7 @@
-// The clock loops (clock.hpp) over a scripted flight, no DDS: which ticks are published, which
-// command flies which period, what waits for what, and how each loop ends. The script plays the
-// executive and the planner: things "arrive" on take(), counted in takes, never in wall time.
+// The clocks (clock.hpp) over a scripted flight, no DDS: which ticks are published, which
+// command flies which period, what waits for what, and how each ends. The script plays the
+// executives and the planner: things "arrive" on take(), counted in takes, never in wall time.
+// The flight loop (sim/flight loop.hpp) is the real one, over terrain-20's vehicle(s).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "hexnav/hil/clock.hpp"
+#include "library.hpp"
 
 using namespace hexnav;
 using namespace hexnav::hil;
@@ -42,7 +44,7 @@ class ScriptedFlight final : public ClockedFlight {
   // Replan request id -> takes after which its answer (and the request) have come.
   std::map<std::uint32_t, int> answer_after;
   std::map<std::uint32_t, int> request_after;
-  // Ends the flight (fly returns true) from this tick's command on.
+  // The command says arrived from this tick on (the loop ends the flight there, before moving).
   long decided_at = -1;
   // Called from publish_tick (e.g. to set stop).
   std::function<void(long)> on_publish;
@@ -60,19 +62,23 @@ class ScriptedFlight final : public ClockedFlight {
     const auto l = lost.find(awaited_);
     const bool still_lost = l != lost.end() && resends_of(awaited_) < l->second;
     if (awaited_ >= 0 && !tick_cmd_ && skip.count(awaited_) == 0 && answered_tick_ != awaited_ && !still_lost) {
-      tick_cmd_ = command(awaited_);
+      tick_cmd_ = decide(command(awaited_));
       answered_tick_ = awaited_;
     }
-    if (realtime && !published.empty()) newest_ = command(published.back());
+    if (realtime && !published.empty()) newest_ = decide(command(published.back()));
+  }
+  Command decide(Command c) const {
+    if (decided_at >= 0 && static_cast<long>(c.tick) >= decided_at && c.seq != 0) c.mode = Mode::arrived;
+    return c;
   }
   // Nothing arrives by itself: a WaitSet wait that times out (kept short, the script counts takes).
   void wait_data(std::chrono::nanoseconds max) override { std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(max, std::chrono::milliseconds(1))); }
-  void expect_tick(long k) override {
+  void expect_tick(std::size_t, long k) override {
     awaited_ = k;
     tick_cmd_.reset();
   }
-  const std::optional<Command>& tick_command() const override { return tick_cmd_; }
-  const std::optional<Command>& newest_command() const override { return newest_; }
+  const std::optional<Command>& tick_command(std::size_t) const override { return tick_cmd_; }
+  const std::optional<Command>& newest_command(std::size_t) const override { return newest_; }
   void publish_tick(long k, double t) override {
     published.push_back(k);
     published_t.push_back(t);
@@ -81,24 +87,22 @@ class ScriptedFlight final : public ClockedFlight {
   void resend_tick() override { resent.push_back(published.back()); }
   int resends_of(long k) const { return static_cast<int>(std::count(resent.begin(), resent.end(), k)); }
   std::vector<long> resent;  // the tick sent again, each time
-  bool answered(std::uint32_t id) const override {
+  bool answered(std::size_t, std::uint32_t id) const override {
     const auto a = answer_after.find(id);
     return a != answer_after.end() && takes >= a->second;
   }
-  bool request_seen(std::uint32_t id) const override {
+  bool request_seen(std::size_t, std::uint32_t id) const override {
     const auto a = request_after.find(id);
     return a != request_after.end() && takes >= a->second;
   }
-  void record_replan(std::uint32_t id, double t) override {
+  void record_replan(std::size_t, std::uint32_t id, double t) override {
     replans.emplace_back(id, t);
     published_at_replan.push_back(published.size());
   }
-  void command_taken(const Command& c) override { cycles.push_back(c.cycle_us); }
-  bool fly(double t, const Command& c, bool failsafe) override {
-    if (decided_at >= 0 && static_cast<long>(c.tick) >= decided_at && c.seq != 0) return true;
+  void flying(std::size_t, double t, const Command& c, bool failsafe) override {
     failsafes += failsafe ? 1 : 0;
+    if (!failsafe) cycles.push_back(c.cycle_us);
     flown.push_back({t, c});
-    return false;
   }
 
   bool realtime = false;
@@ -111,13 +115,40 @@ class ScriptedFlight final : public ClockedFlight {
   std::optional<Command> newest_;
 };
 
-ClockOptions lockstep_options(long steps) {
-  ClockOptions o;
-  o.dt_s = 0.1;
-  o.steps = steps;
+// The clock's options and the loop's time limit in ticks.
+struct Opts : ClockOptions {
+  long steps = 0;
+};
+
+Opts lockstep_options(long steps) {
+  Opts o;
   o.step_timeout_s = 0.05;
   o.plan_timeout_s = 5.0;
+  o.steps = steps;
   return o;
+}
+
+// The loop the clocks fly: terrain-20's one vehicle (0.1 s periods), `steps` ticks of time limit.
+struct Loop {
+  explicit Loop(long steps) : scenario(hexnav::test::load("terrain-20")) {
+    config = *executive::ExecutiveConfig::from_overrides(scenario.uav, scenario.source);
+    loop.add(std::make_unique<flight::LoopVehicle>(scenario, std::nullopt, config, 0.0, 10.0, model));
+    loop.vehicles().front()->rec.set_plan({scenario.start, scenario.goal}, 0.0);
+    loop.launch((static_cast<double>(steps) - 0.5) * 0.1);
+  }
+  Scenario scenario;
+  executive::ExecutiveConfig config;
+  VehicleModel model{VehicleLimits{}};
+  flight::FlightLoop loop;
+};
+
+ClockRun run_lockstep(ScriptedFlight& f, const Opts& o, const Log& log, const std::atomic<bool>* stop) {
+  Loop l(o.steps);
+  return hexnav::hil::run_lockstep(l.loop, f, o, log, stop);
+}
+ClockRun run_realtime(ScriptedFlight& f, const Opts& o, const std::atomic<bool>* stop) {
+  Loop l(o.steps);
+  return hexnav::hil::run_realtime(l.loop, f, o, stop);
 }
 
 }  // namespace
@@ -215,7 +246,7 @@ TEST_CASE("lockstep clock: no answer to a replan within the plan timeout ends th
     c.replan_request_id = k >= 1 ? 1 : 0;
     return c;
   };
-  ClockOptions o = lockstep_options(10);
+  Opts o = lockstep_options(10);
   o.plan_timeout_s = 0.05;
   const ClockRun run = run_lockstep(f, o, {}, nullptr);
   CHECK_THAT(run.early_end, Catch::StartsWith("planner not responding (no answer to replan request 1 within"));
@@ -250,7 +281,7 @@ TEST_CASE("lockstep clock: stop ends it as interrupted, and the command's decisi
 TEST_CASE("real-time clock: period k - 1 flown with the newest command at release k, then tick k published", "[hil][clock]") {
   ScriptedFlight f;
   f.realtime = true;
-  ClockOptions o = lockstep_options(5);
+  Opts o = lockstep_options(5);
   o.speed = 1000.0;  // 0.1 ms periods
   o.step_timeout_s = 5.0;
   const ClockRun run = run_realtime(f, o, nullptr);
@@ -277,7 +308,7 @@ TEST_CASE("real-time clock: no new command for the step timeout ends it, executi
     c.mode = Mode::following;
     return c;
   };
-  ClockOptions o = lockstep_options(1'000'000);
+  Opts o = lockstep_options(1'000'000);
   o.speed = 100.0;  // 1 ms periods
   o.step_timeout_s = 0.03;
   const ClockRun run = run_realtime(f, o, nullptr);
@@ -299,7 +330,7 @@ TEST_CASE("real-time clock: replan answers recorded in request order as they com
     return c;
   };
   f.answer_after = {{2, 3}, {1, 5}};  // 2 overtakes 1; 3 never answered
-  ClockOptions o = lockstep_options(8);
+  Opts o = lockstep_options(8);
   o.speed = 1000.0;
   o.step_timeout_s = 5.0;
   const ClockRun run = run_realtime(f, o, nullptr);
@@ -322,7 +353,7 @@ TEST_CASE("real-time clock: stop ends it as interrupted", "[hil][clock]") {
   f.on_publish = [&](long k) {
     if (k == 2) stop = true;
   };
-  ClockOptions o = lockstep_options(100);
+  Opts o = lockstep_options(100);
   o.speed = 1000.0;
   const ClockRun run = run_realtime(f, o, &stop);
   CHECK(run.interrupted);
@@ -333,7 +364,7 @@ TEST_CASE("real-time clock: stop ends it as interrupted", "[hil][clock]") {
 TEST_CASE("lockstep clock: an overdue answer makes the clock send the same tick again until it comes, never a new one", "[hil][clock]") {
   ScriptedFlight f;
   f.lost = {{1, 1}, {3, 4}};  // tick 1 answered after one resend, tick 3 after four
-  ClockOptions o = lockstep_options(5);
+  Opts o = lockstep_options(5);
   o.step_timeout_s = 5.0;  // the resends, not the timeout, bring the answers
   const ClockRun run = run_lockstep(f, o, {}, nullptr);
   CHECK(f.published == std::vector<long>{0, 1, 2, 3, 4});  // each tick written once as new
@@ -347,7 +378,7 @@ TEST_CASE("lockstep clock: an overdue answer makes the clock send the same tick 
 TEST_CASE("lockstep clock: an answer that never comes is sent again at growing gaps, then times out", "[hil][clock]") {
   ScriptedFlight f;
   f.skip = {0, 1, 2};
-  ClockOptions o = lockstep_options(5);
+  Opts o = lockstep_options(5);
   o.step_timeout_s = 0.2;
   o.resend_first_s = 0.001;
   o.resend_max_s = 0.02;  // a longer cap than the default, to see the doubling

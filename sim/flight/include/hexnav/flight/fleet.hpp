@@ -14,6 +14,7 @@
 #include "hexnav/common/result.hpp"
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/flight/flight.hpp"
+#include "hexnav/flight/loop.hpp"
 #include "hexnav/mission_planner/fleet.hpp"
 
 namespace hexnav::flight {
@@ -25,14 +26,6 @@ struct FleetVehicleResult {
   int shared_cells = 0;    // cells of its plan shared with earlier vehicles at similar times
   std::uint64_t give_ways = 0;  // standoffs it gave way in (docs/executive.md#giving-way)
   FlightResult flight;     // times from its launch (t = 0 at take-off)
-};
-
-// Where two vehicles came closest (mission time).
-struct ClosestApproach {
-  int a = 0, b = 0;  // vehicle ids, a < b in scenario order
-  double t_s = 0.0;
-  double distance_m = std::numeric_limits<double>::infinity();
-  Vec2 a_m, b_m;
 };
 
 struct FleetResult {
@@ -52,7 +45,8 @@ struct FleetResult {
 // The other vehicles' states an executive sees, as the flight's loop hands them (the executive's
 // adapter does the same from the VehicleState topic over DDS).
 struct FleetTruth {
-  // Closest approach of two straight segments flown over one period (a0->a1, b0->b1).
+  // Closest approach of two straight segments flown over one period (a0->a1, b0->b1)
+  // (flight::closest_approach, the loop's).
   static double closest_approach(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1, double* u_out = nullptr);
 };
 
@@ -61,6 +55,9 @@ struct FleetTruth {
 // the sky from its launch until it arrives, aborts or ends (then it has left). An Error when the
 // options do not validate or a vehicle's plan finds no path.
 Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& options, const Planner& planner);
+
+// The fleet's truth as the loop kept it: separation, closest approaches, mission time.
+void fill_truth(FleetResult& fr, const FlightLoop& loop);
 
 // The fleet's DIR/summary.json (docs/cli.md#fleets).
 std::string fleet_summary_json(const Scenario& scenario, const FleetResult& r, std::uint64_t seed,

@@ -1,22 +1,27 @@
 #pragma once
 
-// The simulator's clock loops (docs/hil-sim.md#the-lockstep-clock-default and
-// #the-real-time-clock---realtime). Plain C++, no DDS: the loops drive a ClockedFlight (the
-// mission implements it over the roles and the recorder; the tests over a script), so what a
-// tick does is the mission's and when, and how long to wait, is the clock's.
+// The simulator's clocks (docs/hil-sim.md#the-lockstep-clock-default and
+// #the-real-time-clock---realtime): the two DDS uses of the one flight loop (sim/flight
+// loop.hpp), as its CommandSources. Plain C++, no DDS: they drive a ClockedFlight (the mission
+// and the fleet mission implement it over the roles; the tests over a script), so what a tick
+// publishes is the mission's, and when, and how long to wait, is the clock's. One vehicle or N.
 //
-//   lockstep   tick k: publish it, wait for its command (step timeout: fly the previous one
-//              again, three in a row end the mission), wait for the answer to every new replan
-//              request (simulated time stands still), then fly the period. The hand-over is the
-//              application's, keyed by tick: while the command is overdue the tick is sent again
-//              (resend_tick: the same samples), 0.5 ms after the write (or 3 times the recent
-//              answer latency, a fleet's), then at doubling gaps up to 2 ms; it never waits on
-//              DDS's repair timing (docs/dds.md#lockstep).
+//   lockstep   tick k: publish it, wait for every airborne vehicle's command of it, then for the
+//              answer to every new replan request (simulated time stands still); the loop flies
+//              the period. The hand-over is the application's, keyed by tick: while a command is
+//              overdue the tick is sent again (resend_tick: the same samples), 0.5 ms after the
+//              write (or 3 times the recent answer latency, a fleet's), then at doubling gaps up
+//              to 2 ms; it never waits on DDS's repair timing (docs/dds.md#lockstep).
+//              A vehicle whose command is still missing lost_after_s after the write while
+//              another vehicle's came: its executive is lost, its fail-safe flies it to a hold,
+//              and it is waited for no more until its commands return (a dead executive in a
+//              fleet). No vehicle's command within step_timeout_s: a step timeout, the previous
+//              command flies again, three in a row end the mission.
 //   real time  its own absolute deadlines, dt / speed apart (hexnav_rt's PeriodicDeadline, catch
-//              up: the simulated world keeps pace with the wall): at release k >= 1 fly the
-//              period k - 1 with the newest command, then publish tick k; waits for nothing.
-//              No new command for the command deadline: the vehicle's fail-safe flies the
-//              period (brakes to a hold) until commands return.
+//              up: the simulated world keeps pace with the wall): tick k is published at release
+//              k, its period flown at release k + 1 with each vehicle's newest command; waits for
+//              nothing. No new command for the command deadline (or the reader's DDS deadline
+//              missed): that vehicle's fail-safe flies the period until commands return.
 //
 // Both run on the caller's thread (the mission's one thread) until the flight ends.
 
@@ -29,6 +34,7 @@
 #include <vector>
 
 #include "hexnav/executive/executive.hpp"
+#include "hexnav/flight/loop.hpp"
 #include "hexnav/hil/command.hpp"
 #include "hexnav/hil/options.hpp"
 #include "hexnav/rt/percentiles.hpp"
@@ -39,7 +45,7 @@ namespace hexnav::hil {
 using rt::Percentiles;
 using rt::percentiles;
 
-// What the clock loops ask of the mission.
+// What the clocks ask of the mission, vehicle i being the flight loop's vehicle i.
 class ClockedFlight {
  public:
   virtual ~ClockedFlight() = default;
@@ -47,29 +53,27 @@ class ClockedFlight {
   virtual void take() = 0;
   // Blocks until something arrives or `max` has passed.
   virtual void wait_data(std::chrono::nanoseconds max) = 0;
-  // Lockstep: the command of tick k is awaited (-1: none).
-  virtual void expect_tick(long k) = 0;
-  // Lockstep: the command of the tick awaited, once it came.
-  virtual const std::optional<Command>& tick_command() const = 0;
-  // Real time: the newest command that came.
-  virtual const std::optional<Command>& newest_command() const = 0;
-  // Tick k at mission time t: the pop-ups due, the vehicle's state, the SimClock.
+  // Tick k at mission time t for every airborne vehicle: the pop-ups due, the states, the clocks.
   virtual void publish_tick(long k, double t) = 0;
-  // Lockstep: the tick last published, again, unchanged (its answer is overdue).
+  // Lockstep: the tick last published, again, unchanged (an answer is overdue).
   virtual void resend_tick() = 0;
-  // The planner's answer to replan request `id`, and the request itself, have come.
-  virtual bool answered(std::uint32_t id) const = 0;
-  virtual bool request_seen(std::uint32_t id) const = 0;
-  // Records replan request `id`, first carried by the command flown from mission time t.
-  virtual void record_replan(std::uint32_t id, double t) = 0;
-  // A new command is flown from now on (its cycle time goes into the record).
-  virtual void command_taken(const Command& c) = 0;
-  // Flies the period [t, t + dt] with c; true when the flight is over (arrived, aborted, a
-  // terminal hold): the vehicle does not move when the command's mode already decided it.
-  // failsafe: the command is lost (real time, past the deadline): the vehicle brakes to a hold.
-  virtual bool fly(double t, const Command& c, bool failsafe) = 0;
-  // Real time: the vehicle reader's DDS deadline expired since the last call.
-  virtual bool deadline_missed() { return false; }
+  // Lockstep: vehicle i's command of its tick `local` is awaited (-1: none).
+  virtual void expect_tick(std::size_t i, long local) = 0;
+  // Lockstep: the command of the tick awaited, once it came.
+  virtual const std::optional<Command>& tick_command(std::size_t i) const = 0;
+  // Real time: the newest command that came.
+  virtual const std::optional<Command>& newest_command(std::size_t i) const = 0;
+  // The planner's answer to vehicle i's replan request `id`, and the request itself, have come.
+  virtual bool answered(std::size_t i, std::uint32_t id) const = 0;
+  virtual bool request_seen(std::size_t i, std::uint32_t id) const = 0;
+  // Records vehicle i's replan request `id`, first carried by the command flown from its time t.
+  virtual void record_replan(std::size_t i, std::uint32_t id, double t) = 0;
+  // Real time: vehicle i's reader's DDS deadline expired since the last call.
+  virtual bool deadline_missed(std::size_t) { return false; }
+  // Vehicle i has left the sky (a fleet's: its state instance disposed).
+  virtual void landed(std::size_t) {}
+  // Vehicle i flies the period from mission time t with c, or the fail-safe's hold (the tests' view).
+  virtual void flying(std::size_t, double, const Command&, bool) {}
 };
 
 // Takes until done() holds, the deadline passes or `stop` is set, waiting for data at most
@@ -90,12 +94,11 @@ bool wait_for(ClockedFlight& f, const std::atomic<bool>* stop, std::chrono::stea
 }
 
 struct ClockOptions {
-  double dt_s = 0.1;             // the control period (simulated)
-  long steps = 0;                // the time limit in ticks
   double speed = 1.0;            // real time: simulated seconds per wall second
   double step_timeout_s = 5.0;   // wall: lockstep wait per tick; real time: longest without a new command
   double plan_timeout_s = 120.0; // wall: lockstep wait for a replan answer
   double command_deadline_s = 0.3; // real time, simulated: no new command this long engages the fail-safe
+  double lost_after_s = 0.9;       // wall: lockstep, a vehicle's command missing this long while another's came: lost
   double resend_first_s = 0.0005;  // wall: lockstep, an unanswered tick is sent again at least this long after it was
   double resend_max_s = 0.002;     // wall: ... and again at gaps doubling up to this
 };
@@ -144,12 +147,13 @@ bool wait_resending(WaitUntil wait_until, const std::atomic<bool>* stop, ResendP
   }
 }
 
-// What a clock loop did (summary.json "dds" and the record's counters).
+// What a clock did (summary.json "dds" and the record's counters), summed over the vehicles.
 struct ClockRun {
   long commands = 0;                  // commands flown (lockstep: with the tick's number)
   long fallbacks = 0;                 // of them flagged fallback
-  Percentiles latency_us;             // lockstep: tick written -> its command taken
-  long step_timeouts = 0;
+  long ticks = 0;                     // ticks published
+  Percentiles latency_us;             // lockstep: tick written -> its commands taken
+  long step_timeouts = 0;             // lockstep: ticks whose commands did not come; vehicles lost
   long resends = 0;                   // lockstep: ticks sent again while their answer was overdue
   long plan_waits = 0;
   double plan_wait_ms = 0.0;
@@ -157,16 +161,20 @@ struct ClockRun {
   Percentiles work_us;                // real time: wake-up -> end of the tick's work
   long overruns = 0;                  // real time: work ended past the next deadline
   std::uint32_t replans = 0;          // the highest replan_request_id flown
-  // Real time: the command-loss fail-safe (docs/hil-sim.md#command-loss-fail-safe).
+  // The command-loss fail-safe (docs/hil-sim.md#command-loss-fail-safe).
   long failsafe_events = 0;           // times it engaged
   long failsafe_ticks = 0;            // periods flown by it
   std::vector<double> failsafe_engage_ms;  // per event: wall ms from the last new command to engaging
-  executive::Mode end_mode = executive::Mode::idle;
+  std::vector<double> failsafe_brake_s;    // per event reaching it: simulated s from braking to the hold speed
+  executive::Mode end_mode = executive::Mode::idle;  // vehicle 0's last command's
   bool interrupted = false;           // `stop` was set
-  std::string early_end;              // why the loop ended the flight itself ("" if it did not)
+  std::string early_end;              // why the clock ended the flight itself ("" if it did not)
 };
 
-ClockRun run_lockstep(ClockedFlight& flight, const ClockOptions& options, const Log& log, const std::atomic<bool>* stop);
-ClockRun run_realtime(ClockedFlight& flight, const ClockOptions& options, const std::atomic<bool>* stop);
+// Flies the loop (launched: FlightLoop::launch) to its end over f. The loop's early_end() and
+// every vehicle's counters are set; run.early_end says the same ("" when interrupted).
+ClockRun run_lockstep(flight::FlightLoop& loop, ClockedFlight& flight, const ClockOptions& options, const Log& log,
+                      const std::atomic<bool>* stop);
+ClockRun run_realtime(flight::FlightLoop& loop, ClockedFlight& flight, const ClockOptions& options, const std::atomic<bool>* stop);
 
 }  // namespace hexnav::hil

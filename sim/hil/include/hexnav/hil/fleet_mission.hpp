@@ -8,13 +8,16 @@
 // role for the pop-ups (one ThreatReport per threat, seen by every executive); the fleet's truth
 // (separation) as `hexnav fly` keeps it.
 //
-// Lockstep: at tick k every airborne vehicle's state is written, and every executive's reader has
-// acknowledged it, before any vehicle's clock of tick k goes out; then the simulator waits for
-// every airborne vehicle's command of the tick, waits for the planner's answer to any replan
-// request among them, and flies them all: what hexnav fly's fleet loop does (sim/flight/fleet.hpp),
-// so the trajectories are the same. A vehicle that leaves the sky (arrived, aborted, its time up)
-// has its state instance disposed. Real time: every vehicle flies the newest command of its
-// executive at the simulator's own period, with the command-loss fail-safe per vehicle.
+// The flight is the one flight loop's (sim/flight loop.hpp) with N vehicles, as `hexnav fly`'s
+// fleet flies it, its commands from the clock (clock.hpp) over this mission's ClockedFlight.
+// Lockstep: at tick k every airborne vehicle's state is written, then its clock naming the states
+// of the others in the sky; the clock waits for every airborne vehicle's command of the tick and
+// for the planner's answer to any replan request among them, and the loop flies them all, so the
+// trajectories are hexnav fly's. A vehicle whose executive is lost (its command missing while the
+// others' came) flies its fail-safe hold and the others fly on. A vehicle that leaves the sky
+// (arrived, aborted, its time up) has its state instance disposed. Real time: every vehicle flies
+// the newest command of its executive at the simulator's own period, with the command-loss
+// fail-safe per vehicle.
 
 #include <atomic>
 #include <optional>

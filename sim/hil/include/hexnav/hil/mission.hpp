@@ -4,10 +4,10 @@
 //   GroundStation   MissionRequest out; GlobalPath, ReplanRequest, ExecutiveStatus in
 //   Vehicle         VelocityCommand in -> VehicleModel -> VehicleState out
 //   Sensors         pop-ups (the recorder's PopupSchedule) as ThreatReport, disposed at the end
-//   SimClockWriter  SimClock out; the loops that pace it are clock.hpp's
-//   FlightRecorder  the truth record, shared with `hexnav fly` (sim/flight)
-// Start-up (send the mission, wait for the initial plan and for the executive), the clock loop,
-// the end (disposals, SIM_FINISHED, acknowledgements) and the outcome. Everything runs on the
+//   SimClockWriter  SimClock out; the clocks that pace it are clock.hpp's
+//   FlightLoop      the one flight loop of one vehicle, with its truth record (sim/flight)
+// Start-up (send the mission, wait for the initial plan and for the executive), the clock, the
+// end (disposals, SIM_FINISHED, acknowledgements) and the outcome. Everything runs on the
 // caller's thread; run() once.
 
 #include <atomic>
@@ -15,6 +15,7 @@
 #include <string>
 
 #include "hexnav/dds/endpoint.hpp"
+#include "hexnav/flight/loop.hpp"
 #include "hexnav/flight/recorder.hpp"
 #include "hexnav/hil/clock.hpp"
 #include "hexnav/hil/ground_station.hpp"
@@ -37,20 +38,18 @@ class Mission final : private ClockedFlight {
   SimOutcome run();
 
  private:
-  // ClockedFlight: what the clock loops call.
+  // ClockedFlight: what the clocks call (vehicle 0, the only one).
   void take() override;
   void wait_data(std::chrono::nanoseconds max) override;
-  void expect_tick(long k) override { vehicle_.expect_tick(k); }
-  const std::optional<Command>& tick_command() const override { return vehicle_.tick_command(); }
-  const std::optional<Command>& newest_command() const override { return vehicle_.newest_command(); }
+  void expect_tick(std::size_t, long k) override { vehicle_.expect_tick(k); }
+  const std::optional<Command>& tick_command(std::size_t) const override { return vehicle_.tick_command(); }
+  const std::optional<Command>& newest_command(std::size_t) const override { return vehicle_.newest_command(); }
   void publish_tick(long k, double t) override;
   void resend_tick() override;
-  bool answered(std::uint32_t id) const override { return ground_.answered(id); }
-  bool request_seen(std::uint32_t id) const override { return ground_.request(id) != nullptr; }
-  void record_replan(std::uint32_t id, double t) override { rec_.replan(ground_.replan_event(id, t, scenario_.map)); }
-  void command_taken(const Command& c) override { rec_.cycle(c.cycle_us); }
-  bool fly(double t, const Command& c, bool failsafe) override;
-  bool deadline_missed() override { return vehicle_.deadline_missed(); }
+  bool answered(std::size_t, std::uint32_t id) const override { return ground_.answered(id); }
+  bool request_seen(std::size_t, std::uint32_t id) const override { return ground_.request(id) != nullptr; }
+  void record_replan(std::size_t, std::uint32_t id, double t) override { rec_.replan(ground_.replan_event(id, t, scenario_.map)); }
+  bool deadline_missed(std::size_t) override { return vehicle_.deadline_missed(); }
 
   bool stopped() const { return stop_ != nullptr && stop_->load(); }
   void log(const std::string& line) const {
@@ -75,18 +74,13 @@ class Mission final : private ClockedFlight {
 
   std::optional<dds::Domain> domain_;
   SimTopics topics_;
-  flight::FlightRecorder rec_;
   GroundStation ground_;
   Vehicle vehicle_;
+  flight::FlightLoop loop_;
+  flight::FlightRecorder& rec_;  // the loop's one vehicle's
   Sensors sensors_;
   SimClockWriter clock_;
   dds::WaitSet ws_;
-  // The command-loss fail-safe's record: when the current hold began, whether the vehicle is
-  // down to its hold speed yet, and per event the simulated time that took.
-  bool failsafe_ = false;
-  bool held_ = false;
-  double failsafe_since_s_ = 0.0;
-  std::vector<double> brake_s_;
   // --progress (progress.hpp): the line, the route's length at take-off, the wall time then.
   mutable ProgressLine progress_;
   double route_m_ = 0.0;

@@ -64,11 +64,13 @@ class Vehicle {
   // disposed, so the other vehicles' executives no longer keep their separation from it.
   void land();
   const VehicleState& state() const { return model_.state(); }
+  // The simulated vehicle the flight loop flies (sim/flight loop.hpp).
+  VehicleModel& model() { return model_; }
   // Flies the rates for dt (clamped into the dynamic window by the model).
   void fly(const VelocityCommand& rates, double dt) { model_.step(rates, dt); }
-  // The command-loss fail-safe's rates for the next dt: the lowest speed of the dynamic window
-  // (full braking down to v_min) and the turn rate nearest to straight, from the state flown.
-  VelocityCommand failsafe_rates(double dt) const;
+  // The command-loss fail-safe's rates for the next dt (flight::failsafe_rates: the lowest speed
+  // of the dynamic window and the turn rate nearest to straight, from the state flown).
+  VelocityCommand failsafe_rates(double dt) const { return flight::failsafe_rates(model_, dt); }
   const VehicleLimits& limits() const { return model_.limits(); }
   // Real time: the reader's requested deadline expired since the last call (DDS deadline QoS).
   bool deadline_missed();
