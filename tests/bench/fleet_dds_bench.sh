@@ -2,8 +2,10 @@
 # Fleet lockstep wall time over DDS against hexnav fly (docs/hil-sim.md#benchmarks-fleets).
 # Prints numbers; asserts nothing.
 #
-#   tests/bench/fleet_dds_bench.sh [--bin DIR] [--runs N] [--config builtin|plain] [SCENARIO ...]
+#   tests/bench/fleet_dds_bench.sh [--bin DIR] [--before DIR] [--runs N] [--config builtin|plain] [SCENARIO ...]
 #
+# --before DIR: another build's bin/ (e.g. main's), whose `hexnav mission` runs in every round too,
+# right after this build's, so that before and after share the run's load.
 # --config: deploy/cyclonedds-loopback.xml (builtin, the default) or tests/dds/cyclonedds-plain.xml
 # (plain: a user's loopback config with Cyclone's own timing).
 #
@@ -16,9 +18,11 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 bin=$here/build/release/bin
 runs=3
+before=
 while [[ $# -gt 0 ]]; do
   case $1 in
     --bin) bin=${2:?}; shift 2 ;;
+    --before) before=${2:?}; shift 2 ;;
     --runs) runs=${2:?}; shift 2 ;;
     --config)
       case ${2:?} in
@@ -56,8 +60,12 @@ for name in "${scenarios[@]}"; do
       cmp -s "$d/trajectory.csv" "$work/mission-$r/$(basename "$d")/trajectory.csv" || same=DIFFER
     done
     lat=$(json "$work/mission-$r/summary.json" "'%.1f %.1f %d %d' % (d['dds']['latency_us']['p50'], d['dds']['latency_us']['p99'], d['dds']['ticks'], len(d['vehicles']))" 2>/dev/null || echo "nan nan 0 0")
-    echo "$fly_ms $mission_ms $same $lat" >>"$work/rows"
-    echo "  run $r: hexnav fly $fly_ms ms, hexnav mission $mission_ms ms, trajectories $same, tick latency p50/p99 $(echo "$lat" | awk '{print $1 " / " $2}') us over $(echo "$lat" | awk '{print $3}') ticks"
+    before_ms=0
+    if [[ -n $before ]]; then
+      before_ms=$(ms_of "$before/hexnav" mission "$scen" --seed 1 --out "$work/before-$r" --domain $((110 + r)))
+    fi
+    echo "$fly_ms $mission_ms $same $lat $before_ms" >>"$work/rows"
+    echo "  run $r: hexnav fly $fly_ms ms, hexnav mission $mission_ms ms${before:+ (before: $before_ms ms)}, trajectories $same, tick latency p50/p99 $(echo "$lat" | awk '{print $1 " / " $2}') us over $(echo "$lat" | awk '{print $3}') ticks"
   done
   python3 - "$work/rows" <<'PY'
 import statistics, sys
@@ -69,6 +77,10 @@ v = rows[0][6]
 print(f"  {v} vehicles: hexnav fly median {statistics.median(fly):.0f} ms ({min(fly):.0f}-{max(fly):.0f}), "
       f"hexnav mission median {statistics.median(mis):.0f} ms ({min(mis):.0f}-{max(mis):.0f}), "
       f"ratio of medians {statistics.median(mis) / statistics.median(fly):.2f}x; trajectories identical in {same} of {len(rows)}")
+bef = [float(r[7]) for r in rows if len(r) > 7 and float(r[7]) > 0]
+if bef:
+    print(f"  before: hexnav mission median {statistics.median(bef):.0f} ms ({min(bef):.0f}-{max(bef):.0f}), "
+          f"ratio of medians {statistics.median(bef) / statistics.median(fly):.2f}x")
 PY
 done
 echo "(load average: $(cut -d' ' -f1-3 /proc/loadavg))"
