@@ -29,6 +29,8 @@ hexnav_add_test(NAME common_tests
     test/cost_test.cpp
     test/path_test.cpp
     test/scenario_test.cpp
+    test/scenario_rules_test.cpp
+    test/scenario_fleet_test.cpp
     test/vehicle_test.cpp
     test/param_table_test.cpp
     test/stop_signals_test.cpp
