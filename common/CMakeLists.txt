@@ -47,7 +47,7 @@ add_library(hexnav_threat_field src/threat_field.cpp)
 target_link_libraries(hexnav_threat_field PUBLIC hexnav_common hexnav_options PRIVATE fcl)
 
 hexnav_add_test(NAME threat_field_tests
-  SOURCES test/threat_field_test.cpp
+  SOURCES test/threat_field_test.cpp test/threat_field_brute_test.cpp
   LIBS hexnav_threat_field
   LABELS unit)
 
