@@ -3,6 +3,8 @@ hexnav_add_test(NAME system_tests
   SOURCES
     scenario_library_test.cpp
     cli_test.cpp
+    cli_fly_test.cpp
+    cli_experiment_test.cpp
     architecture_test.cpp
   LIBS hexnav_mission_planner_core hexnav_scengen
   LABELS process)

@@ -11,18 +11,9 @@
 #include "hexnav/common/path.hpp"
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/mission_planner/exact.hpp"
+#include "cli_test_support.hpp"
 #include "process.hpp"
 
-// Shared with cli_test.cpp (same executable), where they are defined.
-namespace hexnav::test {
-struct ProcessResult {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-ProcessResult run_hexnav(const std::vector<std::string>& args);
-std::filesystem::path source_dir();
-}  // namespace hexnav::test
 
 namespace {
 
