@@ -31,7 +31,7 @@ endforeach()
 
 # DDS Security (docs/security.md): secured mission, intruders, refused credentials.
 hexnav_add_test(NAME dds_security_tests
-  SOURCES security_dds_test.cpp
+  SOURCES security_dds_test.cpp security_separation_dds_test.cpp
   LIBS hexnav_dds hexnav_bridge_dds nlohmann_json::nlohmann_json
   LABELS dds process)
 add_dependencies(dds_security_tests hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
