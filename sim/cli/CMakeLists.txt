@@ -9,6 +9,7 @@ add_executable(hexnav
   experiment_command.cpp
   experiment_grid.cpp
   experiment_readings.cpp
+  experiment_sweeps.cpp
   generate_command.cpp
   fly_command.cpp
   fly_record.cpp

@@ -152,6 +152,37 @@ inline PlannerSpec icaco_spec(Preset preset) {
   return s;
 }
 
+// The paper preset with one named reading of the paper (planner::icaco_readings, caco_readings).
+inline PlannerSpec reading_spec(Algo algo, std::string_view reading) {
+  PlannerSpec s;
+  s.algo = algo;
+  s.preset = Preset::paper;
+  s.reading = std::string(reading);
+  return s;
+}
+
+// A spec's runs on one map: the summary against the optimum, failed walks, mean runtime.
+struct Stats {
+  Summary sum;
+  double failed_walk_pct = 0.0;
+  double runtime_ms = 0.0;
+};
+
+inline Stats stats_of(const std::vector<RunResult>& runs, double optimum) {
+  Stats s;
+  s.sum = summarize(runs, optimum);
+  long long walks = 0;
+  long long failed = 0;
+  for (const RunResult& r : runs) {
+    walks += r.plan.walks;
+    failed += r.plan.failed_walks;
+    s.runtime_ms += r.plan.runtime_ms;
+  }
+  s.failed_walk_pct = walks > 0 ? 100.0 * static_cast<double>(failed) / static_cast<double>(walks) : 0.0;
+  if (!runs.empty()) s.runtime_ms /= static_cast<double>(runs.size());
+  return s;
+}
+
 inline std::string algo_label(const PlannerSpec& s) {
   if (!s.reading.empty()) return (s.algo == Algo::icaco ? "ICACO " : "CACO ") + s.reading;
   if (s.algo == Algo::icaco) return s.preset == Preset::paper ? "ICACO (paper preset)" : "ICACO (default preset)";
@@ -192,7 +223,7 @@ std::string experiment_params(Context& ctx);
 std::string experiment_readings(Context& ctx);
 // The readings' paper-terms claim over 20 qualifying maps per size: experiment_readings.cpp.
 std::string experiment_paper_terms(Context& ctx);
-// Sweeps of phi, psi, sigma and the ant count, and 50 x 50 with 355 ants: experiment_readings.cpp.
+// Sweeps of phi, psi, sigma and the ant count, and 50 x 50 with 355 ants: experiment_sweeps.cpp.
 std::string experiment_sweeps(Context& ctx);
 
 }  // namespace hexnav::cli::experiments
