@@ -9,6 +9,7 @@ target_link_libraries(hexnav_executive_core PUBLIC hexnav_common hexnav_threat_f
 hexnav_add_test(NAME executive_tests
   SOURCES
     test/idwa_test.cpp
+    test/idwa_safety_test.cpp
     test/executive_test.cpp
     test/failsafe_test.cpp
     test/fleet_test.cpp
