@@ -20,6 +20,7 @@ target_link_libraries(hexnav_executive_dds
 hexnav_add_test(NAME executive_dds_tests
   SOURCES
     test/conversions_test.cpp
+    test/lockfree_test.cpp
     test/state_limits_test.cpp
     test/threat_table_test.cpp
     test/input_stage_test.cpp
