@@ -19,7 +19,7 @@
 
 #include "alloc_counter.hpp"
 #include "hexnav/dds/security.hpp"
-#include "peer.hpp"
+#include "service_fixtures.hpp"
 
 using namespace hexnav;
 using namespace hexnav::executive;

@@ -10,7 +10,7 @@
 #include <limits>
 #include <string>
 
-#include "peer.hpp"
+#include "service_fixtures.hpp"
 
 using namespace hexnav;
 using namespace hexnav::executive;

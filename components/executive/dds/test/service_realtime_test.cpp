@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "peer.hpp"
+#include "service_fixtures.hpp"
 
 using namespace hexnav;
 using namespace hexnav::executive;

@@ -12,7 +12,7 @@
 
 #include "hexnav/executive/adapter/seq_restart.hpp"
 #include "hexnav/executive/wire/modes.hpp"
-#include "peer.hpp"
+#include "service_fixtures.hpp"
 
 using namespace hexnav;
 using namespace hexnav::executive;
