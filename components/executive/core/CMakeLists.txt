@@ -1,6 +1,8 @@
 add_library(hexnav_executive_core
   src/idwa.cpp
   src/executive.cpp
+  src/executive_params.cpp
+  src/state_machine.cpp
   src/state_limits.cpp
 )
 target_include_directories(hexnav_executive_core PUBLIC include)
@@ -12,6 +14,7 @@ hexnav_add_test(NAME executive_tests
     test/executive_test.cpp
     test/failsafe_test.cpp
     test/fleet_test.cpp
+    test/state_machine_test.cpp
   LIBS hexnav_executive_core
   LABELS unit)
 

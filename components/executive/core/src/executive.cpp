@@ -7,46 +7,11 @@
 #include <limits>
 #include <numbers>
 
-#include "hexnav/common/param_table.hpp"
-
 namespace hexnav::executive {
 
 namespace {
 bool finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 }  // namespace
-
-const char* to_string(Mode mode) {
-  switch (mode) {
-    case Mode::idle: return "idle";
-    case Mode::following: return "following";
-    case Mode::avoiding: return "avoiding";
-    case Mode::holding: return "holding";
-    case Mode::arrived: return "arrived";
-    case Mode::aborted: return "aborted";
-  }
-  return "?";
-}
-
-const char* to_string(Reason reason) {
-  switch (reason) {
-    case Reason::none: return "none";
-    case Reason::state_stale: return "state_stale";
-    case Reason::state_invalid: return "state_invalid";
-    case Reason::replan_pending: return "replan_pending";
-    case Reason::no_path: return "no_path";
-    case Reason::replan_limit: return "replan_limit";
-    case Reason::key_node_covered: return "key_node_covered";
-    case Reason::subpath_blocked: return "subpath_blocked";
-    case Reason::abort_requested: return "abort_requested";
-    case Reason::replan_unanswered: return "replan_unanswered";
-    case Reason::hold_commanded: return "hold_commanded";
-    case Reason::new_goal: return "new_goal";
-    case Reason::separation: return "separation";
-    case Reason::threats_unknown: return "threats_unknown";
-    case Reason::give_way: return "give_way";
-  }
-  return "?";
-}
 
 const char* to_string(FlightCommandKind kind) {
   switch (kind) {
@@ -81,52 +46,6 @@ int resume_key_node(std::span<const Vec2> nodes, Vec2 p, double acceptance_radiu
     }
   }
   return static_cast<int>(best + 1);
-}
-
-const params::Table<ExecutiveConfig>& executive_params() {
-  using params::Range;
-  using C = ExecutiveConfig;
-  static const params::Table<ExecutiveConfig> table = [] {
-    params::Table<C> t("executive");
-    t.include(&C::limits, vehicle_limits_params());
-    t.include(&C::idwa, idwa_params());
-    t.add("acceptance_radius_m", "m", &C::acceptance_radius_m, Range::above(0), "ours (paper: none)", "a key node is reached inside this");
-    t.add("state_timeout_s", "s", &C::state_timeout_s, Range::above(0), "ours (3.5 periods)", "older state is stale (>= control_period_s)");
-    t.add("avoid_range_m", "m", &C::avoid_range_m, Range::at_least(0), "ours", "a known pop-up this close means mode avoiding (0: never)");
-    t.add("block_timeout_s", "s", &C::block_timeout_s, Range::above(0), "ours", "no approach for this long: replan");
-    t.add("progress_m", "m", &C::progress_m, Range::above(0), "ours", "what counts as approach");
-    t.add("stall_speed_mps", "m/s", &C::stall_speed_mps, Range::at_least(0), "ours", "stall threshold");
-    t.add("stall_timeout_s", "s", &C::stall_timeout_s, Range::above(0), "ours", "stall duration before a replan");
-    t.add("max_replans", "", &C::max_replans, Range::closed(0, 1000), "ours", "replan requests per flight");
-    t.add("replan_timeout_s", "s", &C::replan_timeout_s, Range::above(0), "ours",
-          "no answer to a replan request for this long (mission time): ask again");
-    t.add("replan_retries", "", &C::replan_retries, Range::closed(0, 100), "ours",
-          "unanswered requests asked again before holding `replan_unanswered`");
-    t.add("give_way_after_s", "s", &C::give_way_after_s, Range::above(0), "ours",
-          "fleets: no approach for this long with another vehicle ahead within 2 separations is a standoff; the higher id gives way");
-    t.add("give_way_timeout_s", "s", &C::give_way_timeout_s, Range::above(0), "ours",
-          "fleets: the longest a vehicle gives way before it flies on");
-    t.add("max_key_nodes", "", &C::max_key_nodes, Range::closed(2, 1 << 24), "ours", "capacity of the path buffer").internal();
-    t.add("popup_capacity", "", &C::popup_capacity, Range::closed(1, 4096), "ours",
-          "pop-ups known at once (`hexnav fly` raises it to the scenario's pop-up count, the DDS service to 64)")
-        .internal();
-    t.rule([](const C& c) -> std::optional<std::string> {
-      if (c.state_timeout_s < c.idwa.control_period_s) return "state_timeout_s: must be at least control_period_s";
-      // The window's samples are preallocated: keep their number sane.
-      const double nv = (c.limits.accel_mps2 + c.limits.decel_mps2) * c.idwa.control_period_s / c.idwa.speed_resolution_mps + 2;
-      const double nw = 2.0 * c.limits.alpha_max_radps2 * c.idwa.control_period_s / c.idwa.omega_resolution_radps + 2;
-      if (nv * nw > 20000) return "speed_resolution_mps: with omega_resolution_degps, the window would hold more than 20000 candidates";
-      return std::nullopt;
-    });
-    return t;
-  }();
-  return table;
-}
-
-std::optional<std::string> ExecutiveConfig::validate() const { return executive_params().validate(*this); }
-
-Result<ExecutiveConfig> ExecutiveConfig::from_overrides(const std::vector<UavOverride>& overrides, std::string_view source) {
-  return executive_params().apply(overrides, source);
 }
 
 Executive::Executive(const Map& map, const ExecutiveConfig& config)
@@ -327,7 +246,14 @@ bool Executive::give_way(const ExecutiveInputs& in, Vec2 goal) {
     start_subpath(in.now_s, p);
     return false;
   }
-  const Vec2 away = p - q;
+  give_way_from_ = q;
+  return true;
+}
+
+void Executive::back_off(const ExecutiveInputs& in) {
+  const Vec2 p = in.state.position_m;
+  const double range = kGiveWayRangeSeparations * separation_m_;
+  const Vec2 away = p - give_way_from_;
   const double d = away.norm();
   if (d < range && d > 1e-9) {
     // Back off to the right (keep right): facing it, its right rear, the way away from it
@@ -337,13 +263,11 @@ bool Executive::give_way(const ExecutiveInputs& in, Vec2 goal) {
     const Vec2 back = p + Vec2{c * (u.x - u.y), c * (u.x + u.y)} * range;
     have_hold_point_ = false;
     fly_to(in.state, back, back, std::numeric_limits<double>::infinity());
-    out_.mode = Mode::holding;
   } else {
     hold(in, true);  // far enough: wait where it is for the other to pass
   }
   reason_ = Reason::none;
   out_.reason = Reason::give_way;
-  return true;
 }
 
 void Executive::stop_command(double dt_s) {
@@ -420,61 +344,19 @@ void Executive::ask(Reason why, Vec2 from_m, double now_s) {
   reason_ = Reason::replan_pending;
 }
 
-const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
-  ++counters_.ticks;
-  const double dt = config_.idwa.control_period_s;
-  out_.replan_requested = false;
-  out_.idwa_ran = false;
-  out_.idwa = {};
-  out_.subpath = subpath_;
-  out_.key_node = target_;
-  if (mode_ == Mode::arrived || mode_ == Mode::aborted) {
-    stop_command(dt);
-    out_.mode = mode_;
-    return out_;
-  }
-  if (in.abort || abort_commanded_) {
-    mode_ = Mode::aborted;
-    reason_ = Reason::abort_requested;
-    out_.mode = mode_;
-    out_.reason = reason_;
-    stop_command(dt);
-    return out_;
-  }
+// ---- the state machine (state_machine.hpp, docs/executive.md#modes) ------------------------------
 
-  const bool fresh = in.has_state && std::isfinite(in.state_stamp_s) && in.now_s - in.state_stamp_s <= config_.state_timeout_s;
-  const StateFault fault = in.has_state ? state_fault(in) : StateFault{};
-  const bool valid = in.has_state && !fault;
-  if (!in.has_state || (valid && !fresh)) {
-    ++counters_.stale_ticks;
-    out_.reason = Reason::state_stale;
-  } else if (!valid) {
-    ++counters_.invalid_states;
-    last_state_fault_ = fault;
-    out_.reason = Reason::state_invalid;
-  }
-  if (!(fresh && valid)) {
-    if (mode_ == Mode::idle) {
-      out_.mode = Mode::idle;
-      stop_command(dt);
-    } else {
-      mode_ = Mode::holding;
-      blind_ = true;
-      hold(in, false);
-    }
-    return out_;
-  }
+void Executive::sense_state(const ExecutiveInputs& in, Guards& g, StateFault& fault) const {
+  g.abort = in.abort || abort_commanded_;
+  g.has_state = in.has_state;
+  g.state_fresh = in.has_state && std::isfinite(in.state_stamp_s) && in.now_s - in.state_stamp_s <= config_.state_timeout_s;
+  fault = in.has_state ? state_fault(in) : StateFault{};
+  g.state_valid = in.has_state && !fault;
+  g.has_path = path_len_ > 0;
+}
+
+void Executive::advance(const ExecutiveInputs& in, Guards& g) {
   const Vec2 p = in.state.position_m;
-  if (!in.others.empty() || !idwa_.moving_disks().empty()) load_others(in);
-
-  if (path_len_ == 0) {
-    mode_ = Mode::idle;
-    out_.reason = Reason::none;
-    hold(in, true);
-    out_.mode = Mode::idle;
-    return out_;
-  }
-
   if (resume_pending_) {
     resume_pending_ = false;
     target_ = resume_key_node(path(), p, config_.acceptance_radius_m);
@@ -516,16 +398,8 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
       start_subpath(in.now_s, p);
     }
     if (target_ == path_len_ - 1 && distance(p, path_[target_]) <= config_.acceptance_radius_m) {
-      ++subpath_;
-      ++counters_.key_nodes_reached;
-      mode_ = Mode::arrived;
-      reason_ = Reason::none;
-      out_.mode = mode_;
-      out_.reason = reason_;
-      out_.subpath = subpath_;
-      out_.local_goal_m = path_[target_];
-      stop_command(dt);
-      return out_;
+      g.arrived = true;
+      return;
     }
     // Beyond the paper: a pop-up on the next key node, or a sub-path that makes no progress
     // for long, asks for a new global path from here.
@@ -547,15 +421,14 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
   }
   out_.subpath = subpath_;
   out_.key_node = target_;
-  if (awaiting_path_ || dead_end() || hold_commanded_ || in.threats_unknown) {
-    mode_ = Mode::holding;
-    out_.reason = awaiting_path_ || dead_end() ? reason_ : in.threats_unknown ? Reason::threats_unknown : Reason::hold_commanded;
-    hold(in, true);
-    return out_;
-  }
+  g.awaiting_path = awaiting_path_;
+  g.dead_end = dead_end();
+  g.threats_unknown = in.threats_unknown;
+  g.hold_commanded = hold_commanded_;
+}
 
-  // Fleets: a standoff with a vehicle of right of way is resolved by giving way to it.
-  if ((disk_count_ > 0 || giving_way_) && give_way(in, path_[target_])) return out_;
+void Executive::fly_on(const ExecutiveInputs& in, Guards& g) {
+  const Vec2 p = in.state.position_m;
   have_hold_point_ = false;
   reason_ = Reason::none;
   out_.reason = Reason::none;
@@ -566,17 +439,110 @@ const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
     best_dist_ = dist;
     best_time_ = in.now_s;
   }
-  bool near_popup = false;
+  g.separation = idwa_.last().separation_hold;
   if (popup_count_ > 0 && config_.avoid_range_m > 0) {
-    near_popup = field_.nearest(p, config_.avoid_range_m, kMaskPopups).kind == ThreatKind::popup;
+    g.popup_near = field_.nearest(p, config_.avoid_range_m, kMaskPopups).kind == ThreatKind::popup;
   }
-  mode_ = near_popup ? Mode::avoiding : Mode::following;
-  out_.mode = mode_;
-  if (idwa_.last().separation_hold) {
-    // Fleets: nothing safe keeps the separation; IDWA brakes and turns away (a stated hold).
-    out_.mode = Mode::holding;
-    out_.reason = Reason::separation;
+}
+
+void Executive::act(const Transition& t, const ExecutiveInputs& in, const StateFault& fault) {
+  const double dt = config_.idwa.control_period_s;
+  if (terminal(t.from)) {
+    stop_command(dt);
+    return;
   }
+  switch (t.event) {
+    case Event::abort:
+      reason_ = Reason::abort_requested;
+      out_.reason = reason_;
+      stop_command(dt);
+      return;
+    case Event::state_stale:
+    case Event::state_invalid:
+      if (t.event == Event::state_stale) {
+        ++counters_.stale_ticks;
+        out_.reason = Reason::state_stale;
+      } else {
+        ++counters_.invalid_states;
+        last_state_fault_ = fault;
+        out_.reason = Reason::state_invalid;
+      }
+      if (t.to == Mode::idle) {
+        stop_command(dt);
+      } else {
+        blind_ = true;
+        hold(in, false);  // blind: brake and stop turning, open loop
+      }
+      return;
+    case Event::no_path_yet:
+      out_.reason = Reason::none;
+      hold(in, true);
+      return;
+    case Event::goal_reached:
+      ++subpath_;
+      ++counters_.key_nodes_reached;
+      reason_ = Reason::none;
+      out_.reason = reason_;
+      out_.subpath = subpath_;
+      out_.local_goal_m = path_[target_];
+      stop_command(dt);
+      return;
+    case Event::replan_pending:
+    case Event::dead_end:
+      out_.reason = reason_;
+      hold(in, true);
+      return;
+    case Event::threats_unknown:
+      out_.reason = Reason::threats_unknown;
+      hold(in, true);
+      return;
+    case Event::hold_commanded:
+      out_.reason = Reason::hold_commanded;
+      hold(in, true);
+      return;
+    case Event::give_way:
+      back_off(in);
+      return;
+    case Event::separation:
+      // Fleets: nothing safe keeps the separation; IDWA brakes and turns away (a stated hold).
+      out_.reason = Reason::separation;
+      return;
+    case Event::popup_near:
+    case Event::clear:
+      return;  // fly_on() made the command
+  }
+}
+
+const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
+  ++counters_.ticks;
+  out_.replan_requested = false;
+  out_.idwa_ran = false;
+  out_.idwa = {};
+  out_.subpath = subpath_;
+  out_.key_node = target_;
+  // Sense the guards in their order, acting only where a later guard depends on it: the
+  // bookkeeping (replan requests, sequencing) runs with a usable state and a path, giving way is
+  // decided before flying, and IDWA's verdict comes with the flying command. An ended flight
+  // senses nothing it would have to act on.
+  Guards g;
+  StateFault fault;
+  sense_state(in, g, fault);
+  if (!terminal(mode_) && !g.abort && g.has_state && g.state_valid && g.state_fresh) {
+    if (!in.others.empty() || !idwa_.moving_disks().empty()) load_others(in);
+    if (g.has_path) {
+      advance(in, g);
+      const bool holds = g.arrived || g.awaiting_path || g.dead_end || g.threats_unknown || g.hold_commanded;
+      // Fleets: a standoff with a vehicle of right of way is resolved by giving way to it.
+      if (!holds) g.giving_way = (disk_count_ > 0 || giving_way_) && give_way(in, path_[target_]);
+      if (!holds && !g.giving_way) fly_on(in, g);
+    }
+  }
+  const Transition& t = transition(mode_, classify(g));
+  act(t, in, fault);
+  mode_ = t.to;
+  out_.mode = t.to;
+  out_.event = t.event;
+  out_.transition = t.name;
   return out_;
 }
 

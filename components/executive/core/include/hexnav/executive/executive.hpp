@@ -13,40 +13,10 @@
 #include "hexnav/common/threat_field.hpp"
 #include "hexnav/common/vehicle.hpp"
 #include "hexnav/executive/idwa.hpp"
+#include "hexnav/executive/state_machine.hpp"
 #include "hexnav/executive/state_limits.hpp"
 
 namespace hexnav::executive {
-
-// The executive's modes (docs/executive.md#modes).
-enum class Mode : std::uint8_t {
-  idle,       // no global path yet
-  following,  // flying the key nodes with IDWA
-  avoiding,   // the same, with a known pop-up within avoid_range_m
-  holding,    // keeping safe in place: stale/invalid state, waiting for or without a path
-  arrived,    // within the acceptance radius of the goal (terminal)
-  aborted,    // told to abort (terminal)
-};
-const char* to_string(Mode mode);
-
-// Why the executive holds (or why it asked for a new path).
-enum class Reason : std::uint8_t {
-  none,
-  state_stale,      // no vehicle state for longer than state_timeout_s
-  state_invalid,    // the latest vehicle state has NaN/inf or out-of-range fields
-  replan_pending,   // a new global path was requested and has not arrived
-  no_path,          // the mission planner found no path to the goal from here
-  replan_limit,     // max_replans reached
-  key_node_covered, // (replan) a known pop-up covers the next key node
-  subpath_blocked,  // (replan) no progress toward the key node for block_timeout_s, or stalled
-  abort_requested,
-  replan_unanswered, // no answer to a replan request after replan_retries retries (stated hold)
-  hold_commanded,    // a ground station's HOLD (until its RESUME)
-  new_goal,          // (replan) a ground station's NEW_GOAL
-  separation,        // fleets: no safe way on keeps the separation from another vehicle (IDWA's fallback)
-  threats_unknown,   // a threat was reported that could not be kept (the threat table is full): hold until it can
-  give_way,          // fleets: a standoff with a vehicle of right of way (a lower id): this one backs away until it has passed
-};
-const char* to_string(Reason reason);
 
 // Fleets: how near (in separations) another vehicle ahead makes a standoff, and how far a
 // vehicle giving way backs off from it.
@@ -174,6 +144,10 @@ struct ExecutiveOutput {
   bool idwa_ran = false;
   IdwaCycleStats idwa;
   bool replan_requested = false;  // a new request was made this tick (see replan_request())
+  // The transition this step took (state_machine.hpp): the event it was decided by, and the
+  // table entry's name (static storage; "" before the first step).
+  Event event = Event::clear;
+  const char* transition = "";
 };
 
 // The executive's flight logic (paper section 5 and beyond): a state machine fed with inputs
@@ -247,8 +221,17 @@ class Executive {
   // Fleets: the nearest other vehicle with an id below below_id, within range_m of p and ahead
   // (toward goal), or -1 (an index of disks_).
   int nearest_ahead(Vec2 p, Vec2 goal, double range_m, std::int32_t below_id) const;
-  // Fleets: starts, keeps or ends giving way; true while giving way (the command is made).
+  // Fleets: starts, keeps or ends giving way; true while giving way (the command is then
+  // back_off()'s, away from give_way_from_).
   bool give_way(const ExecutiveInputs& in, Vec2 goal);
+  void back_off(const ExecutiveInputs& in);
+  // The steps of step(): the guards of the state and the path (sensed without acting), the
+  // bookkeeping before the flight guards (resume, retries, sequencing, replan triggers), the
+  // flying command (IDWA, whose verdict is a guard), and the chosen transition's action.
+  void sense_state(const ExecutiveInputs& in, Guards& g, StateFault& fault) const;
+  void advance(const ExecutiveInputs& in, Guards& g);
+  void fly_on(const ExecutiveInputs& in, Guards& g);
+  void act(const Transition& t, const ExecutiveInputs& in, const StateFault& fault);
 
   ExecutiveConfig config_;
   Map map_;  // NEW_GOAL's check
@@ -293,6 +276,7 @@ class Executive {
   bool giving_way_ = false;
   std::int32_t give_way_to_ = 0;
   double give_way_since_ = 0.0;
+  Vec2 give_way_from_;  // where the vehicle given way to is (while giving way)
 };
 
 }  // namespace hexnav::executive
