@@ -59,6 +59,31 @@ Executive::Executive(const Map& map, const ExecutiveConfig& config)
   popups_.resize(static_cast<std::size_t>(config_.popup_capacity));
 }
 
+ExecutiveCounters& ExecutiveCounters::operator+=(const ExecutiveCounters& o) {
+  ticks += o.ticks;
+  stale_ticks += o.stale_ticks;
+  invalid_states += o.invalid_states;
+  rejected_paths += o.rejected_paths;
+  rejected_threats += o.rejected_threats;
+  replans_requested += o.replans_requested;
+  key_nodes_reached += o.key_nodes_reached;
+  replan_retries += o.replan_retries;
+  replans_unanswered += o.replans_unanswered;
+  commands_accepted += o.commands_accepted;
+  commands_rejected += o.commands_rejected;
+  give_ways += o.give_ways;
+  return *this;
+}
+
+void Executive::continue_run(const Executive& before) { run_base_ = before.run_counters(); }
+
+RunCounters Executive::run_counters() const {
+  RunCounters r = run_base_;
+  r.executive += counters_;
+  r.idwa += idwa_.counters();
+  return r;
+}
+
 bool Executive::set_path(std::span<const Vec2> key_nodes_m, const char** why) {
   const char* problem = nullptr;
   if (key_nodes_m.empty()) {

@@ -81,6 +81,19 @@ const params::Table<IdwaConfig>& idwa_params() {
 
 std::optional<std::string> IdwaConfig::validate() const { return idwa_params().validate(*this); }
 
+IdwaCounters& IdwaCounters::operator+=(const IdwaCounters& o) {
+  cycles += o.cycles;
+  fallbacks += o.fallbacks;
+  candidates += o.candidates;
+  rejected_safety += o.rejected_safety;
+  rejected_braking += o.rejected_braking;
+  queries += o.queries;
+  escapes += o.escapes;
+  rejected_separation += o.rejected_separation;
+  separation_holds += o.separation_holds;
+  return *this;
+}
+
 Idwa::Idwa(const IdwaConfig& config, const VehicleLimits& limits) : config_(config), limits_(limits) {
   assert(!config.validate() && !limits.validate());
   const double tc = config_.control_period_s;

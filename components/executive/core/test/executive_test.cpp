@@ -316,3 +316,28 @@ TEST_CASE("ExecutiveConfig rejects a sampling that would make the window huge", 
   REQUIRE_FALSE(r.ok());
   CHECK(r.error().what.find("20000") != std::string::npos);
 }
+
+TEST_CASE("A run of executives: continue_run carries the counters on, each executive's own start at zero", "[executive]") {
+  World w;
+  Executive first(w.map, ExecutiveConfig{});
+  REQUIRE(first.set_path(w.path));
+  first.step(at(0.0, w.path[0]));
+  ExecutiveInputs stale = at(1.0, w.path[0]);
+  stale.state_stamp_s = 0.0;
+  first.step(stale);
+  first.step(stale);
+  REQUIRE(first.counters().stale_ticks == 2);
+  Executive second(w.map, ExecutiveConfig{});
+  second.continue_run(first);
+  CHECK(second.counters().stale_ticks == 0);
+  CHECK(second.run_counters().executive.stale_ticks == 2);
+  CHECK(second.run_counters().executive.ticks == 3);
+  CHECK(second.run_counters().idwa.cycles == first.idwa().counters().cycles);
+  second.step(stale);
+  CHECK(second.run_counters().executive.stale_ticks == 3);
+  // A third continues the second's run, the first's included.
+  Executive third(w.map, ExecutiveConfig{});
+  third.continue_run(second);
+  CHECK(third.run_counters().executive.stale_ticks == 3);
+  CHECK(third.run_counters().executive.ticks == 4);
+}

@@ -107,10 +107,14 @@ SeenInputs InputStage::seen() const noexcept {
 ServiceCounters InputStage::counters() const noexcept {
   ServiceCounters c = counters_;
   c.rejected_missions = channel_.rejected.load(std::memory_order_relaxed);
-  c.stale_ticks = base_stale_ticks_ + (current_ != nullptr ? current_->exec->counters().stale_ticks : 0);
-  c.fallbacks = base_fallbacks_ + (current_ != nullptr ? current_->exec->idwa().counters().fallbacks : 0);
-  c.replan_retries = base_retries_ + (current_ != nullptr ? current_->exec->counters().replan_retries : 0);
-  c.replans_unanswered = base_unanswered_ + (current_ != nullptr ? current_->exec->counters().replans_unanswered : 0);
+  if (current_ != nullptr) {
+    // The run's, over every mission flown: the executive core keeps them (Executive::continue_run).
+    const RunCounters run = current_->exec->run_counters();
+    c.stale_ticks = run.executive.stale_ticks;
+    c.fallbacks = run.idwa.fallbacks;
+    c.replan_retries = run.executive.replan_retries;
+    c.replans_unanswered = run.executive.replans_unanswered;
+  }
   return c;
 }
 
@@ -127,12 +131,7 @@ void InputStage::swap_in_mission() noexcept {
   Mission* fresh = channel_.missions.take();
   if (fresh == nullptr) return;
   Mission* old = current_;
-  if (old != nullptr) {
-    base_stale_ticks_ += old->exec->counters().stale_ticks;
-    base_fallbacks_ += old->exec->idwa().counters().fallbacks;
-    base_retries_ += old->exec->counters().replan_retries;
-    base_unanswered_ += old->exec->counters().replans_unanswered;
-  }
+  if (old != nullptr) fresh->exec->continue_run(*old->exec);  // the run's counters go on
   current_ = fresh;
   ++mission_serial_;
   channel_.missions.give_back(old);  // freed by the supervisor

@@ -29,7 +29,10 @@ std::string describe(const LoopEvent& e) {
     case K::replan_requested:
       return fmt::format("{}replan request {} ({}, {} pop-ups to avoid)", at, e.a, to_string(e.reason), e.b);
     case K::mode_changed:
-      return fmt::format("{}mode {} -> {}", at, mode_text(e.from_mode, e.from_reason), mode_text(e.mode, e.reason));
+      return e.text.view().empty()
+                 ? fmt::format("{}mode {} -> {}", at, mode_text(e.from_mode, e.from_reason), mode_text(e.mode, e.reason))
+                 : fmt::format("{}mode {} -> {} ({})", at, mode_text(e.from_mode, e.from_reason), mode_text(e.mode, e.reason),
+                               e.text.view());
     case K::sync_timeout:
       return fmt::format("{}lockstep sync timed out, stepping without {}", at, e.text.view());
     case K::seq_restarted:

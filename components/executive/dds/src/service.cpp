@@ -394,6 +394,7 @@ void ExecutiveService::step_mission(std::uint64_t tick, double now_s, std::int64
     e.from_reason = last_reason_;
     e.mode = out.mode;
     e.reason = out.reason;
+    e.text.add(out.transition);  // the state machine's transition (docs/executive.md#the-transition-table)
     events_->emit(e);
     last_mode_ = out.mode;
     last_reason_ = out.reason;

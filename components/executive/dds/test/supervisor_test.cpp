@@ -142,6 +142,9 @@ TEST_CASE("loop events: their log text", "[executive][supervisor]") {
   e.reason = Reason::state_stale;
   CHECK(describe(e) == "t=3.9 s tick 38: mode following -> holding/state_stale");
   CHECK_FALSE(is_warning(e));
+  e.text.add("brake_blind");  // the transition the step took, as the service fills it
+  CHECK(describe(e) == "t=3.9 s tick 38: mode following -> holding/state_stale (brake_blind)");
+  e.text.clear();
   e.kind = LoopEvent::Kind::seq_restarted;
   e.a = 30;
   e.b = 10;

@@ -124,6 +124,14 @@ struct ExecutiveCounters {
   std::uint64_t commands_accepted = 0;  // ground-station commands
   std::uint64_t commands_rejected = 0;
   std::uint64_t give_ways = 0;          // standoffs this vehicle gave way in (Reason::give_way)
+  ExecutiveCounters& operator+=(const ExecutiveCounters& o);
+};
+
+// A run's counters: those of the executives one continues (a service's earlier missions,
+// Executive::continue_run) and its own, the executive's and IDWA's.
+struct RunCounters {
+  ExecutiveCounters executive;
+  IdwaCounters idwa;
 };
 
 // Which key node an executive that starts during a mission flies to first: with the vehicle
@@ -196,6 +204,11 @@ class Executive {
   int replans() const { return replans_; }
   const ExecutiveOutput& last() const { return out_; }
   const ExecutiveCounters& counters() const { return counters_; }
+  // A run of several executives, one after the other (the DDS service's missions): this one
+  // continues before's, whose run counters become this one's base. run_counters() is the base
+  // plus this executive's own counters() and idwa().counters(). No allocation.
+  void continue_run(const Executive& before);
+  RunCounters run_counters() const;
   // What was wrong with the latest invalid state (counted in counters().invalid_states).
   const StateFault& last_state_fault() const { return last_state_fault_; }
   const StateLimits& state_limits() const { return state_limits_; }
@@ -268,6 +281,7 @@ class Executive {
   ReplanRequest request_;
   ExecutiveOutput out_;
   ExecutiveCounters counters_;
+  RunCounters run_base_;  // the executives this one continues (continue_run)
   std::int32_t vehicle_id_ = 0;
   double separation_m_ = kDefaultSeparationM;
   std::array<MovingDisk, kMaxMovingDisks> disks_{};

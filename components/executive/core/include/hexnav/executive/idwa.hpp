@@ -136,6 +136,7 @@ struct IdwaCounters {
   std::uint64_t escapes = 0;  // cycles spent leaving a pop-up the vehicle was inside
   std::uint64_t rejected_separation = 0;
   std::uint64_t separation_holds = 0;
+  IdwaCounters& operator+=(const IdwaCounters& o);
 };
 
 // The dynamic window of eq. 12-13 (common/vehicle.hpp: the vehicle model clamps into the same).

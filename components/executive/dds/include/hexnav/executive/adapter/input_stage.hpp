@@ -145,7 +145,8 @@ class InputStage {
   const PendingThreats& pending_threats() const noexcept { return pending_; }
   bool threats_unknown() const noexcept { return pending_.unknown(); }
   SeenInputs seen() const noexcept;
-  // Rejections, the missions' core counters (stale ticks, fallbacks) summed over the run.
+  // Rejections, and the core's run counters (stale ticks, fallbacks, retries: summed over the
+  // missions by the Executive, continue_run).
   // sync_timeouts is the pacer's: 0 here.
   ServiceCounters counters() const noexcept;
   const InputCounts& taken() const noexcept { return taken_; }
@@ -219,11 +220,8 @@ class InputStage {
   std::uint64_t command_seq_window_ = kDefaultCommandSeqWindow;
   std::uint64_t wall_us_ = 0;
   CommandAck ack_;
-  std::uint64_t base_retries_ = 0, base_unanswered_ = 0;  // of the missions before the current one
   // Counters and errors.
   ServiceCounters counters_;
-  std::uint64_t base_stale_ticks_ = 0;  // of the missions before the current one
-  std::uint64_t base_fallbacks_ = 0;
   InputCounts taken_;
   ErrorText last_error_;
   ErrorText last_state_error_, last_path_error_, last_threat_error_;

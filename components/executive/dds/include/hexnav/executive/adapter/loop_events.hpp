@@ -21,7 +21,7 @@ struct LoopEvent {
     path_unavailable,  // a: plan id; text: the planner's reason
     no_plan,           // a: plan id; text: the planner's reason
     replan_requested,  // a: request id, b: pop-ups in avoid; reason
-    mode_changed,      // from_mode/from_reason -> mode/reason
+    mode_changed,      // from_mode/from_reason -> mode/reason; text: the transition's name
     sync_timeout,      // tick; text: what was missing
     sim_finished,      // a: mission id (SimClock state SIM_FINISHED)
     seq_restarted,     // a: the last seq accepted before, b: the seq accepted now
