@@ -2,6 +2,7 @@ add_library(hexnav_executive_core
   src/idwa.cpp
   src/executive.cpp
   src/executive_params.cpp
+  src/executive_step.cpp
   src/state_machine.cpp
   src/state_limits.cpp
 )

@@ -5,6 +5,7 @@ add_library(hexnav_executive_dds
   src/conversions.cpp
   src/threat_table.cpp
   src/input_stage.cpp
+  src/input_stage_states.cpp
   src/pacer.cpp
   src/outbox.cpp
   src/loop_events.cpp
