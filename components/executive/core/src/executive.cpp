@@ -7,46 +7,11 @@
 #include <limits>
 #include <numbers>
 
-#include "hexnav/common/param_table.hpp"
-
 namespace hexnav::executive {
 
 namespace {
 bool finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 }  // namespace
-
-const char* to_string(Mode mode) {
-  switch (mode) {
-    case Mode::idle: return "idle";
-    case Mode::following: return "following";
-    case Mode::avoiding: return "avoiding";
-    case Mode::holding: return "holding";
-    case Mode::arrived: return "arrived";
-    case Mode::aborted: return "aborted";
-  }
-  return "?";
-}
-
-const char* to_string(Reason reason) {
-  switch (reason) {
-    case Reason::none: return "none";
-    case Reason::state_stale: return "state_stale";
-    case Reason::state_invalid: return "state_invalid";
-    case Reason::replan_pending: return "replan_pending";
-    case Reason::no_path: return "no_path";
-    case Reason::replan_limit: return "replan_limit";
-    case Reason::key_node_covered: return "key_node_covered";
-    case Reason::subpath_blocked: return "subpath_blocked";
-    case Reason::abort_requested: return "abort_requested";
-    case Reason::replan_unanswered: return "replan_unanswered";
-    case Reason::hold_commanded: return "hold_commanded";
-    case Reason::new_goal: return "new_goal";
-    case Reason::separation: return "separation";
-    case Reason::threats_unknown: return "threats_unknown";
-    case Reason::give_way: return "give_way";
-  }
-  return "?";
-}
 
 const char* to_string(FlightCommandKind kind) {
   switch (kind) {
@@ -83,52 +48,6 @@ int resume_key_node(std::span<const Vec2> nodes, Vec2 p, double acceptance_radiu
   return static_cast<int>(best + 1);
 }
 
-const params::Table<ExecutiveConfig>& executive_params() {
-  using params::Range;
-  using C = ExecutiveConfig;
-  static const params::Table<ExecutiveConfig> table = [] {
-    params::Table<C> t("executive");
-    t.include(&C::limits, vehicle_limits_params());
-    t.include(&C::idwa, idwa_params());
-    t.add("acceptance_radius_m", "m", &C::acceptance_radius_m, Range::above(0), "ours (paper: none)", "a key node is reached inside this");
-    t.add("state_timeout_s", "s", &C::state_timeout_s, Range::above(0), "ours (3.5 periods)", "older state is stale (>= control_period_s)");
-    t.add("avoid_range_m", "m", &C::avoid_range_m, Range::at_least(0), "ours", "a known pop-up this close means mode avoiding (0: never)");
-    t.add("block_timeout_s", "s", &C::block_timeout_s, Range::above(0), "ours", "no approach for this long: replan");
-    t.add("progress_m", "m", &C::progress_m, Range::above(0), "ours", "what counts as approach");
-    t.add("stall_speed_mps", "m/s", &C::stall_speed_mps, Range::at_least(0), "ours", "stall threshold");
-    t.add("stall_timeout_s", "s", &C::stall_timeout_s, Range::above(0), "ours", "stall duration before a replan");
-    t.add("max_replans", "", &C::max_replans, Range::closed(0, 1000), "ours", "replan requests per flight");
-    t.add("replan_timeout_s", "s", &C::replan_timeout_s, Range::above(0), "ours",
-          "no answer to a replan request for this long (mission time): ask again");
-    t.add("replan_retries", "", &C::replan_retries, Range::closed(0, 100), "ours",
-          "unanswered requests asked again before holding `replan_unanswered`");
-    t.add("give_way_after_s", "s", &C::give_way_after_s, Range::above(0), "ours",
-          "fleets: no approach for this long with another vehicle ahead within 2 separations is a standoff; the higher id gives way");
-    t.add("give_way_timeout_s", "s", &C::give_way_timeout_s, Range::above(0), "ours",
-          "fleets: the longest a vehicle gives way before it flies on");
-    t.add("max_key_nodes", "", &C::max_key_nodes, Range::closed(2, 1 << 24), "ours", "capacity of the path buffer").internal();
-    t.add("popup_capacity", "", &C::popup_capacity, Range::closed(1, 4096), "ours",
-          "pop-ups known at once (`hexnav fly` raises it to the scenario's pop-up count, the DDS service to 64)")
-        .internal();
-    t.rule([](const C& c) -> std::optional<std::string> {
-      if (c.state_timeout_s < c.idwa.control_period_s) return "state_timeout_s: must be at least control_period_s";
-      // The window's samples are preallocated: keep their number sane.
-      const double nv = (c.limits.accel_mps2 + c.limits.decel_mps2) * c.idwa.control_period_s / c.idwa.speed_resolution_mps + 2;
-      const double nw = 2.0 * c.limits.alpha_max_radps2 * c.idwa.control_period_s / c.idwa.omega_resolution_radps + 2;
-      if (nv * nw > 20000) return "speed_resolution_mps: with omega_resolution_degps, the window would hold more than 20000 candidates";
-      return std::nullopt;
-    });
-    return t;
-  }();
-  return table;
-}
-
-std::optional<std::string> ExecutiveConfig::validate() const { return executive_params().validate(*this); }
-
-Result<ExecutiveConfig> ExecutiveConfig::from_overrides(const std::vector<UavOverride>& overrides, std::string_view source) {
-  return executive_params().apply(overrides, source);
-}
-
 Executive::Executive(const Map& map, const ExecutiveConfig& config)
     : config_(config),
       map_(map),
@@ -138,6 +57,31 @@ Executive::Executive(const Map& map, const ExecutiveConfig& config)
   assert(!config.validate());
   path_.resize(static_cast<std::size_t>(config_.max_key_nodes));
   popups_.resize(static_cast<std::size_t>(config_.popup_capacity));
+}
+
+ExecutiveCounters& ExecutiveCounters::operator+=(const ExecutiveCounters& o) {
+  ticks += o.ticks;
+  stale_ticks += o.stale_ticks;
+  invalid_states += o.invalid_states;
+  rejected_paths += o.rejected_paths;
+  rejected_threats += o.rejected_threats;
+  replans_requested += o.replans_requested;
+  key_nodes_reached += o.key_nodes_reached;
+  replan_retries += o.replan_retries;
+  replans_unanswered += o.replans_unanswered;
+  commands_accepted += o.commands_accepted;
+  commands_rejected += o.commands_rejected;
+  give_ways += o.give_ways;
+  return *this;
+}
+
+void Executive::continue_run(const Executive& before) { run_base_ = before.run_counters(); }
+
+RunCounters Executive::run_counters() const {
+  RunCounters r = run_base_;
+  r.executive += counters_;
+  r.idwa += idwa_.counters();
+  return r;
 }
 
 bool Executive::set_path(std::span<const Vec2> key_nodes_m, const char** why) {
@@ -327,7 +271,14 @@ bool Executive::give_way(const ExecutiveInputs& in, Vec2 goal) {
     start_subpath(in.now_s, p);
     return false;
   }
-  const Vec2 away = p - q;
+  give_way_from_ = q;
+  return true;
+}
+
+void Executive::back_off(const ExecutiveInputs& in) {
+  const Vec2 p = in.state.position_m;
+  const double range = kGiveWayRangeSeparations * separation_m_;
+  const Vec2 away = p - give_way_from_;
   const double d = away.norm();
   if (d < range && d > 1e-9) {
     // Back off to the right (keep right): facing it, its right rear, the way away from it
@@ -337,13 +288,11 @@ bool Executive::give_way(const ExecutiveInputs& in, Vec2 goal) {
     const Vec2 back = p + Vec2{c * (u.x - u.y), c * (u.x + u.y)} * range;
     have_hold_point_ = false;
     fly_to(in.state, back, back, std::numeric_limits<double>::infinity());
-    out_.mode = Mode::holding;
   } else {
     hold(in, true);  // far enough: wait where it is for the other to pass
   }
   reason_ = Reason::none;
   out_.reason = Reason::give_way;
-  return true;
 }
 
 void Executive::stop_command(double dt_s) {
@@ -418,166 +367,6 @@ void Executive::ask(Reason why, Vec2 from_m, double now_s) {
   out_.replan_requested = true;
   awaiting_path_ = true;
   reason_ = Reason::replan_pending;
-}
-
-const ExecutiveOutput& Executive::step(const ExecutiveInputs& in) {
-  ++counters_.ticks;
-  const double dt = config_.idwa.control_period_s;
-  out_.replan_requested = false;
-  out_.idwa_ran = false;
-  out_.idwa = {};
-  out_.subpath = subpath_;
-  out_.key_node = target_;
-  if (mode_ == Mode::arrived || mode_ == Mode::aborted) {
-    stop_command(dt);
-    out_.mode = mode_;
-    return out_;
-  }
-  if (in.abort || abort_commanded_) {
-    mode_ = Mode::aborted;
-    reason_ = Reason::abort_requested;
-    out_.mode = mode_;
-    out_.reason = reason_;
-    stop_command(dt);
-    return out_;
-  }
-
-  const bool fresh = in.has_state && std::isfinite(in.state_stamp_s) && in.now_s - in.state_stamp_s <= config_.state_timeout_s;
-  const StateFault fault = in.has_state ? state_fault(in) : StateFault{};
-  const bool valid = in.has_state && !fault;
-  if (!in.has_state || (valid && !fresh)) {
-    ++counters_.stale_ticks;
-    out_.reason = Reason::state_stale;
-  } else if (!valid) {
-    ++counters_.invalid_states;
-    last_state_fault_ = fault;
-    out_.reason = Reason::state_invalid;
-  }
-  if (!(fresh && valid)) {
-    if (mode_ == Mode::idle) {
-      out_.mode = Mode::idle;
-      stop_command(dt);
-    } else {
-      mode_ = Mode::holding;
-      blind_ = true;
-      hold(in, false);
-    }
-    return out_;
-  }
-  const Vec2 p = in.state.position_m;
-  if (!in.others.empty() || !idwa_.moving_disks().empty()) load_others(in);
-
-  if (path_len_ == 0) {
-    mode_ = Mode::idle;
-    out_.reason = Reason::none;
-    hold(in, true);
-    out_.mode = Mode::idle;
-    return out_;
-  }
-
-  if (resume_pending_) {
-    resume_pending_ = false;
-    target_ = resume_key_node(path(), p, config_.acceptance_radius_m);
-    subpath_ = std::max(subpath_, target_ - 1);
-  }
-  if (awaiting_path_ && in.now_s - request_.time_s > config_.replan_timeout_s) {
-    // Replans always end: asked again a few times, then a stated hold.
-    if (request_.retry < config_.replan_retries) {
-      const int retry = request_.retry + 1;
-      ++counters_.replan_retries;
-      ask(request_.reason, p, in.now_s);
-      request_.retry = retry;
-    } else {
-      awaiting_path_ = false;
-      reason_ = Reason::replan_unanswered;
-      ++counters_.replans_unanswered;
-    }
-  }
-  if (reask_ && !awaiting_path_) {
-    reask_ = false;
-    reason_ = Reason::none;
-    request_.retry = 0;
-    ask(request_.reason, p, in.now_s);
-  }
-  if (pending_goal_) {
-    pending_goal_ = false;
-    request_replan(Reason::new_goal, in);
-  }
-  if (in.threats_unknown) subpath_started_ = false;  // time on hold is not time without progress
-  if (!awaiting_path_ && !dead_end() && !hold_commanded_ && !in.threats_unknown) {
-    // After a blind spell the timers restart: time without a state is not time without progress.
-    if (!subpath_started_ || blind_) start_subpath(in.now_s, p);
-    blind_ = false;
-    // Key-node sequencing: every key node inside the acceptance radius is reached.
-    while (target_ < path_len_ - 1 && distance(p, path_[target_]) <= config_.acceptance_radius_m) {
-      ++target_;
-      ++subpath_;
-      ++counters_.key_nodes_reached;
-      start_subpath(in.now_s, p);
-    }
-    if (target_ == path_len_ - 1 && distance(p, path_[target_]) <= config_.acceptance_radius_m) {
-      ++subpath_;
-      ++counters_.key_nodes_reached;
-      mode_ = Mode::arrived;
-      reason_ = Reason::none;
-      out_.mode = mode_;
-      out_.reason = reason_;
-      out_.subpath = subpath_;
-      out_.local_goal_m = path_[target_];
-      stop_command(dt);
-      return out_;
-    }
-    // Beyond the paper: a pop-up on the next key node, or a sub-path that makes no progress
-    // for long, asks for a new global path from here.
-    const Vec2 node = path_[target_];
-    for (int i = 0; i < popup_count_; ++i) {
-      if (distance(node, popups_[i].center_m) < popups_[i].radius_m + config_.idwa.safety_radius_m) {
-        request_replan(Reason::key_node_covered, in);
-        break;
-      }
-    }
-    if (distance(p, stall_anchor_) > config_.stall_speed_mps * config_.stall_timeout_s) {
-      stall_anchor_ = p;
-      stall_since_ = in.now_s;
-    }
-    const bool stalled = in.now_s - stall_since_ > config_.stall_timeout_s;
-    if (!awaiting_path_ && !dead_end() && !giving_way_ && (in.now_s - best_time_ > config_.block_timeout_s || stalled)) {
-      request_replan(Reason::subpath_blocked, in);
-    }
-  }
-  out_.subpath = subpath_;
-  out_.key_node = target_;
-  if (awaiting_path_ || dead_end() || hold_commanded_ || in.threats_unknown) {
-    mode_ = Mode::holding;
-    out_.reason = awaiting_path_ || dead_end() ? reason_ : in.threats_unknown ? Reason::threats_unknown : Reason::hold_commanded;
-    hold(in, true);
-    return out_;
-  }
-
-  // Fleets: a standoff with a vehicle of right of way is resolved by giving way to it.
-  if ((disk_count_ > 0 || giving_way_) && give_way(in, path_[target_])) return out_;
-  have_hold_point_ = false;
-  reason_ = Reason::none;
-  out_.reason = Reason::none;
-  const Vec2 goal = path_[target_];
-  fly_to(in.state, goal, path_[path_len_ - 1], std::numeric_limits<double>::infinity());
-  const double dist = distance(p, goal);
-  if (dist < best_dist_ - config_.progress_m) {
-    best_dist_ = dist;
-    best_time_ = in.now_s;
-  }
-  bool near_popup = false;
-  if (popup_count_ > 0 && config_.avoid_range_m > 0) {
-    near_popup = field_.nearest(p, config_.avoid_range_m, kMaskPopups).kind == ThreatKind::popup;
-  }
-  mode_ = near_popup ? Mode::avoiding : Mode::following;
-  out_.mode = mode_;
-  if (idwa_.last().separation_hold) {
-    // Fleets: nothing safe keeps the separation; IDWA brakes and turns away (a stated hold).
-    out_.mode = Mode::holding;
-    out_.reason = Reason::separation;
-  }
-  return out_;
 }
 
 }  // namespace hexnav::executive
