@@ -52,3 +52,31 @@ TEST_CASE("the generated tables list every parameter of the components' tables",
   CHECK_THAT(cli, Catch::Contains("| `--status-period` | s | 1 | [0.01, 3600] |"));
   CHECK_THAT(cli, Catch::Contains("| `--domain` |  | 0 | 4294967295 (Cyclone's default) or 0..230 |"));
 }
+
+TEST_CASE("the services' and the simulator's option tables list every flagged option once", "[params][docs][options]") {
+  const auto rows = [](const std::string& md, const std::string& flag) {
+    int n = 0;
+    for (auto at = md.find("| `" + flag + "` |"); at != std::string::npos; at = md.find("| `" + flag + "` |", at + 1)) ++n;
+    return n;
+  };
+  const auto& exec = hexnav::executive::adapter::service_params();
+  const std::string exec_md = exec.markdown_cli();
+  int flagged = 0;
+  for (const auto& p : exec.params()) {
+    if (p.flag.empty()) continue;
+    ++flagged;
+    CHECK(rows(exec_md, p.flag) == 1);
+  }
+  CHECK(flagged == 11);
+  CHECK_THAT(exec_md, Catch::Contains("| `--speed` |  | 1 | [0.001, 1000] |"));
+  CHECK_THAT(exec_md, Catch::Contains("| `--command-deadline` | s | 0.3 | [0.01, 3600] |"));
+  CHECK_THAT(exec_md, Catch::Contains("| `--command-seq-window` | us | 6.048e11 | >= 1 |"));
+  const auto& sim = hexnav::hil::sim_params();
+  const std::string sim_md = sim.markdown_cli();
+  for (const auto& p : sim.params()) CHECK(rows(sim_md, p.flag) == 1);
+  CHECK(sim.params().size() == 12);
+  // The command deadline both ends agree on, once.
+  CHECK_THAT(sim_md, Catch::Contains("| `--command-deadline` | s | 0.3 | [0.01, 3600] |"));
+  CHECK_THAT(sim_md, Catch::Contains("| `--max-time` | s | 0 (automatic, as hexnav fly) | [1, 10000000] |"));
+  CHECK_THAT(sim_md, Catch::Contains("| `--mission-id` |  | 0 (from the time and the pid) | 1..9007199254740992 |"));
+}

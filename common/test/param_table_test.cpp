@@ -83,6 +83,9 @@ TEST_CASE("param ranges: open and closed ends, whole numbers, an off value, non-
   CHECK(params::format_number(16777216) == "16777216");
   CHECK(params::format_number(4294967295.0) == "4294967295");
   CHECK(params::format_number(2.5e12) == "2.5e12");
+  CHECK(params::format_number(604800000000.0) == "6.048e11");
+  // A whole number %g would round: in full.
+  CHECK(params::format_number(9007199254740992.0) == "9007199254740992");
   CHECK(params::format_number(1e-7) == "1e-7");
 }
 

@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "hexnav/common/param_table.hpp"
+#include "hexnav/executive/adapter/service.hpp"
 #include "hexnav/executive/executive.hpp"
+#include "hexnav/hil/options.hpp"
 #include "hexnav/mission_planner/adapter/planner_service.hpp"
 #include "hexnav/mission_planner/caco.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
@@ -52,6 +54,11 @@ inline const std::vector<DocTable>& doc_tables() {
       {"planner_service", "docs/mission-planner.md", "hexnav-mission-planner's options from its table",
        [] { return planner::adapter::planner_service_params().markdown_cli(); },
        [] { return detail::plain_text(planner::adapter::planner_service_params()); }},
+      {"executive_service", "docs/executive.md", "hexnav-executive's options from its table (ServiceOptions)",
+       [] { return executive::adapter::service_params().markdown_cli(); },
+       [] { return detail::plain_text(executive::adapter::service_params()); }},
+      {"sim", "docs/hil-sim.md", "hexnav-sim's options from its table (SimOptions)", [] { return hil::sim_params().markdown_cli(); },
+       [] { return detail::plain_text(hil::sim_params()); }},
   };
   return tables;
 }

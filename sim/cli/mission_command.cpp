@@ -22,6 +22,7 @@
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/bridge/recorder.hpp"
 #include "hexnav/dds/config.hpp"
+#include "hexnav/hil/options.hpp"
 #include "hexnav/dds/security.hpp"
 #include "hexnav/executive/executive.hpp"
 #include "support.hpp"
@@ -391,18 +392,20 @@ Command add_mission_command(CLI::App& app) {
   sub->add_option("--seed", o->seed, "Seed of the global plan (replan k uses seed + k)")->capture_default_str();
   sub->add_option("--out", o->out, "Output directory (default out/mission-<scenario name>)");
   auto* rt = sub->add_flag("--realtime", o->realtime, "Real time (default: lockstep, the trajectory hexnav fly flies)");
-  sub->add_option("--speed", o->speed, "Real time: simulated seconds per wall second, (0, 1000]")
-      ->check(CLI::Range(1e-3, 1000.0))
+  sub->add_option("--speed", o->speed, "Real time: simulated seconds per wall second")
+      ->check(params::cli_check(hil::sim_params(), "speed"))
       ->needs(rt)
       ->capture_default_str();
-  sub->add_option("--domain", o->domain, "DDS domain id of the three services")->check(CLI::Range(0, 230))->capture_default_str();
+  sub->add_option("--domain", o->domain, "DDS domain id of the three services")
+      ->check(params::cli_check(hil::sim_params(), "domain"))
+      ->capture_default_str();
   sub->add_option("--algo", o->algo, "Global planner: icaco | caco | exact")
       ->check(CLI::IsMember({"icaco", "caco", "exact"}))
       ->capture_default_str();
   sub->add_option("--replan-deadline-ms", o->replan_deadline_ms,
                   "Real time: wall-clock budget of each replan of this mission, ms (MissionRequest.replan_deadline_ms): "
                   "0 the planner's default (50 ms), -1 none, else (0, 3.6e6]; lockstep replans have none")
-      ->check(params::cli_check(params::Range::closed(-1.0, 3.6e6), "ms"))
+      ->check(params::cli_check(hil::sim_params(), "replan_deadline_ms"))
       ->needs(rt)
       ->capture_default_str();
   sub->add_option("--timeout", o->timeout_s, "Stop the mission after this many wall seconds (default: none)")

@@ -50,7 +50,7 @@ int update_docs(const std::filesystem::path& root) {
 int run_params(const ParamsOptions& o) {
   if (!o.update_docs.empty()) return update_docs(o.update_docs);
   if (o.name.empty()) {
-    for (const DocTable& t : doc_tables()) std::printf("%-16s %s (%s)\n", t.name.c_str(), t.about.c_str(), t.doc.c_str());
+    for (const DocTable& t : doc_tables()) std::printf("%-18s %s (%s)\n", t.name.c_str(), t.about.c_str(), t.doc.c_str());
     return kExitOk;
   }
   for (const DocTable& t : doc_tables()) {

@@ -11,6 +11,7 @@ add_library(hexnav_executive_dds
   src/supervisor.cpp
   src/run_stats.cpp
   src/service.cpp
+  src/service_options.cpp
 )
 target_include_directories(hexnav_executive_dds PUBLIC include)
 target_link_libraries(hexnav_executive_dds

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <sstream>
 
 #include "hexnav/common/cli11.hpp"
@@ -49,6 +48,58 @@ bool parse_window(const std::string& text, double& from, double& to) {
 
 }  // namespace
 
+const params::Table<SimOptions>& sim_params() {
+  using O = SimOptions;
+  using params::Range;
+  static const params::Table<O> table = [] {
+    params::Table<O> t("sim");
+    // hexnav-sim took [1e-3, 1000] (its check), its help said (0, 1000]: the check holds.
+    t.add("speed", "", &O::speed, Range::closed(dds::profile::kMinSpeed, dds::profile::kMaxSpeed), "ours",
+          "real time only (an error without --realtime): simulated seconds per wall second")
+        .flag("--speed");
+    t.add("domain", "", &O::domain, Range::closed(0, 230), "Cyclone", "DDS domain id").flag("--domain");
+    t.add("vehicle_id", "", &O::vehicle_id, Range::closed(0, 4294967295.0), "ours",
+          "vehicle id (the key of the per-vehicle topics)")
+        .flag("--vehicle-id");
+    t.add("source_id", "", &O::source_id, Range::closed(1, 4294967295.0), "ours",
+          "ThreatReport.source_id of the pop-ups it reports: threats are keyed by (source, id), so sources on one domain "
+          "with different ids never overwrite or dispose each other's threats")
+        .flag("--source-id");
+    t.add("mission_id", "", &O::mission_id, Range::closed(1, 9007199254740992.0).or_off(0, "from the time and the pid"), "ours",
+          "MissionRequest.mission_id (below 2^53: exact in JSON)")
+        .flag("--mission-id")
+        .flag_without_off();
+    t.add("replan_deadline_ms", "ms", &O::replan_deadline_ms, Range::closed(-1, 3.6e6), "ours",
+          "MissionRequest.replan_deadline_ms, the wall-clock budget of each replan of the mission: 0 the planner's own "
+          "--replan-deadline-ms, < 0 none, else this")
+        .flag("--replan-deadline-ms");
+    t.add("step_timeout_s", "s", &O::step_timeout_s, Range::closed(1e-3, 3600), "ours",
+          "wall: lockstep, the wait for a tick's command; real time, the longest time without a new command")
+        .flag("--step-timeout");
+    t.add("plan_timeout_s", "s", &O::plan_timeout_s, Range::closed(1e-3, 86400), "ours", "wall: lockstep, the wait for a replan answer")
+        .flag("--plan-timeout");
+    t.add("start_timeout_s", "s", &O::start_timeout_s, Range::closed(1e-3, 86400), "ours",
+          "wall: the wait for the initial plan, then for the executive")
+        .flag("--start-timeout");
+    t.add("max_time_s", "s", &O::max_time_s, Range::closed(1, 1e7).or_off(0, "automatic, as hexnav fly"), "ours",
+          "simulated: stop after this long (replaces the time limit)")
+        .flag("--max-time")
+        .flag_without_off();
+    t.add("popup_guard_m", "m", &O::popup_guard_m, Range::closed(0, 1e6), "ours",
+          "defer a due pop-up while the vehicle is within its radius plus this (0: off, as hexnav fly)")
+        .flag("--popup-guard");
+    t.add("command_deadline_s", "s", &O::command_deadline_s,
+          Range::closed(dds::profile::kMinCommandDeadlineSimS, dds::profile::kMaxCommandDeadlineSimS), "ours (3 periods)",
+          "real time: simulated seconds without a new command before the vehicle brakes to a hold (with the deadline QoS, its "
+          "DDS deadline is this / speed, at least the executive's --command-deadline)")
+        .flag("--command-deadline");
+    return t;
+  }();
+  return table;
+}
+
+std::optional<std::string> SimOptions::validate() const { return sim_params().validate(*this); }
+
 ParsedArgs parse_args(const std::vector<std::string>& args) {
   SimOptions o;
   std::string withhold;
@@ -64,43 +115,11 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
   auto* ls = app.add_flag("--lockstep", lockstep, "The simulator is the clock: one tick per executive command (default)");
   auto* rt = app.add_flag("--realtime", realtime, "Own CLOCK_MONOTONIC deadlines at control_period_s / speed");
   ls->excludes(rt);
-  auto* speed = app.add_option("--speed", o.speed, "Real time: simulated seconds per wall second, (0, 1000]")
-                    ->check(CLI::Range(1e-3, 1000.0))
-                    ->capture_default_str();
-  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
-  app.add_option("--vehicle-id", o.vehicle_id, "Vehicle id (the key of the per-vehicle topics)")->capture_default_str();
-  app.add_option("--source-id", o.source_id,
-                 "Source id of the threats it reports, > 0 (ThreatReport.source_id: several sources on one domain never collide)")
-      ->check(CLI::Range(std::uint32_t{1}, std::numeric_limits<std::uint32_t>::max()))
-      ->capture_default_str();
-  app.add_option("--mission-id", o.mission_id, "Mission id, > 0 (default: from the time and the pid)")
-      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 53));
+  // The numeric options (--speed, --domain, the ids, the timeouts, --command-deadline, ...):
+  // their ranges, defaults and help from the simulator's table (sim_params()).
+  params::add_cli_options(app, sim_params(), o);
   app.add_option("--algo", algo, "Global planner the mission asks for: icaco | caco | exact")
       ->check(CLI::IsMember({"icaco", "caco", "exact"}))
-      ->capture_default_str();
-  app.add_option("--replan-deadline-ms", o.replan_deadline_ms,
-                 "Wall-clock budget of each replan of the mission, ms (MissionRequest.replan_deadline_ms): 0 the "
-                 "planner's own --replan-deadline-ms, -1 none, else (0, 3.6e6]")
-      ->check(params::cli_check(params::Range::closed(-1.0, 3.6e6), "ms"))
-      ->capture_default_str();
-  app.add_option("--step-timeout", o.step_timeout_s, "Lockstep: wall seconds to wait for a tick's command")
-      ->check(CLI::Range(1e-3, 3600.0))
-      ->capture_default_str();
-  app.add_option("--plan-timeout", o.plan_timeout_s, "Lockstep: wall seconds to wait for a replan answer")
-      ->check(CLI::Range(1e-3, 86400.0))
-      ->capture_default_str();
-  app.add_option("--start-timeout", o.start_timeout_s, "Wall seconds to wait for the initial plan, then for the executive")
-      ->check(CLI::Range(1e-3, 86400.0))
-      ->capture_default_str();
-  app.add_option("--popup-guard", o.popup_guard_m,
-                 "Defer a pop-up while the vehicle is within its radius plus this many metres (default 0: off, "
-                 "as hexnav fly)")
-      ->check(CLI::Range(0.0, 1e6));
-  app.add_option("--max-time", o.max_time_s, "Stop after this many simulated seconds (default: automatic, as hexnav fly)")
-      ->check(CLI::Range(1.0, 1e7));
-  app.add_option("--command-deadline", o.command_deadline_s,
-                 "Real time: simulated seconds without a new command before the vehicle brakes to a hold (the DDS deadline is this / speed)")
-      ->check(CLI::Range(0.01, 3600.0))
       ->capture_default_str();
   app.add_flag("--deadline-qos,!--no-deadline-qos", o.deadline_qos,
                "Real time: also request the command deadline as DDS deadline QoS (the default; off: the wall-clock check "
@@ -124,7 +143,7 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());
     app.parse(reversed);
-    if (!realtime && speed->count() > 0) throw CLI::ValidationError("--speed", "needs --realtime");
+    if (!realtime && app.get_option("--speed")->count() > 0) throw CLI::ValidationError("--speed", "needs --realtime");
     if (!withhold.empty()) {
       double from = 0, to = 0;
       if (!parse_window(withhold, from, to))

@@ -51,6 +51,10 @@ int run_fleet(const SimOptions& o, const Scenario& s, const std::string& yaml, c
 
 int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
   // Bad input is reported before anything is sent, as `hexnav fly` reports it.
+  if (auto bad = options.validate()) {
+    std::fprintf(stderr, "hexnav-sim: %s\n", bad->c_str());
+    return 2;
+  }
   const Result<Scenario> s = load_scenario(options.scenario);
   if (!s) {
     std::fprintf(stderr, "%s\n", s.error().to_string().c_str());

@@ -7,6 +7,8 @@
 #include <map>
 
 #include "hexnav/hil/options.hpp"
+#include "hexnav/hil/simulator.hpp"
+#include "param_edges.hpp"
 #include "process.hpp"
 
 using namespace hexnav::hil;
@@ -119,6 +121,32 @@ TEST_CASE("parse_args: bad command lines exit 2 with a message", "[hil][args]") 
   CHECK_THAT(error_of({"s.yaml", "--replan-deadline-ms", "nan"}), Catch::Contains("--replan-deadline-ms"));
   CHECK_THAT(error_of({"s.yaml", "--replan-deadline-ms", "-2"}), Catch::Contains("--replan-deadline-ms"));
   CHECK_THAT(error_of({"s.yaml", "--replan-deadline-ms", "4e6"}), Catch::Contains("--replan-deadline-ms"));
+}
+
+TEST_CASE("sim options: both edges of every flag's range, the flag and validate() agreeing", "[hil][args][options]") {
+  CHECK_FALSE(SimOptions{}.validate());
+  CHECK(SimOptions{}.command_deadline_s == hexnav::dds::profile::kCommandDeadlineSimS);
+  hexnav::test::check_cli_edges<SimOptions>(sim_params(), [](const std::string& flag, const std::string& value) {
+    const ParsedArgs r = parse_args({"s.yaml", "--realtime", flag + "=" + value});
+    if (r.options) CHECK_FALSE(r.options->validate());
+    return hexnav::test::ParseOutcome{r.options.has_value(), r.err};
+  });
+  // 0 is the default's meaning ("derived", "automatic"), not a value the flags take.
+  CHECK_THAT(parse_args({"s.yaml", "--max-time", "0"}).err, Catch::Contains("--max-time: must be a finite number in [1, 10000000] s, got 0"));
+  CHECK_THAT(parse_args({"s.yaml", "--mission-id", "0"}).err,
+             Catch::Contains("--mission-id: must be a whole number in 1..9007199254740992, got 0"));
+}
+
+TEST_CASE("sim options: run_simulator refuses options outside the table before loading anything", "[hil][args][options]") {
+  // A scenario that loads: without the check it would go on to fly (and wait for a planner).
+  SimOptions o;
+  o.scenario = scenario("u-trap-20");
+  o.start_timeout_s = 0.001;
+  o.step_timeout_s = 0.0;
+  CHECK(run_simulator(o) == 2);
+  o.step_timeout_s = 5.0;
+  o.command_deadline_s = 4000.0;
+  CHECK(run_simulator(o) == 2);
 }
 
 TEST_CASE("hexnav-sim: bad input exits 2 before anything is sent or written", "[hil][args]") {

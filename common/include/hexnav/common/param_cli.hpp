@@ -25,10 +25,14 @@ inline std::optional<double> cli_number(const std::string& text) {
 }
 }  // namespace detail
 
-// A CLI11 check that takes what the parameter's range takes ("must be a finite number, (0, 10]
-// s, got 12" otherwise).
+// A CLI11 check that takes what the parameter's flag takes (Param::cli_range: its range, without
+// off when the flag does not take it): "must be a finite number in (0, 10] s, got 12" otherwise.
 template <typename C>
-CLI::Validator cli_check(const Param<C>& p) {
+CLI::Validator cli_check(const Param<C>& param) {
+  Param<C> p = param;
+  p.range = param.cli_range();
+  p.get = nullptr;
+  p.set = nullptr;
   return CLI::Validator(
       [p](std::string& text) -> std::string {
         const auto v = detail::cli_number(text);
@@ -53,25 +57,41 @@ inline CLI::Validator cli_check(const Range& range, const std::string& unit = {}
       range.text(Kind::real) + u);
 }
 
-// The check for table parameter `name` (which must exist: a typo is a bug, so it throws).
+// The table parameter `name` (which must exist: a typo is a bug, so it throws).
 template <typename C>
-CLI::Validator cli_check(const Table<C>& table, std::string_view name) {
+const Param<C>& param_of(const Table<C>& table, std::string_view name) {
   const Param<C>* p = table.find(name);
   if (p == nullptr) throw std::logic_error("no parameter " + std::string(name) + " in table " + table.name());
-  return cli_check(*p);
+  return *p;
 }
 
-// An option for every parameter of `table` that has a flag: it sets the parameter in `config`
-// (which must outlive parsing), shows its default and meaning, and checks its range.
+// The check for table parameter `name`.
+template <typename C>
+CLI::Validator cli_check(const Table<C>& table, std::string_view name) {
+  return cli_check(param_of(table, name));
+}
+
+// An option for every parameter of `table` that has a flag (but not one added by hand): it
+// sets the parameter in `config` (which must outlive parsing), shows its default and meaning,
+// and checks its range.
 template <typename C>
 void add_cli_options(CLI::App& app, const Table<C>& table, C& config) {
   for (const Param<C>& p : table.params()) {
-    if (p.flag.empty()) continue;
+    if (p.flag.empty() || p.cli_by_hand) continue;
     const auto set = p.set;
     app.add_option_function<double>(p.flag, [set, &config](double v) { set(config, v); }, p.description)
+        ->type_name(p.kind == Kind::real ? "FLOAT" : "INT")
         ->check(cli_check(p))
-        ->default_str(format_number(p.get(config)));
+        ->default_str(Table<C>::cli_default_text(p, p.get(config)));
   }
+}
+
+// The option of a parameter added by hand (Param::cli_by_hand), parsed by CLI11 as T itself:
+// its flag, meaning, default and range check from the table.
+template <typename C, typename T>
+CLI::Option* add_cli_option(CLI::App& app, const Table<C>& table, std::string_view name, T& value) {
+  const Param<C>& p = param_of(table, name);
+  return app.add_option(p.flag, value, p.description)->check(cli_check(p))->capture_default_str();
 }
 
 }  // namespace hexnav::params

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -30,11 +31,14 @@ namespace hexnav::params {
 enum class Kind : std::uint8_t { real, integer, flag };
 
 // A number as the tables show it: whole numbers below 1e10 in full ("4294967295"), others %g
-// with up to 6 significant digits ("0.35", "1e-07" -> "1e-7").
+// with up to 6 significant digits ("0.35", "1e-07" -> "1e-7", "6.048e11"); a whole number %g
+// would round is in full too ("9007199254740992", not "9.0072e15").
 inline std::string format_number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[32];
-  if (v == std::floor(v) && std::abs(v) < 1e10) {
+  std::snprintf(buf, sizeof buf, "%g", v);
+  const bool g_rounds = std::strtod(buf, nullptr) != v;
+  if (v == std::floor(v) && (std::abs(v) < 1e10 || (g_rounds && std::abs(v) < 1e18))) {
     std::snprintf(buf, sizeof buf, "%.0f", v);
     return buf;
   }
@@ -124,6 +128,21 @@ struct Param {
   std::function<void(C&, double)> set;
   bool overridable = true;  // settable from a scenario's `uav:` (listed apart in the docs otherwise)
   std::string flag;         // the command-line flag that sets it ("--status-period"), if any
+  // The command line takes range.off too (the planner's --domain 4294967295); false when off
+  // is only the default's meaning ("0: automatic") and the flag must name a value in range.
+  bool cli_takes_off = true;
+  // The program adds the flag itself, with cli_check(): its value does not go through a double
+  // (a uint64 beyond 2^53), so add_cli_options() skips it; the docs still list it.
+  bool cli_by_hand = false;
+
+  // What the command line accepts: the range, without off unless cli_takes_off.
+  Range cli_range() const {
+    if (cli_takes_off || !range.off) return range;
+    Range r = range;
+    r.off.reset();
+    r.off_text.clear();
+    return r;
+  }
 
   // "must be a finite number in (0, 10] s", "must be a whole number >= 1" (without the name
   // or the value).
@@ -204,6 +223,16 @@ class Table {
     params_.back().flag = std::move(f);
     return *this;
   }
+  // The last parameter's flag does not take its off value (Param::cli_takes_off).
+  Table& flag_without_off() {
+    params_.back().cli_takes_off = false;
+    return *this;
+  }
+  // The program adds the last parameter's flag itself (Param::cli_by_hand).
+  Table& flag_by_hand() {
+    params_.back().cli_by_hand = true;
+    return *this;
+  }
   Table& rule(Rule<C> r) {
     rules_.push_back(std::move(r));
     return *this;
@@ -223,6 +252,8 @@ class Table {
       p.description = ip.description;
       p.overridable = ip.overridable;
       p.flag = ip.flag;
+      p.cli_takes_off = ip.cli_takes_off;
+      p.cli_by_hand = ip.cli_by_hand;
       p.get = [member, g = ip.get](const C& c) { return g(c.*member); };
       p.set = [member, s = ip.set](C& c, double v) { s(c.*member, v); };
       params_.push_back(std::move(p));
@@ -312,15 +343,24 @@ class Table {
     return s;
   }
 
-  // The command-line table: | option | unit | default | valid | meaning |, flagged params only.
+  // The command-line table: | option | unit | default | valid | meaning |, flagged params only;
+  // "valid" is what the flag takes, a default that is the off value shows its meaning.
   std::string markdown_cli(const C& defaults = C{}) const {
     std::string t = "| option | unit | default | valid | meaning |\n|---|---|---|---|---|\n";
     for (const Param<C>& p : params_) {
       if (p.flag.empty()) continue;
-      t += "| `" + p.flag + "` | " + cell(p.unit) + " | " + value_text(p, p.get(defaults)) + " | " +
-           cell(p.range.text(p.kind)) + " | " + cell(p.description) + " |\n";
+      t += "| `" + p.flag + "` | " + cell(p.unit) + " | " + cli_default_text(p, p.get(defaults)) + " | " +
+           cell(p.cli_range().text(p.kind)) + " | " + cell(p.description) + " |\n";
     }
     return t;
+  }
+
+  // A flag's default as help and the docs show it: "0.3", "on", "0 (automatic)" for an off
+  // value the flag itself does not take.
+  static std::string cli_default_text(const Param<C>& p, double v) {
+    std::string s = value_text(p, v);
+    if (!p.cli_takes_off && p.range.off && v == *p.range.off && !p.range.off_text.empty()) s += " (" + p.range.off_text + ")";
+    return s;
   }
 
  private:

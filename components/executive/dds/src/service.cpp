@@ -27,24 +27,6 @@ namespace dds = hexnav::dds;
 using rt::monotonic_ns;
 using rt::PrivilegeResult;
 
-std::optional<std::string> ServiceOptions::validate() const {
-  const auto bad = [](const char* f, const char* rule) { return std::string(f) + ": " + rule; };
-  if (domain > 230) return bad("domain", "must be in 0..230 (Cyclone's range of domain ids)");
-  if (!std::isfinite(speed) || speed <= 0.0 || speed > 1000.0) return bad("speed", "must be in (0, 1000] simulated s per wall s");
-  if (rt_priority < 0 || rt_priority > 99) return bad("rt_priority", "must be in 0..99 (0: do not ask for SCHED_FIFO)");
-  if (!std::isfinite(status_hz) || status_hz <= 0.0 || status_hz > 100.0) return bad("status_hz", "must be in (0, 100] Hz");
-  if (!std::isfinite(exit_after_s) || exit_after_s < 0.0) return bad("exit_after_s", "must be >= 0 (0: until stopped)");
-  if (!std::isfinite(sync_timeout_s) || sync_timeout_s <= 0.0 || sync_timeout_s > 60.0)
-    return bad("sync_timeout_s", "must be in (0, 60] s");
-  if (window_ticks < 1 || window_ticks > 100000) return bad("window_ticks", "must be in 1..100000");
-  if (path_cells_capacity < 1 || path_cells_capacity > (1U << 24)) return bad("path_cells_capacity", "must be in 1..2^24");
-  if (!std::isfinite(command_deadline_s) || command_deadline_s < 0.01 || command_deadline_s > 3600.0)
-    return bad("command_deadline_s", "must be in [0.01, 3600] simulated s");
-  if (command_seq_window < 1) return bad("command_seq_window", "must be >= 1");
-  if (auto e = threat_limits.validate()) return "threat_limits." + *e;
-  return std::nullopt;
-}
-
 // The lockstep sync's inputs: the input stage over the readers, waiting on their conditions.
 class ExecutiveService::Sync final : public SyncSource {
  public:

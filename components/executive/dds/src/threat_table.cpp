@@ -19,13 +19,6 @@ const KnownThreat* ThreatTable::by_core_id(std::int32_t core_id) const noexcept 
   return nullptr;
 }
 
-std::optional<std::string> ThreatLimits::validate() const {
-  if (per_source < 1 || per_source > kMaxThreats) return "per_source: must be in 1..64 (the table's size)";
-  if (!std::isfinite(max_radius_m) || max_radius_m <= 0.0 || max_radius_m > 1e6) return "max_radius_m: must be in (0, 1e6] m";
-  if (!std::isfinite(max_center_m) || max_center_m <= 0.0) return "max_center_m: must be finite and > 0 m";
-  return std::nullopt;
-}
-
 int ThreatTable::count_of(std::uint32_t source) const noexcept {
   int n = 0;
   for (int i = 0; i < count_; ++i) n += entries_[static_cast<std::size_t>(i)].source == source;

@@ -69,7 +69,15 @@ inline constexpr dds_duration_t kPlannerLease = DDS_SECS(2);
 // The lease the executive offers on executive_status (AUTOMATIC): a crash shows within it.
 inline constexpr dds_duration_t kExecutiveLease = DDS_SECS(1);
 // The default command deadline: 3 control periods of 0.1 s (simulated; wall = this / speed).
+// hexnav-executive's offer and hexnav-sim's request (their --command-deadline) both default to
+// it and take [kMinCommandDeadlineSimS, kMaxCommandDeadlineSimS] (their parameter tables).
 inline constexpr double kCommandDeadlineSimS = 0.3;
+inline constexpr double kMinCommandDeadlineSimS = 0.01;
+inline constexpr double kMaxCommandDeadlineSimS = 3600.0;
+// The speeds (simulated seconds per wall second) real time runs at: hexnav-executive's,
+// hexnav-sim's and hexnav mission's --speed take [kMinSpeed, kMaxSpeed].
+inline constexpr double kMinSpeed = 1e-3;
+inline constexpr double kMaxSpeed = 1000.0;
 // A deadline of sim_s simulated seconds at `speed` simulated seconds per wall second, in wall
 // ns: the one conversion both ends use, so equal settings always match.
 inline dds_duration_t command_deadline(double sim_s, double speed) {

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "hexnav/common/param_table.hpp"
+#include "hexnav/dds/qos.hpp"
 #include "hexnav/log/log.hpp"
 
 namespace hexnav::hil {
@@ -21,6 +23,8 @@ const char* to_string(Algorithm algo);
 // Progress lines (stderr unless --quiet); tests pass their own.
 using Log = std::function<void(const std::string&)>;
 
+// Each number's range, unit and meaning is in sim_params() (below), which validate(), the
+// command line and the docs/hil-sim.md#command-line table come from.
 struct SimOptions {
   std::filesystem::path scenario;
   std::uint64_t seed = 1;
@@ -43,7 +47,7 @@ struct SimOptions {
   // Real time: the autopilot's command-loss fail-safe (docs/hil-sim.md#command-loss-fail-safe):
   // no new VelocityCommand for this long (simulated s; the reader's DDS deadline is this / speed
   // wall) and the vehicle brakes to a hold within its limits until commands return.
-  double command_deadline_s = 0.3;
+  double command_deadline_s = dds::profile::kCommandDeadlineSimS;
   // Real time: also request it as the velocity_command reader's DDS deadline QoS (the default;
   // the executive offers it by default too); off (--no-deadline-qos), the wall-clock check alone
   // engages it. A command writer offering no deadline matches only a reader with it off.
@@ -66,7 +70,14 @@ struct SimOptions {
   bool withholds(double t_s) const {
     return withhold_from_s && withhold_to_s && t_s + 1e-9 >= *withhold_from_s && t_s + 1e-9 < *withhold_to_s;
   }
+  // nullopt when usable, else "field: what is wrong" (sim_params().validate()).
+  std::optional<std::string> validate() const;
 };
+
+// The simulator's parameter table (common/param_table.hpp): the numeric options' ranges, their
+// flags and help, SimOptions::validate(), and the generated docs/hil-sim.md#command-line table
+// (`hexnav params sim --markdown`).
+const params::Table<SimOptions>& sim_params();
 
 // What parsing the command line came to: options to run, or an exit status with what was
 // printed (help on stdout, errors on stderr).

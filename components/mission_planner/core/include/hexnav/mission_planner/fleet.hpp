@@ -9,6 +9,7 @@
 
 #include "hexnav/common/cost.hpp"
 #include "hexnav/common/map.hpp"
+#include "hexnav/common/scenario.hpp"
 #include "hexnav/mission_planner/replan.hpp"
 
 namespace hexnav::planner {
@@ -22,7 +23,7 @@ struct FleetMember {
 
 struct FleetPlanOptions {
   double speed_mps = 50.0;      // the speed the timing assumes (the vehicles' v_max)
-  double separation_m = 150.0;  // the fleet's separation
+  double separation_m = kDefaultSeparationM;  // the fleet's separation (scenario.hpp's fleet.separation_m default)
   // F added for each cell shared with an earlier vehicle at a similar time (a constant-cost
   // zone over the cell: k1 * cost_per_km * the length flown in it, about one spacing).
   double share_cost = 4.0;

@@ -200,7 +200,7 @@ class InputStage {
   std::array<VehicleSeq, kMaxSky> sky_{};
   int sky_count_ = 0;
   bool sky_set_ = false;
-  double state_timeout_s_ = 0.35;
+  double state_timeout_s_ = ExecutiveConfig{}.state_timeout_s;  // the mission's, once one is in
   // Paths: taken into path_in_; one of another mission (or before any) is parked.
   dds::Sample<hexnav_msg_GlobalPath> path_in_;
   dds::Sample<hexnav_msg_GlobalPath> path_parked_;

@@ -25,6 +25,8 @@
 
 #include <dds/dds.h>
 
+#include "hexnav/common/param_table.hpp"
+#include "hexnav/dds/qos.hpp"
 #include "hexnav/executive/adapter/conversions.hpp"
 #include "hexnav/executive/adapter/lockfree.hpp"
 #include "hexnav/executive/adapter/loop_kind.hpp"
@@ -34,6 +36,8 @@
 
 namespace hexnav::executive::adapter {
 
+// Each number's range, unit and meaning is in service_params() (below), which validate(),
+// hexnav-executive's options and the docs/executive.md#cli table come from.
 struct ServiceOptions {
   dds_domainid_t domain = 0;
   std::uint32_t vehicle_id = 1;
@@ -52,7 +56,7 @@ struct ServiceOptions {
   // The deadline the VelocityCommand writer offers, in simulated seconds (wall: this / speed;
   // docs/dds.md#topics): the vehicle's reader must request at least this (hexnav-sim
   // --command-deadline, the same default).
-  double command_deadline_s = 0.3;
+  double command_deadline_s = dds::profile::kCommandDeadlineSimS;
   // Real time: offer command_deadline_s as the writer's DDS deadline QoS (hexnav-sim requests it
   // by default too; off: --no-deadline-qos). Lockstep offers none (its vehicle requests none).
   // The loop's allocations with it on are Cyclone's pool refills, as without it, bounded and
@@ -73,9 +77,14 @@ struct ServiceOptions {
   // It runs before the loop is real-time-clean: it may allocate.
   std::function<void()> on_loop_thread;
 
-  // nullopt when usable, else "field: what is wrong".
+  // nullopt when usable, else "field: what is wrong" (service_params().validate()).
   std::optional<std::string> validate() const;
 };
+
+// The service's parameter table (common/param_table.hpp): the numeric options' ranges, the
+// flags that set them and their help, ServiceOptions::validate(), and the generated
+// docs/executive.md#cli table (`hexnav params executive_service --markdown`).
+const params::Table<ServiceOptions>& service_params();
 
 class InputStage;
 class Outbox;

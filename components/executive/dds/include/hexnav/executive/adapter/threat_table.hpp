@@ -36,8 +36,7 @@ struct ThreatLimits {
   int per_source = 16;             // live threats one source may have in the table
   double max_radius_m = 10000.0;   // a larger radius is implausible (a 1e6 m disk ends any flight)
   double max_center_m = 1000000.0; // |x| or |y| of the centre beyond this is implausible
-  // nullopt when usable, else "field: what is wrong".
-  std::optional<std::string> validate() const;
+  // Their ranges: service_params() (service.hpp), which validates them with the other options.
 };
 
 struct KnownThreat {
