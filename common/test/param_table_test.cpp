@@ -157,6 +157,29 @@ TEST_CASE("the docs table shows every parameter with its default from the struct
   CHECK_THAT(md, Catch::EndsWith("| `buffer` |  | 8 | 1..64 | ours | capacity |\n"));
 }
 
+TEST_CASE("describe names the parameters asked for and those off the base, in the table's names", "[params]") {
+  Outer o;
+  CHECK(outer_table().describe(o, Outer{}, {"count"}) == "count 3");
+  o.enabled = false;
+  o.factor = 2.5;
+  o.inner.speed_mps = 7.0;
+  CHECK(outer_table().describe(o, Outer{}, {"count"}) == "speed_mps 7, count 3, enabled off, factor 2.5");
+  CHECK(outer_table().describe(o, Outer{}, {}, {"speed_mps"}) == "enabled off, factor 2.5");
+}
+
+TEST_CASE("a flag without the off value, and the default that is it", "[params][options]") {
+  Table<Outer> t("cli");
+  t.add("factor", "", &Outer::factor, Range::right_open(1, 10).or_off(0, "automatic"), "ours", "a factor").flag("--factor");
+  const auto& with_off = t.params().back();
+  CHECK(with_off.cli_range().contains(0, Kind::real));
+  t.flag_without_off();
+  const auto& p = t.params().back();
+  CHECK_FALSE(p.cli_range().contains(0, Kind::real));
+  CHECK(p.cli_range().contains(1, Kind::real));
+  CHECK(p.range.contains(0, Kind::real));  // validate() still takes the default
+  CHECK_THAT(t.markdown_cli(), Catch::Contains("| `--factor` |  | 0 (automatic) | [1, 10) | a factor |"));
+}
+
 TEST_CASE("docs blocks between markers are found and replaced", "[params]") {
   const std::string doc = "intro\n<!-- params:outer begin -->\nold\n<!-- params:outer end -->\nrest\n";
   CHECK(params::docs_block(doc, "outer") == std::optional<std::string>("old\n"));

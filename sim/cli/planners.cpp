@@ -3,11 +3,11 @@
 #include <chrono>
 #include <string>
 
+#include "hexnav/common/param_table.hpp"
 #include "hexnav/mission_planner/caco.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
 #include "hexnav/mission_planner/replan.hpp"
-#include "hexnav/viz/svg.hpp"
 #include "support.hpp"
 
 namespace hexnav::cli {
@@ -68,8 +68,6 @@ std::optional<std::string> check_reading(const PlannerSpec& spec) {
   return "--reading " + spec.reading + ": not a reading of " + std::string(to_string(spec.algo)) + " (" + names + ")";
 }
 
-std::string num(double v) { return viz::format_number(v, 3); }
-
 }  // namespace
 
 int effective_iterations(const PlannerSpec& spec) {
@@ -91,39 +89,25 @@ std::optional<std::string> check_spec(const PlannerSpec& spec) {
   return std::nullopt;
 }
 
+// The settings from the planners' parameter tables (icaco_params, caco_params): Table 2's
+// parameters always, then every one that differs from the paper's preset, in the tables' names.
 std::string describe_config(const PlannerSpec& spec, const planner::Problem& problem) {
   const int free_cells = problem.map != nullptr ? problem.map->free_count() : 0;
   if (spec.algo == Algo::icaco) {
     const planner::IcacoConfig c = icaco_config(spec);
     const bool capped = c.ants == 0 && c.max_ants > 0 && free_cells / 6 > c.max_ants;
     const int ants = c.ants > 0 ? c.ants : capped ? c.max_ants : free_cells / 6;
-    std::string s = "alpha " + num(c.alpha) + ", beta " + num(c.beta) + ", rho " + num(c.rho) + ", Q " + num(c.q) +
-                    ", phi " + num(c.turn_cost) + ", psi " + num(c.turn_angle_cost_per_rad) + ", ants " +
-                    std::to_string(ants) + (c.ants > 0 ? "" : capped ? " (max_ants)" : " (free/6)");
-    if (c.wall_distance) s += ", d_jE around walls";
-    if (c.goal_pull_distance > 0) s += ", d^power grows beyond " + num(c.goal_pull_distance) + " spacings";
-    if (c.centre_line_sigma_per_distance > 0) s += ", wide sigma " + num(c.centre_line_sigma_per_distance) + " x distance";
-    if (c.move_cost_exponent > 0) s += ", move cost^" + num(c.move_cost_exponent);
-    if (c.mmas_bounds) s += ", MMAS bounds " + num(c.mmas_min_ratio);
-    if (c.walk_cap_factor > 0) s += ", walk cap " + num(c.walk_cap_factor) + "x";
-    if (c.restart_after_stagnant_iterations > 0) s += ", restart " + std::to_string(c.restart_after_stagnant_iterations);
-    if (c.stop_after_stagnant_iterations > 0) {
-      s += ", ends " + std::to_string(c.stop_after_stagnant_iterations) + " iterations after its last new best";
-    }
-    if (c.local_search_depth > 0) {
-      s += ", local search " + std::to_string(c.local_search_depth) + " within " + std::to_string(c.local_search_span) + " moves";
-    }
-    if (c.prefer_fewer_turns) s += ", fewer turns at equal F";
-    if (c.goal_distance_power != 3.0) s += ", d^" + num(c.goal_distance_power);
-    if (c.turn_angle_in_degrees) s += ", theta in degrees";
-    if (!c.backtrack) s += ", no backtracking";
-    return s;
+    const std::string rest = planner::icaco_params().describe(
+        c, planner::IcacoConfig::paper(), {}, {"alpha", "beta", "rho", "q", "turn_cost", "turn_angle_cost_per_rad", "iterations", "ants"});
+    return planner::icaco_params().describe(c, c, {"alpha", "beta", "rho", "q", "turn_cost", "turn_angle_cost_per_rad"}) +
+           ", ants " + std::to_string(ants) + (c.ants > 0 ? "" : capped ? " (max_ants)" : " (free/6)") +
+           (rest.empty() ? "" : "; " + rest);
   }
   if (spec.algo == Algo::caco) {
     const planner::CacoConfig c = caco_config(spec);
-    return "alpha " + num(c.alpha) + ", beta " + num(c.beta) + ", rho " + num(c.rho) + ", Q " + num(c.q) +
-           ", ants " + std::to_string(c.ants) + (c.eta_to_goal ? ", eta 1/d_jE" : ", eta 1/d_ij") +
-           (c.backtrack ? "" : ", no backtracking");
+    const std::string rest =
+        planner::caco_params().describe(c, planner::CacoConfig::paper(), {}, {"alpha", "beta", "rho", "q", "ants", "iterations"});
+    return planner::caco_params().describe(c, c, {"alpha", "beta", "rho", "q", "ants"}) + (rest.empty() ? "" : "; " + rest);
   }
   return "Dijkstra, fewest turns among optimal paths";
 }

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <string>
@@ -312,6 +313,27 @@ class Table {
       return Error{where(line), pre + *e};
     }
     return base;
+  }
+
+  // `c` in the table's own names: "name value" (a flag "name on/off"), in table order, for each
+  // parameter named in `always` and each other one whose value differs from `base`'s, but none
+  // named in `skip`; joined by ", ". For summaries (the plan report's planner settings).
+  std::string describe(const C& c, const C& base, std::initializer_list<std::string_view> always,
+                       std::initializer_list<std::string_view> skip = {}) const {
+    const auto in = [](std::initializer_list<std::string_view> names, const std::string& n) {
+      for (const std::string_view x : names) {
+        if (x == n) return true;
+      }
+      return false;
+    };
+    std::string s;
+    for (const Param<C>& p : params_) {
+      if (in(skip, p.name)) continue;
+      const double v = p.get(c);
+      if (!in(always, p.name) && v == p.get(base)) continue;
+      s += (s.empty() ? "" : ", ") + p.name + " " + value_text(p, v);
+    }
+    return s;
   }
 
   // The overridable names, comma-separated.
