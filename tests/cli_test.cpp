@@ -407,7 +407,8 @@ TEST_CASE("hexnav plan --reading and --world: the reading is run and named, a ba
                              "--iterations", "5", "--json", (dir / "r.json").string()});
   INFO(r.err);
   REQUIRE(r.status == 0);
-  CHECK(r.out.find("d^1, theta in degrees") != std::string::npos);
+  // The settings in the ICACO table's names: those the reading changes from the paper preset.
+  CHECK(r.out.find("ants 51 (free/6); goal_distance_power 1, turn_angle_in_degrees on)") != std::string::npos);
   CHECK(r.out.find("algorithm icaco (reading paper-d1-degrees, ") != std::string::npos);  // not "preset default"
   const json j = json::parse(hexnav::test::read_text(dir / "r.json"));
   CHECK(j.at("reading") == "paper-d1-degrees");
@@ -415,13 +416,14 @@ TEST_CASE("hexnav plan --reading and --world: the reading is run and named, a ba
   const auto c = run_hexnav({"plan", library_scenario("terrain-20").string(), "--algo", "caco", "--reading",
                              "caco-paper-die", "--iterations", "3"});
   INFO(c.err);
-  CHECK(c.out.find("ants 55, eta 1/d_ij, no backtracking") != std::string::npos);
+  CHECK(c.out.find("ants 55; eta_to_goal off, backtrack off)") != std::string::npos);
   CHECK(c.out.find("algorithm caco (reading caco-paper-die, ") != std::string::npos);
   // Without a reading CACO is hexnav's baseline (eta to the goal), not "the paper's settings".
   const auto b = run_hexnav({"plan", library_scenario("terrain-20").string(), "--algo", "caco", "--iterations", "3"});
   INFO(b.err);
   CHECK(b.out.find("algorithm caco (caco baseline, 3 iterations; ") != std::string::npos);
-  CHECK(b.out.find("ants 50, eta 1/d_jE") != std::string::npos);
+  CHECK(b.out.find("alpha 1, beta 7, rho 0.3, q 1, ants 50)") != std::string::npos);  // eta to the goal: the table's default
+  CHECK(b.out.find("eta_to_goal") == std::string::npos);
 
   const auto bad = run_hexnav({"plan", library_scenario("terrain-20").string(), "--algo", "caco", "--reading", "paper"});
   CHECK(bad.status == 2);
