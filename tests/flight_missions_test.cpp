@@ -36,7 +36,7 @@ struct Tally {
 void fly_missions(const std::string& map, int popups, int missions, std::uint64_t seed0, Tally& tally) {
   const Scenario base = load(map);
   const FlightOptions o = options_for(base);
-  const PlanAnswer plan = icaco_planner()(base.map, base.cost_model(), base.start, base.goal, 1);
+  const Plan plan = icaco_planner()(base.map, base.cost_model(), base.start, base.goal, 1);
   REQUIRE_FALSE(plan.cells.empty());
   for (int m = 0; m < missions; ++m) {
     const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(m);

@@ -72,7 +72,7 @@ void fly_over_dds(const std::string& name, dds_domainid_t domain_id, bool extern
 
   // Ground station and planner: the mission, then its initial plan.
   peer.send_mission_yaml(mission, text.str(), file.string(), seed);
-  const flight::PlanAnswer plan = planner(map, model, sc.start, sc.goal, seed);
+  const flight::Plan plan = planner(map, model, sc.start, sc.goal, seed);
   REQUIRE_FALSE(plan.cells.empty());
   const std::vector<Vec2> nodes = path_points(grid, key_nodes(grid, plan.cells));
   peer.send_path(mission, 1, nodes);

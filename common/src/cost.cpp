@@ -1,6 +1,7 @@
 #include "hexnav/common/cost.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -59,6 +60,28 @@ EdgeCosts::EdgeCosts(const Map& map, const CostModel& model)
       if (!n) continue;
       const double f = model.segment(a, g.center(*n)).cost;
       cost_[static_cast<std::size_t>(i) * dirs_ + d] = f;
+      min_edge_ = std::min(min_edge_, f);
+    }
+  }
+}
+
+EdgeCosts::EdgeCosts(const Map& map, const CostModel& model, const EdgeCosts& known)
+    : dirs_(map.grid().direction_count()),
+      cost_(static_cast<std::size_t>(map.grid().cell_count()) * static_cast<std::size_t>(dirs_),
+            std::numeric_limits<double>::infinity()),
+      min_edge_(std::numeric_limits<double>::infinity()) {
+  assert(known.dirs_ == dirs_ && known.cost_.size() == cost_.size());
+  const Grid& g = map.grid();
+  for (int i = 0; i < g.cell_count(); ++i) {
+    if (!map.is_free(i)) continue;
+    const Cell c = g.cell(i);
+    for (int d = 0; d < dirs_; ++d) {
+      const auto n = map.step(c, d);
+      if (!n) continue;
+      const std::size_t k = static_cast<std::size_t>(i) * dirs_ + d;
+      const double f = known.cost_[k] < std::numeric_limits<double>::infinity() ? known.cost_[k]
+                                                                                 : model.segment(g.center(c), g.center(*n)).cost;
+      cost_[k] = f;
       min_edge_ = std::min(min_edge_, f);
     }
   }

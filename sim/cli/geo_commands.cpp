@@ -143,7 +143,7 @@ int run_export(const ExportOptions& o) {
     }
     m = std::move(*f);
   } else {
-    const planner::PlanAnswer a = planner::icaco_planner()(s->map, s->cost_model(), s->start, s->goal, o.seed);
+    const planner::Plan a = planner::icaco_planner()(s->map, s->cost_model(), s->start, s->goal, o.seed);
     if (a.cells.empty()) {
       std::fprintf(stderr, "%s: no path: %s\n", o.scenario.c_str(), a.message.c_str());
       return kExitNoPath;

@@ -6,7 +6,7 @@
 #include "hexnav/mission_planner/caco.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
-#include "hexnav/mission_planner/replan.hpp"
+#include "hexnav/mission_planner/planner.hpp"
 #include "hexnav/viz/svg.hpp"
 #include "support.hpp"
 
@@ -128,6 +128,35 @@ std::string describe_config(const PlannerSpec& spec, const planner::Problem& pro
   return "Dijkstra, fewest turns among optimal paths";
 }
 
+planner::Planner planner_of(const PlannerSpec& spec) {
+  using planner::Bounds;
+  using planner::Problem;
+  using planner::ProgressFn;
+  switch (spec.algo) {
+    case Algo::icaco:
+      return [p = planner::Icaco(icaco_config(spec))](const Problem& problem, const Bounds& bounds, std::uint64_t seed,
+                                                      const ProgressFn& progress) {
+        Bounds b = bounds;
+        b.max_iterations = p.config().iterations;
+        // Anytime as a replan is: the exact path when no ant arrived by the deadline (without
+        // one, the colony's plan as it is).
+        return planner::plan_anytime(p, problem, b, seed, progress);
+      };
+    case Algo::caco:
+      return [p = planner::Caco(caco_config(spec))](const Problem& problem, const Bounds& bounds, std::uint64_t seed,
+                                                    const ProgressFn& progress) {
+        Bounds b = bounds;
+        b.max_iterations = p.config().iterations;
+        return p.plan(problem, b, seed, progress);
+      };
+    case Algo::exact:
+      return [](const Problem& problem, const Bounds& bounds, std::uint64_t, const ProgressFn&) {
+        return planner::plan_exact(problem, bounds);
+      };
+  }
+  return {};
+}
+
 planner::Plan run_planner(const PlannerSpec& spec, const planner::Problem& problem, std::uint64_t seed,
                           const planner::ProgressFn& progress) {
   planner::Bounds bounds;
@@ -135,23 +164,7 @@ planner::Plan run_planner(const PlannerSpec& spec, const planner::Problem& probl
     bounds = planner::within(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double, std::milli>(spec.deadline_ms)));
   }
-  switch (spec.algo) {
-    case Algo::icaco: {
-      const planner::Icaco p(icaco_config(spec));
-      bounds.max_iterations = p.config().iterations;
-      // Anytime as a replan is: the exact path when no ant arrived by the deadline (without
-      // one, the colony's plan as it is).
-      return planner::plan_anytime(p, problem, bounds, seed, progress);
-    }
-    case Algo::caco: {
-      const planner::Caco p(caco_config(spec));
-      bounds.max_iterations = p.config().iterations;
-      return p.plan(problem, bounds, seed, progress);
-    }
-    case Algo::exact:
-      return planner::plan_exact(problem, bounds);
-  }
-  return {};
+  return planner_of(spec)(problem, bounds, seed, progress);
 }
 
 }  // namespace hexnav::cli

@@ -73,7 +73,7 @@ std::optional<Preset> preset_from_string(std::string_view name) {
 }
 
 LoadedScenario::LoadedScenario(Scenario scenario)
-    : scenario_(std::move(scenario)), model_(scenario_.cost_model()), costs_(scenario_.map, model_) {}
+    : scenario_(std::move(scenario)), graph_(scenario_.map, scenario_.cost_model()) {}
 
 Result<std::unique_ptr<LoadedScenario>> load(const std::filesystem::path& file) {
   Result<Scenario> s = load_scenario(file);

@@ -18,6 +18,7 @@
 #include "hexnav/common/result.hpp"
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/mission_planner/plan.hpp"
+#include "hexnav/mission_planner/planner.hpp"
 
 namespace hexnav::cli {
 
@@ -92,12 +93,17 @@ int effective_iterations(const PlannerSpec& spec);
 std::optional<std::string> check_spec(const PlannerSpec& spec);
 // A short description of the effective configuration ("alpha 1.5, beta 7, ..."), for reports.
 std::string describe_config(const PlannerSpec& spec, const planner::Problem& problem);
-// Runs one planner call (planners.cpp is the only file that knows the planner classes).
+// The planner a spec names, through the one planner interface (planner.hpp): the algorithm's
+// own Plan, unfiltered (ICACO anytime as a replan is when spec.deadline_ms > 0). planners.cpp is
+// the only file that knows the planner classes.
+planner::Planner planner_of(const PlannerSpec& spec);
+// One planner call: planner_of(spec) on `problem`, bounded by spec.deadline_ms.
 planner::Plan run_planner(const PlannerSpec& spec, const planner::Problem& problem,
                           std::uint64_t seed, const planner::ProgressFn& progress = {});
 
-// A loaded scenario with its cost model and edge costs, kept together so the Problem's
-// pointers stay valid. Not movable: hand it around by reference or unique_ptr.
+// A loaded scenario with its cell graph (its map and the cost of every move on it,
+// planner::CellGraph): where the CLI's Problems are built. Not movable: hand it around by
+// reference or unique_ptr.
 class LoadedScenario {
  public:
   explicit LoadedScenario(Scenario scenario);
@@ -105,14 +111,13 @@ class LoadedScenario {
   LoadedScenario& operator=(const LoadedScenario&) = delete;
 
   const Scenario& scenario() const { return scenario_; }
-  const CostModel& cost_model() const { return model_; }
-  const EdgeCosts& edge_costs() const { return costs_; }
-  planner::Problem problem() const { return {&scenario_.map, &costs_, scenario_.start, scenario_.goal}; }
+  const CostModel& cost_model() const { return graph_.model(); }
+  const EdgeCosts& edge_costs() const { return graph_.costs(); }
+  planner::Problem problem() const { return graph_.problem(scenario_.start, scenario_.goal); }
 
  private:
   Scenario scenario_;
-  CostModel model_;
-  EdgeCosts costs_;
+  planner::CellGraph graph_;
 };
 
 // The paper's world (docs/model.md "Readings", rule C_R): the cells of every threat zone's

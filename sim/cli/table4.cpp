@@ -142,7 +142,7 @@ Result<std::string> experiment_table4(const std::filesystem::path& scenario_dir,
     if (!cfg) return cfg.error();
     // Pop-ups go across the global path the flight will fly (same planner, same seed), and
     // each row adds one to the row before, as in the paper.
-    const flight::PlanAnswer plan = planner::icaco_planner(config)(s->map, s->cost_model(), s->start, s->goal, seed);
+    const flight::Plan plan = planner::icaco_planner(config)(s->map, s->cost_model(), s->start, s->goal, seed);
     if (plan.cells.empty()) return Error{s->source, "no global path: " + plan.message};
     scengen::PopupPlacement place;
     place.count = 3;

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   }
   // POPUPS pop-ups across the exact optimum path (place_popups, seed 7, 1 spacing apart so that
   // ten fit on a 30x30 map).
-  const flight::PlanAnswer opt = flight::exact_planner()(sc.map, sc.cost_model(), sc.start, sc.goal, 1);
+  const flight::Plan opt = flight::exact_planner()(sc.map, sc.cost_model(), sc.start, sc.goal, 1);
   scengen::PopupPlacement place;
   place.count = popups;
   place.min_separation_frac = 1.0;

@@ -4,6 +4,7 @@ add_library(hexnav_mission_planner_core
   src/ant_colony.cpp
   src/icaco.cpp
   src/caco.cpp
+  src/planner.cpp
   src/replan.cpp
   src/fleet.cpp
 )
@@ -16,6 +17,7 @@ hexnav_add_test(NAME mission_planner_core_tests
     test/icaco_test.cpp
     test/caco_test.cpp
     test/readings_test.cpp
+    test/planner_test.cpp
     test/replan_test.cpp
     test/anytime_test.cpp
     test/fleet_test.cpp

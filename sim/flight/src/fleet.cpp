@@ -96,7 +96,7 @@ Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& opt
   long end_tick = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const FleetVehicle& fv = scenario.vehicles[i];
-    const planner::PlanAnswer& pa = plan.plans[i];
+    const planner::Plan& pa = plan.plans[i];
     if (pa.cells.empty()) {
       return Error{scenario.source, "vehicle " + std::to_string(fv.id) + ": the global planner found no path: " + pa.message};
     }
@@ -104,7 +104,7 @@ Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& opt
     s->id = fv.id;
     s->launch_s = fv.launch_s;
     s->seed = planner::member_seed(options.seed, i);
-    s->rec.set_plan(pa.cells, pa.runtime_ms, pa.gap_pct, pa.flown, pa.flown_why, pa.optimum_turns);
+    s->rec.set_plan(pa.cells, pa.runtime_ms, pa.gap_pct(), pa.flown, pa.flown_why, pa.optimum_turns);
     s->exec.set_fleet(fv.id, scenario.separation_m);
     s->exec.set_path(s->rec.key_node_points());
     const VehicleState init = s->rec.take_off_state();

@@ -64,8 +64,8 @@ ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& mode
     ev.cells = a.plan.cells;
     ev.key_nodes_m = planner::replan_points(map.grid(), a);
     ev.pocket_exit = a.pocket_exit;
-    ev.gap_pct = a.plan.gap_pct;
-    ev.deadline_hit = a.plan.deadline_hit;
+    ev.gap_pct = a.plan.gap_pct();
+    ev.deadline_hit = a.plan.deadline_hit();
     ev.flown = a.plan.flown;
     exec.set_path(ev.key_nodes_m);
   }
@@ -78,7 +78,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   const Map& map = scenario.map;
   const CostModel model = scenario.cost_model();
 
-  const PlanAnswer plan = planner(map, model, scenario.start, scenario.goal, options.seed);
+  const Plan plan = planner(map, model, scenario.start, scenario.goal, options.seed);
   if (plan.cells.empty()) return Error{scenario.source, "the global planner found no path: " + plan.message};
 
   executive::ExecutiveConfig ec = options.exec;
@@ -88,7 +88,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
   const double inflation = options.popup_inflation_m >= 0 ? options.popup_inflation_m : ec.idwa.safety_radius_m;
 
   FlightRecorder rec(scenario, ec, options.popup_guard_m, options.hold_settle_s);
-  rec.set_plan(plan.cells, plan.runtime_ms, plan.gap_pct, plan.flown, plan.flown_why, plan.optimum_turns);
+  rec.set_plan(plan.cells, plan.runtime_ms, plan.gap_pct(), plan.flown, plan.flown_why, plan.optimum_turns);
   Executive exec(map, ec);
   exec.set_path(rec.key_node_points());
   const VehicleState init = rec.take_off_state();

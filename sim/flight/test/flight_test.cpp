@@ -27,11 +27,12 @@ using hexnav::test::load;
 // turns: the pop-up test below keeps the geometry it was written for. With the fewest-turn
 // path the same pop-up (dead ahead on a long straight leg) is passed 97.5 m from its edge, 2.5 m
 // inside the 100 m safety radius, violations 0: an IDWA finding reported in issue 20, not hidden.
-PlanAnswer plain_dijkstra(const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t) {
-  const EdgeCosts costs(map, model);
-  const planner::Plan p = planner::plan_exact({&map, &costs, start, goal}, {}, planner::ExactObjective::cost_only);
-  PlanAnswer a;
+Plan plain_dijkstra(const planner::Problem& problem, const planner::Bounds&, std::uint64_t, const planner::ProgressFn&) {
+  const planner::Plan p = planner::plan_exact(problem, {}, planner::ExactObjective::cost_only);
+  Plan a;  // the path only: no certificate, no "what flies"
+  a.status = p.status;
   a.cells = p.cells;
+  a.cost = p.cost;
   a.runtime_ms = p.runtime_ms;
   return a;
 }
@@ -156,7 +157,7 @@ TEST_CASE("trajectory.csv and summary.json have the documented layout", "[flight
 TEST_CASE("A pop-up on the path is avoided, one covering the goal ends holding with a reason", "[flight]") {
   Scenario s = load("terrain-20");
   const FlightOptions o = options_for(s);
-  const PlanAnswer plan = plain_dijkstra(s.map, s.cost_model(), s.start, s.goal, 1);
+  const Plan plan = Planner(plain_dijkstra)(s.map, s.cost_model(), s.start, s.goal, 1);
   const Grid& g = s.map.grid();
   // On the path's middle cell, appearing at once (the vehicle is far away then).
   const Cell mid = plan.cells[plan.cells.size() / 2];
@@ -206,7 +207,7 @@ TEST_CASE("A pop-up born on the vehicle appears on time: an incursion, left by t
   const FlightOptions o = options_for(s);
   REQUIRE(o.popup_guard_m == 0.0);
   const Grid& g = s.map.grid();
-  const PlanAnswer plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
+  const Plan plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
   // Where the vehicle is 60 s in (from a flight without it), a 600 m pop-up centred 200 m away.
   const Result<FlightResult> base = fly(s, o, exact_planner());
   REQUIRE(base.ok());
@@ -280,8 +281,8 @@ TEST_CASE("fly reports bad uav parameters and a planner without a path as errors
   const auto bad = fly(s, o, exact_planner());
   REQUIRE_FALSE(bad.ok());
   CHECK(bad.error().what.find("acceptance_radius_m") != std::string::npos);
-  const Planner none = [](const Map&, const CostModel&, Cell, Cell, std::uint64_t) {
-    PlanAnswer a;
+  const Planner none = [](const planner::Problem&, const planner::Bounds&, std::uint64_t, const planner::ProgressFn&) {
+    Plan a;
     a.message = "no ant arrived";
     return a;
   };
@@ -292,7 +293,7 @@ TEST_CASE("fly reports bad uav parameters and a planner without a path as errors
 
 TEST_CASE("Flight outputs: the picture has the trajectory and the pop-up markers", "[flight]") {
   Scenario s = load("terrain-20");
-  const PlanAnswer plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
+  const Plan plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
   s.popups = {{"sam-9", s.map.grid().center(plan.cells[plan.cells.size() / 2]), 400.0, 5.0}};
   const Result<FlightResult> r = fly(s, options_for(s), exact_planner());
   REQUIRE(r.ok());
@@ -363,7 +364,7 @@ TEST_CASE("safe_route_exists: the campaign's independent check of a hold", "[fli
 TEST_CASE("hexnav fly: a lost replan request is asked again, never answered it ends in a stated hold", "[flight][failsafe]") {
   Scenario s = load("terrain-20");
   FlightOptions o = options_for(s);
-  const PlanAnswer plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
+  const Plan plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
   const Grid& g = s.map.grid();
   const std::vector<Cell> kn = key_nodes(g, plan.cells);
   REQUIRE(kn.size() >= 3);

@@ -18,12 +18,12 @@ executive::ExecutiveConfig config_of(const Scenario& s) { return *executive::Exe
 
 void write_path(Writer<hexnav_msg_GlobalPath>& w, const Grid& g, std::uint64_t mission, std::uint32_t plan_id, const std::vector<Cell>& cells,
                 const std::string& reason, hexnav_msg_PlanStatus status, std::vector<Cell> keys = {},
-                const flight::PlanAnswer* answer = nullptr) {
+                const flight::Plan* answer = nullptr) {
   Sample<hexnav_msg_GlobalPath> m;
   // The certificate, as the planner service fills it (-1: none).
-  m->gap_pct = answer != nullptr && answer->gap_pct ? *answer->gap_pct : -1.0;
+  m->gap_pct = answer != nullptr && answer->gap_pct() ? *answer->gap_pct() : -1.0;
   m->optimum_cost = answer != nullptr && answer->optimum_cost ? *answer->optimum_cost : -1.0;
-  m->deadline_hit = answer != nullptr && answer->deadline_hit;
+  m->deadline_hit = answer != nullptr && answer->deadline_hit();
   // What flies, as the planner service fills it (docs/mission-planner.md#what-flies).
   const bool ok = status == hexnav_msg_PLAN_OK && !cells.empty() && answer != nullptr;
   set_bounded(m->flown, ok ? answer->flown : std::string());
@@ -110,7 +110,7 @@ void Player::run() {
     mark_done();
     return;
   }
-  const flight::PlanAnswer plan = flight::exact_planner()(scenario_->map, scenario_->cost_model(), scenario_->start, scenario_->goal, seed_);
+  const flight::Plan plan = flight::exact_planner()(scenario_->map, scenario_->cost_model(), scenario_->start, scenario_->goal, seed_);
   write_path(paths_, g, mission_id_, 1, plan.cells, "", hexnav_msg_PLAN_OK, {}, &plan);
   plan_id_ = 1;
   config_ = config_of(*scenario_);

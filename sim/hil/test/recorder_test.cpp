@@ -38,7 +38,7 @@ FlightResult reference_fly(const Scenario& scenario, const FlightOptions& option
   const Grid& grid = map.grid();
   const CostModel model = scenario.cost_model();
   FlightResult r;
-  const PlanAnswer plan = planner(map, model, scenario.start, scenario.goal, options.seed);
+  const Plan plan = planner(map, model, scenario.start, scenario.goal, options.seed);
   REQUIRE_FALSE(plan.cells.empty());
   r.global_path = plan.cells;
   r.key_nodes = key_nodes(grid, plan.cells);
@@ -225,7 +225,7 @@ TEST_CASE("PopupSchedule: a pop-up appears at the first tick at or after its tim
 TEST_CASE("FlightRecorder: the end rules, the time limit and the sub-path times", "[hil][recorder]") {
   const Scenario s = load("u-trap-20");
   const FlightOptions o = options_for(s);
-  const PlanAnswer plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
+  const Plan plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
 
   FlightRecorder rec(s, o.exec, 300.0, 1.0);
   rec.set_plan(plan.cells, 12.5);

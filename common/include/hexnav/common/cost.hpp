@@ -57,6 +57,11 @@ class CostModel {
 class EdgeCosts {
  public:
   EdgeCosts(const Map& map, const CostModel& model);
+  // The costs of `map` under `model`, each move `known` has a cost for taken from it instead
+  // of computed again: `known` must be the EdgeCosts of a map on the same grid under the same
+  // model (a replan's map, the mission's with pop-ups closed, reuses the mission's costs). The
+  // same values as EdgeCosts(map, model).
+  EdgeCosts(const Map& map, const CostModel& model, const EdgeCosts& known);
 
   int direction_count() const { return dirs_; }
   int cell_count() const { return static_cast<int>(cost_.size()) / dirs_; }

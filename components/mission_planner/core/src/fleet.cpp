@@ -44,19 +44,20 @@ std::vector<int> shared_cells(std::span<const TimedCell> path, std::span<const s
 }
 
 FleetPlan plan_fleet(const Map& map, const CostModel& model, std::span<const FleetMember> members,
-                     const FleetPlanOptions& options, const PlanFunction& planner, std::uint64_t seed) {
+                     const FleetPlanOptions& options, const Planner& planner, std::uint64_t seed, const Bounds& bounds) {
   const Grid& grid = map.grid();
   const double window = share_window_s(grid, options);
   const double k1 = model.weights().k1;
   FleetPlan fp;
+  const CellGraph graph(map, model);  // every member's first round plans on it
   std::vector<std::vector<TimedCell>> timed;  // of the members planned so far (with a path)
   for (std::size_t i = 0; i < members.size(); ++i) {
     const FleetMember& m = members[i];
     const std::uint64_t s = member_seed(seed, i);
-    PlanAnswer best = planner(map, model, m.start, m.goal, s);
+    Plan best = planner(graph.problem(m.start, m.goal), bounds, s);
     // The member's own problem's optimum: a penalised round's certificate is against its
     // penalised costs, not the mission's, so the chosen path's gap is measured against this.
-    const std::optional<double> optimum = best.gap_pct ? best.optimum_cost : std::nullopt;
+    const std::optional<double> optimum = best.gap_pct() ? best.optimum_cost : std::nullopt;
     const std::optional<int> optimum_turns = best.optimum_turns;
     bool penalised_best = false;
     double best_ms = best.runtime_ms;
@@ -85,7 +86,7 @@ FleetPlan plan_fleet(const Map& map, const CostModel& model, std::span<const Fle
         zones.push_back(std::move(z));
       }
       const CostModel penalised_model(zones, model.weights());
-      PlanAnswer a = planner(map, penalised_model, m.start, m.goal, s + static_cast<std::uint64_t>(rounds));
+      Plan a = planner(map, penalised_model, m.start, m.goal, s + static_cast<std::uint64_t>(rounds), bounds);
       ++rounds;
       best_ms += a.runtime_ms;
       if (a.cells.empty()) break;
@@ -100,8 +101,9 @@ FleetPlan plan_fleet(const Map& map, const CostModel& model, std::span<const Fle
       }
     }
     if (penalised_best) {
-      best.gap_pct = certified_gap_pct(best_cost, optimum);
-      best.optimum_cost = best.gap_pct ? optimum : std::nullopt;
+      // The certificate against the member's own problem: the path's F there and its optimum.
+      best.cost = best_cost;
+      best.optimum_cost = certified_gap_pct(best_cost, optimum) ? optimum : std::nullopt;
       best.optimum_turns = optimum_turns;
       if (!best.flown_why.empty()) best.flown_why += "; a penalised fleet round (cells shared with earlier members cost more)";
     }

@@ -1,57 +1,15 @@
 #include "hexnav/mission_planner/replan.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <optional>
 
 #include "hexnav/common/path.hpp"
-#include "hexnav/mission_planner/caco.hpp"
-#include "hexnav/mission_planner/exact.hpp"
-#include "hexnav/mission_planner/icaco.hpp"
 
 namespace hexnav::planner {
 
 namespace {
-
-// anytime: a run the deadline ended answers its best path so far (a cancelled one never does:
-// it was superseded).
-PlanAnswer answer_of(const Plan& plan, bool anytime = false) {
-  PlanAnswer a;
-  const bool answered = !plan.cells.empty() &&
-                        (plan.status == Status::ok || (anytime && plan.status == Status::deadline_exceeded));
-  if (answered) {
-    a.cells = plan.cells;
-    a.gap_pct = plan.gap_pct();
-    if (a.gap_pct) a.optimum_cost = plan.optimum_cost;
-    a.deadline_hit = plan.status == Status::deadline_exceeded;
-  }
-  a.message = plan.status == Status::ok && answered
-                  ? ""
-                  : std::string(to_string(plan.status)) + (plan.message.empty() ? "" : ": " + plan.message);
-  a.runtime_ms = plan.runtime_ms;
-  a.optimum_turns = plan.optimum_turns;
-  return a;
-}
-
-// A planner's answer that names whose path it is and why (docs/mission-planner.md#what-flies),
-// when it has one.
-PlanAnswer flown_answer(const Plan& plan, const char* flown, std::string why) {
-  PlanAnswer a = answer_of(plan);
-  if (!a.cells.empty()) {
-    a.flown = flown;
-    a.flown_why = std::move(why);
-  }
-  return a;
-}
-
-std::string fixed3(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
 
 // Distance from p to the convex polygon of a cell (0 inside).
 double distance_to_cell(const Grid& g, Cell c, Vec2 p) {
@@ -80,89 +38,6 @@ double distance_to_segment(Vec2 a, Vec2 b, Vec2 p) {
 
 }  // namespace
 
-
-Plan plan_anytime(const Icaco& colony, const Problem& problem, const Bounds& bounds, std::uint64_t seed,
-                  const ProgressFn& progress) {
-  Plan plan = colony.plan(problem, bounds, seed, progress);
-  if (plan.status != Status::deadline_exceeded || !plan.cells.empty()) return plan;
-  // No ant arrived in time: the exact path (a Dijkstra costs ~1/1000 of a colony run).
-  Bounds exact_bounds;
-  exact_bounds.cancel = bounds.cancel;
-  Plan exact = plan_exact(problem, exact_bounds);
-  if (exact.cells.empty()) return plan;  // cancelled meanwhile, or no path at all: the colony's word
-  exact.status = Status::deadline_exceeded;
-  exact.message = kExactFallbackMessage;
-  exact.iterations = plan.iterations;
-  exact.walks = plan.walks;
-  exact.failed_walks = plan.failed_walks;
-  exact.convergence = std::move(plan.convergence);
-  exact.iteration_best = std::move(plan.iteration_best);
-  exact.runtime_ms += plan.runtime_ms;
-  return exact;
-}
-
-PlanFunction icaco_planner(const std::atomic<bool>* cancel, double deadline_ms, double max_gap_pct) {
-  return [cancel, deadline_ms, max_gap_pct](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const EdgeCosts costs(map, model);
-    const Problem problem{&map, &costs, start, goal};
-    const Icaco colony;
-    Bounds bounds;
-    bounds.cancel = cancel;
-    const bool anytime = deadline_ms > 0.0;
-    if (anytime) bounds.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                            std::chrono::duration<double, std::milli>(deadline_ms));
-    const Plan plan = plan_anytime(colony, problem, bounds, seed);  // without a deadline: the colony's plan
-    PlanAnswer a = answer_of(plan, anytime);
-    if (plan.message == kExactFallbackMessage) {
-      a.message = plan.message;
-      a.flown = "exact";
-      a.flown_why = plan.message;
-    } else if (!a.cells.empty()) {
-      const std::string gap = a.gap_pct ? fixed3(*a.gap_pct) + " %" : std::string("unknown");
-      if (a.gap_pct && *a.gap_pct > max_gap_pct && !plan.optimum_cells.empty()) {
-        a.colony_gap_pct = a.gap_pct;
-        a.cells = plan.optimum_cells;
-        a.gap_pct = 0.0;
-        a.flown = "exact";
-        a.flown_why = "ICACO's gap " + gap + " > max_gap_pct " + fixed3(max_gap_pct) + " %: the exact fewest-turn path";
-      } else {
-        a.flown = "icaco";
-        a.flown_why = "ICACO's plan: gap " + gap + " <= max_gap_pct " + fixed3(max_gap_pct) + " %";
-      }
-    }
-    a.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    return a;
-  };
-}
-
-PlanFunction icaco_planner(const IcacoConfig& config, const std::atomic<bool>* cancel) {
-  return [config, cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
-    const EdgeCosts costs(map, model);
-    Bounds bounds;
-    bounds.cancel = cancel;
-    return flown_answer(Icaco(config).plan({&map, &costs, start, goal}, bounds, seed), "icaco",
-                        "ICACO's plan with the given preset (no fallback)");
-  };
-}
-
-PlanFunction caco_planner(const std::atomic<bool>* cancel) {
-  return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t seed) {
-    const EdgeCosts costs(map, model);
-    Bounds bounds;
-    bounds.cancel = cancel;
-    return flown_answer(Caco().plan({&map, &costs, start, goal}, bounds, seed), "caco", "CACO's plan (no certificate)");
-  };
-}
-
-PlanFunction exact_planner(const std::atomic<bool>* cancel) {
-  return [cancel](const Map& map, const CostModel& model, Cell start, Cell goal, std::uint64_t) {
-    const EdgeCosts costs(map, model);
-    Bounds bounds;
-    bounds.cancel = cancel;
-    return flown_answer(plan_exact({&map, &costs, start, goal}, bounds), "exact", "the exact planner was asked for");
-  };
-}
 
 std::vector<Cell> cells_covered(const Grid& grid, Vec2 center_m, double radius_m) {
   std::vector<Cell> out;
@@ -258,7 +133,7 @@ bool leg_clear_of_terrain(const Map& terrain, Vec2 a, Vec2 b, double margin_m) {
 // cell. Candidates in order of legs' length plus the straight distance on to the goal; the first
 // the planner answers is the path.
 struct Exit {
-  PlanAnswer plan;          // from the exit's cell to the goal
+  Plan plan;                // from the exit's cell to the goal
   std::optional<Vec2> via;  // the first leg's end, when there are two
 };
 
@@ -268,13 +143,16 @@ bool leg_keeps(Vec2 a, Vec2 b, Vec2 from_m, std::span<const Keepout> keepouts, d
   });
 }
 
-std::optional<Exit> exit_from_pocket(const Map& terrain, const Map& closed, const CostModel& model, Cell from, Vec2 from_m,
-                                     Cell goal, std::span<const Keepout> keepouts, double inflation_m,
-                                     double acceptance_radius_m, const PlanFunction& planner, std::uint64_t seed) {
+std::optional<Exit> exit_from_pocket(const CellGraph& graph, const Map& closed, Cell from, Vec2 from_m, Cell goal,
+                                     std::span<const Keepout> keepouts, double inflation_m, double acceptance_radius_m,
+                                     const Planner& planner, std::uint64_t seed, const Bounds& bounds) {
+  const Map& terrain = graph.map();
   const Grid& grid = terrain.grid();
   const double s = grid.spacing_m();
-  Map onward = closed;
-  onward.set_obstacle(from);  // the path goes on from the exit's cell, never back through the vehicle's cell
+  Map closed_onward = closed;
+  closed_onward.set_obstacle(from);  // the path goes on from the exit's cell, never back through the vehicle's cell
+  const CellGraph onward_graph(graph, std::move(closed_onward));
+  const Map& onward = onward_graph.map();
   const auto clear = [&](Vec2 a, Vec2 b) {
     return leg_keeps(a, b, from_m, keepouts, inflation_m) && leg_clear_of_terrain(terrain, a, b, inflation_m);
   };
@@ -331,7 +209,7 @@ std::optional<Exit> exit_from_pocket(const Map& terrain, const Map& closed, cons
   for (const Candidate& c : candidates) {
     if (c.cell == tried) continue;
     tried = c.cell;
-    PlanAnswer p = planner(onward, model, c.cell, goal, seed);
+    Plan p = planner(onward_graph.problem(c.cell, goal), bounds, seed);
     if (p.cells.empty()) continue;
     return Exit{std::move(p), c.via};
   }
@@ -341,8 +219,17 @@ std::optional<Exit> exit_from_pocket(const Map& terrain, const Map& closed, cons
 }  // namespace
 
 ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal, std::span<const Keepout> keepouts,
-                           double inflation_m, const PlanFunction& planner, std::uint64_t seed, double acceptance_radius_m) {
+                           double inflation_m, const Planner& planner, std::uint64_t seed, double acceptance_radius_m,
+                           const Bounds& bounds) {
+  const CellGraph graph(map, model);
+  return replan_around(graph, from_m, goal, keepouts, inflation_m, planner, seed, acceptance_radius_m, bounds);
+}
+
+ReplanAnswer replan_around(const CellGraph& graph, Vec2 from_m, Cell goal, std::span<const Keepout> keepouts,
+                           double inflation_m, const Planner& planner, std::uint64_t seed, double acceptance_radius_m,
+                           const Bounds& bounds) {
   ReplanAnswer a;
+  const Map& map = graph.map();
   const Grid& grid = map.grid();
   const auto from = grid.cell_at(from_m);
   if (!from || !map.is_free(*from)) {
@@ -355,10 +242,11 @@ ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, 
   if (!closed.is_free(goal)) {
     a.plan.message = "a pop-up covers the goal";
   } else if (closed.reachable(*from, goal)) {
-    a.plan = planner(closed, model, *from, goal, seed);
+    const CellGraph closed_graph(graph, std::move(closed));
+    a.plan = planner(closed_graph.problem(*from, goal), bounds, seed);
     a.key_nodes = replan_key_nodes(grid, a.plan.cells);
-  } else if (auto exit = exit_from_pocket(map, closed, model, *from, from_m, goal, keepouts, inflation_m, acceptance_radius_m,
-                                          planner, seed)) {
+  } else if (auto exit = exit_from_pocket(graph, closed, *from, from_m, goal, keepouts, inflation_m, acceptance_radius_m,
+                                          planner, seed, bounds)) {
     // Flown: vehicle (-> via) -> the exit cell's centre -> the plan on from there. The cells
     // are those under the legs, then the plan's.
     const std::vector<Cell> onward_cells = std::move(exit->plan.cells);

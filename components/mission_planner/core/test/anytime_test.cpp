@@ -92,36 +92,36 @@ TEST_CASE("ICACO with a deadline returns a valid path with its gap, or the exact
   REQUIRE(exact.status == Status::ok);
   for (const double deadline_ms : {1e-6, 5.0, 30.0}) {
     INFO("deadline " << deadline_ms << " ms");
-    const PlanAnswer a = icaco_planner(nullptr, deadline_ms)(w->map, w->model, w->start, w->goal, 1);
+    const Plan a = icaco_planner(deadline_ms)(w->map, w->model, w->start, w->goal, 1);
     REQUIRE_FALSE(a.cells.empty());
     REQUIRE(validate_path(w->map, a.cells, w->start, w->goal).ok());
-    REQUIRE(a.gap_pct);
-    CHECK(*a.gap_pct >= 0.0);
+    REQUIRE(a.gap_pct());
+    CHECK(*a.gap_pct() >= 0.0);
     const double f = f_of(*w, a.cells);
-    CHECK(std::abs(*a.gap_pct - 100.0 * (f - exact.cost) / exact.cost) <= 1e-6);
-    if (at_optimum(f, exact.cost)) CHECK(*a.gap_pct <= 1e-7);
-    if (!a.deadline_hit) CHECK(a.message.empty());
-    if (a.deadline_hit) CHECK_FALSE(a.message.empty());
+    CHECK(std::abs(*a.gap_pct() - 100.0 * (f - exact.cost) / exact.cost) <= 1e-6);
+    if (at_optimum(f, exact.cost)) CHECK(*a.gap_pct() <= 1e-7);
+    if (!a.deadline_hit()) CHECK(a.message.empty());
+    if (a.deadline_hit()) CHECK_FALSE(a.message.empty());
   }
   // A deadline that has passed before the first iteration: no ant walked, the exact path.
-  const PlanAnswer gone = icaco_planner(nullptr, 1e-6)(w->map, w->model, w->start, w->goal, 1);
-  CHECK(gone.deadline_hit);
+  const Plan gone = icaco_planner(1e-6)(w->map, w->model, w->start, w->goal, 1);
+  CHECK(gone.deadline_hit());
   CHECK(gone.cells == exact.cells);
-  CHECK(gone.gap_pct == 0.0);
+  CHECK(gone.gap_pct() == 0.0);
   CHECK(gone.message.find("exact path") != std::string::npos);
 }
 
 TEST_CASE("ICACO with a deadline it does not reach answers as without one", "[icaco][anytime]") {
   auto w = u_trap_world(20);
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const PlanAnswer free_run = icaco_planner()(w->map, w->model, w->start, w->goal, seed);
+    const Plan free_run = icaco_planner()(w->map, w->model, w->start, w->goal, seed);
     // An hour: the run ends by its iterations or at the certified optimum, never by the clock.
-    const PlanAnswer bounded = icaco_planner(nullptr, 3.6e6)(w->map, w->model, w->start, w->goal, seed);
+    const Plan bounded = icaco_planner(3.6e6)(w->map, w->model, w->start, w->goal, seed);
     CHECK(bounded.cells == free_run.cells);
-    CHECK_FALSE(bounded.deadline_hit);
+    CHECK_FALSE(bounded.deadline_hit());
     CHECK(bounded.message.empty());
-    REQUIRE(bounded.gap_pct);
-    CHECK(*bounded.gap_pct >= 0.0);
+    REQUIRE(bounded.gap_pct());
+    CHECK(*bounded.gap_pct() >= 0.0);
   }
 }
 

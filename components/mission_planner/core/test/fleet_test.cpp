@@ -77,11 +77,11 @@ TEST_CASE("The second of two head-on vehicles takes the other corridor", "[plann
   REQUIRE(alone.plans[1].optimum_cost);
   REQUIRE(fp.plans[1].optimum_cost);
   CHECK(*fp.plans[1].optimum_cost == *alone.plans[1].optimum_cost);
-  REQUIRE(fp.plans[1].gap_pct);
+  REQUIRE(fp.plans[1].gap_pct());
   const double optimum = *alone.plans[1].optimum_cost;
   const double cost = path_metrics(map, model, fp.plans[1].cells).cost.cost;
-  CHECK(*fp.plans[1].gap_pct >= 0.0);
-  CHECK(*fp.plans[1].gap_pct == Approx(std::max(0.0, 100.0 * (cost - optimum) / optimum)).margin(1e-9));
+  CHECK(*fp.plans[1].gap_pct() >= 0.0);
+  CHECK(*fp.plans[1].gap_pct() == Approx(std::max(0.0, 100.0 * (cost - optimum) / optimum)).margin(1e-9));
 }
 
 TEST_CASE("With one way only the vehicles keep it (a cost, not a ban)", "[planner][fleet]") {

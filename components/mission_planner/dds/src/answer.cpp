@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <chrono>
+#include <memory>
 #include <mutex>
 
 namespace hexnav::planner::adapter {
@@ -12,7 +13,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-Answer finish(Answer a, const PlanAnswer& plan, const std::atomic<bool>* cancel) {
+Answer finish(Answer a, const Plan& plan, const std::atomic<bool>* cancel) {
   // A run that finished just as it was superseded is still superseded: the flag decides.
   a.cancelled = cancel != nullptr && cancel->load(std::memory_order_relaxed);
   if (plan.cells.empty()) {
@@ -21,14 +22,21 @@ Answer finish(Answer a, const PlanAnswer& plan, const std::atomic<bool>* cancel)
   } else {
     a.status = AnswerStatus::ok;
     a.cells = plan.cells;
-    a.gap_pct = plan.gap_pct;
+    a.gap_pct = plan.gap_pct();
     a.optimum_cost = plan.optimum_cost;
-    a.deadline_hit = plan.deadline_hit;
+    a.deadline_hit = plan.deadline_hit();
     a.flown = plan.flown;
     a.flown_why = plan.flown_why;
     a.optimum_turns = plan.optimum_turns;
   }
   return a;
+}
+
+// The kept graph, or one built into `own` when there is none.
+const CellGraph& graph_of(const Mission& mission, const CellGraph* kept, std::shared_ptr<const CellGraph>& own) {
+  if (kept != nullptr) return *kept;
+  own = mission_graph(mission);
+  return *own;
 }
 
 }  // namespace
@@ -64,7 +72,7 @@ FleetCache& fleet_cache() {
 
 }  // namespace
 
-Answer answer_mission(const Mission& mission, const std::atomic<bool>* cancel) {
+Answer answer_mission(const Mission& mission, const std::atomic<bool>* cancel, const CellGraph* kept) {
   Answer a;
   a.vehicle_id = mission.vehicle_id;
   a.mission_id = mission.mission_id;
@@ -73,6 +81,8 @@ Answer answer_mission(const Mission& mission, const std::atomic<bool>* cancel) {
   a.seed = mission.plan_seed();
   const Scenario& s = mission.scenario;
   const auto t0 = std::chrono::steady_clock::now();
+  Bounds bounds;
+  bounds.cancel = cancel;
   if (mission.is_fleet()) {
     FleetCache& c = fleet_cache();
     std::lock_guard lock(c.mutex);
@@ -80,7 +90,8 @@ Answer answer_mission(const Mission& mission, const std::atomic<bool>* cancel) {
                       c.source == s.source && c.members == mission.fleet.size();
     if (!same) {
       c.valid = false;
-      c.plan = plan_fleet(s.map, s.cost_model(), mission.fleet, mission.fleet_options, planner_for(mission.algorithm, cancel), mission.seed);
+      c.plan = plan_fleet(s.map, s.cost_model(), mission.fleet, mission.fleet_options, planner_for(mission.algorithm), mission.seed,
+                          bounds);
       c.runtime_ms = ms_since(t0);
       const bool cancelled = cancel != nullptr && cancel->load(std::memory_order_relaxed);
       c.valid = !cancelled && c.plan.plans.size() == mission.fleet.size();
@@ -92,18 +103,20 @@ Answer answer_mission(const Mission& mission, const std::atomic<bool>* cancel) {
     }
     if (mission.fleet_index >= c.plan.plans.size()) {
       a.runtime_ms = ms_since(t0);
-      return finish(std::move(a), PlanAnswer{}, cancel);
+      return finish(std::move(a), Plan{}, cancel);
     }
-    const PlanAnswer plan = c.plan.plans[mission.fleet_index];
+    const Plan& plan = c.plan.plans[mission.fleet_index];
     a.runtime_ms = c.plan.plans[mission.fleet_index].runtime_ms;
     return finish(std::move(a), plan, cancel);
   }
-  const PlanAnswer plan = planner_for(mission.algorithm, cancel, 0.0, mission.max_gap_pct)(s.map, s.cost_model(), s.start, s.goal, a.seed);
+  std::shared_ptr<const CellGraph> own;
+  const CellGraph& graph = graph_of(mission, kept, own);
+  const Plan plan = planner_for(mission.algorithm, 0.0, mission.max_gap_pct)(graph.problem(s.start, s.goal), bounds, a.seed);
   a.runtime_ms = ms_since(t0);
   return finish(std::move(a), plan, cancel);
 }
 
-Answer answer_replan(const Mission& mission, const Replan& replan, const std::atomic<bool>* cancel) {
+Answer answer_replan(const Mission& mission, const Replan& replan, const std::atomic<bool>* cancel, const CellGraph* kept) {
   assert(replan.vehicle_id == mission.vehicle_id && replan.mission_id == mission.mission_id);
   Answer a;
   a.vehicle_id = mission.vehicle_id;
@@ -119,8 +132,12 @@ Answer answer_replan(const Mission& mission, const Replan& replan, const std::at
   if (replan.goal_m) {
     if (const std::optional<Cell> c = s.map.grid().cell_at(*replan.goal_m)) goal = *c;
   }
-  const ReplanAnswer r = replan_around(s.map, s.cost_model(), replan.from_m, goal, replan.avoid, replan.inflation_m,
-                                       planner_for(mission.algorithm, cancel, mission.replan_deadline_ms, mission.max_gap_pct), a.seed);
+  std::shared_ptr<const CellGraph> own;
+  Bounds bounds;
+  bounds.cancel = cancel;
+  const ReplanAnswer r = replan_around(graph_of(mission, kept, own), replan.from_m, goal, replan.avoid, replan.inflation_m,
+                                       planner_for(mission.algorithm, mission.replan_deadline_ms, mission.max_gap_pct), a.seed,
+                                       200.0, bounds);
   a.runtime_ms = ms_since(t0);
   a = finish(std::move(a), r.plan, cancel);
   if (a.status == AnswerStatus::ok) {

@@ -11,13 +11,17 @@ std::string_view to_string(Algorithm a) {
   return "?";
 }
 
-PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel, double deadline_ms, double max_gap_pct) {
+Planner planner_for(Algorithm a, double deadline_ms, double max_gap_pct) {
   switch (a) {
-    case Algorithm::icaco: return icaco_planner(cancel, deadline_ms, max_gap_pct);
-    case Algorithm::caco: return caco_planner(cancel);
-    case Algorithm::exact: return exact_planner(cancel);
+    case Algorithm::icaco: return icaco_planner(deadline_ms, max_gap_pct);
+    case Algorithm::caco: return caco_planner();
+    case Algorithm::exact: return exact_planner();
   }
-  return icaco_planner(cancel);
+  return icaco_planner();
+}
+
+std::shared_ptr<const CellGraph> mission_graph(const Mission& mission) {
+  return std::make_shared<const CellGraph>(mission.scenario.map, mission.scenario.cost_model());
 }
 
 std::string_view to_string(ReplanReason r) {

@@ -63,9 +63,13 @@ Result<Mission> parse_guarded(const hexnav_msg_MissionRequest& r, double default
   }
 }
 
-Answer plan_guarded(const Mission& m, const Replan* replan, const std::atomic<bool>* cancel) {
+// `graph`: the mission's kept cell graph; built here (inside the guard: a map too big for memory
+// becomes this answer) when null.
+Answer plan_guarded(const Mission& m, const Replan* replan, const std::atomic<bool>* cancel,
+                    std::shared_ptr<const CellGraph>& graph) {
   try {
-    return replan != nullptr ? answer_replan(m, *replan, cancel) : answer_mission(m, cancel);
+    if (!graph) graph = mission_graph(m);
+    return replan != nullptr ? answer_replan(m, *replan, cancel, graph.get()) : answer_mission(m, cancel, graph.get());
   } catch (const std::exception& e) {
     Answer a;
     a.vehicle_id = m.vehicle_id;
@@ -138,6 +142,9 @@ struct PlannerService::Slot {
   std::uint64_t mission_id = 0;
   std::unique_ptr<Sample<hexnav_msg_MissionRequest>> raw;  // received, not parsed yet (the worker parses)
   std::shared_ptr<const Mission> mission;                  // parsed and accepted
+  // mission's cell graph (mission_graph), built by its first answer and kept for its replans;
+  // reset when another mission is accepted. Worker thread only.
+  std::shared_ptr<const CellGraph> graph;
   bool rejected = false;                                   // the latest request was bad
   std::optional<PendingReplan> replan;
   std::uint32_t answered = 0;                              // highest plan_id written for mission_id
@@ -503,6 +510,7 @@ void PlannerService::worker_loop() {
            to_string(sc.start) + ", goal " + to_string(sc.goal) + ", " + std::string(to_string(parsed->algorithm)) + ", replans " +
            (parsed->replan_deadline_ms > 0.0 ? "within " + fmt::format("{:g}", parsed->replan_deadline_ms) + " ms" : std::string("without a deadline")) + ")");
       s.mission = std::make_shared<const Mission>(std::move(*parsed));
+      s.graph.reset();  // the graph was the previous mission's map and threats
       publish_status();
     }
     if (!s.mission) continue;
@@ -535,9 +543,11 @@ void PlannerService::worker_loop() {
     status_vehicle_ = vehicle;
     status_mission_ = mission->mission_id;
     publish_status();
+    std::shared_ptr<const CellGraph> graph = s.graph;
     lk.unlock();
-    const Answer a = plan_guarded(*mission, replan ? &*replan : nullptr, &cancel_);
+    const Answer a = plan_guarded(*mission, replan ? &*replan : nullptr, &cancel_, graph);
     lk.lock();
+    if (s.mission == mission) s.graph = std::move(graph);  // kept for the mission's next replan
     running_.active = false;
     if (stopping_) return;
     if (freed()) {

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <utility>
 
 #include "hexnav/common/path.hpp"
 #include "hexnav/dds/endpoint.hpp"
@@ -342,6 +343,38 @@ TEST_CASE("a replan answer is replan_around with seed + k and metrics from the v
   CHECK(off.status == AnswerStatus::no_path);
   CHECK(off.reason == "the vehicle is not over a free cell");
   CHECK(off.cells.empty());
+}
+
+TEST_CASE("replans on the mission's kept cell graph answer as replans that build their own", "[planner_dds][conversions][graph]") {
+  Mission m = small_mission(10);
+  m.replan_deadline_ms = 0.0;  // no deadline: the same run either way, whatever the machine's speed
+  const std::shared_ptr<const CellGraph> kept = mission_graph(m);
+  REQUIRE(kept);
+  const Grid& g = m.scenario.map.grid();
+  // One graph for the mission's life: plan 1 and replans around other disks from other cells.
+  CHECK(answer_mission(m, nullptr, kept.get()).cells == answer_mission(m).cells);
+  const std::pair<Cell, Cell> rounds[] = {{{1, 1}, {3, 5}}, {{2, 2}, {4, 6}}, {{0, 4}, {2, 6}}, {{5, 1}, {6, 4}}};
+  std::uint32_t k = 0;
+  for (const auto& [from, disk] : rounds) {
+    ReplanSample s;
+    s.r->mission_id = m.mission_id;
+    s.r->request_id = ++k;
+    s.r->from_m = {g.center(from).x, g.center(from).y};
+    s.r->avoid._length = 1;
+    s.r->avoid._buffer[0] = {1, 0, {g.center(disk).x, g.center(disk).y}, 700.0};
+    s.r->inflation_m = 50.0;
+    auto replan = replan_from_request(*s.r);
+    REQUIRE(replan);
+    const Answer own = answer_replan(m, *replan);
+    const Answer on_kept = answer_replan(m, *replan, nullptr, kept.get());
+    INFO("replan " << k << ": " << own.reason);
+    CHECK(on_kept.status == own.status);
+    CHECK(on_kept.cells == own.cells);
+    CHECK(on_kept.key_nodes == own.key_nodes);
+    CHECK(on_kept.gap_pct == own.gap_pct);
+    CHECK(on_kept.flown == own.flown);
+    CHECK(on_kept.reason == own.reason);
+  }
 }
 
 TEST_CASE("a replan answer under the mission's deadline carries its certified gap", "[planner_dds][conversions]") {

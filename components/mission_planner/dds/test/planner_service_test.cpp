@@ -858,3 +858,38 @@ TEST_CASE("a mission's own replan_deadline_ms budgets its replans, and every ans
     CHECK(std::abs(p->optimum_cost - optimum) <= 1e-6 * optimum);
   }
 }
+
+TEST_CASE("a new mission's replans plan on its own map and threats, not on the graph kept for the one before", "[planner_dds][service][graph]") {
+  // The service keeps each mission's cell graph for its replans (mission_graph); a new mission
+  // request for the vehicle, here another map with other threats, gets its own.
+  Bus bus(208);
+  PlannerService service(options_for(bus));
+  std::uint64_t mission_id = 7;
+  for (const char* file : {"terrain-20.yaml", "u-trap-20.yaml"}) {
+    INFO(file);
+    const Scenario s = library(file);
+    const Grid& g = s.map.grid();
+    Sample<hexnav_msg_MissionRequest> m;
+    mission_yaml(m, 1, mission_id, 100, library_yaml(file), file);
+    bus.send(*m);
+    const auto plan1 = bus.wait_plan(1, mission_id, 1);
+    REQUIRE(plan1);
+    REQUIRE(plan1->status == hexnav_msg_PLAN_OK);
+    CHECK(plan1->cells == planner::icaco_planner()(s.map, s.cost_model(), s.start, s.goal, 100).cells);
+    // Two replans of the mission, both on its kept graph.
+    const Blocked b = block_next_key_node(*plan1, g, s.goal);
+    for (std::uint32_t k = 1; k <= 2; ++k) {
+      Sample<hexnav_msg_ReplanRequest> r;
+      const double inflation = k == 1 ? 50.0 : 150.0;
+      replan_request(r, 1, mission_id, k, b.from_m, b.avoid, inflation);
+      bus.send(*r);
+      const auto p = bus.wait_plan(1, mission_id, 1 + k);
+      REQUIRE(p);
+      const auto want = planner::replan_around(s.map, s.cost_model(), b.from_m, s.goal, keepouts(b.avoid), inflation,
+                                               planner::icaco_planner(), 100 + k);
+      CHECK(p->cells == want.plan.cells);
+      CHECK(p->key_node_cells == want.key_nodes);
+    }
+    ++mission_id;
+  }
+}

@@ -21,8 +21,8 @@ namespace hexnav::flight {
 
 // Planners as the closed loop calls them (the mission planner's functions, so `hexnav fly` and
 // the DDS mission planner give the same answers).
-using planner::PlanAnswer;
-using Planner = planner::PlanFunction;
+using planner::Plan;
+using planner::Planner;
 using planner::cells_covered;
 using planner::exact_planner;
 using planner::icaco_planner;
@@ -96,7 +96,7 @@ struct ReplanEvent {
   // CACO), and whether the replan's deadline ended the run (docs/mission-planner.md#anytime-replans).
   std::optional<double> gap_pct;
   bool deadline_hit = false;
-  std::string flown;  // whose path flies ("icaco", "exact", ...; PlanAnswer::flown), ok only
+  std::string flown;  // whose path flies ("icaco", "exact", ...; Plan::flown), ok only
 };
 
 // Wall time of the executive's step() per control period.
@@ -132,7 +132,7 @@ struct FlightResult {
   PathMetrics plan_metrics;
   double plan_ms = 0.0;
   std::optional<double> plan_gap_pct;  // the initial plan's certified gap to the exact optimum, % (none: CACO)
-  std::string plan_flown;              // whose path flies ("icaco", "exact", "caco") and why (PlanAnswer::flown, flown_why)
+  std::string plan_flown;              // whose path flies ("icaco", "exact", "caco") and why (Plan::flown, flown_why)
   std::string plan_flown_why;
   std::optional<int> plan_optimum_turns;  // the fewest turns of an optimal path (none: CACO)
   std::vector<Sample> samples;  // samples[0] is the take-off state at t = 0

@@ -95,7 +95,7 @@ class FlightRecorder {
 
   // The initial global plan (start ... goal), the planner's time for it and its certified gap;
   // whose path it is and why it flies, and the fewest turns of an optimal path
-  // (planner::PlanAnswer::flown, flown_why, optimum_turns).
+  // (planner::Plan::flown, flown_why, optimum_turns).
   void set_plan(std::vector<Cell> cells, double runtime_ms, std::optional<double> gap_pct = std::nullopt,
                 std::string flown = {}, std::string flown_why = {}, std::optional<int> optimum_turns = std::nullopt);
   const std::vector<Cell>& key_nodes() const { return r_.key_nodes; }

@@ -9,7 +9,7 @@
 
 #include "hexnav/common/cost.hpp"
 #include "hexnav/common/map.hpp"
-#include "hexnav/mission_planner/replan.hpp"
+#include "hexnav/mission_planner/planner.hpp"
 
 namespace hexnav::planner {
 
@@ -46,7 +46,7 @@ std::vector<int> shared_cells(std::span<const TimedCell> path, std::span<const s
                               double window_s);
 
 struct FleetPlan {
-  std::vector<PlanAnswer> plans;   // one per member, in order; empty cells when none was found
+  std::vector<Plan> plans;         // one per member, in order; empty cells when none was found
   std::vector<int> shared;         // per member: cells of its chosen plan still shared with earlier ones
   std::vector<int> rounds;         // per member: plans made
 };
@@ -57,7 +57,8 @@ struct FleetPlan {
 // share_cost (k1 > 0) and it is planned again, up to `rounds` plans; the plan kept is the one
 // with the fewest shared cells, then the least true cost (F without the penalties).
 FleetPlan plan_fleet(const Map& map, const CostModel& model, std::span<const FleetMember> members,
-                     const FleetPlanOptions& options, const PlanFunction& planner, std::uint64_t seed);
+                     const FleetPlanOptions& options, const Planner& planner, std::uint64_t seed,
+                     const Bounds& bounds = {});
 
 // The seed member i's plans and replans start from (member 0: `seed`, as a lone vehicle).
 inline std::uint64_t member_seed(std::uint64_t seed, std::size_t i) { return seed + 7919u * i; }

@@ -77,10 +77,19 @@ struct Plan {
   // That fewest-turn optimal path (start .. goal) when known: the mission planner flies it when
   // the plan's gap is too large (docs/mission-planner.md "What flies"). Empty otherwise.
   std::vector<Cell> optimum_cells;
+  // What flies, set by the mission planners (planner.hpp: icaco_planner, caco_planner,
+  // exact_planner) when cells holds a path: whose path it is ("icaco", "exact", "caco") and why
+  // (docs/mission-planner.md "What flies"). Empty from the algorithms themselves.
+  std::string flown;
+  std::string flown_why;
+  // ICACO's own certified gap when its plan did not fly and the exact path did (that one's is 0).
+  std::optional<double> colony_gap_pct;
 
   // (cost - optimum) / optimum in percent (0 when both are 0); nullopt when there is no path or
   // no optimum.
   std::optional<double> gap_pct() const;
+  // The deadline ended the run and cells are the best path found by then.
+  bool deadline_hit() const { return status == Status::deadline_exceeded && !cells.empty(); }
 };
 
 // Two paths whose F differ by at most this, relative to the optimum, are equally cheap (a tie):

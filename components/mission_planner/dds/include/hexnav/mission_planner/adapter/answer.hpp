@@ -44,7 +44,7 @@ struct Answer {
   std::optional<double> gap_pct;
   std::optional<double> optimum_cost;  // the exact optimum F the gap is measured against; set with gap_pct
   bool deadline_hit = false;
-  // Whose path flies ("icaco", "exact", "caco") and why (planner::PlanAnswer::flown, flown_why);
+  // Whose path flies ("icaco", "exact", "caco") and why (planner::Plan::flown, flown_why);
   // the fewest turns of an optimal path when known (GlobalPath.optimum_turns).
   std::string flown;
   std::string flown_why;
@@ -55,11 +55,14 @@ struct Answer {
 };
 
 // Plan 1 of a mission: its algorithm from start to goal with the mission's seed.
-Answer answer_mission(const Mission& mission, const std::atomic<bool>* cancel = nullptr);
+// `graph`, when given, is mission_graph(mission), kept (the planner service's); null: one is
+// built for this answer. The answer is the same either way.
+Answer answer_mission(const Mission& mission, const std::atomic<bool>* cancel = nullptr, const CellGraph* graph = nullptr);
 // The answer to a replan of the mission (same vehicle and mission id, asserted):
 // planner::replan_around from replan.from_m with the disks (radius + inflation_m) closed, the
 // mission's algorithm, seed + request_id.
-Answer answer_replan(const Mission& mission, const Replan& replan, const std::atomic<bool>* cancel = nullptr);
+Answer answer_replan(const Mission& mission, const Replan& replan, const std::atomic<bool>* cancel = nullptr,
+                     const CellGraph* graph = nullptr);
 // A rejection of a bad request, reason naming the field.
 Answer rejection(std::uint32_t vehicle_id, std::uint64_t mission_id, std::uint32_t plan_id, std::string reason);
 

@@ -4,6 +4,7 @@
 // on and a replan request it answers. conversions.hpp makes them from samples.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -18,12 +19,11 @@ namespace hexnav::planner::adapter {
 enum class Algorithm : std::uint8_t { icaco, caco, exact };
 // "icaco", "caco", "exact": GlobalPath.algorithm and the log.
 std::string_view to_string(Algorithm a);
-// The core planner of an algorithm (replan.hpp), stopped early when *cancel becomes true.
+// The core planner of an algorithm (planner.hpp); bounds.cancel stops it early.
 // deadline_ms > 0: ICACO runs anytime (icaco_planner's deadline_ms); the others ignore it.
 // max_gap_pct: ICACO's plan flies when its certified gap is at most this, else the exact
 // fewest-turn path (icaco_planner); the others ignore it.
-PlanFunction planner_for(Algorithm a, const std::atomic<bool>* cancel = nullptr, double deadline_ms = 0.0,
-                         double max_gap_pct = kDefaultMaxGapPct);
+Planner planner_for(Algorithm a, double deadline_ms = 0.0, double max_gap_pct = kDefaultMaxGapPct);
 
 // A vehicle's current mission: the request's numbering and its validated scenario. Pop-ups in
 // the scenario are the simulator's and are never used here.
@@ -53,6 +53,12 @@ struct Mission {
   // fly's; the answer to replan request k uses plan_seed() + k.
   std::uint64_t plan_seed() const { return is_fleet() ? member_seed(seed, fleet_index) : seed; }
 };
+
+// The cell graph of the mission's map under its threats (planner.hpp): what its answers plan on.
+// The planner service builds it with the mission's first answer and keeps it for every replan
+// of the mission; a new mission request is a new Mission and gets its own (pop-ups never enter
+// it: each replan closes them on a narrower copy that reuses its move costs).
+std::shared_ptr<const CellGraph> mission_graph(const Mission& mission);
 
 enum class ReplanReason : std::uint8_t { key_node_covered, subpath_blocked, new_goal };
 std::string_view to_string(ReplanReason r);
