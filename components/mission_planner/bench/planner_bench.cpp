@@ -1,6 +1,7 @@
 // Planner timings: ICACO (paper and default presets), CACO and Dijkstra on the library
-// scenarios (generated maps when the files are absent), Dijkstra at 1000x1000, and how fast a
-// planner stops when cancelled or out of time.
+// scenarios (generated maps when the files are absent), Dijkstra at 1000x1000, a 100x100 replan
+// with and without the kept cell graph, and how fast a planner stops when cancelled or out of
+// time.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -16,6 +17,8 @@
 #include "hexnav/mission_planner/caco.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
+#include "hexnav/mission_planner/planner.hpp"
+#include "hexnav/mission_planner/replan.hpp"
 
 using namespace hexnav;
 using namespace hexnav::planner;
@@ -222,6 +225,42 @@ void BM_DeadlineOvershoot(benchmark::State& state) {
   state.counters["overshoot_us"] = overshoot_us / static_cast<double>(state.iterations());
 }
 
+// A replan on the 100x100 map (random-100): from a fifth of the way along the exact path with a
+// pop-up a third of the way along. Arg 0: the graph built for the replan (the map's move costs
+// computed again, as replans did before the planner service kept a mission's graph), 1: on the
+// kept graph (replan_around(CellGraph, ...), the planner service's). Arg 1 of the pair: ICACO
+// without a deadline (0, so the run ends by convergence, not the clock) or the exact planner (1).
+void BM_Replan100(benchmark::State& state) {
+  const World& w = world(100);
+  static const CellGraph kept(w.map, w.model);
+  const Grid& g = w.map.grid();
+  const std::vector<Cell> path = plan_exact(w.problem()).cells;
+  if (path.size() < 10) {
+    state.SkipWithError("no path on the 100x100 map");
+    return;
+  }
+  const Vec2 from = g.center(path[path.size() / 5]);
+  const std::vector<Keepout> pops{{g.center(path[path.size() / 3]), 1.5 * g.spacing_m()}};
+  const bool keep = state.range(0) == 1;
+  const Planner planner = state.range(1) == 0 ? icaco_planner() : exact_planner();
+  std::size_t cells = 0;
+  for (auto _ : state) {
+    const ReplanAnswer a = keep ? replan_around(kept, from, w.goal, pops, 100.0, planner, 7)
+                                : replan_around(w.map, w.model, from, w.goal, pops, 100.0, planner, 7);
+    cells = a.plan.cells.size();
+    benchmark::DoNotOptimize(cells);
+  }
+  state.counters["cells"] = static_cast<double>(cells);
+}
+// What a kept graph saves: building the 100x100 map's CellGraph alone.
+void BM_CellGraph100(benchmark::State& state) {
+  const World& w = world(100);
+  for (auto _ : state) {
+    const CellGraph graph(w.map, w.model);
+    benchmark::DoNotOptimize(graph.costs().min_edge());
+  }
+}
+
 void sizes_threads(benchmark::internal::Benchmark* b) {
   for (const int size : {20, 30, 50, 100}) {
     for (const int threads : {1, 2}) b->Args({size, threads});
@@ -239,6 +278,9 @@ BENCHMARK(BM_Icaco300)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iteration
 BENCHMARK(BM_Caco)->Apply(sizes_threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_ExactFewestTurns)->Arg(20)->Arg(30)->Arg(50)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Exact)->Arg(20)->Arg(30)->Arg(50)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+BENCHMARK(BM_Replan100)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CellGraph100)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 BENCHMARK(BM_StopBeforeStart)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DeadlineOvershoot)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);

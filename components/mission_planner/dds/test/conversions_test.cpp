@@ -348,7 +348,7 @@ TEST_CASE("a replan answer is replan_around with seed + k and metrics from the v
 TEST_CASE("replans on the mission's kept cell graph answer as replans that build their own", "[planner_dds][conversions][graph]") {
   Mission m = small_mission(10);
   m.replan_deadline_ms = 0.0;  // no deadline: the same run either way, whatever the machine's speed
-  const std::shared_ptr<const CellGraph> kept = mission_graph(m);
+  const std::shared_ptr<const planner::CellGraph> kept = mission_graph(m);
   REQUIRE(kept);
   const Grid& g = m.scenario.map.grid();
   // One graph for the mission's life: plan 1 and replans around other disks from other cells.
