@@ -44,7 +44,7 @@ FlightResult reference_fly(const Scenario& scenario, const FlightOptions& option
   r.key_nodes = key_nodes(grid, plan.cells);
   r.plan_metrics = path_metrics(map, model, plan.cells);
   r.plan_ms = plan.runtime_ms;
-  r.plan_gap_pct = plan.gap_pct;
+  r.plan_gap_pct = plan.gap_pct();
   r.plan_flown = plan.flown;
   r.plan_flown_why = plan.flown_why;
   r.plan_optimum_turns = plan.optimum_turns;
