@@ -70,8 +70,8 @@ ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& mode
     ev.cells = a.plan.cells;
     ev.key_nodes_m = planner::replan_points(map.grid(), a);
     ev.pocket_exit = a.pocket_exit;
-    ev.gap_pct = a.plan.gap_pct;
-    ev.deadline_hit = a.plan.deadline_hit;
+    ev.gap_pct = a.plan.gap_pct();
+    ev.deadline_hit = a.plan.deadline_hit();
     ev.flown = a.plan.flown;
     exec.set_path(ev.key_nodes_m);
   }
@@ -185,7 +185,7 @@ class InProcessSource final : public CommandSource {
 Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner) {
   if (auto bad = options.exec.validate()) return Error{scenario.source, "uav." + *bad};
   const auto wall0 = std::chrono::steady_clock::now();
-  const PlanAnswer plan = planner(scenario.map, scenario.cost_model(), scenario.start, scenario.goal, options.seed);
+  const Plan plan = planner(scenario.map, scenario.cost_model(), scenario.start, scenario.goal, options.seed);
   if (plan.cells.empty()) return Error{scenario.source, "the global planner found no path: " + plan.message};
   InProcessFlight f = fly_in_process(scenario, options, planner, {plan}, false);
   if (f.error) return *f.error;
@@ -193,7 +193,7 @@ Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options,
 }
 
 InProcessFlight fly_in_process(const Scenario& scenario, const FlightOptions& options, const Planner& planner,
-                               const std::vector<PlanAnswer>& plans, bool fleet) {
+                               const std::vector<Plan>& plans, bool fleet) {
   InProcessFlight f;
   executive::ExecutiveConfig ec = options.exec;
   // The executive must be able to hold every pop-up the scenario can show it.
@@ -207,13 +207,13 @@ InProcessFlight fly_in_process(const Scenario& scenario, const FlightOptions& op
   }
   f.loop = std::make_unique<FlightLoop>(fleet ? scenario.separation_m : 0.0);
   for (std::size_t i = 0; i < plans.size(); ++i) {
-    const PlanAnswer& pa = plans[i];
+    const Plan& pa = plans[i];
     f.execs.push_back(std::make_unique<InProcessVehicle>(scenario.map, ec, *truth));
     InProcessVehicle& iv = *f.execs.back();
     LoopVehicle& v = f.loop->add(std::make_unique<LoopVehicle>(scenario, fleet ? std::optional<std::size_t>(i) : std::nullopt, ec,
                                                                 options.popup_guard_m, options.hold_settle_s, iv.model));
     v.seed = fleet ? planner::member_seed(options.seed, i) : options.seed;
-    v.rec.set_plan(pa.cells, pa.runtime_ms, pa.gap_pct, pa.flown, pa.flown_why, pa.optimum_turns);
+    v.rec.set_plan(pa.cells, pa.runtime_ms, pa.gap_pct(), pa.flown, pa.flown_why, pa.optimum_turns);
     if (fleet) iv.exec.set_fleet(v.id, scenario.separation_m);
     iv.exec.set_path(v.rec.key_node_points());
   }

@@ -209,6 +209,6 @@ struct InProcessFlight {
 };
 // plans: the initial plan of each vehicle (one: the scenario's; a fleet's: plan_fleet's, in order).
 InProcessFlight fly_in_process(const Scenario& scenario, const FlightOptions& options, const Planner& planner,
-                               const std::vector<PlanAnswer>& plans, bool fleet);
+                               const std::vector<Plan>& plans, bool fleet);
 
 }  // namespace hexnav::flight
