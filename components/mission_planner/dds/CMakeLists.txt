@@ -16,5 +16,6 @@ hexnav_add_test(NAME mission_planner_dds_tests
   SOURCES
     test/conversions_test.cpp
     test/planner_service_test.cpp
+    test/planner_service_limits_test.cpp
   LIBS hexnav_mission_planner_dds
   LABELS unit concurrency dds)
