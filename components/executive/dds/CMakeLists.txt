@@ -26,6 +26,7 @@ hexnav_add_test(NAME executive_dds_tests
     test/state_limits_test.cpp
     test/threat_table_test.cpp
     test/input_stage_test.cpp
+    test/input_stage_command_test.cpp
     test/pacer_test.cpp
     test/outbox_test.cpp
     test/supervisor_test.cpp
