@@ -113,7 +113,7 @@ TEST_CASE("service options: --command-seq-window takes every uint64 from 1 up, e
   CHECK_THAT(bad.error, Catch::Contains("--command-seq-window: must be a whole number >= 1 us, got 0"));
 }
 
-TEST_CASE("hexnav-executive: a value outside its range exits 2 naming the option and the range; --help shows them",
+TEST_CASE("hexnav-executive: a value outside its range exits 2 naming the option and the range, --help shows them",
           "[executive][service][options][cli]") {
   hexnav::test::TempDir dir;
   for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
