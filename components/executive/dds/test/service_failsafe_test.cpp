@@ -1,7 +1,7 @@
 // Fail-safe flight over DDS (docs/executive.md#fail-safe-flight): an unanswered replan request is
 // asked again and ends in a stated hold; ground-station commands (hexnav/flight_command) are
 // applied and acknowledged in ExecutiveStatus, bad ones rejected with a reason and counted.
-// Domains 120..123, one per case.
+// Domains 120, 187, 188 and 190, one per case (no other test uses them).
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -60,7 +60,7 @@ TEST_CASE("a replan request never answered is asked again, then the executive ho
 
 TEST_CASE("flight commands: HOLD holds, RESUME flies on, NEW_GOAL asks for a path to it, ABORT ends, each acknowledged",
           "[executive][dds][failsafe][command]") {
-  Flying f(121);
+  Flying f(187);
   LockstepSim sim(f.peer, 1, mission_config().limits, f.world.start_state());
   f.peer.set_plan_id(1);
   for (int i = 0; i < 5; ++i) sim.step();
@@ -104,7 +104,7 @@ TEST_CASE("flight commands: HOLD holds, RESUME flies on, NEW_GOAL asks for a pat
 }
 
 TEST_CASE("bad flight commands are rejected with the field and counted, the flight goes on", "[executive][dds][failsafe][command][bad-input]") {
-  Flying f(122);
+  Flying f(188);
   LockstepSim sim(f.peer, 1, mission_config().limits, f.world.start_state());
   f.peer.set_plan_id(1);
   sim.step();
@@ -143,7 +143,7 @@ TEST_CASE("bad flight commands are rejected with the field and counted, the flig
 TEST_CASE("no command locks out the ground station: HOLD with seq 2^64-1 and a NaN goal with a huge seq are rejected, "
           "then RESUME and ABORT are taken",
           "[executive][dds][failsafe][command][security]") {
-  Flying f(123);
+  Flying f(190);
   LockstepSim sim(f.peer, 1, mission_config().limits, f.world.start_state());
   f.peer.set_plan_id(1);
   sim.step();

@@ -65,7 +65,7 @@ bool counters_reach(const PlannerService& service, const std::function<bool(cons
 }
 
 TEST_CASE("the planner serves at most max_vehicles: beyond, a rejection naming the limit and no state, and a mission's end frees its slot", "[planner_dds][service][slots]") {
-  Bus bus(120);
+  Bus bus(185);
   LogCapture log;
   PlannerServiceOptions o = options_for(bus, &log);
   o.max_vehicles = 2;
@@ -115,7 +115,7 @@ TEST_CASE("the planner serves at most max_vehicles: beyond, a rejection naming t
 }
 
 TEST_CASE("a rejected replan request (request_id 0) creates no state", "[planner_dds][service][slots]") {
-  Bus bus(121);
+  Bus bus(186);
   PlannerService service(options_for(bus));
   Sample<hexnav_msg_ReplanRequest> rp;
   replan_request(rp, 7, 71, 0, {1500.0, 866.0}, {}, 100.0);
