@@ -238,21 +238,8 @@ DdsStats FleetMission::stats(const ClockRun& run) {
   d.mission_id = o_.mission_id;
   d.vehicle_id = static_cast<std::uint32_t>(slots_.front()->v->id);
   d.domain = o_.domain;
-  d.ticks = run.ticks;
-  d.latency_us = run.latency_us;
-  d.plan_waits = run.plan_waits;
-  d.resends = run.resends;
-  d.plan_wait_ms = run.plan_wait_ms;
+  add_clock_run(d, run);
   d.threat_reports = sensors_.reports();
-  d.jitter_us = run.jitter_us;
-  d.work_us = run.work_us;
-  d.overruns = run.overruns;
-  d.failsafe_events = run.failsafe_events;
-  d.failsafe_ticks = run.failsafe_ticks;
-  d.failsafe_engage_ms = run.failsafe_engage_ms;
-  d.failsafe_brake_s = run.failsafe_brake_s;
-  d.commands = run.commands;
-  d.step_timeouts = run.step_timeouts;
   d.rexmit_bytes_state = d.rexmit_bytes_clock = 0;
   d.have_status = true;
   for (auto& s : slots_) {

@@ -69,4 +69,21 @@ std::string dds_text(const DdsStats& d) {
   return s + "\n";
 }
 
+void add_clock_run(DdsStats& d, const ClockRun& run) {
+  d.ticks = run.ticks;
+  d.commands = run.commands;
+  d.latency_us = run.latency_us;
+  d.step_timeouts = run.step_timeouts;
+  d.resends = run.resends;
+  d.plan_waits = run.plan_waits;
+  d.plan_wait_ms = run.plan_wait_ms;
+  d.jitter_us = run.jitter_us;
+  d.work_us = run.work_us;
+  d.overruns = run.overruns;
+  d.failsafe_events = run.failsafe_events;
+  d.failsafe_ticks = run.failsafe_ticks;
+  d.failsafe_engage_ms = run.failsafe_engage_ms;
+  d.failsafe_brake_s = run.failsafe_brake_s;
+}
+
 }  // namespace hexnav::hil

@@ -65,6 +65,10 @@ struct DdsStats {
   std::uint64_t forged_statuses = 0;
 };
 
+// The fields a mission's statistics take from its clock's run (one vehicle and fleets alike):
+// ticks, commands, latency, step timeouts, resends, plan waits, real time's loop, the fail-safe.
+void add_clock_run(DdsStats& d, const ClockRun& run);
+
 // How a run ended.
 struct SimOutcome {
   int exit_code = 1;                         // 0 reached with no violation, 1 otherwise, 2 rejected
