@@ -195,8 +195,10 @@ targets() {
         ms=$(CYCLONEDDS_URI=$uri mission "$work/t-$cfg-$l-$r" --loss "$l") || ms=failed
         local same=differs
         cmp -s "$work/tfly-$r/trajectory.csv" "$work/t-$cfg-$l-$r/trajectory.csv" && same=identical
-        local rs; rs=$(json "$work/t-$cfg-$l-$r/summary.json" "d['dds'].get('resends', 0)" 2>/dev/null || echo nan)
-        echo "$cfg single-$l $ms $same $rs" | tee -a "$work/targets.txt" | awk -v f="$fly_ms" '{printf "  round %s  %-8s terrain-30-popups loss %4.1f %%  %6s ms (%.2fx hexnav fly %s ms)  %s  %s ticks sent again\n", "'"$r"'", $1, substr($2, 8) / 10, $3, $3 / f, f, $4, $5}'
+        local rs cp
+        rs=$(json "$work/t-$cfg-$l-$r/summary.json" "d['dds'].get('resends', 0)" 2>/dev/null || echo nan)
+        cp=$(json "$work/t-$cfg-$l-$r/summary.json" "d['dds'].get('copied_ticks', 0)" 2>/dev/null || echo nan)
+        echo "$cfg single-$l $ms $same $rs $cp" | tee -a "$work/targets.txt" | awk -v f="$fly_ms" '{printf "  round %s  %-8s terrain-30-popups loss %4.1f %%  %6s ms (%.2fx hexnav fly %s ms)  %s  %s ticks sent again, %s with copies\n", "'"$r"'", $1, substr($2, 8) / 10, $3, $3 / f, f, $4, $5, $6}'
       done
       local t2 t3 same=identical
       t2=$(date +%s%N)

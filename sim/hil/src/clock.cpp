@@ -19,6 +19,7 @@ using flight::LoopVehicle;
 double us_since(Clock::time_point t0) { return std::chrono::duration<double, std::micro>(Clock::now() - t0).count(); }
 Clock::duration seconds(double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
 bool is_set(const std::atomic<bool>* stop) { return stop != nullptr && stop->load(); }
+std::string percent(double share) { return std::to_string(static_cast<int>(share * 100.0 + 0.5)) + " %"; }
 
 // What both clocks share: the loop's vehicles, the mission's side, the counts.
 class ClockSource : public flight::CommandSource {
@@ -93,6 +94,10 @@ class LockstepSource final : public ClockSource {
     t0_ = Clock::now();
     f_.publish_tick(k, t);
     ++run_.ticks;
+    if (pace_.copies()) {
+      f_.resend_tick();  // packet loss seen: the tick's copies at once (ResendPace)
+      ++run_.copied;
+    }
   }
 
   bool commands(long k, double) override {
@@ -107,8 +112,13 @@ class LockstepSource final : public ClockSource {
     // Every awaited command in; or, once another vehicle's is, lost_after_s for the missing.
     const auto lag = t0_ + seconds(o_.lost_after_s);
     const auto done = [&] { return all_in() || (any_in() && Clock::now() >= lag); };
+    const long resends_before = run_.resends;
     const bool got_all = wait_resending([&](Clock::time_point until) { return wait_for(f_, stop_, until, done, std::chrono::milliseconds(5)); },
                                         stop_, pace_, t0_, t0_ + seconds(o_.step_timeout_s), run_.resends, [&] { f_.resend_tick(); });
+    if (pace_.settled(run_.resends > resends_before) && log_) {
+      log_(pace_.copies() ? "packet loss: " + percent(pace_.resent_share()) + " of the recent ticks were sent again; each tick now goes out with copies"
+                          : "packet loss gone: " + percent(pace_.resent_share()) + " of the recent ticks were sent again; each tick goes out once again");
+    }
     if (!got_all && stopped()) return false;
     const bool some = any_in();
     if (got_all && all_in()) latency_.push_back(us_since(t0_));

@@ -223,11 +223,13 @@ void FleetMission::publish_tick(long k, double t) {
 }
 
 void FleetMission::resend_tick() {
-  for (auto& s : slots_) {
-    if (s->v->airborne) s->vehicle.resend_state();
-  }
-  for (auto& s : slots_) {
-    if (s->v->airborne && !s->vehicle.tick_command()) s->clock.resend();
+  for (int copy = 0; copy < 2; ++copy) {  // twice: the second brings the first past a loss (clock.hpp)
+    for (auto& s : slots_) {
+      if (s->v->airborne) s->vehicle.resend_state();
+    }
+    for (auto& s : slots_) {
+      if (s->v->airborne && !s->vehicle.tick_command()) s->clock.resend();
+    }
   }
 }
 

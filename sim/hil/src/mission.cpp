@@ -56,8 +56,10 @@ void Mission::publish_tick(long k, double t) {
 }
 
 void Mission::resend_tick() {
-  vehicle_.resend_state();
-  clock_.resend();
+  for (int copy = 0; copy < 2; ++copy) {  // twice: the second brings the first past a loss (clock.hpp)
+    vehicle_.resend_state();
+    clock_.resend();
+  }
 }
 
 void Mission::show_progress(double t) {

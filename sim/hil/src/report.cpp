@@ -27,6 +27,7 @@ std::string dds_json(const DdsStats& d) {
   j["latency_us"] = to_json(d.latency_us);
   j["step_timeouts"] = d.step_timeouts;
   j["resends"] = d.resends;
+  j["copied_ticks"] = d.copied;
   j["duplicate_commands"] = d.duplicate_commands;
   j["plan_waits"] = {{"count", d.plan_waits}, {"total_ms", d.plan_wait_ms}};
   j["withheld_states"] = d.withheld_states;
@@ -58,6 +59,7 @@ std::string dds_text(const DdsStats& d) {
     s += fmt::format("state -> command p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us; {} step timeouts; {} plan waits ({:.0f} ms)",
                      d.latency_us.p50, d.latency_us.p99, d.latency_us.max, d.step_timeouts, d.plan_waits, d.plan_wait_ms);
     if (d.resends > 0) s += fmt::format("; {} ticks sent again", d.resends);
+    if (d.copied > 0) s += fmt::format("; {} with copies (packet loss)", d.copied);
   } else {
     s += fmt::format("loop jitter p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us, {} overruns", d.jitter_us.p50, d.jitter_us.p99,
                      d.jitter_us.max, d.overruns);
@@ -75,6 +77,7 @@ void add_clock_run(DdsStats& d, const ClockRun& run) {
   d.latency_us = run.latency_us;
   d.step_timeouts = run.step_timeouts;
   d.resends = run.resends;
+  d.copied = run.copied;
   d.plan_waits = run.plan_waits;
   d.plan_wait_ms = run.plan_wait_ms;
   d.jitter_us = run.jitter_us;

@@ -375,6 +375,59 @@ TEST_CASE("lockstep clock: an overdue answer makes the clock send the same tick 
   for (std::size_t k = 0; k < 5; ++k) CHECK(f.flown[k].c.tick == k);  // every period its own tick's command
 }
 
+TEST_CASE("lockstep clock: under packet loss every tick goes out with copies, and alone again when the loss is gone", "[hil][clock]") {
+  // Ticks 0-999 lose their first writes one tick in two; ticks 1000-2199 lose nothing.
+  const long n = 2200;
+  std::vector<std::string> lines;
+  const Log log = [&](const std::string& l) { lines.push_back(l); };
+  ScriptedFlight f;
+  for (long k = 0; k < 1000; k += 2) f.lost[k] = 1;
+  Opts o = lockstep_options(n);
+  o.step_timeout_s = 5.0;
+  const ClockRun run = run_lockstep(f, o, log, nullptr);
+  REQUIRE(f.published.size() == static_cast<std::size_t>(n));  // each tick written once as new
+  REQUIRE(f.flown.size() == static_cast<std::size_t>(n));
+  for (long k = 0; k < n; ++k) {
+    INFO("tick " << k);
+    REQUIRE(f.published[static_cast<std::size_t>(k)] == k);
+    CHECK(f.flown[static_cast<std::size_t>(k)].c.tick == static_cast<std::uint64_t>(k));  // its own tick's command
+  }
+  CHECK(run.step_timeouts == 0);
+  // No copies before the 256th tick; at it (32 % of the recent ticks sent again) they start:
+  // tick 256 goes out with its copies, and a lost tick among the next is answered without a
+  // timed resend (its copies are its one resend).
+  REQUIRE(run.copied > 0);
+  for (long k = 1; k < 255; k += 2) CHECK(f.resends_of(k) == 0);
+  for (long k = 256; k < 300; ++k) {
+    INFO("tick " << k);
+    CHECK(f.resends_of(k) == 1);
+  }
+  CHECK(run.resends < 500);  // fewer timed resends than lost ticks
+  CHECK(run.resends + run.copied == static_cast<long>(f.resent.size()));
+  // Once the loss is gone the share falls under 5 % and ticks go out alone again.
+  for (long k = n - 100; k < n; ++k) CHECK(f.resends_of(k) == 0);
+  const auto said = [&](const std::string& what) {
+    return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.rfind(what, 0) == 0; });
+  };
+  CHECK(said("packet loss: "));
+  CHECK(said("packet loss gone: "));
+}
+
+TEST_CASE("lockstep clock: without loss, or with copies_above 0, no tick goes out with copies", "[hil][clock]") {
+  ScriptedFlight lossless;
+  const ClockRun a = run_lockstep(lossless, lockstep_options(600), {}, nullptr);
+  CHECK(a.copied == 0);
+  CHECK(lossless.resent.empty());
+  ScriptedFlight lossy;
+  for (long k = 0; k < 600; k += 2) lossy.lost[k] = 1;
+  Opts o = lockstep_options(600);
+  o.step_timeout_s = 5.0;
+  o.copies_above = 0.0;
+  const ClockRun b = run_lockstep(lossy, o, {}, nullptr);
+  CHECK(b.copied == 0);
+  CHECK(b.resends == 300);  // each lost tick sent again once, on its overdue answer
+}
+
 TEST_CASE("lockstep clock: an answer that never comes is sent again at growing gaps, then times out", "[hil][clock]") {
   ScriptedFlight f;
   f.skip = {0, 1, 2};

@@ -216,8 +216,14 @@ void ExecutiveService::run_lockstep() noexcept {
       const LockstepPacer::Decision d = lockstep_.on_clock(c, period_ns);
       if (d.repeat) {
         // The simulator asks again: the answer was lost or is late. The same sample again
-        // (same seq and tick: the simulator keeps the first it gets).
-        if (answered_tick_ && dds_->command.write(dds_->command_sample) == DDS_RETCODE_OK) ++resent_commands_;
+        // (same seq and tick: the simulator keeps the first it gets), twice: after a lost
+        // sample a best-effort reader was seen to get the next one only with the one after it
+        // (docs/dds.md#reliability-under-packet-loss).
+        if (answered_tick_) {
+          for (int copy = 0; copy < 2; ++copy) {
+            if (dds_->command.write(dds_->command_sample) == DDS_RETCODE_OK) ++resent_commands_;
+          }
+        }
         continue;
       }
       LoopEvent e;

@@ -55,7 +55,9 @@ class ClockedFlight {
   virtual void wait_data(std::chrono::nanoseconds max) = 0;
   // Tick k at mission time t for every airborne vehicle: the pop-ups due, the states, the clocks.
   virtual void publish_tick(long k, double t) = 0;
-  // Lockstep: the tick last published, again, unchanged (an answer is overdue).
+  // Lockstep: the tick last published, again, unchanged (an answer is overdue, or its copies
+  // under loss), each sample written twice: a sample that follows a lost one of its writer was
+  // seen to reach a best-effort reader only with the writer's next sample (docs/dds.md).
   virtual void resend_tick() = 0;
   // Lockstep: vehicle i's command of its tick `local` is awaited (-1: none).
   virtual void expect_tick(std::size_t i, long local) = 0;
@@ -101,6 +103,11 @@ struct ClockOptions {
   double lost_after_s = 0.9;       // wall: lockstep, a vehicle's command missing this long while another's came: lost
   double resend_first_s = 0.0005;  // wall: lockstep, an unanswered tick is sent again at least this long after it was
   double resend_max_s = 0.002;     // wall: ... and again at gaps doubling up to this
+  // Lockstep under packet loss (ResendPace::settled): every tick is written three times once more
+  // than copies_above of the recent ticks needed a resend, and once again once fewer than
+  // copies_below did. 0 for copies_above: never.
+  double copies_above = 0.25;
+  double copies_below = 0.05;
 };
 
 // Lockstep: when an unanswered tick is first sent again: 3 times the recent latency of the
@@ -108,17 +115,42 @@ struct ClockOptions {
 // most 50 ms; then at doubling gaps up to resend_max_s or the first gap if that is longer. A
 // fleet's tick (N executives on a few cores) is slower than a lone vehicle's: sending it again
 // before its answers could be in would only add work.
+//
+// Under packet loss a resend comes too late to keep the pace: each lost packet costs the first
+// gap plus the wake-ups of two processes, milliseconds on a loaded machine. So the pace also
+// keeps the share of recent ticks that needed a resend (an exponential average over about 256
+// ticks, from the 256th tick on): above copies_above it says every tick goes out with copies
+// (copies(): ClockedFlight::resend_tick() at once after the first write, the executive answering
+// them as it answers a resend, never stepping twice), below copies_below it says once again.
+// Lossless runs stay under the 25 %: their resends are late answers, 2-17 % of any 256 ticks on
+// the loaded 2-core machine, against 14-50 % at 10 % loss (docs/dds.md#reliability-under-packet-loss).
 class ResendPace {
  public:
-  explicit ResendPace(const ClockOptions& o) : first_(o.resend_first_s), most_(o.resend_max_s) {}
+  static constexpr double kWindow = 256.0;  // ticks of the average (and of the warm-up)
+  explicit ResendPace(const ClockOptions& o)
+      : first_(o.resend_first_s), most_(o.resend_max_s), above_(o.copies_above), below_(o.copies_below) {}
   double first_s() const { return std::clamp(3.0 * avg_s_, first_, 0.05); }
   double max_s() const { return std::max(most_, first_s()); }
   // An answer came latency_s after its tick's first write, with no resend.
   void answered(double latency_s) { avg_s_ = avg_s_ == 0.0 ? latency_s : 0.9 * avg_s_ + 0.1 * latency_s; }
+  // A tick ended; resent: it was sent again before its answers came. True when copies() changed.
+  bool settled(bool resent) {
+    share_ += ((resent ? 1.0 : 0.0) - share_) / kWindow;
+    if (++ticks_ < static_cast<long>(kWindow) || above_ <= 0.0) return false;
+    const bool was = copies_;
+    copies_ = copies_ ? share_ >= below_ : share_ > above_;
+    return copies_ != was;
+  }
+  bool copies() const { return copies_; }
+  // The recent share of ticks that needed a resend (0..1).
+  double resent_share() const { return share_; }
 
  private:
-  double first_, most_;
+  double first_, most_, above_, below_;
   double avg_s_ = 0.0;
+  double share_ = 0.0;
+  long ticks_ = 0;
+  bool copies_ = false;
 };
 
 // Lockstep's hand-over: wait_until(tp) waits for the answer until tp (true: it came); while it
@@ -155,6 +187,7 @@ struct ClockRun {
   Percentiles latency_us;             // lockstep: tick written -> its commands taken
   long step_timeouts = 0;             // lockstep: ticks whose commands did not come; vehicles lost
   long resends = 0;                   // lockstep: ticks sent again while their answer was overdue
+  long copied = 0;                    // lockstep: ticks written with copies at once (packet loss seen: ResendPace)
   long plan_waits = 0;
   double plan_wait_ms = 0.0;
   Percentiles jitter_us;              // real time: |wake-up - deadline|

@@ -34,6 +34,7 @@ struct DdsStats {
   Percentiles latency_us;         // lockstep: wall time from writing tick k to receiving its command
   long step_timeouts = 0;         // lockstep: ticks whose command did not come in time
   long resends = 0;               // lockstep: ticks sent again while their command was overdue
+  long copied = 0;                // lockstep: ticks written with copies at once (packet loss seen)
   long duplicate_commands = 0;    // lockstep: an answer the executive sent again (not flown twice)
   long plan_waits = 0;            // lockstep: replan answers waited for
   double plan_wait_ms = 0.0;      // lockstep: wall time spent waiting for them
