@@ -270,8 +270,7 @@ FleetOutcome FleetMission::run() {
     return out;
   }
   loop_.launch(o_.max_time_s);
-  ClockOptions co{o_.speed, o_.step_timeout_s, o_.plan_timeout_s, o_.command_deadline_s};
-  co.lost_after_s = std::min(o_.step_timeout_s, 3.0 * o_.command_deadline_s);
+  const ClockOptions co = clock_options(o_);
   const ClockRun run = o_.mode == ClockMode::lockstep ? run_lockstep(loop_, *this, co, log_, stop_) : run_realtime(loop_, *this, co, stop_);
   const std::string early_end = loop_.early_end();
   loop_.close();

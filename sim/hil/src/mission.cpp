@@ -155,8 +155,7 @@ SimOutcome Mission::run() {
   const VehicleState init = loop_.launch(o_.max_time_s).front();
   route_m_ = remaining_along(rec_.key_node_points(), init.position_m);
   flying_since_ = Clock::now();
-  ClockOptions co{o_.speed, o_.step_timeout_s, o_.plan_timeout_s, o_.command_deadline_s};
-  co.lost_after_s = std::min(o_.step_timeout_s, 3.0 * o_.command_deadline_s);
+  const ClockOptions co = clock_options(o_);
   // The clocks' lines go through log(), which clears the progress line first.
   const Log clock_log = [this](const std::string& line) { log(line); };
   const ClockRun run = o_.mode == ClockMode::lockstep ? run_lockstep(loop_, *this, co, clock_log, stop_) : run_realtime(loop_, *this, co, stop_);

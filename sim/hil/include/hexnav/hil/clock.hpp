@@ -95,12 +95,14 @@ bool wait_for(ClockedFlight& f, const std::atomic<bool>* stop, std::chrono::stea
   }
 }
 
+// The first four are SimOptions' (hexnav-sim's --speed, --step-timeout, --plan-timeout,
+// --command-deadline): their defaults are taken from it, written once (sim_params()).
 struct ClockOptions {
-  double speed = 1.0;            // real time: simulated seconds per wall second
-  double step_timeout_s = 5.0;   // wall: lockstep wait per tick; real time: longest without a new command
-  double plan_timeout_s = 120.0; // wall: lockstep wait for a replan answer
-  double command_deadline_s = 0.3; // real time, simulated: no new command this long engages the fail-safe
-  double lost_after_s = 0.9;       // wall: lockstep, a vehicle's command missing this long while another's came: lost
+  double speed = SimOptions{}.speed;                    // real time: simulated seconds per wall second
+  double step_timeout_s = SimOptions{}.step_timeout_s;  // wall: lockstep wait per tick; real time: longest without a new command
+  double plan_timeout_s = SimOptions{}.plan_timeout_s;  // wall: lockstep wait for a replan answer
+  double command_deadline_s = SimOptions{}.command_deadline_s;  // real time, simulated: no new command this long engages the fail-safe
+  double lost_after_s = 3.0 * SimOptions{}.command_deadline_s;  // wall: lockstep, a vehicle's command missing this long while another's came: lost
   double resend_first_s = 0.0005;  // wall: lockstep, an unanswered tick is sent again at least this long after it was
   double resend_max_s = 0.002;     // wall: ... and again at gaps doubling up to this
   // Lockstep under packet loss (ResendPace::settled): every tick is written three times once more
@@ -109,6 +111,14 @@ struct ClockOptions {
   double copies_above = 0.25;
   double copies_below = 0.05;
 };
+
+// A mission's clock options: its own four, and lost_after_s three command deadlines (at most
+// the step timeout). One vehicle and fleets alike.
+inline ClockOptions clock_options(const SimOptions& o) {
+  ClockOptions co{o.speed, o.step_timeout_s, o.plan_timeout_s, o.command_deadline_s};
+  co.lost_after_s = std::min(o.step_timeout_s, 3.0 * o.command_deadline_s);
+  return co;
+}
 
 // Lockstep: when an unanswered tick is first sent again: 3 times the recent latency of the
 // answers that came without a resend (an exponential average), at least resend_first_s and at
