@@ -64,7 +64,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR
 # hexnav_options is in the set because the libraries link it; everything it carries is
 # $<BUILD_INTERFACE:...> (cmake/hexnav_options.cmake), so hexnav::options is empty outside.
 set_target_properties(hexnav_options PROPERTIES EXPORT_NAME options)
-install(TARGETS hexnav_msgs hexnav_dds hexnav_common hexnav_options EXPORT hexnavTargets
+install(TARGETS hexnav_msgs hexnav_dds hexnav_common hexnav_scenario_file hexnav_options EXPORT hexnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 install(FILES ${HEXNAV_MSGS_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hexnav/msgs COMPONENT dev)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/idl/dds/include/ ${PROJECT_SOURCE_DIR}/common/include/

@@ -1,5 +1,5 @@
-# hexnav_common: the world model (grids, maps, threats, uncertain costs, the cost function,
-# scenario files). Pure C++: no DDS, no IDL-generated headers.
+# hexnav_common: the world model (grids, maps, threats, uncertain costs, the cost function, what
+# a scenario is). Pure C++: no DDS, no IDL-generated headers.
 add_library(hexnav_common
   src/grid.cpp
   src/map.cpp
@@ -18,8 +18,16 @@ add_library(hexnav_common
 target_include_directories(hexnav_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(hexnav_common PROPERTIES EXPORT_NAME common)
-target_link_libraries(hexnav_common PUBLIC hexnav_options Threads::Threads PRIVATE yaml-cpp ${GeographicLib_LIBRARIES})
+target_link_libraries(hexnav_common PUBLIC hexnav_options Threads::Threads PRIVATE ${GeographicLib_LIBRARIES})
 target_include_directories(hexnav_common SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
+
+# hexnav_scenario_file: reading and writing scenario files (yaml-cpp). Apart from hexnav_common so
+# that the services that receive a typed MissionRequest (planner, executive) do not link a
+# scenario parser at all (tests/architecture_test.cpp checks); the CLI, the simulator, the
+# bridge's --scenario and the generators link it.
+add_library(hexnav_scenario_file src/scenario_file.cpp)
+target_link_libraries(hexnav_scenario_file PUBLIC hexnav_common hexnav_options PRIVATE yaml-cpp)
+set_target_properties(hexnav_scenario_file PROPERTIES EXPORT_NAME scenario_file)
 
 hexnav_add_test(NAME common_tests
   SOURCES
@@ -37,7 +45,7 @@ hexnav_add_test(NAME common_tests
     test/child_process_test.cpp
     test/heap_test.cpp
     test/geodetic_test.cpp
-  LIBS hexnav_common
+  LIBS hexnav_scenario_file
   LABELS unit concurrency)
 
 # hexnav_threat_field: obstacles and pop-ups as FCL collision objects for distance queries

@@ -6,7 +6,7 @@ find_package(CycloneDDS 0.10 REQUIRED)
 set(HEXNAV_IDL_FILES
   point2.idl cell.idl disk.idl geo_point.idl
   distribution.idl threat_zone_spec.idl uav_param.idl grid_layout.idl plan_algorithm.idl
-  mission_request.idl
+  fleet_member.idl mission_request.idl
   plan_status.idl global_path.idl
   replan_reason.idl replan_request.idl
   threat_report.idl

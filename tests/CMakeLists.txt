@@ -6,7 +6,7 @@ hexnav_add_test(NAME system_tests
     cli_fly_test.cpp
     cli_experiment_test.cpp
     architecture_test.cpp
-  LIBS hexnav_mission_planner_core hexnav_scengen
+  LIBS hexnav_mission_planner_core hexnav_scengen hexnav_scenario_file
   LABELS process)
 add_dependencies(system_tests hexnav)
 target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:hexnav>"
@@ -15,13 +15,13 @@ target_compile_definitions(system_tests PRIVATE HEXNAV_CLI_PATH="$<TARGET_FILE:h
 # Closed-loop flights (hexnav fly's engine): the library and 200+ random pop-up missions.
 hexnav_add_test(NAME flight_system_tests
   SOURCES flight_missions_test.cpp
-  LIBS hexnav_flight hexnav_scengen
+  LIBS hexnav_flight hexnav_scengen hexnav_scenario_file
   LABELS long)
 
 # Fleets flown offline: the library's fleets and a seeded random campaign of fleets.
 hexnav_add_test(NAME fleet_system_tests
   SOURCES fleet_missions_test.cpp
-  LIBS hexnav_flight
+  LIBS hexnav_flight hexnav_scenario_file
   LABELS long)
 
 # The lockstep contract end to end in one process: the executive service over DDS flies
@@ -29,7 +29,7 @@ hexnav_add_test(NAME fleet_system_tests
 # parts, which the executive component may not link).
 hexnav_add_test(NAME lockstep_fly_tests
   SOURCES lockstep_fly_test.cpp
-  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core
+  LIBS hexnav_executive_dds hexnav_flight hexnav_mission_planner_core hexnav_scenario_file
   LABELS concurrency dds)
 if(TARGET lockstep_fly_tests)
   target_include_directories(lockstep_fly_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/executive/dds/test)

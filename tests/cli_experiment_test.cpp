@@ -1,6 +1,7 @@
 // hexnav plan --reading and the experiments of the paper's readings: Table 3, paper terms, the
 // sweeps, Table 4.
 #include "cli_test_support.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -2,6 +2,7 @@
 // import and export. Flights are in cli_fly_test.cpp, the paper's readings and tables in
 // cli_experiment_test.cpp.
 #include "cli_test_support.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "hexnav/common/path.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/common/threat_field.hpp"
 #include "hexnav/executive/wire/modes.hpp"
 #include "hexnav/flight/flight.hpp"
@@ -71,7 +72,7 @@ void fly_over_dds(const std::string& name, dds_domainid_t domain_id, bool extern
   peer.wait_for_executive();
 
   // Ground station and planner: the mission, then its initial plan.
-  peer.send_mission_yaml(mission, text.str(), file.string(), seed);
+  peer.send_mission(mission, sc, seed);  // the scenario's fields, as the ground station sends them
   const flight::Plan plan = planner(map, model, sc.start, sc.goal, seed);
   REQUIRE_FALSE(plan.cells.empty());
   const std::vector<Vec2> nodes = path_points(grid, key_nodes(grid, plan.cells));

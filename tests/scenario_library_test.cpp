@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "hexnav/common/path.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "cli_test_support.hpp"
 #include "process.hpp"

@@ -6,7 +6,7 @@
 
 #include "hexnav/common/fence.hpp"
 #include "hexnav/common/geodetic.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 using namespace hexnav;
 using Catch::Matchers::Contains;

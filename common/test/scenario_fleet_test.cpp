@@ -1,6 +1,6 @@
 // Fleet scenarios (docs/scenarios.md#fleets): vehicles, separation, and their rules.
 #include "scenario_test_support.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,6 +1,6 @@
 // The scenario format's rules, each with the FILE:LINE error it must give, and mutated files.
 #include "scenario_test_support.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/common/rng.hpp"
 
 #include <catch2/catch.hpp>

@@ -2,7 +2,7 @@
 // error format. The rule-by-rule errors are in scenario_rules_test.cpp, fleets in
 // scenario_fleet_test.cpp.
 #include "scenario_test_support.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -2,7 +2,7 @@
 // scenario_fleet_test): a valid base file, the error checker, and a field-by-field comparison.
 #pragma once
 
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 #include <catch2/catch.hpp>
 

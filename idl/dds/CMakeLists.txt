@@ -11,7 +11,7 @@ target_link_libraries(hexnav_dds PUBLIC hexnav_msgs hexnav_common hexnav_options
 
 hexnav_add_test(NAME dds_layer_tests
   SOURCES test/dds_layer_test.cpp test/mission_conversion_test.cpp
-  LIBS hexnav_dds
+  LIBS hexnav_dds hexnav_scenario_file
   LABELS unit concurrency dds)
 
 hexnav_add_test(NAME dds_alloc_tests

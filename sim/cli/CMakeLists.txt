@@ -21,7 +21,7 @@ add_executable(hexnav
   geo_commands.cpp
 )
 target_link_libraries(hexnav PRIVATE
-  hexnav_mission_planner_core hexnav_mission_planner_dds hexnav_scengen hexnav_geoio hexnav_viz hexnav_flight hexnav_hil hexnav_dds hexnav_bridge_dds hexnav_executive_dds hexnav_executive_wire
+  hexnav_mission_planner_core hexnav_mission_planner_dds hexnav_scenario_file hexnav_scengen hexnav_geoio hexnav_viz hexnav_flight hexnav_hil hexnav_dds hexnav_bridge_dds hexnav_executive_dds hexnav_executive_wire
   nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt hexnav_options)
 # Where `hexnav experiment` finds the scenario library when not run from the repository root.
 target_compile_definitions(hexnav PRIVATE HEXNAV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim/scenarios")

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/flight/fleet.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/flight/report.hpp"
@@ -85,11 +85,7 @@ int run_fly(const FlyOptions& o) {
   }
   std::fputs(flight::outputs_text(out).c_str(), stdout);
   if (!o.record.empty()) {
-    // The scenario file's text, as hexnav-sim's ground station sends it (it was just loaded).
-    std::ifstream in(o.scenario, std::ios::binary);
-    std::ostringstream yaml;
-    yaml << in.rdbuf();
-    const auto n = record_flight(o.record, sc, yaml.str(), *r, o.seed, o.planner == "exact");
+    const auto n = record_flight(o.record, sc, *r, o.seed, o.planner == "exact");
     if (!n) {
       std::fprintf(stderr, "%s\n", n.error().to_string().c_str());
       return kExitBadInput;

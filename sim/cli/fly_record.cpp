@@ -29,7 +29,7 @@ std::string_view topic() {
 
 }  // namespace
 
-Result<std::uint64_t> record_flight(const std::filesystem::path& file, const Scenario& sc, const std::string& yaml,
+Result<std::uint64_t> record_flight(const std::filesystem::path& file, const Scenario& sc,
                                     const flight::FlightResult& r, std::uint64_t seed, bool exact_planner) {
   auto rec = mcap::TopicRecording::open(file);
   if (!rec) return rec.error();
@@ -47,7 +47,7 @@ Result<std::uint64_t> record_flight(const std::filesystem::path& file, const Sce
     m->mission_id = kMission;
     m->seed = seed;
     m->algorithm = exact_planner ? hexnav_msg_ALGO_EXACT : hexnav_msg_ALGO_ICACO;
-    dds::set_scenario_yaml(*m, yaml, sc.source);
+    if (auto bad = dds::set_scenario_fields(*m, sc)) return *bad;  // one vehicle: never (fleets are not recorded)
     put(topic<hexnav_msg_MissionRequest>(), 0.0, bridge::to_cdr(*m));
   }
   planner::adapter::Mission mission;

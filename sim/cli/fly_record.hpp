@@ -13,7 +13,8 @@
 namespace hexnav::cli {
 
 // Writes the recording; the number of messages, or an Error naming the file.
-Result<std::uint64_t> record_flight(const std::filesystem::path& file, const Scenario& scenario, const std::string& yaml,
+// The MissionRequest at t = 0 carries the scenario's fields, as hexnav-sim's ground station sends them.
+Result<std::uint64_t> record_flight(const std::filesystem::path& file, const Scenario& scenario,
                                     const flight::FlightResult& r, std::uint64_t seed, bool exact_planner);
 
 }  // namespace hexnav::cli

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/scengen/generator.hpp"
 #include "support.hpp"
 

@@ -14,7 +14,7 @@
 
 #include "commands.hpp"
 #include "hexnav/common/path.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/geoio/geojson.hpp"
 #include "hexnav/geoio/qgc_plan.hpp"
 #include "hexnav/mission_planner/replan.hpp"

@@ -19,7 +19,7 @@
 #include "commands.hpp"
 #include "hexnav/common/child_process.hpp"
 #include "hexnav/common/param_cli.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/bridge/recorder.hpp"
 #include "hexnav/dds/config.hpp"
 #include "hexnav/hil/options.hpp"

@@ -1,4 +1,5 @@
 #include "support.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 #include <unistd.h>
 

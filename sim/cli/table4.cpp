@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "hexnav/common/files.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/flight/report.hpp"
 #include "hexnav/scengen/popups.hpp"

@@ -8,9 +8,9 @@ target_link_libraries(hexnav_flight
 
 hexnav_add_test(NAME flight_tests
   SOURCES test/flight_test.cpp
-  LIBS hexnav_flight
+  LIBS hexnav_flight hexnav_scenario_file
   LABELS unit)
 
 # The seeded pop-up campaign (docs/experiments.md#pop-up-campaign): a tool, not a test.
 add_executable(popup_campaign tools/popup_campaign.cpp)
-target_link_libraries(popup_campaign PRIVATE hexnav_flight)
+target_link_libraries(popup_campaign PRIVATE hexnav_flight hexnav_scenario_file)

@@ -6,7 +6,7 @@ add_library(hexnav_hil
   src/clock.cpp src/mission.cpp src/fleet_mission.cpp src/progress.cpp src/report.cpp src/run.cpp)
 target_include_directories(hexnav_hil PUBLIC include)
 target_link_libraries(hexnav_hil
-  PUBLIC hexnav_flight hexnav_dds hexnav_rt hexnav_log hexnav_options
+  PUBLIC hexnav_flight hexnav_scenario_file hexnav_dds hexnav_rt hexnav_log hexnav_options
   PRIVATE hexnav_executive_wire CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 
 add_executable(hexnav-sim main.cpp)

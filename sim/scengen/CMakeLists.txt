@@ -6,5 +6,5 @@ target_link_libraries(hexnav_scengen PUBLIC hexnav_common PRIVATE fmt::fmt)
 # The pop-up tests place on exact optimum paths, hence the planner (tests only: the library
 # itself takes any path).
 hexnav_add_test(NAME scengen_tests SOURCES test/generator_test.cpp test/popups_test.cpp
-  LIBS hexnav_scengen hexnav_mission_planner_core
+  LIBS hexnav_scengen hexnav_mission_planner_core hexnav_scenario_file
   LABELS unit)

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/executive/idwa.hpp"
 #include "hexnav/flight/flight.hpp"
 #include "hexnav/scengen/popups.hpp"

@@ -15,7 +15,7 @@
 #include <time.h>
 
 #include "alloc_counter.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/common/threat_field.hpp"
 #include "hexnav/executive/idwa.hpp"
 #include "hexnav/flight/fleet.hpp"

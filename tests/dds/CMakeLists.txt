@@ -9,7 +9,7 @@ endforeach()
 
 hexnav_add_test(NAME dds_mission_tests
   SOURCES mission_dds_test.cpp failsafe_dds_test.cpp loss_dds_test.cpp
-  LIBS hexnav_dds nlohmann_json::nlohmann_json
+  LIBS hexnav_dds hexnav_scenario_file nlohmann_json::nlohmann_json
   LABELS dds process)
 add_dependencies(dds_mission_tests hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
 target_compile_definitions(dds_mission_tests PRIVATE HEXNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
@@ -32,7 +32,7 @@ endforeach()
 # DDS Security (docs/security.md): secured mission, intruders, refused credentials.
 hexnav_add_test(NAME dds_security_tests
   SOURCES security_dds_test.cpp security_separation_dds_test.cpp
-  LIBS hexnav_dds hexnav_bridge_dds nlohmann_json::nlohmann_json
+  LIBS hexnav_dds hexnav_bridge_dds hexnav_scenario_file nlohmann_json::nlohmann_json
   LABELS dds process)
 add_dependencies(dds_security_tests hexnav hexnav-mission-planner hexnav-executive hexnav-sim)
 target_compile_definitions(dds_security_tests PRIVATE HEXNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/mission.hpp"
@@ -242,7 +243,10 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   Sample<hexnav_msg_MissionRequest> bad;
   bad->vehicle_id = 1;
   bad->mission_id = 41;
-  set_scenario_yaml(*bad, "name: bad\ngrid: {rows: 1, cols: 5}\nstart: [0, 0]\ngoal: [0, 4]\n", "bad.yaml");
+  const hexnav::Result<hexnav::Scenario> utrap = hexnav::load_scenario(scenario("u-trap-20"));
+  REQUIRE(utrap);
+  REQUIRE_FALSE(set_scenario_fields(*bad, *utrap));
+  bad->rows = 1;  // a grid of one row
   REQUIRE(missions.write(*bad) == DDS_RETCODE_OK);
   const bool rejected = eventually(
       [&] {
@@ -253,7 +257,7 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   INFO(s.logs());
   REQUIRE(rejected);
   CHECK(paths.latest().status == hexnav_msg_PLAN_REJECTED);
-  CHECK_THAT(std::string(paths.latest().reason), Catch::Contains("bad.yaml:2"));
+  CHECK_THAT(std::string(paths.latest().reason), Catch::Contains("mission_request(vehicle 1, mission 41).rows: must be in 2..4096, got 1"));
   // The executive rejects it as well. Wait for its status to count that before the good mission
   // goes out: the request topic keeps the last sample only, and a good one written earlier can
   // replace the bad one before the executive has taken it.
@@ -264,14 +268,14 @@ TEST_CASE("samples with NaN, infinities or out-of-range fields are rejected and 
   REQUIRE(eventually([&] { return status.take_latest() >= 0 && status.has_latest() && status.latest().rejected_missions == 1; },
                      30s));
   // Its reason reaches the status a tick later (the loop takes it from the supervisor).
-  CHECK(eventually([&] { return std::string(status_now().last_error).find("bad.yaml:2") != std::string::npos; }, 10s));
+  CHECK(eventually([&] { return std::string(status_now().last_error).find("mission_request(vehicle 1, mission 41).rows") != std::string::npos; }, 10s));
 
   // Then a good one, which both fly.
   Sample<hexnav_msg_MissionRequest> good;
   good->vehicle_id = 1;
   good->mission_id = 42;
   good->seed = 1;
-  set_scenario_yaml(*good, read_text(scenario("u-trap-20")), "u-trap-20.yaml");
+  REQUIRE_FALSE(set_scenario_fields(*good, *utrap));
   REQUIRE(missions.write(*good) == DDS_RETCODE_OK);
   REQUIRE(eventually([&] { return status.take_latest() >= 0 && status.has_latest() && status.latest().mission_id == 42 &&
                                   status.latest().plan_id == 1; },

@@ -5,6 +5,11 @@
 // Vehicle separation (one vehicle's key speaking for another) is in security_separation_dds_test.cpp.
 #include "security_test_support.hpp"
 
+#include <stdexcept>
+
+#include "hexnav/common/scenario_file.hpp"
+#include "hexnav/dds/mission.hpp"
+
 #include <catch2/catch.hpp>
 
 using namespace hexnav::test;
@@ -17,7 +22,7 @@ namespace {
 // until `stop` exists. Exit status 0 when it matched no secured endpoint and received nothing from
 // one, 1 otherwise (the reason on stderr), 3 on an error. It runs in a child process: Cyclone 0.10
 // crashes with plain and secured participants in one domain of one process.
-int run_intruder(int domain, const std::string& other_yaml, const fs::path& stop) {
+int run_intruder(int domain, const hexnav::Scenario& other, const fs::path& stop) {
   try {
     dds::Participant plain(domain, nullptr);
     dds::Topic<hexnav_msg_MissionRequest> t_mission(plain, dds::profile::mission_request());
@@ -38,12 +43,12 @@ int run_intruder(int domain, const std::string& other_yaml, const fs::path& stop
 
     // Another mission, a path, a threat over the start, full-speed turning commands: any of
     // them taken would change the flight.
-    hexnav_msg_MissionRequest m{};
-    m.vehicle_id = 1;
-    m.mission_id = 424242;
-    m.seed = 9;
-    m.source = const_cast<char*>("intruder");
-    m.scenario_yaml = const_cast<char*>(other_yaml.c_str());
+    dds::Sample<hexnav_msg_MissionRequest> m;
+    m->vehicle_id = 1;
+    m->mission_id = 424242;
+    m->seed = 9;
+    if (const auto bad = dds::set_scenario_fields(*m, other)) throw std::runtime_error(bad->to_string());
+    dds::set_string(m->source, "intruder");
     hexnav_msg_GlobalPath p{};
     p.vehicle_id = 1;
     p.plan_id = 1000;
@@ -66,7 +71,7 @@ int run_intruder(int domain, const std::string& other_yaml, const fs::path& stop
       t.generation = k + 1;
       c.tick = k;
       c.seq = k + 1;
-      w_mission.write(m);
+      w_mission.write(*m);
       w_path.write(p);
       w_threat.write(t);
       w_command.write(c);
@@ -197,10 +202,11 @@ TEST_CASE("intruders change nothing: a participant without credentials sees no t
   // 0.10 mixes up plain and secured participants, or secured ones with different permissions,
   // in one domain of one process (a crash; topics refused by another participant's permissions).
   const fs::path stop = s.dir / "parties.stop";
-  const std::string other_yaml = read_text(scenario("u-trap-20"));
+  const hexnav::Result<hexnav::Scenario> other = hexnav::load_scenario(scenario("u-trap-20"));
+  REQUIRE(other);
   const dds::Credentials observer_cred = role("observer");
   const dds::Credentials vehicle_cred = role("vehicle-1");
-  Party intruder(stop, [&] { return run_intruder(s.domain, other_yaml, stop); });
+  Party intruder(stop, [&] { return run_intruder(s.domain, *other, stop); });
   Party observer(stop, [&] { return run_observer(s.domain, observer_cred, stop); });
   Party vehicle(stop, [&] { return run_vehicle(s.domain, vehicle_cred); });
 

@@ -132,7 +132,19 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
   CHECK(missions[0].mission_id() > 0);
   CHECK(missions[0].seed() == 1);
   CHECK(missions[0].replan_deadline_ms() == 0);  // the planner's default
-  CHECK(missions[0].scenario_yaml().find("name: terrain-20-popups") != std::string::npos);
+  // The mission's typed fields (no scenario text on the wire): terrain-20-popups' map and its five
+  // threat zones; pop-ups are the simulator's and are not sent.
+  CHECK(missions[0].name() == "terrain-20-popups");
+  CHECK(missions[0].source().find("terrain-20-popups.yaml") != std::string::npos);
+  CHECK(as_int(missions[0].layout()) == as_int(m::LAYOUT_HEX));
+  CHECK(missions[0].rows() == 20);
+  CHECK(missions[0].cols() == 20);
+  CHECK(missions[0].spacing_m() == 1000.0);
+  CHECK_FALSE(missions[0].obstacles().empty());
+  REQUIRE(missions[0].threats().size() == 5);
+  CHECK(std::string(missions[0].threats()[0].name().c_str()) == "radar-1");
+  CHECK(missions[0].fleet().empty());
+  CHECK(missions[0].separation_m() == 150.0);
   const std::uint64_t mission_id = missions[0].mission_id();
 
   const auto paths = r.path.samples();

@@ -44,11 +44,11 @@ want_rt=(
 for f in "${want_rt[@]}"; do grep -qx "$f" "$work/rt.list" || fail "$(basename "$rt") lacks $f"; done
 want_dev=(
   /usr/include/hexnav/msgs/vehicle_state.h /usr/include/hexnav/msgs/executive_status.h
-  /usr/include/hexnav/dds/endpoint.hpp /usr/include/hexnav/dds/topics.hpp /usr/include/hexnav/common/scenario.hpp
+  /usr/include/hexnav/dds/endpoint.hpp /usr/include/hexnav/dds/topics.hpp /usr/include/hexnav/common/scenario.hpp /usr/include/hexnav/common/scenario_file.hpp
   /usr/share/hexnav/idl/vehicle_state.idl /usr/share/doc/hexnav-dev/examples/monitor/monitor.cpp
 )
 for f in "${want_dev[@]}"; do grep -qx "$f" "$work/dev.list" || fail "$(basename "$dev") lacks $f"; done
-for lib in libhexnav_msgs.a libhexnav_dds.a libhexnav_common.a cmake/hexnav/hexnavConfig.cmake cmake/hexnav/hexnavTargets.cmake; do
+for lib in libhexnav_msgs.a libhexnav_dds.a libhexnav_common.a libhexnav_scenario_file.a cmake/hexnav/hexnavConfig.cmake cmake/hexnav/hexnavTargets.cmake; do
   grep -qE "^/usr/lib/([^/]+/)?$lib\$" "$work/dev.list" || fail "$(basename "$dev") lacks /usr/lib/.../$lib"
 done
 # Nothing of the test suite, the benchmarks or the build tree.

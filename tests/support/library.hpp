@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 namespace hexnav::test {
 

@@ -1,2 +1,2 @@
 add_executable(hexnav_bench_planner planner_bench.cpp)
-target_link_libraries(hexnav_bench_planner PRIVATE hexnav_mission_planner_core benchmark::benchmark hexnav_options)
+target_link_libraries(hexnav_bench_planner PRIVATE hexnav_mission_planner_core hexnav_scenario_file benchmark::benchmark hexnav_options)

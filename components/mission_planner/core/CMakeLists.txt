@@ -22,5 +22,5 @@ hexnav_add_test(NAME mission_planner_core_tests
     test/anytime_test.cpp
     test/fleet_test.cpp
     test/worker_pool_test.cpp
-  LIBS hexnav_mission_planner_core
+  LIBS hexnav_mission_planner_core hexnav_scenario_file
   LABELS unit concurrency)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
+#include <optional>
 #include <regex>
 #include <string>
 
@@ -17,11 +19,6 @@ void set_string(char*& dst, std::string_view text) {
   dst = static_cast<char*>(dds_alloc(text.size() + 1));
   std::memcpy(dst, text.data(), text.size());
   dst[text.size()] = '\0';
-}
-
-void set_scenario_yaml(hexnav_msg_MissionRequest& r, std::string_view yaml, std::string_view source) {
-  set_string(r.scenario_yaml, yaml);
-  set_string(r.source, source);
 }
 
 namespace {
@@ -61,7 +58,17 @@ std::string cell_text(hexnav_msg_Cell c) { return "[" + std::to_string(c.row) + 
 
 }  // namespace
 
-void set_scenario_fields(hexnav_msg_MissionRequest& r, const Scenario& s) {
+std::optional<Error> set_scenario_fields(hexnav_msg_MissionRequest& r, const Scenario& s) {
+  // A fleet's member: its own start and goal, and every member for the planner.
+  std::size_t own = 0;
+  if (s.is_fleet()) {
+    own = s.vehicles.size();
+    for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
+      if (s.vehicles[i].id >= 0 && static_cast<std::uint32_t>(s.vehicles[i].id) == r.vehicle_id) own = i;
+    }
+    if (own == s.vehicles.size())
+      return Error{describe(r) + ".vehicle_id", std::to_string(r.vehicle_id) + " is not one of " + s.source + "'s vehicles"};
+  }
   const Grid& g = s.map.grid();
   r.layout = g.layout() == Layout::hex ? hexnav_msg_LAYOUT_HEX : hexnav_msg_LAYOUT_SQUARE8;
   r.rows = g.rows();
@@ -72,8 +79,10 @@ void set_scenario_fields(hexnav_msg_MissionRequest& r, const Scenario& s) {
     if (!s.map.is_free(i)) obstacles.push_back({g.cell(i).row, g.cell(i).col});
   }
   assign(r.obstacles, obstacles);
-  r.start = {s.start.row, s.start.col};
-  r.goal = {s.goal.row, s.goal.col};
+  const Cell start = s.is_fleet() ? s.vehicles[own].start : s.start;
+  const Cell goal = s.is_fleet() ? s.vehicles[own].goal : s.goal;
+  r.start = {start.row, start.col};
+  r.goal = {goal.row, goal.col};
   r.k1 = s.weights.k1;
   r.k2 = s.weights.k2;
   std::vector<hexnav_msg_ThreatZoneSpec> threats;
@@ -96,9 +105,16 @@ void set_scenario_fields(hexnav_msg_MissionRequest& r, const Scenario& s) {
     uav.push_back(u);
   }
   assign(r.uav, uav);
-  set_string(r.source, s.name);
-  set_string(r.scenario_yaml, "");
+  std::vector<hexnav_msg_FleetMember> fleet;
+  for (const FleetVehicle& v : s.vehicles) {
+    fleet.push_back({static_cast<std::uint32_t>(v.id), {v.start.row, v.start.col}, {v.goal.row, v.goal.col}, v.launch_s});
+  }
+  assign(r.fleet, fleet);
+  r.separation_m = s.separation_m;
+  set_string(r.source, s.source);
+  set_string(r.name, s.name);
   set_origin(r, s);
+  return std::nullopt;
 }
 
 void set_origin(hexnav_msg_MissionRequest& r, const Scenario& s) {
@@ -106,6 +122,7 @@ void set_origin(hexnav_msg_MissionRequest& r, const Scenario& s) {
   const GeoOrigin o = s.origin.value_or(GeoOrigin{});
   r.origin = {o.point.lat_deg, o.point.lon_deg, o.point.alt_m};
   r.origin_at_m = {o.at_m.x, o.at_m.y};
+  r.origin_flight_alt_m = o.flight_alt_m;
 }
 
 namespace {
@@ -121,22 +138,21 @@ Result<std::optional<GeoOrigin>> origin_from_request(const hexnav_msg_MissionReq
   if (!(std::isfinite(r.origin.alt_m) && r.origin.alt_m >= -1000.0 && r.origin.alt_m <= 100000.0))
     return Error{who + ".origin.alt_m", "must be in -1000..100000, got " + num(r.origin.alt_m)};
   if (!std::isfinite(r.origin_at_m.x_m) || !std::isfinite(r.origin_at_m.y_m)) return Error{who + ".origin_at_m", "must be finite"};
+  if (!(std::isfinite(r.origin_flight_alt_m) && r.origin_flight_alt_m >= 0.0 && r.origin_flight_alt_m <= 100000.0))
+    return Error{who + ".origin_flight_alt_m", "must be in 0..100000, got " + num(r.origin_flight_alt_m)};
   GeoOrigin o;
   o.point = {r.origin.lat_deg, r.origin.lon_deg, r.origin.alt_m};
   o.at_m = {r.origin_at_m.x_m, r.origin_at_m.y_m};
+  o.flight_alt_m = r.origin_flight_alt_m;
   return std::optional<GeoOrigin>{o};
 }
 
-// The request's typed origin applied to its scenario: the YAML form's own origin: must agree.
+// The request's typed origin applied to its scenario.
 Result<Scenario> with_origin(Result<Scenario> s, const hexnav_msg_MissionRequest& r, const std::string& who) {
   if (!s) return s;
-  const auto origin = origin_from_request(r, who);
+  auto origin = origin_from_request(r, who);
   if (!origin) return origin.error();
-  if (!*origin) return s;
-  if (s->origin && !(s->origin->point == (*origin)->point && s->origin->at_m == (*origin)->at_m))
-    return Error{who + ".origin", "differs from the scenario's own origin: (" + std::to_string(s->origin->point.lat_deg) + ", " +
-                                      std::to_string(s->origin->point.lon_deg) + ")"};
-  if (!s->origin) s->origin = *origin;
+  s->origin = std::move(*origin);
   return s;
 }
 
@@ -150,20 +166,53 @@ Result<Scenario> scenario_from_request(const hexnav_msg_MissionRequest& r) {
 
 namespace {
 
+// A fleet's members, checked as a scenario file's vehicles are (ids > 0 and unique, starts free
+// and distinct, goals free and reachable, launch_s finite and >= 0), and the request's vehicle
+// one of them with the request's own start and goal.
+template <class Bad>
+std::optional<Error> check_fleet(const hexnav_msg_MissionRequest& r, const Scenario& s, const Bad& bad) {
+  if (r.fleet._length == 0) return std::nullopt;
+  if (r.fleet._length > static_cast<std::uint32_t>(kMaxFleetVehicles))
+    return bad("fleet", "has " + std::to_string(r.fleet._length) + " members, at most " + std::to_string(kMaxFleetVehicles));
+  const Grid& g = s.map.grid();
+  uint32_t own = r.fleet._length;  // the request's vehicle's member
+  for (uint32_t i = 0; i < r.fleet._length; ++i) {
+    const hexnav_msg_FleetMember& v = r.fleet._buffer[i];
+    const std::string field = "fleet[" + std::to_string(i) + "]";
+    if (v.vehicle_id == 0 || v.vehicle_id > static_cast<std::uint32_t>(std::numeric_limits<std::int32_t>::max()))
+      return bad(field + ".vehicle_id", "must be in 1..2^31 - 1, got " + std::to_string(v.vehicle_id));
+    const auto cell_ok = [&](const char* name, hexnav_msg_Cell c) -> std::optional<Error> {
+      if (!g.contains({c.row, c.col})) return bad(field + "." + name, cell_text(c) + " is off the grid");
+      if (!s.map.is_free({c.row, c.col})) return bad(field + "." + name, cell_text(c) + " is an obstacle");
+      return std::nullopt;
+    };
+    if (auto e = cell_ok("start", v.start)) return e;
+    if (auto e = cell_ok("goal", v.goal)) return e;
+    if (!s.map.reachable({v.start.row, v.start.col}, {v.goal.row, v.goal.col}))
+      return bad(field + ".goal", cell_text(v.goal) + " cannot be reached from " + cell_text(v.start));
+    if (!(std::isfinite(v.launch_s) && v.launch_s >= 0)) return bad(field + ".launch_s", "must be finite and >= 0, got " + std::to_string(v.launch_s));
+    for (uint32_t j = 0; j < i; ++j) {
+      const hexnav_msg_FleetMember& o = r.fleet._buffer[j];
+      if (o.vehicle_id == v.vehicle_id)
+        return bad(field + ".vehicle_id", std::to_string(v.vehicle_id) + " is fleet[" + std::to_string(j) + "]'s too");
+      if (o.start.row == v.start.row && o.start.col == v.start.col)
+        return bad(field + ".start", cell_text(v.start) + " is fleet[" + std::to_string(j) + "]'s start too; starts must be distinct cells");
+    }
+    if (v.vehicle_id == r.vehicle_id) own = i;
+  }
+  if (own == r.fleet._length) return bad("vehicle_id", std::to_string(r.vehicle_id) + " is not one of the fleet's members");
+  const hexnav_msg_FleetMember& v = r.fleet._buffer[own];
+  if (v.start.row != r.start.row || v.start.col != r.start.col || v.goal.row != r.goal.row || v.goal.col != r.goal.col)
+    return bad("fleet[" + std::to_string(own) + "]", "vehicle " + std::to_string(v.vehicle_id) + "'s start and goal " + cell_text(v.start) +
+                                                          " -> " + cell_text(v.goal) + " differ from the request's " + cell_text(r.start) +
+                                                          " -> " + cell_text(r.goal));
+  return std::nullopt;
+}
+
 Result<Scenario> scenario_of_request(const hexnav_msg_MissionRequest& r) {
   const std::string who = describe(r);
   if (r.mission_id == 0) return Error{who, "mission_id must be > 0"};
   const std::string source = r.source && *r.source ? r.source : who;
-  if (r.scenario_yaml && *r.scenario_yaml) {
-    Result<Scenario> s = parse_scenario(r.scenario_yaml, source);
-    if (!s || !s->is_fleet()) return s;
-    // A fleet scenario: the mission is the request's vehicle's (its start and goal).
-    for (std::size_t i = 0; i < s->vehicles.size(); ++i) {
-      if (s->vehicles[i].id >= 0 && static_cast<std::uint32_t>(s->vehicles[i].id) == r.vehicle_id) return vehicle_scenario(*s, i);
-    }
-    return Error{who + ".vehicle_id", std::to_string(r.vehicle_id) + " is not one of the fleet scenario's vehicles"};
-  }
-
   const auto bad = [&](const std::string& field, const std::string& what) { return Error{who + "." + field, what}; };
   // Enums off the wire may hold any value: read them as integers (a load of an out-of-range
   // enum is undefined behaviour).
@@ -182,7 +231,7 @@ Result<Scenario> scenario_of_request(const hexnav_msg_MissionRequest& r) {
   if (!std::isfinite(r.k2) || r.k2 < 0) return bad("k2", "must be finite and >= 0");
 
   Scenario s;
-  s.name = r.source && *r.source ? r.source : "mission-" + std::to_string(r.mission_id);
+  s.name = r.name && *r.name ? r.name : "mission-" + std::to_string(r.mission_id);
   s.source = source;
   s.map = Map(Grid(wire(r.layout) == hexnav_msg_LAYOUT_HEX ? Layout::hex : Layout::square8, r.rows, r.cols, r.spacing_m));
   const Grid& g = s.map.grid();
@@ -230,9 +279,28 @@ Result<Scenario> scenario_of_request(const hexnav_msg_MissionRequest& r) {
     if (!std::isfinite(u.value)) return bad("uav[" + std::to_string(i) + "].value", std::string(u.name) + " must be finite");
     s.uav.push_back({u.name, u.value, 0});
   }
+  if (!(std::isfinite(r.separation_m) && r.separation_m > 0))
+    return bad("separation_m", "must be finite and > 0 (m; 150 is the scenarios' default), got " + std::to_string(r.separation_m));
+  s.separation_m = r.separation_m;
+  if (auto e = check_fleet(r, s, bad)) return *e;
   return s;
 }
 
 }  // namespace
+
+std::vector<FleetVehicle> fleet_of(const hexnav_msg_MissionRequest& r) {
+  std::vector<FleetVehicle> out;
+  out.reserve(r.fleet._length);
+  for (uint32_t i = 0; i < r.fleet._length; ++i) {
+    const hexnav_msg_FleetMember& v = r.fleet._buffer[i];
+    FleetVehicle f;
+    f.id = static_cast<int>(v.vehicle_id);
+    f.start = {v.start.row, v.start.col};
+    f.goal = {v.goal.row, v.goal.col};
+    f.launch_s = v.launch_s;
+    out.push_back(f);
+  }
+  return out;
+}
 
 }  // namespace hexnav::dds

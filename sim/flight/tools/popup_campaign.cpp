@@ -11,6 +11,7 @@
 #include <string>
 
 #include "hexnav/flight/campaign.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 using namespace hexnav;
 using namespace hexnav::flight;

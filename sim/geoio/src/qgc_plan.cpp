@@ -4,6 +4,7 @@
 // polygon [[lat, lon], ...]}], circles [{inclusion, circle: {center [lat, lon], radius}}]},
 // rallyPoints: {version 2, points [[lat, lon, alt], ...]}}.
 #include "hexnav/geoio/qgc_plan.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 #include <nlohmann/json.hpp>
 

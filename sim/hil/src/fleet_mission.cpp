@@ -44,11 +44,10 @@ struct Slot {
 
 class FleetMission final : private ClockedFlight {
  public:
-  FleetMission(const SimOptions& o, const Scenario& s, const std::string& yaml, const executive::ExecutiveConfig& c, const Log& log,
+  FleetMission(const SimOptions& o, const Scenario& s, const executive::ExecutiveConfig& c, const Log& log,
                const std::atomic<bool>* stop)
       : o_(o),
         scenario_(s),
-        yaml_(yaml),
         config_(c),
         log_(log),
         stop_(stop),
@@ -114,7 +113,6 @@ class FleetMission final : private ClockedFlight {
 
   const SimOptions& o_;
   const Scenario& scenario_;
-  const std::string& yaml_;
   const executive::ExecutiveConfig& config_;
   const Log& log_;
   const std::atomic<bool>* stop_;
@@ -134,7 +132,7 @@ FleetOutcome FleetMission::startup() {
   FleetOutcome out;
   log("fleet mission " + std::to_string(o_.mission_id) + " (" + scenario_.name + ", " + std::to_string(slots_.size()) + " vehicles, seed " +
       std::to_string(o_.seed) + ", " + to_string(o_.algo) + ") on DDS domain " + std::to_string(o_.domain) + " (" + config_description() + ")");
-  for (auto& s : slots_) s->ground.send_mission(scenario_, yaml_);
+  for (auto& s : slots_) s->ground.send_mission(scenario_);
   log("waiting for the initial plans (up to " + std::to_string(static_cast<long>(o_.start_timeout_s)) + " s)");
   const auto all_planned = [&] {
     return std::all_of(slots_.begin(), slots_.end(), [](const auto& s) { return s->ground.answer(1) != nullptr; });
@@ -319,11 +317,11 @@ FleetOutcome FleetMission::run() {
 
 }  // namespace
 
-FleetOutcome run_fleet_mission(const SimOptions& options, const Scenario& scenario, const std::string& yaml,
+FleetOutcome run_fleet_mission(const SimOptions& options, const Scenario& scenario,
                                const executive::ExecutiveConfig& config, const Log& log, const std::atomic<bool>* stop) {
   SimOptions o = options;
   if (o.mission_id == 0) o.mission_id = derive_mission_id();
-  FleetMission m(o, scenario, yaml, config, log, stop);
+  FleetMission m(o, scenario, config, log, stop);
   return m.run();
 }
 

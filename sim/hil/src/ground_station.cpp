@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
 
 #include "hexnav/dds/mission.hpp"
 #include "hexnav/executive/wire/modes.hpp"
@@ -38,7 +39,7 @@ void GroundStation::attach(WaitSet& ws) const {
   ws.attach(status_.data_condition(), 4);
 }
 
-void GroundStation::send_mission(const Scenario& scenario, const std::string& yaml) {
+void GroundStation::send_mission(const Scenario& scenario) {
   Sample<hexnav_msg_MissionRequest> r;
   r->vehicle_id = o_.vehicle_id;
   r->stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -46,12 +47,8 @@ void GroundStation::send_mission(const Scenario& scenario, const std::string& ya
   r->seed = o_.seed;
   r->algorithm = to_msg(o_.algo);
   r->replan_deadline_ms = o_.replan_deadline_ms;
-  if (o_.field_form) {
-    set_scenario_fields(*r, scenario);
-  } else {
-    set_scenario_yaml(*r, yaml, scenario.source);
-    set_origin(*r, scenario);
-  }
+  // The scenario as typed fields (a fleet's: this vehicle's start and goal, and every member).
+  if (const auto bad = set_scenario_fields(*r, scenario)) throw std::invalid_argument(bad->to_string());
   check(missions_.write(*r), "write MissionRequest");
 }
 

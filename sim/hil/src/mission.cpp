@@ -16,11 +16,10 @@ namespace {
 Clock::duration seconds(double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
 }  // namespace
 
-Mission::Mission(const SimOptions& o, const Scenario& s, const std::string& yaml, const executive::ExecutiveConfig& c, const Log& log,
+Mission::Mission(const SimOptions& o, const Scenario& s, const executive::ExecutiveConfig& c, const Log& log,
                  const std::atomic<bool>* stop)
     : o_(o),
       scenario_(s),
-      yaml_(yaml),
       config_(c),
       log_(log),
       stop_(stop),
@@ -71,7 +70,7 @@ SimOutcome Mission::startup() {
   log("mission " + std::to_string(o_.mission_id) + " (" + scenario_.name + ", seed " + std::to_string(o_.seed) + ", " +
       to_string(o_.algo) + ") for vehicle " + std::to_string(o_.vehicle_id) + " on DDS domain " + std::to_string(o_.domain) + " (" +
       config_description() + ")");
-  ground_.send_mission(scenario_, yaml_);
+  ground_.send_mission(scenario_);
   log("waiting for the initial plan (up to " + std::to_string(static_cast<long>(o_.start_timeout_s)) + " s)");
   if (!wait_for(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), [&] { return ground_.answer(1) != nullptr; })) {
     out.error = stopped() ? "interrupted while waiting for the initial plan"
@@ -183,11 +182,11 @@ SimOutcome Mission::run() {
   return out;
 }
 
-SimOutcome run_mission(const SimOptions& options, const Scenario& scenario, const std::string& yaml,
+SimOutcome run_mission(const SimOptions& options, const Scenario& scenario,
                        const executive::ExecutiveConfig& config, const Log& log, const std::atomic<bool>* stop) {
   SimOptions o = options;
   if (o.mission_id == 0) o.mission_id = derive_mission_id();
-  Mission m(o, scenario, yaml, config, log, stop);
+  Mission m(o, scenario, config, log, stop);
   return m.run();
 }
 

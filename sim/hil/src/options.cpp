@@ -131,7 +131,6 @@ ParsedArgs parse_args(const std::vector<std::string>& args) {
                  "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; "
                  "neither: refused unless --plain)");
   app.add_flag("--plain", o.plain, "Run without DDS Security (as HEXNAV_PLAIN=1 does); without it and without credentials the simulator refuses to start");
-  app.add_flag("--field-form", o.field_form, "Send the map as MissionRequest fields instead of the scenario's YAML text");
   app.add_flag("--quiet", o.quiet, "No progress lines on stderr (warnings and errors still)");
   app.add_flag("--progress", o.progress,
                "While flying, one self-overwriting line on stderr (simulated time, distance to the goal, wall-clock ETA); "

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "hexnav/dds/entity.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/dds/security.hpp"
 #include "hexnav/flight/fleet.hpp"
 #include "hexnav/flight/report.hpp"
@@ -17,12 +18,12 @@ namespace hexnav::hil {
 namespace {
 
 // A fleet (docs/hil-sim.md#fleets): every vehicle flown, hexnav fly's fleet outputs.
-int run_fleet(const SimOptions& o, const Scenario& s, const std::string& yaml, const executive::ExecutiveConfig& config, const Log& progress,
+int run_fleet(const SimOptions& o, const Scenario& s, const executive::ExecutiveConfig& config, const Log& progress,
               const std::atomic<bool>* stop) {
   const auto logger = log::logger("hexnav-sim");
   FleetOutcome out;
   try {
-    out = run_fleet_mission(o, s, yaml, config, progress, stop);
+    out = run_fleet_mission(o, s, config, progress, stop);
   } catch (const dds::DdsError& e) {
     if (dds::is_security_refusal(e)) {
       logger->error("{}", dds::security_refusal(e));
@@ -60,10 +61,9 @@ int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
     std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
     return 2;
   }
-  if (s->is_fleet() && (options.field_form || options.withhold_from_s)) {
-    // A fleet's requests carry the scenario's text (each vehicle's mission is its part of it).
-    std::fprintf(stderr, "%s:%d: a fleet scenario (vehicles:) is flown with its YAML text and every state: %s is for one vehicle\n",
-                 s->source.c_str(), s->vehicles.front().line, options.field_form ? "--field-form" : "--withhold-state");
+  if (s->is_fleet() && options.withhold_from_s) {
+    std::fprintf(stderr, "%s:%d: a fleet scenario (vehicles:) is flown with every state: --withhold-state is for one vehicle\n",
+                 s->source.c_str(), s->vehicles.front().line);
     return 2;
   }
   const auto config = executive::ExecutiveConfig::from_overrides(s->uav, s->source);
@@ -79,9 +79,6 @@ int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
     std::fprintf(stderr, "hexnav-sim: --out %s exists and is not a directory\n", options.out.string().c_str());
     return 2;
   }
-  std::ifstream in(options.scenario, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
 
   SimOptions o = options;
   if (o.mission_id == 0) o.mission_id = derive_mission_id();
@@ -92,10 +89,10 @@ int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
   log::setup(lo);
   const auto logger = log::logger("hexnav-sim");
   const Log progress = [&](const std::string& line) { logger->info(line); };
-  if (s->is_fleet()) return run_fleet(o, *s, text.str(), *config, progress, stop);
+  if (s->is_fleet()) return run_fleet(o, *s, *config, progress, stop);
   SimOutcome out;
   try {
-    out = run_mission(o, *s, text.str(), *config, progress, stop);
+    out = run_mission(o, *s, *config, progress, stop);
   } catch (const dds::DdsError& e) {
     if (dds::is_security_refusal(e)) {
       logger->error("{}", dds::security_refusal(e));

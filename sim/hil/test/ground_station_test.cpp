@@ -1,5 +1,5 @@
 // The ground-station role (ground_station.hpp) against a peer playing the planner and the
-// executive, on DDS domains 143..145: the MissionRequest it writes, the answers, requests and
+// executive, on DDS domains 143..145 and 149: the MissionRequest it writes, the answers, requests and
 // statuses it keeps (this vehicle and mission only) and the replan event it makes of them.
 #include <catch2/catch.hpp>
 
@@ -77,54 +77,104 @@ struct Peer {
 
 }  // namespace
 
-TEST_CASE("ground station: the MissionRequest carries the scenario as its text, or as fields", "[hil][ground][dds]") {
+TEST_CASE("ground station: the MissionRequest carries the scenario as typed fields", "[hil][ground][dds]") {
   Sides sides(143);
   const Scenario s = hexnav::test::load("u-trap-20");
-  const std::string yaml = to_yaml(s);
-  const SimOptions text_form = options(5);
-  SimOptions field_form = options(6);
-  field_form.vehicle_id = 2;
-  field_form.field_form = true;
-  field_form.algo = Algorithm::exact;
-  field_form.replan_deadline_ms = 30.0;
-  GroundStation a(sides.sim, text_form);
-  GroundStation b(sides.sim, field_form);
+  const SimOptions first = options(5);
+  SimOptions second = options(6);
+  second.vehicle_id = 2;
+  second.algo = Algorithm::exact;
+  second.replan_deadline_ms = 30.0;
+  GroundStation a(sides.sim, first);
+  GroundStation b(sides.sim, second);
   Reader<hexnav_msg_MissionRequest> missions(sides.peer.participant, sides.peer.mission, profile::mission_request());
   WaitSet ws(sides.peer.participant);
   ws.attach(missions.data_condition(), 1);
-  a.send_mission(s, yaml);
-  b.send_mission(s, yaml);
+  a.send_mission(s);
+  b.send_mission(s);
   std::map<std::uint32_t, Result<Scenario>> got;
-  std::map<std::uint32_t, std::string> yaml_of, source_of;
+  std::map<std::uint32_t, std::string> name_of, source_of;
   std::map<std::uint32_t, std::pair<std::uint64_t, hexnav_msg_PlanAlgorithm>> id_of;
   std::map<std::uint32_t, double> deadline_of;
+  std::map<std::uint32_t, std::uint32_t> fleet_of;
   REQUIRE(eventually(ws, [&] {
     missions.take_each([&](const hexnav_msg_MissionRequest& r, const dds_sample_info_t& info) {
       if (!info.valid_data) return;
       got.insert_or_assign(r.vehicle_id, scenario_from_request(r));
-      yaml_of[r.vehicle_id] = r.scenario_yaml != nullptr ? r.scenario_yaml : "";
+      name_of[r.vehicle_id] = r.name != nullptr ? r.name : "";
       source_of[r.vehicle_id] = r.source != nullptr ? r.source : "";
       id_of[r.vehicle_id] = {r.mission_id, r.algorithm};
       deadline_of[r.vehicle_id] = r.replan_deadline_ms;
+      fleet_of[r.vehicle_id] = r.fleet._length;
       CHECK(r.seed == 7);
       CHECK(r.stamp_ns > 0);
     });
     return got.size() == 2;
   }));
-  CHECK(yaml_of[1] == yaml);
-  CHECK(source_of[1] == s.source);
   CHECK(id_of[1] == std::make_pair(std::uint64_t{5}, hexnav_msg_ALGO_CACO));
-  CHECK(yaml_of[2].empty());
   CHECK(id_of[2] == std::make_pair(std::uint64_t{6}, hexnav_msg_ALGO_EXACT));
   CHECK(deadline_of[1] == 0.0);  // the planner's default
   CHECK(deadline_of[2] == 30.0);
   for (std::uint32_t v : {1u, 2u}) {
     INFO("vehicle " << v);
+    CHECK(name_of[v] == "u-trap-20");
+    CHECK(source_of[v] == s.source);
+    CHECK(fleet_of[v] == 0);  // one vehicle: no fleet
     REQUIRE(got.at(v).ok());
     CHECK(got.at(v)->start == s.start);
     CHECK(got.at(v)->goal == s.goal);
     CHECK(got.at(v)->map.grid().rows() == s.map.grid().rows());
+    CHECK(got.at(v)->map.free_count() == s.map.free_count());
+    CHECK(got.at(v)->threats.size() == s.threats.size());
+    CHECK(got.at(v)->separation_m == s.separation_m);
   }
+}
+
+TEST_CASE("ground station: a fleet member's MissionRequest has its own start and goal and every member", "[hil][ground][dds]") {
+  Sides sides(149);
+  const Scenario s = hexnav::test::load("fleet-corridor-2");
+  REQUIRE(s.vehicles.size() == 2);
+  SimOptions one = options(8), two = options(8);
+  two.vehicle_id = 2;
+  GroundStation a(sides.sim, one);
+  GroundStation b(sides.sim, two);
+  Reader<hexnav_msg_MissionRequest> missions(sides.peer.participant, sides.peer.mission, profile::mission_request());
+  WaitSet ws(sides.peer.participant);
+  ws.attach(missions.data_condition(), 1);
+  a.send_mission(s);
+  b.send_mission(s);
+  std::map<std::uint32_t, Result<Scenario>> got;
+  std::map<std::uint32_t, std::vector<FleetVehicle>> members;
+  REQUIRE(eventually(ws, [&] {
+    missions.take_each([&](const hexnav_msg_MissionRequest& r, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      got.insert_or_assign(r.vehicle_id, scenario_from_request(r));
+      members[r.vehicle_id] = fleet_of(r);
+      CHECK(r.separation_m == s.separation_m);
+    });
+    return got.size() == 2;
+  }));
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto v = static_cast<std::uint32_t>(s.vehicles[i].id);
+    INFO("vehicle " << v);
+    REQUIRE(got.at(v).ok());
+    // The vehicle's part of the fleet (vehicle_scenario's), as the planner and executive take it.
+    CHECK(got.at(v)->start == s.vehicles[i].start);
+    CHECK(got.at(v)->goal == s.vehicles[i].goal);
+    CHECK_FALSE(got.at(v)->is_fleet());
+    REQUIRE(members.at(v).size() == 2);
+    for (std::size_t k = 0; k < 2; ++k) {
+      CHECK(members.at(v)[k].id == s.vehicles[k].id);
+      CHECK(members.at(v)[k].start == s.vehicles[k].start);
+      CHECK(members.at(v)[k].goal == s.vehicles[k].goal);
+      CHECK(members.at(v)[k].launch_s == s.vehicles[k].launch_s);
+    }
+  }
+  // A vehicle that is not one of the fleet's: the station refuses to send, naming it.
+  SimOptions stranger = options(8);
+  stranger.vehicle_id = 9;
+  GroundStation c(sides.sim, stranger);
+  CHECK_THROWS_WITH(c.send_mission(s), Catch::Contains("vehicle_id: 9 is not one of") && Catch::Contains("fleet-corridor-2"));
 }
 
 TEST_CASE("ground station: keeps this mission's answers and requests only, and makes the replan event of them", "[hil][ground][dds]") {

@@ -93,7 +93,7 @@ void Player::run() {
       mission_id_ = r.mission_id;
       seed_ = r.seed;
       mission_source = r.source ? r.source : "";
-      mission_was_fields = r.scenario_yaml == nullptr || *r.scenario_yaml == '\0';
+      mission_name = r.name ? r.name : "";
       auto s = scenario_from_request(r);
       if (!s) {
         error = s.error().to_string();

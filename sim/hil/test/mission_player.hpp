@@ -87,7 +87,7 @@ class Player {
   double held_us = 0.0;          // how long the held-back command was held (steady clock)
   int replans_held = 0;          // replan answers held back
   std::string mission_source;
-  bool mission_was_fields = false;
+  std::string mission_name;
   std::string error;
 
  private:

@@ -54,13 +54,12 @@ TEST_CASE("parse_args: defaults and every option", "[hil][args]") {
   CHECK(d.options->max_time_s == 0.0);
   CHECK_FALSE(d.options->progress);
   CHECK_FALSE(d.options->withhold_from_s);
-  CHECK_FALSE(d.options->field_form);
   CHECK(d.options->replan_deadline_ms == 0.0);  // the planner's default
 
   const ParsedArgs a = parse_args({"s.yaml", "--seed", "7", "--out", "/tmp/x", "--realtime", "--speed", "20", "--domain", "45",
                                    "--vehicle-id", "3", "--mission-id", "99", "--algo", "exact", "--step-timeout", "0.5",
                                    "--plan-timeout", "9", "--start-timeout", "2", "--max-time", "30", "--withhold-state",
-                                   "10:12.5", "--field-form", "--quiet", "--progress", "--log-level", "debug", "--log-sink", "journal",
+                                   "10:12.5", "--quiet", "--progress", "--log-level", "debug", "--log-sink", "journal",
                                    "--replan-deadline-ms", "12.5"});
   REQUIRE(a.options);
   const SimOptions& o = *a.options;
@@ -82,7 +81,6 @@ TEST_CASE("parse_args: defaults and every option", "[hil][args]") {
   CHECK(o.withholds(12.4));
   CHECK_FALSE(o.withholds(12.5));
   CHECK_FALSE(o.withholds(9.9));
-  CHECK(o.field_form);
   CHECK(o.replan_deadline_ms == 12.5);
   CHECK(parse_args({"s.yaml", "--replan-deadline-ms", "-1"}).options->replan_deadline_ms == -1.0);  // none
   CHECK(o.quiet);

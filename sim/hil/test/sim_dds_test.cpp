@@ -46,9 +46,8 @@ SimOptions options(int domain) {
 struct Run {
   Run(int domain_id, const Scenario& s, SimOptions o, PlayerConfig cfg = {})
       : domain(domain_id, loopback_config_xml()), player(domain_id, std::move(cfg)) {
-    const std::string yaml = to_yaml(s);
     const hil::Log log = [](const std::string& line) { UNSCOPED_INFO("sim: " << line); };
-    outcome = hil::run_mission(o, s, yaml, config_of(s), log);
+    outcome = hil::run_mission(o, s, config_of(s), log);
     player.finish(10s);
   }
   Domain domain;
@@ -152,7 +151,7 @@ TEST_CASE("lockstep: one command per tick, and the flight is hexnav fly's, repla
   CHECK(run.player.threat_reports == 2);
   CHECK(run.player.threat_disposals == 2);
   CHECK(run.player.mission_source == s.source);
-  CHECK_FALSE(run.player.mission_was_fields);
+  CHECK(run.player.mission_name == s.name);
 }
 
 TEST_CASE("lockstep: the clock waits for a held-back command and for the planner's answer", "[hil][dds]") {
@@ -283,12 +282,12 @@ TEST_CASE("the field form carries the mission, and real time flies on the simula
   const Scenario s = load("u-trap-20");
   SECTION("field form, lockstep") {
     SimOptions o = options(46);
-    o.field_form = true;
     o.max_time_s = 20.0;
     Run run(46, s, o);
     INFO(run.outcome.error << run.player.error);
     REQUIRE(run.outcome.result);
-    CHECK(run.player.mission_was_fields);
+    CHECK(run.player.mission_name == "u-trap-20");  // the scenario's name: and its file, as fields
+    CHECK(run.player.mission_source == s.source);
     check_same_flight(*run.outcome.result, fly_reference(s, 20.0));
   }
   SECTION("real time at 50x") {

@@ -1,4 +1,5 @@
 #include "hexnav/scengen/popups.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 #include <catch2/catch.hpp>
 

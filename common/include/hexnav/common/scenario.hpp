@@ -1,6 +1,5 @@
 #pragma once
 
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -36,7 +35,9 @@ struct FleetVehicle {
 inline constexpr int kMaxFleetVehicles = 32;
 inline constexpr double kDefaultSeparationM = 150.0;
 
-// A scenario file (docs/scenarios.md), validated.
+// A scenario file (docs/scenarios.md), validated. Reading and writing the file is
+// hexnav/common/scenario_file.hpp's (a library of its own); the services get a Scenario from a
+// MissionRequest's fields instead.
 struct Scenario {
   std::string name;
   Map map{Grid(Layout::hex, 2, 2, 1000.0)};
@@ -73,15 +74,5 @@ Result<VehicleLimits> true_vehicle_limits(const Scenario& s, const VehicleLimits
 // The scenario as vehicle i of its fleet sees it alone: start and goal that vehicle's, no fleet.
 // For a one-vehicle scenario (i = 0) the scenario itself.
 Scenario vehicle_scenario(const Scenario& scenario, std::size_t i);
-
-// Reads and validates a scenario. Every error is an Error with where = "FILE:LINE" (the line of
-// the offending YAML node, 1-based) and what = what is wrong with it.
-Result<Scenario> load_scenario(const std::filesystem::path& file);
-// The same from text; `source_name` stands for FILE in errors.
-Result<Scenario> parse_scenario(std::string_view yaml, std::string_view source_name);
-
-// Writes a scenario back as YAML in the canonical layout (map picture, threats, pop-ups);
-// parse_scenario(to_yaml(s)) gives s back.
-std::string to_yaml(const Scenario& scenario);
 
 }  // namespace hexnav

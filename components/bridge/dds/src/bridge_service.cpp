@@ -1,4 +1,5 @@
 #include "hexnav/bridge/bridge_service.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -35,9 +35,7 @@ struct Stage {
     dds::Sample<hexnav_msg_MissionRequest> r;
     r->vehicle_id = 1;
     r->mission_id = id;
-    dds::set_scenario_fields(*r, world.scenario);
-    dds::set_string(r->source, world.scenario.source);
-    dds::set_string(r->scenario_yaml, "");
+    REQUIRE_FALSE(dds::set_scenario_fields(*r, world.scenario));
     auto m = build_mission(*r);
     REQUIRE(m.ok());
     channel.missions.post(std::move(*m));

@@ -132,21 +132,17 @@ class Peer {
   }
 
   void send_mission(std::uint64_t mission_id, const Scenario& s, std::uint64_t seed = 1) {
-    dds::Sample<hexnav_msg_MissionRequest> r;
-    r->vehicle_id = vehicle_id_;
-    r->mission_id = mission_id;
-    r->seed = seed;
-    dds::set_scenario_fields(*r, s);
-    dds::set_string(r->source, s.source);
-    dds::set_string(r->scenario_yaml, "");
-    REQUIRE(mission_w_.write(*r) == DDS_RETCODE_OK);
+    send_mission_edited(mission_id, s, [](hexnav_msg_MissionRequest&) {}, seed);
   }
-  void send_mission_yaml(std::uint64_t mission_id, const std::string& yaml, const std::string& source, std::uint64_t seed = 1) {
+  // The mission's fields as the ground station fills them, then changed by `edit` (a bad field).
+  template <class Edit>
+  void send_mission_edited(std::uint64_t mission_id, const Scenario& s, Edit edit, std::uint64_t seed = 1) {
     dds::Sample<hexnav_msg_MissionRequest> r;
     r->vehicle_id = vehicle_id_;
     r->mission_id = mission_id;
     r->seed = seed;
-    dds::set_scenario_yaml(*r, yaml, source);
+    REQUIRE_FALSE(dds::set_scenario_fields(*r, s));
+    edit(*r);
     REQUIRE(mission_w_.write(*r) == DDS_RETCODE_OK);
   }
 

@@ -284,7 +284,7 @@ TEST_CASE("bad paths, threats and missions are rejected and counted while the pr
   threat(6, INFINITY, 300.0);
   rejected_after("inf centre", [](const auto& s) { return s.rejected_threats == 3; }, "threat_report(source 1, threat 6).center_m.x_m: not finite");
 
-  // Missions: a start off the grid, an unknown uav override, a bad YAML file.
+  // Missions: a start off the grid, an unknown uav override, a bad grid size.
   Scenario off = f.world.scenario;
   off.start = {40, 2};
   f.peer.send_mission(2, off);
@@ -293,8 +293,8 @@ TEST_CASE("bad paths, threats and missions are rejected and counted while the pr
   bad_uav.uav.push_back({"warp_factor", 9.0, 0});
   f.peer.send_mission(3, bad_uav);
   rejected_after("unknown uav key", [](const auto& s) { return s.rejected_missions == 2; }, "unknown uav parameter 'warp_factor'");
-  f.peer.send_mission_yaml(4, "name: bad\ngrid: {rows: 1, cols: 5}\nstart: [0, 0]\ngoal: [0, 4]\n", "bad.yaml");
-  rejected_after("bad YAML", [](const auto& s) { return s.rejected_missions == 3; }, "bad.yaml:2");
+  f.peer.send_mission_edited(4, f.world.scenario, [](hexnav_msg_MissionRequest& r) { r.rows = 1; });
+  rejected_after("bad grid size", [](const auto& s) { return s.rejected_missions == 3; }, "mission_request(vehicle 1, mission 4).rows: must be in 2..4096, got 1");
 
   const auto st = f.status_when([](const hexnav_msg_ExecutiveStatus& s) { return s.cycle.cycles >= 30; });
   CHECK(st.rejected_paths == 3);

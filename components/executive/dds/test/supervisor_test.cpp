@@ -41,9 +41,7 @@ struct Request {
     r->vehicle_id = vehicle;
     r->mission_id = mission_id;
     r->seed = 1;
-    dds::set_scenario_fields(*r, s);
-    dds::set_string(r->source, s.source);
-    dds::set_string(r->scenario_yaml, "");
+    REQUIRE_FALSE(dds::set_scenario_fields(*r, s));
   }
 };
 

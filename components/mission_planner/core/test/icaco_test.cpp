@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hexnav/common/path.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/mission_planner/exact.hpp"
 #include "hexnav/mission_planner/icaco.hpp"
 #include "plan_checks.hpp"

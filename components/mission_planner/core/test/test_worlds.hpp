@@ -13,7 +13,7 @@
 
 #include "hexnav/common/cost.hpp"
 #include "hexnav/common/map.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/mission_planner/plan.hpp"
 
 namespace hexnav::planner::testing {

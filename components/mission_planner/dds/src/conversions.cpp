@@ -74,21 +74,19 @@ Result<Mission> mission_from_request(const hexnav_msg_MissionRequest& r, double 
                          : r.replan_deadline_ms < 0.0 ? 0.0
                                                       : default_replan_deadline_ms;
   m.scenario = std::move(*scenario);
-  if (r.scenario_yaml && *r.scenario_yaml) {
-    // A fleet: scenario_from_request gave this vehicle's part (and checked it is one of them);
-    // the plan is the fleet's, so the whole fleet is needed too.
-    const Result<Scenario> whole = parse_scenario(r.scenario_yaml, m.scenario.source);
-    if (whole && whole->is_fleet()) {
-      for (std::size_t i = 0; i < whole->vehicles.size(); ++i) {
-        const FleetVehicle& v = whole->vehicles[i];
-        m.fleet.push_back({v.start, v.goal, v.launch_s});
-        if (v.id >= 0 && static_cast<std::uint32_t>(v.id) == r.vehicle_id) m.fleet_index = i;
-      }
-      m.fleet_options.separation_m = whole->separation_m;
-      m.fleet_options.speed_mps = VehicleLimits{}.v_max_mps;
-      for (const UavOverride& o : whole->uav) {
-        if (o.key == "v_max_mps") m.fleet_options.speed_mps = o.value;  // the last one counts, as in the executive
-      }
+  // A fleet: scenario_from_request gave this vehicle's part (and checked it is one of the
+  // members); the plan is the fleet's, so every member is needed too.
+  const std::vector<FleetVehicle> fleet = hexnav::dds::fleet_of(r);
+  if (!fleet.empty()) {
+    for (std::size_t i = 0; i < fleet.size(); ++i) {
+      const FleetVehicle& v = fleet[i];
+      m.fleet.push_back({v.start, v.goal, v.launch_s});
+      if (static_cast<std::uint32_t>(v.id) == r.vehicle_id) m.fleet_index = i;
+    }
+    m.fleet_options.separation_m = m.scenario.separation_m;
+    m.fleet_options.speed_mps = VehicleLimits{}.v_max_mps;
+    for (const UavOverride& o : m.scenario.uav) {
+      if (o.key == "v_max_mps") m.fleet_options.speed_mps = o.value;  // the last one counts, as in the executive
     }
   }
   return m;

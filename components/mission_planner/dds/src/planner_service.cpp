@@ -314,10 +314,9 @@ void PlannerService::on_mission(std::unique_ptr<Sample<hexnav_msg_MissionRequest
     info(who + ": already the current mission, ignored");
     return;
   }
-  const bool yaml = r.scenario_yaml != nullptr && *r.scenario_yaml != '\0';
   const std::string source = r.source != nullptr && *r.source != '\0' ? r.source : "";
-  info(who + ": received (" + (yaml ? "scenario " + (source.empty() ? std::string("yaml") : source) : "fields " + std::to_string(r.rows) + "x" + std::to_string(r.cols)) +
-       ", seed " + std::to_string(r.seed) + ")");
+  info(who + ": received (" + (source.empty() ? std::string() : source + ", ") + std::to_string(r.rows) + "x" + std::to_string(r.cols) +
+       (r.fleet._length > 0 ? ", fleet of " + std::to_string(r.fleet._length) : std::string()) + ", seed " + std::to_string(r.seed) + ")");
   const std::uint64_t previous = s.mission_id;
   s.mission_id = r.mission_id;
   s.raw = std::move(sample);

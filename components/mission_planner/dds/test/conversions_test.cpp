@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "hexnav/common/path.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/mission.hpp"
 #include "hexnav/mission_planner/adapter/answer.hpp"
@@ -33,13 +34,21 @@ threats:
     cost_per_km: {dist: zigzag, params: [0.5, 1.0, 2.0]}
 )";
 
+// The ground station's part: the scenario text read here, sent as the request's fields (the
+// planner never sees the text).
+void set_scenario_text(hexnav_msg_MissionRequest& r, const char* yaml, const char* source) {
+  const auto s = parse_scenario(yaml, source);
+  REQUIRE(s);
+  REQUIRE_FALSE(hexnav::dds::set_scenario_fields(r, *s));
+}
+
 Mission small_mission(std::uint64_t seed, hexnav_msg_PlanAlgorithm algorithm = hexnav_msg_ALGO_ICACO) {
   Sample<hexnav_msg_MissionRequest> r;
   r->vehicle_id = 1;
   r->mission_id = 7;
   r->seed = seed;
   r->algorithm = algorithm;
-  hexnav::dds::set_scenario_yaml(*r, kYaml, "small.yaml");
+  set_scenario_text(*r, kYaml, "small.yaml");
   auto m = mission_from_request(*r);
   REQUIRE(m);
   return std::move(*m);
@@ -123,7 +132,7 @@ TEST_CASE("a mission request needs a known algorithm on top of a valid scenario"
   r->mission_id = 8;
   const std::int32_t seven = 7;
   std::memcpy(&r->algorithm, &seven, sizeof seven);
-  hexnav::dds::set_scenario_yaml(*r, kYaml, "small.yaml");
+  set_scenario_text(*r, kYaml, "small.yaml");
   auto bad = mission_from_request(*r);
   REQUIRE_FALSE(bad);
   CHECK_THAT(bad.error().to_string(), Catch::StartsWith("mission_request(vehicle 3, mission 8).algorithm: unknown algorithm 7"));
@@ -139,7 +148,7 @@ TEST_CASE("a mission request's replan_deadline_ms: 0 the service's default, > 0 
     (*r)->mission_id = 9;
     (*r)->algorithm = hexnav_msg_ALGO_ICACO;
     (*r)->replan_deadline_ms = deadline_ms;
-    hexnav::dds::set_scenario_yaml(**r, kYaml, "small.yaml");
+    set_scenario_text(**r, kYaml, "small.yaml");
     return r;
   };
   const auto budget = [&](double deadline_ms, double service_default) {
@@ -441,7 +450,7 @@ uav:
     r->mission_id = 11;
     r->seed = 5;
     r->algorithm = hexnav_msg_ALGO_EXACT;
-    hexnav::dds::set_scenario_yaml(*r, fleet_yaml, "two.yaml");
+    set_scenario_text(*r, fleet_yaml, "two.yaml");
     auto m = mission_from_request(*r);
     REQUIRE(m);
     return std::move(*m);

@@ -34,7 +34,7 @@ TEST_CASE("the hexnav-mission-planner executable serves a mission and exits clea
     REQUIRE(p.wait_for_log("planner 9", 10s));
     const Scenario s = library("terrain-20.yaml");
     Sample<hexnav_msg_MissionRequest> m;
-    mission_yaml(m, 1, 12, 2, library_yaml("terrain-20.yaml"), "terrain-20.yaml");
+    mission_fields(m, 1, 12, 2, s);
     bus.send(*m);
     const auto path = bus.wait_plan(1, 12, 1);
     REQUIRE(path);
@@ -70,12 +70,12 @@ TEST_CASE("the planner serves at most max_vehicles: beyond, a rejection naming t
   PlannerServiceOptions o = options_for(bus, &log);
   o.max_vehicles = 2;
   PlannerService service(o);
-  const std::string yaml = library_yaml("u-trap-20.yaml");
+  const Scenario utrap = library("u-trap-20.yaml");
   Sample<hexnav_msg_MissionRequest> m1, m2, m3, m4;
-  mission_yaml(m1, 1, 11, 1, yaml, "u-trap-20.yaml", hexnav_msg_ALGO_EXACT);
-  mission_yaml(m2, 2, 21, 1, yaml, "u-trap-20.yaml", hexnav_msg_ALGO_EXACT);
-  mission_yaml(m3, 3, 31, 1, yaml, "u-trap-20.yaml", hexnav_msg_ALGO_EXACT);
-  mission_yaml(m4, 4, 41, 1, yaml, "u-trap-20.yaml", hexnav_msg_ALGO_EXACT);
+  mission_fields(m1, 1, 11, 1, utrap, hexnav_msg_ALGO_EXACT);
+  mission_fields(m2, 2, 21, 1, utrap, hexnav_msg_ALGO_EXACT);
+  mission_fields(m3, 3, 31, 1, utrap, hexnav_msg_ALGO_EXACT);
+  mission_fields(m4, 4, 41, 1, utrap, hexnav_msg_ALGO_EXACT);
   bus.send(*m1);
   bus.send(*m2);
   REQUIRE(bus.wait_plan(1, 11, 1));
@@ -133,14 +133,13 @@ TEST_CASE("a mission's own replan_deadline_ms budgets its replans, and every ans
   PlannerService service(options_for(bus));
   const Scenario s = library("terrain-20.yaml");
   const Grid& g = s.map.grid();
-  const std::string yaml = library_yaml("terrain-20.yaml");
 
   // Vehicle 1 leaves the field 0 (the service's default), vehicle 2 asks for 1e-6 ms, vehicle 3
   // for an hour (the run ends at the certified optimum long before), vehicle 4 flies CACO.
   const std::vector<double> budgets{0.0, 1e-6, 3.6e6, 0.0};
   for (std::uint32_t v = 1; v <= 4; ++v) {
     Sample<hexnav_msg_MissionRequest> m;
-    mission_yaml(m, v, 70 + v, 100, yaml, "terrain-20.yaml", v == 4 ? hexnav_msg_ALGO_CACO : hexnav_msg_ALGO_ICACO);
+    mission_fields(m, v, 70 + v, 100, s, v == 4 ? hexnav_msg_ALGO_CACO : hexnav_msg_ALGO_ICACO);
     m->replan_deadline_ms = budgets[v - 1];
     bus.send(*m);
   }
@@ -209,7 +208,7 @@ TEST_CASE("a new mission's replans plan on its own map and threats, not on the g
     const Scenario s = library(file);
     const Grid& g = s.map.grid();
     Sample<hexnav_msg_MissionRequest> m;
-    mission_yaml(m, 1, mission_id, 100, library_yaml(file), file);
+    mission_fields(m, 1, mission_id, 100, library(file));
     bus.send(*m);
     const auto plan1 = bus.wait_plan(1, mission_id, 1);
     REQUIRE(plan1);

@@ -11,17 +11,17 @@ using namespace hexnav::planner::adapter;
 using namespace hexnav::planner::service_test;
 using namespace std::chrono_literals;
 
-TEST_CASE("a mission in YAML or field form gets plan 1, the core planner's path with the mission's seed", "[planner_dds][service]") {
+TEST_CASE("a mission's fields get plan 1, the core planner's path with the mission's seed", "[planner_dds][service]") {
   Bus bus(kDomainBase + 0);
   PlannerService service(options_for(bus));
   const Scenario terrain = library("terrain-20.yaml");
   const Scenario utrap = library("u-trap-20.yaml");
 
-  Sample<hexnav_msg_MissionRequest> yaml, fields, caco;
-  mission_yaml(yaml, 1, 11, 42, library_yaml("terrain-20.yaml"), "terrain-20.yaml");
+  Sample<hexnav_msg_MissionRequest> icaco, fields, caco;
+  mission_fields(icaco, 1, 11, 42, terrain);
   mission_fields(fields, 2, 21, 5, terrain, hexnav_msg_ALGO_EXACT);
   mission_fields(caco, 3, 31, 9, utrap, hexnav_msg_ALGO_CACO);
-  bus.send(*yaml);
+  bus.send(*icaco);
   bus.send(*fields);
   bus.send(*caco);
 
@@ -59,7 +59,7 @@ TEST_CASE("a mission in YAML or field form gets plan 1, the core planner's path 
   CHECK(st->rejected == 0);
 
   // The same mission re-sent is not planned again.
-  bus.send(*yaml);
+  bus.send(*icaco);
   bus.poll(300ms);
   CHECK(service.counters().answers == 3);
 }
@@ -118,7 +118,7 @@ TEST_CASE("bad missions are rejected naming the field, counted, and the next goo
          mission_fields(r, 1, 3, 1, walled);
        }, "mission_request(vehicle 1, mission 3).goal: [19, 19] cannot be reached from the start"},
       {0, [&](auto& r) { mission_fields(r, 1, 0, 1, s); }, "mission_request(vehicle 1, mission 0): mission_id must be > 0"},
-      {4, [&](auto& r) { mission_yaml(r, 1, 4, 1, "name: x\ngrid: {rows: 1, cols: 5}\nstart: [0,0]\ngoal: [0,1]\n", "bad.yaml"); }, "bad.yaml:2"},
+      {4, [&](auto& r) { mission_fields(r, 1, 4, 1, s); r->rows = 1; }, "mission_request(vehicle 1, mission 4).rows: must be in 2..4096, got 1"},
       {5, [&](auto& r) { mission_fields(r, 1, 5, 1, s); r->replan_deadline_ms = std::nan(""); },
        "mission_request(vehicle 1, mission 5).replan_deadline_ms: must be finite and <= 3.6e6 ms (0: the planner's default, < 0: none), got nan"},
   };
@@ -160,7 +160,7 @@ TEST_CASE("replan requests get plan 1 + k: around the disks, no path or rejected
   const Scenario s = library("terrain-20.yaml");
   const Grid& g = s.map.grid();
   Sample<hexnav_msg_MissionRequest> m;
-  mission_yaml(m, 1, 7, 100, library_yaml("terrain-20.yaml"), "terrain-20.yaml");
+  mission_fields(m, 1, 7, 100, library("terrain-20.yaml"));
   bus.send(*m);
   const auto plan1 = bus.wait_plan(1, 7, 1);
   REQUIRE(plan1);

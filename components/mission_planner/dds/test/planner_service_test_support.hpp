@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "hexnav/common/path.hpp"
-#include "hexnav/common/scenario.hpp"
+#include "hexnav/common/scenario_file.hpp"
 #include "hexnav/dds/config.hpp"
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/mission.hpp"
@@ -217,22 +217,13 @@ inline PlannerServiceOptions options_for(const Bus& bus, LogCapture* log = nullp
   return o;
 }
 
-inline void mission_yaml(Sample<hexnav_msg_MissionRequest>& r, std::uint32_t vehicle, std::uint64_t mission, std::uint64_t seed,
-                  const std::string& yaml, const std::string& source, hexnav_msg_PlanAlgorithm algorithm = hexnav_msg_ALGO_ICACO) {
-  r->vehicle_id = vehicle;
-  r->mission_id = mission;
-  r->seed = seed;
-  r->algorithm = algorithm;
-  set_scenario_yaml(*r, yaml, source);
-}
-
 inline void mission_fields(Sample<hexnav_msg_MissionRequest>& r, std::uint32_t vehicle, std::uint64_t mission, std::uint64_t seed,
                     const Scenario& s, hexnav_msg_PlanAlgorithm algorithm = hexnav_msg_ALGO_ICACO) {
   r->vehicle_id = vehicle;
   r->mission_id = mission;
   r->seed = seed;
   r->algorithm = algorithm;
-  set_scenario_fields(*r, s);
+  REQUIRE_FALSE(set_scenario_fields(*r, s));  // (a fleet scenario: vehicle must be one of its vehicles)
 }
 
 struct Disk {

@@ -35,10 +35,10 @@ struct FleetOutcome {
   DdsStats dds;       // summed over the vehicles (latency: per tick, all commands in)
 };
 
-// Runs a fleet mission (scenario.is_fleet(); `yaml` its text, sent in every vehicle's
-// MissionRequest with that vehicle's id and one mission id). Returns when every vehicle has left
+// Runs a fleet mission (scenario.is_fleet(); sent as every vehicle's MissionRequest, its fields
+// with that vehicle's id, start and goal, every member and one mission id). Returns when every vehicle has left
 // the sky; writes no file. Throws hexnav::dds::DdsError when DDS cannot be set up.
-FleetOutcome run_fleet_mission(const SimOptions& options, const Scenario& scenario, const std::string& yaml,
+FleetOutcome run_fleet_mission(const SimOptions& options, const Scenario& scenario,
                                const executive::ExecutiveConfig& config, const Log& log, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace hexnav::hil

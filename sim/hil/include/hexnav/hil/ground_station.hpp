@@ -68,15 +68,17 @@ struct ExecutiveReport {
 
 class GroundStation {
  public:
-  // Uses the options' vehicle_id, mission_id, seed, algo and field_form.
+  // Uses the options' vehicle_id, mission_id, seed and algo.
   GroundStation(const SimTopics& topics, const SimOptions& options);
 
   // Attaches the three readers' data conditions to ws (the mission waits on it).
   void attach(dds::WaitSet& ws) const;
 
-  // Writes the MissionRequest: the scenario as its YAML text (source = scenario.source), or as
-  // fields with options.field_form. Throws dds::DdsError when the write fails.
-  void send_mission(const Scenario& scenario, const std::string& yaml);
+  // Writes the MissionRequest: the scenario as typed fields (dds::set_scenario_fields; for a
+  // fleet scenario the part of the options' vehicle_id, with every member). Throws
+  // dds::DdsError when the write fails, std::invalid_argument when vehicle_id is not one of a
+  // fleet scenario's vehicles.
+  void send_mission(const Scenario& scenario);
 
   // Takes everything waiting on the three readers (other vehicles and missions are ignored).
   void take();

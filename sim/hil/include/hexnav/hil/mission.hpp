@@ -32,7 +32,7 @@ class Mission final : private ClockedFlight {
  public:
   // Everything passed must outlive the mission; options.mission_id must be set (> 0). Opens the
   // DDS domain when options.open_domain. Throws dds::DdsError when DDS cannot be set up.
-  Mission(const SimOptions& options, const Scenario& scenario, const std::string& yaml, const executive::ExecutiveConfig& config,
+  Mission(const SimOptions& options, const Scenario& scenario, const executive::ExecutiveConfig& config,
           const Log& log, const std::atomic<bool>* stop);
 
   SimOutcome run();
@@ -67,7 +67,6 @@ class Mission final : private ClockedFlight {
 
   const SimOptions& o_;
   const Scenario& scenario_;
-  const std::string& yaml_;
   const executive::ExecutiveConfig& config_;
   const Log& log_;
   const std::atomic<bool>* stop_;

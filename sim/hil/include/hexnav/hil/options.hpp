@@ -60,7 +60,6 @@ struct SimOptions {
   std::optional<double> withhold_to_s;
   std::string security;            // --security DIR (or $HEXNAV_SECURITY_DIR): the role's credentials
   bool plain = false;              // --plain: without DDS Security (else refused without credentials)
-  bool field_form = false;         // send the map as MissionRequest fields, not the YAML text
   bool quiet = false;              // no progress lines on stderr (the summary is still printed)
   bool progress = false;           // --progress: a self-overwriting status line, when stderr is a terminal
   log::Options log;                // --log-level, --log-sink (hexnav_log); --quiet: warnings and errors only

@@ -77,11 +77,11 @@ struct SimOutcome {
   DdsStats dds;
 };
 
-// Runs one mission over DDS: the scenario (already loaded and validated; `yaml` its text, sent
-// unless options.field_form) with the executive configuration of its `uav:` overrides. Returns
+// Runs one mission over DDS: the scenario (already loaded and validated; sent as MissionRequest
+// fields) with the executive configuration of its `uav:` overrides. Returns
 // when the mission is over; writes no file. `stop` (may be null), when set, ends it early
 // ("interrupted"). Throws hexnav::dds::DdsError when DDS cannot be set up.
-SimOutcome run_mission(const SimOptions& options, const Scenario& scenario, const std::string& yaml,
+SimOutcome run_mission(const SimOptions& options, const Scenario& scenario,
                        const executive::ExecutiveConfig& config, const Log& log, const std::atomic<bool>* stop = nullptr);
 
 // summary.json's "dds" object (a JSON object text) and the summary's extra line.

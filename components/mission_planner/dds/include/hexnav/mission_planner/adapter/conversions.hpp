@@ -24,9 +24,10 @@ std::optional<ReplanReason> reason_from_msg(const hexnav_msg_ReplanReason& r);
 // The largest per-mission replan budget a request may ask for, ms (an hour).
 inline constexpr double kMaxReplanDeadlineMs = 3.6e6;
 
-// The mission a request describes: hexnav::dds::scenario_from_request (errors "SOURCE:LINE: ..."
-// for the YAML form, "mission_request(vehicle V, mission M).FIELD: ..." for the field form), a
-// known algorithm and a replan budget: the request's replan_deadline_ms 0 gives the mission
+// The mission a request describes: hexnav::dds::scenario_from_request (errors
+// "mission_request(vehicle V, mission M).FIELD: ..."), for a fleet its members
+// (hexnav::dds::fleet_of: Mission::fleet, this vehicle's index, the fleet's separation and the
+// speed of the uav: overrides' v_max_mps), a known algorithm and a replan budget: the request's replan_deadline_ms 0 gives the mission
 // default_replan_deadline_ms (the service's --replan-deadline-ms; 0 = none), > 0 that many ms
 // (at most kMaxReplanDeadlineMs), < 0 none; NaN, inf and larger values are rejected.
 Result<Mission> mission_from_request(const hexnav_msg_MissionRequest& r,
