@@ -5,7 +5,10 @@
 // - no target defined under components/, common/ or idl/ links, directly or through others, a
 //   target defined under sim/ (the simulator, the CLI and the offline loop sit on top of the
 //   flight software, never under it). The build writes its link graph for this
-//   (cmake/hexnav_link_graph.cmake).
+//   (cmake/hexnav_link_graph.cmake);
+// - the services that receive a mission (planner, executive) get it as typed MissionRequest
+//   fields and never link the scenario file parser (hexnav_scenario_file, yaml-cpp): only the
+//   ground station and the CLI read scenario files.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -168,4 +171,36 @@ TEST_CASE("the link check finds a target linking sim directly or through others"
   // "simulation/" is not "sim/".
   CHECK_FALSE(hexnav::test::under("simulation", "sim"));
   CHECK(hexnav::test::under("sim/hil", "sim"));
+}
+
+TEST_CASE("the planner and executive services never link the scenario file parser", "[architecture]") {
+  std::ifstream in(HEXNAV_LINK_GRAPH);
+  REQUIRE(in.good());
+  const hexnav::test::LinkGraph g = hexnav::test::parse_link_graph(in);
+  // The parser is its own library, and the tools that read scenario files do link it.
+  REQUIRE(g.count("hexnav_scenario_file") == 1);
+  CHECK(g.at("hexnav_scenario_file").dir == "common");
+  CHECK(hexnav::test::link_chain(g, "hexnav_common", {"yaml-cpp"}).empty());
+  CHECK(hexnav::test::link_chain(g, "hexnav", {"hexnav_scenario_file"}) == "hexnav -> hexnav_scenario_file");
+  CHECK_FALSE(hexnav::test::link_chain(g, "hexnav-sim", {"hexnav_scenario_file"}).empty());
+  const std::vector<std::string> parser{"hexnav_scenario_file", "yaml-cpp"};
+  for (const char* receiver : {"hexnav_dds", "hexnav_mission_planner_core", "hexnav_mission_planner_dds", "hexnav-mission-planner",
+                               "hexnav_executive_core", "hexnav_executive_dds", "hexnav-executive"}) {
+    INFO(receiver);
+    REQUIRE(g.count(receiver) == 1);
+    CHECK(hexnav::test::link_chain(g, receiver, parser) == "");
+  }
+}
+
+TEST_CASE("the parser link check finds a chain to a forbidden library", "[architecture]") {
+  std::istringstream text(
+      "service\tcomponents/a\tadapter;fmt::fmt\n"
+      "adapter\tcomponents/a/dds\tcommon;$<LINK_ONLY:helper>\n"
+      "helper\tcommon\t$<LINK_ONLY:yaml-cpp::yaml-cpp>\n"
+      "common\tcommon\t\n");
+  const hexnav::test::LinkGraph g = hexnav::test::parse_link_graph(text);
+  CHECK(hexnav::test::link_chain(g, "service", {"yaml-cpp"}) == "service -> adapter -> helper -> yaml-cpp::yaml-cpp");
+  CHECK(hexnav::test::link_chain(g, "adapter", {"helper"}) == "adapter -> helper");
+  CHECK(hexnav::test::link_chain(g, "common", {"yaml-cpp"}).empty());
+  CHECK(hexnav::test::link_chain(g, "nowhere", {"yaml-cpp"}).empty());
 }

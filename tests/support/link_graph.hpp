@@ -98,4 +98,35 @@ inline std::vector<std::string> upward_links(const LinkGraph& g, const std::vect
   return bad;
 }
 
+// The shortest chain by which `from` links, directly or through targets of the build, an entry
+// whose name starts with one of `forbidden` (a target of the build or an imported one:
+// "yaml-cpp" matches yaml-cpp and yaml-cpp::yaml-cpp): "a -> b -> c"; empty when it does not
+// (or `from` is not in the graph).
+inline std::string link_chain(const LinkGraph& g, const std::string& from, const std::vector<std::string>& forbidden) {
+  if (g.count(from) == 0) return "";
+  const auto is_forbidden = [&](const std::string& name) {
+    for (const auto& f : forbidden)
+      if (name.rfind(f, 0) == 0) return true;
+    return false;
+  };
+  std::map<std::string, std::string> parent{{from, ""}};
+  std::queue<std::string> todo;
+  todo.push(from);
+  while (!todo.empty()) {
+    const std::string at = todo.front();
+    todo.pop();
+    for (const std::string& next : g.at(at).links) {
+      if (parent.count(next) != 0) continue;
+      parent[next] = at;
+      if (is_forbidden(next)) {
+        std::string chain = next;
+        for (std::string p = at; !p.empty(); p = parent.at(p)) chain = p + " -> " + chain;
+        return chain;
+      }
+      if (g.count(next) != 0) todo.push(next);
+    }
+  }
+  return "";
+}
+
 }  // namespace hexnav::test
