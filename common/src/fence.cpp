@@ -61,23 +61,23 @@ double ring_signed_area2(const std::vector<Vec2>& ring) {
   return a;
 }
 
-std::optional<std::string> ring_problem(const std::vector<Vec2>& ring) {
+Result<void> check_ring(const std::vector<Vec2>& ring) {
   if (ring.size() < 4) {
-    return "a ring needs at least 4 points (3 corners and the first again to close it), got " + std::to_string(ring.size());
+    return Error{"", "a ring needs at least 4 points (3 corners and the first again to close it), got " + std::to_string(ring.size())};
   }
-  if (!(ring.front() == ring.back())) return "the ring is not closed: its last point must repeat its first";
-  if (std::abs(ring_signed_area2(ring)) <= 1e-9) return "the ring encloses no area";
+  if (!(ring.front() == ring.back())) return Error{"", "the ring is not closed: its last point must repeat its first"};
+  if (std::abs(ring_signed_area2(ring)) <= 1e-9) return Error{"", "the ring encloses no area"};
   const std::size_t edges = ring.size() - 1;
   for (std::size_t i = 0; i < edges; ++i) {
     for (std::size_t j = i + 1; j < edges; ++j) {
       const bool adjacent = j == i + 1 || (i == 0 && j == edges - 1);
       if (adjacent) continue;
       if (segments_meet(ring[i], ring[i + 1], ring[j], ring[j + 1])) {
-        return "edges " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + " of the ring cross (it must be a simple polygon)";
+        return Error{"", "edges " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + " of the ring cross (it must be a simple polygon)"};
       }
     }
   }
-  return std::nullopt;
+  return {};
 }
 
 bool point_in_ring(Vec2 p, const std::vector<Vec2>& ring) {

@@ -336,7 +336,7 @@ std::vector<Vec2> read_ring(const Field& f, const GeoContext& geo) {
     geo_points = geo_points || was_geo;
   }
   // lat/lon rings close on the same lat/lon: the converted points are then equal too.
-  if (auto problem = ring_problem(ring)) fail(f.line, f.path + ": " + *problem);
+  if (const Result<void> ok = check_ring(ring); !ok.ok()) fail(f.line, f.path + ": " + ok.error().what);
   return ring;
 }
 

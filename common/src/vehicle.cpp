@@ -28,16 +28,16 @@ const params::Table<VehicleLimits>& vehicle_limits_params() {
           "linear deceleration: eq. 13's lower bound, eq. 14, holds");
     t.add("alpha_max_degps2", "deg/s^2", &VehicleLimits::alpha_max_radps2, Range::above(0),
           "paper 6.3 (angular acceleration), both directions", "highest |d omega/dt|", deg_to_rad, rad_to_deg);
-    t.rule([](const VehicleLimits& l) -> std::optional<std::string> {
-      if (l.v_min_mps > l.v_max_mps) return "v_min_mps: must not exceed v_max_mps";
-      return std::nullopt;
+    t.rule([](const VehicleLimits& l) -> Result<void> {
+      if (l.v_min_mps > l.v_max_mps) return Error{"v_min_mps", "must not exceed v_max_mps"};
+      return {};
     });
     return t;
   }();
   return table;
 }
 
-std::optional<std::string> VehicleLimits::validate() const { return vehicle_limits_params().validate(*this); }
+Result<void> VehicleLimits::validate() const { return vehicle_limits_params().validate(*this); }
 
 namespace {
 

@@ -60,7 +60,7 @@ TEST_CASE("an exclusion polygon blocks every cell its area touches, not only tho
   const Vec2 c = g.center({2, 2});
   Fence f;
   f.ring_m = {c + Vec2{30, 0}, c + Vec2{40, 0}, c + Vec2{35, 8}, c + Vec2{30, 0}};
-  REQUIRE_FALSE(ring_problem(f.ring_m));
+  REQUIRE(check_ring(f.ring_m).ok());
   const auto cells = blocked_cells(g, f);
   REQUIRE(cells.size() == 1);
   CHECK(cells[0] == Cell{2, 2});
@@ -100,11 +100,11 @@ TEST_CASE("an exclusion circle blocks the cells within its radius of their polyg
 }
 
 TEST_CASE("ring problems are named", "[geo][fence]") {
-  CHECK_THAT(*ring_problem({{0, 0}, {1, 0}, {1, 1}}), Contains("at least 4 points"));
-  CHECK_THAT(*ring_problem({{0, 0}, {1, 0}, {1, 1}, {0, 1}}), Contains("not closed"));
-  CHECK_THAT(*ring_problem({{0, 0}, {1, 0}, {2, 0}, {0, 0}}), Contains("no area"));
-  CHECK_THAT(*ring_problem({{0, 0}, {3, 0}, {0, 2}, {1, 2}, {0, 0}}), Contains("cross"));
-  CHECK_FALSE(ring_problem({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}}));
+  CHECK_THAT(check_ring({{0, 0}, {1, 0}, {1, 1}}).error().what, Contains("at least 4 points"));
+  CHECK_THAT(check_ring({{0, 0}, {1, 0}, {1, 1}, {0, 1}}).error().what, Contains("not closed"));
+  CHECK_THAT(check_ring({{0, 0}, {1, 0}, {2, 0}, {0, 0}}).error().what, Contains("no area"));
+  CHECK_THAT(check_ring({{0, 0}, {3, 0}, {0, 2}, {1, 2}, {0, 0}}).error().what, Contains("cross"));
+  CHECK(check_ring({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}}).ok());
 }
 
 namespace {

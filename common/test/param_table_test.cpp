@@ -47,9 +47,9 @@ const Table<Outer>& outer_table() {
     t.add("angle_deg", "deg", &Outer::angle_rad, Range::above(0), "ours", "an angle", deg_to_rad, rad_to_deg);
     t.add("factor", "", &Outer::factor, Range::right_open(1, 10).or_off(0, "off"), "ours", "a | factor");
     t.add("buffer", "", &Outer::buffer, Range::closed(1, 64), "ours", "capacity").internal();
-    t.rule([](const Outer& o) -> std::optional<std::string> {
-      if (o.count > o.buffer) return "count: must not exceed buffer";
-      return std::nullopt;
+    t.rule([](const Outer& o) -> Result<void> {
+      if (o.count > o.buffer) return Error{"count", "must not exceed buffer"};
+      return {};
     });
     return t;
   }();
@@ -92,19 +92,21 @@ TEST_CASE("param ranges: open and closed ends, whole numbers, an off value, non-
 TEST_CASE("a table validates ranges in order then rules, naming the key and the value", "[params]") {
   const Table<Outer>& t = outer_table();
   Outer o;
-  CHECK_FALSE(t.validate(o));
+  CHECK(t.validate(o).ok());
   o.inner.speed_mps = 0.0;
-  CHECK(*t.validate(o) == "speed_mps: must be a finite number in (0, 100] m/s, got 0");
+  CHECK(t.validate(o).error().kind == ErrorKind::out_of_range);
+  CHECK(t.validate(o).error().where == "speed_mps");
+  CHECK(error_text(t.validate(o)) == "speed_mps: must be a finite number in (0, 100] m/s, got 0");
   o = {};
   o.count = 11;
-  CHECK(*t.validate(o) == "count: must be a whole number in 1..10, got 11");
+  CHECK(error_text(t.validate(o)) == "count: must be a whole number in 1..10, got 11");
   o = {};
   o.angle_rad = -0.1;
-  CHECK_THAT(*t.validate(o), Catch::StartsWith("angle_deg: must be a finite number > 0 deg, got -5.729"));
+  CHECK_THAT(error_text(t.validate(o)), Catch::StartsWith("angle_deg: must be a finite number > 0 deg, got -5.729"));
   o = {};
   o.count = 9;
   o.buffer = 4;
-  CHECK(*t.validate(o) == "count: must not exceed buffer");
+  CHECK(error_text(t.validate(o)) == "count: must not exceed buffer");
 }
 
 TEST_CASE("overrides: set in the table's unit, errors at FILE:LINE of the override to blame", "[params]") {
@@ -184,8 +186,13 @@ TEST_CASE("docs blocks between markers are found and replaced", "[params]") {
   const std::string doc = "intro\n<!-- params:outer begin -->\nold\n<!-- params:outer end -->\nrest\n";
   CHECK(params::docs_block(doc, "outer") == std::optional<std::string>("old\n"));
   CHECK_FALSE(params::docs_block(doc, "inner"));
-  CHECK(params::replace_docs_block(doc, "outer", "new\n") ==
-        std::optional<std::string>("intro\n<!-- params:outer begin -->\nnew\n<!-- params:outer end -->\nrest\n"));
+  const Result<std::string> replaced = params::replace_docs_block(doc, "outer", "new\n");
+  REQUIRE(replaced.ok());
+  CHECK(*replaced == "intro\n<!-- params:outer begin -->\nnew\n<!-- params:outer end -->\nrest\n");
+  const Result<std::string> missing = params::replace_docs_block(doc, "inner", "new\n");
+  REQUIRE_FALSE(missing.ok());
+  CHECK(missing.error().kind == ErrorKind::not_found);
+  CHECK(missing.error().to_string() == "<!-- params:inner begin/end -->: no such markers");
 }
 
 TEST_CASE("the vehicle limits' table is VehicleLimits::validate", "[params][vehicle]") {
@@ -197,5 +204,5 @@ TEST_CASE("the vehicle limits' table is VehicleLimits::validate", "[params][vehi
   CHECK(omega->get(VehicleLimits{}) == Approx(20.0));
   VehicleLimits l;
   l.v_min_mps = 60.0;
-  CHECK(*l.validate() == "v_min_mps: must not exceed v_max_mps");
+  CHECK(error_text(l.validate()) == "v_min_mps: must not exceed v_max_mps");
 }

@@ -89,18 +89,18 @@ TEST_CASE("VehicleModel keeps every limit and counts commands it had to change",
 }
 
 TEST_CASE("VehicleLimits::validate names the bad field", "[vehicle]") {
-  CHECK_FALSE(VehicleLimits{}.validate().has_value());
+  CHECK(VehicleLimits{}.validate().ok());
   VehicleLimits l;
   l.v_min_mps = 60.0;
-  REQUIRE(l.validate().has_value());
-  CHECK(l.validate()->find("v_min_mps") != std::string::npos);
+  REQUIRE_FALSE(l.validate().ok());
+  CHECK(error_text(l.validate()).find("v_min_mps") != std::string::npos);
   l = {};
   l.omega_max_radps = std::nan("");
   // Messages name the parameter's key (vehicle_limits_params()), in the unit a scenario writes.
-  CHECK_THAT(*l.validate(), Catch::StartsWith("omega_max_degps: must be a finite number > 0 deg/s, got nan"));
+  CHECK_THAT(error_text(l.validate()), Catch::StartsWith("omega_max_degps: must be a finite number > 0 deg/s, got nan"));
   l = {};
   l.decel_mps2 = 0.0;
-  CHECK(l.validate()->find("decel_mps2") != std::string::npos);
+  CHECK(error_text(l.validate()).find("decel_mps2") != std::string::npos);
 }
 
 TEST_CASE("dynamic_window: the limits within one period's accelerations, outside them, back at full rate", "[vehicle]") {

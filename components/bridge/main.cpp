@@ -55,12 +55,12 @@ int main(int argc, char** argv) {
   }
   hexnav::log::setup(log_options);
   const auto log = hexnav::log::logger("hexnav-bridge");
-  std::string security_banner;
-  if (auto bad = hexnav::dds::setup_security(security, plain, &security_banner, {"observer"})) {
-    log->error("{}", *bad);
+  const hexnav::Result<std::string> security_banner = hexnav::dds::setup_security(security, plain, {"observer"});
+  if (!security_banner) {
+    log->error("{}", security_banner.error().to_string());
     return 2;
   }
-  log->info("{}", security_banner);
+  log->info("{}", *security_banner);
   const hexnav::StopSignals stop_signals;
   std::optional<hexnav::dds::Domain> dds_domain;
   std::optional<hexnav::bridge::BridgeService> service;
@@ -98,10 +98,10 @@ int main(int argc, char** argv) {
   log->info("{}, stopping", sig != 0 ? hexnav::StopSignals::name(sig) : "--exit-after reached");
   hexnav::StopSignals::exit_watchdog(10.0, "hexnav-bridge", 0);
   server->stop();
-  const auto err = service->stop();
+  const hexnav::Result<void> stopped = service->stop();
   status();
-  if (err) {
-    log->error("--record: {}", *err);
+  if (!stopped.ok()) {
+    log->error("--record: {}", stopped.error().to_string());
     return 1;
   }
   return 0;

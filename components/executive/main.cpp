@@ -68,8 +68,8 @@ int main(int argc, char** argv) {
   const auto log = hexnav::log::logger("hexnav-executive");
   o.loop = lockstep ? LoopKind::lockstep : LoopKind::realtime;
   o.lock_memory = !no_mlock;
-  if (auto bad = o.validate()) {
-    log->error("{}", *bad);
+  if (const hexnav::Result<void> ok = o.validate(); !ok.ok()) {
+    log->error("{}", ok.error().to_string());
     return kExitUsage;
   }
   if (!o.stats_json.empty()) {
@@ -81,12 +81,12 @@ int main(int argc, char** argv) {
   }
 
   // Told to be secure and unable to: refuse to start, naming the file and the fault.
-  std::string security_banner;
-  if (auto bad = hexnav::dds::setup_security(security, plain, &security_banner, {"executive-" + std::to_string(o.vehicle_id)})) {
-    log->error("{}", *bad);
+  const hexnav::Result<std::string> security_banner = hexnav::dds::setup_security(security, plain, {"executive-" + std::to_string(o.vehicle_id)});
+  if (!security_banner) {
+    log->error("{}", security_banner.error().to_string());
     return kExitUsage;
   }
-  log->info("{}", security_banner);
+  log->info("{}", *security_banner);
 
   // SIGINT/SIGTERM are taken synchronously (below), blocked in every thread: DDS's and the
   // service's threads never run a handler.

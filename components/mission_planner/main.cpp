@@ -67,18 +67,18 @@ int main(int argc, char** argv) {
     log->error("--exit-after: must be a finite number of seconds");
     return kExitUsage;
   }
-  if (auto bad = options.validate()) {
-    log->error("{}", *bad);
+  if (const hexnav::Result<void> ok = options.validate(); !ok.ok()) {
+    log->error("{}", ok.error().to_string());
     return kExitUsage;
   }
 
   // Told to be secure and unable to: refuse to start, naming the file and the fault.
-  std::string security_banner;
-  if (auto bad = hexnav::dds::setup_security(security, plain, &security_banner, {"mission-planner"})) {
-    log->error("{}", *bad);
+  const hexnav::Result<std::string> security_banner = hexnav::dds::setup_security(security, plain, {"mission-planner"});
+  if (!security_banner) {
+    log->error("{}", security_banner.error().to_string());
     return kExitUsage;
   }
-  log->info("{}", security_banner);
+  log->info("{}", *security_banner);
 
   // Before any thread exists (Cyclone starts its own with the domain).
   const hexnav::StopSignals stop_signals;

@@ -49,12 +49,11 @@ int run_command(const CommandOptions& o) {
       o.seq != 0 ? o.seq
                  : static_cast<std::uint64_t>(
                        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-  std::string banner;
   // A tool, not a service: without credentials it sends plain (a secured executive does not hear
   // it), as it always did; with them it must be a role that may command.
   const bool plain = dds::security_dir(o.security).empty();
-  if (const auto bad = dds::setup_security(o.security, plain, &banner, {"ground-station", "sim-*"})) {
-    std::fprintf(stderr, "hexnav command: %s\n", bad->c_str());
+  if (const Result<std::string> secured = dds::setup_security(o.security, plain, {"ground-station", "sim-*"}); !secured) {
+    std::fprintf(stderr, "hexnav command: %s\n", secured.error().to_string().c_str());
     return kExitBadInput;
   }
   const auto domain_id = static_cast<dds_domainid_t>(o.domain);

@@ -20,11 +20,11 @@ Command add_credentials_command(CLI::App& app) {
   return {sub, [dirs] {
             int status = kExitOk;
             for (const std::string& d : *dirs) {
-              const dds::CredentialCheck c = dds::check_credentials(d);
-              if (c.credentials) {
-                std::printf("%s: ok: %s, identity valid until %s\n", d.c_str(), c.credentials->subject.c_str(), c.credentials->not_after.c_str());
+              const Result<dds::Credentials> c = dds::check_credentials(d);
+              if (c) {
+                std::printf("%s: ok: %s, identity valid until %s\n", d.c_str(), c->subject.c_str(), c->not_after.c_str());
               } else {
-                std::fprintf(stderr, "hexnav credentials: %s\n", c.error.c_str());
+                std::fprintf(stderr, "hexnav credentials: %s\n", c.error().to_string().c_str());
                 status = kExitBadInput;
               }
             }

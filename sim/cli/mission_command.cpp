@@ -184,9 +184,9 @@ int run_mission(const MissionOptions& o) {
       credentials = o.secure_dir;
     }
     for (const std::string& role : roles) {
-      const dds::CredentialCheck c = dds::check_credentials(credentials / role);
-      if (!c.credentials) {
-        std::fprintf(stderr, "hexnav mission: --secure: %s\n", c.error.c_str());
+      const Result<dds::Credentials> c = dds::check_credentials(credentials / role);
+      if (!c) {
+        std::fprintf(stderr, "hexnav mission: --secure: %s\n", c.error().to_string().c_str());
         return kExitBadInput;
       }
     }
@@ -203,12 +203,17 @@ int run_mission(const MissionOptions& o) {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   const bool uri_set = uri != nullptr && *uri != '\0';
   if (o.loss_permille > 0) {
+    const Result<std::string> xml = uri_set ? dds::loss_fragment_xml(o.loss_permille) : dds::lossy_loopback_config_xml(32, o.loss_permille);
+    if (!xml) {
+      std::fprintf(stderr, "hexnav mission: --loss: %s\n", xml.error().to_string().c_str());
+      return kExitBadInput;
+    }
     if (uri_set) {
       std::fprintf(stderr, "hexnav mission: --loss %d: CYCLONEDDS_URI (%s) with Internal/Test/XmitLossiness %d added\n", o.loss_permille, uri,
                    o.loss_permille);
-      ::setenv("CYCLONEDDS_URI", (std::string(uri) + "," + dds::loss_fragment_xml(o.loss_permille)).c_str(), 1);
+      ::setenv("CYCLONEDDS_URI", (std::string(uri) + "," + *xml).c_str(), 1);
     } else {
-      ::setenv("CYCLONEDDS_URI", dds::loopback_config_xml(32, o.loss_permille).c_str(), 1);
+      ::setenv("CYCLONEDDS_URI", xml->c_str(), 1);
     }
   } else if (!uri_set) {
     ::setenv("CYCLONEDDS_URI", dds::loopback_config_xml().c_str(), 1);
@@ -276,12 +281,12 @@ int run_mission(const MissionOptions& o) {
   if (!o.record.empty()) {
     std::optional<dds::Credentials> observer;
     if (o.secure) {
-      dds::CredentialCheck c = dds::check_credentials(credentials / kRecorderRole);
-      if (!c.credentials) {
-        std::fprintf(stderr, "hexnav mission: --record with --secure: %s\n", c.error.c_str());
+      Result<dds::Credentials> c = dds::check_credentials(credentials / kRecorderRole);
+      if (!c) {
+        std::fprintf(stderr, "hexnav mission: --record with --secure: %s\n", c.error().to_string().c_str());
         return kExitBadInput;
       }
-      observer = std::move(c.credentials);
+      observer = std::move(*c);
     }
     auto r = bridge::MissionRecorder::start(o.domain, o.record, observer ? &*observer : nullptr);
     if (!r) {

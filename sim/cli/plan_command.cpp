@@ -86,7 +86,7 @@ int run_plan(const PlanOptions& o) {
   spec.iterations = o.iterations;
   spec.threads = o.threads;
   spec.deadline_ms = o.deadline_ms;
-  if (auto bad = check_spec(spec)) throw UsageError(*bad);
+  if (const Result<void> ok = check_spec(spec); !ok.ok()) throw UsageError(ok.error().to_string());
   check_output_dir(o.json, "--json");
   check_output_dir(o.svg, "--svg");
 

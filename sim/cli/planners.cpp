@@ -47,8 +47,8 @@ planner::CacoConfig caco_config(const PlannerSpec& spec) {
   return with_overrides(base, spec);
 }
 
-std::optional<std::string> check_reading(const PlannerSpec& spec) {
-  if (spec.reading.empty()) return std::nullopt;
+Result<void> check_reading(const PlannerSpec& spec) {
+  if (spec.reading.empty()) return {};
   std::string names;
   bool known = false;
   if (spec.algo == Algo::icaco) {
@@ -62,10 +62,10 @@ std::optional<std::string> check_reading(const PlannerSpec& spec) {
       known = known || r.name == spec.reading;
     }
   } else {
-    return "--reading " + spec.reading + ": the exact planner has no readings";
+    return Error{"--reading " + spec.reading, "the exact planner has no readings"};
   }
-  if (known) return std::nullopt;
-  return "--reading " + spec.reading + ": not a reading of " + std::string(to_string(spec.algo)) + " (" + names + ")";
+  if (known) return {};
+  return Error{"--reading " + spec.reading, "not a reading of " + std::string(to_string(spec.algo)) + " (" + names + ")", ErrorKind::not_found};
 }
 
 }  // namespace
@@ -79,14 +79,14 @@ int effective_iterations(const PlannerSpec& spec) {
   return 0;
 }
 
-std::optional<std::string> check_spec(const PlannerSpec& spec) {
-  if (auto bad = check_reading(spec)) return bad;
+Result<void> check_spec(const PlannerSpec& spec) {
+  if (Result<void> ok = check_reading(spec); !ok.ok()) return ok;
   switch (spec.algo) {
     case Algo::icaco: return icaco_config(spec).validate();
     case Algo::caco: return caco_config(spec).validate();
-    case Algo::exact: return std::nullopt;
+    case Algo::exact: return {};
   }
-  return std::nullopt;
+  return {};
 }
 
 // The settings from the planners' parameter tables (icaco_params, caco_params): Table 2's

@@ -89,8 +89,8 @@ struct PlannerSpec {
 
 // Iterations the spec will run (the preset's when iterations is 0; 0 for exact).
 int effective_iterations(const PlannerSpec& spec);
-// nullopt when the spec gives a usable planner config, else what is wrong (flag values).
-std::optional<std::string> check_spec(const PlannerSpec& spec);
+// Ok when the spec gives a usable planner config, else an Error at the flag or key that is wrong.
+Result<void> check_spec(const PlannerSpec& spec);
 // A short description of the effective configuration ("alpha 1.5, beta 7, ..."), for reports.
 std::string describe_config(const PlannerSpec& spec, const planner::Problem& problem);
 // The planner a spec names, through the one planner interface (planner.hpp): the algorithm's

@@ -21,13 +21,13 @@ int main(int argc, char** argv) {
   std::fputs(parsed.err.c_str(), stderr);
   if (!parsed.options) return parsed.exit_code;
   // Told to be secure and unable to: refuse to start, naming the file and the fault (status 2).
-  std::string banner;
-  if (auto bad = hexnav::dds::setup_security(parsed.options->security, parsed.options->plain, &banner, {"sim-*"})) {
-    std::fprintf(stderr, "hexnav-sim: %s\n", bad->c_str());
+  const hexnav::Result<std::string> banner = hexnav::dds::setup_security(parsed.options->security, parsed.options->plain, {"sim-*"});
+  if (!banner) {
+    std::fprintf(stderr, "hexnav-sim: %s\n", banner.error().to_string().c_str());
     return 2;
   }
   // Plain (asked for) says nothing (the first line on stderr stays the mission's own).
-  if (!parsed.options->quiet && hexnav::dds::credentials_in_use()) std::fprintf(stderr, "hexnav-sim: %s\n", banner.c_str());
+  if (!parsed.options->quiet && hexnav::dds::credentials_in_use()) std::fprintf(stderr, "hexnav-sim: %s\n", banner->c_str());
 
   // SIGINT/SIGTERM end the mission early: the record so far is still written (exit 1).
   struct sigaction sa {};

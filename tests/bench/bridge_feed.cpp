@@ -28,11 +28,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   using namespace hexnav::dds;
-  std::string banner;
-  if (auto bad = setup_security("", /*plain_flag=*/false, &banner)) {
-    std::fprintf(stderr, "hexnav_bench_bridge_feed: %s\n", bad->c_str());
+  const hexnav::Result<std::string> secured = setup_security("", /*plain_flag=*/false);
+  if (!secured) {
+    std::fprintf(stderr, "hexnav_bench_bridge_feed: %s\n", secured.error().to_string().c_str());
     return 2;
   }
+  const std::string& banner = *secured;
   const auto dom = open_domain(domain);
   std::optional<Participant> p;
   std::optional<Topic<hexnav_msg_VehicleState>> topic;

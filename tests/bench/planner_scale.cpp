@@ -160,8 +160,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (auto bad = config.validate()) {
-    std::fprintf(stderr, "config: %s\n", bad->c_str());
+  if (const hexnav::Result<void> ok = config.validate(); !ok.ok()) {
+    std::fprintf(stderr, "config: %s\n", ok.error().to_string().c_str());
     return 2;
   }
   // As the planner service and hexnav do (docs/mission-planner.md#icaco-at-scale); --no-retain

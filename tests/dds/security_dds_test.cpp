@@ -345,14 +345,15 @@ TEST_CASE("forged permissions: the observer's document with every topic, re-sign
     INFO("permissions_ca.pem is the " << (identity_as_ca ? "identity CA" : "permissions CA"));
     const fs::path forged = forge_observer(s.dir / (identity_as_ca ? "forged-ca" : "forged"), identity_as_ca);
     // hexnav's check (the services' start-up): bad signature, exit 2 naming the file.
-    const dds::CredentialCheck c = dds::check_credentials(forged);
-    INFO(c.error);
-    CHECK_FALSE(c.credentials.has_value());
+    const hexnav::Result<dds::Credentials> c = dds::check_credentials(forged);
+    INFO(hexnav::error_text(c));
+    REQUIRE_FALSE(c.ok());
+    CHECK(c.error().kind == hexnav::ErrorKind::security);
     // Without the identity CA as permissions CA: the permissions do not chain; with it: the
     // governance (checked first), signed the same way, is refused for its signer's purpose.
     const std::string file = identity_as_ca ? "governance.p7s" : "permissions.p7s";
-    CHECK_THAT(c.error, Catch::StartsWith((forged / file).string() + ": bad S/MIME signature"));
-    CHECK_THAT(c.error, Catch::Contains(identity_as_ca ? "unsuitable certificate purpose" : "unable to get local issuer certificate"));
+    CHECK_THAT(c.error().to_string(), Catch::StartsWith((forged / file).string() + ": bad S/MIME signature"));
+    CHECK_THAT(c.error().to_string(), Catch::Contains(identity_as_ca ? "unsuitable certificate purpose" : "unable to get local issuer certificate"));
     // Cyclone's own check of the same files, in a child (a refused participant may leave
     // Cyclone's security plugins in a state this process should not share).
     dds::Credentials raw = role("observer");

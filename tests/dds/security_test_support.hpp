@@ -55,10 +55,10 @@ inline const fs::path& credentials() {
 }
 
 inline dds::Credentials role(const std::string& name) {
-  dds::CredentialCheck c = dds::check_credentials(credentials() / name);
-  INFO(c.error);
-  REQUIRE(c.credentials.has_value());
-  return *c.credentials;
+  Result<dds::Credentials> c = dds::check_credentials(credentials() / name);
+  INFO(error_text(c));
+  REQUIRE(c.ok());
+  return *c;
 }
 
 // A copy of a role directory, owner-only as make-credentials.sh makes them (the services refuse

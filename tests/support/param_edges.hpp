@@ -65,7 +65,7 @@ void check_cli_edges(const params::Table<C>& table, const std::function<ParseOut
       if (taken || p.kind == params::Kind::real) {
         C c{};
         p.set(c, v);
-        CHECK(table.validate(c).has_value() == !p.range.contains(v, p.kind));
+        CHECK(table.validate(c).ok() == p.range.contains(v, p.kind));
       }
     }
   }

@@ -87,11 +87,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     switch (op.kind) {
       case ClientOp::Kind::subscribe:
         for (const auto& [sub, ch] : op.subscribe)
-          if (auto err = srv_.hub.subscribe(client_, sub, ch)) send_text(status_json(2, *err));
+          if (const Result<void> ok = srv_.hub.subscribe(client_, sub, ch); !ok.ok()) send_text(status_json(2, ok.error().to_string()));
         break;
       case ClientOp::Kind::unsubscribe:
         for (std::uint32_t sub : op.unsubscribe)
-          if (auto err = srv_.hub.unsubscribe(client_, sub)) send_text(status_json(1, *err));
+          if (const Result<void> ok = srv_.hub.unsubscribe(client_, sub); !ok.ok()) send_text(status_json(1, ok.error().to_string()));
         break;
       case ClientOp::Kind::ignored:
         send_text(status_json(1, "op \"" + op.op + "\" is not supported by hexnav-bridge (read only)"));

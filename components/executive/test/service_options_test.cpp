@@ -53,7 +53,7 @@ std::pair<int, std::string> run_executive(const std::vector<std::string>& args, 
 
 TEST_CASE("service options: the defaults validate and are the constants both ends share", "[executive][service][options]") {
   const ServiceOptions o;
-  CHECK_FALSE(o.validate());
+  CHECK(o.validate().ok());
   CHECK(o.command_deadline_s == hexnav::dds::profile::kCommandDeadlineSimS);
   CHECK(o.command_deadline_s == 0.3);
   CHECK(o.speed == 1.0);
@@ -73,7 +73,7 @@ TEST_CASE("service options: both edges of every flag's range, the flag and valid
   hexnav::test::check_cli_edges<ServiceOptions>(service_params(), [](const std::string& flag, const std::string& value) {
     ServiceOptions o;
     auto out = parse({flag + "=" + value}, o);
-    if (out.ok) CHECK_FALSE(o.validate());
+    if (out.ok) CHECK(o.validate().ok());
     return out;
   });
 }
@@ -83,23 +83,22 @@ TEST_CASE("service options: the ranges the CLI and validate() disagreed on are t
   // max_radius_m [1, 1e6] ((0, 1e6]); max_center_m [1, 1e9] (any finite > 0).
   ServiceOptions o;
   o.speed = 1e-4;
-  CHECK(o.validate() == std::optional<std::string>("speed: must be a finite number in [0.001, 1000], got 0.0001"));
+  CHECK(error_text(o.validate()) == std::string("speed: must be a finite number in [0.001, 1000], got 0.0001"));
   o = {};
   o.status_hz = 0.05;
-  CHECK(o.validate() == std::optional<std::string>("status_hz: must be a finite number in [0.1, 100] Hz, got 0.05"));
+  CHECK(error_text(o.validate()) == std::string("status_hz: must be a finite number in [0.1, 100] Hz, got 0.05"));
   o = {};
   o.threat_limits.max_radius_m = 0.5;
-  CHECK(o.validate() == std::optional<std::string>("threat_limits.max_radius_m: must be a finite number in [1, 1000000] m, got 0.5"));
+  CHECK(error_text(o.validate()) == std::string("threat_limits.max_radius_m: must be a finite number in [1, 1000000] m, got 0.5"));
   o = {};
   o.threat_limits.max_center_m = 2e9;
-  CHECK(o.validate() ==
-        std::optional<std::string>("threat_limits.max_center_m: must be a finite number in [1, 1000000000] m, got 2000000000"));
+  CHECK(error_text(o.validate()) == std::string("threat_limits.max_center_m: must be a finite number in [1, 1000000000] m, got 2000000000"));
   o = {};
   o.sync_timeout_s = 0.0;
-  CHECK(o.validate() == std::optional<std::string>("sync_timeout_s: must be a finite number in (0, 60] s, got 0"));
+  CHECK(error_text(o.validate()) == std::string("sync_timeout_s: must be a finite number in (0, 60] s, got 0"));
   o = {};
   o.command_seq_window = 0;
-  CHECK(o.validate() == std::optional<std::string>("command_seq_window: must be a whole number >= 1 us, got 0"));
+  CHECK(error_text(o.validate()) == std::string("command_seq_window: must be a whole number >= 1 us, got 0"));
 }
 
 TEST_CASE("service options: --command-seq-window takes every uint64 from 1 up, exactly", "[executive][service][options]") {

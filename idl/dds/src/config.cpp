@@ -1,7 +1,6 @@
 #include "hexnav/dds/config.hpp"
 
 #include <cstdlib>
-#include <stdexcept>
 
 namespace hexnav::dds {
 
@@ -12,9 +11,15 @@ std::string reliability_timing_xml() {
          "<NackDelay>500 us</NackDelay><AutoReschedNackDelay>100 ms</AutoReschedNackDelay></Internal>";
 }
 
-std::string loopback_config_xml(int max_participants, int loss_permille) {
+namespace {
+
+Result<void> check_loss(int loss_permille) {
   if (loss_permille < 0 || loss_permille > 1000)
-    throw std::invalid_argument("packet loss " + std::to_string(loss_permille) + " per mille is outside [0, 1000]");
+    return Error{"packet loss", std::to_string(loss_permille) + " per mille is outside [0, 1000]", ErrorKind::out_of_range};
+  return {};
+}
+
+std::string config_xml(int max_participants, int loss_permille) {
   std::string timing = reliability_timing_xml();
   if (loss_permille > 0) {
     const std::string close = "</Internal>";
@@ -27,9 +32,17 @@ std::string loopback_config_xml(int max_participants, int loss_permille) {
          "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>" + timing + "</Domain></CycloneDDS>";
 }
 
-std::string loss_fragment_xml(int loss_permille) {
-  if (loss_permille < 0 || loss_permille > 1000)
-    throw std::invalid_argument("packet loss " + std::to_string(loss_permille) + " per mille is outside [0, 1000]");
+}  // namespace
+
+std::string loopback_config_xml(int max_participants) { return config_xml(max_participants, 0); }
+
+Result<std::string> lossy_loopback_config_xml(int max_participants, int loss_permille) {
+  if (Result<void> ok = check_loss(loss_permille); !ok.ok()) return ok.error();
+  return config_xml(max_participants, loss_permille);
+}
+
+Result<std::string> loss_fragment_xml(int loss_permille) {
+  if (Result<void> ok = check_loss(loss_permille); !ok.ok()) return ok.error();
   return "<CycloneDDS><Domain Id=\"any\"><Internal><Test><XmitLossiness>" + std::to_string(loss_permille) +
          "</XmitLossiness></Test></Internal></Domain></CycloneDDS>";
 }

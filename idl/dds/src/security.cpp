@@ -35,9 +35,8 @@ using StoreCtx = std::unique_ptr<X509_STORE_CTX, Free<X509_STORE_CTX, X509_STORE
 using Pkcs7 = std::unique_ptr<PKCS7, Free<PKCS7, PKCS7_free>>;
 using Crl = std::unique_ptr<X509_CRL, Free<X509_CRL, X509_CRL_free>>;
 
-struct Fault {
-  std::string text;
-};
+// A credential that does not check: where is the file, what is wrong (security unless given).
+Error fault(const fs::path& p, std::string what, ErrorKind kind = ErrorKind::security) { return Error{p.string(), std::move(what), kind}; }
 
 std::string openssl_error() {
   const char* data = nullptr;
@@ -61,28 +60,30 @@ std::string asn1_time(const ASN1_TIME* t) {
 }
 
 // The file must exist and be readable; returns it opened.
-Bio open_file(const fs::path& p) {
+Result<Bio> open_file(const fs::path& p) {
   std::error_code ec;
-  if (!fs::exists(p, ec)) throw Fault{p.string() + ": missing"};
+  if (!fs::exists(p, ec)) return fault(p, "missing", ErrorKind::not_found);
   Bio b(BIO_new_file(p.c_str(), "r"));
-  if (!b) throw Fault{p.string() + ": cannot be read (" + openssl_error() + ")"};
+  if (!b) return fault(p, "cannot be read (" + openssl_error() + ")", ErrorKind::io);
   return b;
 }
 
-Cert load_cert(const fs::path& p) {
-  Bio b = open_file(p);
-  Cert c(PEM_read_bio_X509(b.get(), nullptr, nullptr, nullptr));
-  if (!c) throw Fault{p.string() + ": not a PEM certificate (" + openssl_error() + ")"};
+Result<Cert> load_cert(const fs::path& p) {
+  Result<Bio> b = open_file(p);
+  if (!b) return b.error();
+  Cert c(PEM_read_bio_X509(b->get(), nullptr, nullptr, nullptr));
+  if (!c) return fault(p, "not a PEM certificate (" + openssl_error() + ")", ErrorKind::parse);
   return c;
 }
 
 // A CA certificate: parses, and is valid now.
-Cert load_ca(const fs::path& p) {
-  Cert c = load_cert(p);
-  if (X509_cmp_current_time(X509_get0_notAfter(c.get())) < 0)
-    throw Fault{p.string() + ": the CA certificate expired on " + asn1_time(X509_get0_notAfter(c.get()))};
-  if (X509_cmp_current_time(X509_get0_notBefore(c.get())) > 0)
-    throw Fault{p.string() + ": the CA certificate is not valid before " + asn1_time(X509_get0_notBefore(c.get()))};
+Result<Cert> load_ca(const fs::path& p) {
+  Result<Cert> c = load_cert(p);
+  if (!c) return c;
+  if (X509_cmp_current_time(X509_get0_notAfter(c->get())) < 0)
+    return fault(p, "the CA certificate expired on " + asn1_time(X509_get0_notAfter(c->get())));
+  if (X509_cmp_current_time(X509_get0_notBefore(c->get())) > 0)
+    return fault(p, "the CA certificate is not valid before " + asn1_time(X509_get0_notBefore(c->get())));
   return c;
 }
 
@@ -120,17 +121,18 @@ std::vector<std::string> name_parts(const std::string& name) {
 }
 
 // Verifies an S/MIME-signed document against the permissions CA; returns its text.
-std::string verified_document(const fs::path& p, const Cert& ca, const fs::path& ca_path, const char* what) {
-  Bio in = open_file(p);
+Result<std::string> verified_document(const fs::path& p, const Cert& ca, const fs::path& ca_path, const char* what) {
+  Result<Bio> in = open_file(p);
+  if (!in) return in.error();
   BIO* content = nullptr;
-  Pkcs7 p7(SMIME_read_PKCS7(in.get(), &content));
+  Pkcs7 p7(SMIME_read_PKCS7(in->get(), &content));
   Bio content_owner(content);
-  if (!p7) throw Fault{p.string() + ": not an S/MIME signed " + std::string(what) + " (" + openssl_error() + ")"};
+  if (!p7) return fault(p, "not an S/MIME signed " + std::string(what) + " (" + openssl_error() + ")", ErrorKind::parse);
   Store store = store_of(ca, nullptr);
   Bio out(BIO_new(BIO_s_mem()));
   if (PKCS7_verify(p7.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1)
-    throw Fault{p.string() + ": bad S/MIME signature: the " + std::string(what) + " was changed after signing or is not signed by the permissions CA " +
-                ca_path.string() + " (" + openssl_error() + ")"};
+    return fault(p, "bad S/MIME signature: the " + std::string(what) + " was changed after signing or is not signed by the permissions CA " +
+                        ca_path.string() + " (" + openssl_error() + ")");
   // Cyclone 0.10.2 takes any signer chaining to the permissions CA (an identity of the same CA
   // could sign itself new permissions); hexnav takes only the permissions CA itself.
   STACK_OF(X509)* signers = PKCS7_get0_signers(p7.get(), nullptr, 0);
@@ -138,8 +140,8 @@ std::string verified_document(const fs::path& p, const Cert& ca, const fs::path&
   std::string signer = signers != nullptr && sk_X509_num(signers) > 0 ? subject_of(sk_X509_value(signers, 0)) : std::string("nobody");
   sk_X509_free(signers);
   if (!by_ca)
-    throw Fault{p.string() + ": the " + std::string(what) + " is signed by " + signer + ", not by the permissions CA " + ca_path.string() +
-                " itself (only the permissions CA may sign it)"};
+    return fault(p, "the " + std::string(what) + " is signed by " + signer + ", not by the permissions CA " + ca_path.string() +
+                        " itself (only the permissions CA may sign it)");
   char* data = nullptr;
   const long n = BIO_get_mem_data(out.get(), &data);
   return std::string(data, static_cast<size_t>(n));
@@ -169,15 +171,16 @@ std::string mode_of(const struct stat& st) {
   return mode;
 }
 
-Credentials check(const fs::path& dir_in) {
+Result<Credentials> check(const fs::path& dir_in) {
   std::error_code ec;
-  if (!fs::is_directory(dir_in, ec)) throw Fault{dir_in.string() + ": missing (not a directory of credentials)"};
-  const fs::path dir = fs::absolute(dir_in);
+  if (!fs::is_directory(dir_in, ec)) return fault(dir_in, "missing (not a directory of credentials)", ErrorKind::not_found);
+  const fs::path dir = fs::absolute(dir_in, ec);
+  if (ec) return fault(dir_in, "cannot be made an absolute path (" + ec.message() + ")", ErrorKind::io);
   {
     // The key's directory: others must not be able to list it, nor swap a file in it.
     struct stat dst {};
     if (::stat(dir.c_str(), &dst) == 0 && (dst.st_mode & 0077) != 0)
-      throw Fault{dir.string() + ": the credentials directory is open to group or others (mode " + mode_of(dst) + "; chmod 700 it)"};
+      return fault(dir, "the credentials directory is open to group or others (mode " + mode_of(dst) + "; chmod 700 it)");
   }
   Credentials c;
   c.dir = dir;
@@ -188,19 +191,24 @@ Credentials check(const fs::path& dir_in) {
   c.governance = dir / "governance.p7s";
   c.permissions = dir / "permissions.p7s";
 
-  const Cert ca = load_ca(c.identity_ca);
+  const Result<Cert> ca_read = load_ca(c.identity_ca);
+  if (!ca_read) return ca_read.error();
+  const Cert& ca = *ca_read;
   Crl crl;
   if (fs::exists(dir / "crl.pem", ec)) {
     c.crl = dir / "crl.pem";
-    Bio b = open_file(*c.crl);
-    crl.reset(PEM_read_bio_X509_CRL(b.get(), nullptr, nullptr, nullptr));
-    if (!crl) throw Fault{c.crl->string() + ": not a PEM certificate revocation list (" + openssl_error() + ")"};
+    Result<Bio> b = open_file(*c.crl);
+    if (!b) return b.error();
+    crl.reset(PEM_read_bio_X509_CRL(b->get(), nullptr, nullptr, nullptr));
+    if (!crl) return fault(*c.crl, "not a PEM certificate revocation list (" + openssl_error() + ")", ErrorKind::parse);
     const ASN1_TIME* next = X509_CRL_get0_nextUpdate(crl.get());
     if (next != nullptr && X509_cmp_current_time(next) < 0)
-      throw Fault{c.crl->string() + ": the certificate revocation list expired on " + asn1_time(next) +
-                  " (renew it: run make-credentials.sh again and install the new crl.pem)"};
+      return fault(*c.crl, "the certificate revocation list expired on " + asn1_time(next) +
+                               " (renew it: run make-credentials.sh again and install the new crl.pem)");
   }
-  const Cert id = load_cert(c.identity);
+  const Result<Cert> id_read = load_cert(c.identity);
+  if (!id_read) return id_read.error();
+  const Cert& id = *id_read;
   const Store store = store_of(ca, crl ? &crl : nullptr);
   StoreCtx ctx(X509_STORE_CTX_new());
   X509_STORE_CTX_init(ctx.get(), store.get(), id.get(), nullptr);
@@ -208,55 +216,62 @@ Credentials check(const fs::path& dir_in) {
     const int err = X509_STORE_CTX_get_error(ctx.get());
     const std::string why = X509_verify_cert_error_string(err);
     if (err == X509_V_ERR_CERT_HAS_EXPIRED)
-      throw Fault{c.identity.string() + ": the identity certificate expired on " + asn1_time(X509_get0_notAfter(id.get()))};
+      return fault(c.identity, "the identity certificate expired on " + asn1_time(X509_get0_notAfter(id.get())));
     if (err == X509_V_ERR_CERT_NOT_YET_VALID)
-      throw Fault{c.identity.string() + ": the identity certificate is not valid before " + asn1_time(X509_get0_notBefore(id.get()))};
+      return fault(c.identity, "the identity certificate is not valid before " + asn1_time(X509_get0_notBefore(id.get())));
     if (err == X509_V_ERR_CRL_HAS_EXPIRED || err == X509_V_ERR_CRL_NOT_YET_VALID)
-      throw Fault{c.crl->string() + ": the certificate revocation list is not valid now (" + why + ")"};
-    if (err == X509_V_ERR_CERT_REVOKED) throw Fault{c.identity.string() + ": the identity certificate is revoked (" + c.crl->string() + ")"};
+      return fault(*c.crl, "the certificate revocation list is not valid now (" + why + ")");
+    if (err == X509_V_ERR_CERT_REVOKED) return fault(c.identity, "the identity certificate is revoked (" + c.crl->string() + ")");
     if (err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY || err == X509_V_ERR_CERT_SIGNATURE_FAILURE ||
         err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT)
-      throw Fault{c.identity.string() + ": wrong CA: the identity certificate is not signed by the identity CA " + c.identity_ca.string() + " (" + why + ")"};
-    throw Fault{c.identity.string() + ": does not verify against " + c.identity_ca.string() + " (" + why + ")"};
+      return fault(c.identity, "wrong CA: the identity certificate is not signed by the identity CA " + c.identity_ca.string() + " (" + why + ")");
+    return fault(c.identity, "does not verify against " + c.identity_ca.string() + " (" + why + ")");
   }
   c.subject = subject_of(id.get());
   c.not_after = asn1_time(X509_get0_notAfter(id.get()));
 
   struct stat st {};
-  if (::stat(c.private_key.c_str(), &st) != 0) throw Fault{c.private_key.string() + ": missing"};
+  if (::stat(c.private_key.c_str(), &st) != 0) return fault(c.private_key, "missing", ErrorKind::not_found);
   if ((st.st_mode & 0077) != 0)
-    throw Fault{c.private_key.string() + ": the private key is readable by others (mode " + mode_of(st) + "; chmod 600 it)"};
+    return fault(c.private_key, "the private key is readable by others (mode " + mode_of(st) + "; chmod 600 it)");
   {
-    Bio b = open_file(c.private_key);
-    Key key(PEM_read_bio_PrivateKey(b.get(), nullptr, nullptr, nullptr));
-    if (!key) throw Fault{c.private_key.string() + ": not a PEM private key (" + openssl_error() + ")"};
+    Result<Bio> b = open_file(c.private_key);
+    if (!b) return b.error();
+    Key key(PEM_read_bio_PrivateKey(b->get(), nullptr, nullptr, nullptr));
+    if (!key) return fault(c.private_key, "not a PEM private key (" + openssl_error() + ")", ErrorKind::parse);
     if (X509_check_private_key(id.get(), key.get()) != 1) {
       ERR_clear_error();
-      throw Fault{c.private_key.string() + ": not the key of the identity certificate " + c.identity.string()};
+      return fault(c.private_key, "not the key of the identity certificate " + c.identity.string());
     }
   }
 
-  const Cert pca = load_ca(c.permissions_ca);
-  const std::string governance = verified_document(c.governance, pca, c.permissions_ca, "governance");
+  const Result<Cert> pca = load_ca(c.permissions_ca);
+  if (!pca) return pca.error();
+  const Result<std::string> governance_read = verified_document(c.governance, *pca, c.permissions_ca, "governance");
+  if (!governance_read) return governance_read.error();
+  const std::string& governance = *governance_read;
   if (governance.find("<domain_access_rules>") == std::string::npos)
-    throw Fault{c.governance.string() + ": signed, but not a governance document (no <domain_access_rules>)"};
+    return fault(c.governance, "signed, but not a governance document (no <domain_access_rules>)", ErrorKind::parse);
   if (governance.find("<rtps_protection_kind>NONE</rtps_protection_kind>") != std::string::npos) {
     const char* allow = std::getenv(kAllowRtpsNoneEnv);
     if (allow == nullptr || std::string(allow) != "1")
-      throw Fault{c.governance.string() + ": rtps_protection_kind NONE: the 10 Hz streams (vehicle_state, velocity_command, sim_clock) "
-                  "would travel in clear and unauthenticated; refused (make the credentials with HEXNAV_RTPS_PROTECTION ENCRYPT or SIGN)"};
+      return fault(c.governance, "rtps_protection_kind NONE: the 10 Hz streams (vehicle_state, velocity_command, sim_clock) "
+                                 "would travel in clear and unauthenticated; refused (make the credentials with HEXNAV_RTPS_PROTECTION ENCRYPT or SIGN)");
   }
-  const std::string permissions = verified_document(c.permissions, pca, c.permissions_ca, "permissions");
+  const Result<std::string> permissions_read = verified_document(c.permissions, *pca, c.permissions_ca, "permissions");
+  if (!permissions_read) return permissions_read.error();
+  const std::string& permissions = *permissions_read;
   const std::string subject = element(permissions, "subject_name");
-  if (subject.empty()) throw Fault{c.permissions.string() + ": signed, but not a permissions document (no <subject_name>)"};
+  if (subject.empty()) return fault(c.permissions, "signed, but not a permissions document (no <subject_name>)", ErrorKind::parse);
   if (name_parts(subject) != name_parts(c.subject))
-    throw Fault{c.permissions.string() + ": the permissions are for " + subject + ", the identity " + c.identity.string() + " is " + c.subject};
+    return fault(c.permissions, "the permissions are for " + subject + ", the identity " + c.identity.string() + " is " + c.subject);
   const long long not_after = iso_utc(element(permissions, "not_after"));
   const long long not_before = iso_utc(element(permissions, "not_before"));
   const long long now = static_cast<long long>(std::time(nullptr));
-  if (not_after < 0 || not_before < 0) throw Fault{c.permissions.string() + ": <validity> has no readable not_before/not_after (YYYY-MM-DDTHH:MM:SS)"};
-  if (now > not_after) throw Fault{c.permissions.string() + ": the permissions expired on " + element(permissions, "not_after") + " UTC"};
-  if (now < not_before) throw Fault{c.permissions.string() + ": the permissions are not valid before " + element(permissions, "not_before") + " UTC"};
+  if (not_after < 0 || not_before < 0)
+    return fault(c.permissions, "<validity> has no readable not_before/not_after (YYYY-MM-DDTHH:MM:SS)", ErrorKind::parse);
+  if (now > not_after) return fault(c.permissions, "the permissions expired on " + element(permissions, "not_after") + " UTC");
+  if (now < not_before) return fault(c.permissions, "the permissions are not valid before " + element(permissions, "not_before") + " UTC");
   return c;
 }
 
@@ -267,13 +282,7 @@ std::optional<Credentials>& process_credentials() {
 
 }  // namespace
 
-CredentialCheck check_credentials(const fs::path& dir) {
-  try {
-    return {check(dir), {}};
-  } catch (const Fault& f) {
-    return {std::nullopt, f.text};
-  }
-}
+Result<Credentials> check_credentials(const fs::path& dir) { return check(dir); }
 
 void use_credentials(std::optional<Credentials> c) { process_credentials() = std::move(c); }
 const std::optional<Credentials>& credentials_in_use() { return process_credentials(); }
@@ -290,40 +299,37 @@ bool plain_requested(bool plain_flag) {
   return env != nullptr && std::string(env) == "1";
 }
 
-std::optional<std::string> setup_security(const std::string& flag_value, bool plain_flag, std::string* banner,
-                                          const std::vector<std::string>& roles) {
-  if (plain_flag && !flag_value.empty()) return "security: --plain and --security exclude each other";
+Result<std::string> setup_security(const std::string& flag_value, bool plain_flag, const std::vector<std::string>& roles) {
+  if (plain_flag && !flag_value.empty()) return Error{"security", "--plain and --security exclude each other"};
   // The flag, then --plain, then the environment: an explicit --plain runs plain even in a unit
   // whose drop-in sets HEXNAV_SECURITY_DIR.
   const std::string dir = plain_flag ? std::string() : security_dir(flag_value);
   if (dir.empty()) {
     if (!plain_requested(plain_flag))
-      return std::string("security: no credentials and plain not asked for: give --security DIR or set ") + kSecurityEnv +
-             " (a role directory of make-credentials.sh, docs/security.md), or run without DDS Security explicitly with --plain or " +
-             kPlainEnv + "=1";
-    if (banner != nullptr)
-      *banner = plain_flag ? "plain: no DDS Security (--plain)" : std::string("plain: no DDS Security (") + kPlainEnv + "=1)";
+      return Error{"security", std::string("no credentials and plain not asked for: give --security DIR or set ") + kSecurityEnv +
+                                   " (a role directory of make-credentials.sh, docs/security.md), or run without DDS Security explicitly with --plain or " +
+                                   kPlainEnv + "=1",
+                   ErrorKind::security};
     use_credentials(std::nullopt);
-    return std::nullopt;
+    return plain_flag ? std::string("plain: no DDS Security (--plain)") : std::string("plain: no DDS Security (") + kPlainEnv + "=1)";
   }
-  CredentialCheck r = check_credentials(dir);
-  if (!r.credentials) return "security: cannot load the credentials: " + r.error;
+  Result<Credentials> r = check_credentials(dir);
+  if (!r) return Error{"security", "cannot load the credentials: " + r.error().to_string(), r.error().kind};
   if (!roles.empty()) {
     std::string cn;
-    for (const std::string& part : name_parts(r.credentials->subject))
+    for (const std::string& part : name_parts(r->subject))
       if (part.rfind("CN=", 0) == 0) cn = part.substr(3);
     const auto fits = [&](const std::string& x) { return x == cn || (!x.empty() && x.back() == '*' && cn.rfind(x.substr(0, x.size() - 1), 0) == 0); };
     if (std::none_of(roles.begin(), roles.end(), fits)) {
       std::string want;
       for (const std::string& x : roles) want += (want.empty() ? "" : " or ") + x;
-      return "security: " + r.credentials->identity.string() + ": the credentials are of role '" + cn + "', this service runs as " + want;
+      return Error{"security", r->identity.string() + ": the credentials are of role '" + cn + "', this service runs as " + want,
+                   ErrorKind::security};
     }
   }
-  if (banner != nullptr)
-    *banner = "secured: DDS Security as " + r.credentials->subject + " from " + r.credentials->dir.string() + " (identity valid until " +
-              r.credentials->not_after + ")";
-  use_credentials(std::move(r.credentials));
-  return std::nullopt;
+  std::string banner = "secured: DDS Security as " + r->subject + " from " + r->dir.string() + " (identity valid until " + r->not_after + ")";
+  use_credentials(std::move(*r));
+  return banner;
 }
 
 bool is_security_refusal(const std::exception& e) {

@@ -194,13 +194,20 @@ TEST_CASE("deploy/cyclonedds-loopback.xml has the built-in config's reliability 
 }
 
 TEST_CASE("the built-in loopback config with injected loss drops that many per mille, and Cyclone takes it", "[dds]") {
-  const std::string lossy = loopback_config_xml(32, 150);
+  const hexnav::Result<std::string> lossy_xml = lossy_loopback_config_xml(32, 150);
+  REQUIRE(lossy_xml.ok());
+  const std::string lossy = *lossy_xml;
   CHECK_THAT(lossy, Catch::Contains("<Internal>"));
   CHECK_THAT(lossy, Catch::Contains("<Test><XmitLossiness>150</XmitLossiness></Test>"));
   CHECK_THAT(lossy, Catch::Contains("<NetworkInterface name=\"lo\"/>"));
-  CHECK_THAT(loopback_config_xml(32, 0), !Catch::Contains("XmitLossiness"));
-  CHECK_THROWS_WITH(loopback_config_xml(32, -1), Catch::Contains("-1 per mille is outside [0, 1000]"));
-  CHECK_THROWS_WITH(loopback_config_xml(32, 1001), Catch::Contains("1001 per mille"));
+  CHECK_THAT(*lossy_loopback_config_xml(32, 0), !Catch::Contains("XmitLossiness"));
+  CHECK(*lossy_loopback_config_xml(32, 0) == loopback_config_xml(32));
+  CHECK_THAT(hexnav::error_text(lossy_loopback_config_xml(32, -1)), Catch::Contains("-1 per mille is outside [0, 1000]"));
+  CHECK_THAT(hexnav::error_text(lossy_loopback_config_xml(32, 1001)), Catch::Contains("1001 per mille"));
+  CHECK(lossy_loopback_config_xml(32, 1001).error().kind == hexnav::ErrorKind::out_of_range);
+  CHECK_THAT(hexnav::error_text(loss_fragment_xml(-1)), Catch::Contains("-1 per mille is outside [0, 1000]"));
+  REQUIRE(loss_fragment_xml(150).ok());
+  CHECK_THAT(*loss_fragment_xml(150), Catch::Contains("<XmitLossiness>150</XmitLossiness>"));
   // Cyclone 0.10 refuses a config with an element it does not know: both are valid.
   for (const std::string& xml : {loopback_config_xml(), lossy}) {
     Domain domain(kDomainBase + 5, xml);

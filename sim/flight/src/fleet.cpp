@@ -33,7 +33,7 @@ double FleetTruth::closest_approach(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1, double* 
 }
 
 Result<FleetResult> fly_fleet(const Scenario& scenario, const FlightOptions& options, const Planner& planner) {
-  if (auto bad = options.exec.validate()) return Error{scenario.source, "uav." + *bad};
+  if (const Result<void> ok = options.exec.validate(); !ok.ok()) return Error{scenario.source, "uav." + ok.error().to_string(), ok.error().kind};
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<planner::FleetMember> members;
   for (const FleetVehicle& v : scenario.vehicles) members.push_back({v.start, v.goal, v.launch_s});

@@ -73,7 +73,9 @@ ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& mode
     ev.gap_pct = a.plan.gap_pct();
     ev.deadline_hit = a.plan.deadline_hit();
     ev.flown = a.plan.flown;
-    exec.set_path(ev.key_nodes_m);
+    // A path the executive refuses is counted in its counters and the flight flies on (the
+    // DDS executive does the same with a GlobalPath it refuses).
+    (void)exec.set_path(ev.key_nodes_m);
   }
   return ev;
 }
@@ -136,8 +138,9 @@ class InProcessSource final : public CommandSource {
       const double tau = v->tau(k);
       for (const FlightOptions::Hold& h : o_.holds) {
         if (h.vehicle_id != v->id) continue;
-        if (t + 1e-9 >= h.from_s && t + 1e-9 - dt < h.from_s) exec.command(executive::FlightCommandKind::hold);
-        if (t + 1e-9 >= h.to_s && t + 1e-9 - dt < h.to_s) exec.command(executive::FlightCommandKind::resume);
+        // A refused HOLD or RESUME (the flight has ended) is counted by the executive, as over DDS.
+        if (t + 1e-9 >= h.from_s && t + 1e-9 - dt < h.from_s) (void)exec.command(executive::FlightCommandKind::hold);
+        if (t + 1e-9 >= h.to_s && t + 1e-9 - dt < h.to_s) (void)exec.command(executive::FlightCommandKind::resume);
       }
       for (executive::OtherVehicle& ov : others_) ov.stamp_s = tau;
       ExecutiveInputs in;
@@ -183,7 +186,7 @@ class InProcessSource final : public CommandSource {
 }  // namespace
 
 Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner) {
-  if (auto bad = options.exec.validate()) return Error{scenario.source, "uav." + *bad};
+  if (const Result<void> ok = options.exec.validate(); !ok.ok()) return Error{scenario.source, "uav." + ok.error().to_string(), ok.error().kind};
   const auto wall0 = std::chrono::steady_clock::now();
   const Plan plan = planner(scenario.map, scenario.cost_model(), scenario.start, scenario.goal, options.seed);
   if (plan.cells.empty()) return Error{scenario.source, "the global planner found no path: " + plan.message};
@@ -215,7 +218,7 @@ InProcessFlight fly_in_process(const Scenario& scenario, const FlightOptions& op
     v.seed = fleet ? planner::member_seed(options.seed, i) : options.seed;
     v.rec.set_plan(pa.cells, pa.runtime_ms, pa.gap_pct(), pa.flown, pa.flown_why, pa.optimum_turns);
     if (fleet) iv.exec.set_fleet(v.id, scenario.separation_m);
-    iv.exec.set_path(v.rec.key_node_points());
+    (void)iv.exec.set_path(v.rec.key_node_points());  // refused: counted, as a replan's path (above)
   }
   f.loop->launch(options.max_time_s);
   InProcessSource source(*f.loop, f.execs, scenario, options, planner, inflation, fleet);

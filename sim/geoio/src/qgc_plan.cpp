@@ -209,7 +209,7 @@ PlanImport import_plan(const Json& doc, const PlanImportOptions& o) {
         for (std::size_t k = 0; k < pl.size(); ++k) f.ring_m.push_back(to_enu(read_lat_lon(pts[k], 2)));
         // QGroundControl lists the corners once; close the ring (unless the file did).
         if (!(f.ring_m.front() == f.ring_m.back())) f.ring_m.push_back(f.ring_m.front());
-        if (auto problem = ring_problem(f.ring_m)) fail(pts.path, *problem);
+        if (const Result<void> ok = check_ring(f.ring_m); !ok.ok()) fail(pts.path, ok.error().what);
         if (incl) {
           if (inclusion) fail(poly.path, "is a second inclusion polygon (the first is geoFence.polygons[" + std::to_string(*inclusion) +
                                              "]); hexnav takes one flight area");

@@ -98,7 +98,7 @@ const params::Table<SimOptions>& sim_params() {
   return table;
 }
 
-std::optional<std::string> SimOptions::validate() const { return sim_params().validate(*this); }
+Result<void> SimOptions::validate() const { return sim_params().validate(*this); }
 
 ParsedArgs parse_args(const std::vector<std::string>& args) {
   SimOptions o;

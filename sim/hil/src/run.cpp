@@ -51,8 +51,8 @@ int run_fleet(const SimOptions& o, const Scenario& s, const std::string& yaml, c
 
 int run_simulator(const SimOptions& options, const std::atomic<bool>* stop) {
   // Bad input is reported before anything is sent, as `hexnav fly` reports it.
-  if (auto bad = options.validate()) {
-    std::fprintf(stderr, "hexnav-sim: %s\n", bad->c_str());
+  if (const Result<void> ok = options.validate(); !ok.ok()) {
+    std::fprintf(stderr, "hexnav-sim: %s\n", ok.error().to_string().c_str());
     return 2;
   }
   const Result<Scenario> s = load_scenario(options.scenario);

@@ -116,7 +116,7 @@ void Player::run() {
   config_ = config_of(*scenario_);
   config_.popup_capacity = std::max(config_.popup_capacity, static_cast<int>(scenario_->popups.size()));
   exec_.emplace(scenario_->map, config_);
-  exec_->set_path(path_points(g, key_nodes(g, plan.cells)));
+  (void)exec_->set_path(path_points(g, key_nodes(g, plan.cells)));  // refused: counted, as the executive service does
   hexnav_msg_ExecutiveStatus st{};
   st.vehicle_id = 1;
   st.mission_id = mission_id_;
@@ -223,7 +223,7 @@ bool Player::step_tick(const hexnav_msg_SimClock& c) {
       exec_->path_unavailable();
       write_path(paths_, g, mission_id_, 1 + req.id, {}, a.plan.message, hexnav_msg_PLAN_NO_PATH);
     } else {
-      exec_->set_path(hexnav::planner::replan_points(g, a));
+      (void)exec_->set_path(hexnav::planner::replan_points(g, a));  // refused: counted
       write_path(paths_, g, mission_id_, 1 + req.id, a.plan.cells, "", hexnav_msg_PLAN_OK, a.key_nodes, &a.plan);
     }
     plan_id_ = 1 + req.id;

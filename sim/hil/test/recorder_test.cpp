@@ -58,7 +58,7 @@ FlightResult reference_fly(const Scenario& scenario, const FlightOptions& option
   executive::Executive exec(map, ec);
   ThreatField truth(map, std::max<int>(1, static_cast<int>(scenario.popups.size())));
   std::vector<Vec2> nodes = path_points(grid, r.key_nodes);
-  exec.set_path(nodes);
+  REQUIRE(exec.set_path(nodes).ok());
   VehicleState init;
   init.position_m = grid.center(scenario.start);
   if (nodes.size() > 1) {

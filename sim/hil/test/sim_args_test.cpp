@@ -124,11 +124,11 @@ TEST_CASE("parse_args: bad command lines exit 2 with a message", "[hil][args]") 
 }
 
 TEST_CASE("sim options: both edges of every flag's range, the flag and validate() agreeing", "[hil][args][options]") {
-  CHECK_FALSE(SimOptions{}.validate());
+  CHECK(SimOptions{}.validate().ok());
   CHECK(SimOptions{}.command_deadline_s == hexnav::dds::profile::kCommandDeadlineSimS);
   hexnav::test::check_cli_edges<SimOptions>(sim_params(), [](const std::string& flag, const std::string& value) {
     const ParsedArgs r = parse_args({"s.yaml", "--realtime", flag + "=" + value});
-    if (r.options) CHECK_FALSE(r.options->validate());
+    if (r.options) CHECK(r.options->validate().ok());
     return hexnav::test::ParseOutcome{r.options.has_value(), r.err};
   });
   // 0 is the default's meaning ("derived", "automatic"), not a value the flags take.

@@ -11,6 +11,7 @@
 
 #include "hexnav/common/grid.hpp"
 #include "hexnav/common/map.hpp"
+#include "hexnav/common/result.hpp"
 #include "hexnav/common/vec2.hpp"
 
 namespace hexnav {
@@ -25,9 +26,10 @@ struct Fence {
   bool operator==(const Fence&) const = default;
 };
 
-// What is wrong with a polygon ring, or nullopt: fewer than 4 points, not closed (last != first),
-// zero area, or two edges that cross (not a simple polygon). Points must be finite.
-std::optional<std::string> ring_problem(const std::vector<Vec2>& ring);
+// Ok, or an Error (no `where`: the caller names the ring) saying what is wrong with a polygon
+// ring: fewer than 4 points, not closed (last != first), zero area, or two edges that cross (not
+// a simple polygon). Points must be finite.
+Result<void> check_ring(const std::vector<Vec2>& ring);
 
 // Twice the signed area of a closed ring: > 0 counter-clockwise.
 double ring_signed_area2(const std::vector<Vec2>& ring);

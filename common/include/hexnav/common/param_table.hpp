@@ -180,10 +180,10 @@ std::function<void(C&, double)> setter(T C::*member, Conversion to_struct = iden
   };
 }
 
-// A cross-field rule: nullopt when it holds, else "key: what is wrong" (the key names the
-// parameter whose override gets the blame, for the line number).
+// A cross-field rule: ok when it holds, else an Error whose `where` is the key of the parameter
+// whose override gets the blame (for the line number) and `what` what is wrong.
 template <typename C>
-using Rule = std::function<std::optional<std::string>(const C&)>;
+using Rule = std::function<Result<void>(const C&)>;
 
 template <typename C>
 class Table {
@@ -274,17 +274,17 @@ class Table {
     return nullptr;
   }
 
-  // Every parameter in its range (in table order), then every rule. nullopt when usable, else
-  // "key: must be ..., got X".
-  std::optional<std::string> validate(const C& c) const {
+  // Every parameter in its range (in table order), then every rule. Ok when usable, else an
+  // Error at the key, "key: must be ..., got X" (out_of_range; a rule's own kind).
+  Result<void> validate(const C& c) const {
     for (const Param<C>& p : params_) {
       const double v = p.get(c);
-      if (!p.range.contains(v, p.kind)) return p.name + ": " + p.rule() + ", got " + format_number(v);
+      if (!p.range.contains(v, p.kind)) return Error{p.name, p.rule() + ", got " + format_number(v), ErrorKind::out_of_range};
     }
     for (const Rule<C>& r : rules_) {
-      if (auto e = r(c)) return e;
+      if (Result<void> e = r(c); !e.ok()) return e;
     }
-    return std::nullopt;
+    return {};
   }
 
   // `base` with a scenario's overrides applied, then validated. An unknown or internal name, a
@@ -297,20 +297,20 @@ class Table {
     for (const UavOverride& o : overrides) {
       const Param<C>* p = find(o.key);
       if (p == nullptr || !p->overridable) {
-        return Error{where(o.line), "unknown " + std::string(prefix) + " parameter '" + o.key + "' (known: " + names() + ")"};
+        return Error{where(o.line), "unknown " + std::string(prefix) + " parameter '" + o.key + "' (known: " + names() + ")",
+                     ErrorKind::not_found};
       }
       if (!p->range.contains(o.value, p->kind)) {
-        return Error{where(o.line), pre + p->name + ": " + p->rule() + ", got " + format_number(o.value)};
+        return Error{where(o.line), pre + p->name + ": " + p->rule() + ", got " + format_number(o.value), ErrorKind::out_of_range};
       }
       p->set(base, o.value);
     }
-    if (auto e = validate(base)) {
-      const std::string key = e->substr(0, e->find(':'));
+    if (Result<void> e = validate(base); !e.ok()) {
       int line = 0;
       for (const UavOverride& o : overrides) {
-        if (o.key == key) line = o.line;
+        if (o.key == e.error().where) line = o.line;
       }
-      return Error{where(line), pre + *e};
+      return Error{where(line), pre + e.error().to_string(), e.error().kind};
     }
     return base;
   }
@@ -417,16 +417,17 @@ inline std::optional<std::string> docs_block(std::string_view doc, std::string_v
   return std::string(doc.substr(from, e - from));
 }
 
-// `doc` with the block NAME replaced by `text` (which ends in a newline); nullopt when the
-// markers are missing.
-inline std::optional<std::string> replace_docs_block(std::string_view doc, std::string_view name, std::string_view text) {
+// `doc` with the block NAME replaced by `text` (which ends in a newline); a not_found Error
+// (where: the markers) when the markers are missing.
+inline Result<std::string> replace_docs_block(std::string_view doc, std::string_view name, std::string_view text) {
   const std::string begin = "<!-- params:" + std::string(name) + " begin -->\n";
   const std::string end = "<!-- params:" + std::string(name) + " end -->";
+  const auto missing = [&] { return Error{"<!-- params:" + std::string(name) + " begin/end -->", "no such markers", ErrorKind::not_found}; };
   const auto b = doc.find(begin);
-  if (b == std::string_view::npos) return std::nullopt;
+  if (b == std::string_view::npos) return missing();
   const auto from = b + begin.size();
   const auto e = doc.find(end, from);
-  if (e == std::string_view::npos) return std::nullopt;
+  if (e == std::string_view::npos) return missing();
   return std::string(doc.substr(0, from)) + std::string(text) + std::string(doc.substr(e));
 }
 

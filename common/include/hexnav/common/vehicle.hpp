@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "hexnav/common/result.hpp"
 #include "hexnav/common/vec2.hpp"
 
 namespace hexnav {
@@ -27,8 +28,8 @@ struct VehicleLimits {
   double accel_mps2 = 10.0;                    // max linear acceleration
   double decel_mps2 = 10.0;                    // max linear deceleration
   double alpha_max_radps2 = deg_to_rad(50.0);  // max |d omega / dt|
-  // nullopt when usable, else "key: what is wrong" (vehicle_limits_params() holds the rules).
-  std::optional<std::string> validate() const;
+  // Ok when usable, else an Error at the key and what is wrong (vehicle_limits_params() holds the rules).
+  Result<void> validate() const;
 };
 
 // The vehicle limits' parameter table (param_table.hpp): keys in the scenario's units

@@ -43,22 +43,22 @@ void Hub::disconnect(const std::shared_ptr<Client>& c) {
   if (clients_.erase(c->id()) > 0) dropped_gone_ += c->dropped();
 }
 
-std::optional<std::string> Hub::subscribe(const std::shared_ptr<Client>& c, std::uint32_t sub_id, std::uint32_t channel) {
+Result<void> Hub::subscribe(const std::shared_ptr<Client>& c, std::uint32_t sub_id, std::uint32_t channel) {
   std::lock_guard<std::mutex> l(m_);
   bool known = false;
   for (const ChannelInfo& ch : channels_) known = known || ch.id == channel;
-  if (!known) return "subscribe: no channel " + std::to_string(channel);
-  if (c->subs_.count(sub_id) > 0) return "subscribe: subscription id " + std::to_string(sub_id) + " is in use";
+  if (!known) return Error{"subscribe", "no channel " + std::to_string(channel), ErrorKind::not_found};
+  if (c->subs_.count(sub_id) > 0) return Error{"subscribe", "subscription id " + std::to_string(sub_id) + " is in use"};
   c->subs_[sub_id] = channel;
   if (const auto it = latched_.find(channel); it != latched_.end())
     for (const auto& [key, m] : it->second) c->push(std::make_shared<const std::string>(message_frame(sub_id, m.t_ns, *m.payload)));
-  return std::nullopt;
+  return {};
 }
 
-std::optional<std::string> Hub::unsubscribe(const std::shared_ptr<Client>& c, std::uint32_t sub_id) {
+Result<void> Hub::unsubscribe(const std::shared_ptr<Client>& c, std::uint32_t sub_id) {
   std::lock_guard<std::mutex> l(m_);
-  if (c->subs_.erase(sub_id) == 0) return "unsubscribe: no subscription " + std::to_string(sub_id);
-  return std::nullopt;
+  if (c->subs_.erase(sub_id) == 0) return Error{"unsubscribe", "no subscription " + std::to_string(sub_id), ErrorKind::not_found};
+  return {};
 }
 
 void Hub::publish(std::uint32_t channel, std::uint64_t t_ns, std::string payload, const std::string* latch_key,

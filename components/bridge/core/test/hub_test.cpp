@@ -4,6 +4,7 @@
 
 #include <thread>
 
+using namespace hexnav;
 using namespace hexnav::bridge;
 
 namespace {
@@ -22,12 +23,13 @@ TEST_CASE("a late subscriber gets the latched messages, a withdrawn key is forgo
   hub.publish(1, 13, "stream");    // not latched
   hub.unlatch(1, k2);
   auto c = hub.connect(16, nullptr);
-  REQUIRE_FALSE(hub.subscribe(c, 7, 1));
+  REQUIRE(hub.subscribe(c, 7, 1).ok());
   const auto got = c->take();
   REQUIRE(got.size() == 1);
   CHECK(payload_of(*got[0]) == "map");
-  CHECK(hub.subscribe(c, 7, 2) == std::optional<std::string>("subscribe: subscription id 7 is in use"));
-  CHECK(hub.subscribe(c, 8, 9) == std::optional<std::string>("subscribe: no channel 9"));
+  CHECK(error_text(hub.subscribe(c, 7, 2)) == "subscribe: subscription id 7 is in use");
+  CHECK(error_text(hub.subscribe(c, 8, 9)) == "subscribe: no channel 9");
+  CHECK(hub.subscribe(c, 8, 9).error().kind == ErrorKind::not_found);
 }
 
 TEST_CASE("a client's queue is bounded: its oldest frames are dropped and counted, other clients get all", "[bridge]") {
@@ -35,8 +37,8 @@ TEST_CASE("a client's queue is bounded: its oldest frames are dropped and counte
   int notified = 0;
   auto slow = hub.connect(4, [&] { ++notified; });
   auto fast = hub.connect(1000, nullptr);
-  REQUIRE_FALSE(hub.subscribe(slow, 1, 2));
-  REQUIRE_FALSE(hub.subscribe(fast, 1, 2));
+  REQUIRE(hub.subscribe(slow, 1, 2).ok());
+  REQUIRE(hub.subscribe(fast, 1, 2).ok());
   for (int i = 0; i < 10; ++i) hub.publish(2, static_cast<std::uint64_t>(i), std::to_string(i));
   CHECK(notified == 1);  // once until it takes
   const auto s = slow->take();
@@ -54,7 +56,7 @@ TEST_CASE("a client's queue is bounded: its oldest frames are dropped and counte
 TEST_CASE("publishing from one thread while another subscribes and takes loses nothing a big queue holds", "[bridge]") {
   Hub hub(two_channels());
   auto c = hub.connect(100000, nullptr);
-  REQUIRE_FALSE(hub.subscribe(c, 1, 1));
+  REQUIRE(hub.subscribe(c, 1, 1).ok());
   std::thread pub([&] {
     for (int i = 0; i < 5000; ++i) hub.publish(1, static_cast<std::uint64_t>(i), "x");
   });

@@ -100,15 +100,16 @@ BridgeService::BridgeService(const BridgeOptions& o) : o_(o) {
 
 BridgeService::~BridgeService() { (void)stop(); }
 
-std::optional<std::string> BridgeService::stop() {
+Result<void> BridgeService::stop() {
   if (!stop_.exchange(true)) {
     tap_->wake();
     if (thread_.joinable()) thread_.join();
     if (recording_) {
-      if (auto r = recording_->close(); !r) record_error_ = r.error().to_string();
+      if (auto r = recording_->close(); !r) record_error_ = r.error();
     }
   }
-  return record_error_;
+  if (record_error_) return *record_error_;
+  return {};
 }
 
 BridgeCounters BridgeService::counters() const {

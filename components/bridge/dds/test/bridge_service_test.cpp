@@ -45,7 +45,7 @@ std::vector<nlohmann::json> payloads(bridge::Client& c) {
 // A bridge on its own domain with a client subscribed to its pop-ups' channel from the start.
 struct ThreatScene {
   explicit ThreatScene(int domain_id) : domain(domain_id, dds::loopback_config_xml()), svc(options(domain_id)) {
-    REQUIRE_FALSE(svc.hub().subscribe(early, 1, channel));
+    REQUIRE(svc.hub().subscribe(early, 1, channel).ok());
   }
   static bridge::BridgeOptions options(int domain_id) {
     bridge::BridgeOptions o;
@@ -55,7 +55,7 @@ struct ThreatScene {
   // A client subscribing now: what it is handed is what the bridge latched.
   std::shared_ptr<bridge::Client> late() {
     auto c = svc.hub().connect(1000, nullptr);
-    REQUIRE_FALSE(svc.hub().subscribe(c, 1, channel));
+    REQUIRE(svc.hub().subscribe(c, 1, channel).ok());
     return c;
   }
   dds::Domain domain;
@@ -84,7 +84,7 @@ TEST_CASE("the bridge rejects a VehicleState with NaN, naming it, and draws the 
   bridge::BridgeService svc(o);
   auto& hub = svc.hub();
   auto client = hub.connect(1000, nullptr);
-  REQUIRE_FALSE(hub.subscribe(client, 1, *hub.channel_id("/tf")));
+  REQUIRE(hub.subscribe(client, 1, *hub.channel_id("/tf")).ok());
 
   dds::Participant p(domain.id());
   dds::Topic<hexnav_msg_VehicleState> t(p, dds::profile::vehicle_state());
@@ -109,7 +109,7 @@ TEST_CASE("the bridge rejects a VehicleState with NaN, naming it, and draws the 
   CHECK(tf[0]["child_frame_id"] == "vehicle_3");
   CHECK(tf[0]["translation"]["x"] == 5.0);
   CHECK(tf[0]["timestamp"]["nsec"] == 100000000);
-  svc.stop();
+  REQUIRE(svc.stop().ok());
 }
 
 TEST_CASE("a disposed pop-up is deleted from the scene and no longer latched for a late subscriber", "[bridge][dds]") {
@@ -134,7 +134,7 @@ TEST_CASE("a disposed pop-up is deleted from the scene and no longer latched for
   CHECK(seen[1]["deletions"][0]["id"] == "popup/2/7");
   CHECK(seen[1]["entities"].empty());
   CHECK(scene.late()->take().empty());
-  scene.svc.stop();
+  REQUIRE(scene.svc.stop().ok());
 }
 
 TEST_CASE("a pop-up disposed before the tap took it comes as one valid sample of a disposed instance", "[bridge][dds]") {
@@ -166,7 +166,7 @@ TEST_CASE("a valid pop-up sample of an already disposed instance is drawn and de
   CHECK(seen[0]["entities"][0]["id"] == "popup/2/9");
   CHECK(seen[1]["deletions"][0]["id"] == "popup/2/9");
   CHECK(scene.late()->take().empty());
-  scene.svc.stop();
+  REQUIRE(scene.svc.stop().ok());
 }
 
 TEST_CASE("a VehicleState sent again by lockstep's hand-over (same vehicle, same seq) is one state", "[bridge][dds]") {
@@ -200,7 +200,7 @@ TEST_CASE("a mission with a geodetic origin: each pose is also a foxglove.Locati
   bridge::BridgeService svc(o);
   auto& hub = svc.hub();
   auto client = hub.connect(1000, nullptr);
-  REQUIRE_FALSE(hub.subscribe(client, 1, *hub.channel_id("/hexnav/location")));
+  REQUIRE(hub.subscribe(client, 1, *hub.channel_id("/hexnav/location")).ok());
 
   dds::Participant p(domain.id());
   dds::Topic<hexnav_msg_VehicleState> t(p, dds::profile::vehicle_state());
@@ -223,6 +223,6 @@ TEST_CASE("a mission with a geodetic origin: each pose is also a foxglove.Locati
   CHECK(fixes[0]["latitude"].get<double>() > 47.3977);  // 800 m north of the origin
   CHECK(fixes[0]["altitude"].get<double>() == Approx(488.0 + GeoOrigin::kDefaultFlightAltM));
   CHECK(fixes[0]["timestamp"]["nsec"] == 200000000);
-  svc.stop();
+  REQUIRE(svc.stop().ok());
   std::filesystem::remove_all(dir);
 }

@@ -54,7 +54,7 @@ Executive::Executive(const Map& map, const ExecutiveConfig& config)
       field_(map, config.popup_capacity),
       idwa_(config.idwa, config.limits),
       state_limits_(StateLimits::from(config.limits, map.grid())) {
-  assert(!config.validate());
+  assert(config.validate().ok());
   path_.resize(static_cast<std::size_t>(config_.max_key_nodes));
   popups_.resize(static_cast<std::size_t>(config_.popup_capacity));
 }
@@ -84,19 +84,20 @@ RunCounters Executive::run_counters() const {
   return r;
 }
 
-bool Executive::set_path(std::span<const Vec2> key_nodes_m, const char** why) {
+Result<void, StaticError> Executive::set_path(std::span<const Vec2> key_nodes_m) {
   const char* problem = nullptr;
+  ErrorKind kind = ErrorKind::invalid_argument;
   if (key_nodes_m.empty()) {
     problem = "the path has no key nodes";
   } else if (key_nodes_m.size() > path_.size()) {
     problem = "the path has more key nodes than max_key_nodes";
+    kind = ErrorKind::out_of_range;
   } else if (!std::all_of(key_nodes_m.begin(), key_nodes_m.end(), finite)) {
     problem = "a key node is not finite";
   }
   if (problem != nullptr) {
     ++counters_.rejected_paths;
-    if (why != nullptr) *why = problem;
-    return false;
+    return StaticError{kind, problem};
   }
   std::copy(key_nodes_m.begin(), key_nodes_m.end(), path_.begin());
   path_len_ = static_cast<int>(key_nodes_m.size());
@@ -110,7 +111,7 @@ bool Executive::set_path(std::span<const Vec2> key_nodes_m, const char** why) {
   awaiting_path_ = false;
   if (dead_end() || reason_ == Reason::replan_pending) reason_ = Reason::none;
   subpath_started_ = false;
-  return true;
+  return {};
 }
 
 void Executive::path_unavailable() {
@@ -124,10 +125,12 @@ void Executive::continue_numbering(std::uint32_t plan_id) {
   replans_ = std::max(replans_, static_cast<int>(std::min<std::uint32_t>(request_.id, static_cast<std::uint32_t>(config_.max_replans))));
 }
 
-const char* Executive::command(FlightCommandKind kind, Vec2 goal_m) {
+Result<void, StaticError> Executive::command(FlightCommandKind kind, Vec2 goal_m) {
   const char* why = nullptr;
+  ErrorKind why_kind = ErrorKind::invalid_argument;
   if (mode_ == Mode::arrived || mode_ == Mode::aborted || abort_commanded_) {
     why = "the flight has ended";
+    why_kind = ErrorKind::precondition;
   } else {
     switch (kind) {
       case FlightCommandKind::abort: abort_commanded_ = true; break;
@@ -144,10 +147,12 @@ const char* Executive::command(FlightCommandKind kind, Vec2 goal_m) {
           why = "goal_m is not finite";
         } else if (!c) {
           why = "goal_m is off the map";
+          why_kind = ErrorKind::out_of_range;
         } else if (!map_.is_free(*c)) {
           why = "goal_m is in an obstacle cell";
         } else if (path_len_ == 0) {
           why = "no path flown yet (no mission under way)";
+          why_kind = ErrorKind::precondition;
         } else {
           pending_goal_ = true;
           goal_m_ = goal_m;
@@ -160,10 +165,10 @@ const char* Executive::command(FlightCommandKind kind, Vec2 goal_m) {
   }
   if (why != nullptr) {
     ++counters_.commands_rejected;
-  } else {
-    ++counters_.commands_accepted;
+    return StaticError{why_kind, why};
   }
-  return why;
+  ++counters_.commands_accepted;
+  return {};
 }
 
 bool Executive::report_popup(std::int32_t id, Vec2 center_m, double radius_m) {

@@ -32,20 +32,20 @@ const params::Table<ExecutiveConfig>& executive_params() {
     t.add("popup_capacity", "", &C::popup_capacity, Range::closed(1, 4096), "ours",
           "pop-ups known at once (`hexnav fly` raises it to the scenario's pop-up count, the DDS service to 64)")
         .internal();
-    t.rule([](const C& c) -> std::optional<std::string> {
-      if (c.state_timeout_s < c.idwa.control_period_s) return "state_timeout_s: must be at least control_period_s";
+    t.rule([](const C& c) -> Result<void> {
+      if (c.state_timeout_s < c.idwa.control_period_s) return Error{"state_timeout_s", "must be at least control_period_s"};
       // The window's samples are preallocated: keep their number sane.
       const double nv = (c.limits.accel_mps2 + c.limits.decel_mps2) * c.idwa.control_period_s / c.idwa.speed_resolution_mps + 2;
       const double nw = 2.0 * c.limits.alpha_max_radps2 * c.idwa.control_period_s / c.idwa.omega_resolution_radps + 2;
-      if (nv * nw > 20000) return "speed_resolution_mps: with omega_resolution_degps, the window would hold more than 20000 candidates";
-      return std::nullopt;
+      if (nv * nw > 20000) return Error{"speed_resolution_mps", "with omega_resolution_degps, the window would hold more than 20000 candidates"};
+      return {};
     });
     return t;
   }();
   return table;
 }
 
-std::optional<std::string> ExecutiveConfig::validate() const { return executive_params().validate(*this); }
+Result<void> ExecutiveConfig::validate() const { return executive_params().validate(*this); }
 
 Result<ExecutiveConfig> ExecutiveConfig::from_overrides(const std::vector<UavOverride>& overrides, std::string_view source) {
   return executive_params().apply(overrides, source);

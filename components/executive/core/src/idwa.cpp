@@ -68,18 +68,18 @@ const params::Table<IdwaConfig>& idwa_params() {
     t.add("braking_limit", "", &C::braking_limit, Range{}, "paper eq. 14-15", "reject candidates that cannot brake within their clearance (off: plain DWA)");
     t.add("heading_to_goal", "", &C::heading_to_goal, Range{}, "paper section 4 (classic DWA)",
           "eq. 16 heading aims at the final goal, not the next key node (on: classic DWA)");
-    t.rule([](const C& c) -> std::optional<std::string> {
-      if (c.heading_weight + c.clearance_weight + c.speed_weight <= 0) return "heading_weight: the three weights must not all be 0";
-      if (c.clearance_cap_m <= c.safety_radius_m) return "clearance_cap_m: must be above safety_radius_m";
-      if (c.sweep_steps > c.predict_steps) return "sweep_steps: must not exceed predict_steps";
-      return std::nullopt;
+    t.rule([](const C& c) -> Result<void> {
+      if (c.heading_weight + c.clearance_weight + c.speed_weight <= 0) return Error{"heading_weight", "the three weights must not all be 0"};
+      if (c.clearance_cap_m <= c.safety_radius_m) return Error{"clearance_cap_m", "must be above safety_radius_m"};
+      if (c.sweep_steps > c.predict_steps) return Error{"sweep_steps", "must not exceed predict_steps"};
+      return {};
     });
     return t;
   }();
   return table;
 }
 
-std::optional<std::string> IdwaConfig::validate() const { return idwa_params().validate(*this); }
+Result<void> IdwaConfig::validate() const { return idwa_params().validate(*this); }
 
 IdwaCounters& IdwaCounters::operator+=(const IdwaCounters& o) {
   cycles += o.cycles;
@@ -95,7 +95,7 @@ IdwaCounters& IdwaCounters::operator+=(const IdwaCounters& o) {
 }
 
 Idwa::Idwa(const IdwaConfig& config, const VehicleLimits& limits) : config_(config), limits_(limits) {
-  assert(!config.validate() && !limits.validate());
+  assert(config.validate().ok() && limits.validate().ok());
   const double tc = config_.control_period_s;
   // The widest window: a full period of braking plus one of acceleration, +-alpha*tc in omega.
   const int nv = static_cast<int>(std::floor((limits_.accel_mps2 + limits_.decel_mps2) * tc / config_.speed_resolution_mps)) + 2;

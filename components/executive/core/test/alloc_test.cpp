@@ -27,7 +27,7 @@ TEST_CASE("A steady-state executive cycle makes no heap allocation", "[executive
   Executive e(map, cfg);
   const Grid& g = map.grid();
   const std::vector<Vec2> path{g.center({1, 1}), g.center({1, 20}), g.center({25, 20})};
-  REQUIRE(e.set_path(path));
+  REQUIRE(e.set_path(path).ok());
   // Ten pop-ups; the first two sit beside the first leg, close enough to steer around.
   REQUIRE(e.report_popup(0, g.center({1, 8}) + Vec2{0, 650}, 400.0));
   REQUIRE(e.report_popup(1, g.center({1, 14}) + Vec2{0, -600}, 350.0));
@@ -95,7 +95,7 @@ TEST_CASE("An executive cycle with 31 other vehicles makes no heap allocation", 
   e.set_fleet(1, 150.0);
   const Grid& g = map.grid();
   const std::vector<Vec2> path{g.center({1, 1}), g.center({1, 20}), g.center({25, 20})};
-  REQUIRE(e.set_path(path));
+  REQUIRE(e.set_path(path).ok());
   VehicleModel vehicle(cfg.limits, {g.center({1, 1}), 0.0, 0.0, 0.0});
   // 31 others plus one beyond the capacity (dropped) and the vehicle itself.
   std::vector<OtherVehicle> sky;
@@ -127,4 +127,36 @@ TEST_CASE("An executive cycle with 31 other vehicles makes no heap allocation", 
   CHECK(allocations.mallocs == 0);
   CHECK(e.idwa().moving_disks().size() == 31);
   CHECK(separation_rejections > 0);
+}
+
+// The error style of the loop (common/result.hpp: a StaticError holds a static message): a
+// refused path or command, and an accepted one, allocate nothing either.
+TEST_CASE("Refused and accepted paths and commands make no heap allocation", "[executive][alloc]") {
+  const Map map = cluttered();
+  ExecutiveConfig cfg;
+  Executive e(map, cfg);
+  const Grid& g = map.grid();
+  const std::vector<Vec2> path{g.center({1, 1}), g.center({1, 20}), g.center({25, 20})};
+  const std::vector<Vec2> empty;
+  const std::vector<Vec2> too_long(static_cast<std::size_t>(cfg.max_key_nodes) + 1, g.center({1, 1}));
+  int refused = 0;
+  int accepted = 0;
+  const auto allocations = hexnav::test::count_allocations([&] {
+    refused += e.command(FlightCommandKind::new_goal, g.center({25, 20})).ok() ? 0 : 1;  // no path yet
+    refused += e.set_path(empty).ok() ? 0 : 1;
+    const Result<void, StaticError> long_path = e.set_path(too_long);
+    refused += long_path.ok() ? 0 : 1;
+    if (!long_path.ok() && long_path.error().kind == ErrorKind::out_of_range) ++refused;
+    accepted += e.set_path(path).ok() ? 1 : 0;
+    refused += e.command(FlightCommandKind::new_goal, {-1e9, 0.0}).ok() ? 0 : 1;  // off the map
+    accepted += e.command(FlightCommandKind::hold).ok() ? 1 : 0;
+    accepted += e.command(FlightCommandKind::abort).ok() ? 1 : 0;
+    refused += e.command(FlightCommandKind::resume).ok() ? 0 : 1;  // the flight has ended
+  });
+  CHECK(allocations.news == 0);
+  CHECK(allocations.mallocs == 0);
+  CHECK(refused == 6);
+  CHECK(accepted == 3);
+  CHECK(e.counters().rejected_paths == 2);
+  CHECK(e.counters().commands_rejected == 3);
 }

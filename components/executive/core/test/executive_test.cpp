@@ -36,7 +36,7 @@ TEST_CASE("Mode table: idle until a path, then following", "[executive]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
   CHECK(e.step(at(0.0, w.path[0])).mode == Mode::idle);
-  REQUIRE(e.set_path(w.path));
+  REQUIRE(e.set_path(w.path).ok());
   const ExecutiveOutput& o = e.step(at(0.1, w.path[0]));
   CHECK(o.mode == Mode::following);
   CHECK(o.key_node == 1);  // key node 0 is where the vehicle is
@@ -51,8 +51,8 @@ TEST_CASE("idwa.heading_to_goal steers IDWA's heading at the path's last node, t
   classic.idwa.heading_to_goal = true;
   Executive idwa(w.map, ExecutiveConfig{});
   Executive dwa(w.map, classic);
-  REQUIRE(idwa.set_path(w.path));
-  REQUIRE(dwa.set_path(w.path));
+  REQUIRE(idwa.set_path(w.path).ok());
+  REQUIRE(dwa.set_path(w.path).ok());
   const ExecutiveOutput i = idwa.step(at(0.1, w.path[0]));
   const ExecutiveOutput d = dwa.step(at(0.1, w.path[0]));
   REQUIRE(i.mode == Mode::following);
@@ -68,7 +68,7 @@ TEST_CASE("idwa.heading_to_goal steers IDWA's heading at the path's last node, t
 TEST_CASE("Mode table: stale state holds and brakes, fresh state resumes", "[executive]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   const ExecutiveOutput& first = e.step(at(0.0, w.path[0], 0.0, 30.0));
   const double v0 = first.command.v_mps;
   ExecutiveInputs stale = at(1.0, w.path[0]);
@@ -88,7 +88,7 @@ TEST_CASE("Mode table: stale state holds and brakes, fresh state resumes", "[exe
 TEST_CASE("Mode table: invalid state (NaN, out of range, from the future) holds and is counted", "[executive]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   e.step(at(0.0, w.path[0]));
   ExecutiveInputs nan = at(0.1, w.path[0]);
   nan.state.heading_rad = std::nan("");
@@ -108,7 +108,7 @@ TEST_CASE("Key nodes are switched inside the acceptance radius, the goal ends in
   World w;
   ExecutiveConfig cfg;
   Executive e(w.map, cfg);
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   CHECK(e.step(at(0.0, w.path[0])).subpath == 0);
   // Just outside, then inside the acceptance radius of key node 1.
   CHECK(e.step(at(0.1, w.path[1] - Vec2{cfg.acceptance_radius_m + 5, 0})).key_node == 1);
@@ -130,7 +130,7 @@ TEST_CASE("Key nodes are switched inside the acceptance radius, the goal ends in
 TEST_CASE("Mode table: abort is terminal", "[executive]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   e.step(at(0.0, w.path[0]));
   ExecutiveInputs in = at(0.1, w.path[0]);
   in.abort = true;
@@ -141,7 +141,7 @@ TEST_CASE("Mode table: abort is terminal", "[executive]") {
 TEST_CASE("A pop-up on the next key node asks for a new path and holds until it comes", "[executive]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   e.step(at(0.0, w.path[0]));
   REQUIRE(e.report_popup(7, w.path[1] + Vec2{100, 0}, 600.0));
   const ExecutiveOutput& o = e.step(at(0.1, w.path[0]));
@@ -156,7 +156,7 @@ TEST_CASE("A pop-up on the next key node asks for a new path and holds until it 
   CHECK(e.replans() == 1);
   // The new path avoids the pop-up.
   const std::vector<Vec2> detour{w.path[0], w.map.grid().center({6, 2}), w.path[2]};
-  REQUIRE(e.set_path(detour));
+  REQUIRE(e.set_path(detour).ok());
   const ExecutiveOutput& r = e.step(at(0.3, w.path[0]));
   CHECK(r.mode == Mode::following);
   CHECK(r.local_goal_m == detour[1]);
@@ -167,7 +167,7 @@ TEST_CASE("No path from the planner holds with a reason, the replan limit does t
   ExecutiveConfig cfg;
   cfg.max_replans = 1;
   Executive e(w.map, cfg);
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   e.report_popup(1, w.path[1], 500.0);
   CHECK(e.step(at(0.0, w.path[0])).replan_requested);
   e.path_unavailable();
@@ -175,7 +175,7 @@ TEST_CASE("No path from the planner holds with a reason, the replan limit does t
   CHECK(o.mode == Mode::holding);
   CHECK(o.reason == Reason::no_path);
   // An operator's new path that still ends on a covered node: the limit is reached.
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   const ExecutiveOutput& l = e.step(at(0.2, w.path[0]));
   CHECK(l.mode == Mode::holding);
   CHECK(l.reason == Reason::replan_limit);
@@ -187,7 +187,7 @@ TEST_CASE("A sub-path without progress for block_timeout_s asks for a new path",
   ExecutiveConfig cfg;
   cfg.block_timeout_s = 5.0;
   Executive e(w.map, cfg);
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   double t = 0.0;
   // The vehicle "circles" at the same place: no approach to key node 1.
   for (; t < 5.0; t += 0.1) REQUIRE_FALSE(e.step(at(t, w.path[0])).replan_requested);
@@ -201,7 +201,7 @@ TEST_CASE("Mode avoiding while a known pop-up is within avoid_range_m", "[execut
   World w;
   ExecutiveConfig cfg;
   Executive e(w.map, cfg);
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   const Vec2 p = w.path[0] + Vec2{500, 0};
   CHECK(e.step(at(0.0, p)).mode == Mode::following);
   e.report_popup(3, p + Vec2{0, 900}, 400.0);  // edge 500 m away < 600 m
@@ -227,12 +227,14 @@ TEST_CASE("Bad threat reports and paths are rejected and counted", "[executive]"
   CHECK(e.known_popups().size() == 2);
   CHECK(e.known_popups()[1].radius_m == 200.0);
   CHECK(e.counters().rejected_threats == 5);
-  const char* why = nullptr;
-  CHECK_FALSE(e.set_path({}, &why));
-  CHECK(std::string(why) == "the path has no key nodes");
+  const Result<void, StaticError> empty = e.set_path({});
+  REQUIRE_FALSE(empty.ok());
+  CHECK(std::string(empty.error().what) == "the path has no key nodes");
   const std::vector<Vec2> bad{{0, 0}, {std::nan(""), 1}};
-  CHECK_FALSE(e.set_path(bad, &why));
-  CHECK(std::string(why) == "a key node is not finite");
+  const Result<void, StaticError> nan = e.set_path(bad);
+  REQUIRE_FALSE(nan.ok());
+  CHECK(std::string(nan.error().what) == "a key node is not finite");
+  CHECK(nan.error().kind == ErrorKind::invalid_argument);
   CHECK(e.counters().rejected_paths == 2);
 }
 
@@ -267,7 +269,7 @@ TEST_CASE("A vehicle that moves less than stall_speed_mps x stall_timeout_s asks
   World w;
   ExecutiveConfig cfg;
   Executive e(w.map, cfg);
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   double t = 0.0;
   // Creeping toward the key node at 0.5 m/s: the progress monitor would wait 60 s, but 5 m in
   // 10 s says IDWA is stuck.
@@ -282,7 +284,7 @@ TEST_CASE("A vehicle that moves less than stall_speed_mps x stall_timeout_s asks
   CHECK(e.replan_request().reason == Reason::subpath_blocked);
   // Moving at a few m/s never trips it, even without getting closer to the key node.
   Executive f(w.map, cfg);
-  f.set_path(w.path);
+  REQUIRE(f.set_path(w.path).ok());
   Vec2 q = w.path[0];
   for (t = 0.0; t < 2 * cfg.stall_timeout_s; t += 0.1) {
     REQUIRE_FALSE(f.step(at(t, q, 0.0, 3.0)).replan_requested);
@@ -295,7 +297,7 @@ TEST_CASE("Time without a vehicle state does not count as time without progress"
   ExecutiveConfig cfg;
   cfg.block_timeout_s = 5.0;
   Executive e(w.map, cfg);
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   e.step(at(0.0, w.path[0]));
   ExecutiveInputs none;
   for (double t = 0.1; t < 20.0; t += 0.1) {
@@ -310,8 +312,8 @@ TEST_CASE("Time without a vehicle state does not count as time without progress"
 TEST_CASE("ExecutiveConfig rejects a sampling that would make the window huge", "[executive]") {
   ExecutiveConfig c;
   c.idwa.omega_resolution_radps = 1e-9;
-  REQUIRE(c.validate());
-  CHECK(c.validate()->find("20000 candidates") != std::string::npos);
+  REQUIRE_FALSE(c.validate().ok());
+  CHECK(error_text(c.validate()).find("20000 candidates") != std::string::npos);
   const auto r = ExecutiveConfig::from_overrides({{"omega_resolution_degps", 1e-7, 4}}, "s.yaml");
   REQUIRE_FALSE(r.ok());
   CHECK(r.error().what.find("20000") != std::string::npos);
@@ -320,7 +322,7 @@ TEST_CASE("ExecutiveConfig rejects a sampling that would make the window huge", 
 TEST_CASE("A run of executives: continue_run carries the counters on, each executive's own start at zero", "[executive]") {
   World w;
   Executive first(w.map, ExecutiveConfig{});
-  REQUIRE(first.set_path(w.path));
+  REQUIRE(first.set_path(w.path).ok());
   first.step(at(0.0, w.path[0]));
   ExecutiveInputs stale = at(1.0, w.path[0]);
   stale.state_stamp_s = 0.0;

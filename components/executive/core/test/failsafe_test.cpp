@@ -42,7 +42,7 @@ TEST_CASE("An unanswered replan request is asked again replan_retries times, the
   cfg.replan_timeout_s = 5.0;
   cfg.replan_retries = 2;
   Executive e(w.map, cfg);
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   e.step(at(0.0, w.path[0]));
   REQUIRE(e.report_popup(7, w.path[1], 600.0));
   REQUIRE(e.step(at(0.1, w.path[0])).replan_requested);
@@ -72,7 +72,7 @@ TEST_CASE("An unanswered replan request is asked again replan_retries times, the
   CHECK(e.step(at(100.0, moved)).reason == Reason::replan_unanswered);
   // A late answer still flies.
   const std::vector<Vec2> detour{moved, w.map.grid().center({6, 2}), w.path[2]};
-  REQUIRE(e.set_path(detour));
+  REQUIRE(e.set_path(detour).ok());
   const ExecutiveOutput& f = e.step(at(100.1, moved));
   CHECK(f.mode == Mode::following);
   CHECK(f.local_goal_m == detour[1]);
@@ -84,12 +84,12 @@ TEST_CASE("RESUME after replan_unanswered asks again with a fresh set of retries
   cfg.replan_timeout_s = 1.0;
   cfg.replan_retries = 0;
   Executive e(w.map, cfg);
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   e.step(at(0.0, w.path[0]));
   e.report_popup(7, w.path[1], 600.0);
   REQUIRE(e.step(at(0.1, w.path[0])).replan_requested);
   CHECK(e.step(at(1.2, w.path[0])).reason == Reason::replan_unanswered);
-  CHECK(e.command(FlightCommandKind::resume) == nullptr);
+  CHECK(e.command(FlightCommandKind::resume).ok());
   const ExecutiveOutput& o = e.step(at(1.3, w.path[0]));
   CHECK(o.replan_requested);
   CHECK(o.reason == Reason::replan_pending);
@@ -109,7 +109,7 @@ TEST_CASE("resume_key_node: the next key node along the path from where the vehi
 TEST_CASE("An executive that starts during a mission resumes at the next unflown key node", "[executive][failsafe]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
-  REQUIRE(e.set_path(w.path));
+  REQUIRE(e.set_path(w.path).ok());
   // The vehicle is on the second leg (a restart): key node 2, not 1, and the sub-paths before count.
   const Vec2 mid = (w.path[1] + w.path[2]) * 0.5;
   const ExecutiveOutput& o = e.step(at(300.0, mid));
@@ -119,7 +119,7 @@ TEST_CASE("An executive that starts during a mission resumes at the next unflown
   CHECK(o.subpath == 1);
   // Later paths (replans) start where the vehicle is: key node 1.
   const std::vector<Vec2> replan{mid, w.map.grid().center({7, 3}), w.path[2]};
-  REQUIRE(e.set_path(replan));
+  REQUIRE(e.set_path(replan).ok());
   CHECK(e.step(at(300.1, mid)).key_node == 1);
 }
 
@@ -128,7 +128,7 @@ TEST_CASE("A restarted executive numbers its requests above the plan it flies", 
   ExecutiveConfig cfg;
   cfg.max_replans = 4;
   Executive e(w.map, cfg);
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   e.continue_numbering(4);  // plan 4 answered request 3
   e.step(at(0.0, w.path[0]));
   e.report_popup(7, w.path[1], 600.0);
@@ -142,22 +142,22 @@ TEST_CASE("A restarted executive numbers its requests above the plan it flies", 
 TEST_CASE("Ground-station HOLD holds in place until RESUME, ABORT ends the flight", "[executive][failsafe]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   CHECK(e.step(at(0.0, w.path[0])).mode == Mode::following);
-  CHECK(e.command(FlightCommandKind::hold) == nullptr);
+  CHECK(e.command(FlightCommandKind::hold).ok());
   const ExecutiveOutput& h = e.step(at(0.1, w.path[0]));
   CHECK(h.mode == Mode::holding);
   CHECK(h.reason == Reason::hold_commanded);
   // A long hold is not a blocked sub-path: no replan.
   for (int i = 2; i < 1000; ++i) REQUIRE_FALSE(e.step(at(0.1 * i, w.path[0])).replan_requested);
   CHECK(e.step(at(100.0, w.path[0])).reason == Reason::hold_commanded);
-  CHECK(e.command(FlightCommandKind::resume) == nullptr);
+  CHECK(e.command(FlightCommandKind::resume).ok());
   CHECK(e.step(at(100.1, w.path[0])).mode == Mode::following);
-  CHECK(e.command(FlightCommandKind::abort) == nullptr);
+  CHECK(e.command(FlightCommandKind::abort).ok());
   CHECK(e.step(at(100.2, w.path[0])).mode == Mode::aborted);
   CHECK(e.last().reason == Reason::abort_requested);
   // The flight has ended: every command is refused.
-  CHECK(std::strcmp(e.command(FlightCommandKind::resume), "the flight has ended") == 0);
+  CHECK(std::string_view(e.command(FlightCommandKind::resume).error().what) == "the flight has ended");
   CHECK(e.counters().commands_accepted == 3);
   CHECK(e.counters().commands_rejected == 1);
 }
@@ -165,7 +165,7 @@ TEST_CASE("Ground-station HOLD holds in place until RESUME, ABORT ends the fligh
 TEST_CASE("threats_unknown (a threat the caller's table could not keep) holds in place until it clears, with no replan", "[executive][failsafe][security]") {
   World w;
   Executive e(w.map, ExecutiveConfig{});
-  e.set_path(w.path);
+  REQUIRE(e.set_path(w.path).ok());
   CHECK(e.step(at(0.0, w.path[0])).mode == Mode::following);
   ExecutiveInputs in = at(0.1, w.path[0]);
   in.threats_unknown = true;
@@ -182,7 +182,7 @@ TEST_CASE("threats_unknown (a threat the caller's table could not keep) holds in
   // A ground station's RESUME does not end it: only the table can.
   in = at(100.2, w.path[0]);
   in.threats_unknown = true;
-  CHECK(e.command(FlightCommandKind::resume) == nullptr);
+  CHECK(e.command(FlightCommandKind::resume).ok());
   CHECK(e.step(in).reason == Reason::threats_unknown);
 }
 
@@ -191,15 +191,15 @@ TEST_CASE("NEW_GOAL asks for a path to the goal, bad goals are refused with a re
   ExecutiveConfig cfg;
   cfg.max_replans = 0;  // a commanded goal is not a replan of the flight's own
   Executive e(w.map, cfg);
-  CHECK(std::strcmp(e.command(FlightCommandKind::new_goal, w.path[2]), "no path flown yet (no mission under way)") == 0);
-  e.set_path(w.path);
+  CHECK(std::string_view(e.command(FlightCommandKind::new_goal, w.path[2]).error().what) == "no path flown yet (no mission under way)");
+  REQUIRE(e.set_path(w.path).ok());
   e.step(at(0.0, w.path[0]));
-  CHECK(std::strcmp(e.command(FlightCommandKind::new_goal, {std::nan(""), 0.0}), "goal_m is not finite") == 0);
-  CHECK(std::strcmp(e.command(FlightCommandKind::new_goal, {-1e6, 0.0}), "goal_m is off the map") == 0);
-  CHECK(std::strcmp(e.command(FlightCommandKind::new_goal, w.map.grid().center({10, 10})), "goal_m is in an obstacle cell") == 0);
+  CHECK(std::string_view(e.command(FlightCommandKind::new_goal, {std::nan(""), 0.0}).error().what) == "goal_m is not finite");
+  CHECK(std::string_view(e.command(FlightCommandKind::new_goal, {-1e6, 0.0}).error().what) == "goal_m is off the map");
+  CHECK(std::string_view(e.command(FlightCommandKind::new_goal, w.map.grid().center({10, 10})).error().what) == "goal_m is in an obstacle cell");
   CHECK(e.counters().commands_rejected == 4);
   const Vec2 goal = w.map.grid().center({9, 2});
-  CHECK(e.command(FlightCommandKind::new_goal, goal) == nullptr);
+  CHECK(e.command(FlightCommandKind::new_goal, goal).ok());
   const ExecutiveOutput& o = e.step(at(0.1, w.path[0]));
   CHECK(o.replan_requested);
   CHECK(o.reason == Reason::replan_pending);
@@ -207,7 +207,7 @@ TEST_CASE("NEW_GOAL asks for a path to the goal, bad goals are refused with a re
   CHECK(e.replan_request().has_goal);
   CHECK(e.replan_request().goal_m == goal);
   // Its answer ends at the new goal, where the flight arrives.
-  REQUIRE(e.set_path(std::vector<Vec2>{w.path[0], goal}));
+  REQUIRE(e.set_path(std::vector<Vec2>{w.path[0], goal}).ok());
   CHECK(e.step(at(0.2, w.path[0])).local_goal_m == goal);
   CHECK(e.step(at(0.3, goal)).mode == Mode::arrived);
 }

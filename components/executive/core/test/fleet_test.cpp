@@ -118,7 +118,7 @@ TEST_CASE("The executive treats other vehicles as disks of its fleet's separatio
   e.set_fleet(7, 200.0);
   const Grid& g = map.grid();
   const std::vector<Vec2> path{g.center({5, 2}), g.center({5, 20})};
-  REQUIRE(e.set_path(path));
+  REQUIRE(e.set_path(path).ok());
   ExecutiveInputs in;
   in.has_state = true;
   in.now_s = 10.0;
@@ -147,8 +147,8 @@ TEST_CASE("Two executives flying head-on keep the separation and both arrive", "
   b.set_fleet(2, 150.0);
   const Vec2 west = g.center({3, 2});
   const Vec2 east = g.center({3, 20});
-  REQUIRE(a.set_path(std::vector<Vec2>{west, east}));
-  REQUIRE(b.set_path(std::vector<Vec2>{east, west}));
+  REQUIRE(a.set_path(std::vector<Vec2>{west, east}).ok());
+  REQUIRE(b.set_path(std::vector<Vec2>{east, west}).ok());
   VehicleModel va(cfg.limits, {west, 0.0, 0.0, 0.0});
   VehicleModel vb(cfg.limits, {east, kPi, 0.0, 0.0});
   double min_sep = 1e18;
@@ -217,8 +217,8 @@ Duel corridor_duel(const ExecutiveConfig& cfg, unsigned seed, double p_stale, do
   b.set_fleet(2, 150.0);
   std::vector<Vec2> pa{g.center({0, 1}), g.center({2, 2}), g.center({2, 13}), g.center({4, 14})};
   std::vector<Vec2> pb{g.center({0, 14}), g.center({2, 13}), g.center({2, 2}), g.center({4, 1})};
-  REQUIRE(a.set_path(pa));
-  REQUIRE(b.set_path(pb));
+  REQUIRE(a.set_path(pa).ok());
+  REQUIRE(b.set_path(pb).ok());
   const auto bearing = [](Vec2 from, Vec2 to) { return std::atan2(to.y - from.y, to.x - from.x); };
   VehicleModel va(cfg.limits, {pa[0], bearing(pa[0], pa[1]), 0.0, 0.0});
   VehicleModel vb(cfg.limits, {pb[0], bearing(pb[0], pb[1]), 0.0, 0.0});
@@ -229,7 +229,7 @@ Duel corridor_duel(const ExecutiveConfig& cfg, unsigned seed, double p_stale, do
     std::vector<Vec2> rest{here};
     for (std::size_t i = static_cast<std::size_t>(o.key_node); i < path.size(); ++i) rest.push_back(path[i]);
     path = rest;
-    REQUIRE(e.set_path(path));
+    REQUIRE(e.set_path(path).ok());
   };
   Duel d;
   bool a_done = false, b_done = false;

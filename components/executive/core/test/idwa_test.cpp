@@ -31,23 +31,23 @@ TEST_CASE("The paper preset carries the paper's IDWA values", "[idwa]") {
   CHECK(l.omega_max_radps == Approx(deg_to_rad(20.0)));
   CHECK(l.accel_mps2 == 10.0);
   CHECK(l.alpha_max_radps2 == Approx(deg_to_rad(50.0)));
-  CHECK_FALSE(c.validate().has_value());
+  CHECK(c.validate().ok());
 }
 
 TEST_CASE("IdwaConfig::validate names the offending field", "[idwa]") {
   IdwaConfig c;
   c.clearance_cap_m = 50.0;  // below the safety radius
-  REQUIRE(c.validate());
-  CHECK(c.validate()->rfind("clearance_cap_m", 0) == 0);
+  REQUIRE_FALSE(c.validate().ok());
+  CHECK(error_text(c.validate()).rfind("clearance_cap_m", 0) == 0);
   c = {};
   c.predict_steps = 0;
-  CHECK(c.validate()->rfind("predict_steps", 0) == 0);
+  CHECK(error_text(c.validate()).rfind("predict_steps", 0) == 0);
   c = {};
   c.heading_weight = std::nan("");
-  CHECK(c.validate()->rfind("heading_weight", 0) == 0);
+  CHECK(error_text(c.validate()).rfind("heading_weight", 0) == 0);
   c = {};
   c.sweep_steps = 60;
-  CHECK(c.validate()->rfind("sweep_steps", 0) == 0);
+  CHECK(error_text(c.validate()).rfind("sweep_steps", 0) == 0);
 }
 
 TEST_CASE("The dynamic window and every sample stay inside the vehicle limits", "[idwa]") {
@@ -305,7 +305,7 @@ TEST_CASE("heading_to_goal is an IDWA parameter: off by default, 0 or 1 from uav
   const auto on = idwa_params().apply({{"heading_to_goal", 1.0, 3}}, "s.yaml");
   REQUIRE(on);
   CHECK(on->heading_to_goal);
-  CHECK_FALSE(on->validate().has_value());
+  CHECK(on->validate().ok());
   const auto off = idwa_params().apply({{"heading_to_goal", 0.0, 3}}, "s.yaml");
   REQUIRE(off);
   CHECK_FALSE(off->heading_to_goal);

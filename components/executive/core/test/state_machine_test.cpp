@@ -188,12 +188,12 @@ struct Drive {
     if (next == Event::goal_reached) w.path.pop_back();  // key node 1 the last: arrival there
     switch (start) {
       case Mode::idle:
-        if (!pathless) REQUIRE(e.set_path(w.path));
+        if (!pathless) REQUIRE(e.set_path(w.path).ok());
         return;
       case Mode::following:
       case Mode::avoiding:
       case Mode::holding:
-        REQUIRE(e.set_path(w.path));
+        REQUIRE(e.set_path(w.path).ok());
         if (start == Mode::avoiding) REQUIRE(e.report_popup(kNearPopup, w.start + Vec2{0.0, 400.0}, 100.0));
         step(at(t, w.start));
         if (start == Mode::holding) {
@@ -207,11 +207,11 @@ struct Drive {
         }
         return;
       case Mode::arrived:
-        REQUIRE(e.set_path(std::vector<Vec2>{w.start, w.start + Vec2{100.0, 0.0}}));
+        REQUIRE(e.set_path(std::vector<Vec2>{w.start, w.start + Vec2{100.0, 0.0}}).ok());
         step(at(t, w.start));
         return;
       case Mode::aborted:
-        if (!pathless) REQUIRE(e.set_path(w.path));
+        if (!pathless) REQUIRE(e.set_path(w.path).ok());
         ExecutiveInputs abort = at(t, w.start);
         abort.abort = true;  // (an accepted ABORT command would be sensed in every later step)
         step(abort);
@@ -233,7 +233,7 @@ struct Drive {
       case Event::replan_pending: REQUIRE(e.report_popup(kNodePopup, w.path[1], 300.0)); break;
       case Event::dead_end: e.path_unavailable(); break;
       case Event::threats_unknown: in.threats_unknown = true; break;
-      case Event::hold_commanded: REQUIRE(e.command(FlightCommandKind::hold) == nullptr); break;
+      case Event::hold_commanded: REQUIRE(e.command(FlightCommandKind::hold).ok()); break;
       case Event::give_way:
         // A standoff: no approach for longer than give_way_after_s, vehicle 1 ahead within 2 separations.
         in = at(t += 5.0, w.start);

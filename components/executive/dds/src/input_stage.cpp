@@ -192,12 +192,11 @@ void InputStage::apply_path(const hexnav_msg_GlobalPath& m) noexcept {
   switch (res.action) {
     case PathAction::fly: {
       const std::span<const Vec2> nodes = key_nodes(m, current_->key_nodes);
-      const char* why = nullptr;
-      if (!ex.set_path(nodes, &why)) {
+      if (const Result<void, StaticError> set = ex.set_path(nodes); !set.ok()) {
         ++counters_.rejected_paths;
         BadField r;
         r.field = "key_nodes_m";
-        r.what = why;
+        r.what = set.error().what;
         describe_rejection(scratch_error_, m, r);
         set_error(last_path_error_, scratch_error_);
         return;
@@ -354,8 +353,8 @@ void InputStage::offer_command(const hexnav_msg_FlightCommand& m, bool valid_dat
     describe_rejection(scratch_error_, m, res.why);
   } else if (current_ == nullptr) {
     why = "no mission";
-  } else {
-    why = current_->exec->command(res.kind, res.goal_m);
+  } else if (const Result<void, StaticError> taken = current_->exec->command(res.kind, res.goal_m); !taken.ok()) {
+    why = taken.error().what;
   }
   if (why != nullptr) {
     BadField b;

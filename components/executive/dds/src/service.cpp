@@ -77,7 +77,10 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
     : opts_(options),
       stats_(options.window_ticks),
       realtime_(options.speed) {
-  if (auto bad = opts_.validate()) throw std::invalid_argument("executive service options: " + *bad);
+  // A constructor cannot return a Result, and the service is the RAII owner of its DDS entities:
+  // options that do not validate (main checks them first and exits 2) are a caller's bug here.
+  if (const Result<void> ok = opts_.validate(); !ok.ok())
+    throw std::invalid_argument("executive service options: " + ok.error().to_string());
   const bool offer_deadline = opts_.deadline_qos && opts_.loop == LoopKind::realtime;
   dds_ = std::make_unique<Endpoints>(opts_.domain,
                                      offer_deadline ? dds::profile::command_deadline(opts_.command_deadline_s, opts_.speed) : DDS_INFINITY,

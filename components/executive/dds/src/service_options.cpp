@@ -88,6 +88,6 @@ const params::Table<ServiceOptions>& service_params() {
   return table;
 }
 
-std::optional<std::string> ServiceOptions::validate() const { return service_params().validate(*this); }
+Result<void> ServiceOptions::validate() const { return service_params().validate(*this); }
 
 }  // namespace hexnav::executive::adapter

@@ -29,7 +29,7 @@ Result<Built> build(const hexnav_msg_MissionRequest& m) {
     if (!config) return config.error();
     ExecutiveConfig c = *config;
     c.popup_capacity = kMaxThreats;
-    if (auto bad = c.validate()) return Error{dds::describe(m) + ".uav", *bad};
+    if (const Result<void> ok = c.validate(); !ok.ok()) return ok.error().within(dds::describe(m) + ".uav");
     auto mission = std::make_unique<Mission>();
     mission->mission_id = m.mission_id;
     mission->name = scenario->name;

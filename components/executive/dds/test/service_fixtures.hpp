@@ -50,10 +50,10 @@ inline const TestCredentials& test_credentials() {
                              (role / "permissions.p7s").string() + "' -signer '" + pca + "/permissions_ca.pem' -inkey '" + pca +
                              "/permissions_ca_key.pem'" + log;
     REQUIRE(std::system(sign.c_str()) == 0);
-    hexnav::dds::CredentialCheck ck = hexnav::dds::check_credentials(role);
-    INFO(ck.error);
-    REQUIRE(ck.credentials.has_value());
-    t.executive = *ck.credentials;
+    const hexnav::Result<hexnav::dds::Credentials> ck = hexnav::dds::check_credentials(role);
+    INFO(hexnav::error_text(ck));
+    REQUIRE(ck.ok());
+    t.executive = *ck;
     return t;
   }();
   static const struct Remove {

@@ -29,7 +29,7 @@ TEST_CASE("lockstep: every SimClock tick gets one command, equal to a directly d
   Flying f(20);
   const ExecutiveConfig cfg = mission_config();
   Executive ref(f.world.scenario.map, cfg);
-  REQUIRE(ref.set_path(f.world.path));
+  REQUIRE(ref.set_path(f.world.path).ok());
   LockstepSim sim(f.peer, 1, cfg.limits, f.world.start_state());
   const Vec2 popup_center = f.world.scenario.map.grid().center({3, 2});
   int following = 0, avoiding = 0;

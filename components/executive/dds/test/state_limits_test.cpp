@@ -39,7 +39,7 @@ struct CoreVerdict {
 
 CoreVerdict core_verdict(const Map& map, const ExecutiveConfig& cfg, const std::vector<Vec2>& path, const Probe& p) {
   Executive e(map, cfg);
-  REQUIRE(e.set_path(path));
+  REQUIRE(e.set_path(path).ok());
   ExecutiveInputs in;
   in.now_s = 1.0;
   in.has_state = true;
@@ -64,7 +64,7 @@ TEST_CASE("the adapter and the core give a vehicle state at each bound the same 
   ExecutiveConfig cfg;
   cfg.limits.v_max_mps = 40.0;
   cfg.limits.omega_max_radps = deg_to_rad(25.0);
-  REQUIRE_FALSE(cfg.validate());
+  REQUIRE(cfg.validate().ok());
   const Map map(Grid(Layout::hex, 12, 12, 1000.0));
   const Grid& g = map.grid();
   const std::vector<Vec2> path{g.center({2, 1}), g.center({2, 5}), g.center({8, 8})};

@@ -818,16 +818,16 @@ Plan run_colony(Colony& colony, const Bounds& bounds, std::uint64_t seed, int it
 
 namespace {
 
-bool precheck_answer(const Problem& problem, const Bounds& bounds, const std::optional<std::string>& config_error,
+bool precheck_answer(const Problem& problem, const Bounds& bounds, const Result<void>& config,
                      Plan& plan) {
-  if (config_error) {
+  if (!config.ok()) {
     plan.status = Status::invalid_request;
-    plan.message = "config: " + *config_error;
+    plan.message = "config: " + config.error().to_string();
     return true;
   }
-  if (auto bad = check_problem(problem)) {
+  if (const Result<void> ok = check_problem(problem); !ok.ok()) {
     plan.status = Status::invalid_request;
-    plan.message = *bad;
+    plan.message = ok.error().to_string();
     return true;
   }
   if (bounds.max_iterations < 1) {
@@ -853,9 +853,9 @@ bool precheck_answer(const Problem& problem, const Bounds& bounds, const std::op
 
 }  // namespace
 
-bool precheck(const Problem& problem, const Bounds& bounds, const std::optional<std::string>& config_error,
+bool precheck(const Problem& problem, const Bounds& bounds, const Result<void>& config,
               std::chrono::steady_clock::time_point t0, Plan& plan) {
-  if (!precheck_answer(problem, bounds, config_error, plan)) return false;
+  if (!precheck_answer(problem, bounds, config, plan)) return false;
   plan.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return true;
 }

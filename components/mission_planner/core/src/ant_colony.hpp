@@ -307,7 +307,7 @@ inline bool at_optimum(double cost, double optimum) { return cost <= optimum + k
 // Checks shared by both colonies before any work: the problem, the bounds, trivial and
 // unreachable goals. Returns true (and fills plan) when the answer is already known.
 // plan.runtime_ms is measured from t0.
-bool precheck(const Problem& problem, const Bounds& bounds, const std::optional<std::string>& config_error,
+bool precheck(const Problem& problem, const Bounds& bounds, const Result<void>& config,
               std::chrono::steady_clock::time_point t0, Plan& plan);
 
 // Fewest moves between two cells on the grid with no obstacles (hex: cube distance;

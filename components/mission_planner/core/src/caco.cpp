@@ -115,7 +115,7 @@ const params::Table<CacoConfig>& caco_params() {
   return table;
 }
 
-std::optional<std::string> CacoConfig::validate() const { return caco_params().validate(*this); }
+Result<void> CacoConfig::validate() const { return caco_params().validate(*this); }
 
 Plan Caco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t seed, const ProgressFn& progress) const {
   const auto t0 = std::chrono::steady_clock::now();

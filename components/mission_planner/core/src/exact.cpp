@@ -232,9 +232,9 @@ int count_turns(const Grid& grid, std::span<const Cell> cells) {
 Plan plan_exact(const Problem& problem, const Bounds& bounds, ExactObjective objective) {
   const auto t0 = Clock::now();
   Plan plan;
-  if (auto bad = check_problem(problem)) {
+  if (const Result<void> ok = check_problem(problem); !ok.ok()) {
     plan.status = Status::invalid_request;
-    plan.message = *bad;
+    plan.message = ok.error().to_string();
     return plan;
   }
   Status why = Status::ok;

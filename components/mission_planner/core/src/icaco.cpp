@@ -270,7 +270,7 @@ const params::Table<IcacoConfig>& icaco_params() {
   return table;
 }
 
-std::optional<std::string> IcacoConfig::validate() const { return icaco_params().validate(*this); }
+Result<void> IcacoConfig::validate() const { return icaco_params().validate(*this); }
 
 Plan Icaco::plan(const Problem& problem, const Bounds& bounds, std::uint64_t seed, const ProgressFn& progress) const {
   const auto t0 = std::chrono::steady_clock::now();

@@ -24,13 +24,13 @@ TEST_CASE("CacoConfig is Table 1 and validates", "[caco]") {
   CHECK(c.q == 1.0);
   CHECK(c.ants == 50);
   CHECK(c.iterations == 100);
-  CHECK_FALSE(c.validate());
+  CHECK(c.validate().ok());
   CacoConfig bad;
   bad.ants = 0;
-  CHECK_THAT(*bad.validate(), Catch::StartsWith("ants"));
+  CHECK_THAT(error_text(bad.validate()), Catch::StartsWith("ants"));
   bad = CacoConfig{};
   bad.rho = 1.5;
-  CHECK_THAT(*bad.validate(), Catch::StartsWith("rho"));
+  CHECK_THAT(error_text(bad.validate()), Catch::StartsWith("rho"));
   auto w = random_world(Layout::hex, 8, 8, 1, 0.1, 0);
   const Plan p = Caco(bad).plan(w->problem(), {}, 1);
   CHECK(p.status == Status::invalid_request);

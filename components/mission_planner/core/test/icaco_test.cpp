@@ -61,28 +61,28 @@ TEST_CASE("IcacoConfig presets and validation", "[icaco]") {
   CHECK(IcacoConfig::defaults().max_ants == 30);
   CHECK(p.stop_after_stagnant_iterations == 0);  // the paper runs every iteration
   CHECK(IcacoConfig::defaults().stop_after_stagnant_iterations == 30);
-  CHECK_FALSE(p.validate());
-  CHECK_FALSE(IcacoConfig::defaults().validate());
+  CHECK(p.validate().ok());
+  CHECK(IcacoConfig::defaults().validate().ok());
 
   IcacoConfig c;
   c.rho = 0.0;
-  REQUIRE(c.validate());
-  CHECK_THAT(*c.validate(), Catch::StartsWith("rho"));
+  REQUIRE_FALSE(c.validate().ok());
+  CHECK_THAT(error_text(c.validate()), Catch::StartsWith("rho"));
   c = IcacoConfig{};
   c.beta = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THAT(*c.validate(), Catch::StartsWith("beta"));
+  CHECK_THAT(error_text(c.validate()), Catch::StartsWith("beta"));
   c = IcacoConfig{};
   c.ants = -1;
-  CHECK_THAT(*c.validate(), Catch::StartsWith("ants"));
+  CHECK_THAT(error_text(c.validate()), Catch::StartsWith("ants"));
   c = IcacoConfig{};
   c.threads = 0;
-  CHECK_THAT(*c.validate(), Catch::StartsWith("threads"));
+  CHECK_THAT(error_text(c.validate()), Catch::StartsWith("threads"));
   c = IcacoConfig{};
   c.mmas_min_ratio = 1.5;
-  CHECK_THAT(*c.validate(), Catch::StartsWith("mmas_min_ratio"));
+  CHECK_THAT(error_text(c.validate()), Catch::StartsWith("mmas_min_ratio"));
   c = IcacoConfig{};
   c.local_search_depth = 9;
-  CHECK_THAT(*c.validate(), Catch::StartsWith("local_search_depth"));
+  CHECK_THAT(error_text(c.validate()), Catch::StartsWith("local_search_depth"));
 
   auto w = random_world(Layout::hex, 8, 8, 1, 0.1, 1);
   c = IcacoConfig{};

@@ -66,7 +66,7 @@ TEST_CASE("ICACO readings: names, each Table 2 with only the fields it names cha
   CHECK(all.goal_distance_power == 1.0);
   for (const IcacoReading& r : icaco_readings()) {
     INFO(r.name);
-    CHECK_FALSE(r.config.validate());
+    CHECK(r.config.validate().ok());
     CHECK_FALSE(r.reads.empty());
     // Table 2 and no extension in every reading.
     CHECK(r.config.alpha == paper.alpha);
@@ -82,7 +82,7 @@ TEST_CASE("ICACO readings: names, each Table 2 with only the fields it names cha
   CHECK(d.backtrack);
   IcacoConfig bad = paper;
   bad.goal_distance_power = -1.0;
-  CHECK_THAT(*bad.validate(), Catch::StartsWith("goal_distance_power"));
+  CHECK_THAT(error_text(bad.validate()), Catch::StartsWith("goal_distance_power"));
 }
 
 TEST_CASE("ICACO paper-degrees: theta in degrees makes the turn term count, so fewer turns", "[icaco][readings]") {
@@ -136,7 +136,7 @@ TEST_CASE("CACO readings: caco is today's baseline, caco-paper is eq. 7 and Tabl
   CHECK_FALSE(caco_reading("nope"));
   for (const CacoReading& r : caco_readings()) {
     INFO(r.name);
-    CHECK_FALSE(r.config.validate());
+    CHECK(r.config.validate().ok());
   }
 }
 

@@ -84,7 +84,9 @@ Answer plan_guarded(const Mission& m, const Replan* replan, const std::atomic<bo
 }
 
 PlannerServiceOptions validated(PlannerServiceOptions o) {
-  if (auto bad = o.validate()) throw std::invalid_argument("planner service options: " + *bad);
+  // For the constructor, the RAII owner of the service's DDS entities (it cannot return a
+  // Result): options that do not validate (main checks them first and exits 2) are a caller's bug.
+  if (const Result<void> ok = o.validate(); !ok.ok()) throw std::invalid_argument("planner service options: " + ok.error().to_string());
   return o;
 }
 
@@ -117,16 +119,16 @@ const params::Table<PlannerServiceOptions>& planner_service_params() {
           "ICACO's plan flies when its certified gap to the exact optimum is at most this, else the exact fewest-turn path "
           "(1: ICACO's misses are mostly 0.1-1.5 %, about what IDWA's flight changes F by anyway)")
         .flag("--max-gap-pct");
-    t.rule([](const O& o) -> std::optional<std::string> {
-      if (!o.log) return "log: must be set";
-      return std::nullopt;
+    t.rule([](const O& o) -> Result<void> {
+      if (!o.log) return Error{"log", "must be set"};
+      return {};
     });
     return t;
   }();
   return table;
 }
 
-std::optional<std::string> PlannerServiceOptions::validate() const { return planner_service_params().validate(*this); }
+Result<void> PlannerServiceOptions::validate() const { return planner_service_params().validate(*this); }
 
 // The latest replan request of the vehicle's current mission (or of a mission that has not
 // arrived yet), its fields already checked: an error is answered PLAN_REJECTED in its turn.

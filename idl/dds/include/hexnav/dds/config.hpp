@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 
+#include "hexnav/common/result.hpp"
 #include "hexnav/dds/entity.hpp"
 
 namespace hexnav::dds {
@@ -15,17 +16,19 @@ std::string reliability_timing_xml();
 
 // A loopback-only Cyclone configuration (docs/platform.md): interface lo, no multicast,
 // unicast discovery to 127.0.0.1 with automatic participant indices, and
-// reliability_timing_xml(). loss_permille > 0 adds Cyclone's Internal/Test/XmitLossiness:
-// every participant of the domain drops that many per mille of its outgoing packets (tests and
-// benchmarks only; `hexnav mission --loss`). Throws std::invalid_argument outside [0, 1000].
-std::string loopback_config_xml(int max_participants = 32, int loss_permille = 0);
+// reliability_timing_xml().
+std::string loopback_config_xml(int max_participants = 32);
+// The same with Cyclone's Internal/Test/XmitLossiness when loss_permille > 0: every
+// participant of the domain drops that many per mille of its outgoing packets (tests and
+// benchmarks only; `hexnav mission --loss`). An out_of_range Error outside [0, 1000].
+Result<std::string> lossy_loopback_config_xml(int max_participants, int loss_permille);
 
 // Cyclone's Internal/Test/XmitLossiness alone, as a configuration fragment to follow a user's
 // CYCLONEDDS_URI after a comma (Cyclone reads the list in order, a later source's settings over
 // an earlier one's): every participant of the domain drops that many per mille of the packets it
-// sends, whatever else the user's config says (`hexnav mission --loss`). Throws
-// std::invalid_argument outside [0, 1000].
-std::string loss_fragment_xml(int loss_permille);
+// sends, whatever else the user's config says (`hexnav mission --loss`). An out_of_range Error
+// outside [0, 1000].
+Result<std::string> loss_fragment_xml(int loss_permille);
 
 // Opens the DDS domain a service runs in. With CYCLONEDDS_URI set, Cyclone reads it and this
 // returns nothing (participants on `id` use that config). Without it, the domain is created

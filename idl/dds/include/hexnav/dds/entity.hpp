@@ -1,8 +1,10 @@
 #pragma once
 
 // A thin RAII layer over Cyclone DDS's C API (docs/dds.md#the-c-layer). Constructors throw
-// DdsError (set-up happens before any loop runs); the operations a loop calls (write, take,
-// wait) are noexcept and return Cyclone's return codes. Nothing here allocates per call except
+// DdsError: the one exception hexnav's own code keeps below main (docs/architecture.md#errors),
+// because a constructor cannot return a Result and an entity object that exists must own a
+// live handle; set-up happens before any loop runs and each service's main catches it. The
+// operations a loop calls (write, take, wait) are noexcept and return Cyclone's return codes. Nothing here allocates per call except
 // what Cyclone itself does (docs/dds.md#allocation).
 
 #include <dds/dds.h>

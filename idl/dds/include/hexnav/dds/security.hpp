@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "hexnav/common/result.hpp"
+
 namespace hexnav::dds {
 
 // The environment variable every service and `hexnav mission` read when --security is not given.
@@ -26,19 +28,13 @@ struct Credentials {
   std::string not_after;                     // the identity's expiry, e.g. "Dec 18 18:03:11 2027 GMT"
 };
 
-// Either the checked credentials or an error naming the file and the fault (missing,
-// unreadable, readable by others, not PEM, expired, not yet valid, not signed by the CA,
-// revoked, key not the certificate's, bad S/MIME signature, permissions for another subject or
-// expired).
-struct CredentialCheck {
-  std::optional<Credentials> credentials;
-  std::string error;
-};
-
 // Checks the role directory `dir` with OpenSSL: certificates against the CAs (and the CRL),
 // the key against the certificate, governance and permissions against the permissions CA, the
-// permissions' subject and validity against the identity.
-CredentialCheck check_credentials(const std::filesystem::path& dir);
+// permissions' subject and validity against the identity. The checked credentials, or an Error
+// at the file with the fault (missing: not_found; unreadable: io; not PEM or not the document:
+// parse; readable by others, expired, not yet valid, not signed by the CA, revoked, key not the
+// certificate's, bad S/MIME signature, permissions for another subject or expired: security).
+Result<Credentials> check_credentials(const std::filesystem::path& dir);
 
 // Process-wide: every Participant created after this call authenticates with `c` (nullopt:
 // plain participants again). Services call it once in main, before their participants exist.
@@ -61,10 +57,10 @@ bool plain_requested(bool plain_flag);
 // it. Fails closed: with neither a directory nor plain asked for explicitly (--plain,
 // HEXNAV_PLAIN=1) it refuses. `roles`, when not empty, are the subjects' CNs this program may
 // run as (hexnav-executive --vehicle-id 2: "executive-2"; "sim-*": any sim-N); another role's
-// credentials are refused. Returns nothing when the process runs plain or secured as asked, else the message to
-// print before exiting with status 2. `banner` gets "plain ..." or the role and expiry.
-std::optional<std::string> setup_security(const std::string& flag_value, bool plain_flag, std::string* banner,
-                                          const std::vector<std::string>& roles = {});
+// credentials are refused. Returns the banner to log ("plain ..." or the role and expiry) when
+// the process runs plain or secured as asked, else the Error ("security: ...") to print before
+// exiting with status 2.
+Result<std::string> setup_security(const std::string& flag_value, bool plain_flag, const std::vector<std::string>& roles = {});
 
 // Whether `e` (a DdsError of creating an entity) is DDS Security refusing it: the role's
 // permissions do not allow it. Services then exit 2 with security_refusal()'s reason.

@@ -70,8 +70,8 @@ struct SimOptions {
   bool withholds(double t_s) const {
     return withhold_from_s && withhold_to_s && t_s + 1e-9 >= *withhold_from_s && t_s + 1e-9 < *withhold_to_s;
   }
-  // nullopt when usable, else "field: what is wrong" (sim_params().validate()).
-  std::optional<std::string> validate() const;
+  // Ok when usable, else an Error at the field and what is wrong (sim_params()).
+  Result<void> validate() const;
 };
 
 // The simulator's parameter table (common/param_table.hpp): the numeric options' ranges, their

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "hexnav/bridge/protocol.hpp"
+#include "hexnav/common/result.hpp"
 
 namespace hexnav::bridge {
 
@@ -55,10 +56,11 @@ class Hub {
 
   std::shared_ptr<Client> connect(std::size_t capacity, std::function<void()> notify);
   void disconnect(const std::shared_ptr<Client>& c);
-  // Subscribes; the channel's latched messages go to the client at once. An error text for an
-  // unknown channel or a subscription id already in use.
-  std::optional<std::string> subscribe(const std::shared_ptr<Client>& c, std::uint32_t sub_id, std::uint32_t channel);
-  std::optional<std::string> unsubscribe(const std::shared_ptr<Client>& c, std::uint32_t sub_id);
+  // Subscribes; the channel's latched messages go to the client at once. An Error ("subscribe:
+  // ...") for an unknown channel (not_found) or a subscription id already in use.
+  Result<void> subscribe(const std::shared_ptr<Client>& c, std::uint32_t sub_id, std::uint32_t channel);
+  // An Error ("unsubscribe: ...", not_found) for a subscription id the client does not have.
+  Result<void> unsubscribe(const std::shared_ptr<Client>& c, std::uint32_t sub_id);
 
   // A message on `channel` at t_ns to every subscriber. latch_key: also keep it as that key's
   // latest for late subscribers; unlatch_key: forget that key's (a withdrawn threat).

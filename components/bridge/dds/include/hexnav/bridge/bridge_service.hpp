@@ -50,8 +50,8 @@ class BridgeService {
   Hub& hub() { return *hub_; }
   const std::vector<std::string>& skipped() const { return tap_->skipped(); }
   BridgeCounters counters() const;
-  // Stops the DDS thread and closes the recording (its error, if any).
-  std::optional<std::string> stop();
+  // Stops the DDS thread and closes the recording: ok, or the recording's Error.
+  Result<void> stop();
   // Handles one sample as the DDS thread does with what its tap takes. For tests of what a sample
   // DDS seldom delivers does (a valid sample of an already disposed instance); call it only while
   // no sample is flowing on the domain (the DDS thread then calls nothing).
@@ -93,7 +93,7 @@ class BridgeService {
   std::atomic<bool> stop_{false};
   mutable std::mutex counters_m_;
   BridgeCounters counters_;
-  std::optional<std::string> record_error_;
+  std::optional<Error> record_error_;
 };
 
 }  // namespace hexnav::bridge

@@ -50,8 +50,8 @@ struct ExecutiveConfig {
   int max_key_nodes = 4096;            // capacity of the path buffer
   int popup_capacity = 32;             // pop-ups known at once
 
-  // nullopt when usable, else "key: what is wrong".
-  std::optional<std::string> validate() const;
+  // Ok when usable, else an Error at the key and what is wrong (executive_params()).
+  Result<void> validate() const;
   // Applies a scenario's `uav:` overrides (docs/executive.md#parameters lists the names) to the
   // defaults; an unknown name or a bad value is an Error at that FILE:LINE.
   static Result<ExecutiveConfig> from_overrides(const std::vector<UavOverride>& overrides, std::string_view source);
@@ -168,10 +168,10 @@ class Executive {
 
   const ExecutiveConfig& config() const { return config_; }
 
-  // A new global path, as the key nodes to fly (start first). Copied. Rejected (false, counted,
-  // reason in *why when given) when empty, too long or with non-finite points. Resets the
-  // progress monitor and leaves holding-for-a-path.
-  bool set_path(std::span<const Vec2> key_nodes_m, const char** why = nullptr);
+  // A new global path, as the key nodes to fly (start first). Copied. Rejected (a StaticError,
+  // counted) when empty, too long (out_of_range) or with non-finite points. Resets the progress
+  // monitor and leaves holding-for-a-path. Never allocates, also when it rejects.
+  Result<void, StaticError> set_path(std::span<const Vec2> key_nodes_m);
   // The mission planner could not give a new path: hold with Reason::no_path.
   void path_unavailable();
   // A path of a plan that answered request plan_id - 1 was flown (an executive restarted during
@@ -179,12 +179,12 @@ class Executive {
   // made before count toward max_replans.
   void continue_numbering(std::uint32_t plan_id);
 
-  // A ground station's command. nullptr when accepted, else why not (a static string; counted):
-  // the flight has ended, a NEW_GOAL that is not finite, off the map or in an obstacle, no path
-  // yet. ABORT ends the flight at the next step; HOLD holds (Reason::hold_commanded) until RESUME;
+  // A ground station's command. Ok when accepted, else a StaticError saying why not (counted):
+  // the flight has ended or no path yet (precondition), a NEW_GOAL that is not finite, off the
+  // map (out_of_range) or in an obstacle (invalid_argument; these messages start "goal_m "). ABORT ends the flight at the next step; HOLD holds (Reason::hold_commanded) until RESUME;
   // RESUME also asks again after a replan_unanswered hold; NEW_GOAL requests a path to the goal
   // (Reason::new_goal, not counted toward max_replans). Never allocates or throws.
-  const char* command(FlightCommandKind kind, Vec2 goal_m = {});
+  Result<void, StaticError> command(FlightCommandKind kind, Vec2 goal_m = {});
 
   // Threat reports. Rejected (false, counted) with a non-finite centre, a radius outside
   // (0, 1e6] m, or when the capacity is full. Reporting a known id moves/resizes it.

@@ -61,8 +61,8 @@ struct IdwaConfig {
 
   // The paper's values (same as default-constructed; named for the preset tables).
   static IdwaConfig paper() { return {}; }
-  // nullopt when usable, else "key: what is wrong" (idwa_params() holds the rules).
-  std::optional<std::string> validate() const;
+  // Ok when usable, else an Error at the key and what is wrong (idwa_params() holds the rules).
+  Result<void> validate() const;
 };
 
 // IDWA's parameter table (common/param_table.hpp; the executive's table includes it).

@@ -44,7 +44,7 @@ struct CacoConfig {
     c.eta_to_goal = false;
     return c;
   }
-  std::optional<std::string> validate() const;
+  Result<void> validate() const;
 };
 
 // A named CACO baseline (docs/model.md "Readings"): caco (paper(), ours), caco-die (ours,

@@ -105,8 +105,8 @@ struct IcacoConfig {
   // The tuned preset: IcacoConfig{}.
   static IcacoConfig defaults() { return {}; }
 
-  // nullopt when usable, else a message naming the bad field.
-  std::optional<std::string> validate() const;
+  // Ok when usable, else an Error naming the bad field (icaco_params()).
+  Result<void> validate() const;
 };
 
 // A named reading of the paper's ICACO (docs/model.md "Readings"): Table 2 with the paper's

@@ -13,6 +13,7 @@
 
 #include "hexnav/common/cost.hpp"
 #include "hexnav/common/map.hpp"
+#include "hexnav/common/result.hpp"
 
 namespace hexnav::planner {
 
@@ -122,7 +123,7 @@ struct Progress {
 using ProgressFn = std::function<void(const Progress&)>;
 
 // Checks a Problem before planning: map and costs present and consistent, start and goal on
-// the grid and free. Returns a message naming what is wrong, or nullopt.
-std::optional<std::string> check_problem(const Problem& problem);
+// the grid and free. Ok, or an Error naming the field and what is wrong with it.
+Result<void> check_problem(const Problem& problem);
 
 }  // namespace hexnav::planner

@@ -77,8 +77,8 @@ struct ServiceOptions {
   // It runs before the loop is real-time-clean: it may allocate.
   std::function<void()> on_loop_thread;
 
-  // nullopt when usable, else "field: what is wrong" (service_params().validate()).
-  std::optional<std::string> validate() const;
+  // Ok when usable, else an Error at the field and what is wrong (service_params()).
+  Result<void> validate() const;
 };
 
 // The service's parameter table (common/param_table.hpp): the numeric options' ranges, the

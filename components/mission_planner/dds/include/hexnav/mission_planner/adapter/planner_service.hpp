@@ -59,8 +59,8 @@ struct PlannerServiceOptions {
   bool ros2_names = false;
   LogFn log = log_to_spdlog;     // one line per call; called from the service's threads
 
-  // nullopt when usable, else the bad field and why (planner_service_params()).
-  std::optional<std::string> validate() const;
+  // Ok when usable, else an Error at the bad field and why (planner_service_params()).
+  Result<void> validate() const;
 };
 
 // The service's parameter table (common/param_table.hpp): validate(), hexnav-mission-planner's
