@@ -36,6 +36,14 @@ int decode(int wstatus) { return WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128
 
 }  // namespace
 
+Result<std::unique_ptr<ChildProcess>> ChildProcess::start(const std::filesystem::path& exe, const Options& options) {
+  try {
+    return std::make_unique<ChildProcess>(exe, options);
+  } catch (const std::system_error& e) {
+    return Error{"", e.what(), ErrorKind::io};
+  }
+}
+
 ChildProcess::ChildProcess(const std::filesystem::path& exe, const Options& o) {
   // The files are opened here, not by posix_spawn's file actions: a log that cannot be opened
   // is then an error naming it, not a child that dies before exec with an unexplained status.

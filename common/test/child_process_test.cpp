@@ -20,6 +20,7 @@
 
 namespace fs = std::filesystem;
 using hexnav::ChildProcess;
+using hexnav::ErrorKind;
 using namespace std::chrono_literals;
 
 namespace {
@@ -179,4 +180,16 @@ TEST_CASE("a child that cannot start is an error naming the program or the log a
   CHECK_THROWS_AS(ChildProcess(d.path / "no-such-program", {}), std::system_error);
   CHECK_THROWS_WITH(ChildProcess(kSh, sh("true", d.path / "missing-dir" / "log")),
                     Catch::Contains((d.path / "missing-dir" / "log").string()) && Catch::Contains("No such file or directory"));
+  // start(): the same failures as an io Error with the same message, no exception.
+  const auto missing = ChildProcess::start(d.path / "no-such-program", {});
+  REQUIRE_FALSE(missing.ok());
+  CHECK(missing.error().kind == ErrorKind::io);
+  CHECK_THAT(missing.error().to_string(), Catch::Contains("cannot start " + (d.path / "no-such-program").string()) &&
+                                              Catch::Contains("No such file or directory"));
+  const auto no_log = ChildProcess::start(kSh, sh("true", d.path / "missing-dir" / "log"));
+  REQUIRE_FALSE(no_log.ok());
+  CHECK_THAT(no_log.error().to_string(), Catch::Contains((d.path / "missing-dir" / "log").string()));
+  auto ok = ChildProcess::start(kSh, sh("exit 3", d.path / "log"));
+  REQUIRE(ok.ok());
+  CHECK((*ok)->wait() == 3);
 }

@@ -42,9 +42,9 @@ hexnav_msg_FlightCommandKind kind_of(const std::string& k) {
   return hexnav_msg_FLIGHT_COMMAND_NEW_GOAL;
 }
 
-int run_command(const CommandOptions& o) {
-  if (o.kind == "new-goal" && o.goal.size() != 2) throw UsageError("new-goal needs --goal X Y (m, map frame)");
-  if (o.kind != "new-goal" && !o.goal.empty()) throw UsageError("--goal is for new-goal only");
+Result<int> run_command(const CommandOptions& o) {
+  if (o.kind == "new-goal" && o.goal.size() != 2) return Error{"", "new-goal needs --goal X Y (m, map frame)"};
+  if (o.kind != "new-goal" && !o.goal.empty()) return Error{"", "--goal is for new-goal only"};
   const std::uint64_t seq =
       o.seq != 0 ? o.seq
                  : static_cast<std::uint64_t>(

@@ -4,13 +4,16 @@
 
 #include <functional>
 
+#include "hexnav/common/result.hpp"
+
 namespace hexnav::cli {
 
 // A subcommand registered on the top-level app, and what to run when it was chosen; run
-// returns the process exit status.
+// returns the process exit status, or the Error of bad input that main prints ("hexnav: ...")
+// before exiting 2.
 struct Command {
   CLI::App* app = nullptr;
-  std::function<int()> run;
+  std::function<Result<int>()> run;
 };
 
 Command add_plan_command(CLI::App& app);

@@ -27,14 +27,14 @@ struct FlyOptions {
   std::string record;  // --record FILE.mcap (docs/recording.md)
 };
 
-int run_fly(const FlyOptions& o) {
+Result<int> run_fly(const FlyOptions& o) {
   Result<Scenario> s = load_scenario(o.scenario);
   if (!s) {
     std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
     return kExitBadInput;
   }
   const Scenario& sc = *s;
-  if (!o.record.empty() && sc.is_fleet()) throw UsageError("--record: a fleet scenario (vehicles:) is not recorded by hexnav fly yet");
+  if (!o.record.empty() && sc.is_fleet()) return Error{"--record", "a fleet scenario (vehicles:) is not recorded by hexnav fly yet"};
   const auto exec = executive::ExecutiveConfig::from_overrides(sc.uav, sc.source);
   if (!exec) {
     std::fprintf(stderr, "%s\n", exec.error().to_string().c_str());
@@ -46,7 +46,7 @@ int run_fly(const FlyOptions& o) {
   }
   const std::filesystem::path out = o.out.empty() ? std::filesystem::path("out") / ("fly-" + sc.name) : std::filesystem::path(o.out);
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out)) {
-    throw UsageError("--out " + out.string() + " exists and is not a directory");
+    return Error{"", "--out " + out.string() + " exists and is not a directory"};
   }
   flight::FlightOptions fo;
   fo.exec = *exec;

@@ -17,13 +17,11 @@ struct GenerateOptions {
   std::string out;
 };
 
-int run_generate(GenerateOptions o) {
+Result<int> run_generate(GenerateOptions o) {
   o.params.layout = o.layout == "square8" ? Layout::square8 : Layout::hex;
-  if (auto ok = scengen::validate(o.params); !ok) {
-    throw UsageError("generate: " + ok.error().to_string());
-  }
+  if (auto ok = scengen::validate(o.params); !ok) return ok.error().within("generate");
   auto s = scengen::generate(o.params);
-  if (!s) throw UsageError("generate: " + s.error().to_string());
+  if (!s) return s.error().within("generate");
   const std::string yaml = to_yaml(*s);
   if (o.out.empty() || o.out == "-") {
     std::fputs(yaml.c_str(), stdout);

@@ -24,12 +24,13 @@ namespace hexnav::cli {
 
 namespace {
 
-std::optional<std::string> read_whole(const std::filesystem::path& file) {
+// The file's bytes, or an io Error at the file ("cannot read it").
+Result<std::string> read_whole(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
+  if (!in) return Error{file.string(), "cannot read it", ErrorKind::io};
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) return std::nullopt;
+  if (in.bad()) return Error{file.string(), "cannot read it", ErrorKind::io};
   return text.str();
 }
 
@@ -47,7 +48,7 @@ bool is_name(const std::string& s) {
   });
 }
 
-int run_import(const ImportOptions& o) {
+Result<int> run_import(const ImportOptions& o) {
   const auto text = read_whole(o.plan);
   if (!text) {
     std::fprintf(stderr, "%s: cannot read the plan file\n", o.plan.c_str());
@@ -57,7 +58,7 @@ int run_import(const ImportOptions& o) {
   io.spacing_m = o.spacing_m;
   io.layout = o.layout == "square8" ? Layout::square8 : Layout::hex;
   io.name = o.name.empty() ? std::filesystem::path(o.out).stem().string() : o.name;
-  if (!is_name(io.name)) throw UsageError("--name " + io.name + ": a scenario name is letters, digits, '_', '.' and '-'");
+  if (!is_name(io.name)) return Error{"--name " + io.name, "a scenario name is letters, digits, '_', '.' and '-'"};
   const auto r = geoio::import_qgc_plan(*text, o.plan, io);
   if (!r) {
     std::fprintf(stderr, "%s\n", r.error().to_string().c_str());
@@ -90,7 +91,8 @@ struct ExportOptions {
 Result<geoio::MissionGeometry> read_flight(const std::filesystem::path& dir) {
   geoio::MissionGeometry m;
   const auto summary = read_whole(dir / "summary.json");
-  if (!summary) return Error{(dir / "summary.json").string(), "cannot read it (give --flight the --out directory of hexnav fly or mission)"};
+  if (!summary)
+    return Error{(dir / "summary.json").string(), "cannot read it (give --flight the --out directory of hexnav fly or mission)", ErrorKind::io};
   try {
     const auto j = nlohmann::json::parse(*summary);
     for (const auto& c : j.at("plan").at("cells")) m.plan_cells.push_back({c.at(0).get<int>(), c.at(1).get<int>()});
@@ -122,7 +124,7 @@ Result<geoio::MissionGeometry> read_flight(const std::filesystem::path& dir) {
   return m;
 }
 
-int run_export(const ExportOptions& o) {
+Result<int> run_export(const ExportOptions& o) {
   const Result<Scenario> s = load_scenario(o.scenario);
   if (!s) {
     std::fprintf(stderr, "%s\n", s.error().to_string().c_str());
@@ -133,7 +135,7 @@ int run_export(const ExportOptions& o) {
                  o.scenario.c_str());
     return kExitBadInput;
   }
-  if (s->is_fleet()) throw UsageError("hexnav export takes one-vehicle scenarios (this one has vehicles:)");
+  if (s->is_fleet()) return Error{"", "hexnav export takes one-vehicle scenarios (this one has vehicles:)"};
   geoio::MissionGeometry m;
   if (!o.flight.empty()) {
     auto f = read_flight(o.flight);
@@ -154,7 +156,7 @@ int run_export(const ExportOptions& o) {
   const std::filesystem::path out(o.out);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
-  if (ec) throw UsageError("--out " + out.string() + ": " + ec.message());
+  if (ec) return Error{"--out " + out.string(), ec.message(), ErrorKind::io};
   const std::pair<const char*, std::string> files[] = {
       {"plan.plan", geoio::to_qgc_plan(*s, m.key_nodes.empty() ? std::vector<Cell>{s->start, s->goal} : m.key_nodes)},
       {"mission.geojson", geoio::to_geojson(*s, m)},

@@ -30,13 +30,16 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? hexnav::cli::kExitOk : hexnav::cli::kExitBadInput;
   }
+  // The process edge: bad input comes back as an Error; an exception here is a bug or a library
+  // failing (std::bad_alloc, a DDS entity that cannot be created), reported once.
   try {
     for (const auto& c : commands) {
-      if (c.app->parsed()) return c.run();
+      if (!c.app->parsed()) continue;
+      const hexnav::Result<int> status = c.run();
+      if (status) return *status;
+      std::fprintf(stderr, "hexnav: %s\n", status.error().to_string().c_str());
+      return hexnav::cli::kExitBadInput;
     }
-  } catch (const hexnav::cli::UsageError& e) {
-    std::fprintf(stderr, "hexnav: %s\n", e.what());
-    return hexnav::cli::kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexnav: internal error: %s\n", e.what());
     return 3;

@@ -60,41 +60,40 @@ extern "C" void on_mission_signal(int sig) { g_signal.store(sig); }
 // into its log file or, when log is empty, the parent's; default signal handling).
 class Child {
  public:
-  Child(std::string name, const fs::path& exe, const std::vector<std::string>& args, const fs::path& log)
-      : name_(std::move(name)), proc_(start(exe, args, log)) {}
+  // Starts it: the Child, or the io Error "cannot start EXE: REASON".
+  static Result<std::unique_ptr<Child>> start(std::string name, const fs::path& exe, const std::vector<std::string>& args,
+                                              const fs::path& log) {
+    ChildProcess::Options o;
+    o.args = args;
+    o.out = log;
+    Result<std::unique_ptr<ChildProcess>> p = ChildProcess::start(exe, o);
+    if (!p) return p.error();
+    return std::unique_ptr<Child>(new Child(std::move(name), std::move(*p)));
+  }
 
   const std::string& name() const { return name_; }
-  pid_t pid() const { return proc_.pid(); }
-  bool running() { return proc_.running(); }
+  pid_t pid() const { return proc_->pid(); }
+  bool running() { return proc_->running(); }
   // The exit status: the code, or 128 + the signal that ended it.
-  std::optional<int> status() { return proc_.status(); }
+  std::optional<int> status() { return proc_->status(); }
   std::optional<int> wait_exit(Clock::duration timeout) {
-    return proc_.wait_exit(std::chrono::duration_cast<std::chrono::milliseconds>(timeout));
+    return proc_->wait_exit(std::chrono::duration_cast<std::chrono::milliseconds>(timeout));
   }
-  void signal(int sig) { proc_.signal(sig); }
+  void signal(int sig) { proc_->signal(sig); }
   // SIGTERM, 5 s, then SIGKILL (said on stderr). The exit status.
   std::optional<int> stop() {
-    const auto st = proc_.stop(std::chrono::seconds(5));
-    if (proc_.killed())
+    const auto st = proc_->stop(std::chrono::seconds(5));
+    if (proc_->killed())
       std::fprintf(stderr, "hexnav mission: %s (pid %d) did not stop within 5 s of SIGTERM: killed\n", name_.c_str(),
-                   static_cast<int>(proc_.pid()));
+                   static_cast<int>(proc_->pid()));
     return st;
   }
 
  private:
-  static ChildProcess start(const fs::path& exe, const std::vector<std::string>& args, const fs::path& log) {
-    ChildProcess::Options o;
-    o.args = args;
-    o.out = log;
-    try {
-      return ChildProcess(exe, o);
-    } catch (const std::system_error& e) {
-      throw UsageError(e.what());
-    }
-  }
+  Child(std::string name, std::unique_ptr<ChildProcess> proc) : name_(std::move(name)), proc_(std::move(proc)) {}
 
   std::string name_;
-  ChildProcess proc_;
+  std::unique_ptr<ChildProcess> proc_;
 };
 
 // Where the services are: beside this executable, or in $HEXNAV_BIN_DIR.
@@ -126,20 +125,22 @@ struct ThrowAwayCredentials {
 // The role `hexnav mission --record` records with when secured: it may only read.
 constexpr const char* kRecorderRole = "observer";
 
-void make_credentials(const fs::path& bin, const fs::path& dir, const std::vector<std::string>& roles) {
+Result<void> make_credentials(const fs::path& bin, const fs::path& dir, const std::vector<std::string>& roles) {
   const fs::path script = bin / "hexnav-make-credentials";
   if (::access(script.c_str(), X_OK) != 0)
-    throw UsageError("cannot find " + script.string() + " (deploy/security/make-credentials.sh, copied there by the build)");
+    return Error{"", "cannot find " + script.string() + " (deploy/security/make-credentials.sh, copied there by the build)", ErrorKind::not_found};
   std::string names;
   for (const std::string& r : roles) names += (names.empty() ? "" : " ") + r;
   ChildProcess::Options po;
   po.args = {"--out", dir.string(), "--days", "1", "--quiet", "--roles", names};
-  ChildProcess p(script, po);
-  const auto st = p.wait_exit(std::chrono::milliseconds(120000));
-  if (!st || *st != 0) throw UsageError("could not make throw-away credentials in " + dir.string() + " with " + script.string());
+  Result<std::unique_ptr<ChildProcess>> p = ChildProcess::start(script, po);
+  if (!p) return p.error();
+  const auto st = (*p)->wait_exit(std::chrono::milliseconds(120000));
+  if (!st || *st != 0) return Error{"", "could not make throw-away credentials in " + dir.string() + " with " + script.string(), ErrorKind::io};
+  return {};
 }
 
-int run_mission(const MissionOptions& o) {
+Result<int> run_mission(const MissionOptions& o) {
   // A scenario error is reported before anything starts (the simulator would report the same).
   const Result<Scenario> s = load_scenario(o.scenario);
   if (!s) {
@@ -158,13 +159,13 @@ int run_mission(const MissionOptions& o) {
     return kExitBadInput;
   }
   const fs::path out = o.out.empty() ? fs::path("out") / ("mission-" + s->name) : fs::path(o.out);
-  if (fs::exists(out) && !fs::is_directory(out)) throw UsageError("--out " + out.string() + " exists and is not a directory");
+  if (fs::exists(out) && !fs::is_directory(out)) return Error{"", "--out " + out.string() + " exists and is not a directory"};
 
   const fs::path bin = bin_dir();
   const char* names[] = {"hexnav-mission-planner", "hexnav-executive", "hexnav-sim"};
   for (const char* n : names) {
     if (::access((bin / n).c_str(), X_OK) != 0)
-      throw UsageError("cannot find " + (bin / n).string() + " (build it beside hexnav, or set HEXNAV_BIN_DIR)");
+      return Error{"", "cannot find " + (bin / n).string() + " (build it beside hexnav, or set HEXNAV_BIN_DIR)", ErrorKind::not_found};
   }
   // Secured: every service gets its role's directory, checked here first (each service checks
   // it again and refuses to start on a fault, exit status 2).
@@ -174,11 +175,11 @@ int run_mission(const MissionOptions& o) {
   if (o.secure) {
     if (o.secure_dir.empty()) {
       std::string tmpl = (fs::temp_directory_path() / "hexnav-secure-XXXXXX").string();
-      if (::mkdtemp(tmpl.data()) == nullptr) throw UsageError("cannot create a temporary directory for credentials");
+      if (::mkdtemp(tmpl.data()) == nullptr) return Error{"", "cannot create a temporary directory for credentials", ErrorKind::io};
       throw_away.dir = tmpl;
       std::vector<std::string> made = roles;
       if (!o.record.empty()) made.push_back(kRecorderRole);
-      make_credentials(bin, throw_away.dir, made);
+      if (Result<void> made_ok = make_credentials(bin, throw_away.dir, made); !made_ok.ok()) return made_ok.error();
       credentials = throw_away.dir;
     } else {
       credentials = o.secure_dir;
@@ -298,7 +299,11 @@ int run_mission(const MissionOptions& o) {
 
   std::vector<std::unique_ptr<Child>> services;
   std::vector<std::string> log_names{"planner.log"};
-  services.push_back(std::make_unique<Child>("hexnav-mission-planner", bin / names[0], planner_args, logs / "planner.log"));
+  // A service that cannot be started ends the mission here; those already started are stopped
+  // (killed) as `services` goes.
+  Result<std::unique_ptr<Child>> planner = Child::start("hexnav-mission-planner", bin / names[0], planner_args, logs / "planner.log");
+  if (!planner) return planner.error();
+  services.push_back(std::move(*planner));
   // A lone vehicle's executive logs to executive.log; a fleet's to executive-<id>.log each.
   std::string exec_pids;
   for (int id : vehicle_ids) {
@@ -308,11 +313,15 @@ int run_mission(const MissionOptions& o) {
     args.insert(args.end(), extra.begin(), extra.end());
     const std::string log_name = s->is_fleet() ? "executive-" + std::to_string(id) + ".log" : "executive.log";
     const std::string name = s->is_fleet() ? "hexnav-executive (vehicle " + std::to_string(id) + ")" : "hexnav-executive";
-    services.push_back(std::make_unique<Child>(name, bin / names[1], args, logs / log_name));
+    Result<std::unique_ptr<Child>> executive = Child::start(name, bin / names[1], args, logs / log_name);
+    if (!executive) return executive.error();
+    services.push_back(std::move(*executive));
     log_names.push_back(log_name);
     exec_pids += (exec_pids.empty() ? "" : ", ") + std::to_string(static_cast<int>(services.back()->pid()));
   }
-  Child sim("hexnav-sim", bin / names[2], sim_args, {});
+  Result<std::unique_ptr<Child>> sim_started = Child::start("hexnav-sim", bin / names[2], sim_args, {});
+  if (!sim_started) return sim_started.error();
+  Child& sim = **sim_started;
   const std::string loss =
       o.loss_permille > 0 ? ", " + fixed(o.loss_permille / 10.0, 1) + " % of every process's outgoing packets dropped" : std::string();
   const std::string execs = s->is_fleet() ? std::to_string(vehicle_ids.size()) + " hexnav-executive (pids " + exec_pids + ", one per vehicle"

@@ -21,25 +21,25 @@ struct ParamsOptions {
   std::string update_docs;  // the repository root whose docs/ to rewrite
 };
 
-std::optional<std::string> read_text(const std::filesystem::path& file) {
+Result<std::string> read_text(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) return std::nullopt;
+  if (!in) return Error{"--update-docs", "cannot read " + file.string(), ErrorKind::io};
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
 }
 
-int update_docs(const std::filesystem::path& root) {
+Result<int> update_docs(const std::filesystem::path& root) {
   int changed = 0;
   for (const DocTable& t : doc_tables()) {
     const std::filesystem::path file = root / t.doc;
-    const auto doc = read_text(file);
-    if (!doc) throw UsageError("--update-docs: cannot read " + file.string());
-    const auto updated = params::replace_docs_block(*doc, t.name, t.markdown());
-    if (!updated) throw UsageError(file.string() + ": no <!-- params:" + t.name + " begin/end --> markers");
+    const Result<std::string> doc = read_text(file);
+    if (!doc) return doc.error();
+    const Result<std::string> updated = params::replace_docs_block(*doc, t.name, t.markdown());
+    if (!updated) return Error{file.string(), "no <!-- params:" + t.name + " begin/end --> markers", ErrorKind::not_found};
     if (*updated == *doc) continue;
     const auto w = write_file_atomic(file, *updated);
-    if (!w) throw UsageError(w.error().to_string());
+    if (!w) return w.error();
     std::fprintf(stderr, "hexnav: %s: table %s updated\n", file.string().c_str(), t.name.c_str());
     ++changed;
   }
@@ -47,7 +47,7 @@ int update_docs(const std::filesystem::path& root) {
   return kExitOk;
 }
 
-int run_params(const ParamsOptions& o) {
+Result<int> run_params(const ParamsOptions& o) {
   if (!o.update_docs.empty()) return update_docs(o.update_docs);
   if (o.name.empty()) {
     for (const DocTable& t : doc_tables()) std::printf("%-18s %s (%s)\n", t.name.c_str(), t.about.c_str(), t.doc.c_str());
@@ -60,7 +60,7 @@ int run_params(const ParamsOptions& o) {
   }
   std::string names;
   for (const DocTable& t : doc_tables()) names += (names.empty() ? "" : ", ") + t.name;
-  throw UsageError("params: no table '" + o.name + "' (tables: " + names + ")");
+  return Error{"params", "no table '" + o.name + "' (tables: " + names + ")", ErrorKind::not_found};
 }
 
 }  // namespace

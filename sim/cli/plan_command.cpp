@@ -69,16 +69,18 @@ Json run_json(const RunResult& r, const planner::Plan& optimum) {
   return j;
 }
 
-void check_output_dir(const std::string& file, const char* flag) {
-  if (file.empty()) return;
+Result<void> check_output_dir(const std::string& file, const char* flag) {
+  if (file.empty()) return {};
   const std::filesystem::path parent = std::filesystem::path(file).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
-    throw UsageError(std::string(flag) + " " + file + ": directory " + parent.string() + " does not exist");
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+    return Error{std::string(flag) + " " + file, "directory " + parent.string() + " does not exist", ErrorKind::not_found};
   }
-  if (std::filesystem::is_directory(file)) throw UsageError(std::string(flag) + " " + file + " is a directory");
+  if (std::filesystem::is_directory(file, ec)) return Error{"", std::string(flag) + " " + file + " is a directory"};
+  return {};
 }
 
-int run_plan(const PlanOptions& o) {
+Result<int> run_plan(const PlanOptions& o) {
   PlannerSpec spec;
   spec.algo = *algo_from_string(o.algo);  // CLI11 checked the names
   spec.preset = *preset_from_string(o.preset);
@@ -86,9 +88,9 @@ int run_plan(const PlanOptions& o) {
   spec.iterations = o.iterations;
   spec.threads = o.threads;
   spec.deadline_ms = o.deadline_ms;
-  if (const Result<void> ok = check_spec(spec); !ok.ok()) throw UsageError(ok.error().to_string());
-  check_output_dir(o.json, "--json");
-  check_output_dir(o.svg, "--svg");
+  if (Result<void> ok = check_spec(spec); !ok.ok()) return ok.error();
+  if (Result<void> ok = check_output_dir(o.json, "--json"); !ok.ok()) return ok.error();
+  if (Result<void> ok = check_output_dir(o.svg, "--svg"); !ok.ok()) return ok.error();
 
   auto loaded = load(o.scenario);
   if (!loaded) {

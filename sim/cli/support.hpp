@@ -27,11 +27,6 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitNoPath = 1;    // a planner found no path
 inline constexpr int kExitBadInput = 2;  // bad flags, bad scenario, unwritable output
 
-// A bad flag value found after CLI11's own checks; main prints it and exits 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 bool stderr_is_tty();
 
 // One self-overwriting status line on stderr, for long runs on a terminal. Disabled (does

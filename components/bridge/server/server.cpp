@@ -191,6 +191,8 @@ void Server::Impl::accept() {
   });
 }
 
+// RAII of the listening socket and its thread (a constructor cannot return a Result): an address
+// that does not parse or cannot be listened on throws; hexnav-bridge's main catches it (exit 1).
 Server::Server(Hub& hub, const ServerOptions& o, std::string page_html) : impl_(std::make_unique<Impl>(hub, o, std::move(page_html))) {
   beast::error_code ec;
   const auto addr = net::ip::make_address(o.bind, ec);

@@ -5,9 +5,12 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "hexnav/common/result.hpp"
 
 namespace hexnav {
 
@@ -33,8 +36,11 @@ class ChildProcess {
   };
 
   // Starts exe. Throws std::system_error "cannot start EXE: REASON" when it cannot (no such
-  // file, not executable, a log file that cannot be opened).
+  // file, not executable, a log file that cannot be opened): a constructor cannot return a
+  // Result, and a ChildProcess that exists owns a live child. Programs use start() below.
   ChildProcess(const std::filesystem::path& exe, const Options& options);
+  // The same as a Result: the started child, or an io Error "cannot start EXE: REASON".
+  static Result<std::unique_ptr<ChildProcess>> start(const std::filesystem::path& exe, const Options& options);
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

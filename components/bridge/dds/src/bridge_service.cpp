@@ -53,6 +53,9 @@ bool durable(std::string_view topic) {
 
 }  // namespace
 
+// The constructor owns what it opens (the recording, the DDS entities, the thread) and cannot
+// return a Result: a recording or scenario that cannot be opened throws with the Error's text,
+// as the DDS entities throw DdsError; hexnav-bridge's main catches set-up failures (exit 1).
 BridgeService::BridgeService(const BridgeOptions& o) : o_(o) {
   if (!o_.record.empty()) {
     auto r = mcap::TopicRecording::open(o_.record);
