@@ -1,4 +1,5 @@
 #include "hexnav/bridge/bridge_service.hpp"
+#include "hexnav/common/scenario_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -53,6 +54,9 @@ bool durable(std::string_view topic) {
 
 }  // namespace
 
+// The constructor owns what it opens (the recording, the DDS entities, the thread) and cannot
+// return a Result: a recording or scenario that cannot be opened throws with the Error's text,
+// as the DDS entities throw DdsError; hexnav-bridge's main catches set-up failures (exit 1).
 BridgeService::BridgeService(const BridgeOptions& o) : o_(o) {
   if (!o_.record.empty()) {
     auto r = mcap::TopicRecording::open(o_.record);
@@ -100,15 +104,16 @@ BridgeService::BridgeService(const BridgeOptions& o) : o_(o) {
 
 BridgeService::~BridgeService() { (void)stop(); }
 
-std::optional<std::string> BridgeService::stop() {
+Result<void> BridgeService::stop() {
   if (!stop_.exchange(true)) {
     tap_->wake();
     if (thread_.joinable()) thread_.join();
     if (recording_) {
-      if (auto r = recording_->close(); !r) record_error_ = r.error().to_string();
+      if (auto r = recording_->close(); !r) record_error_ = r.error();
     }
   }
-  return record_error_;
+  if (record_error_) return *record_error_;
+  return {};
 }
 
 BridgeCounters BridgeService::counters() const {

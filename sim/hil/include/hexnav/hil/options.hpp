@@ -60,7 +60,6 @@ struct SimOptions {
   std::optional<double> withhold_to_s;
   std::string security;            // --security DIR (or $HEXNAV_SECURITY_DIR): the role's credentials
   bool plain = false;              // --plain: without DDS Security (else refused without credentials)
-  bool field_form = false;         // send the map as MissionRequest fields, not the YAML text
   bool quiet = false;              // no progress lines on stderr (the summary is still printed)
   bool progress = false;           // --progress: a self-overwriting status line, when stderr is a terminal
   log::Options log;                // --log-level, --log-sink (hexnav_log); --quiet: warnings and errors only
@@ -70,8 +69,8 @@ struct SimOptions {
   bool withholds(double t_s) const {
     return withhold_from_s && withhold_to_s && t_s + 1e-9 >= *withhold_from_s && t_s + 1e-9 < *withhold_to_s;
   }
-  // nullopt when usable, else "field: what is wrong" (sim_params().validate()).
-  std::optional<std::string> validate() const;
+  // Ok when usable, else an Error at the field and what is wrong (sim_params()).
+  Result<void> validate() const;
 };
 
 // The simulator's parameter table (common/param_table.hpp): the numeric options' ranges, their
