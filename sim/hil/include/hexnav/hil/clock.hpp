@@ -11,7 +11,9 @@
 //              the period. The hand-over is the application's, keyed by tick: while a command is
 //              overdue the tick is sent again (resend_tick: the same samples), 0.5 ms after the
 //              write (or 3 times the recent answer latency, a fleet's), then at doubling gaps up
-//              to 2 ms; it never waits on DDS's repair timing (docs/dds.md#lockstep).
+//              to 2 ms, each resend writing its samples twice; under packet loss every tick goes
+//              out with such copies at once (ResendPace); it never waits on DDS's repair timing
+//              (docs/dds.md#lockstep).
 //              A vehicle whose command is still missing lost_after_s after the write while
 //              another vehicle's came: its executive is lost, its fail-safe flies it to a hold,
 //              and it is waited for no more until its commands return (a dead executive in a
