@@ -113,7 +113,9 @@ int main(int argc, char** argv) {
     Topic<hexnav_msg_ExecutiveStatus> status_topic(p, profile::executive_status());
     Topic<hexnav_msg_VehicleState> state_topic(p, profile::vehicle_state());
     Reader<hexnav_msg_ExecutiveStatus> status(p, status_topic, profile::executive_status());
-    Reader<hexnav_msg_VehicleState> state(p, state_topic, Qos().best_effort().volatile_durability().keep_last(1));
+    // In every partition, the default one included: a lockstep fleet's states are each in their
+    // vehicle's (dds::fleet_state_partition).
+    Reader<hexnav_msg_VehicleState> state(p, state_topic, Qos().best_effort().volatile_durability().keep_last(1), "*");
     WaitSet ws(p);
     ws.attach(status.data_condition(), 1);
     ws.attach(state.data_condition(), 2);

@@ -45,7 +45,20 @@ work=$(mktemp -d /tmp/hexnav-fleet-bench-XXXXXX)
 trap 'rm -rf "$work"' EXIT
 
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {'d': d}))" "$@"; }
-ms_of() { local t0 t1; t0=$(date +%s%N); "$@" >/dev/null 2>&1 || true; t1=$(date +%s%N); echo $(((t1 - t0) / 1000000)); }
+# ms_of LOG CMD...: the wall ms of CMD, its output in LOG; a failed run's last lines go to stderr.
+ms_of() {
+  local log=$1 t0 t1 rc=0
+  shift
+  t0=$(date +%s%N)
+  "$@" >"$log" 2>&1 || rc=$?
+  t1=$(date +%s%N)
+  if [[ $rc -ne 0 ]]; then
+    echo "  ($(basename "$1") $2 exited $rc:" >&2
+    tail -n 5 "$log" | sed 's/^/    /' >&2
+    echo "  )" >&2
+  fi
+  echo $(((t1 - t0) / 1000000))
+}
 
 for name in "${scenarios[@]}"; do
   scen=$here/sim/scenarios/$name.yaml
@@ -53,8 +66,8 @@ for name in "${scenarios[@]}"; do
   echo "== $name: lockstep fleet over DDS vs hexnav fly, $runs runs, seed 1"
   : >"$work/rows"
   for ((r = 1; r <= runs; r++)); do
-    fly_ms=$(ms_of "$bin/hexnav" fly "$scen" --seed 1 --out "$work/fly-$r")
-    mission_ms=$(ms_of "$bin/hexnav" mission "$scen" --seed 1 --out "$work/mission-$r" --domain $((100 + r)))
+    fly_ms=$(ms_of "$work/fly-$r.log" "$bin/hexnav" fly "$scen" --seed 1 --out "$work/fly-$r")
+    mission_ms=$(ms_of "$work/mission-$r.log" "$bin/hexnav" mission "$scen" --seed 1 --out "$work/mission-$r" --domain $((100 + r)))
     same=identical
     for d in "$work/fly-$r"/vehicle-*; do
       cmp -s "$d/trajectory.csv" "$work/mission-$r/$(basename "$d")/trajectory.csv" || same=DIFFER
@@ -62,7 +75,7 @@ for name in "${scenarios[@]}"; do
     lat=$(json "$work/mission-$r/summary.json" "'%.1f %.1f %d %d' % (d['dds']['latency_us']['p50'], d['dds']['latency_us']['p99'], d['dds']['ticks'], len(d['vehicles']))" 2>/dev/null || echo "nan nan 0 0")
     before_ms=0
     if [[ -n $before ]]; then
-      before_ms=$(ms_of "$before/hexnav" mission "$scen" --seed 1 --out "$work/before-$r" --domain $((110 + r)))
+      before_ms=$(ms_of "$work/before-$r.log" "$before/hexnav" mission "$scen" --seed 1 --out "$work/before-$r" --domain $((110 + r)))
     fi
     echo "$fly_ms $mission_ms $same $lat $before_ms" >>"$work/rows"
     echo "  run $r: hexnav fly $fly_ms ms, hexnav mission $mission_ms ms${before:+ (before: $before_ms ms)}, trajectories $same, tick latency p50/p99 $(echo "$lat" | awk '{print $1 " / " $2}') us over $(echo "$lat" | awk '{print $3}') ticks"

@@ -221,21 +221,24 @@ int run_state_forger(int domain, const dds::Credentials& cred, const fs::path& s
   }
 }
 
-// An observer of vehicle 2's executive (its status in v2, writer checked) until `stop`: 0 when a
-// status of executive-2 counted rejected states and named the forgery as the last error.
-int run_status_watch(int domain, const dds::Credentials& cred, const fs::path& stop) {
+// An observer of vehicle `id`'s executive (its status in v<id>, writer checked) until `stop`.
+// forged: 0 when a status of it counted rejected states and named the forgery of vehicle 2's
+// states; not forged: 0 when it sent statuses and none counted a rejected state.
+int run_status_watch(int domain, const dds::Credentials& cred, const fs::path& stop, std::uint32_t id, bool forged) {
   try {
     dds::Participant p(domain, &cred);
     dds::Topic<hexnav_msg_ExecutiveStatus> status(p, dds::profile::executive_status());
     dds::WriterPartitions writers;
-    dds::Reader<hexnav_msg_ExecutiveStatus> r(p, status, dds::profile::executive_status(), "v2", writers);
+    dds::Reader<hexnav_msg_ExecutiveStatus> r(p, status, dds::profile::executive_status(), "v" + std::to_string(id), writers);
     std::uint64_t rejected = 0;
+    long statuses = 0;
     bool named = false;
     std::string last;
     const std::string why = "vehicle_state (v2): its writer is not in partition v2";
     const auto take = [&] {
       r.take_each([&](const hexnav_msg_ExecutiveStatus& m, const dds_sample_info_t& i) {
-        if (!i.valid_data || m.vehicle_id != 2 || !writers.writer_in(i, dds::WriterPartitions::Prefix::vehicle, 2)) return;
+        if (!i.valid_data || m.vehicle_id != id || !writers.writer_in(i, dds::WriterPartitions::Prefix::vehicle, id)) return;
+        ++statuses;
         rejected = std::max(rejected, m.rejected_states);
         last = m.last_error;
         named = named || last.find(why) != std::string::npos;
@@ -247,8 +250,9 @@ int run_status_watch(int domain, const dds::Credentials& cred, const fs::path& s
       std::this_thread::sleep_for(20ms);
     }
     take();
-    std::fprintf(stderr, "watch: executive-2's status: rejected states up to %llu, forgery named %d (last error: %s)\n",
-                 static_cast<unsigned long long>(rejected), named ? 1 : 0, last.c_str());
+    std::fprintf(stderr, "watch: executive-%u's status (%ld): rejected states up to %llu, forgery named %d (last error: %s)\n", id,
+                 statuses, static_cast<unsigned long long>(rejected), named ? 1 : 0, last.c_str());
+    if (!forged) return statuses > 0 && rejected == 0 ? 0 : 1;
     return rejected > 0 && named ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "watch: %s\n", e.what());
@@ -297,8 +301,11 @@ TEST_CASE("vehicles are separated: executive-1 cannot command vehicle 2, vehicle
   CHECK(vehicle.finish() == 0);
 }
 
-TEST_CASE("vehicles are separated in the real executive: vehicle-1's key writing vehicle 2's states during a secured fleet "
-          "mission is rejected by hexnav-executive of vehicle 2 and changes no flight",
+// In lockstep an executive reads its own vehicle's states only, in its partition (the others come
+// in its clock): the forgery, written in v1, never reaches executive-2; executive-1 gets it in v1
+// and rejects it, its writer not speaking for vehicle 2.
+TEST_CASE("vehicles are separated in the real executive: vehicle-1's key writing vehicle 2's states during a secured lockstep "
+          "fleet mission never reaches vehicle 2's executive, is rejected by vehicle 1's and changes no flight",
           "[dds][security][separation][fleet]") {
   Services s(127);
   const std::string scen = scenario("fleet-corridor-2");
@@ -306,8 +313,10 @@ TEST_CASE("vehicles are separated in the real executive: vehicle-1's key writing
   const dds::Credentials observer_cred = role("observer");
   const fs::path forger_stop = s.dir / "forger.stop";
   const fs::path watch_stop = s.dir / "watch.stop";
+  const fs::path watch2_stop = s.dir / "watch2.stop";
   Party forger(forger_stop, [&] { return run_state_forger(s.domain, vehicle_cred, forger_stop); });
-  Party watch(watch_stop, [&] { return run_status_watch(s.domain, observer_cred, watch_stop); });
+  Party watch(watch_stop, [&] { return run_status_watch(s.domain, observer_cred, watch_stop, 1, true); });
+  Party watch2(watch2_stop, [&] { return run_status_watch(s.domain, observer_cred, watch2_stop, 2, false); });
   std::map<std::string, std::string> env = dds_env();
   env.erase("HEXNAV_PLAIN");
   Process mission(bin("hexnav"), {"mission", scen, "--seed", "1", "--out", (s.dir / "mission").string(), "--domain", "127", "--keep-logs",
@@ -318,8 +327,10 @@ TEST_CASE("vehicles are separated in the real executive: vehicle-1's key writing
   REQUIRE(st.has_value());
   CHECK(*st == 0);
   CHECK(forger.finish() == 0);
-  // executive-2 counted the forged states as rejected and said why (its status)
+  // executive-1 counted the forged states as rejected and said why (its status); executive-2
+  // never had one to reject
   CHECK(watch.finish() == 0);
+  CHECK(watch2.finish() == 0);
   // and flew as without them: hexnav fly's fleet, byte for byte (the same replans)
   check_same_fleet(s.dir / "mission", fly_fleet(s, scen));
   const json m = summary(s.dir / "mission");

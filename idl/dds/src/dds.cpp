@@ -242,6 +242,11 @@ std::vector<std::string> clock_reader_partitions(std::uint32_t vehicle_id) {
   if (credentials_in_use()) return {};
   return {std::string(), "v" + std::to_string(vehicle_id)};
 }
+std::string fleet_state_partition(std::uint32_t vehicle_id) { return "v" + std::to_string(vehicle_id); }
+std::vector<std::string> lockstep_state_partitions(std::uint32_t vehicle_id) {
+  if (credentials_in_use()) return {"v" + std::to_string(vehicle_id)};
+  return {std::string(), "v" + std::to_string(vehicle_id)};
+}
 
 Entity partition_group(const Participant& p, bool publisher, const std::vector<std::string>& partitions) {
   if (partitions.empty()) return Entity();

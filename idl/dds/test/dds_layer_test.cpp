@@ -348,3 +348,49 @@ TEST_CASE("a fleet's clock reaches its own vehicle's reader only, the default pa
   std::sort(mine.begin(), mine.end());
   CHECK(mine == std::vector<std::uint64_t>{10, 70});
 }
+
+TEST_CASE("a lockstep fleet's state reaches its own vehicle's executive only, the default partition's reaches every one", "[dds]") {
+  Domain domain(kDomainBase + 8, loopback_config_xml());
+  Participant p(domain.id());
+  Topic<hexnav_msg_VehicleState> topic(p, profile::vehicle_state());
+  // Plain: vehicle N's state in v<N>, its lockstep executive's reader in the default partition and v<N>.
+  REQUIRE(fleet_state_partition(1) == "v1");
+  REQUIRE(lockstep_state_partitions(1) == std::vector<std::string>{"", "v1"});
+  Writer<hexnav_msg_VehicleState> lone(p, topic, profile::vehicle_state());  // a lone vehicle's simulator or autopilot
+  Writer<hexnav_msg_VehicleState> w1(p, topic, profile::vehicle_state(), fleet_state_partition(1));
+  Writer<hexnav_msg_VehicleState> w2(p, topic, profile::vehicle_state(), fleet_state_partition(2));
+  WriterPartitions writers;
+  Reader<hexnav_msg_VehicleState> r1(p, topic, profile::vehicle_state(), lockstep_state_partitions(1), writers);
+  Reader<hexnav_msg_VehicleState> all(p, topic, Qos(profile::vehicle_state()).keep_all(), "*");  // an observer
+  REQUIRE(all.wait_for_writers(3, DDS_SECS(5)));
+  REQUIRE(r1.wait_for_writers(2, DDS_SECS(5)));
+  CHECK(w2.matched() == 1);  // the observer only
+  CHECK(w1.matched() == 2);
+  hexnav_msg_VehicleState m{};
+  m.vehicle_id = 7;
+  m.seq = 70;
+  REQUIRE(lone.write(m) == DDS_RETCODE_OK);
+  m.vehicle_id = 1;
+  m.seq = 10;
+  REQUIRE(w1.write(m) == DDS_RETCODE_OK);
+  m.vehicle_id = 2;
+  m.seq = 20;
+  REQUIRE(w2.write(m) == DDS_RETCODE_OK);
+  WaitSet ws(p);
+  ws.attach(all.data_condition(), 1);
+  std::vector<std::uint64_t> witnessed;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (witnessed.size() < 3 && std::chrono::steady_clock::now() < deadline) {
+    ws.wait(DDS_MSECS(100));
+    all.take_each([&](const hexnav_msg_VehicleState& x, const dds_sample_info_t& info) {
+      if (info.valid_data) witnessed.push_back(x.seq);
+    });
+  }
+  REQUIRE(witnessed == std::vector<std::uint64_t>{70, 10, 20});
+  std::vector<std::uint64_t> mine;
+  r1.take_each([&](const hexnav_msg_VehicleState& x, const dds_sample_info_t& info) {
+    if (info.valid_data) mine.push_back(x.seq);
+  });
+  std::sort(mine.begin(), mine.end());
+  CHECK(mine == std::vector<std::uint64_t>{10, 70});
+}

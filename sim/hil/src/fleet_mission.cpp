@@ -31,7 +31,10 @@ struct Slot {
   Slot(const SimTopics& t, const SimOptions& o, const Scenario& s, const executive::ExecutiveConfig& c)
       : opts(o),
         ground(t, opts),
-        vehicle(t, opts, true_limits_or_believed(s, c.limits)),
+        // Lockstep: each state in its vehicle's partition, read by its own executive only (the
+        // others have it in their clocks, SimClock.sky); real time: every executive reads it.
+        vehicle(t, opts, true_limits_or_believed(s, c.limits),
+                o.mode == ClockMode::lockstep ? fleet_state_partition(opts.vehicle_id) : vehicle_partition(opts.vehicle_id)),
         // Each clock in its vehicle's partition (plain): only its own executive receives it.
         clock(t, opts, c.idwa.control_period_s, fleet_clock_partition(opts.vehicle_id)) {}
   SimOptions opts;
@@ -81,7 +84,7 @@ class FleetMission final : private ClockedFlight {
   }
   void wait_data(std::chrono::nanoseconds max) override { ws_.wait(max.count()); }
   void publish_tick(long k, double t) override;
-  // Lockstep: the tick again (its answers are overdue): every airborne vehicle's state (another
+  // Lockstep: the tick again (its answers are overdue): every airborne vehicle's state (its
   // executive may lack it) and the clocks not yet answered.
   void resend_tick() override;
   void expect_tick(std::size_t i, long local) override { slots_[i]->vehicle.expect_tick(local); }
@@ -104,7 +107,9 @@ class FleetMission final : private ClockedFlight {
   bool ready(const Slot& s) const {
     // Plain, a vehicle's clock reaches its own executive only (dds::fleet_clock_partition).
     const int clock_readers = fleet_clock_partition(s.opts.vehicle_id).empty() ? executives() : 1;
-    return s.ground.executive_has_plan() && s.vehicle.connected(executives()) && s.clock.readers() >= clock_readers;
+    // Lockstep, a vehicle's state reaches its own executive only (dds::fleet_state_partition).
+    const int state_readers = o_.mode == ClockMode::lockstep ? 1 : executives();
+    return s.ground.executive_has_plan() && s.vehicle.connected(state_readers) && s.clock.readers() >= clock_readers;
   }
   std::string who(const Slot& s) const { return "vehicle " + std::to_string(s.v->id); }
 
@@ -198,20 +203,28 @@ void FleetMission::publish_tick(long k, double t) {
   for (auto& s : slots_) {
     if (s->v->airborne) s->state_seq = s->vehicle.publish_state(s->v->tau(k));
   }
-  // Each clock names the others in the sky with the state seq written for each: an executive
-  // steps once it has them (DDS orders samples per writer only, and each vehicle has its own).
+  // Each clock carries the others in the sky with the state written for each (lockstep): an
+  // executive reads only its own vehicle's state sample.
   take();  // the latest plan_id seen goes into each clock
   const bool lockstep = o_.mode == ClockMode::lockstep;
   for (auto& s : slots_) {
     if (!s->v->airborne) continue;
-    // Lockstep: the others in the sky and their states of this tick, which the executive waits
-    // for and flies among (docs/dds.md#lockstep; hexnav fly's fleet: the airborne vehicles).
+    // Lockstep: the others in the sky and their states of this tick, which the executive flies
+    // among (docs/dds.md#lockstep; hexnav fly's fleet: the airborne vehicles).
     sky_.clear();
     for (auto& other : slots_) {
       if (lockstep && other.get() != s.get() && other->v->airborne) {
         hexnav_msg_SkyVehicle v{};
         v.vehicle_id = other->opts.vehicle_id;
-        v.state_seq = other->state_seq;
+        if (const hexnav_msg_VehicleState* st = other->vehicle.written_state(); st != nullptr && other->state_seq != 0) {
+          v.state_seq = st->seq;
+          v.stamp_ns = st->stamp_ns;
+          v.x_m = st->x_m;
+          v.y_m = st->y_m;
+          v.heading_rad = st->heading_rad;
+          v.v_mps = st->v_mps;
+          v.omega_radps = st->omega_radps;
+        }
         sky_.push_back(v);
       }
     }

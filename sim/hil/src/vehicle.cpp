@@ -34,6 +34,9 @@ VehicleLimits true_limits_or_believed(const Scenario& s, const VehicleLimits& be
 }
 
 Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& limits)
+    : Vehicle(t, o, limits, vehicle_partition(o.vehicle_id)) {}
+
+Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& limits, const std::string& state_partition)
     : o_(o),
       // Real time: the deadline the executive's writer offers must not exceed this (RxO).
       // Lockstep: best effort (the hand-over sends a lost tick again, docs/dds.md#lockstep).
@@ -43,7 +46,7 @@ Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& l
                     : profile::lockstep_reader(profile::velocity_command()),
                 // secured: only vehicle N's partition v<N> (the executive's that may command it)
                 vehicle_partition(o.vehicle_id)),
-      states_(t.participant, t.state, profile::vehicle_state(), vehicle_partition(o.vehicle_id)),
+      states_(t.participant, t.state, profile::vehicle_state(), state_partition),
       model_(limits) {
   if (o.ros2_names) ros2_states_.enable(t.participant, profile::vehicle_state());
 }

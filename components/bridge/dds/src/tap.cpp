@@ -96,8 +96,9 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
   if (impl_->waitset < 0 || impl_->guard < 0) throw dds::DdsError("topic tap: cannot create a waitset", impl_->waitset < 0 ? impl_->waitset : impl_->guard);
   dds_waitset_attach(impl_->waitset, impl_->guard, 0);
   impl_->secured = p.secured();
-  // Secured, the per-vehicle topics are in their vehicles' partitions; plain, a fleet's clocks are
-  // (dds::fleet_clock_partition): those readers are in every partition, the default one included.
+  // Secured, the per-vehicle topics are in their vehicles' partitions; plain, a fleet's clocks and
+  // lockstep states are (dds::fleet_clock_partition, fleet_state_partition): those readers are in
+  // every partition, the default one included.
   impl_->any_partition = dds::partition_group(p, false, "*");
   for (const TopicDef& d : all_topics()) {
     bool wanted = topics.empty();
@@ -113,8 +114,10 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
     dds::Qos rq = d.qos();
     rq.keep_all();
     const bool per_vehicle = d.speaks_for != nullptr;
-    // Plain, every topic but a fleet's clocks is in the default partition (read there, as before).
-    const bool partitioned = impl_->secured ? per_vehicle : std::string_view(d.name) == "hexnav/sim_clock";
+    // Plain, every topic but a fleet's clocks and lockstep states is in the default partition
+    // (read there, as before; dds::fleet_clock_partition, dds::fleet_state_partition).
+    const bool partitioned =
+        impl_->secured ? per_vehicle : std::string_view(d.name) == "hexnav/sim_clock" || std::string_view(d.name) == "hexnav/vehicle_state";
     // Secured, a per-vehicle topic's writers are resolved as they match (the table's listener).
     dds_listener_t* l = nullptr;
     if (per_vehicle && impl_->secured) {

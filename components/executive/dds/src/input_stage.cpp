@@ -56,6 +56,12 @@ void InputStage::poll(InputReaders& r) noexcept {
         return;
       }
       if (skip_own && m.vehicle_id == vehicle_id_) return;
+      // Lockstep: the others come in the clock (set_sky); another vehicle's sample here (one in
+      // the default partition, or keyed another vehicle in this one's) is not used.
+      if (!by_arrival_ && m.vehicle_id != vehicle_id_) {
+        ++taken_.states;
+        return;
+      }
       offer_state(m, i);
     });
   };

@@ -1,5 +1,6 @@
 // The input stage's vehicle states (input_stage.hpp: offer_state, others): this vehicle's own
 // and the fleet's other vehicles'. The other steps of poll() are input_stage.cpp.
+#include <algorithm>
 #include <climits>
 #include <cstring>
 
@@ -102,13 +103,35 @@ void InputStage::offer_other(const hexnav_msg_VehicleState& m, const dds_sample_
   o.seq = m.seq;
   o.v.id = static_cast<std::int32_t>(m.vehicle_id);
   o.v.state = s;
-  // Real time: by arrival on this executive's clock. Lockstep: the simulator writes every
-  // vehicle's state of tick k before any clock of tick k, and the clock names the seq of each
-  // (SimClock.sky), which the sync waits for (docs/hil-sim.md#fleets), so a state taken since the
+  // Real time: by arrival on this executive's clock. Lockstep: the others' states of tick k come
+  // in its clock (SimClock.sky, set_sky; docs/hil-sim.md#fleets), so a state taken since the
   // last step is of the tick about to be stepped: it is stamped with that tick's time when it is
   // used (others()).
   o.v.stamp_s = now_s_;
   o.fresh = !by_arrival_;
+}
+
+void InputStage::set_sky(const ClockTick& c) noexcept {
+  sky_ = c.sky;
+  sky_count_ = std::clamp(c.sky_count, 0, kMaxSky);
+  sky_set_ = true;
+  dds_sample_info_t info{};
+  info.valid_data = true;
+  info.instance_state = DDS_IST_ALIVE;
+  for (int i = 0; i < sky_count_; ++i) {
+    const SkyState& v = sky_[static_cast<std::size_t>(i)];
+    if (v.seq == 0 || v.vehicle_id == vehicle_id_) continue;  // withheld; never this vehicle's own
+    hexnav_msg_VehicleState m{};
+    m.vehicle_id = v.vehicle_id;
+    m.stamp_ns = v.stamp_ns;
+    m.seq = v.seq;
+    m.x_m = v.x_m;
+    m.y_m = v.y_m;
+    m.heading_rad = v.heading_rad;
+    m.v_mps = v.v_mps;
+    m.omega_radps = v.omega_radps;
+    offer_other(m, info);
+  }
 }
 
 std::span<const OtherVehicle> InputStage::others(double now_s) noexcept {

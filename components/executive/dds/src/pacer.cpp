@@ -43,22 +43,9 @@ RealtimePacer::Finish RealtimePacer::finish(std::int64_t end_ns, std::int64_t co
 
 // ---- lockstep -----------------------------------------------------------------------------------
 
-namespace {
-// The highest state seq seen of vehicle id (0: none).
-std::uint64_t seen_of(const SeenInputs& seen, std::uint32_t id) noexcept {
-  for (int i = 0; i < seen.others_count; ++i) {
-    if (seen.others[static_cast<std::size_t>(i)].vehicle_id == id) return seen.others[static_cast<std::size_t>(i)].seq;
-  }
-  return 0;
-}
-}  // namespace
-
 bool synced(const ClockTick& c, const SeenInputs& seen) noexcept {
   if (c.state_seq != 0 && seen.state_seq < c.state_seq) return false;
-  for (int i = 0; i < c.sky_count; ++i) {
-    const VehicleSeq& v = c.sky[static_cast<std::size_t>(i)];
-    if (v.seq != 0 && seen_of(seen, v.vehicle_id) < v.seq) return false;
-  }
+  // A fleet's other vehicles: their states of this tick are in the clock itself (c.sky).
   if (seen.threat_generation < c.threat_generation) return false;
   if (c.plan_id != 0 && !(seen.has_mission && seen.mission_id == c.mission_id && seen.plan_id >= c.plan_id)) return false;
   return true;
@@ -70,13 +57,6 @@ void describe_missing(const ClockTick& c, const SeenInputs& seen, FixedText<160>
   }
   if (seen.threat_generation < c.threat_generation) {
     out.add("threat generation ").add_uint(c.threat_generation).add(" (seen ").add_uint(seen.threat_generation).add(") ");
-  }
-  for (int i = 0; i < c.sky_count; ++i) {
-    const VehicleSeq& v = c.sky[static_cast<std::size_t>(i)];
-    const std::uint64_t have = seen_of(seen, v.vehicle_id);
-    if (v.seq != 0 && have < v.seq) {
-      out.add("vehicle ").add_uint(v.vehicle_id).add(" state seq ").add_uint(v.seq).add(" (seen ").add_uint(have).add(") ");
-    }
   }
   if (c.plan_id != 0 && !(seen.has_mission && seen.mission_id == c.mission_id && seen.plan_id >= c.plan_id)) {
     out.add("mission ").add_uint(c.mission_id).add(" plan ").add_uint(c.plan_id);

@@ -66,7 +66,10 @@ ClockTick to_clock_tick(const hexnav_msg_SimClock& m) noexcept {
   c.threat_generation = m.threat_generation;
   c.plan_id = m.plan_id;
   const std::uint32_t n = std::min<std::uint32_t>(m.sky._length, static_cast<std::uint32_t>(kMaxSky));
-  for (std::uint32_t i = 0; i < n && m.sky._buffer != nullptr; ++i) c.sky[i] = {m.sky._buffer[i].vehicle_id, m.sky._buffer[i].state_seq};
+  for (std::uint32_t i = 0; i < n && m.sky._buffer != nullptr; ++i) {
+    const hexnav_msg_SkyVehicle& v = m.sky._buffer[i];
+    c.sky[i] = {v.vehicle_id, v.state_seq, v.stamp_ns, v.x_m, v.y_m, v.heading_rad, v.v_mps, v.omega_radps};
+  }
   c.sky_count = m.sky._buffer != nullptr ? static_cast<int>(n) : 0;
   return c;
 }

@@ -6,6 +6,8 @@
 
 #include <atomic>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "hexnav/dds/endpoint.hpp"
 #include "hexnav/dds/ros2.hpp"
@@ -19,8 +21,8 @@ struct ExecutiveService::Endpoints {
   // simulator's hand-over sends a tick again until it is answered, never waiting on Cyclone's
   // repair (docs/dds.md#lockstep).
   // Secured, the vehicles' topics are partitioned (docs/security.md#vehicles-are-separated): the
-  // command is written in v<vehicle_id>, threats and states (every vehicle's: a fleet) read in any
-  // partition and checked per writer by the input stage.
+  // command is written in v<vehicle_id>, threats and states (every vehicle's: a fleet; lockstep:
+  // its own only) read in any partition and checked per writer by the input stage.
   Endpoints(dds_domainid_t domain, dds_duration_t command_deadline, bool lockstep, std::uint32_t vehicle_id)
       : participant(domain),
         mission_topic(participant, dds::profile::mission_request()),
@@ -30,8 +32,10 @@ struct ExecutiveService::Endpoints {
         threat_topic(participant, dds::profile::threat_report()),
         threat(participant, threat_topic, dds::profile::threat_report(), dds::any_partition(), threat_writers),
         state_topic(participant, dds::profile::vehicle_state()),
+        // Lockstep: this vehicle's own states only (dds::lockstep_state_partitions), the fleet's
+        // others come in the clock (SimClock.sky); real time: every vehicle's.
         state(participant, state_topic, lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state(),
-              dds::any_partition(), state_writers),
+              state_partitions(lockstep, vehicle_id), state_writers),
         clock_topic(participant, dds::profile::sim_clock()),
         // A fleet's clocks are each in their vehicle's partition when plain (dds::fleet_clock_partition):
         // this reader takes the default partition's (a lone vehicle's) and its own vehicle's.
@@ -64,13 +68,21 @@ struct ExecutiveService::Endpoints {
     // vehicle (another vehicle's key, its writer in its own partition) cannot displace a real
     // one in this reader's keep-last history before the loop takes it. `state` ("*") still
     // takes the fleet's others, and counts such forgeries of this vehicle.
-    if (dds::credentials_in_use()) {
+    // Lockstep needs none: `state` is in v<N> alone then.
+    if (dds::credentials_in_use() && !lockstep) {
       own_state.emplace(participant, state_topic,
                         lockstep ? dds::profile::lockstep_reader(dds::profile::vehicle_state()) : dds::profile::vehicle_state(),
                         dds::vehicle_partition(vehicle_id), own_state_writers);
       inputs.own_state = &*own_state;
       inputs.own_state_writers = &own_state_writers;
     }
+  }
+
+  static std::vector<std::string> state_partitions(bool lockstep, std::uint32_t vehicle_id) {
+    if (lockstep) return dds::lockstep_state_partitions(vehicle_id);
+    std::string any = dds::any_partition();
+    if (any.empty()) return {};
+    return {std::move(any)};
   }
 
   // SimClock of this vehicle only: a fleet's other clocks never reach the reader's history, so

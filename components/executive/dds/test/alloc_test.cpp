@@ -106,15 +106,22 @@ TEST_CASE("after warm-up the loop thread allocates nothing while states, threats
     std::uint64_t seq = 0;
     std::uint64_t other_seq = 0;
     const auto run_tick = [&] {
-      // Two other vehicles of a fleet, far off in the map's corners, stamped as ours are.
+      // Two other vehicles of a fleet, far off in the map's corners, stamped as ours are: in
+      // lockstep in the clock (SimClock.sky), in real time as their own samples.
       const std::int64_t stamp = loop == LoopKind::lockstep && sim ? static_cast<std::int64_t>(sim->tick) * 100'000'000 : 0;
       ++other_seq;
+      std::vector<hexnav_msg_SkyVehicle> sky;
       for (std::uint32_t v : {2U, 3U}) {
         VehicleState other;
         other.position_m = v == 2 ? g.center({0, 0}) : g.center({g.rows() - 1, g.cols() - 1});
         other.v_mps = 0.0;
-        peer.send_other_state(v, other_seq, stamp, other);
+        if (loop == LoopKind::lockstep) {
+          sky.push_back(Peer::sky_vehicle(v, other_seq, stamp, other));
+        } else {
+          peer.send_other_state(v, other_seq, stamp, other);
+        }
       }
+      if (loop == LoopKind::lockstep) peer.set_sky(std::move(sky));
       if (loop == LoopKind::lockstep) {
         sim->step();
       } else {

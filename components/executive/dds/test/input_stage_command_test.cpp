@@ -138,6 +138,44 @@ TEST_CASE("input stage: in lockstep the others are exactly the vehicles the cloc
   CHECK(seen.others_count == 3);  // what was taken, for the sync: all three
 }
 
+TEST_CASE("input stage: in lockstep the others' states come in the clock, checked as samples are", "[executive][input][fleet]") {
+  Stage s;
+  s.post_mission(1);
+  s.in.swap_in_mission();
+  s.in.set_time(20, 2.0);
+  ClockTick c;
+  // No state sample of any other vehicle was taken: the clock's sky alone brings them.
+  c.sky[0] = {3, 20, 2'000'000'000, 700.0, 710.0, 0.5, 12.0, 0.01};
+  c.sky[1] = {2, 20, 2'000'000'000, 300.0, 310.0, -0.5, 11.0, 0.0};
+  c.sky[2] = {4, 0};  // its state withheld this tick: nothing of it to take
+  c.sky_count = 3;
+  s.in.set_sky(c);
+  auto o = s.in.others(2.0);
+  REQUIRE(o.size() == 2);
+  CHECK(o[0].id == 2);  // in id order
+  CHECK(o[0].state.position_m.x == 300.0);
+  CHECK(o[0].state.position_m.y == 310.0);
+  CHECK(o[0].state.heading_rad == -0.5);
+  CHECK(o[0].state.v_mps == 11.0);
+  CHECK(o[1].id == 3);
+  CHECK(o[1].state.position_m.x == 700.0);
+  CHECK(o[1].state.omega_radps == 0.01);
+  CHECK(s.in.counters().rejected_states == 0);
+  // The next tick: vehicle 2's state moves on; a non-finite one of vehicle 3 is rejected, named
+  // and counted, and vehicle 3 keeps its last good state.
+  s.in.set_time(21, 2.1);
+  c.sky[0] = {3, 21, 2'100'000'000, std::numeric_limits<double>::quiet_NaN(), 710.0, 0.5, 12.0, 0.01};
+  c.sky[1] = {2, 21, 2'100'000'000, 301.0, 310.0, -0.5, 11.0, 0.0};
+  s.in.set_sky(c);
+  o = s.in.others(2.1);
+  REQUIRE(o.size() == 2);
+  CHECK(o[0].state.position_m.x == 301.0);
+  CHECK(o[1].state.position_m.x == 700.0);
+  CHECK(s.in.counters().rejected_states == 1);
+  CHECK(std::string(s.in.last_state_error().view()).find("vehicle 3") != std::string::npos);
+  CHECK(std::string(s.in.last_state_error().view()).find("x_m") != std::string::npos);
+}
+
 // docs/security.md#vehicles-are-separated: the loop never looks a writer up. A sample of a writer
 // its reader's table does not know (the listener's look-up failed, or more than 64 writers at
 // once) is rejected, counted apart from forgeries (unresolved()); a writer-gone notice is

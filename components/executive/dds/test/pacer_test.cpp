@@ -143,23 +143,19 @@ TEST_CASE("lockstep pacer: the tick stepped last again is a repeat to answer onc
   CHECK(p.on_clock(running(2, 3), 100 * kMs).step);  // another mission's lower tick is new
 }
 
-TEST_CASE("lockstep sync rule: a fleet's clock waits for every other vehicle's state it names", "[executive][pacer]") {
+TEST_CASE("lockstep sync rule: a fleet's clock waits for no other vehicle's state sample, their states are in it", "[executive][pacer]") {
   ClockTick c = running(1, 3);
+  c.state_seq = 4;
   c.sky[0] = {2, 10};
   c.sky[1] = {5, 7};
-  c.sky[2] = {9, 0};  // no state written for it this tick: nothing to wait for
-  c.sky_count = 3;
-  SeenInputs seen;
-  seen.others[0] = {5, 7};
-  seen.others_count = 1;
-  CHECK_FALSE(synced(c, seen));
+  c.sky_count = 2;
+  SeenInputs seen;  // no state of vehicle 2 or 5 taken
+  seen.state_seq = 3;
+  CHECK_FALSE(synced(c, seen));  // its own vehicle's state is still awaited
   FixedText<160> why;
   describe_missing(c, seen, why);
-  CHECK(std::string(why.view()) == "vehicle 2 state seq 10 (seen 0) ");
-  seen.others[1] = {2, 9};
-  seen.others_count = 2;
-  CHECK_FALSE(synced(c, seen));
-  seen.others[1] = {2, 10};
+  CHECK(std::string(why.view()) == "vehicle state seq 4 (seen 3) ");
+  seen.state_seq = 4;
   CHECK(synced(c, seen));
 }
 

@@ -247,7 +247,24 @@ class Peer {
     c.state_seq = state_seq;
     c.threat_generation = generation_;
     c.plan_id = plan_id_;
+    c.sky._buffer = sky_.empty() ? nullptr : sky_.data();
+    c.sky._length = c.sky._maximum = static_cast<std::uint32_t>(sky_.size());
+    c.sky._release = false;
     REQUIRE(clock_w_.write(c) == DDS_RETCODE_OK);
+  }
+  // A lockstep fleet's other vehicles, carried by every clock from now on (SimClock.sky).
+  void set_sky(std::vector<hexnav_msg_SkyVehicle> sky) { sky_ = std::move(sky); }
+  static hexnav_msg_SkyVehicle sky_vehicle(std::uint32_t vehicle_id, std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) {
+    hexnav_msg_SkyVehicle v{};
+    v.vehicle_id = vehicle_id;
+    v.state_seq = seq;
+    v.stamp_ns = stamp_ns;
+    v.x_m = s.position_m.x;
+    v.y_m = s.position_m.y;
+    v.heading_rad = s.heading_rad;
+    v.v_mps = s.v_mps;
+    v.omega_radps = s.omega_radps;
+    return v;
   }
 
   // The command answering `tick` (earlier ticks' are skipped, a later one fails the test).
@@ -405,6 +422,7 @@ class Peer {
   dds::WaitSet replan_ws_;
   std::uint64_t generation_ = 0;
   std::uint32_t plan_id_ = 0;
+  std::vector<hexnav_msg_SkyVehicle> sky_;
   std::uint64_t commands_seen_ = 0;
   std::optional<hexnav_msg_ExecutiveStatus> last_status_;
   std::vector<hexnav_msg_Disk> avoid_;

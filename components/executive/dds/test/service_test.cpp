@@ -221,15 +221,21 @@ TEST_CASE("NaN, inf, out-of-range and stale-seq states are rejected and counted 
   }
   CHECK(restarted_seq == static_cast<std::uint64_t>(adapter::SeqRestartDetector::kSamples));
   sim.seq = adapter::SeqRestartDetector::kSamples;
-  // Another vehicle's samples are one of a fleet's others, not this vehicle's state: a bad one is
-  // rejected and counted by the same rule, naming that vehicle, and this vehicle flies on.
+  // Another vehicle's state in the clock (a lockstep fleet's others, SimClock.sky) is not this
+  // vehicle's state: a bad one is rejected and counted by the same rule, naming that vehicle,
+  // and this vehicle flies on. Its sample on the state topic is not used in lockstep.
   hexnav_msg_VehicleState other{};
   other.vehicle_id = 2;
   other.seq = 1;
   other.x_m = kNaN;
   f.peer.send_raw_state(other);
+  VehicleState bad_other;
+  bad_other.position_m.x = kNaN;
+  f.peer.set_sky({Peer::sky_vehicle(2, 1, static_cast<std::int64_t>(sim.tick) * kPeriodNs, bad_other)});
   ++rejected;
-  for (int k = 0; k < 10; ++k) CHECK(sim.step().mode == hexnav_msg_MODE_FOLLOWING);
+  CHECK(sim.step().mode == hexnav_msg_MODE_FOLLOWING);
+  f.peer.set_sky({});
+  for (int k = 0; k < 9; ++k) CHECK(sim.step().mode == hexnav_msg_MODE_FOLLOWING);
   const auto st = f.status_when([](const hexnav_msg_ExecutiveStatus& s) { return s.cycle.cycles >= 50; });
   CHECK(st.rejected_states == rejected);
   CHECK_THAT(std::string(st.last_error), Catch::StartsWith("vehicle_state(vehicle 2, seq 1).x_m: not finite"));
@@ -398,8 +404,9 @@ TEST_CASE("a new mission replaces the current one at a tick boundary and the old
 // docs/security.md#vehicles-are-separated: secured, this vehicle's states are read in its own
 // partition v1 by a reader of their own, so another vehicle's key writing a state keyed vehicle 1
 // (its writer in v2) between the real state and the tick never displaces the real one from the
-// keep-last history: every tick is answered on the real state, the forgeries are rejected and
-// counted by the fleet's reader ("*"), and no tick waits for a lost state.
+// keep-last history: every tick is answered on the real state and no tick waits for a lost
+// state. In lockstep the executive's one state reader is in v1 alone (the fleet's others come in
+// its clock), so the forgeries never reach it: none is there to reject.
 TEST_CASE("secured: a forged state of this vehicle written after the real one never displaces it", "[executive][dds][security]") {
   const TestCredentials& c = test_credentials();
   dds::use_credentials(c.executive);
@@ -438,12 +445,11 @@ TEST_CASE("secured: a forged state of this vehicle written after the real one ne
     CHECK(cmd->state_seq == seq);  // answered on the real state
     vehicle.step({cmd->v_mps, cmd->omega_radps}, 0.1);
   }
-  const auto st = peer.wait_status([&](const hexnav_msg_ExecutiveStatus& s) { return s.rejected_states >= kTicks; });
+  const auto st = peer.wait_status([&](const hexnav_msg_ExecutiveStatus& s) { return s.cycle.cycles >= kTicks; });
   REQUIRE(st.has_value());
-  CHECK(st->rejected_states == kTicks);
+  CHECK(st->rejected_states == 0);
   CHECK(st->sync_timeouts == 0);
   CHECK(st->stale_ticks == 0);
-  CHECK(std::string(st->last_error).find("vehicle_state (v1): its writer is not in partition v1") != std::string::npos);
   service.stop();
   service.join();
 }

@@ -95,6 +95,14 @@ std::string any_partition();
 // permissions grant the clock in the default partition).
 std::string fleet_clock_partition(std::uint32_t vehicle_id);
 std::vector<std::string> clock_reader_partitions(std::uint32_t vehicle_id);
+// A lockstep fleet's VehicleState: vehicle N's is written in partition "v<N>", plain too, and an
+// executive in lockstep reads its own vehicle's only (lockstep_state_partitions: plain the
+// default partition and "v<N>", secured "v<N>"): the other vehicles' states of a tick come in
+// its clock (SimClock.sky), so a state reaches its own executive alone, not every executive of
+// the fleet (docs/dds.md#lockstep). Observers read them in "*". A lone vehicle's state stays in
+// vehicle_partition (the default partition when plain).
+std::string fleet_state_partition(std::uint32_t vehicle_id);
+std::vector<std::string> lockstep_state_partitions(std::uint32_t vehicle_id);
 
 template <class T>
 class Writer : public Entity {
@@ -218,6 +226,9 @@ class Reader : public Entity {
   // In every one of `partitions`.
   Reader(const Participant& p, const Topic<T>& topic, const Qos& qos, const std::vector<std::string>& partitions)
       : Reader(partition_group(p, false, partitions), p, topic, qos, nullptr) {}
+  // In every one of `partitions`, its writers resolved into `writers` as they match.
+  Reader(const Participant& p, const Topic<T>& topic, const Qos& qos, const std::vector<std::string>& partitions, WriterPartitions& writers)
+      : Reader(partition_group(p, false, partitions), p, topic, qos, &writers) {}
 
   // Triggers while samples wait to be taken; attach it to a WaitSet.
   dds_entity_t data_condition() const { return data_; }

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/common/vehicle.hpp"
@@ -37,6 +38,9 @@ class Vehicle {
   // Uses the options' vehicle_id, mode and withhold window; limits: the true vehicle's (the
   // scenario's uav: limits with its true_vehicle: applied).
   Vehicle(const SimTopics& topics, const SimOptions& options, const VehicleLimits& limits);
+  // ... its state written in `state_partition` (a lockstep fleet's: dds::fleet_state_partition,
+  // so that only its own executive reads it; the others have it in their clocks).
+  Vehicle(const SimTopics& topics, const SimOptions& options, const VehicleLimits& limits, const std::string& state_partition);
 
   void attach(dds::WaitSet& ws) const;
   // DDS has matched the command reader with a writer and the state writer with a reader (the
@@ -58,6 +62,8 @@ class Vehicle {
   std::uint64_t publish_state(double t);
   // Lockstep: the state of this tick again, the very sample (nothing when it was withheld).
   void resend_state();
+  // The state written at this tick (nullptr: withheld), which a fleet's clocks carry to the others.
+  const hexnav_msg_VehicleState* written_state() const { return state_written_ ? &last_state_ : nullptr; }
 
   void take_off(const VehicleState& initial) { model_.reset(initial); }
   // A fleet's vehicle that has left the sky (arrived, aborted, its time up): its state instance

@@ -56,12 +56,9 @@ class InputStage {
   InputStage& operator=(const InputStage&) = delete;
 
   // Lockstep: the other vehicles in the sky for the tick about to be stepped, as its SimClock
-  // names them; others() gives exactly those from now on (never called in real time).
-  void set_sky(const ClockTick& c) noexcept {
-    sky_ = c.sky;
-    sky_count_ = c.sky_count;
-    sky_set_ = true;
-  }
+  // names them, with their states of the tick (each checked as a VehicleState sample is:
+  // offer_other); others() gives exactly those from now on (never called in real time).
+  void set_sky(const ClockTick& c) noexcept;
   // The clock of the tick in progress (stamps states by arrival and the events).
   void set_time(std::uint64_t tick, double now_s) noexcept {
     tick_ = tick;
@@ -198,7 +195,7 @@ class InputStage {
   std::array<OtherSlot, kMaxOthers> other_slots_{};
   int other_count_ = 0;
   std::array<OtherVehicle, kMaxOthers> others_out_{};
-  std::array<VehicleSeq, kMaxSky> sky_{};
+  std::array<SkyState, kMaxSky> sky_{};
   int sky_count_ = 0;
   bool sky_set_ = false;
   double state_timeout_s_ = ExecutiveConfig{}.state_timeout_s;  // the mission's, once one is in

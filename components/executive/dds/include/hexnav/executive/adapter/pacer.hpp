@@ -74,6 +74,20 @@ struct VehicleSeq {
 // executive's own (kMaxMovingDisks, 31).
 inline constexpr int kMaxSky = 32;
 
+// Another vehicle in the sky at a lockstep tick, as the clock carries it (SimClock.sky): the
+// VehicleState the simulator wrote for it at this tick, field for field (seq 0: withheld, no
+// state). The executive takes the fleet's other vehicles from these in lockstep.
+struct SkyState {
+  std::uint32_t vehicle_id = 0;
+  std::uint64_t seq = 0;
+  std::int64_t stamp_ns = 0;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double heading_rad = 0.0;
+  double v_mps = 0.0;
+  double omega_radps = 0.0;
+};
+
 // A SimClock sample, as the pacer reads it.
 struct ClockTick {
   enum class State : std::uint8_t { running, finished, other };
@@ -86,8 +100,8 @@ struct ClockTick {
   std::uint64_t state_seq = 0;          // the state written for this tick (0: withheld)
   std::uint64_t threat_generation = 0;  // the newest threat report written
   std::uint32_t plan_id = 0;            // the newest plan the simulator saw (0: none)
-  // A lockstep fleet: the other vehicles in the sky and the state seq written for each.
-  std::array<VehicleSeq, kMaxSky> sky{};
+  // A lockstep fleet: the other vehicles in the sky and the state written for each.
+  std::array<SkyState, kMaxSky> sky{};
   int sky_count = 0;
 };
 
