@@ -5,6 +5,7 @@ add_library(hexnav_executive_core
   src/executive_step.cpp
   src/state_machine.cpp
   src/state_limits.cpp
+  src/threat_table.cpp
 )
 target_include_directories(hexnav_executive_core PUBLIC include)
 target_link_libraries(hexnav_executive_core PUBLIC hexnav_common hexnav_threat_field hexnav_options)
@@ -17,6 +18,7 @@ hexnav_add_test(NAME executive_tests
     test/failsafe_test.cpp
     test/fleet_test.cpp
     test/state_machine_test.cpp
+    test/threat_table_test.cpp
   LIBS hexnav_executive_core
   LABELS unit)
 

@@ -53,10 +53,10 @@ Executive::Executive(const Map& map, const ExecutiveConfig& config)
       map_(map),
       field_(map, config.popup_capacity),
       idwa_(config.idwa, config.limits),
-      state_limits_(StateLimits::from(config.limits, map.grid())) {
+      state_limits_(StateLimits::from(config.limits, map.grid())),
+      own_threats_(config.popup_capacity) {
   assert(config.validate().ok());
   path_.resize(static_cast<std::size_t>(config_.max_key_nodes));
-  popups_.resize(static_cast<std::size_t>(config_.popup_capacity));
 }
 
 ExecutiveCounters& ExecutiveCounters::operator+=(const ExecutiveCounters& o) {
@@ -171,39 +171,39 @@ Result<void, StaticError> Executive::command(FlightCommandKind kind, Vec2 goal_m
   return {};
 }
 
-bool Executive::report_popup(std::int32_t id, Vec2 center_m, double radius_m) {
-  if (id < 0 || !finite(center_m) || !std::isfinite(radius_m) || radius_m <= 0.0 || radius_m > 1e6) {
-    ++counters_.rejected_threats;
-    return false;
-  }
+ThreatApplied Executive::report_threat(std::uint32_t source, std::int32_t id, Vec2 center_m, double radius_m) noexcept {
   int slot = -1;
-  for (int i = 0; i < popup_count_; ++i) {
-    if (popups_[i].id == id) slot = i;
+  const ThreatApplied a = table().report(source, id, center_m, radius_m, &slot);
+  if (a != ThreatApplied::added && a != ThreatApplied::moved) {
+    ++counters_.rejected_threats;
+    return a;
   }
-  if (slot < 0) {
-    if (popup_count_ >= config_.popup_capacity) {
-      ++counters_.rejected_threats;
-      return false;
-    }
-    slot = popup_count_++;
-  }
-  popups_[slot] = {id, center_m, radius_m};
   field_.set_popup(slot, center_m, radius_m);
-  return true;
+  return a;
 }
 
-void Executive::withdraw_popup(std::int32_t id) {
-  for (int i = 0; i < popup_count_; ++i) {
-    if (popups_[i].id != id) continue;
-    const int last = popup_count_ - 1;
-    if (i != last) {
-      popups_[i] = popups_[last];
-      field_.set_popup(i, popups_[i].center_m, popups_[i].radius_m);
-    }
-    field_.remove_popup(last);
-    --popup_count_;
-    return;
-  }
+ThreatApplied Executive::withdraw_threat(std::uint32_t source, std::int32_t id) noexcept {
+  ThreatTable& t = table();
+  int slot = -1;
+  const ThreatApplied a = t.withdraw(source, id, &slot);
+  if (a != ThreatApplied::withdrawn) return a;
+  // The table moved its last entry into the freed slot: the field's slots follow.
+  const int last = t.size();
+  if (slot != last) field_.set_popup(slot, t.known()[static_cast<std::size_t>(slot)].center_m, t.known()[static_cast<std::size_t>(slot)].radius_m);
+  field_.remove_popup(last);
+  return a;
+}
+
+void Executive::use_threat_table(ThreatTable& table) noexcept {
+  assert(table.capacity() <= config_.popup_capacity);
+  const int had = threats().size();
+  lent_ = &table;
+  own_threats_.clear();
+  // The field's slots are the table's entries, in its order (what reporting them one by one
+  // in that order gave before the table was shared).
+  const std::span<const KnownPopup> known = table.known();
+  for (std::size_t i = 0; i < known.size(); ++i) field_.set_popup(static_cast<int>(i), known[i].center_m, known[i].radius_m);
+  for (int i = static_cast<int>(known.size()); i < had; ++i) field_.remove_popup(i);
 }
 
 StateFault Executive::state_fault(const ExecutiveInputs& in) const {

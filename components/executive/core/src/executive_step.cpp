@@ -67,8 +67,8 @@ void Executive::advance(const ExecutiveInputs& in, Guards& g) {
     // Beyond the paper: a pop-up on the next key node, or a sub-path that makes no progress
     // for long, asks for a new global path from here.
     const Vec2 node = path_[target_];
-    for (int i = 0; i < popup_count_; ++i) {
-      if (distance(node, popups_[i].center_m) < popups_[i].radius_m + config_.idwa.safety_radius_m) {
+    for (const KnownPopup& k : threats().known()) {
+      if (distance(node, k.center_m) < k.radius_m + config_.idwa.safety_radius_m) {
         request_replan(Reason::key_node_covered, in);
         break;
       }
@@ -103,7 +103,7 @@ void Executive::fly_on(const ExecutiveInputs& in, Guards& g) {
     best_time_ = in.now_s;
   }
   g.separation = idwa_.last().separation_hold;
-  if (popup_count_ > 0 && config_.avoid_range_m > 0) {
+  if (threats().size() > 0 && config_.avoid_range_m > 0) {
     g.popup_near = field_.nearest(p, config_.avoid_range_m, kMaskPopups).kind == ThreatKind::popup;
   }
 }

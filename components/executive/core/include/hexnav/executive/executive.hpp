@@ -15,6 +15,7 @@
 #include "hexnav/executive/idwa.hpp"
 #include "hexnav/executive/state_machine.hpp"
 #include "hexnav/executive/state_limits.hpp"
+#include "hexnav/executive/threat_table.hpp"
 
 namespace hexnav::executive {
 
@@ -103,13 +104,6 @@ struct ReplanRequest {
   int retry = 0;          // 0: the first ask; 1..replan_retries: asked again after replan_timeout_s
 };
 
-// A pop-up the executive knows of (from a threat report).
-struct KnownPopup {
-  std::int32_t id = -1;
-  Vec2 center_m;
-  double radius_m = 0.0;
-};
-
 // Fallbacks and rejected candidates are IDWA's: idwa().counters().
 struct ExecutiveCounters {
   std::uint64_t ticks = 0;
@@ -186,11 +180,26 @@ class Executive {
   // (Reason::new_goal, not counted toward max_replans). Never allocates or throws.
   Result<void, StaticError> command(FlightCommandKind kind, Vec2 goal_m = {});
 
-  // Threat reports. Rejected (false, counted) with a non-finite centre, a radius outside
-  // (0, 1e6] m, or when the capacity is full. Reporting a known id moves/resizes it.
-  bool report_popup(std::int32_t id, Vec2 center_m, double radius_m);
-  void withdraw_popup(std::int32_t id);
-  std::span<const KnownPopup> known_popups() const { return {popups_.data(), static_cast<std::size_t>(popup_count_)}; }
+  // Threat reports, into the threat table this executive flies with (threats()) and its field.
+  // Refused (counted in rejected_threats) with id < 0, a non-finite centre, a radius outside
+  // (0, 1e6] m, or when the table (or the source's quota) is full. Reporting a known
+  // (source, id) moves/resizes it. Two sources' threats of one id are two threats.
+  ThreatApplied report_threat(std::uint32_t source, std::int32_t id, Vec2 center_m, double radius_m) noexcept;
+  ThreatApplied withdraw_threat(std::uint32_t source, std::int32_t id) noexcept;
+  // The one source of an offline flight (source 0): true when known now.
+  bool report_popup(std::int32_t id, Vec2 center_m, double radius_m) {
+    const ThreatApplied a = report_threat(0, id, center_m, radius_m);
+    return a == ThreatApplied::added || a == ThreatApplied::moved;
+  }
+  void withdraw_popup(std::int32_t id) { withdraw_threat(0, id); }
+  std::span<const KnownPopup> known_popups() const { return threats().known(); }
+  // The threat table flown with: the executive's own (popup_capacity), or one lent to it.
+  const ThreatTable& threats() const { return lent_ != nullptr ? *lent_ : own_threats_; }
+  // From now on this executive flies with `table`, which its owner keeps across executives (a
+  // service's missions, executive_run.hpp): the threats known in it now, in its order, are this
+  // executive's, and every report and withdrawal goes into it. Its capacity must not exceed
+  // popup_capacity (asserted). Replaces the own table's threats. No allocation.
+  void use_threat_table(ThreatTable& table) noexcept;
 
   const ExecutiveOutput& step(const ExecutiveInputs& in);
 
@@ -255,8 +264,9 @@ class Executive {
   std::vector<Vec2> path_;
   int path_len_ = 0;
   int target_ = 0;
-  std::vector<KnownPopup> popups_;
-  int popup_count_ = 0;
+  ThreatTable& table() { return lent_ != nullptr ? *lent_ : own_threats_; }
+  ThreatTable own_threats_;
+  ThreatTable* lent_ = nullptr;  // use_threat_table(): not owned
   Mode mode_ = Mode::idle;
   Reason reason_ = Reason::none;
   int subpath_ = 0;
