@@ -3,7 +3,7 @@
 # supervisor. The hexnav-executive executable (../main.cpp) is a CLI over it.
 add_library(hexnav_executive_dds
   src/conversions.cpp
-  src/threat_table.cpp
+  src/threat_changes.cpp
   src/input_stage.cpp
   src/input_stage_states.cpp
   src/pacer.cpp
@@ -24,7 +24,7 @@ hexnav_add_test(NAME executive_dds_tests
     test/conversions_test.cpp
     test/lockfree_test.cpp
     test/state_limits_test.cpp
-    test/threat_table_test.cpp
+    test/threat_changes_test.cpp
     test/input_stage_test.cpp
     test/input_stage_command_test.cpp
     test/pacer_test.cpp

@@ -204,8 +204,7 @@ void fill_command(hexnav_msg_VelocityCommand& c, const ExecutiveOutput& out, con
 }
 
 void fill_replan_request(hexnav_msg_ReplanRequest& r, std::uint32_t vehicle_id, std::uint64_t mission_id,
-                         const ReplanRequest& request, std::span<const KnownPopup> known, double inflation_m,
-                         const ThreatTable* threats) noexcept {
+                         const ReplanRequest& request, std::span<const KnownPopup> known, double inflation_m) noexcept {
   r.vehicle_id = vehicle_id;
   r.stamp_ns = to_ns(request.time_s);
   r.mission_id = mission_id;
@@ -214,10 +213,8 @@ void fill_replan_request(hexnav_msg_ReplanRequest& r, std::uint32_t vehicle_id, 
   r.from_m = {request.from_m.x, request.from_m.y};
   const std::size_t n = std::min<std::size_t>({known.size(), static_cast<std::size_t>(kMaxThreats), r.avoid._maximum});
   for (std::size_t i = 0; i < n; ++i) {
-    // The threat's own key (source, id) when the table knows it; the core's id otherwise.
-    const KnownThreat* k = threats != nullptr ? threats->by_core_id(known[i].id) : nullptr;
-    r.avoid._buffer[i].source_id = k != nullptr ? k->source : 0U;
-    r.avoid._buffer[i].threat_id = k != nullptr ? k->id : known[i].id;
+    r.avoid._buffer[i].source_id = known[i].source;
+    r.avoid._buffer[i].threat_id = known[i].id;
     r.avoid._buffer[i].center_m = {known[i].center_m.x, known[i].center_m.y};
     r.avoid._buffer[i].radius_m = known[i].radius_m;
   }

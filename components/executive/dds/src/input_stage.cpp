@@ -15,8 +15,8 @@ std::uint64_t realtime_us() noexcept {
 }  // namespace
 
 InputStage::InputStage(std::uint32_t vehicle_id, bool stamp_by_arrival, std::uint32_t path_cells_capacity, MissionChannel& channel,
-                       EventRing& events)
-    : vehicle_id_(vehicle_id), by_arrival_(stamp_by_arrival), channel_(channel), events_(events) {
+                       EventRing& events, ExecutiveRun& run)
+    : vehicle_id_(vehicle_id), by_arrival_(stamp_by_arrival), channel_(channel), events_(events), run_(run) {
   // Room once for the longest path taken without allocating (docs/dds.md#allocation).
   const auto key_nodes = static_cast<std::uint32_t>(ExecutiveConfig{}.max_key_nodes);
   for (dds::Sample<hexnav_msg_GlobalPath>* s : {&path_in_, &path_parked_}) {
@@ -99,14 +99,12 @@ SeenInputs InputStage::seen() const noexcept {
 ServiceCounters InputStage::counters() const noexcept {
   ServiceCounters c = counters_;
   c.rejected_missions = channel_.rejected.load(std::memory_order_relaxed);
-  if (current_ != nullptr) {
-    // The run's, over every mission flown: the executive core keeps them (Executive::continue_run).
-    const RunCounters run = current_->exec->run_counters();
-    c.stale_ticks = run.executive.stale_ticks;
-    c.fallbacks = run.idwa.fallbacks;
-    c.replan_retries = run.executive.replan_retries;
-    c.replans_unanswered = run.executive.replans_unanswered;
-  }
+  // The run's, over every mission flown: the executive core keeps them (ExecutiveRun::counters()).
+  const RunCounters run = run_.counters();
+  c.stale_ticks = run.executive.stale_ticks;
+  c.fallbacks = run.idwa.fallbacks;
+  c.replan_retries = run.executive.replan_retries;
+  c.replans_unanswered = run.executive.replans_unanswered;
   return c;
 }
 
@@ -123,7 +121,9 @@ void InputStage::swap_in_mission() noexcept {
   Mission* fresh = channel_.missions.take();
   if (fresh == nullptr) return;
   Mission* old = current_;
-  if (old != nullptr) fresh->exec->continue_run(*old->exec);  // the run's counters go on
+  // The run's counters go on, and the threats known now (reported before any mission, or during
+  // the one before) are the new Executive's: the run lends it its one table.
+  run_.begin(*fresh->exec);
   current_ = fresh;
   ++mission_serial_;
   channel_.missions.give_back(old);  // freed by the supervisor
@@ -138,10 +138,6 @@ void InputStage::swap_in_mission() noexcept {
   last_plan_id_ = 0;
   flown_plan_id_ = 0;
   seen_plan_id_ = 0;
-  // The threats known now are the new executive's too.
-  for (const KnownThreat& t : threats_.known()) {
-    if (!fresh->exec->report_popup(t.core_id, t.center_m, t.radius_m)) ++counters_.rejected_threats;
-  }
   LoopEvent e = event(LoopEvent::Kind::mission_started);
   e.tick = 0;
   e.a = fresh->mission_id;
@@ -281,18 +277,8 @@ void InputStage::offer_threat(const hexnav_msg_ThreatReport& m, const dds_sample
 void InputStage::end_threats() noexcept {
   batch_.drain([this](const ThreatChange& c) { apply_threat(c); });
   // Those the full table refused, as soon as there is room (in the order they came).
-  if (pending_.size() > 0 && threats_.size() < ThreatTable::kCapacity) {
-    pending_.take_while([this](const ThreatChange& c) {
-      KnownThreat k;
-      const ThreatApplied a = threats_.apply(c, &k);
-      if (a == ThreatApplied::full) return false;
-      if (a == ThreatApplied::source_full) {
-        refuse_threat(c.source, c.id, "its source has --threat-per-source threats known already");
-        return true;
-      }
-      report_known(c, k);
-      return true;
-    });
+  if (pending_.size() > 0 && !run_.threats().full()) {
+    pending_.take_while([this](const ThreatChange& c) { return to_run(c) != ThreatApplied::full; });
   }
 }
 
@@ -303,24 +289,23 @@ void InputStage::refuse_threat(std::uint32_t source, std::int32_t id, const char
   set_error(last_threat_error_, scratch_error_);
 }
 
-void InputStage::report_known(const ThreatChange& c, const KnownThreat& k) noexcept {
-  if (current_ != nullptr && !current_->exec->report_popup(k.core_id, c.center_m, c.radius_m)) {
-    refuse_threat(c.source, c.id, "the executive refused it");
-  }
+ThreatApplied InputStage::to_run(const ThreatChange& c) noexcept {
+  if (c.withdraw) return run_.withdraw(c.source, c.id);
+  const ThreatApplied a = run_.report(c.source, c.id, c.center_m, c.radius_m);
+  if (a == ThreatApplied::source_full) refuse_threat(c.source, c.id, "its source has --threat-per-source threats known already");
+  if (a == ThreatApplied::invalid) refuse_threat(c.source, c.id, "the executive refused it");
+  return a;
 }
 
 void InputStage::apply_threat(const ThreatChange& c) noexcept {
-  KnownThreat k;
   // A pending threat's withdrawal removes it; its new report replaces it (added if there is room now).
   if (pending_.remove(c.source, c.id) && c.withdraw) return;
-  switch (threats_.apply(c, &k)) {
+  switch (to_run(c)) {
     case ThreatApplied::withdrawn:
-      if (current_ != nullptr) current_->exec->withdraw_popup(k.core_id);
-      return;
     case ThreatApplied::not_known:
-      return;
     case ThreatApplied::source_full:
-      return refuse_threat(c.source, c.id, "its source has --threat-per-source threats known already");
+    case ThreatApplied::invalid:
+      return;
     case ThreatApplied::full:
       // Never dropped: kept until there is room, and the vehicle holds meanwhile.
       if (!pending_.put(c)) return refuse_threat(c.source, c.id, "more than 128 threats at once: lost, the vehicle holds until restarted");
@@ -331,7 +316,7 @@ void InputStage::apply_threat(const ThreatChange& c) noexcept {
       return;
     case ThreatApplied::added:
     case ThreatApplied::moved:
-      return report_known(c, k);
+      return;
   }
 }
 

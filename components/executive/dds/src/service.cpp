@@ -19,6 +19,7 @@
 #include "hexnav/executive/adapter/outbox.hpp"
 #include "hexnav/rt/realtime.hpp"
 #include "hexnav/executive/adapter/supervisor.hpp"
+#include "hexnav/executive/executive_run.hpp"
 #include "service_endpoints.hpp"
 
 namespace hexnav::executive::adapter {
@@ -89,7 +90,9 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
   channel_ = std::make_unique<MissionChannel>();
   events_ = std::make_unique<EventRing>();
   supervisor_ = std::make_unique<Supervisor>(opts_.vehicle_id, *channel_, *events_, opts_.log ? service_logger() : nullptr);
-  input_ = std::make_unique<InputStage>(opts_.vehicle_id, opts_.loop == LoopKind::realtime, opts_.path_cells_capacity, *channel_, *events_);
+  run_ = std::make_unique<ExecutiveRun>(kMaxThreats);
+  input_ = std::make_unique<InputStage>(opts_.vehicle_id, opts_.loop == LoopKind::realtime, opts_.path_cells_capacity, *channel_, *events_,
+                                        *run_);
   input_->set_command_seq_window(opts_.command_seq_window);
   input_->set_threat_limits(opts_.threat_limits);
   input_->check_writers(dds::credentials_in_use().has_value());
@@ -119,8 +122,10 @@ ExecutiveService::ExecutiveService(const ServiceOptions& options)
 ExecutiveService::~ExecutiveService() {
   stop();
   join();
-  // The input stage (and its current mission) before the channel its mailboxes live in.
+  // The input stage (and its current mission) before the channel its mailboxes live in, and
+  // before the run its Executive was lent the table of.
   input_.reset();
+  run_.reset();
   supervisor_.reset();
 }
 
@@ -364,7 +369,7 @@ void ExecutiveService::step_mission(std::uint64_t tick, double now_s, std::int64
     // larger than its 256-byte pool entries, and a ReplanRequest with pop-ups is.
     hexnav_msg_ReplanRequest& rq = outbox_->replan();
     fill_replan_request(rq, opts_.vehicle_id, mission.mission_id, ex.replan_request(), ex.known_popups(),
-                        mission.config.idwa.safety_radius_m, &input_->threats());
+                        mission.config.idwa.safety_radius_m);
     const std::uint32_t avoided = rq.avoid._length;
     outbox_->post_replan();
     LoopEvent e;

@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "hexnav/executive/adapter/service.hpp"
-#include "hexnav/executive/adapter/threat_table.hpp"
+#include "hexnav/executive/adapter/threat_changes.hpp"
 
 namespace hexnav::executive::adapter {
 

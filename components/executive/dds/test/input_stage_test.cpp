@@ -315,7 +315,12 @@ TEST_CASE("input stage: two sources' threats of one id are two pop-ups, a dispos
   REQUIRE(s.in.threats().size() == 2);
   auto known = s.in.mission()->exec->known_popups();
   REQUIRE(known.size() == 2);
-  CHECK(known[0].id != known[1].id);
+  // One table, keyed by (source, id): the executive knows both by their own keys.
+  CHECK(known[0].id == 0);
+  CHECK(known[1].id == 0);
+  CHECK(known[0].source == 1);
+  CHECK(known[1].source == 2);
+  CHECK(s.run.threats().find(2, 0) == &known[1]);
   CHECK(known[0].radius_m == 300.0);
   CHECK(known[1].radius_m == 200.0);
   // The replan request names each by its own key.
@@ -323,7 +328,7 @@ TEST_CASE("input stage: two sources' threats of one id are two pop-ups, a dispos
   hexnav_msg_ReplanRequest r{};
   r.avoid._buffer = disks.data();
   r.avoid._maximum = kMaxThreats;
-  fill_replan_request(r, 1, 1, ReplanRequest{}, known, 100.0, &s.in.threats());
+  fill_replan_request(r, 1, 1, ReplanRequest{}, known, 100.0);
   REQUIRE(r.avoid._length == 2);
   CHECK(r.avoid._buffer[0].source_id == 1);
   CHECK(r.avoid._buffer[0].threat_id == 0);

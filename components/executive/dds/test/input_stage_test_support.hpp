@@ -27,9 +27,10 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct Stage {
   MissionChannel channel;
   std::unique_ptr<EventRing> events = std::make_unique<EventRing>();
+  ExecutiveRun run{kMaxThreats};  // the service's: outlives the stage
   InputStage in;
   test::OpenWorld world;
-  explicit Stage(bool by_arrival = false) : in(1, by_arrival, 1024, channel, *events) {}
+  explicit Stage(bool by_arrival = false) : in(1, by_arrival, 1024, channel, *events, run) {}
 
   void post_mission(std::uint64_t id) {
     dds::Sample<hexnav_msg_MissionRequest> r;

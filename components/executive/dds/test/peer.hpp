@@ -28,7 +28,7 @@
 #include "hexnav/dds/mission.hpp"
 #include "hexnav/dds/security.hpp"
 #include "hexnav/executive/adapter/service.hpp"
-#include "hexnav/executive/adapter/threat_table.hpp"
+#include "hexnav/executive/adapter/threat_changes.hpp"
 
 namespace hexnav::executive::test {
 

@@ -14,7 +14,7 @@
 #include "hexnav/dds/topics.hpp"
 #include "hexnav/executive/adapter/fixed_text.hpp"
 #include "hexnav/executive/adapter/telemetry.hpp"
-#include "hexnav/executive/adapter/threat_table.hpp"
+#include "hexnav/executive/adapter/threat_changes.hpp"
 #include "hexnav/executive/executive.hpp"
 #include "hexnav/executive/state_limits.hpp"
 
@@ -163,11 +163,9 @@ struct CommandContext {
 void fill_command(hexnav_msg_VelocityCommand& c, const ExecutiveOutput& out, const CommandContext& ctx) noexcept;
 
 // avoid must have room for kMaxThreats (reserve()); known pop-ups beyond it are left out. Each
-// Disk carries its threat's key (source_id, threat_id) as `threats` knows it by the core's id;
-// without a table (or for a pop-up it does not know), source_id 0 and the core's id.
+// Disk carries its threat's key (source_id, threat_id), the core's key of the pop-up.
 void fill_replan_request(hexnav_msg_ReplanRequest& r, std::uint32_t vehicle_id, std::uint64_t mission_id,
-                         const ReplanRequest& request, std::span<const KnownPopup> known, double inflation_m,
-                         const ThreatTable* threats = nullptr) noexcept;
+                         const ReplanRequest& request, std::span<const KnownPopup> known, double inflation_m) noexcept;
 
 struct StatusContext {
   std::uint32_t vehicle_id = 1;

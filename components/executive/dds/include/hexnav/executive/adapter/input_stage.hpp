@@ -4,11 +4,12 @@
 // takes in before it steps. At a tick boundary it swaps in a mission the supervisor posted; it
 // takes every waiting GlobalPath, ThreatReport and VehicleState, checks each with the adapter's
 // rules (conversions.hpp), applies paths and threats to the current Executive and keeps the
-// newest accepted state; it counts what it rejects and keeps the reason (last_error). It keeps
-// the threat table across missions, parks a path that came before its mission, and detects a
-// restarted state numbering. It keeps the other vehicles' latest states too (the same topic's
-// other instances: a fleet, docs/executive.md#fleets), checked by the same rule, for the core's
-// ExecutiveInputs::others. Loop thread only: nothing here allocates, blocks or throws.
+// newest accepted state; it counts what it rejects and keeps the reason (last_error). Threats go
+// into the core's ExecutiveRun (the service's: the one threat table across missions, the
+// Executive flying now), in which this stage begins each swapped-in mission's Executive. It parks
+// a path that came before its mission and detects a restarted state numbering. It keeps the other
+// vehicles' latest states too (the same topic's other instances: a fleet,
+// docs/executive.md#fleets), checked by the same rule, for the core's ExecutiveInputs::others. Loop thread only: nothing here allocates, blocks or throws.
 //
 // poll(readers) takes from the DDS readers; the offer_*() calls below are the same steps for one
 // sample each, which poll() is made of (tests drive the stage through them, without a domain).
@@ -24,7 +25,8 @@
 #include "hexnav/executive/adapter/pacer.hpp"
 #include "hexnav/executive/adapter/seq_restart.hpp"
 #include "hexnav/executive/adapter/telemetry.hpp"
-#include "hexnav/executive/adapter/threat_table.hpp"
+#include "hexnav/executive/adapter/threat_changes.hpp"
+#include "hexnav/executive/executive_run.hpp"
 
 namespace hexnav::executive::adapter {
 
@@ -49,8 +51,10 @@ class InputStage {
   // synchronised); false: lockstep (the simulator's stamp, on the tick grid).
   // path_cells_capacity: GlobalPath.cells room reserved in the path buffers (a longer path still
   // arrives, but its buffer grows once, allocating in the loop).
+  // run: the executive's state across missions (its threat table's capacity at most kMaxThreats,
+  // every mission's popup_capacity); outlives the stage.
   InputStage(std::uint32_t vehicle_id, bool stamp_by_arrival, std::uint32_t path_cells_capacity, MissionChannel& channel,
-             EventRing& events);
+             EventRing& events, ExecutiveRun& run);
   ~InputStage();
   InputStage(const InputStage&) = delete;
   InputStage& operator=(const InputStage&) = delete;
@@ -85,7 +89,8 @@ class InputStage {
 
   // ---- the steps of poll(), one sample each ----
   // At a tick boundary: the supervisor's mission replaces the current one (given back to be
-  // freed); the threats known are reported to it and a parked path of it is applied.
+  // freed); its Executive begins in the run (the threats known and the counters go on) and a
+  // parked path of it is applied.
   void swap_in_mission() noexcept;
   // A rejected mission's reason into last_error.
   void take_rejection_note() noexcept;
@@ -114,12 +119,14 @@ class InputStage {
   // What a threat report may claim and a source may hold (before the loop starts).
   void set_threat_limits(const ThreatLimits& l) noexcept {
     threat_limits_ = l;
-    threats_.set_per_source(l.per_source);
+    run_.set_per_source(l.per_source);
   }
 
   // ---- what the tick uses ----
   Mission* mission() noexcept { return current_; }
   const Mission* mission() const noexcept { return current_; }
+  // The current mission's id (0: none yet).
+  std::uint64_t mission_id() const noexcept { return current_ != nullptr ? current_->mission_id : 0; }
   // Counts swaps: a tick that sees it change knows a new mission started.
   std::uint64_t mission_serial() const noexcept { return mission_serial_; }
   std::int64_t period_ns() const noexcept { return period_ns_; }
@@ -139,7 +146,8 @@ class InputStage {
   // Vehicles known (alive instances heard of, fresh or not); at most kMaxOthers.
   int others_known() const noexcept { return other_count_; }
   std::uint32_t flown_plan_id() const noexcept { return flown_plan_id_; }
-  const ThreatTable& threats() const noexcept { return threats_; }
+  // The run's threat table (ExecutiveRun::threats()).
+  const ThreatTable& threats() const noexcept { return run_.threats(); }
   // Threats reported that the full table could not take: while any, the vehicle holds
   // (ExecutiveInputs::threats_unknown).
   const PendingThreats& pending_threats() const noexcept { return pending_; }
@@ -159,7 +167,9 @@ class InputStage {
  private:
   void apply_path(const hexnav_msg_GlobalPath& m) noexcept;
   void apply_threat(const ThreatChange& c) noexcept;
-  void report_known(const ThreatChange& c, const KnownThreat& k) noexcept;
+  // Into the run (its table and the flying Executive): what it did. A refusal but `full` (which
+  // the caller keeps pending) is counted with its reason in last_error.
+  ThreatApplied to_run(const ThreatChange& c) noexcept;
   void refuse_threat(std::uint32_t source, std::int32_t id, const char* why) noexcept;
   void set_error(ErrorText& kind_error, const ErrorText& text) noexcept;
   std::uint32_t outstanding_request() const noexcept;
@@ -209,8 +219,8 @@ class InputStage {
   std::uint32_t seen_plan_id_ = 0;   // highest plan_id taken for the current mission
   std::uint32_t last_plan_id_ = 0;   // newest plan flown or answered this mission
   std::uint32_t flown_plan_id_ = 0;  // the plan being flown
-  // Threats.
-  ThreatTable threats_;
+  // Threats: the table is the run's.
+  ExecutiveRun& run_;
   ThreatBatch batch_;
   PendingThreats pending_;
   ThreatLimits threat_limits_;

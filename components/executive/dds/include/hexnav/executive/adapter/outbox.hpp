@@ -14,7 +14,7 @@
 
 #include "executive_status.h"
 #include "hexnav/executive/adapter/lockfree.hpp"
-#include "hexnav/executive/adapter/threat_table.hpp"
+#include "hexnav/executive/adapter/threat_changes.hpp"
 #include "replan_request.h"
 
 namespace hexnav::executive::adapter {

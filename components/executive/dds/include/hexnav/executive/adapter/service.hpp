@@ -86,6 +86,12 @@ struct ServiceOptions {
 // docs/executive.md#cli table (`hexnav params executive_service --markdown`).
 const params::Table<ServiceOptions>& service_params();
 
+}  // namespace hexnav::executive::adapter
+namespace hexnav::executive {
+class ExecutiveRun;
+}  // namespace hexnav::executive
+namespace hexnav::executive::adapter {
+
 class InputStage;
 class Outbox;
 class Supervisor;
@@ -165,6 +171,7 @@ class ExecutiveService {
   std::unique_ptr<MissionChannel> channel_;  // supervisor -> loop
   std::unique_ptr<EventRing> events_;        // loop -> supervisor
   std::unique_ptr<Supervisor> supervisor_;   // the supervisor thread's
+  std::unique_ptr<ExecutiveRun> run_;        // the loop's: state across missions, fed by input_
   std::unique_ptr<InputStage> input_;        // the loop's
   std::unique_ptr<Outbox> outbox_;           // loop -> publisher
   RunStatistics stats_;                      // the loop's

@@ -1,32 +1,23 @@
 #pragma once
 
-// The pop-ups the executive service knows (docs/executive.md#threats): a fixed table of the live
-// threats, by (source, id), which outlives missions (each new mission's Executive is given every threat
-// known when it is swapped in), and the batch that puts one poll's changes in the order they
-// were written. Plain values in and out, fixed capacity: nothing here allocates, blocks or
-// throws, and nothing touches DDS. Used by the input stage on the loop thread only.
+// The threat reports as the service takes them (docs/executive.md#threats), before they reach the
+// one threat table of the executive core (hexnav/executive/threat_table.hpp, kept across missions
+// by the service's ExecutiveRun): a report or withdrawal as a plain change, the batch that puts
+// one poll's changes in the order they were written, the reports the full table could not take
+// yet, and what a report may claim. Plain values in and out, fixed capacity: nothing here
+// allocates, blocks or throws, and nothing touches DDS. Used by the input stage on the loop thread only.
 
 #include <array>
 #include <cstdint>
-#include <optional>
 #include <span>
-#include <string>
 
 #include "hexnav/common/vec2.hpp"
 
 namespace hexnav::executive::adapter {
 
 // The most pop-ups a ReplanRequest carries (idl/replan_request.idl: sequence<Disk, 64>), and so
-// the most the service keeps and gives an Executive (popup_capacity).
+// the capacity of the service's threat table and every mission's popup_capacity.
 inline constexpr int kMaxThreats = 64;
-
-// A threat is named by its source and its id within that source (ThreatReport's key,
-// docs/dds.md#topics): two sources reporting the same id are two threats. The executive core
-// names pop-ups by one int32 (Executive::report_popup), so the table gives each known threat a
-// core id of its own: its threat_id when no other known threat has that core id (one source:
-// the ids the core sees are the wire's, as in hexnav fly), else the first free one from
-// kFirstSpareCoreId up.
-inline constexpr std::int32_t kFirstSpareCoreId = 1 << 30;
 
 // What a report may claim and a source may hold (docs/executive.md#threats; hexnav-executive
 // --threat-per-source, --threat-max-radius, --threat-max-center): a report beyond them is
@@ -39,14 +30,6 @@ struct ThreatLimits {
   // Their ranges: service_params() (service.hpp), which validates them with the other options.
 };
 
-struct KnownThreat {
-  std::uint32_t source = 0;
-  std::int32_t id = -1;       // the source's threat_id
-  std::int32_t core_id = -1;  // the id the Executive knows it by
-  Vec2 center_m;
-  double radius_m = 0.0;
-};
-
 // One report or withdrawal of a threat instance.
 struct ThreatChange {
   bool withdraw = false;
@@ -57,41 +40,6 @@ struct ThreatChange {
   // Orders a batch: ThreatReport.generation, the order the simulator wrote them in (a
   // withdrawal sorts after every report: an instance's state is its latest).
   std::uint64_t generation = 0;
-};
-
-enum class ThreatApplied : std::uint8_t {
-  added,      // a new id, now known
-  moved,      // a known id, its centre and radius replaced
-  withdrawn,  // a known id, now gone
-  not_known,  // a withdrawal of an id not known: nothing changed
-  full,       // a new id while kMaxThreats are known: refused
-  source_full,  // a new id of a source that has ThreatLimits::per_source known already: refused
-};
-
-class ThreatTable {
- public:
-  static constexpr int kCapacity = kMaxThreats;
-
-  // Applies c; the entry it added, moved or withdrew (its core_id) is *entry when given.
-  ThreatApplied apply(const ThreatChange& c, KnownThreat* entry = nullptr) noexcept;
-  void set_per_source(int n) noexcept { per_source_ = n; }
-  int per_source() const noexcept { return per_source_; }
-  // Known threats of `source`.
-  int count_of(std::uint32_t source) const noexcept;
-  // The known threat with that core id, or nullptr.
-  const KnownThreat* by_core_id(std::int32_t core_id) const noexcept;
-  void clear() noexcept { count_ = 0; }
-
-  // The known threats. A withdrawal moves the last entry into the freed slot: the order is the
-  // order of report_popup calls the executive has seen, which the next mission replays.
-  std::span<const KnownThreat> known() const noexcept { return {entries_.data(), static_cast<std::size_t>(count_)}; }
-  int size() const noexcept { return count_; }
-
- private:
-  bool core_id_used(std::int32_t core_id) const noexcept;
-  std::array<KnownThreat, kCapacity> entries_{};
-  int count_ = 0;
-  int per_source_ = ThreatLimits{}.per_source;
 };
 
 // Threats the table could not take (it was full): kept here, in arrival order, until there is
