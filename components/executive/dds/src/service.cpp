@@ -326,20 +326,18 @@ void ExecutiveService::tick(std::uint64_t tick, double now_s, std::int64_t stamp
   input_->set_time(tick, now_s);
   poll_inputs();
   ++ticks_;
-  if (input_->mission() != nullptr) step_mission(tick, now_s, stamp_ns, t0);
+  if (Executive* ex = run_->executive()) step_mission(*ex, tick, now_s, stamp_ns, t0);
   publish_status(false);
   stats_.record_work(monotonic_ns() - t0);
   publish_telemetry();
 }
 
-void ExecutiveService::step_mission(std::uint64_t tick, double now_s, std::int64_t stamp_ns, std::int64_t t0) noexcept {
-  Mission& mission = *input_->mission();
+void ExecutiveService::step_mission(Executive& ex, std::uint64_t tick, double now_s, std::int64_t stamp_ns, std::int64_t t0) noexcept {
   if (input_->mission_serial() != stepped_serial_) {  // a new mission: its modes start at idle
     stepped_serial_ = input_->mission_serial();
     last_mode_ = Mode::idle;
     last_reason_ = Reason::none;
   }
-  Executive& ex = *mission.exec;
   ExecutiveInputs in;
   in.now_s = now_s;
   in.has_state = input_->has_state();
@@ -368,8 +366,7 @@ void ExecutiveService::step_mission(std::uint64_t tick, double now_s, std::int64
     // Posted to the publisher thread: Cyclone allocates a serialised sample for every write
     // larger than its 256-byte pool entries, and a ReplanRequest with pop-ups is.
     hexnav_msg_ReplanRequest& rq = outbox_->replan();
-    fill_replan_request(rq, opts_.vehicle_id, mission.mission_id, ex.replan_request(), ex.known_popups(),
-                        mission.config.idwa.safety_radius_m);
+    fill_replan_request(rq, opts_.vehicle_id, input_->mission_id(), ex.replan_request(), ex.known_popups(), ex.config().idwa.safety_radius_m);
     const std::uint32_t avoided = rq.avoid._length;
     outbox_->post_replan();
     LoopEvent e;
@@ -399,10 +396,10 @@ void ExecutiveService::step_mission(std::uint64_t tick, double now_s, std::int64
 
 void ExecutiveService::publish_status(bool force) noexcept {
   const std::int64_t wall = monotonic_ns();
-  const Mission* m = input_->mission();
-  const std::uint64_t mission = m != nullptr ? m->mission_id : 0;
-  const Mode mode = m != nullptr ? m->exec->last().mode : Mode::idle;
-  const Reason reason = m != nullptr ? m->exec->last().reason : Reason::none;
+  const Executive* ex = run_->executive();
+  const std::uint64_t mission = input_->mission_id();
+  const Mode mode = ex != nullptr ? ex->last().mode : Mode::idle;
+  const Reason reason = ex != nullptr ? ex->last().reason : Reason::none;
   const std::uint32_t plan = input_->flown_plan_id();
   const std::uint64_t ack = input_->ack().seq;
   const bool changed = mission != published_mission_ || plan != published_plan_ || mode != published_mode_ || reason != published_reason_ ||
@@ -413,7 +410,7 @@ void ExecutiveService::publish_status(bool force) noexcept {
   ctx.vehicle_id = opts_.vehicle_id;
   ctx.stamp_ns = to_ns(now_s_);
   ctx.mission_id = mission;
-  ctx.exec = m != nullptr ? m->exec.get() : nullptr;
+  ctx.exec = ex;
   ctx.loop = opts_.loop == LoopKind::lockstep ? hexnav_msg_LOOP_LOCKSTEP : hexnav_msg_LOOP_REALTIME;
   ctx.realtime_sched = realtime_sched_;
   ctx.memory_locked = memory_locked_;
@@ -451,18 +448,18 @@ ServiceCounters ExecutiveService::counters() const noexcept {
 
 void ExecutiveService::publish_telemetry() noexcept {
   Telemetry t;
-  const Mission* m = input_->mission();
+  const Executive* ex = run_->executive();
   t.ticks = ticks_;
   t.commands = commands_;
   t.resent_commands = resent_commands_;
   t.statuses = outbox_->statuses_posted();
-  t.mission_id = m != nullptr ? m->mission_id : 0;
+  t.mission_id = input_->mission_id();
   t.plan_id = input_->flown_plan_id();
-  t.mode = m != nullptr ? m->exec->last().mode : Mode::idle;
-  t.reason = m != nullptr ? m->exec->last().reason : Reason::none;
+  t.mode = ex != nullptr ? ex->last().mode : Mode::idle;
+  t.reason = ex != nullptr ? ex->last().reason : Reason::none;
   t.now_s = now_s_;
   t.period_s = input_->period_s();
-  t.known_threats = input_->threats().size();
+  t.known_threats = run_->threats().size();
   t.counters = counters();
   t.taken = input_->taken();
   t.overruns = stats_.overruns();

@@ -4,7 +4,9 @@
 // (docs/executive.md#the-dds-service-hexnav-executive, docs/dds.md). ExecutiveService owns the
 // DDS endpoints and three threads, and wires the units that do the work:
 //   - the loop (real time, optionally SCHED_FIFO): each tick the InputStage takes the newest
-//     mission, paths, threat reports and vehicle state; the Executive steps; the loop writes the
+//     mission, paths, threat reports and vehicle state into the service's ExecutiveRun (the
+//     executive core's state across missions: the one threat table, the Executive flying now,
+//     the counters); that Executive steps; the loop writes the
 //     VelocityCommand and posts the ReplanRequest (when one was asked for) and, at the status
 //     rate or on a change, the ExecutiveStatus to the Outbox; RunStatistics records the timing.
 //     Paced by RealtimePacer (CLOCK_MONOTONIC deadlines) or LockstepPacer (SimClock). Once
@@ -150,7 +152,7 @@ class ExecutiveService {
 
   void poll_inputs() noexcept;
   void tick(std::uint64_t tick, double now_s, std::int64_t stamp_ns) noexcept;
-  void step_mission(std::uint64_t tick, double now_s, std::int64_t stamp_ns, std::int64_t t0) noexcept;
+  void step_mission(Executive& ex, std::uint64_t tick, double now_s, std::int64_t stamp_ns, std::int64_t t0) noexcept;
   void publish_status(bool force) noexcept;
   void publish_telemetry() noexcept;
   ServiceCounters counters() const noexcept;
