@@ -17,6 +17,7 @@ std::uint64_t realtime_us() noexcept {
 InputStage::InputStage(std::uint32_t vehicle_id, bool stamp_by_arrival, std::uint32_t path_cells_capacity, MissionChannel& channel,
                        EventRing& events, ExecutiveRun& run)
     : vehicle_id_(vehicle_id), by_arrival_(stamp_by_arrival), channel_(channel), events_(events), run_(run) {
+  run_.set_per_source(threat_limits_.per_source);  // the default quota until set_threat_limits()
   // Room once for the longest path taken without allocating (docs/dds.md#allocation).
   const auto key_nodes = static_cast<std::uint32_t>(ExecutiveConfig{}.max_key_nodes);
   for (dds::Sample<hexnav_msg_GlobalPath>* s : {&path_in_, &path_parked_}) {
