@@ -72,7 +72,7 @@ add_test(NAME self_contained
 # The generated parameter tables of docs/ against the components' tables (sim/cli/doc_tables.hpp).
 hexnav_add_test(NAME params_docs_tests
   SOURCES params_docs_test.cpp
-  LIBS hexnav_executive_core hexnav_executive_dds hexnav_hil hexnav_mission_planner_core hexnav_mission_planner_dds
+  LIBS hexnav_executive_core hexnav_executive_dds hexnav_hil hexnav_mission_planner_core hexnav_mission_planner_dds hexnav_bridge_dds
   LABELS unit)
 target_include_directories(params_docs_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/cli)
 

@@ -79,4 +79,18 @@ TEST_CASE("the services' and the simulator's option tables list every flagged op
   CHECK_THAT(sim_md, Catch::Contains("| `--command-deadline` | s | 0.3 | [0.01, 3600] |"));
   CHECK_THAT(sim_md, Catch::Contains("| `--max-time` | s | 0 (automatic, as hexnav fly) | [1, 10000000] |"));
   CHECK_THAT(sim_md, Catch::Contains("| `--mission-id` |  | 0 (from the time and the pid) | 1..9007199254740992 |"));
+  // The planner's --exit-after and the bridge's numbers: from their tables too.
+  const std::string planner_md = hexnav::planner::adapter::planner_service_params().markdown_cli();
+  CHECK(rows(planner_md, "--exit-after") == 1);
+  const auto& bridge = hexnav::bridge::bridge_params();
+  const std::string bridge_md = bridge.markdown_cli();
+  flagged = 0;
+  for (const auto& p : bridge.params()) {
+    if (p.flag.empty()) continue;
+    ++flagged;
+    CHECK(rows(bridge_md, p.flag) == 1);
+  }
+  CHECK(flagged == 5);
+  CHECK_THAT(bridge_md, Catch::Contains("| `--queue` |  | 1024 | 16..1000000 |"));
+  CHECK_THAT(bridge_md, Catch::Contains("| `--exit-after` | s | 0 | 0 (until SIGINT/SIGTERM) or (0, 1000000000] |"));
 }

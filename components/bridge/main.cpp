@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hexnav/bridge/bridge_service.hpp"
+#include "hexnav/bridge/options.hpp"
 #include "hexnav/common/cli11.hpp"
 #include "hexnav/common/stop_signals.hpp"
 #include "hexnav/dds/config.hpp"
@@ -22,30 +23,14 @@ std::string_view page_html();  // web/index.html, embedded at build time
 
 int main(int argc, char** argv) {
   CLI::App app{"hexnav-bridge: the flight live in Foxglove and in a browser, and recorded as MCAP (docs/bridge.md)."};
-  hexnav::bridge::BridgeOptions bo;
-  hexnav::bridge::ServerOptions so;
-  std::string security;
-  bool plain = false;
-  double exit_after_s = 0.0, status_period_s = 10.0;
-  app.add_option("--domain", bo.domain, "DDS domain id of the flight system")->check(CLI::Range(0, 230))->capture_default_str();
-  app.add_option("--port", so.port, "TCP port of the WebSocket and the page (0: any free one, logged)")->capture_default_str();
-  app.add_option("--bind", so.bind, "Address to listen on (loopback by default; 0.0.0.0 for every interface)")->capture_default_str();
-  app.add_option("--record", bo.record, "Record every hexnav topic it reads into FILE.mcap (docs/recording.md)");
-  app.add_option("--scenario", bo.scenario,
-                 "Scenario file for the map when MissionRequest may not be read (the observer role of a secured system)");
-  app.add_option("--queue", so.queue_frames, "Frames queued per client before its oldest are dropped")
-      ->check(CLI::Range(16, 1000000))
-      ->capture_default_str();
-  app.add_option("--status-period", status_period_s, "Seconds between status log lines (clients, frames, drops); 0: none")
-      ->check(CLI::Range(0.0, 86400.0))
-      ->capture_default_str();
-  app.add_option("--exit-after", exit_after_s, "Exit 0 after this many seconds (0: run until SIGINT or SIGTERM)")
-      ->check(CLI::Range(0.0, 1e9))
-      ->capture_default_str();
-  app.add_option("--security", security,
-                 "DDS Security: the observer role's credentials directory (deploy/security/make-credentials.sh; default "
-                 "$HEXNAV_SECURITY_DIR; neither: refused unless --plain)");
-  app.add_flag("--plain", plain, "Run without DDS Security, asked for explicitly (as HEXNAV_PLAIN=1 does)");
+  // The numeric options (--domain, --port, --queue, --status-period, --exit-after): their
+  // ranges, defaults and help from the bridge's table (bridge_params()).
+  hexnav::bridge::ProgramOptions options;
+  hexnav::bridge::add_cli_options(app, options);
+  const hexnav::bridge::BridgeOptions& bo = options.bridge;
+  const hexnav::bridge::ServerOptions& so = options.server;
+  const double& exit_after_s = options.exit_after_s;  // references: set by the parse below
+  const double& status_period_s = options.status_period_s;
   hexnav::log::Options log_options;
   hexnav::log::add_cli_options(app, log_options);
   try {
@@ -55,7 +40,11 @@ int main(int argc, char** argv) {
   }
   hexnav::log::setup(log_options);
   const auto log = hexnav::log::logger("hexnav-bridge");
-  const hexnav::Result<std::string> security_banner = hexnav::dds::setup_security(security, plain, {"observer"});
+  if (const hexnav::Result<void> ok = options.validate(); !ok.ok()) {
+    log->error("{}", ok.error().to_string());
+    return 2;
+  }
+  const hexnav::Result<std::string> security_banner = hexnav::dds::setup_security(options.security, options.plain, {"observer"});
   if (!security_banner) {
     log->error("{}", security_banner.error().to_string());
     return 2;

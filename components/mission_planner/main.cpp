@@ -38,13 +38,10 @@ int main(int argc, char** argv) {
   namespace adapter = hexnav::planner::adapter;
   CLI::App app{"hexnav-mission-planner: plans global paths for missions and replan requests over DDS (docs/mission-planner.md)."};
   adapter::PlannerServiceOptions options;
-  double exit_after_s = 0.0;
   std::string security;
-  // --domain, --planner-id, --status-period: their ranges and help from the service's table.
+  // --domain, --planner-id, --status-period, ..., --exit-after: their ranges and help from the
+  // service's table.
   hexnav::params::add_cli_options(app, adapter::planner_service_params(), options);
-  app.add_option("--exit-after", exit_after_s, "Exit 0 after this many seconds (0: run until SIGINT or SIGTERM)")
-      ->check(CLI::Range(0.0, 1e9))
-      ->capture_default_str();
   bool plain = false;
   app.add_option("--security", security,
                  "DDS Security: this role's credentials directory (deploy/security/make-credentials.sh; default $HEXNAV_SECURITY_DIR; "
@@ -63,10 +60,6 @@ int main(int argc, char** argv) {
   }
   hexnav::log::setup(log_options);
   const auto log = hexnav::log::logger("hexnav-mission-planner");
-  if (!std::isfinite(exit_after_s)) {
-    log->error("--exit-after: must be a finite number of seconds");
-    return kExitUsage;
-  }
   if (const hexnav::Result<void> ok = options.validate(); !ok.ok()) {
     log->error("{}", ok.error().to_string());
     return kExitUsage;
@@ -99,7 +92,7 @@ int main(int argc, char** argv) {
     return kExitDds;
   }
 
-  const int sig = stop_signals.wait(exit_after_s > 0 ? exit_after_s : -1.0);
+  const int sig = stop_signals.wait(options.exit_after_s > 0 ? options.exit_after_s : -1.0);
   log->info("{}, stopping", sig != 0 ? hexnav::StopSignals::name(sig) : "--exit-after reached");
   hexnav::StopSignals::exit_watchdog(10.0, "hexnav-mission-planner", kExitOk);
   service->stop();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "hexnav/bridge/options.hpp"
 #include "hexnav/common/param_table.hpp"
 #include "hexnav/executive/adapter/service.hpp"
 #include "hexnav/executive/executive.hpp"
@@ -59,6 +60,8 @@ inline const std::vector<DocTable>& doc_tables() {
        [] { return detail::plain_text(executive::adapter::service_params()); }},
       {"sim", "docs/hil-sim.md", "hexnav-sim's options from its table (SimOptions)", [] { return hil::sim_params().markdown_cli(); },
        [] { return detail::plain_text(hil::sim_params()); }},
+      {"bridge", "docs/bridge.md", "hexnav-bridge's options from its table (ProgramOptions)",
+       [] { return bridge::bridge_params().markdown_cli(); }, [] { return detail::plain_text(bridge::bridge_params()); }},
   };
   return tables;
 }

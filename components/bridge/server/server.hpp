@@ -9,14 +9,9 @@
 #include <string>
 
 #include "hexnav/bridge/hub.hpp"
+#include "hexnav/bridge/options.hpp"  // ServerOptions
 
 namespace hexnav::bridge {
-
-struct ServerOptions {
-  std::string bind = "127.0.0.1";
-  std::uint16_t port = 8765;
-  std::size_t queue_frames = 1024;  // per client
-};
 
 class Server {
  public:

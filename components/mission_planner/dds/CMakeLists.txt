@@ -17,5 +17,6 @@ hexnav_add_test(NAME mission_planner_dds_tests
     test/conversions_test.cpp
     test/planner_service_test.cpp
     test/planner_service_limits_test.cpp
+    test/planner_service_options_test.cpp
   LIBS hexnav_mission_planner_dds hexnav_scenario_file
   LABELS unit concurrency dds)

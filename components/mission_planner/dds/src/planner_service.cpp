@@ -119,6 +119,9 @@ const params::Table<PlannerServiceOptions>& planner_service_params() {
           "ICACO's plan flies when its certified gap to the exact optimum is at most this, else the exact fewest-turn path "
           "(1: ICACO's misses are mostly 0.1-1.5 %, about what IDWA's flight changes F by anyway)")
         .flag("--max-gap-pct");
+    t.add("exit_after_s", "s", &O::exit_after_s, Range::left_open(0, 1e9).or_off(0, "until SIGINT/SIGTERM"), "ours",
+          "stop after this many wall seconds (hexnav-mission-planner exits 0)")
+        .flag("--exit-after");
     t.rule([](const O& o) -> Result<void> {
       if (!o.log) return Error{"log", "must be set"};
       return {};

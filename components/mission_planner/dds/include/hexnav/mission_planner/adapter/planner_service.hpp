@@ -58,6 +58,9 @@ struct PlannerServiceOptions {
   // type hexnav_msgs::msg::dds_::PlannerStatus_ (docs/dds.md#ros-2-names).
   bool ros2_names = false;
   LogFn log = log_to_spdlog;     // one line per call; called from the service's threads
+  // hexnav-mission-planner's --exit-after: wall seconds until it stops (0: until SIGINT or
+  // SIGTERM). The service itself does not read it; its main does.
+  double exit_after_s = 0.0;
 
   // Ok when usable, else an Error at the bad field and why (planner_service_params()).
   Result<void> validate() const;
