@@ -157,3 +157,20 @@ TEST_CASE("hexnav experiment table4 writes the table, the pictures and the flown
   CHECK(uav_value(*plain, "braking_limit") == 0.0);
   CHECK_FALSE(uav_value(*s, "heading_to_goal").has_value());
 }
+
+TEST_CASE("hexnav experiment: a scenario that does not load or a file it cannot write exits 2 naming it", "[cli][experiment][errors]") {
+  TempDir dir;
+  // A library whose first map of the grid experiment is broken at line 2: FILE:LINE, nothing written.
+  std::filesystem::create_directories(dir / "lib");
+  std::ofstream(dir / "lib" / "u-trap-20-square8.yaml") << "name: broken\ngrid: {rows: -3, cols: 20, spacing_m: 1000}\n";
+  const auto r = run_hexnav({"experiment", "grid", "--runs", "1", "--scenarios", (dir / "lib").string(), "--out", (dir / "a").string()});
+  CHECK(r.status == 2);
+  CHECK(r.err.find((dir / "lib" / "u-trap-20-square8.yaml").string() + ":2") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir / "a" / "grid.md"));
+  // The Markdown's place taken by a directory: the write fails, naming the file.
+  std::filesystem::create_directories(dir / "b" / "grid.md");
+  const auto w = run_hexnav({"experiment", "grid", "--runs", "1", "--out", (dir / "b").string()});
+  CHECK(w.status == 2);
+  CHECK(w.err.find((dir / "b" / "grid.md").string()) != std::string::npos);
+  CHECK(std::filesystem::exists(dir / "b" / "grid-u-trap-20.svg"));  // the pictures before it were written
+}

@@ -21,3 +21,10 @@ target_link_libraries(hexnav-bridge PRIVATE hexnav_bridge_dds hexnav_log Boost::
 # Asio's scheduler, inlined into server.cpp, trips GCC 12's -Wnull-dereference (a thread-info
 # pointer Asio checks by construction); the warning stays on for every other file.
 set_source_files_properties(server/server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+
+if(TARGET bridge_dds_tests)
+  # The executable's own tests run it as a child process.
+  add_dependencies(bridge_dds_tests hexnav-bridge)
+  target_compile_definitions(bridge_dds_tests PRIVATE HEXNAV_BRIDGE_PATH="$<TARGET_FILE:hexnav-bridge>"
+                                                      HEXNAV_SOURCE_DIR_FOR_TESTS="${CMAKE_SOURCE_DIR}")
+endif()

@@ -4,7 +4,7 @@
 // SIGINT/SIGTERM or --exit-after, 1 when DDS or the port cannot be set up, 2 for a bad command line.
 #include <cmath>
 #include <cstdint>
-#include <exception>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -52,17 +52,26 @@ int main(int argc, char** argv) {
   log->info("{}", *security_banner);
   const hexnav::StopSignals stop_signals;
   std::optional<hexnav::dds::Domain> dds_domain;
-  std::optional<hexnav::bridge::BridgeService> service;
-  std::optional<hexnav::bridge::Server> server;
   try {
     dds_domain = hexnav::dds::open_domain(bo.domain);
-    service.emplace(bo);
-    for (const auto& s : service->skipped()) log->warn("not read (not permitted?): {}", s);
-    server.emplace(service->hub(), so, std::string(hexnav::bridge::page_html()));
-  } catch (const std::exception& e) {
+  } catch (const hexnav::dds::DdsError& e) {  // the Domain owns what it opens: a DDS entity throws
     log->error("set-up failed: {}", e.what());
     return 1;
   }
+  hexnav::Result<std::unique_ptr<hexnav::bridge::BridgeService>> opened = hexnav::bridge::BridgeService::open(bo);
+  if (!opened) {
+    log->error("set-up failed: {}", opened.error().to_string());
+    return 1;
+  }
+  const std::unique_ptr<hexnav::bridge::BridgeService> service = std::move(*opened);
+  for (const auto& s : service->skipped()) log->warn("not read (not permitted?): {}", s);
+  hexnav::Result<std::unique_ptr<hexnav::bridge::Server>> started =
+      hexnav::bridge::Server::start(service->hub(), so, std::string(hexnav::bridge::page_html()));
+  if (!started) {
+    log->error("set-up failed: {}", started.error().to_string());
+    return 1;
+  }
+  const std::unique_ptr<hexnav::bridge::Server> server = std::move(*started);
   log->info("domain {} ({}); ws://{}:{} ({}), page http://{}:{}/; {} channels{}", bo.domain, hexnav::dds::config_description(),
             so.bind, server->port(), hexnav::bridge::kSubprotocol, so.bind, server->port(), service->hub().channels().size(),
             bo.record.empty() ? "" : ", recording into " + bo.record);

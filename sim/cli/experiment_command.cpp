@@ -39,13 +39,15 @@ const std::vector<PlannerSpec>& compared_specs() {
   return specs;
 }
 
-std::string experiment_table3(Context& ctx) {
+Result<std::string> experiment_table3(Context& ctx) {
   const auto& o = ctx.options();
   std::vector<std::vector<std::string>> rows;
   std::string pictures;
   for (const MapCase& m : map_cases()) {
-    const LoadedScenario& s = ctx.scenario(m.scenario);
-    const RunResult& opt = ctx.optimum(m.scenario);
+    const Result<const RunResult*> solved = ctx.optimum(m.scenario);
+    if (!solved) return solved.error();
+    const RunResult& opt = **solved;
+    const LoadedScenario& s = **ctx.scenario(m.scenario);  // loaded by optimum()
     viz::MapSvgOptions mo;
     mo.title = "Table 3 / Fig. 7: " + m.scale + " (" + m.scenario + "), seed " + std::to_string(o.seed);
     static const std::vector<std::string> colors{"#0072B2", "#D55E00", "#009E73"};
@@ -72,7 +74,7 @@ std::string experiment_table3(Context& ctx) {
                     "-", std::to_string(opt.metrics.turns), "0", "1/1", "-"});
     mo.paths.push_back({opt.plan.cells, "exact optimum: F = " + fixed(opt.metrics.cost.cost, 2), "#444", true, false, 1.5});
     const std::string file = "table3-" + m.scenario + ".svg";
-    ctx.write(file, viz::render_map_svg(s.scenario(), mo));
+    if (const Result<void> w = ctx.write(file, viz::render_map_svg(s.scenario(), mo)); !w.ok()) return w.error();
     pictures += "![" + m.scenario + "](" + file + ")\n";
   }
   std::string md = "# Table 3: stability, CACO vs ICACO\n\n";
@@ -91,12 +93,14 @@ std::string experiment_table3(Context& ctx) {
   return md;
 }
 
-std::string experiment_convergence(Context& ctx) {
+Result<std::string> experiment_convergence(Context& ctx) {
   const auto& o = ctx.options();
   std::vector<std::vector<std::string>> rows;
   std::string pictures;
   for (const MapCase& m : map_cases()) {
-    const RunResult& opt = ctx.optimum(m.scenario);
+    const Result<const RunResult*> solved = ctx.optimum(m.scenario);
+    if (!solved) return solved.error();
+    const RunResult& opt = **solved;
     std::vector<viz::Series> series;
     static const std::vector<std::string> colors{"#333333", "#0072B2", "#009E73"};
     for (std::size_t i = 0; i < compared_specs().size(); ++i) {
@@ -153,7 +157,7 @@ std::string experiment_convergence(Context& ctx) {
     co.width_px = 860;
     co.height_px = 480;
     const std::string file = "convergence-" + m.scenario + ".svg";
-    ctx.write(file, viz::render_line_chart_svg(series, co));
+    if (const Result<void> w = ctx.write(file, viz::render_line_chart_svg(series, co)); !w.ok()) return w.error();
     pictures += "![" + m.scenario + "](" + file + ")\n";
   }
   std::string md = "# Fig. 9: convergence, CACO vs ICACO\n\n";
@@ -169,11 +173,9 @@ std::string experiment_convergence(Context& ctx) {
   return md;
 }
 
-std::string experiment_table4(Context& ctx) {
-  auto md = cli::experiment_table4(ctx.scenario_dir(), ctx.out_dir(), ctx.options().seed, ctx.workers(),
-                                   [&](const std::string& text) { ctx.progress().update(text); });
-  if (!md) throw InputError(md.error().to_string());
-  return *md;
+Result<std::string> experiment_table4(Context& ctx) {
+  return cli::experiment_table4(ctx.scenario_dir(), ctx.out_dir(), ctx.options().seed, ctx.workers(),
+                                [&](const std::string& text) { ctx.progress().update(text); });
 }
 
 int run_experiment(const ExperimentOptions& o) {
@@ -186,23 +188,24 @@ int run_experiment(const ExperimentOptions& o) {
     return kExitBadInput;
   }
   ctx.set_out(out);
-  const std::vector<std::pair<std::string, std::string (*)(Context&)>> all{
+  const std::vector<std::pair<std::string, Result<std::string> (*)(Context&)>> all{
       {"grid", experiment_grid}, {"params", experiment_params}, {"table3", experiment_table3},
       {"convergence", experiment_convergence}, {"table4", experiment_table4}, {"readings", experiment_readings}, {"paper-terms", experiment_paper_terms}, {"sweeps", experiment_sweeps}};
-  try {
-    for (const auto& [name, fn] : all) {
-      if (o.name != "all" && o.name != name) continue;
-      const std::string md = fn(ctx);
-      ctx.progress().clear();
-      ctx.write(name + ".md", md);
-      std::fputs(md.c_str(), stdout);
-      std::fputs("\n", stdout);
-      std::fflush(stdout);
-    }
-  } catch (const InputError& e) {
+  // The first experiment that fails stops the command: its Error names the file (and line).
+  const auto failed = [&](const Error& e) {
     ctx.progress().clear();
-    std::fprintf(stderr, "%s\n", e.what());
+    std::fprintf(stderr, "%s\n", e.to_string().c_str());
     return kExitBadInput;
+  };
+  for (const auto& [name, fn] : all) {
+    if (o.name != "all" && o.name != name) continue;
+    const Result<std::string> md = fn(ctx);
+    if (!md) return failed(md.error());
+    ctx.progress().clear();
+    if (const Result<void> w = ctx.write(name + ".md", *md); !w.ok()) return failed(w.error());
+    std::fputs(md->c_str(), stdout);
+    std::fputs("\n", stdout);
+    std::fflush(stdout);
   }
   return kExitOk;
 }

@@ -87,7 +87,7 @@ bool enters(const std::vector<Cell>& cells, const std::set<Cell>& region) {
 
 // ---- grid: Experiment 1 / Fig. 5 ------------------------------------------------------------
 
-std::string experiment_grid(Context& ctx) {
+Result<std::string> experiment_grid(Context& ctx) {
   const auto& o = ctx.options();
   const PlannerSpec spec = caco_spec();
   struct Case {
@@ -99,9 +99,13 @@ std::string experiment_grid(Context& ctx) {
   std::vector<std::vector<std::string>> rows;
   std::string pictures;
   for (const Case& c : cases) {
-    const LoadedScenario& s = ctx.scenario(c.scenario);
+    const Result<const LoadedScenario*> loaded = ctx.scenario(c.scenario);
+    if (!loaded) return loaded.error();
+    const LoadedScenario& s = **loaded;
     const auto& runs = ctx.runs(c.scenario, spec, "grid: " + c.scenario + " CACO");
-    const RunResult& opt = ctx.optimum(c.scenario);
+    const Result<const RunResult*> solved = ctx.optimum(c.scenario);
+    if (!solved) return solved.error();
+    const RunResult& opt = **solved;
     const Summary sum = summarize(runs, opt.metrics.cost.cost);
     const std::set<Cell> trap = trap_interior(s.scenario());
     int escapes = 0;
@@ -143,7 +147,7 @@ std::string experiment_grid(Context& ctx) {
       mo.cell_layers.push_back({std::vector<Cell>(trap.begin(), trap.end()), "U-trap interior", "#E69F00", 0.35});
     }
     const std::string file = "grid-" + c.scenario + ".svg";
-    ctx.write(file, viz::render_map_svg(s.scenario(), mo));
+    if (const Result<void> w = ctx.write(file, viz::render_map_svg(s.scenario(), mo)); !w.ok()) return w.error();
     pictures += "![" + c.grid + "](" + file + ")\n";
   }
   std::string md = "# Experiment 1 (Fig. 5): rectangular vs hexagonal grid, CACO\n\n";
@@ -170,9 +174,11 @@ namespace {
 constexpr const char* kParamsScenario = "terrain-20";
 
 // One preset's study; `stem` prefixes the pictures ("params-" for the paper preset, as before).
-std::string params_study(Context& ctx, Preset preset, const std::string& stem) {
+Result<std::string> params_study(Context& ctx, Preset preset, const std::string& stem) {
   const std::string sc = kParamsScenario;
-  const RunResult& opt = ctx.optimum(sc);
+  const Result<const RunResult*> solved = ctx.optimum(sc);
+  if (!solved) return solved.error();
+  const RunResult& opt = **solved;
   const double optimum = opt.metrics.cost.cost;
   // Table 1: the two parameters not studied stay at alpha 1, beta 7, rho 0.3; Q 1, phi 0.5,
   // psi 0.5, 55 ants, 100 iterations, on the paper preset (no extensions).
@@ -238,7 +244,7 @@ std::string params_study(Context& ctx, Preset preset, const std::string& stem) {
     co.x_label = "iteration";
     co.y_label = "mean best-so-far cost F (km-equivalents)";
     const std::string file = stem + p.name + ".svg";
-    ctx.write(file, viz::render_line_chart_svg(series, co));
+    if (const Result<void> w = ctx.write(file, viz::render_line_chart_svg(series, co)); !w.ok()) return w.error();
     md += "\n## " + std::string(to_string(preset)) + ": " + p.name + " (Fig. 6" + std::string(p.name == "alpha" ? "a" : p.name == "beta" ? "b" : "c") +
           "; paper: good in " + p.paper_range + ")\n\n";
     md += markdown_table({"value", "final mean cost", "variance", "reaches final at", "hit rate", "mean gap %", "mean turns"},
@@ -250,8 +256,12 @@ std::string params_study(Context& ctx, Preset preset, const std::string& stem) {
 
 }  // namespace
 
-std::string experiment_params(Context& ctx) {
-  return params_study(ctx, Preset::paper, "params-") + "\n" + params_study(ctx, Preset::defaults, "params-default-");
+Result<std::string> experiment_params(Context& ctx) {
+  const Result<std::string> paper = params_study(ctx, Preset::paper, "params-");
+  if (!paper) return paper;
+  const Result<std::string> defaults = params_study(ctx, Preset::defaults, "params-default-");
+  if (!defaults) return defaults;
+  return *paper + "\n" + *defaults;
 }
 
 }  // namespace hexnav::cli::experiments

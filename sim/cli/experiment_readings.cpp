@@ -74,15 +74,17 @@ std::optional<Scenario> paper_terms_candidate(int rows, std::uint64_t seed) {
 constexpr std::uint64_t kPaperTermsSeeds = 4000;
 
 // The readings study's one map per size: the first generator seed from 1 that qualifies.
-Scenario paper_terms_map(int rows) {
+Result<Scenario> paper_terms_map(int rows) {
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
     if (auto s = paper_terms_candidate(rows, seed)) return std::move(*s);
   }
-  throw InputError("readings: no generator seed in 1..400 gives a " + std::to_string(rows) + " x " +
-                   std::to_string(rows) + " map whose optimum stays near the centre line");
+  return Error{"readings", "no generator seed in 1..400 gives a " + std::to_string(rows) + " x " + std::to_string(rows) +
+                               " map whose optimum stays near the centre line",
+               ErrorKind::not_found};
 }
 
-std::vector<ReadingMap> reading_maps(Context& ctx, const std::vector<int>& scales) {
+// The study's maps: the library's, their paper worlds and the generated ones, each put into ctx.
+Result<std::vector<ReadingMap>> reading_maps(Context& ctx, const std::vector<int>& scales) {
   std::vector<ReadingMap> maps;
   for (int n : scales) {
     const std::string lib = "terrain-" + std::to_string(n);
@@ -93,8 +95,10 @@ std::vector<ReadingMap> reading_maps(Context& ctx, const std::vector<int>& scale
     const std::string name = lib + "-paper-world";
     if (!ctx.has_scenario(name)) {
       int open = 0;
-      auto w = paper_world(ctx.scenario(lib).scenario(), 0.5, &open);
-      if (!w) throw InputError(w.error().to_string());
+      const Result<const LoadedScenario*> library = ctx.scenario(lib);
+      if (!library) return library.error();
+      auto w = paper_world((*library)->scenario(), 0.5, &open);
+      if (!w) return w.error();
       std::optional<Scenario> world = std::move(w).value();
       world->name = lib + " paper world (" + std::to_string(open) + " core cells left open to keep the goal reachable)";
       ctx.put_scenario(name, std::move(*world));
@@ -103,7 +107,11 @@ std::vector<ReadingMap> reading_maps(Context& ctx, const std::vector<int>& scale
   }
   for (int n : scales) {
     const std::string name = "paper-terms-" + std::to_string(n);
-    if (!ctx.has_scenario(name)) ctx.put_scenario(name, paper_terms_map(n));
+    if (!ctx.has_scenario(name)) {
+      Result<Scenario> generated = paper_terms_map(n);
+      if (!generated) return generated.error();
+      ctx.put_scenario(name, std::move(*generated));
+    }
     maps.push_back({name, "paper terms", n});
   }
   return maps;
@@ -136,10 +144,12 @@ double mean_or_inf(const std::optional<double>& v) { return v ? *v : kInf; }
 
 }  // namespace
 
-std::string experiment_readings(Context& ctx) {
+Result<std::string> experiment_readings(Context& ctx) {
   const auto& o = ctx.options();
   const std::vector<int> scales{20, 30};
-  const std::vector<ReadingMap> maps = reading_maps(ctx, scales);
+  const Result<std::vector<ReadingMap>> made = reading_maps(ctx, scales);
+  if (!made) return made.error();
+  const std::vector<ReadingMap>& maps = *made;
   const std::vector<Row> rows = reading_rows();
 
   // stats[map][row]
@@ -158,7 +168,9 @@ std::string experiment_readings(Context& ctx) {
         "(1e-9 relative); *turns*: mean turns; *failed walks*: ants that did not reach the goal (dead end, or the "
         "walk cap), in % of all walks; *paths*: runs that found a path.\n";
   for (const ReadingMap& m : maps) {
-    const RunResult& opt = ctx.optimum(m.name);
+    const Result<const RunResult*> solved = ctx.optimum(m.name);
+    if (!solved) return solved.error();
+    const RunResult& opt = **solved;
     const double f_opt = opt.metrics.cost.cost;
     std::vector<std::vector<std::string>> table;
     for (const Row& r : rows) {
@@ -172,7 +184,7 @@ std::string experiment_readings(Context& ctx) {
     }
     table.push_back({"exact optimum", fixed(f_opt, 2), "0", "-", std::to_string(opt.metrics.turns), "0", "-", "1/1", "-"});
     md += "\n## " + m.family + ", " + std::to_string(m.scale) + " x " + std::to_string(m.scale) + ": `" +
-          ctx.scenario(m.name).scenario().name + "`\n\n";
+          (*ctx.scenario(m.name))->scenario().name + "`\n\n";  // loaded by optimum()
     md += markdown_table({"reading", "mean", "variance", "hits", "turns", "gap %", "failed walks %", "paths", "ms/run"},
                          table);
   }
@@ -190,7 +202,7 @@ std::string experiment_readings(Context& ctx) {
   std::vector<std::vector<std::string>> fig6;
   for (const ReadingMap& m : maps) {
     if (m.scale != scales.front()) continue;
-    const double f_opt = ctx.optimum(m.name).metrics.cost.cost;
+    const double f_opt = (*ctx.optimum(m.name))->metrics.cost.cost;  // solved in the table above
     for (const Row& r : rows) {
       if (!r.icaco) continue;
       int hit_values = 0;
@@ -321,7 +333,7 @@ std::string experiment_readings(Context& ctx) {
 
 // ---- paper terms: the distribution over many maps ------------------------------------------
 
-std::string experiment_paper_terms(Context& ctx) {
+Result<std::string> experiment_paper_terms(Context& ctx) {
   const auto& o = ctx.options();
   constexpr int kMaps = 20;
   const std::vector<int> scales{20, 30};
@@ -353,8 +365,10 @@ std::string experiment_paper_terms(Context& ctx) {
       names.push_back(name);
     }
     if (static_cast<int>(names.size()) < kMaps) {
-      throw InputError("paper-terms: only " + std::to_string(names.size()) + " of generator seeds 1.." +
-                       std::to_string(kPaperTermsSeeds) + " qualify at " + std::to_string(n) + " x " + std::to_string(n));
+      return Error{"paper-terms",
+                   "only " + std::to_string(names.size()) + " of generator seeds 1.." + std::to_string(kPaperTermsSeeds) +
+                       " qualify at " + std::to_string(n) + " x " + std::to_string(n),
+                   ErrorKind::not_found};
     }
     const int need = n == 20 ? o.runs : (26 * o.runs + 29) / 30;  // the paper's count, scaled to --runs
     std::vector<std::vector<std::string>> table;
@@ -364,10 +378,12 @@ std::string experiment_paper_terms(Context& ctx) {
     std::map<std::string, int> paper_count;                // maps reaching the paper's hit count
     std::vector<double> fewest;
     for (const std::string& name : names) {
-      const RunResult& opt = ctx.optimum(name);
+      const Result<const RunResult*> solved = ctx.optimum(name);
+      if (!solved) return solved.error();
+      const RunResult& opt = **solved;
       const double f_opt = opt.metrics.cost.cost;
       fewest.push_back(opt.metrics.turns);
-      std::vector<std::string> row{"`" + ctx.scenario(name).scenario().name + "`", fixed(f_opt, 2),
+      std::vector<std::string> row{"`" + (*ctx.scenario(name))->scenario().name + "`", fixed(f_opt, 2),
                                    std::to_string(opt.metrics.turns)};
       for (const Reading& r : readings) {
         const Summary sum = summarize(ctx.runs(name, r.spec, "paper-terms: " + name + " " + r.label), f_opt);
@@ -403,7 +419,7 @@ std::string experiment_paper_terms(Context& ctx) {
     co.y_min = 0;
     co.y_max = o.runs;
     const std::string svg = "paper-terms-" + std::to_string(n) + ".svg";
-    ctx.write(svg, viz::render_line_chart_svg(series, co));
+    if (const Result<void> w = ctx.write(svg, viz::render_line_chart_svg(series, co)); !w.ok()) return w.error();
     md += "\n![hits per map](" + svg + ")\n";
     const auto quartiles = [](std::vector<double> v) {
       std::sort(v.begin(), v.end());

@@ -15,7 +15,7 @@ namespace hexnav::cli::experiments {
 
 // ---- sweeps: phi, psi, sigma, ants; 50 x 50 with Table 2's 355 ants -------------------------
 
-std::string experiment_sweeps(Context& ctx) {
+Result<std::string> experiment_sweeps(Context& ctx) {
   const auto& o = ctx.options();
   const int n = std::max(1, o.runs / 3);
   const std::string seeds = std::to_string(n) + " runs per value (seeds " + std::to_string(o.seed) + ".." +
@@ -41,8 +41,10 @@ std::string experiment_sweeps(Context& ctx) {
   for (const Sweep& sw : sweeps) {
     std::vector<std::vector<std::string>> rows;
     for (const std::string& m : maps) {
-      const double f_opt = ctx.optimum(m).metrics.cost.cost;
-      const int free_cells = ctx.scenario(m).scenario().map.free_count();
+      const Result<const RunResult*> solved = ctx.optimum(m);
+      if (!solved) return solved.error();
+      const double f_opt = (*solved)->metrics.cost.cost;
+      const int free_cells = (*ctx.scenario(m))->scenario().map.free_count();  // loaded by optimum()
       for (const bool literal : {true, false}) {
         for (const double v : sw.values) {
           PlannerSpec spec = literal ? reading_spec(Algo::icaco, "paper") : icaco_spec(Preset::defaults);
@@ -68,8 +70,11 @@ std::string experiment_sweeps(Context& ctx) {
 
   // 50 x 50: Table 2 gives 355 ants; free cells / 6 on random-50 is what the paper preset runs.
   const std::string big = "random-50";
-  const double f_opt = ctx.optimum(big).metrics.cost.cost;
-  const int free_cells = ctx.scenario(big).scenario().map.free_count();
+  const Result<const RunResult*> solved = ctx.optimum(big);
+  if (!solved) return solved.error();
+  const RunResult& big_opt = **solved;
+  const double f_opt = big_opt.metrics.cost.cost;
+  const int free_cells = (*ctx.scenario(big))->scenario().map.free_count();  // loaded by optimum()
   std::vector<std::pair<std::string, PlannerSpec>> specs;
   PlannerSpec p355 = reading_spec(Algo::icaco, "paper");
   p355.ants = 355;
@@ -92,7 +97,7 @@ std::string experiment_sweeps(Context& ctx) {
                     fixed(s.sum.mean_gap_pct, 2), fixed(s.failed_walk_pct, 1),
                     std::to_string(s.sum.with_path) + "/" + std::to_string(s.sum.runs), fixed(s.runtime_ms, 0)});
   }
-  rows.push_back({"exact optimum", fixed(f_opt, 2), "0", "-", std::to_string(ctx.optimum(big).metrics.turns), "0", "-",
+  rows.push_back({"exact optimum", fixed(f_opt, 2), "0", "-", std::to_string(big_opt.metrics.turns), "0", "-",
                   "1/1", "-"});
   md += "\n## 50 x 50 (`" + big + "`, " + std::to_string(free_cells) + " free cells), Table 2's 355 ants\n\n" + seeds +
         ".\n\n";

@@ -5,12 +5,12 @@
 // experiment_grid.cpp holds Experiment 1 (grid) and Fig. 6 (params); experiment_command.cpp
 // Table 3, convergence, Table 4 and the command itself.
 
+#include <cassert>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -36,11 +36,6 @@ struct ExperimentOptions {
   std::uint64_t seed = 1;
   std::string scenarios;  // empty: ./sim/scenarios if present, else the source tree's
   int jobs = 0;           // 0: all cores
-};
-
-// A scenario file that does not load; reported as FILE:LINE: what, exit 2.
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
 };
 
 inline std::string spec_key(const PlannerSpec& s) {
@@ -78,21 +73,25 @@ class Context {
   int workers() const { return workers_; }
   ProgressLine& progress() { return progress_; }
 
-  const LoadedScenario& scenario(const std::string& name) {
+  // The library's scenario NAME (or one put_scenario() made), loaded once: an Error at the file
+  // and line when it does not load (hexnav experiment reports it, exit 2).
+  Result<const LoadedScenario*> scenario(const std::string& name) {
     auto it = scenarios_.find(name);
-    if (it != scenarios_.end()) return *it->second;
+    if (it != scenarios_.end()) return it->second.get();
     auto s = load(dir_ / (name + ".yaml"));
-    if (!s) throw InputError(s.error().to_string());
-    return *scenarios_.emplace(name, std::move(s).value()).first->second;
+    if (!s) return s.error();
+    return scenarios_.emplace(name, std::move(s).value()).first->second.get();
   }
 
-  const RunResult& optimum(const std::string& name) {
+  // The exact optimum of scenario NAME, computed once: an Error when it does not load or has no path.
+  Result<const RunResult*> optimum(const std::string& name) {
     auto it = optima_.find(name);
-    if (it != optima_.end()) return it->second;
-    const LoadedScenario& s = scenario(name);
-    planner::Plan p = planner::plan_exact(s.problem(), {});
-    if (p.cells.empty()) throw InputError(name + ": the exact planner found no path: " + p.message);
-    return optima_.emplace(name, evaluate(s, 0, std::move(p))).first->second;
+    if (it != optima_.end()) return &it->second;
+    const Result<const LoadedScenario*> s = scenario(name);
+    if (!s) return s.error();
+    planner::Plan p = planner::plan_exact((*s)->problem(), {});
+    if (p.cells.empty()) return Error{name, "the exact planner found no path: " + p.message};
+    return &optima_.emplace(name, evaluate(**s, 0, std::move(p))).first->second;
   }
 
   bool has_scenario(const std::string& name) const { return scenarios_.count(name) > 0; }
@@ -107,12 +106,15 @@ class Context {
     return runs_n(name, spec, o_.runs, label);
   }
 
-  // Seeds seed .. seed + n - 1 (the first n of runs()'s).
+  // Seeds seed .. seed + n - 1 (the first n of runs()'s). Of a scenario scenario() or optimum()
+  // has loaded already (every experiment asks for the optimum first).
   const std::vector<RunResult>& runs_n(const std::string& name, const PlannerSpec& spec, int n, const std::string& label) {
     const std::string key = name + "|" + spec_key(spec) + "|" + std::to_string(n);
     auto it = runs_.find(key);
     if (it != runs_.end()) return it->second;
-    const LoadedScenario& s = scenario(name);
+    const auto loaded = scenarios_.find(name);
+    assert(loaded != scenarios_.end());
+    const LoadedScenario& s = *loaded->second;
     progress_.update(label + ": run 0/" + std::to_string(n), true);
     auto results = run_many(spec, s, o_.seed, n, workers_, [&](int done, const RunResult&) {
       progress_.update(label + ": run " + std::to_string(done) + "/" + std::to_string(n), done == n);
@@ -120,9 +122,11 @@ class Context {
     return runs_.emplace(key, std::move(results)).first->second;
   }
 
-  void write(const std::string& file, const std::string& content) {
+  // FILE in the output directory: an Error naming it when it cannot be written.
+  Result<void> write(const std::string& file, const std::string& content) {
     const auto w = write_file_atomic(out_ / file, content);
-    if (!w) throw InputError(w.error().to_string());
+    if (!w) return w.error();
+    return {};
   }
 
   void set_out(std::filesystem::path p) { out_ = std::move(p); }
@@ -216,14 +220,16 @@ inline std::string command_line(const Context& ctx, const std::string& name) {
   return "`hexnav experiment " + name + " --runs " + std::to_string(o.runs) + " --seed " + std::to_string(o.seed) + "`";
 }
 
+// Each experiment answers its markdown, or the Error that stopped it (a scenario of the library
+// that does not load, a file it cannot write).
 // Experiment 1 / Fig. 5 (grid) and Fig. 6 / Table 1 (params): experiment_grid.cpp.
-std::string experiment_grid(Context& ctx);
-std::string experiment_params(Context& ctx);
+Result<std::string> experiment_grid(Context& ctx);
+Result<std::string> experiment_params(Context& ctx);
 // The readings study (Table 3 per reading, Fig. 6's ranges, the verdicts): experiment_readings.cpp.
-std::string experiment_readings(Context& ctx);
+Result<std::string> experiment_readings(Context& ctx);
 // The readings' paper-terms claim over 20 qualifying maps per size: experiment_readings.cpp.
-std::string experiment_paper_terms(Context& ctx);
+Result<std::string> experiment_paper_terms(Context& ctx);
 // Sweeps of phi, psi, sigma and the ant count, and 50 x 50 with 355 ants: experiment_sweeps.cpp.
-std::string experiment_sweeps(Context& ctx);
+Result<std::string> experiment_sweeps(Context& ctx);
 
 }  // namespace hexnav::cli::experiments

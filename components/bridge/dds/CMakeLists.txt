@@ -4,6 +4,6 @@ target_link_libraries(hexnav_bridge_dds PUBLIC hexnav_bridge_core hexnav_dds hex
   PRIVATE hexnav_scenario_file hexnav_idl_schemas nlohmann_json::nlohmann_json)
 
 hexnav_add_test(NAME bridge_dds_tests
-  SOURCES test/bridge_service_test.cpp test/options_test.cpp
+  SOURCES test/bridge_service_test.cpp test/options_test.cpp test/bridge_exe_test.cpp
   LIBS hexnav_bridge_dds nlohmann_json::nlohmann_json
   LABELS concurrency dds)

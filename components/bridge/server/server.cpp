@@ -7,7 +7,6 @@
 
 #include <atomic>
 #include <deque>
-#include <stdexcept>
 #include <thread>
 
 #include "hexnav/bridge/protocol.hpp"
@@ -191,18 +190,23 @@ void Server::Impl::accept() {
   });
 }
 
-// RAII of the listening socket and its thread (a constructor cannot return a Result): an address
-// that does not parse or cannot be listened on throws; hexnav-bridge's main catches it (exit 1).
-Server::Server(Hub& hub, const ServerOptions& o, std::string page_html) : impl_(std::make_unique<Impl>(hub, o, std::move(page_html))) {
+// The listening socket is bound before the Server owning it and its thread exist, so every
+// failure is an Error naming the address (hexnav-bridge's main logs it and exits 1).
+Result<std::unique_ptr<Server>> Server::start(Hub& hub, const ServerOptions& o, std::string page_html) {
+  auto impl = std::make_unique<Impl>(hub, o, std::move(page_html));
   beast::error_code ec;
   const auto addr = net::ip::make_address(o.bind, ec);
-  if (ec) throw std::runtime_error("--bind " + o.bind + ": not an IP address (" + ec.message() + ")");
+  if (ec) return Error{"--bind " + o.bind, "not an IP address (" + ec.message() + ")"};
   const tcp::endpoint ep(addr, o.port);
-  impl_->acceptor.open(ep.protocol(), ec);
-  if (!ec) impl_->acceptor.set_option(net::socket_base::reuse_address(true), ec);
-  if (!ec) impl_->acceptor.bind(ep, ec);
-  if (!ec) impl_->acceptor.listen(net::socket_base::max_listen_connections, ec);
-  if (ec) throw std::runtime_error("cannot listen on " + o.bind + ":" + std::to_string(o.port) + ": " + ec.message());
+  impl->acceptor.open(ep.protocol(), ec);
+  if (!ec) impl->acceptor.set_option(net::socket_base::reuse_address(true), ec);
+  if (!ec) impl->acceptor.bind(ep, ec);
+  if (!ec) impl->acceptor.listen(net::socket_base::max_listen_connections, ec);
+  if (ec) return Error{"cannot listen on " + o.bind + ":" + std::to_string(o.port), ec.message(), ErrorKind::unavailable};
+  return std::unique_ptr<Server>(new Server(std::move(impl)));
+}
+
+Server::Server(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {
   impl_->accept();
   impl_->thread = std::thread([this] { impl_->ioc.run(); });
 }

@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <stdexcept>
 
 #include "hexnav/bridge/scene.hpp"
 #include "hexnav/dds/mission.hpp"
@@ -54,15 +53,31 @@ bool durable(std::string_view topic) {
 
 }  // namespace
 
-// The constructor owns what it opens (the recording, the DDS entities, the thread) and cannot
-// return a Result: a recording or scenario that cannot be opened throws with the Error's text,
-// as the DDS entities throw DdsError; hexnav-bridge's main catches set-up failures (exit 1).
-BridgeService::BridgeService(const BridgeOptions& o) : o_(o) {
-  if (!o_.record.empty()) {
-    auto r = mcap::TopicRecording::open(o_.record);
-    if (!r) throw std::runtime_error(r.error().to_string());
-    recording_.emplace(std::move(*r));
+// Every failure open() can meet comes back as its Error: the recording's and the scenario's
+// (opened first, so nothing of DDS exists when a file is wrong), and DDS's own DdsError (a
+// constructor of the entities it owns cannot return a Result), said at the domain.
+Result<std::unique_ptr<BridgeService>> BridgeService::open(const BridgeOptions& o) {
+  std::optional<Scenario> scenario;
+  if (!o.scenario.empty()) {
+    Result<Scenario> sc = load_scenario(o.scenario);
+    if (!sc) return sc.error();
+    scenario.emplace(std::move(*sc));
   }
+  std::optional<mcap::TopicRecording> recording;
+  if (!o.record.empty()) {
+    auto r = mcap::TopicRecording::open(o.record);
+    if (!r) return r.error();
+    recording.emplace(std::move(*r));
+  }
+  try {
+    return std::unique_ptr<BridgeService>(new BridgeService(o, std::move(recording), scenario ? &*scenario : nullptr));
+  } catch (const dds::DdsError& e) {
+    return Error{"DDS domain " + std::to_string(o.domain), e.what(), ErrorKind::unavailable};
+  }
+}
+
+BridgeService::BridgeService(const BridgeOptions& o, std::optional<mcap::TopicRecording> recording, const Scenario* scenario)
+    : o_(o), recording_(std::move(recording)) {
   participant_ = std::make_unique<dds::Participant>(static_cast<dds_domainid_t>(o_.domain));
   tap_ = std::make_unique<TopicTap>(*participant_);
   std::vector<ChannelInfo> channels;
@@ -93,10 +108,8 @@ BridgeService::BridgeService(const BridgeOptions& o) : o_(o) {
     raw_channel_[t] = add(t, "cdr", std::string(s->type_name), std::string(s->idl), "omgidl");
   }
   hub_ = std::make_unique<Hub>(std::move(channels));
-  if (!o_.scenario.empty()) {
-    const Result<Scenario> sc = load_scenario(o_.scenario);
-    if (!sc) throw std::runtime_error(sc.error().to_string());
-    set_map(*sc, 0);
+  if (scenario != nullptr) {
+    set_map(*scenario, 0);
     map_from_ = o_.scenario;
   }
   thread_ = std::thread([this] { run(); });

@@ -25,6 +25,14 @@ namespace {
 // Every case its own domain id, on loopback.
 constexpr int kDomainBase = 156;
 
+// A service that must open (a failure shows its Error).
+std::unique_ptr<bridge::BridgeService> open(const bridge::BridgeOptions& o) {
+  auto r = bridge::BridgeService::open(o);
+  INFO(error_text(r));
+  REQUIRE(r.ok());
+  return std::move(*r);
+}
+
 template <class F>
 bool eventually(F&& f, std::chrono::seconds limit = std::chrono::seconds(20)) {
   const auto until = std::chrono::steady_clock::now() + limit;
@@ -44,8 +52,8 @@ std::vector<nlohmann::json> payloads(bridge::Client& c) {
 
 // A bridge on its own domain with a client subscribed to its pop-ups' channel from the start.
 struct ThreatScene {
-  explicit ThreatScene(int domain_id) : domain(domain_id, dds::loopback_config_xml()), svc(options(domain_id)) {
-    REQUIRE(svc.hub().subscribe(early, 1, channel).ok());
+  explicit ThreatScene(int domain_id) : domain(domain_id, dds::loopback_config_xml()), svc(open(options(domain_id))) {
+    REQUIRE(svc->hub().subscribe(early, 1, channel).ok());
   }
   static bridge::BridgeOptions options(int domain_id) {
     bridge::BridgeOptions o;
@@ -54,14 +62,14 @@ struct ThreatScene {
   }
   // A client subscribing now: what it is handed is what the bridge latched.
   std::shared_ptr<bridge::Client> late() {
-    auto c = svc.hub().connect(1000, nullptr);
-    REQUIRE(svc.hub().subscribe(c, 1, channel).ok());
+    auto c = svc->hub().connect(1000, nullptr);
+    REQUIRE(svc->hub().subscribe(c, 1, channel).ok());
     return c;
   }
   dds::Domain domain;
-  bridge::BridgeService svc;
-  const std::uint32_t channel = *svc.hub().channel_id("/hexnav/scene/threats");
-  std::shared_ptr<bridge::Client> early = svc.hub().connect(1000, nullptr);
+  std::unique_ptr<bridge::BridgeService> svc;
+  const std::uint32_t channel = *svc->hub().channel_id("/hexnav/scene/threats");
+  std::shared_ptr<bridge::Client> early = svc->hub().connect(1000, nullptr);
 };
 
 hexnav_msg_ThreatReport popup(std::uint32_t source, std::int32_t threat, const char* name) {
@@ -81,8 +89,8 @@ TEST_CASE("the bridge rejects a VehicleState with NaN, naming it, and draws the 
   dds::Domain domain(kDomainBase, dds::loopback_config_xml());
   bridge::BridgeOptions o;
   o.domain = kDomainBase;
-  bridge::BridgeService svc(o);
-  auto& hub = svc.hub();
+  const std::unique_ptr<bridge::BridgeService> svc = open(o);
+  auto& hub = svc->hub();
   auto client = hub.connect(1000, nullptr);
   REQUIRE(hub.subscribe(client, 1, *hub.channel_id("/tf")).ok());
 
@@ -100,8 +108,8 @@ TEST_CASE("the bridge rejects a VehicleState with NaN, naming it, and draws the 
   s.y_m = 6.0;
   s.stamp_ns = 100000000;
   REQUIRE(w.write(s) == DDS_RETCODE_OK);
-  REQUIRE(eventually([&] { return svc.counters().samples >= 2; }));
-  const auto c = svc.counters();
+  REQUIRE(eventually([&] { return svc->counters().samples >= 2; }));
+  const auto c = svc->counters();
   CHECK(c.rejected == 1);
   CHECK(c.last_error == "vehicle_state(vehicle 3, seq 1): x_m, y_m and heading_rad must be finite");
   const auto tf = payloads(*client);
@@ -109,7 +117,7 @@ TEST_CASE("the bridge rejects a VehicleState with NaN, naming it, and draws the 
   CHECK(tf[0]["child_frame_id"] == "vehicle_3");
   CHECK(tf[0]["translation"]["x"] == 5.0);
   CHECK(tf[0]["timestamp"]["nsec"] == 100000000);
-  REQUIRE(svc.stop().ok());
+  REQUIRE(svc->stop().ok());
 }
 
 TEST_CASE("a disposed pop-up is deleted from the scene and no longer latched for a late subscriber", "[bridge][dds]") {
@@ -120,21 +128,21 @@ TEST_CASE("a disposed pop-up is deleted from the scene and no longer latched for
   REQUIRE(w.wait_for_readers(1, DDS_SECS(10)));
   const hexnav_msg_ThreatReport r = popup(2, 7, "p7");
   REQUIRE(w.write(r) == DDS_RETCODE_OK);
-  REQUIRE(eventually([&] { return scene.svc.counters().samples >= 1; }));
+  REQUIRE(eventually([&] { return scene.svc->counters().samples >= 1; }));
   // Latched while it is active.
   const auto latched = payloads(*scene.late());
   REQUIRE(latched.size() == 1);
   CHECK(latched[0]["entities"][0]["id"] == "popup/2/7");
 
   REQUIRE(w.dispose(r) == DDS_RETCODE_OK);
-  REQUIRE(eventually([&] { return scene.svc.counters().samples >= 2; }));
+  REQUIRE(eventually([&] { return scene.svc->counters().samples >= 2; }));
   const auto seen = payloads(*scene.early);
   REQUIRE(seen.size() == 2);
   CHECK(seen[0]["entities"][0]["id"] == "popup/2/7");
   CHECK(seen[1]["deletions"][0]["id"] == "popup/2/7");
   CHECK(seen[1]["entities"].empty());
   CHECK(scene.late()->take().empty());
-  REQUIRE(scene.svc.stop().ok());
+  REQUIRE(scene.svc->stop().ok());
 }
 
 TEST_CASE("a pop-up disposed before the tap took it comes as one valid sample of a disposed instance", "[bridge][dds]") {
@@ -160,13 +168,13 @@ TEST_CASE("a pop-up disposed before the tap took it comes as one valid sample of
 TEST_CASE("a valid pop-up sample of an already disposed instance is drawn and deleted, and not latched", "[bridge][dds]") {
   ThreatScene scene(kDomainBase + 5);
   const hexnav_msg_ThreatReport r = popup(2, 9, "p9");
-  scene.svc.offer({dds::TopicTraits<hexnav_msg_ThreatReport>::name, {}, &r, true, true, 0});
+  scene.svc->offer({dds::TopicTraits<hexnav_msg_ThreatReport>::name, {}, &r, true, true, 0});
   const auto seen = payloads(*scene.early);
   REQUIRE(seen.size() == 2);
   CHECK(seen[0]["entities"][0]["id"] == "popup/2/9");
   CHECK(seen[1]["deletions"][0]["id"] == "popup/2/9");
   CHECK(scene.late()->take().empty());
-  REQUIRE(scene.svc.stop().ok());
+  REQUIRE(scene.svc->stop().ok());
 }
 
 TEST_CASE("a VehicleState sent again by lockstep's hand-over (same vehicle, same seq) is one state", "[bridge][dds]") {
@@ -197,8 +205,8 @@ TEST_CASE("a mission with a geodetic origin: each pose is also a foxglove.Locati
   bridge::BridgeOptions o;
   o.domain = kDomainBase + 3;
   o.scenario = scen.string();
-  bridge::BridgeService svc(o);
-  auto& hub = svc.hub();
+  const std::unique_ptr<bridge::BridgeService> svc = open(o);
+  auto& hub = svc->hub();
   auto client = hub.connect(1000, nullptr);
   REQUIRE(hub.subscribe(client, 1, *hub.channel_id("/hexnav/location")).ok());
 
@@ -213,7 +221,7 @@ TEST_CASE("a mission with a geodetic origin: each pose is also a foxglove.Locati
   s.y_m = 800.0;
   s.stamp_ns = 200000000;
   REQUIRE(w.write(s) == DDS_RETCODE_OK);
-  REQUIRE(eventually([&] { return svc.counters().samples >= 1; }));
+  REQUIRE(eventually([&] { return svc->counters().samples >= 1; }));
   const auto fixes = payloads(*client);
   REQUIRE(fixes.size() == 1);
   const GeoPoint want = GeoFrame(GeoOrigin{{47.3977, 8.5456, 488.0}, {0.0, 0.0}}).to_geo({1500.0, 800.0});
@@ -223,6 +231,28 @@ TEST_CASE("a mission with a geodetic origin: each pose is also a foxglove.Locati
   CHECK(fixes[0]["latitude"].get<double>() > 47.3977);  // 800 m north of the origin
   CHECK(fixes[0]["altitude"].get<double>() == Approx(488.0 + GeoOrigin::kDefaultFlightAltM));
   CHECK(fixes[0]["timestamp"]["nsec"] == 200000000);
-  REQUIRE(svc.stop().ok());
+  REQUIRE(svc->stop().ok());
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("BridgeService::open refuses a scenario or a recording it cannot open, naming the file", "[bridge][dds][errors]") {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("hexnav-bridge-open-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  bridge::BridgeOptions o;
+  o.domain = kDomainBase + 4;
+  o.scenario = (dir / "missing.yaml").string();
+  auto r = bridge::BridgeService::open(o);
+  REQUIRE_FALSE(r.ok());
+  CHECK_THAT(r.error().to_string(), Catch::Contains("missing.yaml"));
+  std::ofstream(dir / "bad.yaml") << "name: bad\ngrid: {rows: 0, cols: 5, spacing_m: 1000}\n";
+  o.scenario = (dir / "bad.yaml").string();
+  r = bridge::BridgeService::open(o);
+  REQUIRE_FALSE(r.ok());
+  CHECK_THAT(r.error().to_string(), Catch::Contains("bad.yaml"));
+  o.scenario.clear();
+  o.record = (dir / "no-such-dir" / "r.mcap").string();
+  r = bridge::BridgeService::open(o);
+  REQUIRE_FALSE(r.ok());
+  CHECK_THAT(r.error().to_string(), Catch::Contains("r.mcap"));
   std::filesystem::remove_all(dir);
 }

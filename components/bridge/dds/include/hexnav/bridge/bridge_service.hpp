@@ -19,6 +19,7 @@
 #include "hexnav/bridge/hub.hpp"
 #include "hexnav/bridge/recorder.hpp"
 #include "hexnav/bridge/tap.hpp"
+#include "hexnav/common/result.hpp"
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/dds/entity.hpp"
 
@@ -43,10 +44,13 @@ struct BridgeCounters {
 
 class BridgeService {
  public:
-  // Opens DDS (the process's credentials, dds::use_credentials) and the recording; throws
-  // std::runtime_error naming what failed.
-  explicit BridgeService(const BridgeOptions& o);
+  // Opens the recording and the scenario file, then DDS (the process's credentials,
+  // dds::use_credentials), and starts the DDS thread: the running service, or an Error naming
+  // what failed (the recording's or the scenario's file; the domain when DDS refuses).
+  static Result<std::unique_ptr<BridgeService>> open(const BridgeOptions& o);
   ~BridgeService();
+  BridgeService(const BridgeService&) = delete;
+  BridgeService& operator=(const BridgeService&) = delete;
   Hub& hub() { return *hub_; }
   const std::vector<std::string>& skipped() const { return tap_->skipped(); }
   BridgeCounters counters() const;
@@ -58,6 +62,8 @@ class BridgeService {
   void offer(const TapSample& s) { on_sample(s); }
 
  private:
+  // What open() has opened already; the DDS entities it makes throw DdsError, which open() takes.
+  BridgeService(const BridgeOptions& o, std::optional<mcap::TopicRecording> recording, const Scenario* scenario);
   void run();
   void on_sample(const TapSample& s);
   void handle(const TapSample& s);
