@@ -43,22 +43,43 @@ CycleStats cycle_stats(std::vector<double> us, double period_s) {
   return c;
 }
 
-ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal,
-                           std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
-                           std::uint64_t seed, double acceptance_radius_m) {
+namespace {
+
+std::vector<planner::Keepout> keepouts_of(std::span<const executive::KnownPopup> popups) {
   std::vector<planner::Keepout> keepouts;
   keepouts.reserve(popups.size());
   for (const executive::KnownPopup& kp : popups) keepouts.push_back({kp.center_m, kp.radius_m});
-  return planner::replan_around(map, model, from_m, goal, keepouts, inflation_m, planner, seed, acceptance_radius_m);
+  return keepouts;
+}
+
+}  // namespace
+
+ReplanAnswer replan_around(const planner::CellGraph& graph, Vec2 from_m, Cell goal,
+                           std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
+                           std::uint64_t seed, double acceptance_radius_m) {
+  return planner::replan_around(graph, from_m, goal, keepouts_of(popups), inflation_m, planner, seed, acceptance_radius_m);
+}
+
+ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal,
+                           std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
+                           std::uint64_t seed, double acceptance_radius_m) {
+  return planner::replan_around(map, model, from_m, goal, keepouts_of(popups), inflation_m, planner, seed, acceptance_radius_m);
 }
 
 ReplanEvent answer_replan(Executive& exec, const Map& map, const CostModel& model, Cell goal, double inflation_m,
                           const Planner& planner, std::uint64_t seed, double t_s) {
+  const planner::CellGraph graph(map, model);
+  return answer_replan(exec, graph, goal, inflation_m, planner, seed, t_s);
+}
+
+ReplanEvent answer_replan(Executive& exec, const planner::CellGraph& graph, Cell goal, double inflation_m,
+                          const Planner& planner, std::uint64_t seed, double t_s) {
+  const Map& map = graph.map();
   const executive::ReplanRequest& req = exec.replan_request();
   ReplanEvent ev;
   ev.t_s = t_s;
   ev.reason = req.reason;
-  const ReplanAnswer a = replan_around(map, model, req.from_m, goal, exec.known_popups(), inflation_m, planner, seed,
+  const ReplanAnswer a = replan_around(graph, req.from_m, goal, exec.known_popups(), inflation_m, planner, seed,
                                        exec.config().acceptance_radius_m);
   ev.from = a.from;
   ev.planner_ms = a.plan.runtime_ms;
@@ -105,9 +126,9 @@ namespace {
 class InProcessSource final : public CommandSource {
  public:
   InProcessSource(FlightLoop& loop, std::vector<std::unique_ptr<InProcessVehicle>>& execs, const Scenario& scenario,
-                  const FlightOptions& o, const Planner& planner, double inflation_m, bool fleet)
-      : loop_(loop), execs_(execs), map_(scenario.map), model_(scenario.cost_model()), o_(o), planner_(planner),
-        inflation_m_(inflation_m), fleet_(fleet) {
+                  const FlightOptions& o, const Planner& planner, double inflation_m, bool fleet, InProcessFlight& flight)
+      : loop_(loop), execs_(execs), scenario_(scenario), o_(o), planner_(planner), inflation_m_(inflation_m), fleet_(fleet),
+        flight_(flight) {
     others_.reserve(execs.size());
   }
 
@@ -165,21 +186,31 @@ class InProcessSource final : public CommandSource {
         // The mission planner's role, instantly in simulated time: a new path from the cell the
         // vehicle is in, the known pop-ups closed.
         const auto seed = v->seed + static_cast<std::uint64_t>(exec.replan_request().id);
-        v->rec.replan(answer_replan(exec, map_, model_, v->scenario.goal, inflation_m_, planner_, seed, tau));
+        v->rec.replan(answer_replan(exec, graph(), v->scenario.goal, inflation_m_, planner_, seed, tau));
       }
     }
     return true;
   }
 
  private:
+  // The mission's cell graph (its map under its threats, every vehicle's), built at the first
+  // replan of the flight and kept for the others, as the planner service keeps a mission's.
+  const planner::CellGraph& graph() {
+    if (!flight_.graph) {
+      flight_.graph = std::make_unique<const planner::CellGraph>(scenario_.map, scenario_.cost_model());
+      ++flight_.graphs_built;
+    }
+    return *flight_.graph;
+  }
+
   FlightLoop& loop_;
   std::vector<std::unique_ptr<InProcessVehicle>>& execs_;
-  const Map& map_;
-  const CostModel model_;
+  const Scenario& scenario_;
   const FlightOptions& o_;
   const Planner& planner_;
   double inflation_m_;
   bool fleet_;
+  InProcessFlight& flight_;
   std::vector<executive::OtherVehicle> others_;
 };
 
@@ -221,7 +252,7 @@ InProcessFlight fly_in_process(const Scenario& scenario, const FlightOptions& op
     (void)iv.exec.set_path(v.rec.key_node_points());  // refused: counted, as a replan's path (above)
   }
   f.loop->launch(options.max_time_s);
-  InProcessSource source(*f.loop, f.execs, scenario, options, planner, inflation, fleet);
+  InProcessSource source(*f.loop, f.execs, scenario, options, planner, inflation, fleet, f);
   f.loop->run(source);
   return f;
 }

@@ -1,9 +1,12 @@
 #include "library.hpp"
 #include "hexnav/flight/campaign.hpp"
 #include "hexnav/flight/flight.hpp"
+#include "hexnav/flight/loop.hpp"
 #include "hexnav/flight/recorder.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <chrono>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -387,4 +390,60 @@ TEST_CASE("hexnav fly: a lost replan request is asked again, never answered it e
   CHECK(b->end_reason.find("holding: replan_unanswered") == 0);
   CHECK(b->exec.replan_retries == static_cast<std::uint64_t>(o.exec.replan_retries));
   CHECK(b->exec.replans_unanswered == 1);
+}
+
+TEST_CASE("hexnav fly keeps one cell graph for all its replans; the pop-ups never enter it", "[flight][replan][graph]") {
+  Scenario s = load("terrain-20");
+  const FlightOptions o = options_for(s);
+  const Plan plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
+  const Grid& g = s.map.grid();
+  const std::vector<Cell> kn = key_nodes(g, plan.cells);
+  REQUIRE(kn.size() >= 3);
+  // A pop-up on the first key node after the start (a replan at once), then one on a key node of
+  // the replanned path, soon after (a second replan).
+  s.popups = {{"on-node", g.center(kn[1]), 300.0, 0.0}};
+  const Result<FlightResult> first = fly(s, o, exact_planner());
+  REQUIRE(first.ok());
+  REQUIRE(first->replan_events.size() == 1);
+  const std::vector<Cell> replanned = key_nodes(g, first->replan_events[0].cells);
+  REQUIRE(replanned.size() >= 3);
+  s.popups.push_back({"on-new-node", g.center(replanned[2]), 300.0, 20.0});
+
+  InProcessFlight f = fly_in_process(s, o, exact_planner(), {plan}, false);
+  REQUIRE_FALSE(f.error.has_value());
+  const FlightResult r = f.finish(0, std::chrono::steady_clock::now());
+  CHECK(r.reached);
+  CHECK(r.violations == 0);
+  REQUIRE(r.replan_events.size() >= 2);
+  // Built once, at the first replan, and kept for the others.
+  CHECK(f.graphs_built == 1);
+  REQUIRE(f.graph != nullptr);
+  // The scenario's map as it is: no pop-up closed a cell of it.
+  for (int row = 0; row < g.rows(); ++row) {
+    for (int col = 0; col < g.cols(); ++col) CHECK(f.graph->map().is_free({row, col}) == s.map.is_free({row, col}));
+  }
+  // Each replan's answer is the one a graph built for it gives (the keep-outs the executive knew
+  // then: the pop-ups appeared by the replan's time), bit for bit.
+  for (const ReplanEvent& ev : r.replan_events) {
+    REQUIRE(ev.from.has_value());
+    std::vector<planner::Keepout> known;
+    for (const Popup& p : s.popups) {
+      if (p.appear_s <= ev.t_s + 1e-9) known.push_back({p.center_m, p.radius_m});
+    }
+    const planner::ReplanAnswer own = planner::replan_around(s.map, s.cost_model(), g.center(*ev.from), s.goal, known,
+                                                             o.exec.idwa.safety_radius_m, exact_planner(), 0,
+                                                             o.exec.acceptance_radius_m);
+    const planner::ReplanAnswer kept = planner::replan_around(*f.graph, g.center(*ev.from), s.goal, known,
+                                                              o.exec.idwa.safety_radius_m, exact_planner(), 0,
+                                                              o.exec.acceptance_radius_m);
+    CHECK(kept.plan.cells == own.plan.cells);
+    CHECK(kept.plan.cost == own.plan.cost);
+    CHECK(kept.plan.cells == ev.cells);  // and what the flight flew
+  }
+  // A flight without a replan builds none.
+  s.popups.clear();
+  InProcessFlight quiet = fly_in_process(s, o, exact_planner(), {plan}, false);
+  (void)quiet.finish(0, std::chrono::steady_clock::now());
+  CHECK(quiet.graphs_built == 0);
+  CHECK(quiet.graph == nullptr);
 }

@@ -152,7 +152,14 @@ struct FlightResult {
 Result<FlightResult> fly(const Scenario& scenario, const FlightOptions& options, const Planner& planner);
 
 // The mission planner's answer to a replan request (planner::replan_around) with the
-// executive's known pop-ups as the keep-out disks.
+// executive's known pop-ups as the keep-out disks, on `graph`: the mission's map under its
+// threats, kept for all its replans as the planner service keeps it (pop-ups never enter it:
+// replan_around closes them on a narrower copy). The answer is the one a graph built for the
+// replan gives, bit for bit.
+ReplanAnswer replan_around(const planner::CellGraph& graph, Vec2 from_m, Cell goal,
+                           std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
+                           std::uint64_t seed, double acceptance_radius_m = 200.0);
+// The same, a graph built from `map` and `model` for this one replan.
 ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, Cell goal,
                            std::span<const executive::KnownPopup> popups, double inflation_m, const Planner& planner,
                            std::uint64_t seed, double acceptance_radius_m = 200.0);
@@ -160,7 +167,11 @@ ReplanAnswer replan_around(const Map& map, const CostModel& model, Vec2 from_m, 
 // The mission planner's part of an offline flight, instantly in simulated time: replan_around
 // from where `exec` asks, its known pop-ups closed; the executive gets the new path (the answer's
 // key nodes, the first move's cell among them) or is told there is none. The event is for the
-// recorder, stamped t_s. One rule for `hexnav fly` and its fleet loop.
+// recorder, stamped t_s. One rule for `hexnav fly` and its fleet loop, which plan every replan
+// of a flight on its one kept `graph` (built at the first).
+ReplanEvent answer_replan(executive::Executive& exec, const planner::CellGraph& graph, Cell goal, double inflation_m,
+                          const Planner& planner, std::uint64_t seed, double t_s);
+// The same, a graph built from `map` and `model` for this one replan.
 ReplanEvent answer_replan(executive::Executive& exec, const Map& map, const CostModel& model, Cell goal,
                           double inflation_m, const Planner& planner, std::uint64_t seed, double t_s);
 

@@ -34,6 +34,7 @@
 #include "hexnav/common/vehicle.hpp"
 #include "hexnav/executive/executive.hpp"
 #include "hexnav/flight/recorder.hpp"
+#include "hexnav/mission_planner/planner.hpp"
 
 namespace hexnav::flight {
 
@@ -203,6 +204,10 @@ struct InProcessFlight {
   std::unique_ptr<FlightLoop> loop;
   std::vector<std::unique_ptr<InProcessVehicle>> execs;  // by the loop's index
   std::optional<Error> error;                             // the options did not validate
+  // The flight's cell graph (the scenario's map under its threats), built at its first replan
+  // and kept for every later one of every vehicle (null: no replan); pop-ups never enter it.
+  std::unique_ptr<const planner::CellGraph> graph;
+  int graphs_built = 0;  // 0 or 1: what a test checks
   // Vehicle i's record completed (its executive's counters, wall time from wall_start).
   FlightResult finish(std::size_t i, std::chrono::steady_clock::time_point wall_start);
   std::uint64_t give_ways(std::size_t i) const;  // its executive's count
