@@ -392,7 +392,7 @@ TEST_CASE("hexnav fly: a lost replan request is asked again, never answered it e
   CHECK(b->exec.replans_unanswered == 1);
 }
 
-TEST_CASE("hexnav fly keeps one cell graph for all its replans; the pop-ups never enter it", "[flight][replan][graph]") {
+TEST_CASE("hexnav fly keeps one cell graph for all its replans, and the pop-ups never enter it", "[flight][replan][graph]") {
   Scenario s = load("terrain-20");
   const FlightOptions o = options_for(s);
   const Plan plan = exact_planner()(s.map, s.cost_model(), s.start, s.goal, 1);
