@@ -34,7 +34,7 @@ struct Slot {
         // Lockstep: each state in its vehicle's partition, read by its own executive only (the
         // others have it in their clocks, SimClock.sky); real time: every executive reads it.
         vehicle(t, opts, true_limits_or_believed(s, c.limits),
-                o.mode == ClockMode::lockstep ? fleet_state_partition(opts.vehicle_id) : vehicle_partition(opts.vehicle_id)),
+                o.mode == ClockMode::lockstep ? Vehicle::StateReaders::own_executive : Vehicle::StateReaders::everyone),
         // Each clock in its vehicle's partition (plain): only its own executive receives it.
         clock(t, opts, c.idwa.control_period_s, fleet_clock_partition(opts.vehicle_id)) {}
   SimOptions opts;

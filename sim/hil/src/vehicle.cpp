@@ -34,9 +34,9 @@ VehicleLimits true_limits_or_believed(const Scenario& s, const VehicleLimits& be
 }
 
 Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& limits)
-    : Vehicle(t, o, limits, vehicle_partition(o.vehicle_id)) {}
+    : Vehicle(t, o, limits, StateReaders::everyone) {}
 
-Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& limits, const std::string& state_partition)
+Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& limits, StateReaders readers)
     : o_(o),
       // Real time: the deadline the executive's writer offers must not exceed this (RxO).
       // Lockstep: best effort (the hand-over sends a lost tick again, docs/dds.md#lockstep).
@@ -46,7 +46,12 @@ Vehicle::Vehicle(const SimTopics& t, const SimOptions& o, const VehicleLimits& l
                     : profile::lockstep_reader(profile::velocity_command()),
                 // secured: only vehicle N's partition v<N> (the executive's that may command it)
                 vehicle_partition(o.vehicle_id)),
-      states_(t.participant, t.state, profile::vehicle_state(), state_partition),
+      // A lockstep fleet's: best effort (a reliable writer whose only reader is best effort was
+      // seen to heartbeat at every tick on the built-in config's 0.5 ms interval: 17 packets a
+      // tick for 4 vehicles, docs/dds.md#lockstep).
+      states_(t.participant, t.state,
+              readers == StateReaders::own_executive ? Qos(profile::vehicle_state()).best_effort() : profile::vehicle_state(),
+              readers == StateReaders::own_executive ? fleet_state_partition(o.vehicle_id) : vehicle_partition(o.vehicle_id)),
       model_(limits) {
   if (o.ros2_names) ros2_states_.enable(t.participant, profile::vehicle_state());
 }

@@ -113,6 +113,9 @@ TopicTap::TopicTap(const dds::Participant& p, const std::vector<std::string>& to
     }
     dds::Qos rq = d.qos();
     rq.keep_all();
+    // A lockstep fleet's states are written best effort (sim/hil vehicle.hpp): a reliable reader
+    // would not match them.
+    if (std::string_view(d.name) == "hexnav/vehicle_state") rq.best_effort();
     const bool per_vehicle = d.speaks_for != nullptr;
     // Plain, every topic but a fleet's clocks and lockstep states is in the default partition
     // (read there, as before; dds::fleet_clock_partition, dds::fleet_state_partition).

@@ -14,7 +14,6 @@
 
 #include <cstdint>
 #include <optional>
-#include <string>
 
 #include "hexnav/common/scenario.hpp"
 #include "hexnav/common/vehicle.hpp"
@@ -38,9 +37,12 @@ class Vehicle {
   // Uses the options' vehicle_id, mode and withhold window; limits: the true vehicle's (the
   // scenario's uav: limits with its true_vehicle: applied).
   Vehicle(const SimTopics& topics, const SimOptions& options, const VehicleLimits& limits);
-  // ... its state written in `state_partition` (a lockstep fleet's: dds::fleet_state_partition,
-  // so that only its own executive reads it; the others have it in their clocks).
-  Vehicle(const SimTopics& topics, const SimOptions& options, const VehicleLimits& limits, const std::string& state_partition);
+  // Who reads its VehicleState: every executive and observer (a lone vehicle, a real-time
+  // fleet: reliable, in dds::vehicle_partition), or its own executive (a lockstep fleet: the
+  // others have it in their clocks; dds::fleet_state_partition, best effort as the executive's
+  // lockstep reader is, the hand-over sending a lost tick again; observers read it in "*").
+  enum class StateReaders { everyone, own_executive };
+  Vehicle(const SimTopics& topics, const SimOptions& options, const VehicleLimits& limits, StateReaders readers);
 
   void attach(dds::WaitSet& ws) const;
   // DDS has matched the command reader with a writer and the state writer with a reader (the
