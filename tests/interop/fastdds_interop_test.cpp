@@ -104,7 +104,9 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
   REQUIRE(matched);
   // Matched on our side; on theirs once their durable samples arrive (a Cyclone writer sends
   // to a reader it has discovered itself).
-  REQUIRE(eventually([&] { return r.mission.count() == 1 && r.path.count() == 1 && r.planner_status.count() >= 1; }, 60s));
+  // The simulator writes its request again each second until the executive is ready (sim/hil clock.hpp
+  // wait_for_repeating): one or more samples of it, every one of this mission.
+  REQUIRE(eventually([&] { return r.mission.count() >= 1 && r.path.count() == 1 && r.planner_status.count() >= 1; }, 60s));
   auto exec = s.executive();
   REQUIRE(eventually([&] { return r.command.matched() == 1 && r.replan.matched() == 1 && r.exec_status.matched() == 1; }, 60s));
 
@@ -127,7 +129,8 @@ TEST_CASE("a Fast DDS reader with types from idl/ alone reads all nine topics of
 
   // Every topic, every sample sane.
   const auto missions = r.mission.samples();
-  REQUIRE(missions.size() == 1);
+  REQUIRE_FALSE(missions.empty());
+  for (const auto& m : missions) CHECK(m.mission_id() == missions[0].mission_id());  // written again, never another
   CHECK(missions[0].vehicle_id() == 1);
   CHECK(missions[0].mission_id() > 0);
   CHECK(missions[0].seed() == 1);

@@ -131,6 +131,7 @@ class FleetMission final : private ClockedFlight {
   std::set<int> reported_;
   std::vector<int> shared_cells_;
   std::vector<hexnav_msg_SkyVehicle> sky_;  // scratch: one vehicle's others in the sky
+  long resent_requests_ = 0;                 // start-up: mission requests written again
 };
 
 FleetOutcome FleetMission::startup() {
@@ -142,7 +143,15 @@ FleetOutcome FleetMission::startup() {
   const auto all_planned = [&] {
     return std::all_of(slots_.begin(), slots_.end(), [](const auto& s) { return s->ground.answer(1) != nullptr; });
   };
-  if (!wait_for(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), all_planned)) {
+  // Each request still unanswered is written again every second (clock.hpp wait_for_repeating).
+  const auto resend_unplanned = [&] {
+    for (auto& s : slots_) {
+      if (s->ground.answer(1) != nullptr) continue;
+      if (++resent_requests_ == 1) log("no answer yet: writing the unanswered mission requests again every second");
+      s->ground.send_mission(scenario_);
+    }
+  };
+  if (!wait_for_repeating(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), all_planned, resend_unplanned)) {
     out.error = stopped() ? "interrupted while waiting for the initial plans"
                           : "no plan for every vehicle of mission " + std::to_string(o_.mission_id) + " within " +
                                 std::to_string(static_cast<long>(o_.start_timeout_s)) + " s (is hexnav-mission-planner running on DDS domain " +
@@ -171,7 +180,16 @@ FleetOutcome FleetMission::startup() {
   log("plans in; waiting for " + std::to_string(slots_.size()) + " executives");
   const auto all_ready = [&] { return std::all_of(slots_.begin(), slots_.end(), [&](const auto& s) { return ready(*s); }); };
   // Readiness includes matched readers, which wake no waitset: looked at every millisecond.
-  if (!wait_for(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), all_ready, std::chrono::milliseconds(1))) {
+  // An executive not ready may lack its request: written again every second until it is.
+  const auto resend_unready = [&] {
+    for (auto& s : slots_) {
+      if (ready(*s)) continue;
+      if (++resent_requests_ == 1) log("executives not ready yet: writing their mission requests again every second");
+      s->ground.send_mission(scenario_);
+    }
+  };
+  if (!wait_for_repeating(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), all_ready, resend_unready, kStartResend,
+                          std::chrono::milliseconds(1))) {
     std::string missing;
     for (auto& s : slots_) {
       if (!ready(*s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s->v->id);

@@ -74,7 +74,12 @@ SimOutcome Mission::startup() {
       config_description() + ")");
   ground_.send_mission(scenario_);
   log("waiting for the initial plan (up to " + std::to_string(static_cast<long>(o_.start_timeout_s)) + " s)");
-  if (!wait_for(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), [&] { return ground_.answer(1) != nullptr; })) {
+  // Written again every second until answered (clock.hpp wait_for_repeating).
+  const auto resend = [&] {
+    if (++resent_requests_ == 1) log("no answer yet: writing the mission request again every second");
+    ground_.send_mission(scenario_);
+  };
+  if (!wait_for_repeating(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), [&] { return ground_.answer(1) != nullptr; }, resend)) {
     out.error = stopped() ? "interrupted while waiting for the initial plan"
                           : "no plan for mission " + std::to_string(o_.mission_id) + " within " + std::to_string(static_cast<long>(o_.start_timeout_s)) +
                                 " s (is hexnav-mission-planner running on DDS domain " + std::to_string(o_.domain) + "?)";
@@ -90,7 +95,9 @@ SimOutcome Mission::startup() {
   log("plan 1: " + std::to_string(a.cells.size()) + " cells, " + std::to_string(rec_.key_nodes().size()) + " key nodes, planned in " +
       std::to_string(static_cast<long>(a.runtime_ms)) + " ms; waiting for the executive");
   // Readiness includes matched readers, which wake no waitset: looked at every millisecond.
-  if (!wait_for(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), [&] { return executive_ready(); }, std::chrono::milliseconds(1))) {
+  // The executive may lack the request too: written again every second until it is ready.
+  if (!wait_for_repeating(*this, stop_, Clock::now() + seconds(o_.start_timeout_s), [&] { return executive_ready(); }, resend, kStartResend,
+                          std::chrono::milliseconds(1))) {
     out.error = stopped() ? "interrupted while waiting for the executive"
                           : "no executive ready for mission " + std::to_string(o_.mission_id) + " within " +
                                 std::to_string(static_cast<long>(o_.start_timeout_s)) +

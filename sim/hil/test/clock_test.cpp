@@ -442,3 +442,25 @@ TEST_CASE("lockstep clock: an answer that never comes is sent again at growing g
   CHECK(run.resends >= 3);
   CHECK(run.resends <= 3 * 15);
 }
+
+TEST_CASE("start-up wait: the request is written again each interval until answered, never once answered or past the deadline",
+          "[hil][clock]") {
+  ScriptedFlight f;
+  int agains = 0;
+  // Answered once it has been written again three times: exactly three, then done.
+  const auto far = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  CHECK(wait_for_repeating(f, nullptr, far, [&] { return agains >= 3; }, [&] { ++agains; }, std::chrono::milliseconds(2)));
+  CHECK(agains == 3);
+  // Answered at once: never written again.
+  agains = 0;
+  CHECK(wait_for_repeating(f, nullptr, far, [] { return true; }, [&] { ++agains; }, std::chrono::milliseconds(2)));
+  CHECK(agains == 0);
+  // Past the deadline: not answered, never written again.
+  CHECK_FALSE(wait_for_repeating(f, nullptr, std::chrono::steady_clock::now() - std::chrono::seconds(1), [] { return false; },
+                                 [&] { ++agains; }, std::chrono::milliseconds(2)));
+  CHECK(agains == 0);
+  // Stopped: not answered, never written again.
+  std::atomic<bool> stop{true};
+  CHECK_FALSE(wait_for_repeating(f, &stop, far, [] { return false; }, [&] { ++agains; }, std::chrono::milliseconds(2)));
+  CHECK(agains == 0);
+}

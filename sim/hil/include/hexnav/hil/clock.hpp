@@ -97,6 +97,24 @@ bool wait_for(ClockedFlight& f, const std::atomic<bool>* stop, std::chrono::stea
   }
 }
 
+// As wait_for, calling again() each time `every` passes without done() (none after the
+// deadline or a stop). A start-up writes its requests again this way: a reader that learns of a
+// transient-local writer late was seen never to get what had been written before
+// (docs/hil-sim.md#known-issues); a new write reaches it. The planner and the executive ignore a
+// request of the mission they have.
+inline constexpr std::chrono::seconds kStartResend{1};
+template <class Done, class Again>
+bool wait_for_repeating(ClockedFlight& f, const std::atomic<bool>* stop, std::chrono::steady_clock::time_point deadline, Done done,
+                        Again again, std::chrono::steady_clock::duration every = kStartResend,
+                        std::chrono::steady_clock::duration slice = kStopSlice) {
+  for (;;) {
+    const auto next = std::min(deadline, std::chrono::steady_clock::now() + every);
+    if (wait_for(f, stop, next, done, slice)) return true;
+    if ((stop != nullptr && stop->load()) || std::chrono::steady_clock::now() >= deadline) return false;
+    again();
+  }
+}
+
 // The first four are SimOptions' (hexnav-sim's --speed, --step-timeout, --plan-timeout,
 // --command-deadline): their defaults are taken from it, written once (sim_params()).
 struct ClockOptions {

@@ -84,6 +84,7 @@ class Mission final : private ClockedFlight {
   mutable ProgressLine progress_;
   double route_m_ = 0.0;
   std::chrono::steady_clock::time_point flying_since_{};
+  long resent_requests_ = 0;  // start-up: the mission request written again
 };
 
 }  // namespace hexnav::hil
