@@ -208,21 +208,9 @@ class Peer {
   }
 
   // Writes a state (seq and stamp as given), as the simulator does before a tick.
-  void send_state(std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) {
-    hexnav_msg_VehicleState m{};
-    m.vehicle_id = vehicle_id_;
-    m.stamp_ns = stamp_ns;
-    m.seq = seq;
-    m.x_m = s.position_m.x;
-    m.y_m = s.position_m.y;
-    m.heading_rad = s.heading_rad;
-    m.v_mps = s.v_mps;
-    m.omega_radps = s.omega_radps;
-    send_raw_state(m);
-  }
-  void send_raw_state(const hexnav_msg_VehicleState& m) { REQUIRE(state_writer(m.vehicle_id).write(m) == DDS_RETCODE_OK); }
-  // Another vehicle's state (a fleet's: the same topic, another instance).
-  void send_other_state(std::uint32_t vehicle_id, std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) {
+  void send_state(std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) { send_raw_state(state_msg(vehicle_id_, seq, stamp_ns, s)); }
+  // Vehicle `vehicle_id`'s state sample.
+  static hexnav_msg_VehicleState state_msg(std::uint32_t vehicle_id, std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) {
     hexnav_msg_VehicleState m{};
     m.vehicle_id = vehicle_id;
     m.stamp_ns = stamp_ns;
@@ -232,7 +220,12 @@ class Peer {
     m.heading_rad = s.heading_rad;
     m.v_mps = s.v_mps;
     m.omega_radps = s.omega_radps;
-    send_raw_state(m);
+    return m;
+  }
+  void send_raw_state(const hexnav_msg_VehicleState& m) { REQUIRE(state_writer(m.vehicle_id).write(m) == DDS_RETCODE_OK); }
+  // Another vehicle's state (a fleet's: the same topic, another instance).
+  void send_other_state(std::uint32_t vehicle_id, std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) {
+    send_raw_state(state_msg(vehicle_id, seq, stamp_ns, s));
   }
 
   void send_clock(std::uint64_t tick, std::uint64_t mission_id, std::uint64_t state_seq) {
@@ -255,16 +248,8 @@ class Peer {
   // A lockstep fleet's other vehicles, carried by every clock from now on (SimClock.sky).
   void set_sky(std::vector<hexnav_msg_SkyVehicle> sky) { sky_ = std::move(sky); }
   static hexnav_msg_SkyVehicle sky_vehicle(std::uint32_t vehicle_id, std::uint64_t seq, std::int64_t stamp_ns, const VehicleState& s) {
-    hexnav_msg_SkyVehicle v{};
-    v.vehicle_id = vehicle_id;
-    v.state_seq = seq;
-    v.stamp_ns = stamp_ns;
-    v.x_m = s.position_m.x;
-    v.y_m = s.position_m.y;
-    v.heading_rad = s.heading_rad;
-    v.v_mps = s.v_mps;
-    v.omega_radps = s.omega_radps;
-    return v;
+    const hexnav_msg_VehicleState m = state_msg(vehicle_id, seq, stamp_ns, s);
+    return {m.vehicle_id, m.seq, m.stamp_ns, m.x_m, m.y_m, m.heading_rad, m.v_mps, m.omega_radps};
   }
 
   // The command answering `tick` (earlier ticks' are skipped, a later one fails the test).
